@@ -1,0 +1,60 @@
+cmake_minimum_required(VERSION 3.18)
+project(livewire_remesh LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(LWR_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(LWR_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+option(LWR_BENCH "Build the benchmark programs (the CGAL peer when CGAL is found)" ON)
+
+if(LWR_SANITIZE OR LWR_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+
+# The core: geometry only, no Python, no Blender.
+file(GLOB_RECURSE LWR_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/native/*.cpp)
+list(FILTER LWR_CORE_SOURCES EXCLUDE REGEX "/native/python/")
+add_library(lwr_core STATIC ${LWR_CORE_SOURCES})
+target_include_directories(lwr_core PUBLIC ${CMAKE_SOURCE_DIR}/native)
+target_link_libraries(lwr_core PUBLIC Eigen3::Eigen Threads::Threads)
+
+# The Python module, placed inside the add-on package. Blender 3.4 on Debian runs /usr/bin/python3.
+if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(pybind11 CONFIG REQUIRED)
+file(GLOB LWR_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/native/python/*.cpp)
+pybind11_add_module(_native ${LWR_PY_SOURCES})
+target_link_libraries(_native PRIVATE lwr_core)
+set_target_properties(_native PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_SOURCE_DIR}/addon/livewire_remesh)
+
+# C++ tests.
+enable_testing()
+find_package(GTest REQUIRED)
+include(GoogleTest)
+file(GLOB LWR_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/native/*.cpp)
+add_executable(native_tests ${LWR_TEST_SOURCES})
+target_link_libraries(native_tests PRIVATE lwr_core GTest::gtest GTest::gtest_main)
+target_compile_definitions(native_tests PRIVATE LWR_MESH_DIR="${CMAKE_SOURCE_DIR}/../shared/data/meshes")
+gtest_discover_tests(native_tests DISCOVERY_TIMEOUT 60)
+
+if(LWR_BENCH AND EXISTS ${CMAKE_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()
+if(LWR_FUZZ AND EXISTS ${CMAKE_SOURCE_DIR}/tests/fuzz/CMakeLists.txt)
+  add_subdirectory(tests/fuzz)
+endif()
