@@ -1,0 +1,51 @@
+#include "measures/triangle_quality.h"
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace lwr {
+
+namespace {
+
+// atan2 of |u x v| and u.v stays accurate for angles near 0 and 180 degrees.
+double angle_between(const Vec3& u, const Vec3& v) {
+    return std::atan2(u.cross(v).norm(), u.dot(v)) * (180.0 / M_PI);
+}
+
+}  // namespace
+
+std::array<double, 3> triangle_angles(const Vec3& a, const Vec3& b, const Vec3& c) {
+    const Vec3 ab = b - a, bc = c - b, ca = a - c;
+    if (ab.squaredNorm() == 0 || bc.squaredNorm() == 0 || ca.squaredNorm() == 0) {
+        // Coincident corners: call the triangle fully degenerate.
+        return {0.0, 0.0, 180.0};
+    }
+    const double alpha = angle_between(ab, -ca);
+    const double beta = angle_between(bc, -ab);
+    return {alpha, beta, std::max(0.0, 180.0 - alpha - beta)};
+}
+
+double triangle_min_angle(const Vec3& a, const Vec3& b, const Vec3& c) {
+    const auto t = triangle_angles(a, b, c);
+    return std::min({t[0], t[1], t[2]});
+}
+
+TriangleShape triangle_shape(const Vec3& a, const Vec3& b, const Vec3& c) {
+    const double la = (c - b).norm(), lb = (a - c).norm(), lc = (b - a).norm();
+    const double area = 0.5 * (b - a).cross(c - a).norm();
+    const double half_perimeter = 0.5 * (la + lb + lc);
+    const double longest = std::max({la, lb, lc});
+    TriangleShape s;
+    s.q = half_perimeter > 0 ? 6.0 / std::sqrt(3.0) * area / (half_perimeter * longest) : 0.0;
+    const double denom = 8.0 * (half_perimeter - la) * (half_perimeter - lb) * (half_perimeter - lc);
+    s.ar = denom > 0 ? la * lb * lc / denom : std::numeric_limits<double>::infinity();
+    const auto t = triangle_angles(a, b, c);
+    s.min_angle = std::min({t[0], t[1], t[2]});
+    s.max_angle = std::max({t[0], t[1], t[2]});
+    return s;
+}
+
+}  // namespace lwr

@@ -1,0 +1,51 @@
+#include "mesh/primitives.h"
+#include "mesh/surface_mesh.h"
+#include "python/arrays.h"
+#include "python/bindings.h"
+
+namespace lwr::python {
+
+namespace {
+
+py::tuple to_python(MeshArrays&& m) {
+    return py::make_tuple(py::cast(std::move(m.V)), py::cast(std::move(m.F)));
+}
+
+}  // namespace
+
+void bind_mesh(py::module_& m) {
+    m.def(
+        "check_mesh",
+        [](const py::handle& V_, const py::handle& F_) {
+            const Points V = to_points(V_);
+            const Faces F = to_faces(F_, static_cast<int>(V.rows()));
+            py::gil_scoped_release release;
+            if (F.rows() == 0) throw std::invalid_argument("the mesh has no faces");
+            const SurfaceMesh mesh = SurfaceMesh::from_arrays(V, F);
+            const std::string err = mesh.check_invariants();
+            if (!err.empty()) throw std::invalid_argument(err);
+        },
+        py::arg("V"), py::arg("F"),
+        "Raise ValueError naming what is wrong if (V, F) is not a valid oriented manifold "
+        "triangle mesh.");
+
+    m.def("icosphere", [](int level) { return to_python(icosphere(level)); }, py::arg("level"),
+          "Unit sphere: icosahedron subdivided `level` times. Returns (V, F).");
+    m.def("torus", [](double R, double r, int n, int k) { return to_python(torus(R, r, n, k)); },
+          py::arg("R"), py::arg("r"), py::arg("n"), py::arg("m"));
+    m.def("cylinder",
+          [](double r, double h, int n, int k) { return to_python(cylinder(r, h, n, k)); },
+          py::arg("r"), py::arg("h"), py::arg("n_around"), py::arg("n_up"));
+    m.def("box", [](int n) { return to_python(box(n)); }, py::arg("n"));
+    m.def("subdivide",
+          [](const py::handle& V_, const py::handle& F_, int times) {
+              MeshArrays a{to_points(V_), Faces()};
+              a.F = to_faces(F_, static_cast<int>(a.V.rows()));
+              for (int i = 0; i < times; ++i) a = subdivide_midpoint(a);
+              return to_python(std::move(a));
+          },
+          py::arg("V"), py::arg("F"), py::arg("times") = 1,
+          "Split every triangle into four at edge midpoints, `times` times.");
+}
+
+}  // namespace lwr::python

@@ -1,0 +1,10 @@
+#pragma once
+
+#include <pybind11/pybind11.h>
+
+namespace lwr::python {
+
+void bind_mesh(pybind11::module_& m);
+void bind_measures(pybind11::module_& m);
+
+}  // namespace lwr::python

@@ -1,0 +1,40 @@
+import numpy as np
+import pytest
+
+from livewire_remesh import core
+
+
+def test_check_mesh_accepts_primitives():
+    for V, F in (core.icosphere(2), core.torus(2.0, 0.5, 16, 8), core.cylinder(1, 2, 12, 3), core.box(2)):
+        core.check_mesh(V, F)
+        assert V.dtype == np.float64 and F.dtype == np.int32
+
+
+@pytest.mark.parametrize(
+    "mutate, message",
+    [
+        (lambda V, F: (V, F[:, :2]), "must be an (n, 3) array"),
+        (lambda V, F: (V, F.astype(np.float64)), "must be an integer array"),
+        (lambda V, F: (V, np.where(F == 0, 2**32, F)), "out of range"),
+        (lambda V, F: (V, np.where(F == 0, -1, F)), "out of range"),
+        (lambda V, F: (np.where(V == V[3, 0], np.nan, V), F), "non-finite"),
+        (lambda V, F: (V, np.vstack([F, F[:1]])), "same direction"),
+        (lambda V, F: (V, F[:, [0, 0, 2]]), "repeats a vertex"),
+        (lambda V, F: (V, F[:0]), "no faces"),
+    ],
+)
+def test_check_mesh_names_the_problem(mutate, message):
+    V, F = core.icosphere(1)
+    V2, F2 = mutate(V.copy(), F.copy())
+    with pytest.raises(ValueError, match=message.replace("(", r"\(").replace(")", r"\)")):
+        core.check_mesh(V2, F2)
+
+
+def test_quality_of_icosphere():
+    V, F = core.icosphere(3)
+    q = core.quality(V, F)
+    assert set(q) == {"vertices", "faces", "q_min", "q_avg", "angle_min", "angle_min_avg", "angle_max",
+                      "small_angle_percent", "ar_max", "ar_avg", "regular_percent"}
+    assert q["faces"] == 1280 and q["small_angle_percent"] == 0.0 and q["regular_percent"] == 100.0
+    angles = core.face_min_angles(V, F)
+    assert angles.shape == (1280,) and abs(angles.min() - q["angle_min"]) < 1e-12
