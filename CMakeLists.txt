@@ -17,6 +17,9 @@ if(LWR_SANITIZE OR LWR_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(LWR_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 endif()
@@ -31,7 +34,15 @@ add_library(lwr_core STATIC ${LWR_CORE_SOURCES})
 target_include_directories(lwr_core PUBLIC ${CMAKE_SOURCE_DIR}/native)
 target_link_libraries(lwr_core PUBLIC Eigen3::Eigen Threads::Threads)
 
-# The Python module, placed inside the add-on package. Blender 3.4 on Debian runs /usr/bin/python3.
+if(LWR_FUZZ)
+  # A fuzzing build is the core plus the fuzz targets only.
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
+
+# The Python module, placed inside the add-on package (or LWR_MODULE_DIR, for a sanitizer build
+# that must not replace the Release module). Blender 3.4 on Debian runs /usr/bin/python3.
+set(LWR_MODULE_DIR ${CMAKE_SOURCE_DIR}/addon/livewire_remesh CACHE PATH "Where the _native module goes")
 if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python3_EXECUTABLE /usr/bin/python3)
 endif()
@@ -40,7 +51,7 @@ find_package(pybind11 CONFIG REQUIRED)
 file(GLOB LWR_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/native/python/*.cpp)
 pybind11_add_module(_native ${LWR_PY_SOURCES})
 target_link_libraries(_native PRIVATE lwr_core)
-set_target_properties(_native PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_SOURCE_DIR}/addon/livewire_remesh)
+set_target_properties(_native PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${LWR_MODULE_DIR})
 
 # C++ tests.
 enable_testing()
@@ -54,7 +65,4 @@ gtest_discover_tests(native_tests DISCOVERY_TIMEOUT 60)
 
 if(LWR_BENCH AND EXISTS ${CMAKE_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
-endif()
-if(LWR_FUZZ AND EXISTS ${CMAKE_SOURCE_DIR}/tests/fuzz/CMakeLists.txt)
-  add_subdirectory(tests/fuzz)
 endif()
