@@ -4,7 +4,8 @@ import sys
 import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-sys.path.insert(0, os.path.join(ROOT, "addon"))
+# LWR_ADDON_DIR lets the sanitizer run load its own build of the module.
+sys.path.insert(0, os.environ.get("LWR_ADDON_DIR", os.path.join(ROOT, "addon")))
 MESH_DIR = os.path.join(ROOT, "..", "shared", "data", "meshes")
 
 
