@@ -1,0 +1,219 @@
+#include "spatial/aabb_tree.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+
+namespace lwr {
+namespace {
+
+constexpr int kLeafSize = 4;
+// Median splits halve the range, so depth <= log2(INT_MAX) + 1 and a DFS stack never holds more
+// than depth + 1 entries.
+constexpr int kStackSize = 64;
+
+double box_sq_distance(const Vec3& q, const Vec3& lo, const Vec3& hi) {
+  double d = 0;
+  for (int k = 0; k < 3; ++k) {
+    const double e = std::max({lo[k] - q[k], 0.0, q[k] - hi[k]});
+    d += e * e;
+  }
+  return d;
+}
+
+// Closest point of segment ab to p as the weight t of b.
+double closest_on_segment(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 ab = b - a;
+  const double len2 = ab.squaredNorm();
+  return len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+}
+
+// A triangle with no area: the best of its three edges.
+Vec3 closest_on_degenerate(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, Vec3& bary) {
+  const Vec3* v[3] = {&a, &b, &c};
+  double best = std::numeric_limits<double>::infinity();
+  Vec3 result = a;
+  for (int i = 0; i < 3; ++i) {
+    const int j = (i + 1) % 3;
+    const double t = closest_on_segment(p, *v[i], *v[j]);
+    const Vec3 x = (1 - t) * *v[i] + t * *v[j];
+    const double d = (x - p).squaredNorm();
+    if (d < best) {
+      best = d;
+      result = x;
+      bary.setZero();
+      bary[i] = 1 - t;
+      bary[j] += t;
+    }
+  }
+  return result;
+}
+
+}  // namespace
+
+Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, Vec3& bary) {
+  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) {  // vertex region a
+    bary = Vec3(1, 0, 0);
+    return a;
+  }
+  const Vec3 bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) {  // vertex region b
+    bary = Vec3(0, 1, 0);
+    return b;
+  }
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) {  // edge region ab
+    const double v = d1 / (d1 - d3);
+    bary = Vec3(1 - v, v, 0);
+    return a + v * ab;
+  }
+  const Vec3 cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) {  // vertex region c
+    bary = Vec3(0, 0, 1);
+    return c;
+  }
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) {  // edge region ac
+    const double w = d2 / (d2 - d6);
+    bary = Vec3(1 - w, 0, w);
+    return a + w * ac;
+  }
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {  // edge region bc
+    const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+    bary = Vec3(0, 1 - w, w);
+    return b + w * (c - b);
+  }
+  // Interior. The sum is |ab x ac|^2, zero (or rounded below) only for a degenerate triangle.
+  const double sum = va + vb + vc;
+  if (!(sum > 0)) return closest_on_degenerate(p, a, b, c, bary);
+  const double v = vb / sum, w = vc / sum;
+  bary = Vec3(1 - v - w, v, w);
+  return a + ab * v + ac * w;
+}
+
+AabbTree::AabbTree(const Points& V, const Faces& F) {
+  const Eigen::Index m = F.rows();
+  if (m == 0) throw std::invalid_argument("AabbTree: the mesh has no faces");
+  if (m > std::numeric_limits<int>::max() / 3) throw std::invalid_argument("AabbTree: too many faces");
+  for (Eigen::Index t = 0; t < m; ++t)
+    for (int k = 0; k < 3; ++k) {
+      const int i = F(t, k);
+      if (i < 0 || i >= V.rows())
+        throw std::invalid_argument("AabbTree: face " + std::to_string(t) + ": vertex index " + std::to_string(i) +
+                                    " out of range (" + std::to_string(V.rows()) + " vertices)");
+      if (!V.row(i).allFinite())
+        throw std::invalid_argument("AabbTree: vertex " + std::to_string(i) + " is not finite");
+    }
+
+  std::vector<Vec3> centroid(m);
+  for (Eigen::Index t = 0; t < m; ++t)
+    centroid[t] = (V.row(F(t, 0)) + V.row(F(t, 1)) + V.row(F(t, 2))).transpose() / 3.0;
+  std::vector<int> order(m);
+  std::iota(order.begin(), order.end(), 0);
+
+  // Splits are done from an explicit work list, so no recursion depth issue on big meshes.
+  nodes_.reserve(2 * (m / kLeafSize + 1));
+  nodes_.push_back({Vec3::Zero(), Vec3::Zero(), 0, static_cast<int>(m)});
+  std::vector<int> todo{0};
+  while (!todo.empty()) {
+    const int ni = todo.back();
+    todo.pop_back();
+    const int first = nodes_[ni].first, count = nodes_[ni].count;
+    Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    Vec3 clo = lo, chi = hi;
+    for (int s = first; s < first + count; ++s) {
+      const int t = order[s];
+      for (int k = 0; k < 3; ++k) {
+        const Vec3 p = V.row(F(t, k));
+        lo = lo.cwiseMin(p);
+        hi = hi.cwiseMax(p);
+      }
+      clo = clo.cwiseMin(centroid[t]);
+      chi = chi.cwiseMax(centroid[t]);
+    }
+    nodes_[ni].lo = lo;
+    nodes_[ni].hi = hi;
+    if (count <= kLeafSize) continue;
+    // The longest axis of the centroids' box separates them best.
+    int axis = 0;
+    (chi - clo).maxCoeff(&axis);
+    const int mid = first + count / 2;
+    std::nth_element(order.begin() + first, order.begin() + mid, order.begin() + first + count,
+                     [&](int x, int y) { return centroid[x][axis] < centroid[y][axis]; });
+    const int left = static_cast<int>(nodes_.size());
+    nodes_.push_back({Vec3::Zero(), Vec3::Zero(), first, mid - first});
+    nodes_.push_back({Vec3::Zero(), Vec3::Zero(), mid, first + count - mid});
+    nodes_[ni].first = left;
+    nodes_[ni].count = 0;
+    todo.push_back(left);
+    todo.push_back(left + 1);
+  }
+
+  corners_.reserve(3 * m);
+  face_.reserve(m);
+  for (int t : order) {
+    for (int k = 0; k < 3; ++k) corners_.push_back(V.row(F(t, k)));
+    face_.push_back(t);
+  }
+}
+
+ClosestPoint AabbTree::search(const Vec3& q, double bound) const {
+  ClosestPoint best;
+  best.sq_distance = bound;
+  struct Entry {
+    int node;
+    double sq_distance;
+  };
+  Entry stack[kStackSize];
+  int top = 0;
+  stack[top++] = {0, box_sq_distance(q, nodes_[0].lo, nodes_[0].hi)};
+  while (top > 0) {
+    const Entry e = stack[--top];
+    if (e.sq_distance > best.sq_distance) continue;
+    const Node& n = nodes_[e.node];
+    if (n.count > 0) {
+      for (int s = n.first; s < n.first + n.count; ++s) {
+        Vec3 bary;
+        const Vec3 p = closest_point_on_triangle(q, corners_[3 * s], corners_[3 * s + 1], corners_[3 * s + 2], bary);
+        const double d = (p - q).squaredNorm();
+        // `<=` only until the first hit, so that a hint equal to the distance still finds it.
+        if (d < best.sq_distance || (best.face < 0 && d <= best.sq_distance)) {
+          best.point = p;
+          best.face = face_[s];
+          best.sq_distance = d;
+          best.bary = bary;
+        }
+      }
+      continue;
+    }
+    Entry near{n.first, box_sq_distance(q, nodes_[n.first].lo, nodes_[n.first].hi)};
+    Entry far{n.first + 1, box_sq_distance(q, nodes_[n.first + 1].lo, nodes_[n.first + 1].hi)};
+    if (far.sq_distance < near.sq_distance) std::swap(near, far);
+    // The nearer child goes on top so it is searched first and tightens the bound.
+    if (far.sq_distance <= best.sq_distance) stack[top++] = far;
+    if (near.sq_distance <= best.sq_distance) stack[top++] = near;
+  }
+  return best;
+}
+
+ClosestPoint AabbTree::closest_point(const Vec3& q) const {
+  return search(q, std::numeric_limits<double>::infinity());
+}
+
+ClosestPoint AabbTree::closest_point(const Vec3& q, double hint_sq_distance) const {
+  if (hint_sq_distance >= 0) {
+    ClosestPoint hit = search(q, hint_sq_distance);
+    if (hit.face >= 0) return hit;
+  }
+  return closest_point(q);
+}
+
+}  // namespace lwr

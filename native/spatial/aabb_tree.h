@@ -1,0 +1,59 @@
+// Bounding-volume hierarchy over the triangles of a mesh, for closest-point queries.
+#pragma once
+
+#include "mesh/types.h"
+
+#include <vector>
+
+namespace lwr {
+
+//! The closest point of triangle (a, b, c) to \p p (Ericson, Real-Time Collision Detection 5.1.5);
+//! \p bary receives its barycentric coordinates with respect to a, b, c (they sum to 1).
+//! Degenerate triangles are handled as the segments they collapse to.
+Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, Vec3& bary);
+
+//! Result of a closest-point query.
+struct ClosestPoint {
+  Vec3 point = Vec3::Zero();  //!< the closest point on the mesh
+  int face = -1;              //!< its triangle, a row index of the F the tree was built from
+  double sq_distance = 0;     //!< squared distance from the query point
+  Vec3 bary = Vec3::Zero();   //!< barycentric coordinates of point in triangle `face`
+};
+
+//! Median-split AABB hierarchy over triangles. The tree copies the triangle corners, so it stays
+//! valid after V and F are gone. Queries are const and touch no shared mutable state, so several
+//! threads may query one tree at the same time.
+class AabbTree {
+ public:
+  //! Builds the tree over the triangles F of V.
+  //! \throw std::invalid_argument when F is empty, an index is out of range or a used vertex is
+  //! not finite.
+  AabbTree(const Points& V, const Faces& F);
+
+  //! The point of the mesh nearest to \p q, which must be finite (ties go to the first triangle found).
+  ClosestPoint closest_point(const Vec3& q) const;
+
+  //! Same result as closest_point(q); \p hint_sq_distance is a guessed upper bound on the squared
+  //! distance (e.g. from a nearby earlier query) used to prune from the start. When no triangle
+  //! lies within it the search runs again unbounded, so a bad hint costs time, never correctness.
+  ClosestPoint closest_point(const Vec3& q, double hint_sq_distance) const;
+
+  //! Number of triangles in the tree.
+  int face_count() const { return static_cast<int>(face_.size()); }
+
+ private:
+  struct Node {
+    Vec3 lo, hi;
+    int first;  // leaf: first triangle slot; inner node: index of the left child (right is first + 1)
+    int count;  // leaf: number of triangles; 0 for an inner node
+  };
+
+  // Searches with `bound` as the initial squared distance; face == -1 when nothing is within it.
+  ClosestPoint search(const Vec3& q, double bound) const;
+
+  std::vector<Node> nodes_;
+  std::vector<Vec3> corners_;  // 3 per triangle, in leaf order
+  std::vector<int> face_;      // original face index per triangle slot
+};
+
+}  // namespace lwr
