@@ -7,12 +7,6 @@
 
 namespace lwr {
 
-//! A mesh in array form, as read from a file.
-struct MeshArrays {
-  Points V;
-  Faces F;
-};
-
 //! Reads the mesh at \p path; the format is chosen by the extension (case-insensitive):
 //! .off (also COFF/NOFF/... with extra per-vertex columns), .obj (v and f records),
 //! .ply (ascii, binary_little_endian, binary_big_endian) and .stl (ascii or binary; identical

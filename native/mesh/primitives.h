@@ -5,11 +5,6 @@
 
 namespace lwr {
 
-struct MeshArrays {
-    Points V;
-    Faces F;
-};
-
 //! Unit sphere: an icosahedron subdivided `level` times (20 * 4^level faces).
 MeshArrays icosphere(int level);
 //! Torus around the z axis, radii R > r, n x m quads split into triangles.

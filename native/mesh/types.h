@@ -17,4 +17,10 @@ using Faces = Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>;
 //! One integer per face (segment labels).
 using Labels = Eigen::VectorXi;
 
+//! A mesh in array form, as it is read, written and handed across the Python boundary.
+struct MeshArrays {
+    Points V;
+    Faces F;
+};
+
 }  // namespace lwr

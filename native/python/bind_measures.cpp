@@ -1,3 +1,4 @@
+#include "measures/hausdorff.h"
 #include "measures/quality.h"
 #include "python/arrays.h"
 #include "python/bindings.h"
@@ -40,6 +41,17 @@ void bind_measures(py::module_& m) {
             return face_min_angles(V, F);
         },
         py::arg("V"), py::arg("F"), "Smallest angle of every triangle, in degrees.");
+    m.def(
+        "hausdorff_percent",
+        [](const py::handle& V1_, const py::handle& F1_, const py::handle& V2_, const py::handle& F2_) {
+            const Points V1 = to_points(V1_, "V1"), V2 = to_points(V2_, "V2");
+            const Faces F1 = to_faces(F1_, static_cast<int>(V1.rows()), "F1");
+            const Faces F2 = to_faces(F2_, static_cast<int>(V2.rows()), "F2");
+            py::gil_scoped_release release;
+            return hausdorff_percent(V1, F1, V2, F2);
+        },
+        py::arg("V1"), py::arg("F1"), py::arg("V2"), py::arg("F2"),
+        "Two-sided sampled Hausdorff distance, in percent of the first mesh's bounding-box diagonal.");
 }
 
 }  // namespace lwr::python

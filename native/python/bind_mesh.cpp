@@ -1,5 +1,6 @@
 #include "mesh/primitives.h"
 #include "mesh/surface_mesh.h"
+#include "spatial/aabb_tree.h"
 #include "python/arrays.h"
 #include "python/bindings.h"
 
@@ -46,6 +47,22 @@ void bind_mesh(py::module_& m) {
           },
           py::arg("V"), py::arg("F"), py::arg("times") = 1,
           "Split every triangle into four at edge midpoints, `times` times.");
+    m.def(
+        "closest_faces",
+        [](const py::handle& V_, const py::handle& F_, const py::handle& P_) {
+            const Points V = to_points(V_);
+            const Faces F = to_faces(F_, static_cast<int>(V.rows()));
+            const Points P = to_points(P_, "points");
+            if (F.rows() == 0) throw std::invalid_argument("the mesh has no faces");
+            py::gil_scoped_release release;
+            const AabbTree tree(V, F);
+            Eigen::VectorXi faces(P.rows());
+            for (Eigen::Index i = 0; i < P.rows(); ++i)
+                faces[i] = tree.closest_point(P.row(i).transpose()).face;
+            return faces;
+        },
+        py::arg("V"), py::arg("F"), py::arg("points"),
+        "Index of the face of (V, F) closest to each point (to carry face attributes over).");
 }
 
 }  // namespace lwr::python

@@ -1,0 +1,33 @@
+#include "io/mesh_io.h"
+#include "python/arrays.h"
+#include "python/bindings.h"
+
+namespace lwr::python {
+
+void bind_io(py::module_& m) {
+    m.def(
+        "read_mesh",
+        [](const std::string& path) {
+            MeshArrays mesh;
+            {
+                py::gil_scoped_release release;
+                mesh = read_mesh(path);
+            }
+            return py::make_tuple(py::cast(std::move(mesh.V)), py::cast(std::move(mesh.F)));
+        },
+        py::arg("path"),
+        "Read an OFF, OBJ, PLY or STL file as (V, F); n-gons are fan-triangulated. ValueError "
+        "names the file and what is wrong.");
+    m.def(
+        "write_mesh",
+        [](const std::string& path, const py::handle& V_, const py::handle& F_) {
+            const Points V = to_points(V_);
+            const Faces F = to_faces(F_, static_cast<int>(V.rows()));
+            py::gil_scoped_release release;
+            write_mesh(path, V, F);
+        },
+        py::arg("path"), py::arg("V"), py::arg("F"),
+        "Write (V, F) as .off, .obj, .ply or .stl; the file appears whole or not at all.");
+}
+
+}  // namespace lwr::python
