@@ -10,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <stdexcept>
 #include <string>
 
@@ -297,4 +298,48 @@ TEST_F(MeshIo, MalformedInputThrowsNamingTheFile) {
              "line 7: face 0 has 2 vertices");
   expect_bad(file("number_ascii.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 q\n"),
              "line 5: bad number 'q'");
+}
+
+TEST_F(MeshIo, CorruptedFilesThrowOrParseButNeverCrash) {
+  Points V;
+  Faces F;
+  tetrahedron(V, F);
+  std::mt19937 rng(3);
+  for (const char* ext : {"off", "obj", "ply", "stl"}) {
+    const std::string good = path(std::string("good.") + ext);
+    write_mesh(good, V, F);
+    std::ifstream in(good, std::ios::binary);
+    const std::string original((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    for (int round = 0; round < 300; ++round) {
+      std::string s = original;
+      const int edits = 1 + static_cast<int>(rng() % 4);
+      for (int e = 0; e < edits && !s.empty(); ++e) {
+        const size_t at = rng() % s.size();
+        switch (rng() % 4) {
+          case 0: s[at] = static_cast<char>(rng()); break;
+          case 1: s.resize(at); break;
+          case 2: s.insert(at, 1, "0123456789-.e \n#/"[rng() % 17]); break;
+          default: s.erase(at, 1 + rng() % 8); break;
+        }
+      }
+      const std::string p = file(std::string("bad.") + ext, s);
+      try {
+        const MeshArrays m = read_mesh(p);
+        ASSERT_GT(m.F.rows(), 0);
+        EXPECT_GE(m.F.minCoeff(), 0);
+        EXPECT_LT(m.F.maxCoeff(), m.V.rows());
+        EXPECT_TRUE(m.V.allFinite());
+      } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("bad."), std::string::npos) << e.what();
+      }
+    }
+  }
+}
+
+TEST_F(MeshIo, BinaryPlyWithHostileListLengthIsTruncated) {
+  // Reading must stop at the end of the data, not trust the header's vertex count.
+  std::string s = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                  "property float z\nelement face 1\nproperty list int int vertex_indices\nend_header\n";
+  s += std::string(36, '\0') + u32(0x7FFFFFFF) + u32(0) + u32(1) + u32(2);
+  expect_bad(file("hostile_face.ply", s), "truncated");
 }
