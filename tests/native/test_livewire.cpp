@@ -1,0 +1,324 @@
+#include "livewire/livewire.h"
+#include "mesh/primitives.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <set>
+
+using namespace lwr;
+
+namespace {
+
+// Faces a curve point lies on (the one or two faces of its edge, or those around its vertex).
+std::set<int> faces_of(const SurfaceMesh& mesh, const CurvePoint& p) {
+    std::set<int> faces;
+    if (p.on_vertex()) {
+        mesh.for_each_face_of_vertex(p.vertex, [&](int f) { faces.insert(f); });
+    } else {
+        const int h = mesh.find_halfedge(p.edge_v0, p.edge_v1);
+        for (int hh : {h, SurfaceMesh::opposite(h)})
+            if (h >= 0 && !mesh.is_border_halfedge(hh)) faces.insert(mesh.face(hh));
+    }
+    return faces;
+}
+
+// Everything a Curve promises: points where they say they are, consecutive points on one face,
+// control points at the control vertices.
+void expect_valid_curve(const LiveWire& lw, const Curve& c, const std::vector<int>& controls) {
+    const SurfaceMesh& mesh = lw.mesh();
+    ASSERT_FALSE(c.points.empty());
+    for (const CurvePoint& p : c.points) {
+        if (p.on_vertex()) {
+            EXPECT_EQ(p.edge_v0, -1);
+            EXPECT_EQ(p.position, mesh.position(p.vertex));
+        } else {
+            EXPECT_LT(p.edge_v0, p.edge_v1);
+            EXPECT_GE(mesh.find_halfedge(p.edge_v0, p.edge_v1), 0);
+            EXPECT_GT(p.t, 0.0);
+            EXPECT_LT(p.t, 1.0);
+            const Vec3 q = (1 - p.t) * mesh.position(p.edge_v0) + p.t * mesh.position(p.edge_v1);
+            EXPECT_LT((q - p.position).norm(), 1e-12);
+        }
+    }
+    const size_t n = c.points.size();
+    for (size_t i = 0; i + 1 < n + (c.closed ? 1 : 0); ++i) {
+        const std::set<int> a = faces_of(mesh, c.points[i]), b = faces_of(mesh, c.points[(i + 1) % n]);
+        bool shared = false;
+        for (int f : a) shared = shared || b.count(f);
+        EXPECT_TRUE(shared) << "points " << i << " and " << i + 1 << " share no face";
+    }
+    ASSERT_EQ(c.control_points.size(), controls.size());
+    for (size_t i = 0; i < controls.size(); ++i) {
+        ASSERT_LT(c.control_points[i], static_cast<int>(n));
+        EXPECT_EQ(c.points[c.control_points[i]].vertex, controls[i]);
+        if (i > 0) EXPECT_GT(c.control_points[i], c.control_points[i - 1]);
+    }
+}
+
+int nearest_vertex(const Points& V, const Vec3& q) {
+    int best = 0;
+    for (int v = 1; v < V.rows(); ++v)
+        if ((V.row(v).transpose() - q).squaredNorm() < (V.row(best).transpose() - q).squaredNorm()) best = v;
+    return best;
+}
+
+double mean_edge_length(const SurfaceMesh& mesh) {
+    double sum = 0;
+    for (int e = 0; e < mesh.edges_size(); ++e) sum += mesh.edge_length(e);
+    return sum / mesh.edges_size();
+}
+
+double distance_to_segment(const Vec3& p, const Vec3& a, const Vec3& b) {
+    const Vec3 ab = b - a;
+    const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+    return (p - (a + t * ab)).norm();
+}
+
+double distance_to_polyline(const Vec3& p, const std::vector<Vec3>& line) {
+    double d = std::numeric_limits<double>::infinity();
+    for (size_t i = 0; i + 1 < line.size(); ++i) d = std::min(d, distance_to_segment(p, line[i], line[i + 1]));
+    return d;
+}
+
+LiveWireOptions isotropic() {
+    LiveWireOptions o;
+    o.metric = LiveWireOptions::Metric::Isotropic;
+    return o;
+}
+
+// Just enough OFF for the shared test meshes (triangles, no comments).
+bool read_off(const std::string& path, MeshArrays& m) {
+    std::ifstream in(path);
+    std::string magic;
+    int nv = 0, nf = 0, ne = 0;
+    if (!(in >> magic >> nv >> nf >> ne) || magic != "OFF") return false;
+    m.V.resize(nv, 3);
+    m.F.resize(nf, 3);
+    for (int v = 0; v < nv; ++v) in >> m.V(v, 0) >> m.V(v, 1) >> m.V(v, 2);
+    for (int f = 0, k = 0; f < nf; ++f) {
+        in >> k >> m.F(f, 0) >> m.F(f, 1) >> m.F(f, 2);
+        if (k != 3) return false;
+    }
+    return static_cast<bool>(in);
+}
+
+}  // namespace
+
+TEST(LiveWire, IsotropicFollowsGreatCircle) {
+    const MeshArrays s = icosphere(5);
+    const LiveWire lw(s.V, s.F, isotropic());
+    const std::vector<std::pair<Vec3, Vec3>> pairs = {
+        {{1, 0, 0}, {0, 0.6, 0.8}}, {{0.3, -0.9, 0.2}, {-0.5, 0.1, -0.8}}, {{0, 0, 1}, {0.9, 0.3, -0.2}}};
+    for (const auto& [qa, qb] : pairs) {
+        const int a = nearest_vertex(s.V, qa.normalized()), b = nearest_vertex(s.V, qb.normalized());
+        const Curve c = lw.trace({a, b}, false);
+        expect_valid_curve(lw, c, {a, b});
+        const double great_circle = std::acos(s.V.row(a).dot(s.V.row(b)));
+        EXPECT_NEAR(curve_length(c) / great_circle, 1.0, 0.01) << a << " " << b;
+    }
+}
+
+TEST(LiveWire, AnisotropicFollowsBoxCrease) {
+    const MeshArrays b = box(8);
+    const LiveWire lw(b.V, b.F);
+    const int a = nearest_vertex(b.V, {-0.75, -1, 1}), c = nearest_vertex(b.V, {0.75, -1, 1});
+    const Curve curve = lw.trace({a, c});
+    expect_valid_curve(lw, curve, {a, c});
+    const double tol = 0.05 * mean_edge_length(lw.mesh());
+    for (const CurvePoint& p : curve.points)
+        EXPECT_LT(distance_to_segment(p.position, b.V.row(a), b.V.row(c)), tol);
+}
+
+// Between points on either side of a crease, the anisotropic wire runs along the crease (cheap
+// there) where the isotropic one cuts straight across.
+TEST(LiveWire, AnisotropicHugsCheapDirection) {
+    const MeshArrays b = box(16);
+    const int a = nearest_vertex(b.V, {-0.75, -0.875, 1}), c = nearest_vertex(b.V, {0.75, -1, 0.875});
+    const Vec3 c0(-1, -1, 1), c1(1, -1, 1);
+    auto length_near_crease = [&](const Curve& curve) {
+        double len = 0;
+        for (size_t i = 0; i + 1 < curve.points.size(); ++i) {
+            const Vec3 p = curve.points[i].position, q = curve.points[i + 1].position;
+            if (distance_to_segment(0.5 * (p + q), c0, c1) < 0.02) len += (q - p).norm();
+        }
+        return len;
+    };
+    const LiveWire aniso(b.V, b.F), iso(b.V, b.F, isotropic());
+    const Curve ca = aniso.trace({a, c}), ci = iso.trace({a, c});
+    expect_valid_curve(aniso, ca, {a, c});
+    const double along_a = length_near_crease(ca), along_i = length_near_crease(ci);
+    std::printf("length along the crease: anisotropic %.3f, isotropic %.3f (of %.3f apart)\n", along_a, along_i,
+                (b.V.row(a) - b.V.row(c)).norm());
+    EXPECT_GT(along_a, 0.5);
+    EXPECT_LT(along_i, 0.5 * along_a);
+}
+
+TEST(LiveWire, AnisotropicFollowsFandiskCrease) {
+    MeshArrays m;
+    if (!read_off(LWR_MESH_DIR "/fandisk.off", m)) GTEST_SKIP() << "fandisk.off not readable";
+    const LiveWire lw(m.V, m.F);
+    const SurfaceMesh& mesh = lw.mesh();
+    // Crease edges: dihedral angle above 30 degrees.
+    std::vector<std::vector<int>> crease_next(mesh.vertices_size());
+    for (int e = 0; e < mesh.edges_size(); ++e) {
+        if (mesh.is_border_edge(e)) continue;
+        const int h = 2 * e;
+        if (mesh.face_normal(mesh.face(h)).dot(mesh.face_normal(mesh.face(h ^ 1))) > std::cos(M_PI / 6)) continue;
+        crease_next[mesh.from_vertex(h)].push_back(mesh.to_vertex(h));
+        crease_next[mesh.to_vertex(h)].push_back(mesh.from_vertex(h));
+    }
+    // The longest chain of crease vertices of crease valence 2, between two corners.
+    std::vector<int> best;
+    std::vector<char> seen(mesh.vertices_size(), 0);
+    for (int v = 0; v < mesh.vertices_size(); ++v) {
+        if (crease_next[v].size() == 2 || crease_next[v].empty()) continue;
+        for (int first : crease_next[v]) {
+            std::vector<int> chain = {v};
+            int prev = v, cur = first;
+            while (crease_next[cur].size() == 2 && !seen[cur] && chain.size() < 10000) {
+                seen[cur] = 1;
+                chain.push_back(cur);
+                const int nxt = crease_next[cur][0] == prev ? crease_next[cur][1] : crease_next[cur][0];
+                prev = cur;
+                cur = nxt;
+            }
+            if (chain.size() > best.size()) best = chain;
+        }
+    }
+    ASSERT_GT(best.size(), 12u);
+    const int a = best[best.size() / 6], c = best[best.size() - 1 - best.size() / 6];
+    std::vector<Vec3> line;
+    for (int v : best) line.push_back(mesh.position(v));
+    const Curve curve = lw.trace({a, c});
+    expect_valid_curve(lw, curve, {a, c});
+    const double tol = 0.1 * mean_edge_length(mesh);
+    double worst = 0;
+    for (const CurvePoint& p : curve.points) worst = std::max(worst, distance_to_polyline(p.position, line));
+    const Curve iso = LiveWire(m.V, m.F, isotropic()).trace({a, c});
+    double worst_iso = 0;
+    for (const CurvePoint& p : iso.points) worst_iso = std::max(worst_iso, distance_to_polyline(p.position, line));
+    std::printf("fandisk crease of %zu vertices: farthest point %.4f anisotropic, %.4f isotropic (mean edge %.4f)\n",
+                best.size(), worst, worst_iso, mean_edge_length(mesh));
+    EXPECT_LT(worst, tol);
+}
+
+TEST(LiveWire, ClosedCurveReturnsToStart) {
+    const MeshArrays t = torus(2.0, 0.7, 40, 20);
+    const LiveWire lw(t.V, t.F);
+    const std::vector<int> controls = {nearest_vertex(t.V, {2.7, 0, 0}), nearest_vertex(t.V, {0, 2.7, 0}),
+                                       nearest_vertex(t.V, {-2.7, 0, 0}), nearest_vertex(t.V, {0, -2.7, 0})};
+    const Curve c = lw.trace(controls, true);
+    EXPECT_TRUE(c.closed);
+    expect_valid_curve(lw, c, controls);
+    EXPECT_NE(c.points.back().vertex, controls[0]);  // the start is not repeated
+    // The outer equator is a ridge: the loop stays on it.
+    for (const CurvePoint& p : c.points) EXPECT_NEAR(std::hypot(p.position.x(), p.position.y()), 2.7, 0.02);
+}
+
+TEST(LiveWire, BorderAndCrossingCurves) {
+    const MeshArrays g = grid(12, 12);
+    const LiveWire lw(g.V, g.F);
+    const int c00 = nearest_vertex(g.V, {0, 0, 0}), c10 = nearest_vertex(g.V, {1, 0, 0});
+    const int c11 = nearest_vertex(g.V, {1, 1, 0}), c01 = nearest_vertex(g.V, {0, 1, 0});
+    const Curve border = lw.trace({c00, c10, c11});
+    expect_valid_curve(lw, border, {c00, c10, c11});
+    for (const CurvePoint& p : border.points)
+        EXPECT_TRUE(p.position.y() < 1e-12 || p.position.x() > 1 - 1e-12);
+    // Diagonals cross each other; each is straight on the flat grid.
+    for (const auto& [a, b] : std::vector<std::pair<int, int>>{{c00, c11}, {c10, c01}}) {
+        const Curve d = lw.trace({a, b});
+        expect_valid_curve(lw, d, {a, b});
+        EXPECT_NEAR(curve_length(d), std::sqrt(2.0), 0.01 * std::sqrt(2.0));
+    }
+}
+
+TEST(LiveWire, SeedThenPathToMatchesTrace) {
+    const MeshArrays t = torus(2.0, 0.7, 40, 20);
+    LiveWire lw(t.V, t.F);
+    EXPECT_EQ(lw.seed_vertex(), -1);
+    EXPECT_THROW(lw.path_to(3), std::invalid_argument);
+    lw.seed(5);
+    EXPECT_EQ(lw.seed_vertex(), 5);
+    for (int w : {17, 200, 433}) {
+        const Curve p = lw.path_to(w), q = lw.trace({5, w});
+        expect_valid_curve(lw, p, {5, w});
+        EXPECT_NEAR(curve_length(p), curve_length(q), 1e-9);
+    }
+    const Curve self = lw.path_to(5);
+    ASSERT_EQ(self.points.size(), 1u);
+    EXPECT_EQ(self.points[0].vertex, 5);
+}
+
+TEST(LiveWire, RejectsBadInput) {
+    // Two separate triangles plus an unused vertex.
+    Points V(7, 3);
+    V << 0, 0, 0, 1, 0, 0, 0, 1, 0, 5, 0, 0, 6, 0, 0, 5, 1, 0, 9, 9, 9;
+    Faces F(2, 3);
+    F << 0, 1, 2, 3, 4, 5;
+    const LiveWire lw(V, F);
+    auto message = [&](const std::vector<int>& c, bool closed) {
+        try {
+            lw.trace(c, closed);
+        } catch (const std::invalid_argument& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    EXPECT_NE(message({0}, false).find("at least two"), std::string::npos);
+    EXPECT_NE(message({0, 7}, false).find("out of range"), std::string::npos);
+    EXPECT_NE(message({0, -1}, false).find("out of range"), std::string::npos);
+    EXPECT_NE(message({0, 6}, false).find("no face"), std::string::npos);
+    EXPECT_NE(message({0, 1, 1}, false).find("both vertex 1"), std::string::npos);
+    EXPECT_NE(message({0, 1, 0}, true).find("both vertex 0"), std::string::npos);
+    EXPECT_EQ(message({0, 3}, false), "control vertices 0 and 3 lie in different parts of the mesh");
+    EXPECT_NE(message({0, 1}, true).find("at least 3 distinct"), std::string::npos);
+    EXPECT_EQ(message({0, 1, 2}, true), "no error");
+    EXPECT_THROW(LiveWire(V, Faces(0, 3)), std::invalid_argument);
+    Faces bad = F;
+    bad(1, 2) = 99;
+    EXPECT_THROW(LiveWire(V, bad), std::invalid_argument);
+    Points nan = V;
+    nan(0, 0) = std::nan("");
+    EXPECT_THROW(LiveWire(nan, F), std::invalid_argument);
+    LiveWireOptions o;
+    o.steiner_points = -1;
+    EXPECT_THROW(LiveWire(V, F, o), std::invalid_argument);
+    o = {};
+    o.alpha = 0.5;
+    EXPECT_THROW(LiveWire(V, F, o), std::invalid_argument);
+    LiveWire seeded(V, F);
+    EXPECT_THROW(seeded.seed(6), std::invalid_argument);
+    seeded.seed(0);
+    EXPECT_THROW(seeded.path_to(4), std::invalid_argument);
+    EXPECT_THROW(seeded.path_to(70), std::invalid_argument);
+}
+
+TEST(LiveWireSpeed, Report) {
+    const MeshArrays s = icosphere(6);
+    using Clock = std::chrono::steady_clock;
+    auto ms = [](Clock::time_point a, Clock::time_point b) {
+        return std::chrono::duration<double, std::milli>(b - a).count();
+    };
+    const auto t0 = Clock::now();
+    LiveWire lw(s.V, s.F);
+    const auto t1 = Clock::now();
+    lw.seed(0);
+    const auto t2 = Clock::now();
+    const int n_queries = 200;
+    size_t points = 0;
+    for (int i = 0; i < n_queries; ++i) points += lw.path_to((i * 7919) % lw.mesh().vertices_size()).points.size();
+    const auto t3 = Clock::now();
+    const int far = nearest_vertex(s.V, -s.V.row(0).transpose() + Vec3(0.3, 0.2, 0.1));
+    lw.trace({0, far});
+    const auto t4 = Clock::now();
+    std::printf("icosphere(6): %d faces; construction %.0f ms, seed %.0f ms, path_to %.3f ms (mean of %d, %zu points), "
+                "trace to a far vertex %.0f ms\n",
+                lw.mesh().n_faces(), ms(t0, t1), ms(t1, t2), ms(t2, t3) / n_queries, n_queries, points / n_queries,
+                ms(t3, t4));
+    EXPECT_GT(points, 0u);
+}
