@@ -5,6 +5,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <mutex>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -295,8 +296,11 @@ struct LiveWire::Impl {
     std::vector<int> component;
     SteinerGraph graph;
     std::vector<std::vector<float>> costs;  // one per metric field
+    // seed() propagates into `spare` and swaps it in, so path_to() (under result_mutex) always
+    // reads a complete propagation, even while another thread seeds.
+    std::mutex seed_mutex, result_mutex;
     int seed = -1;
-    std::vector<Search> seeded;
+    std::vector<Search> seeded, spare;
 
     void check_vertex(int v, const char* what) const {
         if (v < 0 || v >= mesh.vertices_size())
@@ -337,7 +341,10 @@ LiveWire& LiveWire::operator=(LiveWire&&) noexcept = default;
 
 const SurfaceMesh& LiveWire::mesh() const { return impl_->mesh; }
 const Curvature& LiveWire::curvature() const { return impl_->curvature; }
-int LiveWire::seed_vertex() const { return impl_->seed; }
+int LiveWire::seed_vertex() const {
+    const std::lock_guard<std::mutex> reading(impl_->result_mutex);
+    return impl_->seed;
+}
 
 Curve LiveWire::trace(const std::vector<int>& control_vertices, bool closed) const {
     const Impl& m = *impl_;
@@ -380,13 +387,16 @@ Curve LiveWire::trace(const std::vector<int>& control_vertices, bool closed) con
 void LiveWire::seed(int v) {
     Impl& m = *impl_;
     m.check_vertex(v, "seed: vertex");
-    m.seed = -1;  // stays unset if propagation throws
-    propagate_all(m.graph, m.costs, m.graph.vertex_node[v], -1, m.seeded);
+    const std::lock_guard<std::mutex> seeding(m.seed_mutex);
+    propagate_all(m.graph, m.costs, m.graph.vertex_node[v], -1, m.spare);
+    const std::lock_guard<std::mutex> publishing(m.result_mutex);
+    m.seeded.swap(m.spare);
     m.seed = v;
 }
 
 Curve LiveWire::path_to(int w) const {
-    const Impl& m = *impl_;
+    Impl& m = *impl_;
+    const std::lock_guard<std::mutex> reading(m.result_mutex);
     if (m.seed < 0) throw std::invalid_argument("path_to: no seed set (call seed first)");
     m.check_vertex(w, "path_to: vertex");
     m.check_connected(m.seed, w);

@@ -23,7 +23,7 @@ struct LiveWireOptions {
 };
 
 //! Query object: built once per mesh, then traces any number of curves (which may touch or
-//! cross each other). trace() and path_to() are const and safe to call concurrently; seed() is not.
+//! cross each other). All methods are safe to call from several threads at once.
 class LiveWire {
 public:
     //! Builds the mesh, curvature, metric(s) and Steiner graph.
