@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <exception>
 #include <functional>
 #include <limits>
 #include <mutex>
@@ -19,13 +20,32 @@ constexpr int kMaxSteinerPoints = 16;
 constexpr int kMaxCurvatureSmoothing = 1000;
 constexpr float kUnreached = std::numeric_limits<float>::infinity();
 
-// Runs fn(begin, end) over [0, n) split between this thread and one more (the machine budget).
+// Runs a on another thread and b on this one (the machine budget is two cores); an exception
+// on the other thread is rethrown here instead of terminating the process.
+template <class A, class B>
+void run_both(A&& a, B&& b) {
+    std::exception_ptr error;
+    std::thread other([&] {
+        try {
+            a();
+        } catch (...) {
+            error = std::current_exception();
+        }
+    });
+    try {
+        b();
+    } catch (...) {
+        other.join();
+        throw;
+    }
+    other.join();
+    if (error) std::rethrow_exception(error);
+}
+
+// Runs fn(begin, end) over [0, n) split in two halves, one per core.
 template <class Fn>
 void parallel_ranges(int n, Fn fn) {
-    const int mid = n / 2;
-    std::thread other([&] { fn(mid, n); });
-    fn(0, mid);
-    other.join();
+    run_both([&] { fn(n / 2, n); }, [&] { fn(0, n / 2); });
 }
 
 // Mesh vertices plus k points inside every edge (at t = (j + 1) / (k + 1) from the edge's smaller
@@ -55,6 +75,35 @@ struct SteinerGraph {
     }
 };
 
+// Calls fn(a, b) once for every arc: the chain along each edge, then the arcs across each face.
+template <class Fn>
+void for_each_arc(const SurfaceMesh& mesh, const SteinerGraph& g, const std::vector<int>& edge_first, int k, Fn fn) {
+    for (int e = 0; e < mesh.edges_size(); ++e) {
+        const int h = SurfaceMesh::halfedge_of_edge(e, 0);
+        int prev = g.vertex_node[std::min(mesh.from_vertex(h), mesh.to_vertex(h))];
+        for (int j = 0; j < k; ++j) {
+            fn(prev, edge_first[e] + j);
+            prev = edge_first[e] + j;
+        }
+        fn(prev, g.vertex_node[std::max(mesh.from_vertex(h), mesh.to_vertex(h))]);
+    }
+    for (int f = 0; f < mesh.faces_size(); ++f) {
+        std::array<int, 3> edge, corner;  // corner[i] is the node opposite edge[i]
+        int h = mesh.halfedge_of_face(f);
+        for (int i = 0; i < 3; ++i, h = mesh.next(h)) {
+            edge[i] = SurfaceMesh::edge(h);
+            corner[i] = g.vertex_node[mesh.to_vertex(mesh.next(h))];
+        }
+        for (int i = 0; i < 3; ++i)
+            for (int a = 0; a < k; ++a) {
+                const int x = edge_first[edge[i]] + a;
+                fn(corner[i], x);
+                for (int j = i + 1; j < 3; ++j)
+                    for (int b = 0; b < k; ++b) fn(x, edge_first[edge[j]] + b);
+            }
+    }
+}
+
 SteinerGraph build_graph(const SurfaceMesh& mesh, int k) {
     SteinerGraph g;
     const int n_vertices = mesh.vertices_size(), n_edges = mesh.edges_size();
@@ -69,64 +118,49 @@ SteinerGraph build_graph(const SurfaceMesh& mesh, int k) {
         g.site.push_back({v, v, 0.0});
         g.position.push_back(mesh.position(v));
     };
-    std::vector<std::array<int, 2>> arcs;
-    arcs.reserve(static_cast<size_t>(n_edges) * (k + 1) + static_cast<size_t>(mesh.faces_size()) * 3 * k * (k + 1));
-    // The edge's points, and the chain of arcs along it (added once, by the first face seen).
-    auto add_edge = [&](int e) {
-        const int h = SurfaceMesh::halfedge_of_edge(e, 0);
-        const int v0 = std::min(mesh.from_vertex(h), mesh.to_vertex(h));
-        const int v1 = std::max(mesh.from_vertex(h), mesh.to_vertex(h));
-        edge_first[e] = g.size();
-        int prev = g.vertex_node[v0];
-        for (int j = 0; j < k; ++j) {
-            const double t = double(j + 1) / (k + 1);
-            arcs.push_back({prev, g.size()});
-            prev = g.size();
-            g.site.push_back({v0, v1, t});
-            g.position.push_back((1 - t) * mesh.position(v0) + t * mesh.position(v1));
-        }
-        arcs.push_back({prev, g.vertex_node[v1]});
-    };
     for (int f = 0; f < mesh.faces_size(); ++f) {
-        std::array<int, 3> edge, corner;  // corner[i] is the node opposite edge[i]
+        for (int v : mesh.face_vertices(f)) add_vertex(v);
         int h = mesh.halfedge_of_face(f);
         for (int i = 0; i < 3; ++i, h = mesh.next(h)) {
-            edge[i] = SurfaceMesh::edge(h);
-            add_vertex(mesh.to_vertex(mesh.next(h)));
-            corner[i] = g.vertex_node[mesh.to_vertex(mesh.next(h))];
-        }
-        for (int i = 0; i < 3; ++i)
-            if (edge_first[edge[i]] < 0) add_edge(edge[i]);
-        for (int i = 0; i < 3; ++i)
-            for (int a = 0; a < k; ++a) {
-                const int x = edge_first[edge[i]] + a;
-                arcs.push_back({corner[i], x});
-                for (int j = i + 1; j < 3; ++j)
-                    for (int b = 0; b < k; ++b) arcs.push_back({x, edge_first[edge[j]] + b});
+            const int e = SurfaceMesh::edge(h);
+            if (edge_first[e] >= 0) continue;
+            const int v0 = std::min(mesh.from_vertex(h), mesh.to_vertex(h));
+            const int v1 = std::max(mesh.from_vertex(h), mesh.to_vertex(h));
+            edge_first[e] = g.size();
+            for (int j = 0; j < k; ++j) {
+                const double t = double(j + 1) / (k + 1);
+                g.site.push_back({v0, v1, t});
+                g.position.push_back((1 - t) * mesh.position(v0) + t * mesh.position(v1));
             }
+        }
     }
     for (int v = 0; v < n_vertices; ++v)
         if (!mesh.is_deleted_vertex(v)) add_vertex(v);  // isolated vertices: nodes without arcs
 
+    // CSR in two passes over the arcs (counting, then filling): no arc list in memory.
     const int n = g.size();
     g.offset.assign(n + 1, 0);
-    for (const auto& a : arcs) {
-        ++g.offset[a[0] + 1];
-        ++g.offset[a[1] + 1];
-    }
+    for_each_arc(mesh, g, edge_first, k, [&](int a, int b) {
+        ++g.offset[a + 1];
+        ++g.offset[b + 1];
+    });
     std::partial_sum(g.offset.begin(), g.offset.end(), g.offset.begin());
     g.target.resize(g.offset[n]);
     std::vector<int> fill(g.offset.begin(), g.offset.end() - 1);
-    for (const auto& a : arcs) {
-        g.target[fill[a[0]]++] = a[1];
-        g.target[fill[a[1]]++] = a[0];
-    }
+    for_each_arc(mesh, g, edge_first, k, [&](int a, int b) {
+        g.target[fill[a]++] = b;
+        g.target[fill[b]++] = a;
+    });
     return g;
 }
 
-// Arc costs of every field, arc-aligned with g.target.
-std::vector<std::vector<float>> arc_costs(const SteinerGraph& g, const std::vector<MetricField>& fields) {
-    std::vector<std::vector<float>> cost(fields.size(), std::vector<float>(g.target.size()));
+// Arc costs of one metric field, aligned with SteinerGraph::target. Left uninitialised by the
+// allocation so that the parallel workers touch (and fault in) their own halves.
+using ArcCosts = std::unique_ptr<float[]>;
+
+std::vector<ArcCosts> arc_costs(const SteinerGraph& g, const std::vector<MetricField>& fields) {
+    std::vector<ArcCosts> cost;
+    for (size_t i = 0; i < fields.size(); ++i) cost.emplace_back(new float[g.target.size()]);
     parallel_ranges(g.size(), [&](int begin, int end) {
         for (int u = begin; u < end; ++u) {
             const MetricSite& su = g.site[u];
@@ -215,7 +249,7 @@ struct Search {
 };
 
 // Dijkstra; stops once `stop_at` is settled (-1: never).
-void propagate(const SteinerGraph& g, const std::vector<float>& cost, int source, int stop_at, Search& s) {
+void propagate(const SteinerGraph& g, const float* cost, int source, int stop_at, Search& s) {
     s.dist.assign(g.size(), kUnreached);
     s.pred.assign(g.size(), -1);
     s.heap.reset(g.size());
@@ -237,16 +271,15 @@ void propagate(const SteinerGraph& g, const std::vector<float>& cost, int source
 }
 
 // Runs one propagation per field (in parallel when there are two).
-void propagate_all(const SteinerGraph& g, const std::vector<std::vector<float>>& costs, int source,
+void propagate_all(const SteinerGraph& g, const std::vector<ArcCosts>& costs, int source,
                    int stop_at, std::vector<Search>& searches) {
     searches.resize(costs.size());
     if (costs.size() == 1) {
-        propagate(g, costs[0], source, stop_at, searches[0]);
+        propagate(g, costs[0].get(), source, stop_at, searches[0]);
         return;
     }
-    std::thread other([&] { propagate(g, costs[1], source, stop_at, searches[1]); });
-    propagate(g, costs[0], source, stop_at, searches[0]);
-    other.join();
+    run_both([&] { propagate(g, costs[1].get(), source, stop_at, searches[1]); },
+             [&] { propagate(g, costs[0].get(), source, stop_at, searches[0]); });
 }
 
 // The cheapest search's node path source -> w (w reachable in at least one of them).
@@ -295,7 +328,7 @@ struct LiveWire::Impl {
     Curvature curvature;
     std::vector<int> component;
     SteinerGraph graph;
-    std::vector<std::vector<float>> costs;  // one per metric field
+    std::vector<ArcCosts> costs;  // one per metric field
     // seed() propagates into `spare` and swaps it in, so path_to() (under result_mutex) always
     // reads a complete propagation, even while another thread seeds.
     std::mutex seed_mutex, result_mutex;
@@ -324,14 +357,17 @@ LiveWire::LiveWire(const Points& V, const Faces& F, const LiveWireOptions& optio
     m.mesh = SurfaceMesh::from_arrays(V, F);
     m.component = connected_components(m.mesh);
     std::vector<MetricField> fields;
-    if (options.metric == LiveWireOptions::Metric::Anisotropic) {
-        m.curvature = principal_curvatures(m.mesh, options.curvature_smoothing);
-        fields.push_back(anisotropic_metric(m.curvature, PrincipalDirection::Max, options.alpha));
-        fields.push_back(anisotropic_metric(m.curvature, PrincipalDirection::Min, options.alpha));
-    } else {
-        fields.emplace_back();
-    }
-    m.graph = build_graph(m.mesh, options.steiner_points);
+    // The graph does not depend on the metric: build both at once.
+    run_both([&] { m.graph = build_graph(m.mesh, options.steiner_points); },
+             [&] {
+                 if (options.metric == LiveWireOptions::Metric::Anisotropic) {
+                     m.curvature = principal_curvatures(m.mesh, options.curvature_smoothing);
+                     fields.push_back(anisotropic_metric(m.curvature, PrincipalDirection::Max, options.alpha));
+                     fields.push_back(anisotropic_metric(m.curvature, PrincipalDirection::Min, options.alpha));
+                 } else {
+                     fields.emplace_back();
+                 }
+             });
     m.costs = arc_costs(m.graph, fields);
 }
 
