@@ -4,7 +4,6 @@
 #include <array>
 #include <cmath>
 #include <exception>
-#include <functional>
 #include <limits>
 #include <mutex>
 #include <numeric>
@@ -17,7 +16,6 @@ namespace lwr {
 namespace {
 
 constexpr int kMaxSteinerPoints = 16;
-constexpr int kMaxCurvatureSmoothing = 1000;
 constexpr float kUnreached = std::numeric_limits<float>::infinity();
 
 // Runs a on another thread and b on this one (the machine budget is two cores); an exception
@@ -309,16 +307,12 @@ std::vector<int> connected_components(const SurfaceMesh& mesh) {
     return parent;
 }
 
+// alpha and curvature_smoothing are checked where they are used (anisotropic_metric,
+// principal_curvatures).
 void check_options(const LiveWireOptions& o) {
     if (o.steiner_points < 0 || o.steiner_points > kMaxSteinerPoints)
         throw std::invalid_argument("LiveWire: steiner_points must be in [0, " + std::to_string(kMaxSteinerPoints) +
                                     "], got " + std::to_string(o.steiner_points));
-    if (!std::isfinite(o.alpha) || o.alpha < 1)
-        throw std::invalid_argument("LiveWire: alpha must be a finite number >= 1, got " + std::to_string(o.alpha));
-    if (o.curvature_smoothing < 0 || o.curvature_smoothing > kMaxCurvatureSmoothing)
-        throw std::invalid_argument("LiveWire: curvature_smoothing must be in [0, " +
-                                    std::to_string(kMaxCurvatureSmoothing) + "], got " +
-                                    std::to_string(o.curvature_smoothing));
 }
 
 }  // namespace

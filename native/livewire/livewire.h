@@ -18,8 +18,8 @@ struct LiveWireOptions {
     //! takes the cheaper one, so ridges and valleys are both followed. Isotropic: M = I.
     enum class Metric { Anisotropic, Isotropic } metric = Metric::Anisotropic;
     int steiner_points = 3;       //!< points inside every edge, in [0, 16]
-    double alpha = 10;            //!< bound of the anisotropy, >= 1
-    int curvature_smoothing = 2;  //!< smoothing rounds of the curvature tensor, in [0, 1000]
+    double alpha = 10;            //!< bound of the anisotropy, >= 1 (anisotropic_metric)
+    int curvature_smoothing = 2;  //!< smoothing rounds of the curvature tensor (principal_curvatures)
 };
 
 //! Query object: built once per mesh, then traces any number of curves (which may touch or

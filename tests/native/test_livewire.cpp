@@ -1,9 +1,11 @@
 #include "livewire/livewire.h"
+#include "livewire/metric.h"
 #include "mesh/primitives.h"
 
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -298,17 +300,66 @@ TEST(LiveWire, RejectsBadInput) {
     EXPECT_THROW(seeded.path_to(70), std::invalid_argument);
 }
 
+// On a cylinder the "max" variant makes steps around the axis (along d1) cost 1/alpha of their
+// length and steps along the axis their full length; "min" the other way round.
+TEST(LiveWireMetric, CylinderFavoursThePrincipalDirections) {
+    const MeshArrays m = cylinder(1.0, 3.0, 64, 20);
+    const SurfaceMesh mesh = SurfaceMesh::from_arrays(m.V, m.F);
+    const Curvature c = principal_curvatures(mesh);
+    const double alpha = 10;
+    const MetricField max = anisotropic_metric(c, PrincipalDirection::Max, alpha);
+    const MetricField min = anisotropic_metric(c, PrincipalDirection::Min, alpha);
+    const MetricField iso;
+    int tested = 0;
+    for (int v = 0; v < mesh.vertices_size(); ++v) {
+        const Vec3 p = mesh.position(v);
+        if (p.z() < 0.75 || p.z() > 2.25) continue;
+        ++tested;
+        const MetricSite at{v, v, 0.0};
+        const Vec3 around = 0.01 * Vec3(-p.y(), p.x(), 0).normalized(), up(0, 0, 0.01);
+        EXPECT_NEAR(step_cost(max, at, at, around) / 0.01, 1 / alpha, 0.02) << v;
+        EXPECT_NEAR(step_cost(max, at, at, up) / 0.01, 1.0, 0.01) << v;
+        EXPECT_NEAR(step_cost(min, at, at, up) / 0.01, 1 / alpha, 0.02) << v;
+        EXPECT_NEAR(step_cost(min, at, at, around) / 0.01, 1.0, 0.01) << v;
+        EXPECT_DOUBLE_EQ(step_cost(iso, at, at, up), 0.01);
+    }
+    EXPECT_GT(tested, 100);
+    // Inside an edge the tensor is interpolated: halfway between two vertices, halfway costs.
+    const int a = 0, b = mesh.to_vertex(mesh.halfedge_of_vertex(0));
+    const Vec3 e = 0.01 * c.d1[a];
+    const double ca = step_cost(max, {a, a, 0.0}, {a, a, 0.0}, e);
+    const double mid = std::sqrt(metric_squared_norm(max, {a, b, 0.5}, e));
+    const double cb = std::sqrt(metric_squared_norm(max, {b, b, 0.0}, e));
+    EXPECT_NEAR(mid * mid, 0.5 * (ca * ca + cb * cb), 1e-12);
+    EXPECT_THROW(anisotropic_metric(c, PrincipalDirection::Max, 0.5), std::invalid_argument);
+}
+
+TEST(LiveWire, WorksWithoutSteinerPoints) {
+    const MeshArrays g = grid(6, 6);
+    LiveWireOptions o = isotropic();
+    o.steiner_points = 0;
+    const LiveWire lw(g.V, g.F, o);
+    const int a = nearest_vertex(g.V, {0, 0, 0}), b = nearest_vertex(g.V, {1, 0.5, 0});
+    const Curve c = lw.trace({a, b});
+    expect_valid_curve(lw, c, {a, b});
+    for (const CurvePoint& p : c.points) EXPECT_TRUE(p.on_vertex());
+}
+
 TEST(LiveWireSpeed, Report) {
     const MeshArrays s = icosphere(6);
     using Clock = std::chrono::steady_clock;
     auto ms = [](Clock::time_point a, Clock::time_point b) {
         return std::chrono::duration<double, std::milli>(b - a).count();
     };
+    auto cpu_ms = [] { return 1e3 * double(std::clock()) / CLOCKS_PER_SEC; };  // all threads
     const auto t0 = Clock::now();
+    const double c0 = cpu_ms();
     LiveWire lw(s.V, s.F);
     const auto t1 = Clock::now();
+    const double c1 = cpu_ms();
     lw.seed(0);
     const auto t2 = Clock::now();
+    const double c2 = cpu_ms();
     const int n_queries = 200;
     size_t points = 0;
     for (int i = 0; i < n_queries; ++i) points += lw.path_to((i * 7919) % lw.mesh().vertices_size()).points.size();
@@ -316,9 +367,10 @@ TEST(LiveWireSpeed, Report) {
     const int far = nearest_vertex(s.V, -s.V.row(0).transpose() + Vec3(0.3, 0.2, 0.1));
     lw.trace({0, far});
     const auto t4 = Clock::now();
-    std::printf("icosphere(6): %d faces; construction %.0f ms, seed %.0f ms, path_to %.3f ms (mean of %d, %zu points), "
-                "trace to a far vertex %.0f ms\n",
-                lw.mesh().n_faces(), ms(t0, t1), ms(t1, t2), ms(t2, t3) / n_queries, n_queries, points / n_queries,
-                ms(t3, t4));
+    std::printf("icosphere(6), %d faces, anisotropic: construction %.0f ms wall (%.0f ms CPU), seed %.0f ms wall "
+                "(%.0f ms CPU, two propagations), path_to %.3f ms (mean of %d, %zu points), trace to a far vertex "
+                "%.0f ms\n",
+                lw.mesh().n_faces(), ms(t0, t1), c1 - c0, ms(t1, t2), c2 - c1, ms(t2, t3) / n_queries, n_queries,
+                points / n_queries, ms(t3, t4));
     EXPECT_GT(points, 0u);
 }
