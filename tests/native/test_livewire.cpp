@@ -58,7 +58,9 @@ void expect_valid_curve(const LiveWire& lw, const Curve& c, const std::vector<in
     for (size_t i = 0; i < controls.size(); ++i) {
         ASSERT_LT(c.control_points[i], static_cast<int>(n));
         EXPECT_EQ(c.points[c.control_points[i]].vertex, controls[i]);
-        if (i > 0) EXPECT_GT(c.control_points[i], c.control_points[i - 1]);
+        if (i > 0) {
+            EXPECT_GT(c.control_points[i], c.control_points[i - 1]);
+        }
     }
 }
 
