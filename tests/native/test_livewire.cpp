@@ -375,4 +375,15 @@ TEST(LiveWireSpeed, Report) {
                 lw.mesh().n_faces(), ms(t0, t1), c1 - c0, ms(t1, t2), c2 - c1, ms(t2, t3) / n_queries, n_queries,
                 points / n_queries, ms(t3, t4));
     EXPECT_GT(points, 0u);
+
+    MeshArrays lion;
+    if (!read_off(LWR_MESH_DIR "/lion-head.off", lion)) return;
+    lion = subdivide_midpoint(lion);
+    const auto l0 = Clock::now();
+    LiveWire lw_lion(lion.V, lion.F);
+    const auto l1 = Clock::now();
+    lw_lion.seed(0);
+    const auto l2 = Clock::now();
+    std::printf("lion-head subdivided once, %d faces: construction %.0f ms, seed %.0f ms\n", lw_lion.mesh().n_faces(),
+                ms(l0, l1), ms(l1, l2));
 }
