@@ -1,6 +1,7 @@
 #include "livewire/livewire.h"
 #include "livewire/metric.h"
 #include "mesh/primitives.h"
+#include "shared_meshes.h"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +9,6 @@
 #include <ctime>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <map>
 #include <set>
 
@@ -95,22 +95,6 @@ LiveWireOptions isotropic() {
     return o;
 }
 
-// Just enough OFF for the shared test meshes (triangles, no comments).
-bool read_off(const std::string& path, MeshArrays& m) {
-    std::ifstream in(path);
-    std::string magic;
-    int nv = 0, nf = 0, ne = 0;
-    if (!(in >> magic >> nv >> nf >> ne) || magic != "OFF") return false;
-    m.V.resize(nv, 3);
-    m.F.resize(nf, 3);
-    for (int v = 0; v < nv; ++v) in >> m.V(v, 0) >> m.V(v, 1) >> m.V(v, 2);
-    for (int f = 0, k = 0; f < nf; ++f) {
-        in >> k >> m.F(f, 0) >> m.F(f, 1) >> m.F(f, 2);
-        if (k != 3) return false;
-    }
-    return static_cast<bool>(in);
-}
-
 }  // namespace
 
 TEST(LiveWire, IsotropicFollowsGreatCircle) {
@@ -164,7 +148,7 @@ TEST(LiveWire, AnisotropicHugsCheapDirection) {
 
 TEST(LiveWire, AnisotropicFollowsFandiskCrease) {
     MeshArrays m;
-    if (!read_off(LWR_MESH_DIR "/fandisk.off", m)) GTEST_SKIP() << "fandisk.off not readable";
+    if (!lwr::test::load_shared_mesh("fandisk.off", m)) GTEST_SKIP() << "fandisk.off not readable";
     const LiveWire lw(m.V, m.F);
     const SurfaceMesh& mesh = lw.mesh();
     // Crease edges: dihedral angle above 30 degrees.
@@ -377,7 +361,7 @@ TEST(LiveWireSpeed, Report) {
     EXPECT_GT(points, 0u);
 
     MeshArrays lion;
-    if (!read_off(LWR_MESH_DIR "/lion-head.off", lion)) return;
+    if (!lwr::test::load_shared_mesh("lion-head.off", lion)) return;
     lion = subdivide_midpoint(lion);
     const auto l0 = Clock::now();
     LiveWire lw_lion(lion.V, lion.F);
