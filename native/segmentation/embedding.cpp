@@ -1,0 +1,455 @@
+#include "segmentation/embedding.h"
+
+#include "measures/triangle_quality.h"
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace lwr::segmentation_detail {
+
+namespace {
+
+//! An operation folds a face when its normal turns by more than this.
+constexpr double kMaxNormalTurnDeg = 60.0;
+//! Bound of the recursion that splits a link between two curve vertices.
+constexpr int kMaxConnectDepth = 48;
+//! Bound of the faces a straight walk between two curve vertices may cross.
+constexpr int kMaxWalkSteps = 256;
+
+Vec3 triangle_normal(const Vec3& a, const Vec3& b, const Vec3& c) { return (b - a).cross(c - a); }
+
+//! Smallest angle of (a, b, c), or -1 if its normal turned away from `reference`.
+double score_triangle(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& reference) {
+    static const double cos_limit = std::cos(kMaxNormalTurnDeg * M_PI / 180.0);
+    const Vec3 n = triangle_normal(a, b, c);
+    const double ln = n.norm(), lr = reference.norm();
+    if (ln == 0 || lr == 0 || n.dot(reference) <= cos_limit * ln * lr) return -1;
+    return triangle_min_angle(a, b, c);
+}
+
+struct Crossing {
+    int h;     //!< halfedge crossed
+    Vec3 p;    //!< crossing point
+};
+
+struct Walk {
+    bool ok = false;
+    int hit_vertex = -1;  //!< the walk ran into this vertex before reaching b
+    std::vector<Crossing> crossings;
+};
+
+//! The edges crossed by the section of the surface with the plane through a and b that contains
+//! their mean normal, walking from a towards b.
+Walk walk(const SurfaceMesh& m, int a, int b) {
+    Walk w;
+    const Vec3 pa = m.position(a), pb = m.position(b);
+    const Vec3 d = pb - pa;
+    Vec3 n = (m.vertex_normal(a) + m.vertex_normal(b)).cross(d);
+    if (n.norm() == 0) return w;
+    n.normalize();
+    const double eps = 1e-9 * d.norm();
+    const double dd = d.squaredNorm();
+    auto side = [&](int v) { return n.dot(m.position(v) - pa); };
+    auto crossing = [&](int h) {
+        const double f0 = side(m.from_vertex(h)), f1 = side(m.to_vertex(h));
+        const double t = f0 / (f0 - f1);
+        return Crossing{h, (1 - t) * m.position(m.from_vertex(h)) + t * m.position(m.to_vertex(h))};
+    };
+
+    // Start: the face around a that the plane leaves through its far edge, most towards b.
+    double best = 0;
+    int start_h = -1, start_vertex = -1;
+    m.for_each_outgoing(a, [&](int h) {
+        if (m.is_border_halfedge(h)) return;
+        const int g = m.next(h);  // the edge opposite a
+        const int u = m.from_vertex(g), x = m.to_vertex(g);
+        for (int v : {u, x}) {
+            if (std::abs(side(v)) <= eps) {
+                const Vec3 q = m.position(v) - pa;
+                const double c = q.dot(d) / (q.norm() * std::sqrt(dd));
+                if (c > best) best = c, start_vertex = v, start_h = -1;
+            }
+        }
+        const double fu = side(u), fx = side(x);
+        if ((fu > eps && fx < -eps) || (fu < -eps && fx > eps)) {
+            const Vec3 q = crossing(g).p - pa;
+            const double c = q.dot(d) / (q.norm() * std::sqrt(dd));
+            if (c > best) best = c, start_h = g, start_vertex = -1;
+        }
+    });
+    if (start_vertex >= 0) {
+        w.ok = true;
+        w.hit_vertex = start_vertex;
+        return w;
+    }
+    if (start_h < 0) return w;
+
+    int g = start_h;
+    for (int step = 0; step < kMaxWalkSteps; ++step) {
+        const Crossing c = crossing(g);
+        if ((c.p - pa).dot(d) > 1.5 * dd) return w;  // walked past b
+        w.crossings.push_back(c);
+        const int o = SurfaceMesh::opposite(g);
+        if (m.is_border_halfedge(o)) return w;
+        const int o1 = m.next(o), o2 = m.next(o1);
+        const int x = m.to_vertex(o1);
+        if (x == b) {
+            w.ok = true;
+            return w;
+        }
+        if (x == a) return w;
+        const double fx = side(x);
+        if (std::abs(fx) <= eps) {
+            w.ok = true;
+            w.hit_vertex = x;
+            return w;
+        }
+        // o runs from g's to-vertex to its from-vertex; continue over the edge with a sign change.
+        const double fu = side(m.from_vertex(o1));
+        g = ((fu > 0) != (fx > 0)) ? o1 : o2;
+    }
+    return w;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Polyline
+
+Vec3 Polyline::at(double s) const {
+    const int n = static_cast<int>(p.size());
+    const int segs = segments();
+    if (closed) {
+        s = std::fmod(s, static_cast<double>(segs));
+        if (s < 0) s += segs;
+    } else {
+        s = std::clamp(s, 0.0, static_cast<double>(segs));
+    }
+    int i = std::min(static_cast<int>(std::floor(s)), segs - 1);
+    const double u = s - i;
+    return (1 - u) * p[i % n] + u * p[(i + 1) % n];
+}
+
+Polyline::Nearest Polyline::nearest(const Vec3& q, double lo, double hi) const {
+    const int n = static_cast<int>(p.size());
+    Nearest best;
+    best.distance = std::numeric_limits<double>::infinity();
+    const int i0 = static_cast<int>(std::floor(lo));
+    const int i1 = std::max(i0 + 1, static_cast<int>(std::ceil(hi)));
+    for (int i = i0; i < i1; ++i) {
+        const int j = ((i % n) + n) % n;
+        if (!closed && j >= segments()) continue;
+        const Vec3& a = p[j];
+        const Vec3& b = p[(j + 1) % n];
+        const Vec3 ab = b - a;
+        const double l2 = ab.squaredNorm();
+        double u = l2 > 0 ? (q - a).dot(ab) / l2 : 0.0;
+        u = std::clamp(u, std::max(0.0, lo - i), std::min(1.0, hi - i));
+        const Vec3 x = a + u * ab;
+        const double dist = (x - q).norm();
+        if (dist < best.distance) best = {i + u, x, dist};
+    }
+    return best;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Embedding: operations
+
+Embedding::Embedding(SurfaceMesh& m, int n_curves, double min_angle_deg, bool quality, double snap)
+    : mesh(m), min_angle(min_angle_deg), by_quality(quality), snap_fraction(snap), chains(n_curves) {
+    grow();
+}
+
+void Embedding::grow() {
+    const size_t nv = mesh.vertices_size(), nf = mesh.faces_size();
+    curve_of.resize(nv, -1);
+    s_of.resize(nv, 0.0);
+    pinned.resize(nv, 0);
+    moved.resize(nv, 0);
+    face_changed.resize(nf, 0);
+}
+
+void Embedding::put_on_curve(int v, int curve, double s, bool pin) {
+    if (curve_of[v] < 0) {
+        curve_of[v] = curve;
+        s_of[v] = s;
+    } else if (curve_of[v] != curve) {
+        pin = true;  // a junction
+    }
+    if (pin) pinned[v] = 1;
+    chains[curve].push_back({s, v});
+}
+
+void Embedding::connect_chains(const std::vector<Polyline>& curves) {
+    for (int c = 0; c < static_cast<int>(chains.size()); ++c) {
+        std::vector<std::pair<double, int>> chain = chains[c];
+        std::sort(chain.begin(), chain.end());
+        chain.erase(std::unique(chain.begin(), chain.end(),
+                                [](const auto& x, const auto& y) { return x.second == y.second; }),
+                    chain.end());
+        const int n = static_cast<int>(chain.size());
+        for (int i = 0; i + 1 < n; ++i)
+            connect(curves[c], c, chain[i].second, chain[i].first, chain[i + 1].second, chain[i + 1].first);
+        if (curves[c].closed && n >= 2 && chain[n - 1].second != chain[0].second)
+            connect(curves[c], c, chain[n - 1].second, chain[n - 1].first, chain[0].second,
+                    chain[0].first + curves[c].segments());
+    }
+}
+
+int common_face(const SurfaceMesh& mesh, const CurvePoint& a, const CurvePoint& b) {
+    auto faces_of = [&](const CurvePoint& p) {
+        std::vector<int> faces;
+        if (p.on_vertex()) {
+            mesh.for_each_face_of_vertex(p.vertex, [&](int f) { faces.push_back(f); });
+        } else {
+            const int h = mesh.find_halfedge(p.edge_v0, p.edge_v1);
+            if (h < 0) return faces;
+            for (int g : {h, SurfaceMesh::opposite(h)})
+                if (!mesh.is_border_halfedge(g)) faces.push_back(mesh.face(g));
+        }
+        return faces;
+    };
+    const auto fa = faces_of(a), fb = faces_of(b);
+    for (int f : fa)
+        if (std::find(fb.begin(), fb.end(), f) != fb.end()) return f;
+    return -1;
+}
+
+void Embedding::move(int v, const Vec3& p) {
+    mesh.set_position(v, p);
+    if (!moved[v]) ++moved_count;
+    moved[v] = 1;
+    mesh.for_each_face_of_vertex(v, [&](int f) { face_changed[f] = 1; });
+}
+
+int Embedding::split(int e, const Vec3& p) {
+    const int v = mesh.split(e, p);
+    ++added;
+    grow();
+    mesh.for_each_face_of_vertex(v, [&](int f) { face_changed[f] = 1; });
+    return v;
+}
+
+void Embedding::flip(int e) {
+    mesh.flip(e);
+    for (int i = 0; i < 2; ++i) {
+        const int f = mesh.face(SurfaceMesh::halfedge_of_edge(e, i));
+        if (f >= 0) face_changed[f] = 1;
+    }
+}
+
+void Embedding::collapse(int h) {
+    const int to = mesh.to_vertex(h);
+    mesh.collapse(h);
+    ++removed;
+    mesh.for_each_face_of_vertex(to, [&](int f) { face_changed[f] = 1; });
+}
+
+void Embedding::apply(const Option& o, int curve) {
+    switch (o.kind) {
+        case Option::Kind::Flip: flip(o.element); break;
+        case Option::Kind::Move:
+            move(o.element, o.point);
+            put_on_curve(o.element, curve, o.s, false);
+            break;
+        case Option::Kind::Split: put_on_curve(split(o.element, o.point), curve, o.s, false); break;
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Embedding: predictions
+
+double Embedding::angle_after_move(int v, const Vec3& p) const {
+    double worst = std::numeric_limits<double>::infinity();
+    mesh.for_each_outgoing(v, [&](int h) {
+        if (mesh.is_border_halfedge(h)) return;
+        const Vec3& b = mesh.position(mesh.to_vertex(h));
+        const Vec3& c = mesh.position(mesh.to_vertex(mesh.next(h)));
+        const Vec3 ref = triangle_normal(mesh.position(v), b, c);
+        worst = std::min(worst, score_triangle(p, b, c, ref));
+    });
+    return std::isfinite(worst) ? worst : -1;
+}
+
+double Embedding::angle_after_split(int e, const Vec3& p) const {
+    double worst = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < 2; ++i) {
+        const int h = SurfaceMesh::halfedge_of_edge(e, i);
+        if (mesh.is_border_halfedge(h)) continue;
+        const Vec3& x = mesh.position(mesh.from_vertex(h));
+        const Vec3& y = mesh.position(mesh.to_vertex(h));
+        const Vec3& o = mesh.position(mesh.to_vertex(mesh.next(h)));
+        const Vec3 ref = triangle_normal(x, y, o);
+        worst = std::min({worst, score_triangle(x, p, o, ref), score_triangle(p, y, o, ref)});
+    }
+    return std::isfinite(worst) ? worst : -1;
+}
+
+double Embedding::angle_after_flip(int e) const {
+    if (!mesh.is_flip_ok(e)) return -1;
+    const int h0 = SurfaceMesh::halfedge_of_edge(e, 0), h1 = SurfaceMesh::halfedge_of_edge(e, 1);
+    const Vec3& x = mesh.position(mesh.from_vertex(h0));
+    const Vec3& y = mesh.position(mesh.to_vertex(h0));
+    const Vec3& o0 = mesh.position(mesh.to_vertex(mesh.next(h0)));
+    const Vec3& o1 = mesh.position(mesh.to_vertex(mesh.next(h1)));
+    const Vec3 ref0 = triangle_normal(x, y, o0), ref1 = triangle_normal(y, x, o1);
+    double worst = std::numeric_limits<double>::infinity();
+    for (const Vec3& ref : {ref0, ref1})
+        worst = std::min({worst, score_triangle(x, o1, o0, ref), score_triangle(o1, y, o0, ref)});
+    return worst;
+}
+
+double Embedding::angle_after_collapse(int h) const {
+    if (!mesh.is_collapse_ok(h)) return -1;
+    const int v0 = mesh.from_vertex(h), v1 = mesh.to_vertex(h);
+    const Vec3& p = mesh.position(v1);
+    double worst = std::numeric_limits<double>::infinity();
+    mesh.for_each_outgoing(v0, [&](int g) {
+        if (mesh.is_border_halfedge(g)) return;
+        const int b = mesh.to_vertex(g), c = mesh.to_vertex(mesh.next(g));
+        if (b == v1 || c == v1) return;  // this face disappears
+        const Vec3 ref = triangle_normal(mesh.position(v0), mesh.position(b), mesh.position(c));
+        worst = std::min(worst, score_triangle(p, mesh.position(b), mesh.position(c), ref));
+    });
+    return std::isfinite(worst) ? worst : -1;
+}
+
+double Embedding::min_angle_around(int v) const {
+    double worst = 180;
+    mesh.for_each_face_of_vertex(v, [&](int f) {
+        const auto t = mesh.face_vertices(f);
+        worst = std::min(worst, triangle_min_angle(mesh.position(t[0]), mesh.position(t[1]),
+                                                   mesh.position(t[2])));
+    });
+    return worst;
+}
+
+double Embedding::shortest_edge_around(int v) const {
+    double shortest = std::numeric_limits<double>::infinity();
+    mesh.for_each_outgoing(v, [&](int h) {
+        shortest = std::min(shortest, mesh.edge_length(SurfaceMesh::edge(h)));
+        if (!mesh.is_border_halfedge(h)) shortest = std::min(shortest, mesh.edge_length(SurfaceMesh::edge(mesh.next(h))));
+    });
+    return shortest;
+}
+
+int Embedding::choose(const std::vector<Option>& options) const {
+    int best = -1;
+    for (int i = 0; i < static_cast<int>(options.size()); ++i) {
+        const double s = options[i].score;
+        if (s <= 0) continue;
+        if (!by_quality || s >= min_angle) return i;
+        if (best < 0 || s > options[best].score) best = i;
+    }
+    return best;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Embedding: joining two curve vertices
+
+void Embedding::connect(const Polyline& curve, int c, int a, double sa, int b, double sb, int depth) {
+    if (a == b) return;
+    const int h = mesh.find_halfedge(a, b);
+    if (h >= 0) {
+        mesh.set_feature(SurfaceMesh::edge(h), true);
+        return;
+    }
+    const Walk w = depth <= kMaxConnectDepth ? walk(mesh, a, b) : Walk{};
+    if (!w.ok) {
+        ++gaps;
+        return;
+    }
+    // Keeps a new curve vertex strictly between a and b along the curve.
+    const double margin = 1e-6 * (sb - sa);
+    auto on_curve_near = [&](const Vec3& q) { return curve.nearest(q, sa + margin, sb - margin); };
+    auto recurse = [&](int x, double sx) {
+        connect(curve, c, a, sa, x, sx, depth + 1);
+        connect(curve, c, x, sx, b, sb, depth + 1);
+    };
+
+    if (w.hit_vertex >= 0) {
+        const int x = w.hit_vertex;
+        if (on_curve(x)) pinned[x] = 1;  // a junction with another curve
+        const auto near = on_curve_near(mesh.position(x));
+        put_on_curve(x, c, near.s, false);
+        recurse(x, curve_of[x] == c ? s_of[x] : near.s);
+        return;
+    }
+
+    // A crossed constrained edge belongs to another curve: the crossing becomes a junction.
+    const int k = static_cast<int>(w.crossings.size());
+    int j = (k - 1) / 2;
+    for (int i = 0; i < k; ++i) {
+        if (mesh.is_feature(SurfaceMesh::edge(w.crossings[i].h))) {
+            j = i;
+            break;
+        }
+    }
+    const Crossing& x = w.crossings[j];
+    const int e = SurfaceMesh::edge(x.h);
+    const auto near = on_curve_near(x.p);
+    if (mesh.is_feature(e)) {
+        const int v = split(e, x.p);
+        put_on_curve(v, c, near.s, true);
+        recurse(v, near.s);
+        return;
+    }
+
+    std::vector<Option> options;
+    if (k == 1) options.push_back({Option::Kind::Flip, e, Vec3::Zero(), 0, angle_after_flip(e)});
+    if (by_quality) {
+        for (int v : {mesh.from_vertex(x.h), mesh.to_vertex(x.h)}) {
+            if (!movable(v)) continue;
+            const auto target = on_curve_near(mesh.position(v));
+            if (target.distance < snap_fraction * shortest_edge_around(v))
+                options.push_back({Option::Kind::Move, v, target.point, target.s,
+                                   angle_after_move(v, target.point)});
+        }
+        options.push_back({Option::Kind::Split, e, near.point, near.s, angle_after_split(e, near.point)});
+    }
+    options.push_back({Option::Kind::Split, e, x.p, near.s, angle_after_split(e, x.p)});
+    const int pick = choose(options);
+    if (pick < 0) {
+        ++gaps;
+        return;
+    }
+    const Option& o = options[pick];
+    if (o.kind == Option::Kind::Flip) {
+        flip(e);
+        connect(curve, c, a, sa, b, sb, depth + 1);
+        return;
+    }
+    const int before = mesh.vertices_size();
+    apply(o, c);
+    const int v = o.kind == Option::Kind::Move ? o.element : before;
+    recurse(v, o.s);
+}
+
+// ---------------------------------------------------------------------------------------------
+// EdgePointInserter
+
+EdgePointInserter::Place EdgePointInserter::locate(const SurfaceMesh& mesh, int v0, int v1, double t) const {
+    if (v0 > v1) std::swap(v0, v1), t = 1 - t;
+    int lo = v0, hi = v1;
+    const auto it = inserted_.find({v0, v1});
+    if (it != inserted_.end()) {
+        double tlo = 0, thi = 1;
+        for (const auto& [ti, vi] : it->second) {
+            if (std::abs(ti - t) < 1e-12) return {-1, vi};
+            if (ti < t && ti > tlo) tlo = ti, lo = vi;
+            if (ti > t && ti < thi) thi = ti, hi = vi;
+        }
+    }
+    const int h = mesh.find_halfedge(lo, hi);
+    return {h >= 0 ? SurfaceMesh::edge(h) : -1, -1};
+}
+
+void EdgePointInserter::record(int v0, int v1, double t, int v) {
+    if (v0 > v1) std::swap(v0, v1), t = 1 - t;
+    inserted_[{v0, v1}].push_back({t, v});
+}
+
+}  // namespace lwr::segmentation_detail

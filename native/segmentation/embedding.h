@@ -1,0 +1,122 @@
+// Internal machinery of segmentation shared by refine.cpp and cut.cpp: a curve as a polyline, the
+// mesh operations with change tracking, predicted quality of each operation, and the joining of
+// two curve vertices by a chain of constrained edges. Not part of the public API.
+#pragma once
+
+#include "livewire/curve.h"
+#include "mesh/surface_mesh.h"
+#include "segmentation/segmentation.h"
+
+#include <map>
+#include <vector>
+
+namespace lwr::segmentation_detail {
+
+//! A curve as a polyline with parameter s: s = i + u lies between point i and point i + 1
+//! (modulo the point count for a closed curve).
+struct Polyline {
+    std::vector<Vec3> p;
+    bool closed = false;
+
+    int segments() const { return static_cast<int>(p.size()) - (closed ? 0 : 1); }
+    Vec3 at(double s) const;
+    struct Nearest {
+        double s = 0;
+        Vec3 point = Vec3::Zero();
+        double distance = 0;
+    };
+    //! Nearest point to q with s in [lo, hi].
+    Nearest nearest(const Vec3& q, double lo, double hi) const;
+};
+
+//! One choice for resolving a crossing, with the smallest angle it leaves in the faces it changes
+//! (score <= 0: it would fold or degenerate a face).
+struct Option {
+    enum class Kind { Flip, Move, Split } kind;
+    int element;  //!< edge for Flip and Split, vertex for Move
+    Vec3 point;
+    double s;
+    double score;
+};
+
+//! A mesh being cut along curves: the operations record which vertices lie on which curve and
+//! which faces changed, so that quality checks can tell new triangles from input ones.
+class Embedding {
+public:
+    Embedding(SurfaceMesh& mesh, int n_curves, double min_angle_deg, bool by_quality,
+              double snap_fraction);
+
+    SurfaceMesh& mesh;
+    const double min_angle;
+    const bool by_quality;  //!< Refine: prefer flips and moves, avoid small angles; Cut: split
+    const double snap_fraction;
+
+    std::vector<int> curve_of;   //!< per vertex: curve it lies on, or -1
+    std::vector<double> s_of;    //!< per vertex: its parameter on that curve
+    std::vector<uint8_t> pinned; //!< input curve vertex, junction or curve end: never moved
+    std::vector<uint8_t> moved;  //!< input vertex translated
+    std::vector<uint8_t> face_changed;
+    //! Per curve: (s, vertex) of the vertices put on it, unordered; joined by connect_chains().
+    std::vector<std::vector<std::pair<double, int>>> chains;
+    int added = 0, removed = 0, moved_count = 0, gaps = 0;
+
+    void put_on_curve(int v, int curve, double s, bool pin);
+    bool on_curve(int v) const { return curve_of[v] >= 0; }
+    //! A vertex that may be translated: not on a curve, not on the mesh border.
+    bool movable(int v) const { return !on_curve(v) && !mesh.is_border_vertex(v); }
+
+    void move(int v, const Vec3& p);
+    int split(int e, const Vec3& p);
+    void flip(int e);
+    void collapse(int h);
+    void apply(const Option& o, int curve);  //!< new or moved vertex put on `curve` at o.s
+
+    double angle_after_move(int v, const Vec3& p) const;
+    double angle_after_split(int e, const Vec3& p) const;
+    double angle_after_flip(int e) const;
+    double angle_after_collapse(int h) const;
+    double min_angle_around(int v) const;
+    double shortest_edge_around(int v) const;  //!< over the edges of the faces around v
+
+    //! Refine: the first option (in the order given) reaching min_angle, else the best valid one;
+    //! Cut: the first valid one. -1 if none is valid.
+    int choose(const std::vector<Option>& options) const;
+
+    //! Joins vertices a and b, both on curve c at sa < sb, by constrained edges, inserting
+    //! curve vertices as needed. Counts a gap when it cannot.
+    void connect(const Polyline& curve, int c, int a, double sa, int b, double sb, int depth = 0);
+
+    //! Joins the vertices of every chain in order of s (the last to the first if closed).
+    void connect_chains(const std::vector<Polyline>& curves);
+
+private:
+    void grow();
+};
+
+//! A face holding both curve points (the points must be valid), or -1.
+int common_face(const SurfaceMesh& mesh, const CurvePoint& a, const CurvePoint& b);
+
+//! Refine: the paper's operations (Sec. 3.2). `curves` already validated, `lines` their polylines.
+void refine(Embedding& emb, const std::vector<Curve>& curves, const std::vector<Polyline>& lines,
+            const SegmentOptions& options);
+//! Cut: every curve point becomes a vertex, crossed faces are split.
+void cut(Embedding& emb, const std::vector<Curve>& curves, const std::vector<Polyline>& lines);
+
+//! Inserts points given on input edges (v0, v1, t) into a mesh whose only topology changes are
+//! such insertions: finds the piece of the input edge that holds t now.
+class EdgePointInserter {
+public:
+    //! The current edge holding input-edge point (v0, v1, t), and the vertex already there (or -1).
+    struct Place {
+        int edge = -1;
+        int vertex = -1;
+    };
+    Place locate(const SurfaceMesh& mesh, int v0, int v1, double t) const;
+    //! Records that vertex v was inserted at t on input edge (v0, v1).
+    void record(int v0, int v1, double t, int v);
+
+private:
+    std::map<std::pair<int, int>, std::vector<std::pair<double, int>>> inserted_;
+};
+
+}  // namespace lwr::segmentation_detail

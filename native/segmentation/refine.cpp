@@ -1,0 +1,234 @@
+// The paper's refinement (Khan et al. 2018, Sec. 3.2): the curve is embedded with as few new
+// vertices and as little change to the triangles as possible.
+#include "segmentation/embedding.h"
+
+#include "measures/triangle_quality.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace lwr::segmentation_detail {
+
+namespace {
+
+//! Longest stretch of curve (in curve points) between two chain vertices before connect(): the
+//! straight walk between them must follow the curve.
+constexpr double kMaxChainGap = 3.0;
+//! Smoothing passes along the curve (each moves every boundary vertex at most once).
+constexpr int kSmoothingPasses = 5;
+
+double face_min_angle(const SurfaceMesh& m, int f) {
+    const auto t = m.face_vertices(f);
+    return triangle_min_angle(m.position(t[0]), m.position(t[1]), m.position(t[2]));
+}
+
+//! (1) Vertex translation: a vertex of a face the curve runs through moves onto its nearest
+//! curve point when it is the nearest of its one-ring to that point, closer than snap_fraction of
+//! the shortest edge around it, and no angle below min_angle results.
+void translate_vertices(Embedding& emb, const std::vector<Curve>& curves, const std::vector<Polyline>& lines) {
+    SurfaceMesh& m = emb.mesh;
+    struct Target {
+        int curve = -1;
+        double s = 0, distance = std::numeric_limits<double>::infinity(), ratio = 0;
+        Vec3 p;
+    };
+    std::vector<Target> target(m.vertices_size());
+    std::vector<int> candidates;
+    for (int c = 0; c < static_cast<int>(curves.size()); ++c) {
+        for (int i = 0; i < lines[c].segments(); ++i) {
+            const int j = (i + 1) % static_cast<int>(curves[c].points.size());
+            const int f = common_face(m, curves[c].points[i], curves[c].points[j]);
+            for (int v : m.face_vertices(f)) {
+                const auto near = lines[c].nearest(m.position(v), i, i + 1);
+                Target& t = target[v];
+                if (t.curve < 0) candidates.push_back(v);
+                if (near.distance < t.distance) t = {c, near.s, near.distance, 0, near.point};
+            }
+        }
+    }
+    for (int v : candidates) target[v].ratio = target[v].distance / emb.shortest_edge_around(v);
+    std::sort(candidates.begin(), candidates.end(),
+              [&](int a, int b) { return target[a].ratio < target[b].ratio; });
+
+    for (int v : candidates) {
+        const Target& t = target[v];
+        if (!emb.movable(v) || t.distance >= emb.snap_fraction * emb.shortest_edge_around(v)) continue;
+        bool nearest = true;
+        m.for_each_outgoing(v, [&](int h) {
+            if ((m.position(m.to_vertex(h)) - t.p).norm() < t.distance) nearest = false;
+        });
+        if (!nearest || emb.angle_after_move(v, t.p) < emb.min_angle) continue;
+        emb.move(v, t.p);
+        emb.put_on_curve(v, t.curve, t.s, false);
+    }
+}
+
+//! Puts curve point i on the mesh: translates an end of its edge onto it or splits the edge.
+//! Returns the vertex now at the point, or -1.
+int place_point(Embedding& emb, EdgePointInserter& inserter, const Curve& curve,
+                 const Polyline& line, int c, int i) {
+    const CurvePoint& p = curve.points[i];
+    if (p.on_vertex()) return p.vertex;  // pinned already
+    const auto place = inserter.locate(emb.mesh, p.edge_v0, p.edge_v1, p.t);
+    if (place.vertex >= 0) {
+        emb.put_on_curve(place.vertex, c, i, false);
+        return place.vertex;
+    }
+    if (place.edge < 0) return -1;
+    SurfaceMesh& m = emb.mesh;
+    const Vec3& q = line.p[i];
+    std::vector<Option> options;
+    const int h = SurfaceMesh::halfedge_of_edge(place.edge, 0);
+    for (int v : {m.from_vertex(h), m.to_vertex(h)}) {
+        if (emb.movable(v) && (m.position(v) - q).norm() < emb.snap_fraction * emb.shortest_edge_around(v))
+            options.push_back({Option::Kind::Move, v, q, double(i), emb.angle_after_move(v, q)});
+    }
+    options.push_back({Option::Kind::Split, place.edge, q, double(i), emb.angle_after_split(place.edge, q)});
+    const int pick = emb.choose(options);
+    if (pick < 0) return -1;
+    const int before = m.vertices_size();
+    emb.apply(options[pick], c);
+    if (options[pick].kind == Option::Kind::Move) return options[pick].element;
+    inserter.record(p.edge_v0, p.edge_v1, p.t, before);
+    return before;
+}
+
+//! Open curves get vertices at both ends; every stretch longer than kMaxChainGap gets one inside.
+void seed_chains(Embedding& emb, const std::vector<Curve>& curves, const std::vector<Polyline>& lines) {
+    EdgePointInserter inserter;
+    for (int c = 0; c < static_cast<int>(curves.size()); ++c) {
+        const int n = static_cast<int>(curves[c].points.size());
+        const int segs = lines[c].segments();
+        if (!curves[c].closed) {
+            for (int end : {0, n - 1}) {
+                const int v = place_point(emb, inserter, curves[c], lines[c], c, end);
+                if (v >= 0) emb.pinned[v] = 1;
+            }
+        } else if (emb.chains[c].empty()) {
+            place_point(emb, inserter, curves[c], lines[c], c, 0);
+        }
+        for (int round = 0; round < n; ++round) {
+            auto chain = emb.chains[c];
+            std::sort(chain.begin(), chain.end());
+            if (chain.empty()) break;
+            if (curves[c].closed) chain.push_back({chain.front().first + segs, chain.front().second});
+            int seeded = 0;
+            for (size_t k = 0; k + 1 < chain.size(); ++k) {
+                const double s0 = chain[k].first, s1 = chain[k + 1].first;
+                if (s1 - s0 <= kMaxChainGap) continue;
+                const int i = static_cast<int>(std::lround(0.5 * (s0 + s1)));
+                if (i <= s0 || i >= s1) continue;
+                const size_t before = emb.chains[c].size();
+                place_point(emb, inserter, curves[c], lines[c], c, i % n);
+                seeded += emb.chains[c].size() > before;
+            }
+            if (!seeded) break;
+        }
+    }
+}
+
+//! (5) Small angles that the embedding made next to the curve: flip or collapse them away.
+void remove_small_angles(Embedding& emb, int max_rounds) {
+    SurfaceMesh& m = emb.mesh;
+    auto improve = [&](int f) {
+        const double current = face_min_angle(m, f);
+        int h0 = m.halfedge_of_face(f), h = h0;
+        int shortest = h0;
+        do {
+            const int e = SurfaceMesh::edge(h);
+            if (!m.is_feature(e)) {
+                const int o = m.face(SurfaceMesh::opposite(h));
+                const double worst = o >= 0 ? std::min(current, face_min_angle(m, o)) : current;
+                if (emb.angle_after_flip(e) > worst) {
+                    emb.flip(e);
+                    return true;
+                }
+            }
+            if (m.edge_length(e) < m.edge_length(SurfaceMesh::edge(shortest))) shortest = h;
+            h = m.next(h);
+        } while (h != h0);
+        // The edge opposite the smallest angle is the shortest: collapse it, keeping curve vertices.
+        const bool chain_edge = m.is_feature(SurfaceMesh::edge(shortest));
+        int best = -1;
+        double best_score = current;
+        for (int g : {shortest, SurfaceMesh::opposite(shortest)}) {
+            const int from = m.from_vertex(g), to = m.to_vertex(g);
+            if (emb.pinned[from] || m.is_border_vertex(from)) continue;
+            if (emb.on_curve(from) && !(chain_edge && emb.curve_of[to] == emb.curve_of[from])) continue;
+            if (!emb.on_curve(from) && chain_edge) continue;
+            const double score = emb.angle_after_collapse(g);
+            if (score > best_score) best_score = score, best = g;
+        }
+        if (best < 0) return false;
+        emb.collapse(best);
+        return true;
+    };
+    for (int round = 0; round < max_rounds; ++round) {
+        int changed = 0;
+        for (int f = 0; f < m.faces_size(); ++f) {
+            if (m.is_deleted_face(f) || !emb.face_changed[f]) continue;
+            const auto t = m.face_vertices(f);
+            if (!emb.on_curve(t[0]) && !emb.on_curve(t[1]) && !emb.on_curve(t[2])) continue;
+            if (face_min_angle(m, f) < emb.min_angle) changed += improve(f);
+        }
+        if (!changed) break;
+    }
+}
+
+//! (6) Slides every free curve vertex along its curve towards the middle of its two chain
+//! neighbours while that raises the smallest angle around it.
+void smooth_boundary(Embedding& emb, const std::vector<Polyline>& lines, int max_rounds) {
+    SurfaceMesh& m = emb.mesh;
+    for (int pass = 0; pass < std::min(kSmoothingPasses, max_rounds); ++pass) {
+        int moved = 0;
+        for (int v = 0; v < m.vertices_size(); ++v) {
+            if (m.is_deleted_vertex(v) || !emb.on_curve(v) || emb.pinned[v] || m.is_border_vertex(v)) continue;
+            const int c = emb.curve_of[v];
+            std::vector<int> neighbours;
+            m.for_each_outgoing(v, [&](int h) {
+                if (m.is_feature(SurfaceMesh::edge(h))) neighbours.push_back(m.to_vertex(h));
+            });
+            if (neighbours.size() != 2 || emb.curve_of[neighbours[0]] != c || emb.curve_of[neighbours[1]] != c)
+                continue;
+            const Polyline& line = lines[c];
+            const double sv = emb.s_of[v];
+            auto unwrap = [&](double s) {
+                if (!line.closed) return s;
+                const double segs = line.segments();
+                while (s - sv > 0.5 * segs) s -= segs;
+                while (sv - s > 0.5 * segs) s += segs;
+                return s;
+            };
+            const double target = 0.5 * (unwrap(emb.s_of[neighbours[0]]) + unwrap(emb.s_of[neighbours[1]]));
+            const double before = emb.min_angle_around(v);
+            for (double step : {1.0, 0.5}) {
+                const double s = sv + step * (target - sv);
+                const Vec3 p = line.at(s);
+                if (emb.angle_after_move(v, p) > before + 1e-9) {
+                    emb.move(v, p);
+                    emb.s_of[v] = s;
+                    ++moved;
+                    break;
+                }
+            }
+        }
+        if (!moved) break;
+    }
+}
+
+}  // namespace
+
+void refine(Embedding& emb, const std::vector<Curve>& curves, const std::vector<Polyline>& lines,
+            const SegmentOptions& options) {
+    for (int c = 0; c < static_cast<int>(curves.size()); ++c)
+        for (int i = 0; i < static_cast<int>(curves[c].points.size()); ++i)
+            if (curves[c].points[i].on_vertex()) emb.put_on_curve(curves[c].points[i].vertex, c, i, true);
+    translate_vertices(emb, curves, lines);
+    seed_chains(emb, curves, lines);
+    emb.connect_chains(lines);
+    remove_small_angles(emb, options.max_rounds);
+    if (options.smooth) smooth_boundary(emb, lines, options.max_rounds);
+}
+
+}  // namespace lwr::segmentation_detail

@@ -1,0 +1,393 @@
+#include "measures/quality.h"
+#include "measures/triangle_quality.h"
+#include "mesh/primitives.h"
+#include "segmentation/segmentation.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+
+using namespace lwr;
+
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// Test curves: sections of a mesh with a plane (a stand-in for traced curves).
+
+//! Every connected piece of the section of (V, F) with the plane n.x = d, as curves through the
+//! crossed edges (closed loops, or open where the section meets the border). No vertex may lie on
+//! the plane.
+std::vector<Curve> plane_sections(const Points& V, const Faces& F, const Vec3& n, double d) {
+    const SurfaceMesh m = SurfaceMesh::from_arrays(V, F);
+    auto f = [&](int v) { return n.dot(m.position(v)) - d; };
+    for (int v = 0; v < m.vertices_size(); ++v)
+        if (std::abs(f(v)) < 1e-12) throw std::logic_error("plane_sections: a vertex lies on the plane");
+    auto crossed = [&](int h) { return (f(m.from_vertex(h)) > 0) != (f(m.to_vertex(h)) > 0); };
+    auto point = [&](int h) {
+        const int a = m.from_vertex(h), b = m.to_vertex(h);
+        CurvePoint p;
+        p.edge_v0 = a;
+        p.edge_v1 = b;
+        p.t = f(a) / (f(a) - f(b));
+        p.position = (1 - p.t) * m.position(a) + p.t * m.position(b);
+        return p;
+    };
+    // From halfedge h (crossed, inside its face), the other crossed halfedge of that face.
+    auto exit = [&](int h) {
+        for (int g = m.next(h); g != h; g = m.next(g))
+            if (crossed(g)) return g;
+        return -1;
+    };
+    std::vector<uint8_t> used(m.edges_size(), 0);
+    std::vector<Curve> curves;
+    auto trace = [&](int h0) {
+        Curve c;
+        int h = h0;
+        while (true) {
+            used[SurfaceMesh::edge(h)] = 1;
+            c.points.push_back(point(h));
+            if (m.is_border_halfedge(h)) break;
+            const int g = SurfaceMesh::opposite(exit(h));
+            if (SurfaceMesh::edge(g) == SurfaceMesh::edge(h0)) {
+                c.closed = true;
+                break;
+            }
+            h = g;
+        }
+        curves.push_back(c);
+    };
+    // Open pieces start at a border edge, walking into the mesh.
+    for (int e = 0; e < m.edges_size(); ++e) {
+        const int h = SurfaceMesh::halfedge_of_edge(e, 0);
+        if (used[e] || !crossed(h) || !m.is_border_edge(e)) continue;
+        trace(m.is_border_halfedge(h) ? SurfaceMesh::opposite(h) : h);
+    }
+    for (int e = 0; e < m.edges_size(); ++e) {
+        const int h = SurfaceMesh::halfedge_of_edge(e, 0);
+        if (!used[e] && crossed(h)) trace(h);
+    }
+    return curves;
+}
+
+//! The piece of plane_sections() passing nearest to q.
+Curve section_near(const Points& V, const Faces& F, const Vec3& n, double d, const Vec3& q) {
+    const auto curves = plane_sections(V, F, n, d);
+    double best = INFINITY;
+    Curve pick;
+    for (const Curve& c : curves)
+        for (const CurvePoint& p : c.points)
+            if ((p.position - q).norm() < best) best = (p.position - q).norm(), pick = c;
+    return pick;
+}
+
+MeshArrays rotated_sphere(int level) {
+    MeshArrays s = icosphere(level);
+    const Eigen::Matrix3d R = (Eigen::AngleAxisd(0.13, Vec3::UnitX()) * Eigen::AngleAxisd(0.29, Vec3::UnitY())).toRotationMatrix();
+    for (int i = 0; i < s.V.rows(); ++i) s.V.row(i) = (R * s.V.row(i).transpose()).transpose();
+    return s;
+}
+
+//! Tiny OFF reader (triangles only) for the shared meshes.
+bool read_off(const std::string& path, MeshArrays& out) {
+    std::ifstream in(path);
+    std::string head;
+    if (!(in >> head) || head != "OFF") return false;
+    int nv, nf, ne;
+    in >> nv >> nf >> ne;
+    out.V.resize(nv, 3);
+    out.F.resize(nf, 3);
+    for (int i = 0; i < nv; ++i) in >> out.V(i, 0) >> out.V(i, 1) >> out.V(i, 2);
+    for (int i = 0; i < nf; ++i) {
+        int k;
+        in >> k >> out.F(i, 0) >> out.F(i, 1) >> out.F(i, 2);
+        if (k != 3) return false;
+    }
+    return static_cast<bool>(in);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Checks on a result
+
+Vec3 centroid(const Points& V, const Faces& F, int f) {
+    return (V.row(F(f, 0)) + V.row(F(f, 1)) + V.row(F(f, 2))).transpose() / 3.0;
+}
+
+std::vector<int> boundary_vertices(const SurfaceMesh& m) {
+    std::set<int> vs;
+    for (int e = 0; e < m.edges_size(); ++e)
+        if (m.is_feature(e)) {
+            vs.insert(m.to_vertex(2 * e));
+            vs.insert(m.from_vertex(2 * e));
+        }
+    return {vs.begin(), vs.end()};
+}
+
+int count_features(const SurfaceMesh& m) {
+    int n = 0;
+    for (int e = 0; e < m.edges_size(); ++e) n += m.is_feature(e);
+    return n;
+}
+
+using PosKey = std::array<double, 9>;
+PosKey face_key(const Points& V, int a, int b, int c) {
+    std::array<std::array<double, 3>, 3> p;
+    for (int i = 0; i < 3; ++i) {
+        const int v = i == 0 ? a : i == 1 ? b : c;
+        p[i] = {V(v, 0), V(v, 1), V(v, 2)};
+    }
+    std::sort(p.begin(), p.end());
+    return {p[0][0], p[0][1], p[0][2], p[1][0], p[1][1], p[1][2], p[2][0], p[2][1], p[2][2]};
+}
+
+//! Triangles touching the boundary with an angle below min_angle that the input did not have.
+int new_small_angle_faces(const MeshArrays& in, const SurfaceMesh& m, double min_angle) {
+    std::set<PosKey> input;
+    for (int f = 0; f < in.F.rows(); ++f) input.insert(face_key(in.V, in.F(f, 0), in.F(f, 1), in.F(f, 2)));
+    const Points V = m.points();
+    const Faces F = m.faces();
+    std::vector<uint8_t> on(V.rows(), 0);
+    for (int v : boundary_vertices(m)) on[v] = 1;
+    int count = 0;
+    for (int f = 0; f < F.rows(); ++f) {
+        if (!on[F(f, 0)] && !on[F(f, 1)] && !on[F(f, 2)]) continue;
+        if (triangle_min_angle(V.row(F(f, 0)), V.row(F(f, 1)), V.row(F(f, 2))) >= min_angle) continue;
+        count += !input.count(face_key(V, F(f, 0), F(f, 1), F(f, 2)));
+    }
+    return count;
+}
+
+double distance_to_curve(const Curve& c, const Vec3& q) {
+    double best = INFINITY;
+    const int n = static_cast<int>(c.points.size());
+    for (int i = 0; i + (c.closed ? 0 : 1) < n; ++i) {
+        const Vec3 a = c.points[i].position, b = c.points[(i + 1) % n].position;
+        const double u = std::clamp((q - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+        best = std::min(best, (a + u * (b - a) - q).norm());
+    }
+    return best;
+}
+
+double mean_edge_length(const SurfaceMesh& m) {
+    double sum = 0;
+    for (int e = 0; e < m.edges_size(); ++e) sum += m.edge_length(e);
+    return sum / m.edges_size();
+}
+
+//! Largest distance of the constrained edges (ends and midpoints) from the nearest curve.
+double boundary_deviation(const SurfaceMesh& m, const std::vector<Curve>& curves) {
+    double worst = 0;
+    for (int e = 0; e < m.edges_size(); ++e) {
+        if (!m.is_feature(e)) continue;
+        const Vec3 a = m.position(m.from_vertex(2 * e)), b = m.position(m.to_vertex(2 * e));
+        for (const Vec3& q : {a, b, Vec3(0.5 * (a + b))}) {
+            double d = INFINITY;
+            for (const Curve& c : curves) d = std::min(d, distance_to_curve(c, q));
+            worst = std::max(worst, d);
+        }
+    }
+    return worst;
+}
+
+//! Every face's label agrees with the side of the plane its centroid is on.
+void expect_split_by_plane(const SurfaceMesh& m, const Vec3& n, double d) {
+    const Points V = m.points();
+    const Faces F = m.faces();
+    const Labels L = m.labels();
+    std::map<int, int> side_of_label;
+    int disagree = 0;
+    for (int f = 0; f < F.rows(); ++f) {
+        const int side = n.dot(centroid(V, F, f)) > d;
+        auto [it, fresh] = side_of_label.emplace(L(f), side);
+        disagree += it->second != side;
+    }
+    EXPECT_EQ(disagree, 0);
+    EXPECT_EQ(side_of_label.size(), 2u);
+}
+
+SegmentOptions with(SegmentOptions::Method method) {
+    SegmentOptions o;
+    o.method = method;
+    return o;
+}
+
+const SegmentOptions::Method kMethods[] = {SegmentOptions::Method::Refine, SegmentOptions::Method::Cut};
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+
+TEST(Segmentation, SphereEquatorGivesTwoHalves) {
+    const MeshArrays s = rotated_sphere(3);
+    const std::vector<Curve> curves = plane_sections(s.V, s.F, Vec3::UnitZ(), 0.0);
+    ASSERT_EQ(curves.size(), 1u);
+    ASSERT_TRUE(curves[0].closed);
+    for (auto method : kMethods) {
+        const SegmentResult r = segment(s.V, s.F, curves, with(method));
+        const SurfaceMesh& m = r.mesh;
+        EXPECT_EQ(m.check_invariants(true), "");
+        EXPECT_EQ(r.segments, 2);
+        EXPECT_EQ(r.gaps, 0);
+        EXPECT_EQ(r.unlabeled_left, 0);
+        expect_split_by_plane(m, Vec3::UnitZ(), 0.0);
+        for (int v : boundary_vertices(m)) EXPECT_LT(std::abs(m.position(v).z()), 1e-9) << v;
+        if (method == SegmentOptions::Method::Refine) {
+            EXPECT_EQ(r.small_angle_faces, 0);
+            EXPECT_EQ(new_small_angle_faces(s, m, 20.0), 0);
+            EXPECT_LE(r.added_vertices, static_cast<int>(curves[0].points.size()) / 2);
+        } else {
+            EXPECT_EQ(r.added_vertices, static_cast<int>(curves[0].points.size()));
+        }
+    }
+}
+
+TEST(Segmentation, BoxCutAroundOneFace) {
+    const MeshArrays b = box(4);
+    // A plane section just below the top face, and the rim of the top face itself (vertex points).
+    const std::vector<Curve> section = plane_sections(b.V, b.F, Vec3::UnitZ(), 0.7);
+    ASSERT_EQ(section.size(), 1u);
+    Curve rim;
+    rim.closed = true;
+    std::vector<std::pair<double, int>> around;
+    for (int v = 0; v < b.V.rows(); ++v)
+        if (b.V(v, 2) == 1.0 && (std::abs(b.V(v, 0)) == 1.0 || std::abs(b.V(v, 1)) == 1.0))
+            around.push_back({std::atan2(b.V(v, 1), b.V(v, 0)), v});
+    std::sort(around.begin(), around.end());
+    for (const auto& [angle, v] : around) {
+        CurvePoint p;
+        p.vertex = v;
+        p.position = b.V.row(v);
+        rim.points.push_back(p);
+    }
+    for (auto method : kMethods) {
+        for (const auto& [curves, height] : {std::pair{section, 0.7}, std::pair{std::vector<Curve>{rim}, 0.99}}) {
+            const SegmentResult r = segment(b.V, b.F, curves, with(method));
+            EXPECT_EQ(r.mesh.check_invariants(true), "");
+            EXPECT_EQ(r.segments, 2);
+            EXPECT_EQ(r.gaps, 0);
+            expect_split_by_plane(r.mesh, Vec3::UnitZ(), height);
+        }
+    }
+    // The rim runs along edges: nothing to change.
+    const SegmentResult r = segment(b.V, b.F, {rim});
+    EXPECT_EQ(r.added_vertices, 0);
+    EXPECT_EQ(r.mesh.points(), b.V);
+    EXPECT_EQ(count_features(r.mesh), static_cast<int>(rim.points.size()));
+}
+
+TEST(Segmentation, CrossingCurvesMakeJunctions) {
+    const MeshArrays s = rotated_sphere(3);
+    const std::vector<Curve> equator = plane_sections(s.V, s.F, Vec3::UnitZ(), 0.0);
+    const std::vector<Curve> meridian = plane_sections(s.V, s.F, Vec3(1, 0.1, 0.05).normalized(), 0.0);
+    ASSERT_EQ(equator.size(), 1u);
+    ASSERT_EQ(meridian.size(), 1u);
+    for (auto method : kMethods) {
+        const SegmentResult r = segment(s.V, s.F, {equator[0], meridian[0]}, with(method));
+        const SurfaceMesh& m = r.mesh;
+        EXPECT_EQ(m.check_invariants(true), "");
+        EXPECT_EQ(r.segments, 4);
+        EXPECT_EQ(r.gaps, 0);
+        int junctions = 0;
+        for (int v = 0; v < m.vertices_size(); ++v) {
+            int k = 0;
+            m.for_each_outgoing(v, [&](int h) { k += m.is_feature(SurfaceMesh::edge(h)); });
+            junctions += k >= 4;
+        }
+        EXPECT_EQ(junctions, 2);
+    }
+}
+
+TEST(Segmentation, OpenCurveSeparatesNothing) {
+    const MeshArrays s = rotated_sphere(3);
+    Curve half = plane_sections(s.V, s.F, Vec3::UnitZ(), 0.0)[0];
+    half.closed = false;
+    half.points.resize(half.points.size() / 2);
+    for (auto method : kMethods) {
+        const SegmentResult r = segment(s.V, s.F, {half}, with(method));
+        EXPECT_EQ(r.mesh.check_invariants(true), "");
+        EXPECT_EQ(r.segments, 1);
+        EXPECT_EQ(r.gaps, 0);
+        EXPECT_GT(count_features(r.mesh), static_cast<int>(half.points.size()) / 4);
+        EXPECT_LT(boundary_deviation(r.mesh, {half}), 0.5 * mean_edge_length(r.mesh));
+    }
+}
+
+TEST(Segmentation, NoCurvesIsOneSegment) {
+    const MeshArrays s = icosphere(2);
+    const SegmentResult r = segment(s.V, s.F, {});
+    EXPECT_EQ(r.segments, 1);
+    EXPECT_EQ(r.mesh.points(), s.V);
+    EXPECT_EQ(r.mesh.faces(), s.F);
+    EXPECT_EQ(r.mesh.labels(), Labels::Zero(s.F.rows()));
+}
+
+TEST(Segmentation, RejectsBadCurves) {
+    const MeshArrays s = rotated_sphere(2);
+    const Curve good = plane_sections(s.V, s.F, Vec3::UnitZ(), 0.0)[0];
+    auto expect_message = [&](Curve c, const char* what) {
+        try {
+            segment(s.V, s.F, {good, c});
+            ADD_FAILURE() << "accepted: " << what;
+        } catch (const std::invalid_argument& e) {
+            EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+            EXPECT_NE(std::string(e.what()).find("curve 1"), std::string::npos) << e.what();
+        }
+    };
+    Curve c = good;
+    c.points[3].vertex = static_cast<int>(s.V.rows());
+    expect_message(c, "does not exist");
+    c = good;
+    c.points[2].edge_v1 = c.points[2].edge_v0;
+    expect_message(c, "does not exist");
+    c = good;
+    c.points[4].t = 1.0;
+    expect_message(c, "outside (0, 1)");
+    c = good;
+    std::swap(c.points[1], c.points[5]);
+    expect_message(c, "no common face");
+    c = good;
+    c.points.resize(2);
+    expect_message(c, "at least 3");
+}
+
+TEST(Segmentation, LionHeadEarTable1) {
+    MeshArrays lion;
+    if (!read_off(std::string(LWR_MESH_DIR) + "/lion-head.off", lion)) GTEST_SKIP() << "lion-head.off absent";
+    // The base of the left ear: the section with the plane y = 0.40 around it.
+    const Curve ear = section_near(lion.V, lion.F, Vec3::UnitY(), 0.40, Vec3(-0.31, 0.40, 0.11));
+    ASSERT_TRUE(ear.closed);
+    const QualityReport in = quality(lion.V, lion.F);
+    auto row = [](const char* name, const QualityReport& q, double ms) {
+        printf("%-8s #v %5d  Qmin %.4f  Qavg %.4f  theta_min %6.2f  mean %5.1f  theta_max %6.1f  <30 %5.1f%%  "
+               "regular %5.1f%%  %.1f ms\n",
+               name, q.vertices, q.q_min, q.q_avg, q.angle_min, q.angle_min_avg, q.angle_max,
+               q.small_angle_percent, q.regular_percent, ms);
+    };
+    printf("lion-head, left ear base: %zu curve points\n", ear.points.size());
+    row("Input", in, 0);
+    for (auto method : kMethods) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const SegmentResult r = segment(lion.V, lion.F, {ear}, with(method));
+        const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        const SurfaceMesh& m = r.mesh;
+        const QualityReport q = quality(m.points(), m.faces());
+        row(method == SegmentOptions::Method::Cut ? "cut" : "refine", q, ms);
+        EXPECT_EQ(m.check_invariants(true), "");
+        EXPECT_EQ(r.segments, 2);
+        EXPECT_EQ(r.gaps, 0);
+        EXPECT_LT(boundary_deviation(m, {ear}), 0.5 * mean_edge_length(m));
+        if (method == SegmentOptions::Method::Refine) {
+            EXPECT_LE(r.added_vertices, 0.005 * lion.V.rows());
+            EXPECT_NEAR(q.q_avg, in.q_avg, 0.005);
+            EXPECT_NEAR(q.small_angle_percent, in.small_angle_percent, 0.5);
+            EXPECT_NEAR(q.regular_percent, in.regular_percent, 0.5);
+            EXPECT_EQ(new_small_angle_faces(lion, m, 20.0), 0);
+        } else {
+            EXPECT_LT(q.angle_min, 0.5 * in.angle_min);
+        }
+    }
+}
