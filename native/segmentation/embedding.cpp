@@ -16,6 +16,9 @@ namespace {
 constexpr double kMaxNormalTurnDeg = 60.0;
 //! Bound of the recursion that splits a link between two curve vertices.
 constexpr int kMaxConnectDepth = 48;
+//! Farthest translation onto the curve, as a share of the shortest edge around the vertex, when
+//! nothing nearer keeps the angles.
+constexpr double kFarMoveFraction = 0.5;
 //! Bound of the faces a straight walk between two curve vertices may cross.
 constexpr int kMaxWalkSteps = 256;
 
@@ -398,19 +401,23 @@ void Embedding::connect(const Polyline& curve, int c, int a, double sa, int b, d
         return;
     }
 
-    std::vector<Option> options;
+    // In order of preference: flip, translate a near end of the crossed edge, split it; and when
+    // none of these keeps the angles, translate an end from farther away.
+    std::vector<Option> options, far_moves;
     if (k == 1) options.push_back({Option::Kind::Flip, e, Vec3::Zero(), 0, angle_after_flip(e)});
     if (by_quality) {
         for (int v : {mesh.from_vertex(x.h), mesh.to_vertex(x.h)}) {
             if (!movable(v)) continue;
             const auto target = on_curve_near(mesh.position(v));
-            if (target.distance < snap_fraction * shortest_edge_around(v))
-                options.push_back({Option::Kind::Move, v, target.point, target.s,
-                                   angle_after_move(v, target.point)});
+            const double shortest = shortest_edge_around(v);
+            if (target.distance >= kFarMoveFraction * shortest) continue;
+            auto& list = target.distance < snap_fraction * shortest ? options : far_moves;
+            list.push_back({Option::Kind::Move, v, target.point, target.s, angle_after_move(v, target.point)});
         }
         options.push_back({Option::Kind::Split, e, near.point, near.s, angle_after_split(e, near.point)});
     }
     options.push_back({Option::Kind::Split, e, x.p, near.s, angle_after_split(e, x.p)});
+    options.insert(options.end(), far_moves.begin(), far_moves.end());
     const int pick = choose(options);
     if (pick < 0) {
         ++gaps;

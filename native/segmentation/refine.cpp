@@ -14,7 +14,7 @@ namespace {
 
 //! Longest stretch of curve (in curve points) between two chain vertices before connect(): the
 //! straight walk between them must follow the curve.
-constexpr double kMaxChainGap = 3.0;
+constexpr double kMaxChainGap = 6.0;
 //! Smoothing passes along the curve (each moves every boundary vertex at most once).
 constexpr int kSmoothingPasses = 5;
 
@@ -64,37 +64,45 @@ void translate_vertices(Embedding& emb, const std::vector<Curve>& curves, const 
     }
 }
 
-//! Puts curve point i on the mesh: translates an end of its edge onto it or splits the edge.
-//! Returns the vertex now at the point, or -1.
+//! Puts one of the curve points `indices` (in order of preference) on the mesh: translates an end
+//! of its edge onto it or splits the edge there, whichever keeps the angles best. Returns the
+//! vertex now at the point, or -1.
 int place_point(Embedding& emb, EdgePointInserter& inserter, const Curve& curve,
-                 const Polyline& line, int c, int i) {
-    const CurvePoint& p = curve.points[i];
-    if (p.on_vertex()) return p.vertex;  // pinned already
-    const auto place = inserter.locate(emb.mesh, p.edge_v0, p.edge_v1, p.t);
-    if (place.vertex >= 0) {
-        emb.put_on_curve(place.vertex, c, i, false);
-        return place.vertex;
-    }
-    if (place.edge < 0) return -1;
+                const Polyline& line, int c, const std::vector<int>& indices) {
     SurfaceMesh& m = emb.mesh;
-    const Vec3& q = line.p[i];
     std::vector<Option> options;
-    const int h = SurfaceMesh::halfedge_of_edge(place.edge, 0);
-    for (int v : {m.from_vertex(h), m.to_vertex(h)}) {
-        if (emb.movable(v) && (m.position(v) - q).norm() < emb.snap_fraction * emb.shortest_edge_around(v))
-            options.push_back({Option::Kind::Move, v, q, double(i), emb.angle_after_move(v, q)});
+    std::vector<int> index_of;
+    for (int i : indices) {
+        const CurvePoint& p = curve.points[i];
+        if (p.on_vertex()) return p.vertex;  // pinned already
+        const auto place = inserter.locate(m, p.edge_v0, p.edge_v1, p.t);
+        if (place.vertex >= 0) {
+            emb.put_on_curve(place.vertex, c, i, false);
+            return place.vertex;
+        }
+        if (place.edge < 0) continue;
+        const Vec3& q = line.p[i];
+        const int h = SurfaceMesh::halfedge_of_edge(place.edge, 0);
+        for (int v : {m.from_vertex(h), m.to_vertex(h)}) {
+            if (emb.movable(v) && (m.position(v) - q).norm() < emb.snap_fraction * emb.shortest_edge_around(v))
+                options.push_back({Option::Kind::Move, v, q, double(i), emb.angle_after_move(v, q)});
+        }
+        options.push_back({Option::Kind::Split, place.edge, q, double(i), emb.angle_after_split(place.edge, q)});
+        index_of.resize(options.size(), i);
     }
-    options.push_back({Option::Kind::Split, place.edge, q, double(i), emb.angle_after_split(place.edge, q)});
     const int pick = emb.choose(options);
     if (pick < 0) return -1;
+    const Option& o = options[pick];
     const int before = m.vertices_size();
-    emb.apply(options[pick], c);
-    if (options[pick].kind == Option::Kind::Move) return options[pick].element;
+    emb.apply(o, c);
+    if (o.kind == Option::Kind::Move) return o.element;
+    const CurvePoint& p = curve.points[index_of[pick]];
     inserter.record(p.edge_v0, p.edge_v1, p.t, before);
     return before;
 }
 
-//! Open curves get vertices at both ends; every stretch longer than kMaxChainGap gets one inside.
+//! Open curves get vertices at both ends; every stretch longer than kMaxChainGap gets one inside,
+//! at the curve point nearest its middle that keeps the angles.
 void seed_chains(Embedding& emb, const std::vector<Curve>& curves, const std::vector<Polyline>& lines) {
     EdgePointInserter inserter;
     for (int c = 0; c < static_cast<int>(curves.size()); ++c) {
@@ -102,11 +110,11 @@ void seed_chains(Embedding& emb, const std::vector<Curve>& curves, const std::ve
         const int segs = lines[c].segments();
         if (!curves[c].closed) {
             for (int end : {0, n - 1}) {
-                const int v = place_point(emb, inserter, curves[c], lines[c], c, end);
+                const int v = place_point(emb, inserter, curves[c], lines[c], c, {end});
                 if (v >= 0) emb.pinned[v] = 1;
             }
         } else if (emb.chains[c].empty()) {
-            place_point(emb, inserter, curves[c], lines[c], c, 0);
+            place_point(emb, inserter, curves[c], lines[c], c, {0});
         }
         for (int round = 0; round < n; ++round) {
             auto chain = emb.chains[c];
@@ -117,10 +125,15 @@ void seed_chains(Embedding& emb, const std::vector<Curve>& curves, const std::ve
             for (size_t k = 0; k + 1 < chain.size(); ++k) {
                 const double s0 = chain[k].first, s1 = chain[k + 1].first;
                 if (s1 - s0 <= kMaxChainGap) continue;
-                const int i = static_cast<int>(std::lround(0.5 * (s0 + s1)));
-                if (i <= s0 || i >= s1) continue;
+                // Indices strictly inside the gap, nearest the middle first.
+                std::vector<int> inside;
+                for (int i = static_cast<int>(std::floor(s0)) + 1; i < s1; ++i) inside.push_back(i);
+                const double mid = 0.5 * (s0 + s1);
+                std::stable_sort(inside.begin(), inside.end(),
+                                 [&](int x, int y) { return std::abs(x - mid) < std::abs(y - mid); });
+                for (int& i : inside) i %= n;
                 const size_t before = emb.chains[c].size();
-                place_point(emb, inserter, curves[c], lines[c], c, i % n);
+                place_point(emb, inserter, curves[c], lines[c], c, inside);
                 seeded += emb.chains[c].size() > before;
             }
             if (!seeded) break;
