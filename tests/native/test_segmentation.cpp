@@ -1,3 +1,4 @@
+#include "livewire/livewire.h"
 #include "measures/quality.h"
 #include "measures/triangle_quality.h"
 #include "mesh/primitives.h"
@@ -232,6 +233,21 @@ SegmentOptions with(SegmentOptions::Method method) {
     return o;
 }
 
+int nearest_vertex(const Points& V, const Vec3& q) {
+    int best = 0;
+    for (int i = 1; i < V.rows(); ++i)
+        if ((V.row(i).transpose() - q).norm() < (V.row(best).transpose() - q).norm()) best = i;
+    return best;
+}
+
+//! Control vertices: the vertices nearest to `count` evenly spaced points of a curve.
+std::vector<int> controls_along(const Points& V, const Curve& c, int count) {
+    std::vector<int> controls;
+    for (int k = 0; k < count; ++k)
+        controls.push_back(nearest_vertex(V, c.points[k * c.points.size() / count].position));
+    return controls;
+}
+
 const SegmentOptions::Method kMethods[] = {SegmentOptions::Method::Refine, SegmentOptions::Method::Cut};
 
 }  // namespace
@@ -408,6 +424,64 @@ TEST(Segmentation, LionHeadEarTable1) {
             EXPECT_EQ(new_small_angle_faces(lion, m, 20.0, true), 0);
         } else {
             EXPECT_LT(q.angle_min, 0.5 * in.angle_min);
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Curves traced by the live-wire
+
+TEST(Segmentation, TracedLoopsOnSphereCross) {
+    const MeshArrays s = rotated_sphere(3);
+    const LiveWire lw(s.V, s.F);
+    const Curve equator = plane_sections(s.V, s.F, Vec3::UnitZ(), 0.0)[0];
+    const Curve meridian = plane_sections(s.V, s.F, Vec3(1, 0.1, 0.05).normalized(), 0.0)[0];
+    const Curve a = lw.trace(controls_along(s.V, equator, 5), true);
+    const Curve b = lw.trace(controls_along(s.V, meridian, 5), true);
+    for (auto method : kMethods) {
+        const SegmentResult one = segment(s.V, s.F, {a}, with(method));
+        EXPECT_EQ(one.mesh.check_invariants(true), "");
+        EXPECT_EQ(one.segments, 2);
+        EXPECT_EQ(one.gaps, 0);
+        EXPECT_LT(boundary_deviation(one.mesh, {a}), 0.5 * mean_edge_length(one.mesh));
+        const SegmentResult two = segment(s.V, s.F, {a, b}, with(method));
+        EXPECT_EQ(two.mesh.check_invariants(true), "");
+        EXPECT_EQ(two.segments, 4);
+        EXPECT_EQ(two.gaps, 0);
+        EXPECT_LT(boundary_deviation(two.mesh, {a, b}), 0.5 * mean_edge_length(two.mesh));
+        if (method == SegmentOptions::Method::Refine)
+            EXPECT_EQ(new_small_angle_faces(s, one.mesh, 20.0, true), 0);
+    }
+}
+
+TEST(Segmentation, LionHeadEarTraced) {
+    MeshArrays lion;
+    if (!read_off(std::string(LWR_MESH_DIR) + "/lion-head.off", lion)) GTEST_SKIP() << "lion-head.off absent";
+    const Curve section = section_near(lion.V, lion.F, Vec3::UnitY(), 0.40, Vec3(-0.31, 0.40, 0.11));
+    const LiveWire lw(lion.V, lion.F);
+    const Curve ear = lw.trace(controls_along(lion.V, section, 5), true);
+    const QualityReport in = quality(lion.V, lion.F);
+    printf("lion-head, left ear base traced through 5 control vertices: %zu curve points\n", ear.points.size());
+    for (auto method : kMethods) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const SegmentResult r = segment(lion.V, lion.F, {ear}, with(method));
+        const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        const SurfaceMesh& m = r.mesh;
+        const QualityReport q = quality(m.points(), m.faces());
+        printf("%-8s #v %5d  Qmin %.4f  Qavg %.4f  theta_min %6.2f  mean %5.1f  theta_max %6.1f  <30 %5.1f%%  "
+               "regular %5.1f%%  %.1f ms\n",
+               method == SegmentOptions::Method::Cut ? "cut" : "refine", q.vertices, q.q_min, q.q_avg,
+               q.angle_min, q.angle_min_avg, q.angle_max, q.small_angle_percent, q.regular_percent, ms);
+        EXPECT_EQ(m.check_invariants(true), "");
+        EXPECT_EQ(r.segments, 2);
+        EXPECT_EQ(r.gaps, 0);
+        EXPECT_LT(boundary_deviation(m, {ear}), 0.5 * mean_edge_length(m));
+        if (method == SegmentOptions::Method::Refine) {
+            EXPECT_LE(r.added_vertices, 0.005 * lion.V.rows());
+            EXPECT_NEAR(q.q_avg, in.q_avg, 0.005);
+            EXPECT_NEAR(q.small_angle_percent, in.small_angle_percent, 0.5);
+            EXPECT_NEAR(q.regular_percent, in.regular_percent, 0.5);
+            EXPECT_EQ(new_small_angle_faces(lion, m, 20.0, true), 0);
         }
     }
 }
