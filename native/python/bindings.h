@@ -7,5 +7,6 @@ namespace lwr::python {
 void bind_mesh(pybind11::module_& m);
 void bind_measures(pybind11::module_& m);
 void bind_livewire(pybind11::module_& m);
+void bind_segmentation(pybind11::module_& m);
 
 }  // namespace lwr::python

@@ -8,4 +8,5 @@ PYBIND11_MODULE(_native, m) {
     lwr::python::bind_mesh(m);
     lwr::python::bind_measures(m);
     lwr::python::bind_livewire(m);
+    lwr::python::bind_segmentation(m);
 }

@@ -401,6 +401,17 @@ void Embedding::connect(const Polyline& curve, int c, int a, double sa, int b, d
         return;
     }
 
+    // An end of the crossed edge already on a curve and near this one (a curve that wiggles back,
+    // or touches another): the chain goes through it.
+    for (int v : {mesh.from_vertex(x.h), mesh.to_vertex(x.h)}) {
+        if (!on_curve(v)) continue;
+        const auto target = on_curve_near(mesh.position(v));
+        if (target.distance >= snap_fraction * shortest_edge_around(v)) continue;
+        put_on_curve(v, c, target.s, false);
+        recurse(v, target.s);
+        return;
+    }
+
     // In order of preference: flip, translate a near end of the crossed edge, split it; and when
     // none of these keeps the angles, translate an end from farther away.
     std::vector<Option> options, far_moves;

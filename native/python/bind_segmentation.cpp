@@ -1,0 +1,132 @@
+#include "livewire/livewire.h"
+#include "python/arrays.h"
+#include "python/bindings.h"
+#include "segmentation/segmentation.h"
+
+#include <chrono>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace lwr::python {
+
+namespace {
+
+SegmentOptions::Method parse_method(const std::string& name) {
+    if (name == "refine") return SegmentOptions::Method::Refine;
+    if (name == "cut") return SegmentOptions::Method::Cut;
+    throw std::invalid_argument("segment: method must be 'refine' or 'cut', got '" + name + "'");
+}
+
+using IntArray = py::array_t<long long, py::array::c_style | py::array::forcecast>;
+using RealArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+int checked_int(long long x, const std::string& what) {
+    if (x < std::numeric_limits<int>::min() || x > std::numeric_limits<int>::max())
+        throw py::value_error(what + ": index " + std::to_string(x) + " out of range");
+    return static_cast<int>(x);
+}
+
+//! A curve given as a dict of arrays: vertex (K,), edges (K, 2), t (K,), closed.
+Curve curve_from_dict(const py::dict& d, const std::string& what) {
+    for (const char* key : {"vertex", "edges", "t"})
+        if (!d.contains(key)) throw py::value_error(what + ": missing key '" + key + "'");
+    const IntArray vertex = IntArray::ensure(d["vertex"]);
+    const IntArray edges = IntArray::ensure(d["edges"]);
+    const RealArray t = RealArray::ensure(d["t"]);
+    if (!vertex || vertex.ndim() != 1) throw py::value_error(what + "['vertex'] must be a 1-D integer array");
+    const py::ssize_t k = vertex.shape(0);
+    if (!edges || edges.ndim() != 2 || edges.shape(0) != k || edges.shape(1) != 2)
+        throw py::value_error(what + "['edges'] must be a (K, 2) integer array, K = len(vertex)");
+    if (!t || t.ndim() != 1 || t.shape(0) != k) throw py::value_error(what + "['t'] must be a (K,) array");
+    Curve c;
+    c.closed = d.contains("closed") && py::cast<bool>(d["closed"]);
+    auto v = vertex.unchecked<1>();
+    auto e = edges.unchecked<2>();
+    auto tt = t.unchecked<1>();
+    for (py::ssize_t i = 0; i < k; ++i) {
+        CurvePoint p;
+        const std::string at = what + " point " + std::to_string(i);
+        p.vertex = checked_int(v(i), at);
+        if (p.vertex < 0) {
+            p.vertex = -1;
+            p.edge_v0 = checked_int(e(i, 0), at);
+            p.edge_v1 = checked_int(e(i, 1), at);
+            p.t = tt(i);
+        }
+        c.points.push_back(p);  // positions are recomputed from the indices by segment()
+    }
+    return c;
+}
+
+}  // namespace
+
+void bind_segmentation(py::module_& m) {
+    m.def(
+        "segment",
+        [](const py::handle& V_, const py::handle& F_, const py::list& curves_, const std::string& method,
+           bool smooth, bool return_report) -> py::object {
+            const Points V = to_points(V_);
+            const Faces F = to_faces(F_, static_cast<int>(V.rows()));
+            SegmentOptions options;
+            options.method = parse_method(method);
+            options.smooth = smooth;
+
+            // Curve objects and dicts now; (control_vertices, closed) pairs are traced below.
+            std::vector<Curve> curves(curves_.size());
+            std::vector<std::pair<size_t, std::vector<int>>> to_trace;
+            std::vector<uint8_t> closed(curves_.size(), 0);
+            for (size_t i = 0; i < curves_.size(); ++i) {
+                const py::handle item = curves_[i];
+                const std::string what = "curves[" + std::to_string(i) + "]";
+                if (py::isinstance<Curve>(item)) {
+                    curves[i] = py::cast<Curve>(item);
+                } else if (py::isinstance<py::dict>(item)) {
+                    curves[i] = curve_from_dict(py::reinterpret_borrow<py::dict>(item), what);
+                } else if (py::isinstance<py::tuple>(item) || py::isinstance<py::list>(item)) {
+                    const py::sequence pair = py::reinterpret_borrow<py::sequence>(item);
+                    if (pair.size() != 2)
+                        throw py::value_error(what + ": expected (control_vertices, closed)");
+                    to_trace.push_back({i, to_indices(pair[0], static_cast<int>(V.rows()),
+                                                      (what + " control_vertices").c_str())});
+                    closed[i] = py::cast<bool>(pair[1]);
+                } else {
+                    throw py::value_error(what + ": expected a Curve, a dict of arrays or (control_vertices, closed)");
+                }
+            }
+
+            SegmentResult r;
+            double seconds = 0;
+            {
+                py::gil_scoped_release release;
+                if (!to_trace.empty()) {
+                    const LiveWire lw(V, F);
+                    for (const auto& [i, controls] : to_trace) curves[i] = lw.trace(controls, closed[i]);
+                }
+                const auto t0 = std::chrono::steady_clock::now();
+                r = segment(V, F, curves, options);
+                seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            }
+            py::tuple out = py::make_tuple(r.mesh.points(), r.mesh.faces(), Labels(r.mesh.labels()));
+            if (!return_report) return out;
+            py::dict report;
+            report["segments"] = r.segments;
+            report["added_vertices"] = r.added_vertices;
+            report["moved_vertices"] = r.moved_vertices;
+            report["gaps"] = r.gaps;
+            report["small_angle_faces"] = r.small_angle_faces;
+            report["seconds"] = seconds;
+            return py::make_tuple(out[0], out[1], out[2], report);
+        },
+        py::arg("V"), py::arg("F"), py::arg("curves"), py::kw_only(), py::arg("method") = "refine",
+        py::arg("smooth") = true, py::arg("return_report") = false,
+        "Cuts the mesh along the curves and labels the faces by region: returns (V, F, labels) with "
+        "int32 labels 0..k-1, plus a report dict {segments, added_vertices, moved_vertices, gaps, "
+        "small_angle_faces, seconds} when return_report. Each curve is a core.Curve, a dict with "
+        "arrays vertex (K,), edges (K, 2), t (K,) and closed, or a (control_vertices, closed) pair "
+        "traced with a default LiveWire. method 'refine' (the paper's, few new vertices) or 'cut' "
+        "(every curve point becomes a vertex). No curves: one segment. ValueError for bad curves.");
+}
+
+}  // namespace lwr::python
