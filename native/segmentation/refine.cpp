@@ -141,10 +141,15 @@ void seed_chains(Embedding& emb, const std::vector<Curve>& curves, const std::ve
     }
 }
 
-//! (5) Small angles that the embedding made next to the curve: flip or collapse them away.
-void remove_small_angles(Embedding& emb, int max_rounds) {
+bool slide_along_curve(Embedding& emb, const std::vector<Polyline>& lines, int v);
+
+//! (5) Small angles that the embedding made next to the curve: slide its curve vertices along
+//! the curve, flip or collapse them away.
+void remove_small_angles(Embedding& emb, const std::vector<Polyline>& lines, int max_rounds) {
     SurfaceMesh& m = emb.mesh;
     auto improve = [&](int f) {
+        for (int v : m.face_vertices(f))
+            if (slide_along_curve(emb, lines, v) && face_min_angle(m, f) >= emb.min_angle) return true;
         const double current = face_min_angle(m, f);
         int h0 = m.halfedge_of_face(f), h = h0;
         int shortest = h0;
@@ -189,43 +194,50 @@ void remove_small_angles(Embedding& emb, int max_rounds) {
     }
 }
 
-//! (6) Slides every free curve vertex along its curve towards the middle of its two chain
-//! neighbours while that raises the smallest angle around it.
+//! Slides curve vertex v along its curve, between its two chain neighbours, to the tried place
+//! that raises the smallest angle around it most. False if v is not free or nothing improves.
+bool slide_along_curve(Embedding& emb, const std::vector<Polyline>& lines, int v) {
+    SurfaceMesh& m = emb.mesh;
+    if (!emb.on_curve(v) || emb.pinned[v] || m.is_border_vertex(v)) return false;
+    const int c = emb.curve_of[v];
+    std::vector<int> neighbours;
+    m.for_each_outgoing(v, [&](int h) {
+        if (m.is_feature(SurfaceMesh::edge(h))) neighbours.push_back(m.to_vertex(h));
+    });
+    if (neighbours.size() != 2 || emb.curve_of[neighbours[0]] != c || emb.curve_of[neighbours[1]] != c)
+        return false;
+    const Polyline& line = lines[c];
+    const double sv = emb.s_of[v];
+    auto unwrap = [&](double s) {
+        if (!line.closed) return s;
+        const double segs = line.segments();
+        while (s - sv > 0.5 * segs) s -= segs;
+        while (sv - s > 0.5 * segs) s += segs;
+        return s;
+    };
+    const double s0 = unwrap(emb.s_of[neighbours[0]]), s1 = unwrap(emb.s_of[neighbours[1]]);
+    double best = emb.min_angle_around(v) + 1e-9, best_s = sv;
+    for (double target : {s0, s1, 0.5 * (s0 + s1)}) {
+        for (double step : {1.0, 0.7, 0.5, 0.35, 0.2, 0.1}) {
+            if (target != 0.5 * (s0 + s1) && step > 0.5) continue;  // not onto a neighbour
+            const double s = sv + step * (target - sv);
+            const double score = emb.angle_after_move(v, line.at(s));
+            if (score > best) best = score, best_s = s;
+        }
+    }
+    if (best_s == sv) return false;
+    emb.move(v, line.at(best_s));
+    emb.s_of[v] = best_s;
+    return true;
+}
+
+//! (6) Slides every free curve vertex along its curve while that raises the angles around it.
 void smooth_boundary(Embedding& emb, const std::vector<Polyline>& lines, int max_rounds) {
     SurfaceMesh& m = emb.mesh;
     for (int pass = 0; pass < std::min(kSmoothingPasses, max_rounds); ++pass) {
         int moved = 0;
-        for (int v = 0; v < m.vertices_size(); ++v) {
-            if (m.is_deleted_vertex(v) || !emb.on_curve(v) || emb.pinned[v] || m.is_border_vertex(v)) continue;
-            const int c = emb.curve_of[v];
-            std::vector<int> neighbours;
-            m.for_each_outgoing(v, [&](int h) {
-                if (m.is_feature(SurfaceMesh::edge(h))) neighbours.push_back(m.to_vertex(h));
-            });
-            if (neighbours.size() != 2 || emb.curve_of[neighbours[0]] != c || emb.curve_of[neighbours[1]] != c)
-                continue;
-            const Polyline& line = lines[c];
-            const double sv = emb.s_of[v];
-            auto unwrap = [&](double s) {
-                if (!line.closed) return s;
-                const double segs = line.segments();
-                while (s - sv > 0.5 * segs) s -= segs;
-                while (sv - s > 0.5 * segs) s += segs;
-                return s;
-            };
-            const double target = 0.5 * (unwrap(emb.s_of[neighbours[0]]) + unwrap(emb.s_of[neighbours[1]]));
-            const double before = emb.min_angle_around(v);
-            for (double step : {1.0, 0.5}) {
-                const double s = sv + step * (target - sv);
-                const Vec3 p = line.at(s);
-                if (emb.angle_after_move(v, p) > before + 1e-9) {
-                    emb.move(v, p);
-                    emb.s_of[v] = s;
-                    ++moved;
-                    break;
-                }
-            }
-        }
+        for (int v = 0; v < m.vertices_size(); ++v)
+            if (!m.is_deleted_vertex(v)) moved += slide_along_curve(emb, lines, v);
         if (!moved) break;
     }
 }
@@ -240,7 +252,7 @@ void refine(Embedding& emb, const std::vector<Curve>& curves, const std::vector<
     translate_vertices(emb, curves, lines);
     seed_chains(emb, curves, lines);
     emb.connect_chains(lines);
-    remove_small_angles(emb, options.max_rounds);
+    remove_small_angles(emb, lines, options.max_rounds);
     if (options.smooth) smooth_boundary(emb, lines, options.max_rounds);
 }
 

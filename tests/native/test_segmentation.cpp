@@ -11,6 +11,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <random>
 #include <set>
 
 using namespace lwr;
@@ -482,6 +483,69 @@ TEST(Segmentation, LionHeadEarTraced) {
             EXPECT_NEAR(q.small_angle_percent, in.small_angle_percent, 0.5);
             EXPECT_NEAR(q.regular_percent, in.regular_percent, 0.5);
             EXPECT_EQ(new_small_angle_faces(lion, m, 20.0, true), 0);
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Many curves: properties that must hold for every one
+
+TEST(Segmentation, RandomPlanesOnSphere) {
+    const MeshArrays s = rotated_sphere(3);
+    std::mt19937 rng(7);
+    std::normal_distribution<double> normal;
+    std::uniform_real_distribution<double> offset(-0.8, 0.8);
+    for (int trial = 0; trial < 40; ++trial) {
+        const Vec3 n = Vec3(normal(rng), normal(rng), normal(rng)).normalized();
+        const double d = offset(rng);
+        const auto curves = plane_sections(s.V, s.F, n, d);
+        ASSERT_EQ(curves.size(), 1u);
+        for (auto method : kMethods) {
+            const SegmentResult r = segment(s.V, s.F, curves, with(method));
+            SCOPED_TRACE("trial " + std::to_string(trial) + (method == SegmentOptions::Method::Cut ? " cut" : " refine"));
+            ASSERT_EQ(r.mesh.check_invariants(true), "");
+            EXPECT_EQ(r.segments, 2);
+            EXPECT_EQ(r.gaps, 0);
+            expect_split_by_plane(r.mesh, n, d);
+            EXPECT_LT(boundary_deviation(r.mesh, curves), 0.5 * mean_edge_length(r.mesh));
+            if (method == SegmentOptions::Method::Refine) EXPECT_EQ(new_small_angle_faces(s, r.mesh, 20.0, true), 0);
+        }
+    }
+}
+
+TEST(Segmentation, RandomTracedCurvesOnNeedleMeshes) {
+    for (const char* name : {"camel.off", "mannequin-devil.off", "lion-head.off"}) {
+        MeshArrays mesh;
+        if (!read_off(std::string(LWR_MESH_DIR) + "/" + name, mesh)) continue;
+        const LiveWire lw(mesh.V, mesh.F);
+        std::mt19937 rng(11);
+        std::uniform_int_distribution<int> vertex(0, static_cast<int>(mesh.V.rows()) - 1);
+        std::vector<Curve> curves;
+        for (int k = 0; k < 3; ++k) {
+            // A short loop: three vertices near a random one.
+            const Vec3 c = mesh.V.row(vertex(rng));
+            const double r = 0.05 * bounding_box_diagonal(mesh.V);
+            std::vector<int> controls;
+            for (int j = 0; j < 3; ++j)
+                controls.push_back(nearest_vertex(mesh.V, c + r * Vec3(std::cos(2.1 * j), std::sin(2.1 * j), 0.3 * j)));
+            if (controls[0] == controls[1] || controls[1] == controls[2] || controls[0] == controls[2]) continue;
+            try {
+                curves.push_back(lw.trace(controls, true));
+            } catch (const std::invalid_argument&) {
+                // disconnected controls: not this test's concern
+            }
+            curves.push_back(lw.trace({controls[0], controls[2]}, false));
+        }
+        for (auto method : kMethods) {
+            const SegmentResult r = segment(mesh.V, mesh.F, curves, with(method));
+            SCOPED_TRACE(std::string(name) + (method == SegmentOptions::Method::Cut ? " cut" : " refine"));
+            EXPECT_EQ(r.mesh.check_invariants(true), "");
+            EXPECT_EQ(r.gaps, 0);
+            EXPECT_GE(r.segments, 1);
+            EXPECT_LT(boundary_deviation(r.mesh, curves), 0.5 * mean_edge_length(r.mesh));
+            printf("%s %s: %zu curves, %d segments, %d vertices added, %d moved, %d new small-angle faces\n", name,
+                   method == SegmentOptions::Method::Cut ? "cut" : "refine", curves.size(), r.segments,
+                   r.added_vertices, r.moved_vertices, r.small_angle_faces);
         }
     }
 }
