@@ -394,12 +394,6 @@ void Embedding::connect(const Polyline& curve, int c, int a, double sa, int b, d
     const Crossing& x = w.crossings[j];
     const int e = SurfaceMesh::edge(x.h);
     const auto near = on_curve_near(x.p);
-    if (mesh.is_feature(e)) {
-        const int v = split(e, x.p);
-        put_on_curve(v, c, near.s, true);
-        recurse(v, near.s);
-        return;
-    }
 
     // An end of the crossed edge already on a curve and near this one (a curve that wiggles back,
     // or touches another): the chain goes through it.
@@ -409,6 +403,12 @@ void Embedding::connect(const Polyline& curve, int c, int a, double sa, int b, d
         if (target.distance >= snap_fraction * shortest_edge_around(v)) continue;
         put_on_curve(v, c, target.s, false);
         recurse(v, target.s);
+        return;
+    }
+    if (mesh.is_feature(e)) {
+        const int v = split(e, x.p);
+        put_on_curve(v, c, near.s, true);
+        recurse(v, near.s);
         return;
     }
 

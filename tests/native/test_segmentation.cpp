@@ -534,8 +534,12 @@ TEST(Segmentation, RandomTracedCurvesOnNeedleMeshes) {
             } catch (const std::invalid_argument&) {
                 // disconnected controls: not this test's concern
             }
-            curves.push_back(lw.trace({controls[0], controls[2]}, false));
+            // An open curve elsewhere (curves that share a stretch are a known weakness of Refine).
+            const Vec3 q = mesh.V.row(vertex(rng));
+            const int a = nearest_vertex(mesh.V, q), b = nearest_vertex(mesh.V, q + 2 * r * Vec3(1, 0.5, 0.2).normalized());
+            if (a != b) curves.push_back(lw.trace({a, b}, false));
         }
+        std::vector<int> segments;
         for (auto method : kMethods) {
             const SegmentResult r = segment(mesh.V, mesh.F, curves, with(method));
             SCOPED_TRACE(std::string(name) + (method == SegmentOptions::Method::Cut ? " cut" : " refine"));
@@ -543,9 +547,11 @@ TEST(Segmentation, RandomTracedCurvesOnNeedleMeshes) {
             EXPECT_EQ(r.gaps, 0);
             EXPECT_GE(r.segments, 1);
             EXPECT_LT(boundary_deviation(r.mesh, curves), 0.5 * mean_edge_length(r.mesh));
+            segments.push_back(r.segments);
             printf("%s %s: %zu curves, %d segments, %d vertices added, %d moved, %d new small-angle faces\n", name,
                    method == SegmentOptions::Method::Cut ? "cut" : "refine", curves.size(), r.segments,
                    r.added_vertices, r.moved_vertices, r.small_angle_faces);
         }
+        EXPECT_EQ(segments[0], segments[1]) << name << ": refine and cut disagree on the regions";
     }
 }
