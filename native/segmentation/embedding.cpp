@@ -221,18 +221,24 @@ int common_face(const SurfaceMesh& mesh, const CurvePoint& a, const CurvePoint& 
     return -1;
 }
 
+void Embedding::mark_changed(int f) {
+    if (face_changed[f]) return;
+    face_changed[f] = 1;
+    changed_faces.push_back(f);
+}
+
 void Embedding::move(int v, const Vec3& p) {
     mesh.set_position(v, p);
     if (!moved[v]) ++moved_count;
     moved[v] = 1;
-    mesh.for_each_face_of_vertex(v, [&](int f) { face_changed[f] = 1; });
+    mesh.for_each_face_of_vertex(v, [&](int f) { mark_changed(f); });
 }
 
 int Embedding::split(int e, const Vec3& p) {
     const int v = mesh.split(e, p);
     ++added;
     grow();
-    mesh.for_each_face_of_vertex(v, [&](int f) { face_changed[f] = 1; });
+    mesh.for_each_face_of_vertex(v, [&](int f) { mark_changed(f); });
     return v;
 }
 
@@ -240,7 +246,7 @@ void Embedding::flip(int e) {
     mesh.flip(e);
     for (int i = 0; i < 2; ++i) {
         const int f = mesh.face(SurfaceMesh::halfedge_of_edge(e, i));
-        if (f >= 0) face_changed[f] = 1;
+        if (f >= 0) mark_changed(f);
     }
 }
 
@@ -248,7 +254,7 @@ void Embedding::collapse(int h) {
     const int to = mesh.to_vertex(h);
     mesh.collapse(h);
     ++removed;
-    mesh.for_each_face_of_vertex(to, [&](int f) { face_changed[f] = 1; });
+    mesh.for_each_face_of_vertex(to, [&](int f) { mark_changed(f); });
 }
 
 void Embedding::apply(const Option& o, int curve) {

@@ -55,7 +55,8 @@ public:
     std::vector<double> s_of;    //!< per vertex: its parameter on that curve
     std::vector<uint8_t> pinned; //!< input curve vertex, junction or curve end: never moved
     std::vector<uint8_t> moved;  //!< input vertex translated
-    std::vector<uint8_t> face_changed;
+    std::vector<uint8_t> face_changed;  //!< per face: made or changed by an operation
+    std::vector<int> changed_faces;     //!< those faces, in the order they changed (may be deleted since)
     //! Per curve: (s, vertex) of the vertices put on it, unordered; joined by connect_chains().
     std::vector<std::vector<std::pair<double, int>>> chains;
     int added = 0, removed = 0, moved_count = 0, gaps = 0;
@@ -91,6 +92,7 @@ public:
 
 private:
     void grow();
+    void mark_changed(int f);
 };
 
 //! A face holding both curve points (the points must be valid), or -1.

@@ -184,8 +184,10 @@ void remove_small_angles(Embedding& emb, const std::vector<Polyline>& lines, int
     };
     for (int round = 0; round < max_rounds; ++round) {
         int changed = 0;
-        for (int f = 0; f < m.faces_size(); ++f) {
-            if (m.is_deleted_face(f) || !emb.face_changed[f]) continue;
+        // Indexed loop: improve() may append to changed_faces.
+        for (size_t i = 0; i < emb.changed_faces.size(); ++i) {
+            const int f = emb.changed_faces[i];
+            if (m.is_deleted_face(f)) continue;
             const auto t = m.face_vertices(f);
             if (!emb.on_curve(t[0]) && !emb.on_curve(t[1]) && !emb.on_curve(t[2])) continue;
             if (face_min_angle(m, f) < emb.min_angle) changed += improve(f);

@@ -90,8 +90,8 @@ int label_by_flood_fill(SurfaceMesh& m) {
 int count_small_angle_faces(const Embedding& emb) {
     const SurfaceMesh& m = emb.mesh;
     int count = 0;
-    for (int f = 0; f < m.faces_size(); ++f) {
-        if (m.is_deleted_face(f) || !emb.face_changed[f]) continue;
+    for (int f : emb.changed_faces) {
+        if (m.is_deleted_face(f)) continue;
         const auto t = m.face_vertices(f);
         if (!emb.on_curve(t[0]) && !emb.on_curve(t[1]) && !emb.on_curve(t[2])) continue;
         if (triangle_min_angle(m.position(t[0]), m.position(t[1]), m.position(t[2])) < emb.min_angle)
