@@ -19,6 +19,8 @@ constexpr int kMaxConnectDepth = 48;
 //! Farthest translation onto the curve, as a share of the shortest edge around the vertex, when
 //! nothing nearer keeps the angles.
 constexpr double kFarMoveFraction = 0.5;
+//! Bound of the connect() calls per curve point (each inserts or joins; a few suffice).
+constexpr size_t kConnectCallsPerPoint = 64;
 //! Bound of the faces a straight walk between two curve vertices may cross.
 constexpr int kMaxWalkSteps = 256;
 
@@ -187,6 +189,9 @@ void Embedding::put_on_curve(int v, int curve, double s, bool pin) {
 }
 
 void Embedding::connect_chains(const std::vector<Polyline>& curves) {
+    size_t points = 0;
+    for (const Polyline& line : curves) points += line.p.size();
+    connect_budget = static_cast<int>(std::min<size_t>(kConnectCallsPerPoint * (points + 16), 1 << 30));
     for (int c = 0; c < static_cast<int>(chains.size()); ++c) {
         std::vector<std::pair<double, int>> chain = chains[c];
         std::sort(chain.begin(), chain.end());
@@ -366,7 +371,7 @@ void Embedding::connect(const Polyline& curve, int c, int a, double sa, int b, d
         mesh.set_feature(SurfaceMesh::edge(h), true);
         return;
     }
-    const Walk w = depth <= kMaxConnectDepth ? walk(mesh, a, b) : Walk{};
+    const Walk w = depth <= kMaxConnectDepth && --connect_budget >= 0 ? walk(mesh, a, b) : Walk{};
     if (!w.ok) {
         ++gaps;
         return;

@@ -60,6 +60,7 @@ public:
     //! Per curve: (s, vertex) of the vertices put on it, unordered; joined by connect_chains().
     std::vector<std::vector<std::pair<double, int>>> chains;
     int added = 0, removed = 0, moved_count = 0, gaps = 0;
+    int connect_budget = 0;  //!< connect() calls left (set by connect_chains)
 
     void put_on_curve(int v, int curve, double s, bool pin);
     bool on_curve(int v) const { return curve_of[v] >= 0; }

@@ -184,8 +184,9 @@ void remove_small_angles(Embedding& emb, const std::vector<Polyline>& lines, int
     };
     for (int round = 0; round < max_rounds; ++round) {
         int changed = 0;
-        // Indexed loop: improve() may append to changed_faces.
-        for (size_t i = 0; i < emb.changed_faces.size(); ++i) {
+        // Faces that improve() changes join the list and are visited in the next round.
+        const size_t n = emb.changed_faces.size();
+        for (size_t i = 0; i < n; ++i) {
             const int f = emb.changed_faces[i];
             if (m.is_deleted_face(f)) continue;
             const auto t = m.face_vertices(f);
