@@ -140,6 +140,7 @@ Vec3 Polyline::at(double s) const {
 
 Polyline::Nearest Polyline::nearest(const Vec3& q, double lo, double hi) const {
     const int n = static_cast<int>(p.size());
+    if (hi < lo) std::swap(lo, hi);
     Nearest best;
     best.distance = std::numeric_limits<double>::infinity();
     const int i0 = static_cast<int>(std::floor(lo));
@@ -389,7 +390,7 @@ void Embedding::connect(const Polyline& curve, int c, int a, double sa, int b, d
         if (on_curve(x)) pinned[x] = 1;  // a junction with another curve
         const auto near = on_curve_near(mesh.position(x));
         put_on_curve(x, c, near.s, false);
-        recurse(x, curve_of[x] == c ? s_of[x] : near.s);
+        recurse(x, near.s);
         return;
     }
 
