@@ -1,0 +1,262 @@
+// The paper's refinement (Khan et al. 2018, Sec. 3.2): the curve is embedded with as few new
+// vertices and as little change to the triangles as possible.
+#include "segmentation/embedding.h"
+
+#include "measures/triangle_quality.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace lwr::segmentation_detail {
+
+namespace {
+
+//! Longest stretch of curve (in curve points) between two chain vertices before connect(): the
+//! straight walk between them must follow the curve.
+constexpr double kMaxChainGap = 6.0;
+//! Smoothing passes along the curve (each moves every boundary vertex at most once).
+constexpr int kSmoothingPasses = 5;
+
+double face_min_angle(const SurfaceMesh& m, int f) {
+    const auto t = m.face_vertices(f);
+    return triangle_min_angle(m.position(t[0]), m.position(t[1]), m.position(t[2]));
+}
+
+//! (1) Vertex translation: a vertex of a face the curve runs through moves onto its nearest
+//! curve point when it is the nearest of its one-ring to that point, closer than snap_fraction of
+//! the shortest edge around it, and no angle below min_angle results.
+void translate_vertices(Embedding& emb, const std::vector<Curve>& curves, const std::vector<Polyline>& lines) {
+    SurfaceMesh& m = emb.mesh;
+    struct Target {
+        int curve = -1;
+        double s = 0, distance = std::numeric_limits<double>::infinity(), ratio = 0;
+        Vec3 p;
+    };
+    std::vector<Target> target(m.vertices_size());
+    std::vector<int> candidates;
+    for (int c = 0; c < static_cast<int>(curves.size()); ++c) {
+        for (int i = 0; i < lines[c].segments(); ++i) {
+            const int j = (i + 1) % static_cast<int>(curves[c].points.size());
+            const int f = common_face(m, curves[c].points[i], curves[c].points[j]);
+            for (int v : m.face_vertices(f)) {
+                const auto near = lines[c].nearest(m.position(v), i, i + 1);
+                Target& t = target[v];
+                if (t.curve < 0) candidates.push_back(v);
+                if (near.distance < t.distance) t = {c, near.s, near.distance, 0, near.point};
+            }
+        }
+    }
+    for (int v : candidates) target[v].ratio = target[v].distance / emb.shortest_edge_around(v);
+    std::sort(candidates.begin(), candidates.end(),
+              [&](int a, int b) { return target[a].ratio < target[b].ratio; });
+
+    for (int v : candidates) {
+        const Target& t = target[v];
+        if (!emb.movable(v) || t.distance >= emb.snap_fraction * emb.shortest_edge_around(v)) continue;
+        bool nearest = true;
+        m.for_each_outgoing(v, [&](int h) {
+            if ((m.position(m.to_vertex(h)) - t.p).norm() < t.distance) nearest = false;
+        });
+        if (!nearest || emb.angle_after_move(v, t.p) < emb.min_angle) continue;
+        emb.move(v, t.p);
+        emb.put_on_curve(v, t.curve, t.s, false);
+    }
+}
+
+//! Puts one of the curve points `indices` (in order of preference) on the mesh: translates an end
+//! of its edge onto it or splits the edge there, whichever keeps the angles best. Returns the
+//! vertex now at the point, or -1.
+int place_point(Embedding& emb, EdgePointInserter& inserter, const Curve& curve,
+                const Polyline& line, int c, const std::vector<int>& indices) {
+    SurfaceMesh& m = emb.mesh;
+    std::vector<Option> options;
+    std::vector<int> index_of;
+    for (int i : indices) {
+        const CurvePoint& p = curve.points[i];
+        if (p.on_vertex()) return p.vertex;  // pinned already
+        const auto place = inserter.locate(m, p.edge_v0, p.edge_v1, p.t);
+        if (place.vertex >= 0) {
+            emb.put_on_curve(place.vertex, c, i, false);
+            return place.vertex;
+        }
+        if (place.edge < 0) continue;
+        const Vec3& q = line.p[i];
+        const int h = SurfaceMesh::halfedge_of_edge(place.edge, 0);
+        for (int v : {m.from_vertex(h), m.to_vertex(h)}) {
+            if (emb.movable(v) && (m.position(v) - q).norm() < emb.snap_fraction * emb.shortest_edge_around(v))
+                options.push_back({Option::Kind::Move, v, q, double(i), emb.angle_after_move(v, q)});
+        }
+        options.push_back({Option::Kind::Split, place.edge, q, double(i), emb.angle_after_split(place.edge, q)});
+        index_of.resize(options.size(), i);
+    }
+    const int pick = emb.choose(options);
+    if (pick < 0) return -1;
+    const Option& o = options[pick];
+    const int before = m.vertices_size();
+    emb.apply(o, c);
+    if (o.kind == Option::Kind::Move) return o.element;
+    const CurvePoint& p = curve.points[index_of[pick]];
+    inserter.record(p.edge_v0, p.edge_v1, p.t, before);
+    return before;
+}
+
+//! Open curves get vertices at both ends; every stretch longer than kMaxChainGap gets one inside,
+//! at the curve point nearest its middle that keeps the angles.
+void seed_chains(Embedding& emb, const std::vector<Curve>& curves, const std::vector<Polyline>& lines) {
+    EdgePointInserter inserter;
+    for (int c = 0; c < static_cast<int>(curves.size()); ++c) {
+        const int n = static_cast<int>(curves[c].points.size());
+        const int segs = lines[c].segments();
+        if (!curves[c].closed) {
+            for (int end : {0, n - 1}) {
+                const int v = place_point(emb, inserter, curves[c], lines[c], c, {end});
+                if (v >= 0) emb.pinned[v] = 1;
+            }
+        } else if (emb.chains[c].empty()) {
+            place_point(emb, inserter, curves[c], lines[c], c, {0});
+        }
+        for (int round = 0; round < n; ++round) {
+            auto chain = emb.chains[c];
+            std::sort(chain.begin(), chain.end());
+            if (chain.empty()) break;
+            if (curves[c].closed) chain.push_back({chain.front().first + segs, chain.front().second});
+            int seeded = 0;
+            for (size_t k = 0; k + 1 < chain.size(); ++k) {
+                const double s0 = chain[k].first, s1 = chain[k + 1].first;
+                if (s1 - s0 <= kMaxChainGap) continue;
+                // Indices strictly inside the gap, nearest the middle first.
+                std::vector<int> inside;
+                for (int i = static_cast<int>(std::floor(s0)) + 1; i < s1; ++i) inside.push_back(i);
+                const double mid = 0.5 * (s0 + s1);
+                std::stable_sort(inside.begin(), inside.end(),
+                                 [&](int x, int y) { return std::abs(x - mid) < std::abs(y - mid); });
+                for (int& i : inside) i %= n;
+                const size_t before = emb.chains[c].size();
+                place_point(emb, inserter, curves[c], lines[c], c, inside);
+                seeded += emb.chains[c].size() > before;
+            }
+            if (!seeded) break;
+        }
+    }
+}
+
+bool slide_along_curve(Embedding& emb, const std::vector<Polyline>& lines, int v);
+
+//! (5) Small angles that the embedding made next to the curve: slide its curve vertices along
+//! the curve, flip or collapse them away.
+void remove_small_angles(Embedding& emb, const std::vector<Polyline>& lines, int max_rounds) {
+    SurfaceMesh& m = emb.mesh;
+    auto improve = [&](int f) {
+        for (int v : m.face_vertices(f))
+            if (slide_along_curve(emb, lines, v) && face_min_angle(m, f) >= emb.min_angle) return true;
+        const double current = face_min_angle(m, f);
+        int h0 = m.halfedge_of_face(f), h = h0;
+        int shortest = h0;
+        do {
+            const int e = SurfaceMesh::edge(h);
+            if (!m.is_feature(e)) {
+                const int o = m.face(SurfaceMesh::opposite(h));
+                const double worst = o >= 0 ? std::min(current, face_min_angle(m, o)) : current;
+                if (emb.angle_after_flip(e) > worst) {
+                    emb.flip(e);
+                    return true;
+                }
+            }
+            if (m.edge_length(e) < m.edge_length(SurfaceMesh::edge(shortest))) shortest = h;
+            h = m.next(h);
+        } while (h != h0);
+        // The edge opposite the smallest angle is the shortest: collapse it, keeping curve vertices.
+        const bool chain_edge = m.is_feature(SurfaceMesh::edge(shortest));
+        int best = -1;
+        double best_score = current;
+        for (int g : {shortest, SurfaceMesh::opposite(shortest)}) {
+            const int from = m.from_vertex(g), to = m.to_vertex(g);
+            if (emb.pinned[from] || m.is_border_vertex(from)) continue;
+            if (emb.on_curve(from) && !(chain_edge && emb.curve_of[to] == emb.curve_of[from])) continue;
+            if (!emb.on_curve(from) && chain_edge) continue;
+            const double score = emb.angle_after_collapse(g);
+            if (score > best_score) best_score = score, best = g;
+        }
+        if (best < 0) return false;
+        emb.collapse(best);
+        return true;
+    };
+    for (int round = 0; round < max_rounds; ++round) {
+        int changed = 0;
+        // Faces that improve() changes join the list and are visited in the next round.
+        const size_t n = emb.changed_faces.size();
+        for (size_t i = 0; i < n; ++i) {
+            const int f = emb.changed_faces[i];
+            if (m.is_deleted_face(f)) continue;
+            const auto t = m.face_vertices(f);
+            if (!emb.on_curve(t[0]) && !emb.on_curve(t[1]) && !emb.on_curve(t[2])) continue;
+            if (face_min_angle(m, f) < emb.min_angle) changed += improve(f);
+        }
+        if (!changed) break;
+    }
+}
+
+//! Slides curve vertex v along its curve, between its two chain neighbours, to the tried place
+//! that raises the smallest angle around it most. False if v is not free or nothing improves.
+bool slide_along_curve(Embedding& emb, const std::vector<Polyline>& lines, int v) {
+    SurfaceMesh& m = emb.mesh;
+    if (!emb.on_curve(v) || emb.pinned[v] || m.is_border_vertex(v)) return false;
+    const int c = emb.curve_of[v];
+    std::vector<int> neighbours;
+    m.for_each_outgoing(v, [&](int h) {
+        if (m.is_feature(SurfaceMesh::edge(h))) neighbours.push_back(m.to_vertex(h));
+    });
+    if (neighbours.size() != 2 || emb.curve_of[neighbours[0]] != c || emb.curve_of[neighbours[1]] != c)
+        return false;
+    const Polyline& line = lines[c];
+    const double sv = emb.s_of[v];
+    auto unwrap = [&](double s) {
+        if (!line.closed) return s;
+        const double segs = line.segments();
+        while (s - sv > 0.5 * segs) s -= segs;
+        while (sv - s > 0.5 * segs) s += segs;
+        return s;
+    };
+    const double s0 = unwrap(emb.s_of[neighbours[0]]), s1 = unwrap(emb.s_of[neighbours[1]]);
+    double best = emb.min_angle_around(v) + 1e-9, best_s = sv;
+    for (double target : {s0, s1, 0.5 * (s0 + s1)}) {
+        for (double step : {1.0, 0.7, 0.5, 0.35, 0.2, 0.1}) {
+            if (target != 0.5 * (s0 + s1) && step > 0.5) continue;  // not onto a neighbour
+            const double s = sv + step * (target - sv);
+            const double score = emb.angle_after_move(v, line.at(s));
+            if (score > best) best = score, best_s = s;
+        }
+    }
+    if (best_s == sv) return false;
+    emb.move(v, line.at(best_s));
+    emb.s_of[v] = best_s;
+    return true;
+}
+
+//! (6) Slides every free curve vertex along its curve while that raises the angles around it.
+void smooth_boundary(Embedding& emb, const std::vector<Polyline>& lines, int max_rounds) {
+    SurfaceMesh& m = emb.mesh;
+    for (int pass = 0; pass < std::min(kSmoothingPasses, max_rounds); ++pass) {
+        int moved = 0;
+        for (int v = 0; v < m.vertices_size(); ++v)
+            if (!m.is_deleted_vertex(v)) moved += slide_along_curve(emb, lines, v);
+        if (!moved) break;
+    }
+}
+
+}  // namespace
+
+void refine(Embedding& emb, const std::vector<Curve>& curves, const std::vector<Polyline>& lines,
+            const SegmentOptions& options) {
+    for (int c = 0; c < static_cast<int>(curves.size()); ++c)
+        for (int i = 0; i < static_cast<int>(curves[c].points.size()); ++i)
+            if (curves[c].points[i].on_vertex()) emb.put_on_curve(curves[c].points[i].vertex, c, i, true);
+    translate_vertices(emb, curves, lines);
+    seed_chains(emb, curves, lines);
+    emb.connect_chains(lines);
+    remove_small_angles(emb, lines, options.max_rounds);
+    if (options.smooth) smooth_boundary(emb, lines, options.max_rounds);
+}
+
+}  // namespace lwr::segmentation_detail
