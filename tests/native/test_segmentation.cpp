@@ -4,6 +4,8 @@
 #include "mesh/primitives.h"
 #include "segmentation/segmentation.h"
 
+#include "shared_meshes.h"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -92,24 +94,6 @@ MeshArrays rotated_sphere(int level) {
     const Eigen::Matrix3d R = (Eigen::AngleAxisd(0.13, Vec3::UnitX()) * Eigen::AngleAxisd(0.29, Vec3::UnitY())).toRotationMatrix();
     for (int i = 0; i < s.V.rows(); ++i) s.V.row(i) = (R * s.V.row(i).transpose()).transpose();
     return s;
-}
-
-//! Tiny OFF reader (triangles only) for the shared meshes.
-bool read_off(const std::string& path, MeshArrays& out) {
-    std::ifstream in(path);
-    std::string head;
-    if (!(in >> head) || head != "OFF") return false;
-    int nv, nf, ne;
-    in >> nv >> nf >> ne;
-    out.V.resize(nv, 3);
-    out.F.resize(nf, 3);
-    for (int i = 0; i < nv; ++i) in >> out.V(i, 0) >> out.V(i, 1) >> out.V(i, 2);
-    for (int i = 0; i < nf; ++i) {
-        int k;
-        in >> k >> out.F(i, 0) >> out.F(i, 1) >> out.F(i, 2);
-        if (k != 3) return false;
-    }
-    return static_cast<bool>(in);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -390,7 +374,7 @@ TEST(Segmentation, RejectsBadCurves) {
 
 TEST(Segmentation, LionHeadEarTable1) {
     MeshArrays lion;
-    if (!read_off(std::string(LWR_MESH_DIR) + "/lion-head.off", lion)) GTEST_SKIP() << "lion-head.off absent";
+    if (!lwr::test::load_shared_mesh("lion-head.off", lion)) GTEST_SKIP() << "lion-head.off absent";
     // The base of the left ear: the section with the plane y = 0.40 around it.
     const Curve ear = section_near(lion.V, lion.F, Vec3::UnitY(), 0.40, Vec3(-0.31, 0.40, 0.11));
     ASSERT_TRUE(ear.closed);
@@ -450,14 +434,15 @@ TEST(Segmentation, TracedLoopsOnSphereCross) {
         EXPECT_EQ(two.segments, 4);
         EXPECT_EQ(two.gaps, 0);
         EXPECT_LT(boundary_deviation(two.mesh, {a, b}), 0.5 * mean_edge_length(two.mesh));
-        if (method == SegmentOptions::Method::Refine)
+        if (method == SegmentOptions::Method::Refine) {
             EXPECT_EQ(new_small_angle_faces(s, one.mesh, 20.0, true), 0);
+        }
     }
 }
 
 TEST(Segmentation, LionHeadEarTraced) {
     MeshArrays lion;
-    if (!read_off(std::string(LWR_MESH_DIR) + "/lion-head.off", lion)) GTEST_SKIP() << "lion-head.off absent";
+    if (!lwr::test::load_shared_mesh("lion-head.off", lion)) GTEST_SKIP() << "lion-head.off absent";
     const Curve section = section_near(lion.V, lion.F, Vec3::UnitY(), 0.40, Vec3(-0.31, 0.40, 0.11));
     const LiveWire lw(lion.V, lion.F);
     const Curve ear = lw.trace(controls_along(lion.V, section, 5), true);
@@ -508,7 +493,9 @@ TEST(Segmentation, RandomPlanesOnSphere) {
             EXPECT_EQ(r.gaps, 0);
             expect_split_by_plane(r.mesh, n, d);
             EXPECT_LT(boundary_deviation(r.mesh, curves), 0.5 * mean_edge_length(r.mesh));
-            if (method == SegmentOptions::Method::Refine) EXPECT_EQ(new_small_angle_faces(s, r.mesh, 20.0, true), 0);
+            if (method == SegmentOptions::Method::Refine) {
+                EXPECT_EQ(new_small_angle_faces(s, r.mesh, 20.0, true), 0);
+            }
         }
     }
 }
@@ -516,7 +503,7 @@ TEST(Segmentation, RandomPlanesOnSphere) {
 TEST(Segmentation, RandomTracedCurvesOnNeedleMeshes) {
     for (const char* name : {"camel.off", "mannequin-devil.off", "lion-head.off"}) {
         MeshArrays mesh;
-        if (!read_off(std::string(LWR_MESH_DIR) + "/" + name, mesh)) continue;
+        if (!lwr::test::load_shared_mesh(name, mesh)) continue;
         const LiveWire lw(mesh.V, mesh.F);
         std::mt19937 rng(11);
         std::uniform_int_distribution<int> vertex(0, static_cast<int>(mesh.V.rows()) - 1);
