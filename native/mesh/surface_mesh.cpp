@@ -6,7 +6,6 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
-#include <unordered_map>
 
 namespace lwr {
 
@@ -29,47 +28,78 @@ SurfaceMesh SurfaceMesh::from_arrays(const Points& V, const Faces& F) {
     const int nf = static_cast<int>(F.rows());
     m.vpoint_.reserve(nv);
     for (int v = 0; v < nv; ++v) m.new_vertex(V.row(v).transpose());
-    m.fhalfedge_.reserve(nf);
-    m.hvertex_.reserve(6 * static_cast<size_t>(nf) + 6);
-
-    // Directed edge (from, to) -> halfedge; each undirected edge is created once.
-    std::unordered_map<uint64_t, int> directed;
-    directed.reserve(3 * static_cast<size_t>(nf) + 3);
-    auto key = [](int a, int b) {
-        return (static_cast<uint64_t>(static_cast<uint32_t>(a)) << 32) | static_cast<uint32_t>(b);
-    };
     for (int f = 0; f < nf; ++f) {
-        const int c[3] = {F(f, 0), F(f, 1), F(f, 2)};
         for (int i = 0; i < 3; ++i) {
-            if (c[i] < 0 || c[i] >= nv) {
+            if (F(f, i) < 0 || F(f, i) >= nv) {
                 std::ostringstream s;
-                s << "face " << f << ": vertex index " << c[i] << " out of range (" << nv
+                s << "face " << f << ": vertex index " << F(f, i) << " out of range (" << nv
                   << " vertices)";
                 throw std::invalid_argument(s.str());
             }
         }
-        if (c[0] == c[1] || c[1] == c[2] || c[0] == c[2])
+        if (F(f, 0) == F(f, 1) || F(f, 1) == F(f, 2) || F(f, 0) == F(f, 2))
             throw std::invalid_argument(describe("degenerate face", f) + ": repeats a vertex");
-        int h[3];
+    }
+
+    // Match face corners into edges by sorting them on their undirected edge: a run of one is a
+    // border edge, a run of two must be two opposite directions. Sorting beats hashing here.
+    struct Corner {
+        uint64_t key;  // (min vertex, max vertex)
+        int corner;    // 3 f + i: the directed edge F(f, i) -> F(f, i + 1)
+    };
+    std::vector<Corner> corners(3 * static_cast<size_t>(nf));
+    for (int f = 0; f < nf; ++f)
         for (int i = 0; i < 3; ++i) {
-            const int a = c[i], b = c[(i + 1) % 3];
-            auto it = directed.find(key(a, b));
-            if (it != directed.end()) {
-                if (m.hface_[it->second] != kInvalid) {
-                    std::ostringstream s;
-                    s << "face " << f << ": edge (" << a << ", " << b << ") is already used in the "
-                      << "same direction by face " << m.hface_[it->second]
-                      << " (non-manifold edge or inconsistent orientation)";
-                    throw std::invalid_argument(s.str());
-                }
-                h[i] = it->second;
-            } else {
-                h[i] = m.new_edge(a, b);
-                directed.emplace(key(a, b), h[i]);
-                directed.emplace(key(b, a), opposite(h[i]));
-            }
+            const auto [lo, hi] = std::minmax(F(f, i), F(f, (i + 1) % 3));
+            corners[3 * f + i] = {(static_cast<uint64_t>(lo) << 32) | static_cast<uint32_t>(hi),
+                                  3 * f + i};
         }
+    std::sort(corners.begin(), corners.end(), [](const Corner& a, const Corner& b) {
+        return a.key < b.key || (a.key == b.key && a.corner < b.corner);
+    });
+    auto from_of = [&](int c) { return F(c / 3, c % 3); };
+    auto to_of = [&](int c) { return F(c / 3, (c % 3 + 1) % 3); };
+
+    // Validate the runs and pair each corner with its opposite (-1 on a border).
+    std::vector<int> partner(corners.size(), kInvalid);
+    for (size_t i = 0; i < corners.size();) {
+        size_t j = i + 1;
+        while (j < corners.size() && corners[j].key == corners[i].key) ++j;
+        const int c0 = corners[i].corner;
+        const int a = from_of(c0), b = to_of(c0);
+        if (j - i > 2) {
+            std::ostringstream s;
+            s << "edge (" << a << ", " << b << ") is shared by " << (j - i) << " faces ("
+              << c0 / 3 << ", " << corners[i + 1].corner / 3 << ", " << corners[i + 2].corner / 3
+              << (j - i > 3 ? ", ..." : "") << "): non-manifold edge or duplicate face";
+            throw std::invalid_argument(s.str());
+        }
+        if (j - i == 2) {
+            const int c1 = corners[i + 1].corner;
+            if (from_of(c1) == a) {
+                std::ostringstream s;
+                s << "face " << c1 / 3 << ": edge (" << a << ", " << b << ") is already used in "
+                  << "the same direction by face " << c0 / 3
+                  << " (non-manifold edge or inconsistent orientation)";
+                throw std::invalid_argument(s.str());
+            }
+            partner[c0] = c1;
+            partner[c1] = c0;
+        }
+        i = j;
+    }
+    // Edges in the order their first corner appears, so edge numbering follows the faces.
+    std::vector<int> corner_halfedge(corners.size(), kInvalid);
+    m.hvertex_.reserve(2 * corners.size());
+    for (int c = 0; c < static_cast<int>(corners.size()); ++c) {
+        if (corner_halfedge[c] != kInvalid) continue;
+        corner_halfedge[c] = m.new_edge(from_of(c), to_of(c));
+        if (partner[c] != kInvalid) corner_halfedge[partner[c]] = opposite(corner_halfedge[c]);
+    }
+    m.fhalfedge_.reserve(nf);
+    for (int f = 0; f < nf; ++f) {
         const int fi = m.new_face(0);
+        const int* h = &corner_halfedge[3 * f];
         m.fhalfedge_[fi] = h[0];
         for (int i = 0; i < 3; ++i) {
             m.hface_[h[i]] = fi;
@@ -592,6 +622,7 @@ std::string SurfaceMesh::check_invariants(bool require_labels) const {
     std::vector<int> out_count(vertices_size(), 0);
     for (int h = 0; h < halfedges_size(); ++h)
         if (!edeleted_[edge(h)]) ++out_count[from_vertex(h)];
+    std::vector<int> ring;
     for (int v = 0; v < vertices_size(); ++v) {
         if (vdeleted_[v]) continue;
         if (!vpoint_[v].allFinite()) {
@@ -611,7 +642,7 @@ std::string SurfaceMesh::check_invariants(bool require_labels) const {
             return err.str();
         }
         int n = 0, borders = 0;
-        std::vector<int> ring;
+        ring.clear();
         int h = h0;
         do {
             ++n;
