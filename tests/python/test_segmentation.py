@@ -21,16 +21,6 @@ def equator_controls(V, n=5):
     return [nearest(V, [np.cos(2 * np.pi * k / n), np.sin(2 * np.pi * k / n), 0]) for k in range(n)]
 
 
-def read_off(path):
-    with open(path) as f:
-        tokens = f.read().split()
-    assert tokens[0] == "OFF"
-    nv, nf = int(tokens[1]), int(tokens[2])
-    V = np.array(tokens[4:4 + 3 * nv], float).reshape(-1, 3)
-    F = np.array(tokens[4 + 3 * nv:4 + 3 * nv + 4 * nf], int).reshape(-1, 4)[:, 1:]
-    return V, F
-
-
 def check_labels_follow_plane(V, F, labels, margin):
     """Faces clearly above / below z = 0 carry one label each side."""
     z = V[F].mean(axis=1)[:, 2]
@@ -109,7 +99,7 @@ def test_bad_input_is_value_error():
 
 
 def test_lion_head_ear():
-    V, F = read_off(shared_mesh("lion-head.off"))
+    V, F = core.read_mesh(shared_mesh("lion-head.off"))
     # Control vertices around the base of the left ear (plane y = 0.40 near x = -0.31, z = 0.11).
     centre, r = np.array([-0.308, 0.40, 0.114]), 0.05
     ring = [centre + r * np.array([np.cos(a), 0, np.sin(a)]) for a in np.linspace(0, 2 * np.pi, 5, endpoint=False)]
