@@ -1,17 +1,14 @@
 // Reading and writing triangle meshes in the common interchange formats.
 #pragma once
 
+#include "mesh/primitives.h"
 #include "mesh/types.h"
 
 #include <string>
 
 namespace lwr {
 
-//! A mesh in array form, as read from a file.
-struct MeshArrays {
-  Points V;
-  Faces F;
-};
+// MeshArrays (the array form of a mesh) is the one of mesh/primitives.h.
 
 //! Reads the mesh at \p path; the format is chosen by the extension (case-insensitive):
 //! .off (also COFF/NOFF/... with extra per-vertex columns), .obj (v and f records),
