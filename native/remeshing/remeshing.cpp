@@ -1,0 +1,552 @@
+#include "remeshing/remeshing.h"
+
+#include "measures/quality.h"
+#include "measures/triangle_quality.h"
+#include "spatial/aabb_tree.h"
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace lwr {
+
+namespace {
+
+// Dunyach et al.: split above 4/3 of the target length, collapse below 4/5 of it.
+constexpr double kSplitRatio = 4.0 / 3.0;
+constexpr double kCollapseRatio = 4.0 / 5.0;
+constexpr int kMaxSweeps = 10;      // bound on the split / collapse / flip sweeps of one pass
+constexpr int kSmoothingSteps = 5;  // tangential smoothing steps per iteration
+constexpr double kMaxVertices = 2e7;
+// Default sizing parameters, as fractions of the bounding-box diagonal.
+constexpr double kDefaultTolerance = 0.001, kDefaultMinLength = 0.002, kDefaultMaxLength = 0.05;
+// A flip's new faces must keep their normals within 60 degrees of the old ones' mean.
+constexpr double kFlipNormalCos = 0.5;
+// Uniform mode: a collapse or flip may move the surface by at most this fraction of the local
+// target length (adaptive mode uses the tolerance). Keeps thin tips and ridges (the lion's ears).
+constexpr double kShapeDeviation = 0.1;
+// Smoothing slows down where face normals deviate from the vertex normal (cosines below
+// kSmoothCos), and leaves a vertex in place below kSharpCos (a tip or a ridge).
+constexpr double kSharpCos = 0.3, kSmoothCos = 0.8;
+
+double point_triangle_distance(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+    Vec3 bary;
+    return (closest_point_on_triangle(p, a, b, c, bary) - p).norm();
+}
+
+//! Runs fn(i) for i in [0, n) on up to two threads (the queries it makes must be const).
+template <class Fn>
+void parallel_for(int n, const Fn& fn) {
+    const int threads = std::min(2, static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+    if (threads < 2 || n < 4096) {
+        for (int i = 0; i < n; ++i) fn(i);
+        return;
+    }
+    const int half = n / 2;
+    std::thread worker([&] {
+        for (int i = half; i < n; ++i) fn(i);
+    });
+    for (int i = 0; i < half; ++i) fn(i);
+    worker.join();
+}
+
+//! How a vertex may move: freely on the surface, along its constraint line, or not at all.
+enum class Kind : uint8_t { Free, Line, Fixed };
+
+Kind vertex_kind(const SurfaceMesh& m, int v) {
+    if (m.is_locked(v) || m.is_isolated(v)) return Kind::Fixed;
+    int constrained = 0;
+    m.for_each_outgoing(v, [&](int h) { constrained += m.is_feature(SurfaceMesh::edge(h)); });
+    return constrained == 0 ? Kind::Free : constrained == 2 ? Kind::Line : Kind::Fixed;
+}
+
+//! Flags as features every edge the remesher must keep: the given features, label boundaries,
+//! borders, and edges sharper than feature_angle_deg (if > 0). Returns their number.
+int mark_constraints(SurfaceMesh& m, double feature_angle_deg) {
+    const double cos_limit = std::cos(feature_angle_deg * M_PI / 180.0);
+    int count = 0;
+    for (int e = 0; e < m.edges_size(); ++e) {
+        if (m.is_deleted_edge(e)) continue;
+        bool c = m.is_feature(e) || m.is_border_edge(e);
+        if (!c) {
+            const int f0 = m.face(2 * e), f1 = m.face(2 * e + 1);
+            c = m.label(f0) != m.label(f1) ||
+                (feature_angle_deg > 0 && m.face_normal(f0).dot(m.face_normal(f1)) < cos_limit);
+        }
+        m.set_feature(e, c);
+        count += c;
+    }
+    return count;
+}
+
+//! Per-vertex max |principal curvature| = |H| + sqrt(max(H^2 - K, 0)), H from the cotangent
+//! Laplacian, K from the angle defect, both over the barycentric vertex area. Vertices that are
+//! not Free (borders, constraint lines) get a value smoothed from their neighbours, as in pmp:
+//! curvature across a crease or at a border is not meaningful. Two smoothing rounds.
+//! (Private stand-in for the curvature module, which had not landed when this was written.)
+std::vector<double> max_abs_curvature(const SurfaceMesh& m) {
+    const int n = m.vertices_size();
+    std::vector<double> laplace_x(3 * n, 0.0), area(n, 0.0), angle_sum(n, 0.0);
+    for (int f = 0; f < m.faces_size(); ++f) {
+        if (m.is_deleted_face(f)) continue;
+        const auto c = m.face_vertices(f);
+        const double a = m.face_area(f);
+        for (int i = 0; i < 3; ++i) {
+            const int v = c[i], vj = c[(i + 1) % 3], vk = c[(i + 2) % 3];
+            const Vec3 u = m.position(vj) - m.position(v), w = m.position(vk) - m.position(v);
+            const double cr = u.cross(w).norm();
+            area[v] += a / 3.0;
+            angle_sum[v] += std::atan2(cr, u.dot(w));
+            if (cr <= 0) continue;
+            // cot of the angle at v weighs the opposite edge (vj, vk).
+            const double cot = u.dot(w) / cr;
+            const Vec3 d = m.position(vk) - m.position(vj);
+            for (int k = 0; k < 3; ++k) {
+                laplace_x[3 * vj + k] += 0.5 * cot * d[k];
+                laplace_x[3 * vk + k] -= 0.5 * cot * d[k];
+            }
+        }
+    }
+    std::vector<double> kappa(n, -1.0);
+    for (int v = 0; v < n; ++v) {
+        if (m.is_deleted_vertex(v) || area[v] <= 0 || vertex_kind(m, v) != Kind::Free) continue;
+        const Vec3 lap(laplace_x[3 * v], laplace_x[3 * v + 1], laplace_x[3 * v + 2]);
+        const double H = 0.5 * lap.norm() / area[v];
+        const double K = (2 * M_PI - angle_sum[v]) / area[v];
+        kappa[v] = H + std::sqrt(std::max(H * H - K, 0.0));
+    }
+    for (int round = 0; round < 2; ++round) {
+        std::vector<double> smoothed(n, -1.0);
+        for (int v = 0; v < n; ++v) {
+            if (m.is_deleted_vertex(v)) continue;
+            double sum = 0;
+            int count = 0;
+            m.for_each_outgoing(v, [&](int h) {
+                const double k = kappa[m.to_vertex(h)];
+                if (k >= 0) sum += k, ++count;
+            });
+            smoothed[v] = count > 0 ? sum / count : kappa[v];
+        }
+        kappa.swap(smoothed);
+    }
+    return kappa;
+}
+
+//! Dunyach et al.'s edge length for approximation error eps on a sphere of curvature kappa.
+double sizing_from_curvature(double kappa, double eps, double lmin, double lmax) {
+    double length = lmax;
+    if (kappa > 0) {
+        const double r = 1.0 / kappa;
+        length = eps < r ? std::sqrt(6 * eps * r - 3 * eps * eps) : eps * std::sqrt(3.0);
+    }
+    return std::clamp(length, lmin, lmax);
+}
+
+double mean_edge_length(const SurfaceMesh& m) {
+    double sum = 0;
+    int count = 0;
+    for (int e = 0; e < m.edges_size(); ++e)
+        if (!m.is_deleted_edge(e)) sum += m.edge_length(e), ++count;
+    return count > 0 ? sum / count : 0.0;
+}
+
+double surface_area(const SurfaceMesh& m) {
+    double a = 0;
+    for (int f = 0; f < m.faces_size(); ++f)
+        if (!m.is_deleted_face(f)) a += m.face_area(f);
+    return a;
+}
+
+//! Vertices a mesh of equilateral triangles of edge `length` needs to cover `area`.
+double vertices_for_length(double area, double length) {
+    return 2.0 * area / (std::sqrt(3.0) * length * length);
+}
+
+void check_options(const RemeshOptions& o) {
+    auto fail = [](const std::string& what) { throw std::invalid_argument("remesh: " + what); };
+    if (o.iterations < 1 || o.iterations > 1000) fail("iterations must be in [1, 1000]");
+    if (!(o.target_edge_length >= 0) || !std::isfinite(o.target_edge_length))
+        fail("target_edge_length must be positive (or 0 for the default)");
+    if (o.target_vertices < 0) fail("target_vertices must be positive (or 0 for the default)");
+    if (!(o.tolerance >= 0) || !std::isfinite(o.tolerance))
+        fail("tolerance must be positive (or 0 for the default)");
+    if (!(o.min_edge_length >= 0) || !std::isfinite(o.min_edge_length))
+        fail("min_edge_length must be positive (or 0 for the default)");
+    if (!(o.max_edge_length >= 0) || !std::isfinite(o.max_edge_length))
+        fail("max_edge_length must be positive (or 0 for the default)");
+    if (o.min_edge_length > 0 && o.max_edge_length > 0 && o.min_edge_length > o.max_edge_length)
+        fail("min_edge_length must not exceed max_edge_length");
+    if (!(o.feature_angle_deg >= 0) || !(o.feature_angle_deg < 180))
+        fail("feature_angle_deg must be in [0, 180)");
+}
+
+class Remesher {
+public:
+    Remesher(SurfaceMesh& mesh, const RemeshOptions& options) : m_(mesh), opt_(options) {}
+
+    RemeshReport run();
+
+private:
+    bool too_long(int v0, int v1) const {
+        return (m_.position(v0) - m_.position(v1)).norm() >
+               kSplitRatio * std::min(size_[v0], size_[v1]);
+    }
+    bool too_short(int v0, int v1) const {
+        return (m_.position(v0) - m_.position(v1)).norm() <
+               kCollapseRatio * std::min(size_[v0], size_[v1]);
+    }
+
+    //! How far a collapse or flip may move the surface near vertices with sizes s0, s1.
+    double max_deviation(int v0, int v1) const {
+        return adaptive_ ? tolerance_ : kShapeDeviation * std::min(size_[v0], size_[v1]);
+    }
+    void setup_sizing(RemeshReport& report);
+    void project(int v, Kind kind);
+    void split_long_edges();
+    double collapse_min_angle(int h) const;
+    void collapse_short_edges();
+    void flip_edges();
+    Vec3 smoothing_step(int v, Kind kind) const;
+    void smooth_and_project();
+    void progress(int iteration, int pass) const {
+        report_progress(opt_.progress, (iteration + pass / 4.0) / opt_.iterations);
+    }
+
+    SurfaceMesh& m_;
+    const RemeshOptions& opt_;
+    bool adaptive_ = false;
+    double tolerance_ = 0;
+    Points ref_V_;
+    Faces ref_F_;
+    std::unique_ptr<AabbTree> surface_, lines_;  // the input surface and its constraint lines
+    Faces line_F_;                               // (i, j, j) per constrained input edge
+    std::vector<double> ref_size_;               // sizing per input vertex (adaptive)
+    std::vector<double> size_;                   // sizing per vertex of m_
+};
+
+void Remesher::setup_sizing(RemeshReport& report) {
+    const double diag = bounding_box_diagonal(ref_V_);
+    if (adaptive_) {
+        report.tolerance = opt_.tolerance > 0 ? opt_.tolerance : kDefaultTolerance * diag;
+        tolerance_ = report.tolerance;
+        report.min_edge_length = opt_.min_edge_length > 0 ? opt_.min_edge_length : kDefaultMinLength * diag;
+        report.max_edge_length = opt_.max_edge_length > 0 ? opt_.max_edge_length : kDefaultMaxLength * diag;
+        if (report.min_edge_length > report.max_edge_length)
+            throw std::invalid_argument("remesh: min_edge_length exceeds the (default) max_edge_length");
+        const std::vector<double> kappa = max_abs_curvature(m_);
+        ref_size_.resize(kappa.size());
+        for (size_t v = 0; v < kappa.size(); ++v)
+            ref_size_[v] = sizing_from_curvature(kappa[v], report.tolerance, report.min_edge_length,
+                                                 report.max_edge_length);
+        size_ = ref_size_;
+        if (vertices_for_length(surface_area(m_), report.min_edge_length) > kMaxVertices)
+            throw std::invalid_argument("remesh: min_edge_length too small (more than 2e7 vertices)");
+        return;
+    }
+    double length = opt_.target_edge_length;
+    if (length == 0 && opt_.target_vertices > 0)
+        length = std::sqrt(2.0 * surface_area(m_) / (std::sqrt(3.0) * opt_.target_vertices));
+    if (length == 0) length = mean_edge_length(m_);
+    if (!(length > 0)) throw std::invalid_argument("remesh: the mesh has no extent");
+    if (vertices_for_length(surface_area(m_), length) > kMaxVertices)
+        throw std::invalid_argument("remesh: target_edge_length too small (more than 2e7 vertices)");
+    size_.assign(m_.vertices_size(), length);
+    report.target_edge_length = length;
+}
+
+void Remesher::project(int v, Kind kind) {
+    if (kind == Kind::Fixed) return;
+    const bool on_line = kind == Kind::Line;
+    const ClosestPoint cp = (on_line ? lines_ : surface_)->closest_point(m_.position(v));
+    if (opt_.project) m_.set_position(v, cp.point);
+    if (!adaptive_) return;
+    const auto& F = on_line ? line_F_ : ref_F_;
+    size_[v] = cp.bary[0] * ref_size_[F(cp.face, 0)] + cp.bary[1] * ref_size_[F(cp.face, 1)] +
+               cp.bary[2] * ref_size_[F(cp.face, 2)];
+}
+
+void Remesher::split_long_edges() {
+    for (int sweep = 0; sweep < kMaxSweeps; ++sweep) {
+        bool changed = false;
+        const int n_edges = m_.edges_size();
+        for (int e = 0; e < n_edges; ++e) {
+            if (m_.is_deleted_edge(e)) continue;
+            const int v0 = m_.to_vertex(2 * e), v1 = m_.to_vertex(2 * e + 1);
+            if (!too_long(v0, v1)) continue;
+            const bool constrained = m_.is_feature(e);
+            const int v = m_.split(e, 0.5 * (m_.position(v0) + m_.position(v1)));
+            size_.resize(m_.vertices_size());
+            size_[v] = 0.5 * (size_[v0] + size_[v1]);
+            // A constrained edge's new vertex stays on the edge until the line projection.
+            if (!constrained) project(v, Kind::Free);
+            changed = true;
+        }
+        if (!changed) break;
+    }
+}
+
+// The smallest angle of the faces around from_vertex(h) after collapsing h, or -1 when the
+// collapse is not allowed (constraints, topology, fold-over, too long edges).
+double Remesher::collapse_min_angle(int h) const {
+    const int v0 = m_.from_vertex(h), v1 = m_.to_vertex(h);
+    const Kind kind = vertex_kind(m_, v0);
+    if (kind == Kind::Fixed) return -1;
+    if (kind == Kind::Line) {
+        // Only along the line, and the edges merged away with the faces must be free.
+        if (!m_.is_feature(SurfaceMesh::edge(h))) return -1;
+        const int o = SurfaceMesh::opposite(h);
+        if (!m_.is_border_halfedge(h) && m_.is_feature(SurfaceMesh::edge(m_.prev(h)))) return -1;
+        if (!m_.is_border_halfedge(o) && m_.is_feature(SurfaceMesh::edge(m_.next(o)))) return -1;
+    }
+    if (!m_.is_collapse_ok(h) || m_.collapse_folds_over(h)) return -1;
+    const Vec3 &p0 = m_.position(v0), &p1 = m_.position(v1);
+    bool long_edge = false;
+    double min_angle = 180, deviation = std::numeric_limits<double>::infinity();
+    m_.for_each_outgoing(v0, [&](int g) {
+        const int a = m_.to_vertex(g);
+        if (a != v1 && too_long(v1, a)) long_edge = true;
+        if (m_.is_border_halfedge(g)) return;
+        const int b = m_.to_vertex(m_.next(g));
+        if (a == v1 || b == v1) return;
+        const Vec3 &pa = m_.position(a), &pb = m_.position(b);
+        min_angle = std::min(min_angle, triangle_min_angle(p1, pa, pb));
+        deviation = std::min(deviation, point_triangle_distance(p0, p1, pa, pb));
+    });
+    // The removed vertex must stay close to the new fan (else a tip or ridge is cut off).
+    if (long_edge || (std::isfinite(deviation) && deviation > max_deviation(v0, v1))) return -1;
+    return min_angle;
+}
+
+// Smallest angle of the faces around v.
+double vertex_min_angle(const SurfaceMesh& m, int v) {
+    double min_angle = 180;
+    m.for_each_face_of_vertex(v, [&](int f) {
+        const auto c = m.face_vertices(f);
+        min_angle = std::min(min_angle, triangle_min_angle(m.position(c[0]), m.position(c[1]),
+                                                           m.position(c[2])));
+    });
+    return min_angle;
+}
+
+void Remesher::collapse_short_edges() {
+    for (int sweep = 0; sweep < kMaxSweeps; ++sweep) {
+        bool changed = false;
+        for (int e = 0; e < m_.edges_size(); ++e) {
+            if (m_.is_deleted_edge(e)) continue;
+            const int h01 = 2 * e, h10 = 2 * e + 1;
+            const int v0 = m_.from_vertex(h01), v1 = m_.to_vertex(h01);
+            if (!too_short(v0, v1)) continue;
+            const double a01 = collapse_min_angle(h01), a10 = collapse_min_angle(h10);
+            if (a01 < 0 && a10 < 0) continue;
+            // Never create an angle below the small-angle threshold that was not there already.
+            const double before =
+                std::min({vertex_min_angle(m_, v0), vertex_min_angle(m_, v1), kSmallAngleDeg});
+            const bool prefer01 =
+                a01 > a10 || (a01 == a10 && m_.valence(v1) >= m_.valence(v0));
+            const int h = prefer01 ? h01 : h10;
+            if (std::max(a01, a10) < before) continue;
+            m_.collapse(h);
+            changed = true;
+        }
+        if (!changed) break;
+    }
+}
+
+void Remesher::flip_edges() {
+    std::vector<int> valence(m_.vertices_size(), 0), target(m_.vertices_size(), 6);
+    for (int v = 0; v < m_.vertices_size(); ++v) {
+        if (m_.is_deleted_vertex(v)) continue;
+        valence[v] = m_.valence(v);
+        if (m_.is_border_vertex(v)) target[v] = 4;
+    }
+    auto unit_normal = [](const Vec3& a, const Vec3& b, const Vec3& c) {
+        return (b - a).cross(c - a).normalized();
+    };
+    for (int sweep = 0; sweep < kMaxSweeps; ++sweep) {
+        bool changed = false;
+        for (int e = 0; e < m_.edges_size(); ++e) {
+            if (m_.is_deleted_edge(e) || m_.is_feature(e) || !m_.is_flip_ok(e)) continue;
+            // Faces (b, a, c) and (a, b, d) become (c, b, d) and (d, a, c).
+            const int h0 = 2 * e, h1 = 2 * e + 1;
+            const int a = m_.to_vertex(h0), b = m_.to_vertex(h1);
+            const int c = m_.to_vertex(m_.next(h0)), d = m_.to_vertex(m_.next(h1));
+            auto dev = [&](int v, int delta) {
+                const int x = valence[v] + delta - target[v];
+                return x * x;
+            };
+            const int before = dev(a, 0) + dev(b, 0) + dev(c, 0) + dev(d, 0);
+            const int after = dev(a, -1) + dev(b, -1) + dev(c, 1) + dev(d, 1);
+            if (after > before) continue;
+            const Vec3 &pa = m_.position(a), &pb = m_.position(b), &pc = m_.position(c),
+                       &pd = m_.position(d);
+            const double angle_before =
+                std::min(triangle_min_angle(pb, pa, pc), triangle_min_angle(pa, pb, pd));
+            const double angle_after =
+                std::min(triangle_min_angle(pc, pb, pd), triangle_min_angle(pd, pa, pc));
+            // Valence flips must not create a small angle that was not there; equal-valence
+            // flips must improve the smallest angle (Delaunay-like).
+            const bool ok = after < before
+                                ? angle_after >= std::min(angle_before, kSmallAngleDeg)
+                                : angle_after > angle_before + 1e-9;
+            if (!ok) continue;
+            // The old edge must stay close to the new faces (flipping across a ridge cuts it).
+            const Vec3 mid = 0.5 * (pa + pb);
+            if (std::min(point_triangle_distance(mid, pc, pb, pd),
+                         point_triangle_distance(mid, pd, pa, pc)) > max_deviation(a, b))
+                continue;
+            const Vec3 mean = unit_normal(pb, pa, pc) + unit_normal(pa, pb, pd);
+            if (unit_normal(pc, pb, pd).dot(mean) < kFlipNormalCos * mean.norm() ||
+                unit_normal(pd, pa, pc).dot(mean) < kFlipNormalCos * mean.norm())
+                continue;
+            m_.flip(e);
+            --valence[a], --valence[b], ++valence[c], ++valence[d];
+            changed = true;
+        }
+        if (!changed) break;
+    }
+}
+
+// Tangential displacement of v towards the (size- and area-weighted) centroid of its faces;
+// on a constraint line, along the line towards the weighted mean of its two line neighbours.
+Vec3 Remesher::smoothing_step(int v, Kind kind) const {
+    const Vec3& p = m_.position(v);
+    if (kind == Kind::Line) {
+        Vec3 mean = Vec3::Zero(), tangent = Vec3::Zero();
+        double weight = 0;
+        int count = 0;
+        m_.for_each_outgoing(v, [&](int h) {
+            if (!m_.is_feature(SurfaceMesh::edge(h))) return;
+            const int w = m_.to_vertex(h);
+            const Vec3 d = m_.position(w) - p;
+            const double wt = d.norm() / (0.5 * (size_[v] + size_[w]));
+            mean += wt * (p + 0.5 * d);
+            weight += wt;
+            const double len = d.norm();
+            if (len > 0) tangent += (count++ == 0 ? 1.0 : -1.0) * d / len;
+        });
+        if (weight <= 0 || tangent.norm() == 0) return Vec3::Zero();
+        tangent.normalize();
+        return tangent * tangent.dot(mean / weight - p);
+    }
+    const Vec3 n = m_.vertex_normal(v);
+    Vec3 centroid = Vec3::Zero();
+    double weight = 0;
+    double min_cos = 1;
+    m_.for_each_outgoing(v, [&](int h) {
+        if (m_.is_border_halfedge(h)) return;
+        const int a = m_.to_vertex(h), b = m_.to_vertex(m_.next(h));
+        const Vec3 &pa = m_.position(a), &pb = m_.position(b);
+        const Vec3 cross = (pa - p).cross(pb - p);
+        const double area2 = cross.norm();
+        if (area2 > 0) min_cos = std::min(min_cos, cross.dot(n) / area2);
+        const double s = (size_[v] + size_[a] + size_[b]) / 3.0;
+        const double wt = std::max(0.5 * area2, 1e-300) / (s * s);
+        centroid += wt * (p + pa + pb) / 3.0;
+        weight += wt;
+    });
+    if (weight <= 0) return Vec3::Zero();
+    // A vertex on a tip or ridge moves less: sliding off it would cut the ridge.
+    const double damping = std::clamp((min_cos - kSharpCos) / (kSmoothCos - kSharpCos), 0.0, 1.0);
+    const Vec3 u = centroid / weight - p;
+    return damping * (u - n * n.dot(u));
+}
+
+void Remesher::smooth_and_project() {
+    const int n = m_.vertices_size();
+    std::vector<Kind> kind(n, Kind::Fixed);
+    for (int v = 0; v < n; ++v)
+        if (!m_.is_deleted_vertex(v)) kind[v] = vertex_kind(m_, v);
+    std::vector<Vec3> update(n, Vec3::Zero());
+    for (int step = 0; step < kSmoothingSteps; ++step) {
+        parallel_for(n, [&](int v) {
+            if (kind[v] != Kind::Fixed) update[v] = smoothing_step(v, kind[v]);
+        });
+        for (int v = 0; v < n; ++v)
+            if (kind[v] != Kind::Fixed) m_.set_position(v, m_.position(v) + update[v]);
+    }
+    parallel_for(n, [&](int v) { project(v, kind[v]); });
+}
+
+RemeshReport Remesher::run() {
+    const auto start = std::chrono::steady_clock::now();
+    RemeshReport report;
+    m_.garbage_collection();  // vertex indices of m_ are now those of the reference arrays
+    if (m_.n_faces() == 0) throw std::invalid_argument("remesh: the mesh has no faces");
+    adaptive_ = opt_.mode == RemeshOptions::Mode::Adaptive;
+    report.input_vertices = m_.n_vertices();
+    report.constrained_edges = mark_constraints(m_, opt_.feature_angle_deg);
+    for (int v = 0; v < m_.vertices_size(); ++v)
+        report.fixed_vertices += vertex_kind(m_, v) == Kind::Fixed && !m_.is_isolated(v);
+
+    ref_V_ = m_.points();
+    ref_F_ = m_.faces();
+    surface_ = std::make_unique<AabbTree>(ref_V_, ref_F_);
+    if (report.constrained_edges > 0) {
+        line_F_.resize(report.constrained_edges, 3);
+        int row = 0;
+        for (int e = 0; e < m_.edges_size(); ++e)
+            if (m_.is_feature(e)) {
+                const int i = m_.to_vertex(2 * e), j = m_.to_vertex(2 * e + 1);
+                line_F_.row(row++) << i, j, j;
+            }
+        lines_ = std::make_unique<AabbTree>(ref_V_, line_F_);
+    }
+    setup_sizing(report);
+
+    double length = report.target_edge_length;
+    const bool correct_count =
+        !adaptive_ && opt_.target_edge_length == 0 && opt_.target_vertices > 0;
+    for (int it = 0; it < opt_.iterations; ++it) {
+        progress(it, 0);
+        split_long_edges();
+        progress(it, 1);
+        collapse_short_edges();
+        progress(it, 2);
+        flip_edges();
+        progress(it, 3);
+        smooth_and_project();
+        report.iterations_done = it + 1;
+        // Steer the length towards the requested vertex count; the last iterations settle.
+        if (correct_count && it + 2 < opt_.iterations) {
+            const double ratio = static_cast<double>(m_.n_vertices()) / opt_.target_vertices;
+            length *= std::sqrt(std::clamp(ratio, 0.25, 4.0));
+            std::fill(size_.begin(), size_.end(), length);
+        }
+    }
+    progress(opt_.iterations, 0);
+    m_.garbage_collection();
+
+    report.target_edge_length = length;
+    if (adaptive_) report.target_edge_length = mean_edge_length(m_);
+    report.output_vertices = m_.n_vertices();
+    report.min_angle = 180;
+    for (int f = 0; f < m_.faces_size(); ++f) {
+        const auto c = m_.face_vertices(f);
+        report.min_angle = std::min(report.min_angle, triangle_min_angle(m_.position(c[0]),
+                                                                         m_.position(c[1]),
+                                                                         m_.position(c[2])));
+    }
+    report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return report;
+}
+
+}  // namespace
+
+RemeshReport remesh(SurfaceMesh& mesh, const RemeshOptions& options) {
+    check_options(options);
+    SurfaceMesh work = mesh;  // the input stays untouched when cancelled or on error
+    Remesher remesher(work, options);
+    const RemeshReport report = remesher.run();
+    mesh = std::move(work);
+    return report;
+}
+
+}  // namespace lwr

@@ -1,0 +1,60 @@
+// Isotropic remeshing, uniform or curvature-adaptive, after Dunyach, Vanderhaeghe, Barthe and
+// Botsch, "Adaptive remeshing for real-time mesh deformation" (EG 2013), with the constraints
+// the pipeline needs: locked vertices, constrained edges (features, label boundaries, borders).
+#pragma once
+
+#include "mesh/progress.h"
+#include "mesh/surface_mesh.h"
+
+namespace lwr {
+
+struct RemeshOptions {
+    enum class Mode { Uniform, Adaptive };
+    Mode mode = Mode::Uniform;
+    //! Uniform: the target edge length. 0 -> chosen from target_vertices when that is > 0,
+    //! else the mean input edge length.
+    double target_edge_length = 0;
+    //! Uniform, when target_edge_length == 0: aim at about this many vertices (the length is
+    //! estimated from the area, then corrected from the vertex count during the iterations).
+    int target_vertices = 0;
+    //! Adaptive: the approximation error eps of the sizing field. 0 -> 0.001 * bbox diagonal.
+    double tolerance = 0;
+    //! Adaptive clamps of the sizing field. 0 -> 0.002 resp. 0.05 * bbox diagonal.
+    double min_edge_length = 0, max_edge_length = 0;
+    int iterations = 10;  //!< in [1, 1000]
+    //! > 0: edges whose faces' normals differ by more than this (degrees) are constrained too.
+    double feature_angle_deg = 0;
+    //! Project moved and new vertices back onto the input surface (constraint vertices onto
+    //! the input's constraint lines). Without it vertices stay in their tangent planes.
+    bool project = true;
+    Progress progress;  //!< called a few times per iteration; false -> Cancelled
+};
+
+struct RemeshReport {
+    int iterations_done = 0;
+    double target_edge_length = 0;  //!< uniform: the final length; adaptive: mean edge length of the result
+    double tolerance = 0;           //!< adaptive: the eps used
+    double min_edge_length = 0, max_edge_length = 0;  //!< adaptive: the clamps used
+    int input_vertices = 0, output_vertices = 0;
+    int constrained_edges = 0;  //!< constrained edges of the input (features, label boundaries, borders)
+    int fixed_vertices = 0;     //!< locked vertices and constraint corners of the input
+    double min_angle = 0;       //!< degrees, smallest angle of the result
+    double seconds = 0;
+};
+
+//! Remeshes `mesh` in place: split long edges, collapse short ones, flip towards valence 6
+//! (4 on borders) and better angles, tangential smoothing and projection, `iterations` times.
+//!
+//! Constraints: locked vertices never move and are never removed. Constrained edges are the
+//! input's feature edges, edges between faces of different labels, border edges, and sharp edges
+//! (feature_angle_deg > 0); all of them are flagged as features in the result. They are never
+//! flipped, may be split (the halves stay constrained) and collapse only along their line.
+//! Vertices with two constrained edges slide along their line (projected onto the input's
+//! polyline); corners (any other number) are fixed like locked vertices. Face labels survive.
+//!
+//! \throw std::invalid_argument for a mesh without faces or invalid options (naming the option),
+//!        or when the target length would give an unreasonable number of vertices (> 2e7).
+//! \throw Cancelled when options.progress returns false; `mesh` is then unchanged.
+RemeshReport remesh(SurfaceMesh& mesh, const RemeshOptions& options);
+
+}  // namespace lwr
