@@ -91,3 +91,146 @@ TEST(Remeshing, LionHeadUniformBeatsPaperRar) {
     EXPECT_EQ(rep.iterations_done, 10);
     EXPECT_NEAR(rep.min_angle, q.angle_min, 1e-9);
 }
+
+TEST(Remeshing, AdaptiveEdgesShorterWhereCurved) {
+    // Spheroid with semi-axes (1, 1, 3): max curvature 1 at the equator, 3 at the tips.
+    const MeshArrays in = scaled(icosphere(5), Vec3(1, 1, 3));
+    SurfaceMesh mesh = SurfaceMesh::from_arrays(in.V, in.F);
+    RemeshOptions opt;
+    opt.mode = RemeshOptions::Mode::Adaptive;
+    opt.tolerance = 0.002;
+    opt.min_edge_length = 0.01;
+    opt.max_edge_length = 0.5;
+    const RemeshReport rep = remesh(mesh, opt);
+    ASSERT_EQ(mesh.check_invariants(), "");
+    std::vector<double> local_length, radius;
+    for (int v = 0; v < mesh.vertices_size(); ++v) {
+        double sum = 0;
+        int count = 0;
+        mesh.for_each_outgoing(v, [&](int h) { sum += mesh.edge_length(SurfaceMesh::edge(h)), ++count; });
+        // Analytic max principal curvature of the spheroid (a = 1, c = 3) at reduced latitude beta.
+        const double a = 1, c = 3, sb = std::clamp(mesh.position(v).z() / c, -1.0, 1.0);
+        const double w = std::sqrt(a * a * sb * sb + c * c * (1 - sb * sb));
+        const double kmax = std::max(a * c / (w * w * w), c / (a * w));
+        local_length.push_back(sum / count);
+        radius.push_back(1.0 / kmax);
+    }
+    const double r = pearson(local_length, radius);
+    const QualityReport q = quality(mesh.points(), mesh.faces());
+    std::printf("spheroid adaptive: %d -> %d vertices, corr(length, 1/kappa) = %.3f, min angle %.2f, %.3f s\n",
+                rep.input_vertices, rep.output_vertices, r, q.angle_min, rep.seconds);
+    EXPECT_GT(r, 0.7);
+    EXPECT_LT(rep.output_vertices, rep.input_vertices);
+}
+
+TEST(Remeshing, LockedVerticesBitIdentical) {
+    const MeshArrays in = icosphere(3);
+    SurfaceMesh mesh = SurfaceMesh::from_arrays(in.V, in.F);
+    std::vector<int> locked;
+    for (int v = 0; v < in.V.rows(); v += 7) locked.push_back(v);
+    for (int v : locked) mesh.set_locked(v, true);
+    RemeshOptions opt;
+    opt.target_edge_length = 0.3;  // coarser than the input: most vertices go
+    remesh(mesh, opt);
+    ASSERT_EQ(mesh.check_invariants(), "");
+    // Locked vertices keep their relative order through garbage collection; find them by flag.
+    std::vector<Vec3> kept;
+    for (int v = 0; v < mesh.vertices_size(); ++v)
+        if (mesh.is_locked(v)) kept.push_back(mesh.position(v));
+    ASSERT_EQ(kept.size(), locked.size());
+    for (size_t i = 0; i < locked.size(); ++i) {
+        const Vec3 p = in.V.row(locked[i]).transpose();
+        EXPECT_EQ(kept[i].x(), p.x());
+        EXPECT_EQ(kept[i].y(), p.y());
+        EXPECT_EQ(kept[i].z(), p.z());
+    }
+}
+
+TEST(Remeshing, LabelBoundaryStaysOnItsPlane) {
+    // Torus whose faces above z = 0 carry label 1: the label boundary is the two rings at z = 0.
+    const MeshArrays in = torus(1.0, 0.4, 48, 24);
+    SurfaceMesh mesh = SurfaceMesh::from_arrays(in.V, in.F);
+    Labels labels(in.F.rows());
+    for (int f = 0; f < in.F.rows(); ++f)
+        labels[f] = (in.V(in.F(f, 0), 2) + in.V(in.F(f, 1), 2) + in.V(in.F(f, 2), 2)) > 0 ? 1 : 0;
+    mesh.set_labels(labels);
+    for (auto mode : {RemeshOptions::Mode::Uniform, RemeshOptions::Mode::Adaptive}) {
+        SurfaceMesh m = mesh;
+        RemeshOptions opt;
+        opt.mode = mode;
+        opt.target_edge_length = 0.08;
+        remesh(m, opt);
+        ASSERT_EQ(m.check_invariants(true), "");
+        int boundary = 0;
+        for (int e = 0; e < m.edges_size(); ++e) {
+            if (m.label(m.face(2 * e)) == m.label(m.face(2 * e + 1))) continue;
+            ++boundary;
+            EXPECT_TRUE(m.is_feature(e));
+            EXPECT_NEAR(m.position(m.to_vertex(2 * e)).z(), 0.0, 1e-9);
+        }
+        EXPECT_GT(boundary, 0);
+        EXPECT_EQ(label_components(m, 0), 1);
+        EXPECT_EQ(label_components(m, 1), 1);
+    }
+}
+
+TEST(Remeshing, BorderKeepsItsShape) {
+    // Border vertices must stay on the input border polyline (the two circles of a cylinder,
+    // the square of a grid), whether the remesh refines or coarsens.
+    for (const MeshArrays& in : {cylinder(1.0, 2.0, 40, 20), grid(30, 30)}) {
+        SurfaceMesh input = SurfaceMesh::from_arrays(in.V, in.F);
+        Faces segments(0, 3);
+        for (int e = 0; e < input.edges_size(); ++e)
+            if (input.is_border_edge(e)) {
+                segments.conservativeResize(segments.rows() + 1, 3);
+                segments.row(segments.rows() - 1) << input.to_vertex(2 * e), input.to_vertex(2 * e + 1),
+                    input.to_vertex(2 * e + 1);
+            }
+        const AabbTree border(in.V, segments);
+        for (double length : {0.04, 0.25}) {
+            SurfaceMesh m = input;
+            RemeshOptions opt;
+            opt.target_edge_length = length;
+            remesh(m, opt);
+            ASSERT_EQ(m.check_invariants(), "");
+            int on_border = 0;
+            for (int v = 0; v < m.vertices_size(); ++v) {
+                if (!m.is_border_vertex(v)) continue;
+                ++on_border;
+                EXPECT_LT(border.closest_point(m.position(v)).sq_distance, 1e-18) << "vertex " << v;
+            }
+            EXPECT_GT(on_border, 0);
+        }
+    }
+}
+
+TEST(Remeshing, CancelLeavesMeshUntouched) {
+    const MeshArrays in = icosphere(3);
+    SurfaceMesh mesh = SurfaceMesh::from_arrays(in.V, in.F);
+    RemeshOptions opt;
+    int calls = 0;
+    opt.progress = [&](double) { return ++calls < 3; };
+    EXPECT_THROW(remesh(mesh, opt), Cancelled);
+    EXPECT_EQ(mesh.n_vertices(), in.V.rows());
+    EXPECT_TRUE(mesh.points() == in.V);
+}
+
+TEST(Remeshing, InvalidOptionsThrow) {
+    const MeshArrays in = icosphere(1);
+    SurfaceMesh mesh = SurfaceMesh::from_arrays(in.V, in.F);
+    auto with = [](std::function<void(RemeshOptions&)> set) {
+        RemeshOptions o;
+        set(o);
+        return o;
+    };
+    EXPECT_THROW(remesh(mesh, with([](RemeshOptions& o) { o.iterations = 0; })), std::invalid_argument);
+    EXPECT_THROW(remesh(mesh, with([](RemeshOptions& o) { o.target_edge_length = -1; })), std::invalid_argument);
+    EXPECT_THROW(remesh(mesh, with([](RemeshOptions& o) { o.target_edge_length = 1e-6; })), std::invalid_argument);
+    EXPECT_THROW(remesh(mesh, with([](RemeshOptions& o) {
+                     o.mode = RemeshOptions::Mode::Adaptive;
+                     o.min_edge_length = 2, o.max_edge_length = 1;
+                 })),
+                 std::invalid_argument);
+    SurfaceMesh empty;
+    EXPECT_THROW(remesh(empty, RemeshOptions()), std::invalid_argument);
+}

@@ -1,0 +1,90 @@
+#include "python/arrays.h"
+#include "python/bindings.h"
+#include "python/progress.h"
+#include "remeshing/remeshing.h"
+
+#include <string>
+
+namespace lwr::python {
+
+namespace {
+
+//! None -> 0 (the option's default); else a positive finite number.
+double positive_or_default(const py::object& value, const char* what) {
+    if (value.is_none()) return 0.0;
+    const double x = value.cast<double>();
+    if (!(x > 0) || !std::isfinite(x)) throw py::value_error(std::string(what) + " must be a positive number");
+    return x;
+}
+
+}  // namespace
+
+void bind_remeshing(py::module_& m) {
+    m.def(
+        "remesh",
+        [](const py::handle& V_, const py::handle& F_, const py::object& labels_,
+           const std::string& mode, const py::object& target_edge_length,
+           const py::object& target_vertices, const py::object& tolerance,
+           const py::object& min_edge_length, const py::object& max_edge_length, int iterations,
+           const py::object& locked_vertices, const py::object& feature_angle,
+           const py::object& progress) {
+            const Points V = to_points(V_);
+            const int n = static_cast<int>(V.rows());
+            const Faces F = to_faces(F_, n);
+            if (F.rows() == 0) throw py::value_error("F: the mesh has no faces");
+            RemeshOptions opt;
+            if (mode == "uniform") opt.mode = RemeshOptions::Mode::Uniform;
+            else if (mode == "adaptive") opt.mode = RemeshOptions::Mode::Adaptive;
+            else throw py::value_error("mode must be 'uniform' or 'adaptive', got '" + mode + "'");
+            opt.target_edge_length = positive_or_default(target_edge_length, "target_edge_length");
+            if (!target_vertices.is_none()) {
+                const long t = target_vertices.cast<long>();
+                if (t < 1 || t > 20000000) throw py::value_error("target_vertices must be in [1, 2e7]");
+                opt.target_vertices = static_cast<int>(t);
+            }
+            opt.tolerance = positive_or_default(tolerance, "tolerance");
+            opt.min_edge_length = positive_or_default(min_edge_length, "min_edge_length");
+            opt.max_edge_length = positive_or_default(max_edge_length, "max_edge_length");
+            if (opt.min_edge_length > 0 && opt.max_edge_length > 0 && opt.min_edge_length > opt.max_edge_length)
+                throw py::value_error("min_edge_length must not exceed max_edge_length");
+            if (iterations < 1 || iterations > 1000) throw py::value_error("iterations must be in [1, 1000]");
+            opt.iterations = iterations;
+            if (!feature_angle.is_none()) {
+                const double a = feature_angle.cast<double>();
+                if (!(a > 0 && a < 180)) throw py::value_error("feature_angle must be in (0, 180) degrees");
+                opt.feature_angle_deg = a;
+            }
+            const Labels labels = labels_.is_none() ? Labels(Labels::Zero(F.rows()))
+                                                    : to_labels(labels_, static_cast<int>(F.rows()));
+            const std::vector<int> locked = locked_vertices.is_none()
+                                                ? std::vector<int>()
+                                                : to_indices(locked_vertices, n, "locked_vertices");
+            opt.progress = wrap_progress(progress);
+            Points Vo;
+            Faces Fo;
+            Labels Lo;
+            {
+                py::gil_scoped_release release;
+                SurfaceMesh mesh = SurfaceMesh::from_arrays(V, F);
+                mesh.set_labels(labels);
+                for (int v : locked) mesh.set_locked(v, true);
+                remesh(mesh, opt);
+                Vo = mesh.points();
+                Fo = mesh.faces();
+                Lo = mesh.labels();
+            }
+            return py::make_tuple(py::cast(std::move(Vo)), py::cast(std::move(Fo)),
+                                  py::array_t<int32_t>(Lo.size(), Lo.data()));
+        },
+        py::arg("V"), py::arg("F"), py::arg("labels") = py::none(), py::kw_only(),
+        py::arg("mode") = "uniform", py::arg("target_edge_length") = py::none(),
+        py::arg("target_vertices") = py::none(), py::arg("tolerance") = py::none(),
+        py::arg("min_edge_length") = py::none(), py::arg("max_edge_length") = py::none(),
+        py::arg("iterations") = 10, py::arg("locked_vertices") = py::none(),
+        py::arg("feature_angle") = py::none(), py::arg("progress") = py::none(),
+        "Isotropic remeshing after Dunyach et al. 2013, uniform or curvature-adaptive. Locked "
+        "vertices stay bit-identical, label boundaries, borders and (feature_angle) sharp edges "
+        "are kept. progress(fraction) returning False raises Cancelled. Returns (V, F, labels).");
+}
+
+}  // namespace lwr::python
