@@ -1,0 +1,82 @@
+import numpy as np
+import pytest
+
+from conftest import shared_mesh
+from livewire_remesh import core
+
+
+def _sphere(level=3):
+    return core.icosphere(level)
+
+
+def test_uniform_remesh_returns_valid_mesh_and_labels():
+    V, F = _sphere(3)
+    V2, F2, L2 = core.remesh(V, F, target_edge_length=0.15)
+    core.check_mesh(V2, F2)
+    assert L2.dtype == np.int32 and L2.shape == (len(F2),) and (L2 == 0).all()
+    q = core.quality(V2, F2)
+    assert q["angle_min"] > 25.0
+
+
+def test_locked_vertices_bit_identical_and_labels_kept():
+    V, F = _sphere(3)
+    labels = (V[F].mean(axis=1)[:, 2] > 0).astype(np.int32)
+    locked = np.arange(0, len(V), 9)
+    V2, F2, L2 = core.remesh(V, F, labels, target_edge_length=0.2, locked_vertices=locked)
+    for p in V[locked]:
+        assert (V2 == p).all(axis=1).any()
+    assert set(np.unique(L2)) == {0, 1}
+
+
+def test_adaptive_mode_runs():
+    V, F = _sphere(4)
+    V = V * np.array([1.0, 1.0, 3.0])
+    V2, F2, _ = core.remesh(V, F, mode="adaptive", tolerance=0.005, iterations=3)
+    core.check_mesh(V2, F2)
+    assert len(V2) < len(V)
+
+
+def test_cancel_raises_and_leaves_input_untouched():
+    V, F = _sphere(3)
+    V0, F0 = V.copy(), F.copy()
+    with pytest.raises(core.Cancelled):
+        core.remesh(V, F, progress=lambda f: False)
+    assert (V == V0).all() and (F == F0).all()
+
+
+@pytest.mark.parametrize(
+    "kwargs, name",
+    [
+        (dict(mode="fancy"), "mode"),
+        (dict(target_edge_length=-1.0), "target_edge_length"),
+        (dict(target_vertices=0), "target_vertices"),
+        (dict(tolerance=0.0), "tolerance"),
+        (dict(iterations=0), "iterations"),
+        (dict(iterations=1001), "iterations"),
+        (dict(locked_vertices=np.array([10**6])), "locked_vertices"),
+        (dict(min_edge_length=0.5, max_edge_length=0.1), "min_edge_length"),
+    ],
+)
+def test_invalid_options_raise_value_error(kwargs, name):
+    V, F = _sphere(1)
+    with pytest.raises(ValueError, match=name):
+        core.remesh(V, F, **kwargs)
+
+
+def _read_off(path):
+    """Minimal OFF reader for this test (triangles only)."""
+    with open(path) as f:
+        tokens = f.read().split()
+    assert tokens[0] == "OFF"
+    nv, nf = int(tokens[1]), int(tokens[2])
+    V = np.array(tokens[4 : 4 + 3 * nv], dtype=float).reshape(nv, 3)
+    F = np.array(tokens[4 + 3 * nv : 4 + 3 * nv + 4 * nf], dtype=np.int64).reshape(nf, 4)[:, 1:]
+    return V, F
+
+
+def test_lion_head_vertex_count_and_quality():
+    V, F = _read_off(shared_mesh("lion-head.off"))
+    V2, F2, _ = core.remesh(V, F, target_vertices=8356)
+    assert abs(len(V2) - 8356) <= 0.02 * 8356
+    q = core.quality(V2, F2)
+    assert q["angle_min"] >= 21.61 and q["q_min"] >= 0.439
