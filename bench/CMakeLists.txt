@@ -1,0 +1,7 @@
+# Benchmarks. bench_remesh_cgal compares our uniform remesher with CGAL's isotropic_remeshing.
+find_package(CGAL QUIET)
+if(CGAL_FOUND)
+  add_executable(bench_remesh_cgal bench_remesh_cgal.cpp)
+  target_link_libraries(bench_remesh_cgal PRIVATE lwr_core CGAL::CGAL)
+  target_compile_definitions(bench_remesh_cgal PRIVATE LWR_MESH_DIR="${CMAKE_SOURCE_DIR}/../shared/data/meshes")
+endif()

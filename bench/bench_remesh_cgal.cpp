@@ -1,0 +1,117 @@
+// Our uniform remesher against CGAL's Polygon_mesh_processing::isotropic_remeshing on the shared
+// meshes: same target edge length (the mean input edge length), 10 iterations, borders kept as
+// constraints on both sides. Prints a markdown table; usage: bench_remesh_cgal [mesh.off ...].
+#include "io/mesh_io.h"
+#include "measures/hausdorff.h"
+#include "measures/quality.h"
+#include "remeshing/remeshing.h"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/remesh.h>
+#include <CGAL/Surface_mesh.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using CgalMesh = CGAL::Surface_mesh<Kernel::Point_3>;
+namespace PMP = CGAL::Polygon_mesh_processing;
+
+struct Run {
+    lwr::Points V;
+    lwr::Faces F;
+    double seconds = 0;
+};
+
+Run run_ours(const lwr::MeshArrays& in, double length) {
+    lwr::SurfaceMesh mesh = lwr::SurfaceMesh::from_arrays(in.V, in.F);
+    lwr::RemeshOptions opt;
+    opt.target_edge_length = length;
+    opt.iterations = 10;
+    const auto t0 = std::chrono::steady_clock::now();
+    lwr::remesh(mesh, opt);
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return {mesh.points(), mesh.faces(), s};
+}
+
+Run run_cgal(const lwr::MeshArrays& in, double length) {
+    CgalMesh mesh;
+    std::vector<CgalMesh::Vertex_index> vi;
+    for (int i = 0; i < in.V.rows(); ++i)
+        vi.push_back(mesh.add_vertex(Kernel::Point_3(in.V(i, 0), in.V(i, 1), in.V(i, 2))));
+    for (int f = 0; f < in.F.rows(); ++f) mesh.add_face(vi[in.F(f, 0)], vi[in.F(f, 1)], vi[in.F(f, 2)]);
+    auto constrained = mesh.add_property_map<CgalMesh::Edge_index, bool>("e:constrained", false).first;
+    for (auto e : mesh.edges())
+        if (mesh.is_border(e)) constrained[e] = true;
+    const auto t0 = std::chrono::steady_clock::now();
+    PMP::isotropic_remeshing(faces(mesh), length, mesh,
+                             CGAL::parameters::number_of_iterations(10)
+                                 .edge_is_constrained_map(constrained)
+                                 .protect_constraints(false));
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    mesh.collect_garbage();
+    Run r;
+    r.seconds = s;
+    r.V.resize(mesh.number_of_vertices(), 3);
+    for (auto v : mesh.vertices()) {
+        const auto& p = mesh.point(v);
+        r.V.row(v.idx()) << p.x(), p.y(), p.z();
+    }
+    r.F.resize(mesh.number_of_faces(), 3);
+    int row = 0;
+    for (auto f : mesh.faces()) {
+        int k = 0;
+        for (auto v : vertices_around_face(mesh.halfedge(f), mesh)) r.F(row, k++) = static_cast<int>(v.idx());
+        ++row;
+    }
+    return r;
+}
+
+double mean_edge_length(const lwr::MeshArrays& m) {
+    double sum = 0;
+    for (int f = 0; f < m.F.rows(); ++f)
+        for (int k = 0; k < 3; ++k) sum += (m.V.row(m.F(f, k)) - m.V.row(m.F(f, (k + 1) % 3))).norm();
+    return sum / (3.0 * m.F.rows());  // interior edges counted twice, border edges once: close enough
+}
+
+void print_row(const std::string& name, const char* who, const Run& r, const lwr::MeshArrays& in) {
+    const lwr::QualityReport q = lwr::quality(r.V, r.F);
+    const double hd = lwr::hausdorff_percent(in.V, in.F, r.V, r.F);
+    std::printf("| %s | %s | %.3f | %d | %.3f | %.4f | %.2f | %.2f | %.2f | %.3f | %.3f | %.1f | %.3f |\n",
+                name.c_str(), who, r.seconds, q.vertices, q.q_min, q.q_avg, q.angle_min, q.angle_min_avg,
+                q.angle_max, q.small_angle_percent, q.ar_max, q.regular_percent, hd);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    std::vector<std::string> paths;
+    for (int i = 1; i < argc; ++i) paths.push_back(argv[i]);
+    if (paths.empty())
+        for (const auto& entry : std::filesystem::directory_iterator(LWR_MESH_DIR))
+            if (entry.path().extension() == ".off") paths.push_back(entry.path().string());
+    std::sort(paths.begin(), paths.end());
+    std::printf("| mesh | method | seconds | V | Q_min | Q_avg | theta_min | theta_min_avg | theta_max | <30 %% | AR_max | regular %% | Hausdorff %% |\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    std::vector<std::string> ratios;
+    for (const auto& path : paths) {
+        const lwr::MeshArrays in = lwr::read_mesh(path);
+        const std::string name = std::filesystem::path(path).stem().string();
+        const double length = mean_edge_length(in);
+        const Run ours = run_ours(in, length);
+        const Run cgal = run_cgal(in, length);
+        print_row(name, "ours", ours, in);
+        print_row(name, "CGAL", cgal, in);
+        char buf[128];
+        std::snprintf(buf, sizeof buf, "%s: %.2f", name.c_str(), ours.seconds / cgal.seconds);
+        ratios.push_back(buf);
+    }
+    std::printf("\ntime ours / CGAL:");
+    for (const auto& r : ratios) std::printf(" %s;", r.c_str());
+    std::printf("\n");
+}
