@@ -209,7 +209,9 @@ private:
         return adaptive_ ? tolerance_ : kShapeDeviation * std::min(size_[v0], size_[v1]);
     }
     void setup_sizing(RemeshReport& report);
-    void project(int v, Kind kind);
+    //! Moves v onto the input (its line or the surface) and takes the input's sizing there.
+    //! hint_sq_distance: an upper bound guess of the squared distance, for the tree search.
+    void project(int v, Kind kind, double hint_sq_distance);
     void split_long_edges();
     double collapse_min_angle(int h) const;
     void collapse_short_edges();
@@ -262,10 +264,11 @@ void Remesher::setup_sizing(RemeshReport& report) {
     report.target_edge_length = length;
 }
 
-void Remesher::project(int v, Kind kind) {
+void Remesher::project(int v, Kind kind, double hint_sq_distance) {
     if (kind == Kind::Fixed) return;
     const bool on_line = kind == Kind::Line;
-    const ClosestPoint cp = (on_line ? lines_ : surface_)->closest_point(m_.position(v));
+    const ClosestPoint cp =
+        (on_line ? lines_ : surface_)->closest_point(m_.position(v), hint_sq_distance);
     if (opt_.project) m_.set_position(v, cp.point);
     if (!adaptive_) return;
     const auto& F = on_line ? line_F_ : ref_F_;
@@ -286,7 +289,8 @@ void Remesher::split_long_edges() {
             size_.resize(m_.vertices_size());
             size_[v] = 0.5 * (size_[v0] + size_[v1]);
             // A constrained edge's new vertex stays on the edge until the line projection.
-            if (!constrained) project(v, Kind::Free);
+            // The endpoints lie on the input, so the midpoint is within half the length of it.
+            if (!constrained) project(v, Kind::Free, 0.25 * (m_.position(v0) - m_.position(v1)).squaredNorm() * 1.01);
             changed = true;
         }
         if (!changed) break;
@@ -306,22 +310,24 @@ double Remesher::collapse_min_angle(int h) const {
         if (!m_.is_border_halfedge(h) && m_.is_feature(SurfaceMesh::edge(m_.prev(h)))) return -1;
         if (!m_.is_border_halfedge(o) && m_.is_feature(SurfaceMesh::edge(m_.next(o)))) return -1;
     }
-    if (!m_.is_collapse_ok(h) || m_.collapse_folds_over(h)) return -1;
-    const Vec3 &p0 = m_.position(v0), &p1 = m_.position(v1);
     bool long_edge = false;
-    double min_angle = 180, deviation = std::numeric_limits<double>::infinity();
     m_.for_each_outgoing(v0, [&](int g) {
         const int a = m_.to_vertex(g);
         if (a != v1 && too_long(v1, a)) long_edge = true;
+    });
+    if (long_edge || !m_.is_collapse_ok(h) || m_.collapse_folds_over(h)) return -1;
+    const Vec3 &p0 = m_.position(v0), &p1 = m_.position(v1);
+    double min_angle = 180, deviation = std::numeric_limits<double>::infinity();
+    m_.for_each_outgoing(v0, [&](int g) {
         if (m_.is_border_halfedge(g)) return;
-        const int b = m_.to_vertex(m_.next(g));
+        const int a = m_.to_vertex(g), b = m_.to_vertex(m_.next(g));
         if (a == v1 || b == v1) return;
         const Vec3 &pa = m_.position(a), &pb = m_.position(b);
         min_angle = std::min(min_angle, triangle_min_angle(p1, pa, pb));
         deviation = std::min(deviation, point_triangle_distance(p0, p1, pa, pb));
     });
     // The removed vertex must stay close to the new fan (else a tip or ridge is cut off).
-    if (long_edge || (std::isfinite(deviation) && deviation > max_deviation(v0, v1))) return -1;
+    if (std::isfinite(deviation) && deviation > max_deviation(v0, v1)) return -1;
     return min_angle;
 }
 
@@ -346,13 +352,14 @@ void Remesher::collapse_short_edges() {
             if (!too_short(v0, v1)) continue;
             const double a01 = collapse_min_angle(h01), a10 = collapse_min_angle(h10);
             if (a01 < 0 && a10 < 0) continue;
-            // Never create an angle below the small-angle threshold that was not there already.
-            const double before =
-                std::min({vertex_min_angle(m_, v0), vertex_min_angle(m_, v1), kSmallAngleDeg});
             const bool prefer01 =
                 a01 > a10 || (a01 == a10 && m_.valence(v1) >= m_.valence(v0));
             const int h = prefer01 ? h01 : h10;
-            if (std::max(a01, a10) < before) continue;
+            // Never create an angle below the small-angle threshold that was not there already.
+            const double best = std::max(a01, a10);
+            if (best < kSmallAngleDeg &&
+                best < std::min(vertex_min_angle(m_, v0), vertex_min_angle(m_, v1)))
+                continue;
             m_.collapse(h);
             changed = true;
         }
@@ -387,6 +394,13 @@ void Remesher::flip_edges() {
             if (after > before) continue;
             const Vec3 &pa = m_.position(a), &pb = m_.position(b), &pc = m_.position(c),
                        &pd = m_.position(d);
+            // Equal-valence flips only for non-Delaunay edges (opposite angles above 180 degrees,
+            // i.e. cot(angle at c) + cot(angle at d) < 0): the only ones that can raise the angle.
+            if (after == before) {
+                const Vec3 ca = pa - pc, cb = pb - pc, da = pa - pd, db = pb - pd;
+                const double sc = ca.cross(cb).norm(), sd = da.cross(db).norm();
+                if (sc <= 0 || sd <= 0 || ca.dot(cb) * sd + da.dot(db) * sc >= 0) continue;
+            }
             const double angle_before =
                 std::min(triangle_min_angle(pb, pa, pc), triangle_min_angle(pa, pb, pd));
             const double angle_after =
@@ -464,7 +478,8 @@ void Remesher::smooth_and_project() {
     std::vector<Kind> kind(n, Kind::Fixed);
     for (int v = 0; v < n; ++v)
         if (!m_.is_deleted_vertex(v)) kind[v] = vertex_kind(m_, v);
-    std::vector<Vec3> update(n, Vec3::Zero());
+    std::vector<Vec3> update(n, Vec3::Zero()), start(n);
+    for (int v = 0; v < n; ++v) start[v] = m_.position(v);
     for (int step = 0; step < kSmoothingSteps; ++step) {
         parallel_for(n, [&](int v) {
             if (kind[v] != Kind::Fixed) update[v] = smoothing_step(v, kind[v]);
@@ -472,7 +487,10 @@ void Remesher::smooth_and_project() {
         for (int v = 0; v < n; ++v)
             if (kind[v] != Kind::Fixed) m_.set_position(v, m_.position(v) + update[v]);
     }
-    parallel_for(n, [&](int v) { project(v, kind[v]); });
+    // Each vertex was on the input before smoothing: it is within its displacement of it.
+    parallel_for(n, [&](int v) {
+        project(v, kind[v], (m_.position(v) - start[v]).squaredNorm() * 1.01 + 1e-300);
+    });
 }
 
 RemeshReport Remesher::run() {
