@@ -3,6 +3,7 @@
 #include "python/progress.h"
 #include "remeshing/remeshing.h"
 
+#include <cmath>
 #include <string>
 
 namespace lwr::python {

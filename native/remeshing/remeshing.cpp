@@ -36,6 +36,8 @@ constexpr double kShapeDeviation = 0.1;
 // Smoothing slows down where face normals deviate from the vertex normal (cosines below
 // kSmoothCos), and leaves a vertex in place below kSharpCos (a tip or a ridge).
 constexpr double kSharpCos = 0.3, kSmoothCos = 0.8;
+// Faces with a smaller angle (degrees) are needles whose normals do not define sharp edges.
+constexpr double kReliableNormalAngle = 5.0;
 
 double point_triangle_distance(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
     Vec3 bary;
@@ -68,6 +70,12 @@ Kind vertex_kind(const SurfaceMesh& m, int v) {
     return constrained == 0 ? Kind::Free : constrained == 2 ? Kind::Line : Kind::Fixed;
 }
 
+//! A needle's normal is noise: such faces do not make sharp edges.
+bool reliable_normal(const SurfaceMesh& m, int f) {
+    const auto c = m.face_vertices(f);
+    return triangle_min_angle(m.position(c[0]), m.position(c[1]), m.position(c[2])) >= kReliableNormalAngle;
+}
+
 //! Flags as features every edge the remesher must keep: the given features, label boundaries,
 //! borders, and edges sharper than feature_angle_deg (if > 0). Returns their number.
 int mark_constraints(SurfaceMesh& m, double feature_angle_deg) {
@@ -79,7 +87,8 @@ int mark_constraints(SurfaceMesh& m, double feature_angle_deg) {
         if (!c) {
             const int f0 = m.face(2 * e), f1 = m.face(2 * e + 1);
             c = m.label(f0) != m.label(f1) ||
-                (feature_angle_deg > 0 && m.face_normal(f0).dot(m.face_normal(f1)) < cos_limit);
+                (feature_angle_deg > 0 && m.face_normal(f0).dot(m.face_normal(f1)) < cos_limit &&
+                 reliable_normal(m, f0) && reliable_normal(m, f1));
         }
         m.set_feature(e, c);
         count += c;
@@ -269,6 +278,9 @@ void Remesher::project(int v, Kind kind, double hint_sq_distance) {
     const bool on_line = kind == Kind::Line;
     const ClosestPoint cp =
         (on_line ? lines_ : surface_)->closest_point(m_.position(v), hint_sq_distance);
+    // A closest point farther than half the local length lies on another sheet or another
+    // constraint line (thin parts, nearby creases): moving there would fold the mesh.
+    if (cp.sq_distance > 0.25 * size_[v] * size_[v]) return;
     if (opt_.project) m_.set_position(v, cp.point);
     if (!adaptive_) return;
     const auto& F = on_line ? line_F_ : ref_F_;
