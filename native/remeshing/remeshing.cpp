@@ -25,7 +25,6 @@ constexpr double kSplitRatio = 4.0 / 3.0;
 constexpr double kCollapseRatio = 4.0 / 5.0;
 constexpr int kMaxSweeps = 10;      // bound on the split / collapse / flip sweeps of one pass
 constexpr int kSmoothingSteps = 5;  // tangential smoothing steps per iteration
-constexpr int kRepairRounds = 3;    // final rounds that free vertices with small angles
 constexpr double kMaxVertices = 2e7;
 // Default sizing parameters, as fractions of the bounding-box diagonal.
 constexpr double kDefaultTolerance = 0.001, kDefaultMinLength = 0.002, kDefaultMaxLength = 0.05;
@@ -198,17 +197,6 @@ void check_options(const RemeshOptions& o) {
         fail("feature_angle_deg must be in [0, 180)");
 }
 
-// Smallest angle of the faces around v.
-double vertex_min_angle(const SurfaceMesh& m, int v) {
-    double min_angle = 180;
-    m.for_each_face_of_vertex(v, [&](int f) {
-        const auto c = m.face_vertices(f);
-        min_angle = std::min(min_angle, triangle_min_angle(m.position(c[0]), m.position(c[1]),
-                                                           m.position(c[2])));
-    });
-    return min_angle;
-}
-
 class Remesher {
 public:
     Remesher(SurfaceMesh& mesh, const RemeshOptions& options) : m_(mesh), opt_(options) {}
@@ -238,8 +226,7 @@ private:
     void collapse_short_edges();
     void flip_edges();
     Vec3 smoothing_step(int v, Kind kind) const;
-    //! repair: only vertices with an angle below kSmallAngleDeg move, undamped (final pass).
-    void smooth_and_project(bool repair);
+    void smooth_and_project();
     void progress(int iteration, int pass) const {
         report_progress(opt_.progress, (iteration + pass / 4.0) / opt_.iterations);
     }
@@ -247,7 +234,6 @@ private:
     SurfaceMesh& m_;
     const RemeshOptions& opt_;
     bool adaptive_ = false;
-    bool repair_ = false;
     double tolerance_ = 0;
     Points ref_V_;
     Faces ref_F_;
@@ -354,6 +340,17 @@ double Remesher::collapse_min_angle(int h) const {
     });
     // The removed vertex must stay close to the new fan (else a tip or ridge is cut off).
     if (std::isfinite(deviation) && deviation > max_deviation(v0, v1)) return -1;
+    return min_angle;
+}
+
+// Smallest angle of the faces around v.
+double vertex_min_angle(const SurfaceMesh& m, int v) {
+    double min_angle = 180;
+    m.for_each_face_of_vertex(v, [&](int f) {
+        const auto c = m.face_vertices(f);
+        min_angle = std::min(min_angle, triangle_min_angle(m.position(c[0]), m.position(c[1]),
+                                                           m.position(c[2])));
+    });
     return min_angle;
 }
 
@@ -483,19 +480,16 @@ Vec3 Remesher::smoothing_step(int v, Kind kind) const {
     });
     if (weight <= 0) return Vec3::Zero();
     // A vertex on a tip or ridge moves less: sliding off it would cut the ridge.
-    const double damping =
-        repair_ ? 1.0 : std::clamp((min_cos - kSharpCos) / (kSmoothCos - kSharpCos), 0.0, 1.0);
+    const double damping = std::clamp((min_cos - kSharpCos) / (kSmoothCos - kSharpCos), 0.0, 1.0);
     const Vec3 u = centroid / weight - p;
     return damping * (u - n * n.dot(u));
 }
 
-void Remesher::smooth_and_project(bool repair) {
-    repair_ = repair;
+void Remesher::smooth_and_project() {
     const int n = m_.vertices_size();
     std::vector<Kind> kind(n, Kind::Fixed);
     for (int v = 0; v < n; ++v)
-        if (!m_.is_deleted_vertex(v) && (!repair || vertex_min_angle(m_, v) < kSmallAngleDeg))
-            kind[v] = vertex_kind(m_, v);
+        if (!m_.is_deleted_vertex(v)) kind[v] = vertex_kind(m_, v);
     std::vector<Vec3> update(n, Vec3::Zero()), start(n);
     for (int v = 0; v < n; ++v) start[v] = m_.position(v);
     for (int step = 0; step < kSmoothingSteps; ++step) {
@@ -548,7 +542,7 @@ RemeshReport Remesher::run() {
         progress(it, 2);
         flip_edges();
         progress(it, 3);
-        smooth_and_project(false);
+        smooth_and_project();
         report.iterations_done = it + 1;
         // Steer the length towards the requested vertex count; the last iterations settle.
         if (correct_count && it + 2 < opt_.iterations) {
@@ -556,11 +550,6 @@ RemeshReport Remesher::run() {
             length *= std::sqrt(std::clamp(ratio, 0.25, 4.0));
             std::fill(size_.begin(), size_.end(), length);
         }
-    }
-    // Ridge vertices were smoothed with damping; free the few that still have a small angle.
-    for (int round = 0; round < kRepairRounds; ++round) {
-        smooth_and_project(true);
-        flip_edges();
     }
     progress(opt_.iterations, 0);
     m_.garbage_collection();
