@@ -9,5 +9,6 @@ void bind_measures(pybind11::module_& m);
 void bind_io(pybind11::module_& m);
 void bind_livewire(pybind11::module_& m);
 void bind_segmentation(pybind11::module_& m);
+void bind_remeshing(pybind11::module_& m);
 
 }  // namespace lwr::python
