@@ -1,0 +1,526 @@
+#include "remeshing/small_angle_removal.h"
+
+#include "measures/quality.h"
+#include "measures/triangle_quality.h"
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <queue>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace lwr {
+
+namespace {
+
+// The least rise of a local minimum angle (degrees) that counts as an improvement, so that no
+// endless chain of negligible gains can run.
+constexpr double kMinGain = 1e-3;
+// A triangle an operation creates may turn at most acos(0.5) = 60 degrees from the one it replaces.
+constexpr double kFoldCos = 0.5;
+// Recently inserted vertices that collapses must not remove again (the tabu list of Hu et al.).
+constexpr int kTabuSize = 16;
+// How often one face may be processed within one pass.
+constexpr int kMaxVisitsPerPass = 6;
+// Relocation search around the Laplacian centre: step lengths (fractions of the local edge
+// length, the paper's d = 1, 1/2, 1/4, 1/6, ..., eps) and the number of directions.
+constexpr std::array<double, 9> kRelocationSteps = {1.0,       1.0 / 2,  1.0 / 4,  1.0 / 6, 1.0 / 8,
+                                                    1.0 / 12, 1.0 / 16, 1.0 / 32, 1.0 / 64};
+constexpr int kDirections = 8;
+// Positions tried along a border / feature edge, as fractions of the edge.
+constexpr std::array<double, 6> kSlideSteps = {1.0 / 2, 1.0 / 3, 1.0 / 4, 1.0 / 6, 1.0 / 8, 1.0 / 16};
+// How many of the best relocation candidates get the (costly) error check.
+constexpr int kErrorChecked = 3;
+// Longest-edge propagation depth (Rivara).
+constexpr int kMaxLeppDepth = 32;
+// Default bound on the distance to the reference, as a fraction of the bounding-box diagonal
+// (Hu et al.'s 0.2%).
+constexpr double kDefaultErrorFraction = 0.002;
+
+//! How a vertex may move.
+enum class Freedom { Free, Slide, Fixed };
+
+//! A triangle an operation would create, with the unit normal it must not turn away from.
+struct Tri {
+    Vec3 a, b, c;
+    Vec3 normal_ref;
+};
+
+class SmallAngleRemover {
+public:
+    SmallAngleRemover(SurfaceMesh& mesh, const AabbTree& reference, double theta, double max_error)
+        : m_(mesh), ref_(reference), theta_(theta), max_error_sq_(max_error * max_error) {}
+
+    //! Processes the bad faces once, smallest angle first; returns whether anything changed.
+    bool pass(const Progress& progress, double fraction, long& budget) {
+        for (int f = 0; f < m_.faces_size(); ++f)
+            if (!m_.is_deleted_face(f)) push(f);
+        visits_.assign(m_.faces_size(), 0);
+        bool changed = false;
+        long pops = 0;
+        while (!queue_.empty() && budget > 0) {
+            const auto [angle, f] = queue_.top();
+            queue_.pop();
+            if ((++pops & 511) == 0) report_progress(progress, fraction);
+            if (f >= m_.faces_size() || m_.is_deleted_face(f) || face_angle(f) != angle) continue;
+            if (visits_.size() < static_cast<size_t>(m_.faces_size())) visits_.resize(m_.faces_size(), 0);
+            if (visits_[f]++ >= kMaxVisitsPerPass) continue;
+            if (improve(f)) {
+                changed = true;
+                --budget;
+            }
+        }
+        queue_ = {};
+        return changed;
+    }
+
+    int collapses = 0, flips = 0, splits = 0, relocations = 0;
+    long split_budget = 0;
+
+private:
+    // ---- basic queries ----------------------------------------------------------------------
+    double face_angle(int f) const {
+        const auto t = m_.face_vertices(f);
+        return triangle_min_angle(m_.position(t[0]), m_.position(t[1]), m_.position(t[2]));
+    }
+    void push(int f) {
+        const double a = face_angle(f);
+        if (a < theta_) queue_.emplace(a, f);
+    }
+    void push_around(int v) {
+        if (!m_.is_deleted_vertex(v)) m_.for_each_face_of_vertex(v, [&](int f) { push(f); });
+    }
+    bool constrained(int e) const { return m_.is_border_edge(e) || m_.is_feature(e); }
+    Freedom freedom(int v) const {
+        if (m_.is_locked(v)) return Freedom::Fixed;
+        int n = 0;
+        m_.for_each_outgoing(v, [&](int h) { n += constrained(SurfaceMesh::edge(h)); });
+        return n == 0 ? Freedom::Free : n == 2 ? Freedom::Slide : Freedom::Fixed;
+    }
+    bool is_tabu(int v) const { return std::find(tabu_.begin(), tabu_.end(), v) != tabu_.end(); }
+    Vec3 project(const Vec3& q) const { return ref_.closest_point(q).point; }
+    bool near_reference(const Vec3& q) const { return ref_.closest_point(q).sq_distance <= max_error_sq_; }
+
+    //! Smallest angle over faces; +inf for none.
+    template <class Faces_>
+    double min_face_angle(const Faces_& faces) const {
+        double a = std::numeric_limits<double>::infinity();
+        for (int f : faces) a = std::min(a, face_angle(f));
+        return a;
+    }
+    //! Smallest angle of candidate triangles, or -1 when one turns over or degenerates.
+    static double candidate_angle(const std::vector<Tri>& tris) {
+        double a = std::numeric_limits<double>::infinity();
+        for (const Tri& t : tris) {
+            const Vec3 n = (t.b - t.a).cross(t.c - t.a);
+            const double len = n.norm();
+            if (!(len > 0)) return -1;
+            if (t.normal_ref.squaredNorm() > 0 && n.dot(t.normal_ref) < kFoldCos * len) return -1;
+            a = std::min(a, triangle_min_angle(t.a, t.b, t.c));
+        }
+        return a;
+    }
+    //! Forward: centroids and edge midpoints of the new triangles and the moved points lie within
+    //! max_error of the reference. Backward: the old points lie within max_error of the new patch.
+    bool within_error(const std::vector<Tri>& tris, const std::vector<Vec3>& moved,
+                      const std::vector<Vec3>& old_points) const {
+        for (const Vec3& p : moved)
+            if (!near_reference(p)) return false;
+        for (const Tri& t : tris) {
+            if (!near_reference((t.a + t.b + t.c) / 3) || !near_reference(0.5 * (t.a + t.b)) ||
+                !near_reference(0.5 * (t.b + t.c)) || !near_reference(0.5 * (t.c + t.a)))
+                return false;
+        }
+        for (const Vec3& q : old_points) {
+            double best = std::numeric_limits<double>::infinity();
+            Vec3 bary;
+            for (const Tri& t : tris)
+                best = std::min(best, (closest_point_on_triangle(q, t.a, t.b, t.c, bary) - q).squaredNorm());
+            if (best > max_error_sq_) return false;
+        }
+        return true;
+    }
+    Vec3 centroid(int f) const {
+        const auto t = m_.face_vertices(f);
+        return (m_.position(t[0]) + m_.position(t[1]) + m_.position(t[2])) / 3;
+    }
+
+    // ---- one bad face -------------------------------------------------------------------------
+    bool improve(int f) {
+        if (try_collapse(f) || try_flips(f) || try_relocations(f) || try_split(f)) return true;
+        return false;
+    }
+
+    //! The halfedge of f opposite its smallest angle.
+    int halfedge_opposite_smallest_angle(int f) const {
+        const int h0 = m_.halfedge_of_face(f);
+        int h = h0, best = h0;
+        double best_angle = 181;
+        do {
+            // the corner opposite halfedge h is to_vertex(next(h))
+            const int hn = m_.next(h);
+            const auto t = triangle_angles(m_.position(m_.to_vertex(hn)), m_.position(m_.from_vertex(h)),
+                                           m_.position(m_.to_vertex(h)));
+            if (t[0] < best_angle) {
+                best_angle = t[0];
+                best = h;
+            }
+            h = hn;
+        } while (h != h0);
+        return best;
+    }
+
+    // ---- collapse -----------------------------------------------------------------------------
+    //! Triangles after moving v0 (removed) and v1 (kept) to p, with the faces of the patch.
+    void collapse_patch(int h, const Vec3& p, std::vector<int>& old_faces, std::vector<Tri>& tris) const {
+        const int v0 = m_.from_vertex(h), v1 = m_.to_vertex(h);
+        old_faces.clear();
+        tris.clear();
+        for (int v : {v0, v1}) {
+            const int other = v == v0 ? v1 : v0;
+            m_.for_each_outgoing(v, [&](int g) {
+                if (m_.is_border_halfedge(g)) return;
+                const int f = m_.face(g);
+                const int a = m_.to_vertex(g), b = m_.to_vertex(m_.next(g));
+                if (a == other || b == other) {
+                    if (v == v0) old_faces.push_back(f);  // disappears; count it once
+                    return;
+                }
+                old_faces.push_back(f);
+                tris.push_back({p, m_.position(a), m_.position(b), m_.face_normal(f)});
+            });
+        }
+    }
+    bool wing_edges_free(int h) const {
+        for (int g : {h, SurfaceMesh::opposite(h)}) {
+            if (m_.is_border_halfedge(g)) continue;
+            if (constrained(SurfaceMesh::edge(m_.next(g))) || constrained(SurfaceMesh::edge(m_.prev(g))))
+                return false;
+        }
+        return true;
+    }
+    bool try_collapse(int f) {
+        const int h = halfedge_opposite_smallest_angle(f);
+        const int e = SurfaceMesh::edge(h);
+        const bool along = constrained(e);
+        if (!wing_edges_free(h)) return false;
+        const int va = m_.from_vertex(h), vb = m_.to_vertex(h);
+        const Freedom fa = freedom(va), fb = freedom(vb);
+        auto removable = [&](int v, Freedom fr) {
+            return !is_tabu(v) && (fr == Freedom::Free || (fr == Freedom::Slide && along));
+        };
+        struct Option {
+            int h;
+            Vec3 p;
+            bool moves_kept;
+        };
+        std::vector<Option> options;
+        if (removable(va, fa) && m_.is_collapse_ok(h)) options.push_back({h, m_.position(vb), false});
+        if (removable(vb, fb) && m_.is_collapse_ok(SurfaceMesh::opposite(h)))
+            options.push_back({SurfaceMesh::opposite(h), m_.position(va), false});
+        if (removable(va, fa) && removable(vb, fb) && fa == fb && m_.is_collapse_ok(h)) {
+            const Vec3 mid = 0.5 * (m_.position(va) + m_.position(vb));
+            options.push_back({h, fa == Freedom::Free ? project(mid) : mid, true});
+        }
+        std::vector<int> old_faces;
+        std::vector<Tri> tris;
+        int best = -1;
+        double best_angle = -1;
+        for (int i = 0; i < static_cast<int>(options.size()); ++i) {
+            const Option& o = options[i];
+            collapse_patch(o.h, o.p, old_faces, tris);
+            if (tris.empty()) continue;
+            const double before = min_face_angle(old_faces), after = candidate_angle(tris);
+            if (after < before + kMinGain || after <= best_angle) continue;
+            std::vector<Vec3> old_points = {m_.position(m_.from_vertex(o.h))};
+            if (o.moves_kept) old_points.push_back(m_.position(m_.to_vertex(o.h)));
+            for (int g : {o.h, SurfaceMesh::opposite(o.h)})
+                if (!m_.is_border_halfedge(g)) old_points.push_back(centroid(m_.face(g)));
+            if (!within_error(tris, {o.p}, old_points)) continue;
+            best = i;
+            best_angle = after;
+        }
+        if (best < 0) return false;
+        const Option& o = options[best];
+        const int kept = m_.to_vertex(o.h);
+        m_.set_position(kept, o.p);
+        m_.collapse(o.h);
+        ++collapses;
+        push_around(kept);
+        return true;
+    }
+
+    // ---- flip ---------------------------------------------------------------------------------
+    bool flippable(int e) const {
+        if (constrained(e) || !m_.is_flip_ok(e)) return false;
+        const int h = SurfaceMesh::halfedge_of_edge(e, 0);
+        return m_.label(m_.face(h)) == m_.label(m_.face(SurfaceMesh::opposite(h)));
+    }
+    //! Flips e when that raises the smallest angle of its two faces.
+    bool try_flip(int e) {
+        if (!flippable(e)) return false;
+        const int h = SurfaceMesh::halfedge_of_edge(e, 0), o = SurfaceMesh::opposite(h);
+        const int f0 = m_.face(h), f1 = m_.face(o);
+        const Vec3& u = m_.position(m_.from_vertex(h));
+        const Vec3& w = m_.position(m_.to_vertex(h));
+        const Vec3& c = m_.position(m_.to_vertex(m_.next(h)));
+        const Vec3& d = m_.position(m_.to_vertex(m_.next(o)));
+        const Vec3 n = (m_.face_normal(f0) + m_.face_normal(f1)).normalized();
+        const std::vector<Tri> tris = {{u, d, c, n}, {d, w, c, n}};
+        const double before = std::min(face_angle(f0), face_angle(f1));
+        if (candidate_angle(tris) < before + kMinGain) return false;
+        if (!within_error(tris, {}, {0.5 * (u + w)})) return false;
+        m_.flip(e);
+        ++flips;
+        push(f0);
+        push(f1);
+        return true;
+    }
+    bool try_flips(int f) {
+        const int h_short = halfedge_opposite_smallest_angle(f);
+        int h1 = m_.next(h_short), h2 = m_.next(h1);
+        if (m_.edge_length(SurfaceMesh::edge(h2)) > m_.edge_length(SurfaceMesh::edge(h1))) std::swap(h1, h2);
+        return try_flip(SurfaceMesh::edge(h1)) || try_flip(SurfaceMesh::edge(h2));
+    }
+
+    // ---- relocation ---------------------------------------------------------------------------
+    struct RingFace {
+        int f, a, b;  // face (v, a, b), counter-clockwise
+    };
+    void ring_of(int v, std::vector<RingFace>& ring) const {
+        ring.clear();
+        m_.for_each_outgoing(v, [&](int h) {
+            if (!m_.is_border_halfedge(h))
+                ring.push_back({m_.face(h), m_.to_vertex(h), m_.to_vertex(m_.next(h))});
+        });
+    }
+    double ring_angle_at(const std::vector<RingFace>& ring, const Vec3& p, std::vector<Tri>& tris) const {
+        tris.clear();
+        for (const RingFace& r : ring) tris.push_back({p, m_.position(r.a), m_.position(r.b), m_.face_normal(r.f)});
+        return candidate_angle(tris);
+    }
+    //! Candidate positions for v: the paper's Laplacian-centre search for a free vertex, positions
+    //! along its two constrained edges for a sliding one.
+    void relocation_candidates(int v, Freedom fr, std::vector<Vec3>& out) const {
+        out.clear();
+        const Vec3& pv = m_.position(v);
+        if (fr == Freedom::Slide) {
+            m_.for_each_outgoing(v, [&](int h) {
+                if (!constrained(SurfaceMesh::edge(h))) return;
+                const Vec3& w = m_.position(m_.to_vertex(h));
+                for (double s : kSlideSteps) out.push_back(pv + s * (w - pv));
+            });
+            return;
+        }
+        Vec3 c = Vec3::Zero();
+        double length = 0;
+        int n = 0;
+        m_.for_each_outgoing(v, [&](int h) {
+            const Vec3& w = m_.position(m_.to_vertex(h));
+            c += w;
+            length += (w - pv).norm();
+            ++n;
+        });
+        if (n == 0) return;
+        c /= n;
+        length /= n;
+        const Vec3 normal = m_.vertex_normal(v);
+        c -= normal.dot(c - pv) * normal;  // into the tangent plane
+        out.push_back(project(c));
+        const Vec3 t1 = normal.unitOrthogonal(), t2 = normal.cross(t1);
+        for (double d : kRelocationSteps)
+            for (int k = 0; k < kDirections; ++k) {
+                const double phi = 2 * M_PI * k / kDirections;
+                out.push_back(project(c + d * length * (std::cos(phi) * t1 + std::sin(phi) * t2)));
+            }
+    }
+    //! Moves v to the candidate maximising its ring's smallest angle, if that rises.
+    bool relocate(int v) {
+        if (m_.is_deleted_vertex(v) || m_.is_isolated(v)) return false;
+        const Freedom fr = freedom(v);
+        if (fr == Freedom::Fixed) return false;
+        std::vector<RingFace> ring;
+        ring_of(v, ring);
+        double before = std::numeric_limits<double>::infinity();
+        for (const RingFace& r : ring) before = std::min(before, face_angle(r.f));
+        std::vector<Vec3> candidates;
+        relocation_candidates(v, fr, candidates);
+        std::vector<std::pair<double, int>> ranked;
+        std::vector<Tri> tris;
+        for (int i = 0; i < static_cast<int>(candidates.size()); ++i) {
+            const double a = ring_angle_at(ring, candidates[i], tris);
+            if (a >= before + kMinGain) ranked.emplace_back(a, i);
+        }
+        std::sort(ranked.begin(), ranked.end(), std::greater<>());
+        const Vec3 old = m_.position(v);
+        for (int k = 0; k < std::min<int>(kErrorChecked, ranked.size()); ++k) {
+            const Vec3& p = candidates[ranked[k].second];
+            ring_angle_at(ring, p, tris);
+            std::vector<Vec3> old_points = {old};
+            for (const RingFace& r : ring) old_points.push_back(centroid(r.f));
+            if (!within_error(tris, {p}, old_points)) continue;
+            m_.set_position(v, p);
+            ++relocations;
+            push_around(v);
+            return true;
+        }
+        return false;
+    }
+    //! Relocates the corners of f, then their neighbours and the corners again.
+    bool try_relocations(int f) {
+        const auto corners = m_.face_vertices(f);
+        bool moved = false;
+        for (int v : corners) moved |= relocate(v);
+        if (!m_.is_deleted_face(f) && face_angle(f) < theta_) {
+            std::vector<int> ring;
+            for (int v : corners)
+                m_.for_each_outgoing(v, [&](int h) { ring.push_back(m_.to_vertex(h)); });
+            std::sort(ring.begin(), ring.end());
+            ring.erase(std::unique(ring.begin(), ring.end()), ring.end());
+            bool any = false;
+            for (int w : ring)
+                if (std::find(corners.begin(), corners.end(), w) == corners.end()) any |= relocate(w);
+            if (any)
+                for (int v : corners) relocate(v);
+            moved |= any;
+        }
+        return moved;
+    }
+
+    // ---- split --------------------------------------------------------------------------------
+    int longest_halfedge(int f) const {
+        const int h0 = m_.halfedge_of_face(f);
+        int best = h0;
+        for (int h = m_.next(h0); h != h0; h = m_.next(h))
+            if (m_.edge_length(SurfaceMesh::edge(h)) > m_.edge_length(SurfaceMesh::edge(best))) best = h;
+        return best;
+    }
+    //! Splits the terminal edge of f's longest-edge propagation path at its midpoint (projected
+    //! onto the reference unless the edge is constrained), then flips and relocates around it.
+    bool try_split(int f) {
+        if (split_budget <= 0) return false;
+        int h = longest_halfedge(f);
+        for (int depth = 0; depth < kMaxLeppDepth; ++depth) {
+            const int o = SurfaceMesh::opposite(h);
+            if (m_.is_border_halfedge(o)) break;
+            const int g = longest_halfedge(m_.face(o));
+            if (SurfaceMesh::edge(g) == SurfaceMesh::edge(h) ||
+                m_.edge_length(SurfaceMesh::edge(g)) <= m_.edge_length(SurfaceMesh::edge(h)))
+                break;
+            h = g;
+        }
+        const int e = SurfaceMesh::edge(h);
+        const Vec3& u = m_.position(m_.from_vertex(h));
+        const Vec3& w = m_.position(m_.to_vertex(h));
+        const Vec3 mid = 0.5 * (u + w);
+        const Vec3 p = constrained(e) ? mid : project(mid);
+        std::vector<Tri> tris;
+        for (int g : {h, SurfaceMesh::opposite(h)}) {
+            if (m_.is_border_halfedge(g)) continue;
+            const Vec3& a = m_.position(m_.from_vertex(g));
+            const Vec3& b = m_.position(m_.to_vertex(g));
+            const Vec3& c = m_.position(m_.to_vertex(m_.next(g)));
+            const Vec3 n = m_.face_normal(m_.face(g));
+            tris.push_back({a, p, c, n});
+            tris.push_back({p, b, c, n});
+        }
+        if (candidate_angle(tris) < 0 || !within_error(tris, {p}, {mid})) return false;
+        const int x = m_.split(e, p);
+        ++splits;
+        --split_budget;
+        tabu_.push_back(x);
+        if (static_cast<int>(tabu_.size()) > kTabuSize) tabu_.erase(tabu_.begin());
+        std::vector<int> link;
+        m_.for_each_outgoing(x, [&](int g) {
+            if (!m_.is_border_halfedge(g)) link.push_back(SurfaceMesh::edge(m_.next(g)));
+        });
+        for (int le : link) try_flip(le);
+        relocate(x);
+        push_around(x);
+        if (!m_.is_deleted_face(f)) push(f);
+        return true;
+    }
+
+    SurfaceMesh& m_;
+    const AabbTree& ref_;
+    const double theta_, max_error_sq_;
+    using Entry = std::pair<double, int>;
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue_;
+    std::vector<int> visits_;
+    std::vector<int> tabu_;
+};
+
+struct AngleCount {
+    int bad = 0;
+    double min_angle = 180;
+};
+
+AngleCount count_bad(const SurfaceMesh& mesh, double theta) {
+    AngleCount c;
+    for (int f = 0; f < mesh.faces_size(); ++f) {
+        if (mesh.is_deleted_face(f)) continue;
+        const auto t = mesh.face_vertices(f);
+        const double a = triangle_min_angle(mesh.position(t[0]), mesh.position(t[1]), mesh.position(t[2]));
+        c.bad += a < theta;
+        c.min_angle = std::min(c.min_angle, a);
+    }
+    return c;
+}
+
+}  // namespace
+
+SmallAngleReport remove_small_angles(SurfaceMesh& mesh, const AabbTree& reference,
+                                     const SmallAngleOptions& options) {
+    if (!(options.min_angle_deg > 0 && options.min_angle_deg < 60))
+        throw std::invalid_argument("remove_small_angles: min_angle_deg must be in (0, 60), got " +
+                                    std::to_string(options.min_angle_deg));
+    if (!(options.max_error >= 0))
+        throw std::invalid_argument("remove_small_angles: max_error must be >= 0, got " +
+                                    std::to_string(options.max_error));
+    if (options.max_passes < 1)
+        throw std::invalid_argument("remove_small_angles: max_passes must be >= 1, got " +
+                                    std::to_string(options.max_passes));
+    const auto start = std::chrono::steady_clock::now();
+    double max_error = options.max_error;
+    // The tree does not expose its box; the mesh approximates the reference, so its box serves.
+    if (max_error == 0) max_error = kDefaultErrorFraction * bounding_box_diagonal(mesh.points());
+
+    SmallAngleReport report;
+    const AngleCount before = count_bad(mesh, options.min_angle_deg);
+    report.bad_before = before.bad;
+    report.min_angle_before = before.min_angle;
+
+    SmallAngleRemover remover(mesh, reference, options.min_angle_deg, max_error);
+    remover.split_budget = 2L * mesh.n_faces() + 1000;
+    long budget = 50L * mesh.n_faces() + 10000;  // accepted operations, over all passes
+    int bad = before.bad;
+    while (bad > 0 && report.passes < options.max_passes && budget > 0) {
+        const double fraction = before.bad > 0 ? 1.0 - static_cast<double>(bad) / before.bad : 1.0;
+        report_progress(options.progress, fraction);
+        ++report.passes;
+        const bool changed = remover.pass(options.progress, fraction, budget);
+        bad = count_bad(mesh, options.min_angle_deg).bad;
+        if (!changed) break;
+    }
+    mesh.garbage_collection();
+    report_progress(options.progress, 1.0);
+
+    const AngleCount after = count_bad(mesh, options.min_angle_deg);
+    report.bad_after = after.bad;
+    report.min_angle_after = after.min_angle;
+    report.collapses = remover.collapses;
+    report.flips = remover.flips;
+    report.splits = remover.splits;
+    report.relocations = remover.relocations;
+    report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return report;
+}
+
+}  // namespace lwr

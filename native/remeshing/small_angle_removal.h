@@ -1,0 +1,43 @@
+// Phase 2 of the paper's remeshing (Khan et al. 2018, Sec. 3.3): removing every angle below a
+// threshold with local operations, after Hu et al. 2017 ("minimal angle improvement"). Bad
+// triangles are processed smallest angle first; for each, edge collapse, edge flip, vertex
+// relocation and Rivara longest-edge splitting are tried in that order, each simulated on its local
+// patch and accepted only when the patch's minimum angle rises (splits, the last resort, only need
+// valid, unfolded children) and the surface stays within max_error of the reference.
+#pragma once
+
+#include "mesh/progress.h"
+#include "mesh/surface_mesh.h"
+#include "spatial/aabb_tree.h"
+
+namespace lwr {
+
+struct SmallAngleOptions {
+    double min_angle_deg = 30;  //!< triangles with a smaller angle are bad
+    double max_error = 0;       //!< bound on the distance to the reference; 0 -> 0.002 * the mesh's bbox diagonal
+    int max_passes = 100;       //!< full sweeps over the remaining bad triangles
+    Progress progress;          //!< fraction of the initially bad triangles repaired
+};
+
+struct SmallAngleReport {
+    int bad_before = 0, bad_after = 0;  //!< triangles with an angle below min_angle_deg
+    double min_angle_before = 0, min_angle_after = 0;  //!< degrees
+    int collapses = 0, flips = 0, splits = 0, relocations = 0, passes = 0;
+    double seconds = 0;
+};
+
+//! Removes angles below options.min_angle_deg from \p mesh, keeping every vertex, edge midpoint and
+//! face centroid that an operation creates or moves within max_error of \p reference (and the old
+//! surface within max_error of the new one locally).
+//! Locked vertices never move and are never removed. Border vertices and vertices on exactly two
+//! constrained (is_feature) edges only slide along those edges; other vertices on constrained edges
+//! stay. Border and constrained edges are never flipped, nor edges between faces of different
+//! labels; labels follow the faces. The mesh is garbage-collected at the end and stays valid.
+//! What could not be repaired is in the report (bad_after), never hidden.
+//! \throw std::invalid_argument when min_angle_deg is outside (0, 60), max_error is negative or
+//!        max_passes < 1
+//! \throw Cancelled when options.progress asks to stop (the mesh is then valid but partly processed)
+SmallAngleReport remove_small_angles(SurfaceMesh& mesh, const AabbTree& reference,
+                                     const SmallAngleOptions& options = {});
+
+}  // namespace lwr

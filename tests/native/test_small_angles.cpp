@@ -1,0 +1,67 @@
+#include "io/mesh_io.h"
+#include "measures/hausdorff.h"
+#include "measures/quality.h"
+#include "remeshing/small_angle_removal.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+using namespace lwr;
+
+namespace {
+
+struct Case {
+    const char* name;
+    double min_angle;
+};
+
+class SmallAngles : public ::testing::TestWithParam<Case> {};
+
+std::string mesh_path(const char* name) { return std::string(LWR_MESH_DIR) + "/" + name + ".off"; }
+
+}  // namespace
+
+TEST_P(SmallAngles, SharedMeshReachesThresholdWithinHausdorffBound) {
+    const Case c = GetParam();
+    const std::string path = mesh_path(c.name);
+    if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not present";
+    const MeshArrays in = read_mesh(path);
+    SurfaceMesh mesh = SurfaceMesh::from_arrays(in.V, in.F);
+    const AabbTree reference(in.V, in.F);
+    SmallAngleOptions options;
+    options.min_angle_deg = c.min_angle;
+    const SmallAngleReport r = remove_small_angles(mesh, reference, options);
+
+    EXPECT_EQ(mesh.check_invariants(), "");
+    const Points V = mesh.points();
+    const Faces F = mesh.faces();
+    const Eigen::VectorXd angles = face_min_angles(V, F);
+    const int bad = static_cast<int>((angles.array() < c.min_angle).count());
+    EXPECT_EQ(bad, r.bad_after) << "the report must agree with an independent count";
+    EXPECT_EQ(r.bad_after, 0) << c.name << ": " << r.bad_after << " triangles below " << c.min_angle;
+    EXPECT_NEAR(r.min_angle_after, angles.minCoeff(), 1e-9);
+    const double h = hausdorff_percent(in.V, in.F, V, F);
+    EXPECT_LE(h, 0.3);
+    const QualityReport q0 = quality(in.V, in.F), q1 = quality(V, F);
+    std::printf("[%s %.0f] bad %d -> %d, min angle %.2f -> %.2f, Q_avg %.4f -> %.4f, #v %d -> %d, "
+                "hausdorff %.3f%%, collapses %d flips %d splits %d relocations %d passes %d, %.2f s\n",
+                c.name, c.min_angle, r.bad_before, r.bad_after, r.min_angle_before, r.min_angle_after,
+                q0.q_avg, q1.q_avg, q0.vertices, q1.vertices, h, r.collapses, r.flips, r.splits,
+                r.relocations, r.passes, r.seconds);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    SharedMeshes, SmallAngles,
+    ::testing::Values(Case{"lion-head", 30}, Case{"fandisk", 30}, Case{"elephant", 30}, Case{"camel", 30},
+                      Case{"mannequin-devil", 30}, Case{"knot1", 30}, Case{"lion-head", 35},
+                      Case{"fandisk", 35}, Case{"elephant", 35}, Case{"camel", 35},
+                      Case{"mannequin-devil", 35}, Case{"knot1", 35}),
+    [](const ::testing::TestParamInfo<Case>& info) {
+        std::string n = std::string(info.param.name) + "_" + std::to_string(int(info.param.min_angle));
+        for (char& ch : n)
+            if (ch == '-') ch = '_';
+        return n;
+    });
