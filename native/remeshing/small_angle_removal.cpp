@@ -55,8 +55,21 @@ struct Tri {
 
 class SmallAngleRemover {
 public:
+    //! \pre mesh has no garbage
     SmallAngleRemover(SurfaceMesh& mesh, const AabbTree& reference, double theta, double max_error)
-        : m_(mesh), ref_(reference), theta_(theta), max_error_sq_(max_error * max_error) {}
+        : m_(mesh), ref_(reference), theta_(theta), max_error_sq_(max_error * max_error) {
+        // Points of the reference (the start mesh's vertices and face centroids, projected onto it)
+        // that must stay within max_error of the mesh; each rides on the face nearest to it, so
+        // that an operation needs to check only those of the faces it replaces.
+        samples_.resize(m_.faces_size());
+        for (int f = 0; f < m_.faces_size(); ++f) samples_[f].push_back(project(centroid(f)));
+        for (int v = 0; v < m_.vertices_size(); ++v) {
+            const int h = m_.halfedge_of_vertex(v);
+            if (h == kInvalid) continue;
+            const int g = m_.is_border_halfedge(h) ? m_.rotate_cw(h) : h;
+            samples_[m_.face(g)].push_back(project(m_.position(v)));
+        }
+    }
 
     //! Processes the bad faces once, smallest angle first; returns whether anything changed.
     bool pass(const Progress& progress, double fraction, long& budget) {
@@ -128,9 +141,11 @@ private:
         return a;
     }
     //! Forward: centroids and edge midpoints of the new triangles and the moved points lie within
-    //! max_error of the reference. Backward: the old points lie within max_error of the new patch.
+    //! max_error of the reference. Backward: the reference samples riding on the replaced faces lie
+    //! within max_error of the new triangles.
+    template <class Faces_>
     bool within_error(const std::vector<Tri>& tris, const std::vector<Vec3>& moved,
-                      const std::vector<Vec3>& old_points) const {
+                      const Faces_& old_faces) const {
         for (const Vec3& p : moved)
             if (!near_reference(p)) return false;
         for (const Tri& t : tris) {
@@ -138,14 +153,50 @@ private:
                 !near_reference(0.5 * (t.b + t.c)) || !near_reference(0.5 * (t.c + t.a)))
                 return false;
         }
-        for (const Vec3& q : old_points) {
-            double best = std::numeric_limits<double>::infinity();
-            Vec3 bary;
-            for (const Tri& t : tris)
-                best = std::min(best, (closest_point_on_triangle(q, t.a, t.b, t.c, bary) - q).squaredNorm());
-            if (best > max_error_sq_) return false;
-        }
+        for (int f : old_faces)
+            for (const Vec3& q : samples_[f]) {
+                double best = std::numeric_limits<double>::infinity();
+                Vec3 bary;
+                for (const Tri& t : tris)
+                    best = std::min(best, (closest_point_on_triangle(q, t.a, t.b, t.c, bary) - q).squaredNorm());
+                if (best > max_error_sq_) return false;
+            }
         return true;
+    }
+    //! Takes the samples off the faces an operation is about to replace.
+    template <class Faces_>
+    std::vector<Vec3> take_samples(const Faces_& old_faces) {
+        std::vector<Vec3> taken;
+        for (int f : old_faces) {
+            taken.insert(taken.end(), samples_[f].begin(), samples_[f].end());
+            samples_[f].clear();
+        }
+        return taken;
+    }
+    //! Hands samples to the nearest of the faces an operation created.
+    template <class Faces_>
+    void give_samples(const std::vector<Vec3>& taken, const Faces_& new_faces) {
+        if (samples_.size() < static_cast<size_t>(m_.faces_size())) samples_.resize(m_.faces_size());
+        for (const Vec3& q : taken) {
+            double best = std::numeric_limits<double>::infinity();
+            int best_face = kInvalid;
+            Vec3 bary;
+            for (int f : new_faces) {
+                const auto t = m_.face_vertices(f);
+                const double d = (closest_point_on_triangle(q, m_.position(t[0]), m_.position(t[1]),
+                                                            m_.position(t[2]), bary) - q).squaredNorm();
+                if (d < best) {
+                    best = d;
+                    best_face = f;
+                }
+            }
+            if (best_face != kInvalid) samples_[best_face].push_back(q);
+        }
+    }
+    std::vector<int> faces_of(int v) const {
+        std::vector<int> faces;
+        m_.for_each_face_of_vertex(v, [&](int f) { faces.push_back(f); });
+        return faces;
     }
     Vec3 centroid(int f) const {
         const auto t = m_.face_vertices(f);
@@ -206,8 +257,13 @@ private:
         }
         return true;
     }
+    //! Collapses the edge opposite f's smallest angle, else one of its other edges.
     bool try_collapse(int f) {
         const int h = halfedge_opposite_smallest_angle(f);
+        return try_collapse_edge(h) || try_collapse_edge(m_.next(h)) || try_collapse_edge(m_.prev(h));
+    }
+    //! Collapses edge(h) into either end or its midpoint, whichever gives the larger angle.
+    bool try_collapse_edge(int h) {
         const int e = SurfaceMesh::edge(h);
         const bool along = constrained(e);
         if (!wing_edges_free(h)) return false;
@@ -239,19 +295,18 @@ private:
             if (tris.empty()) continue;
             const double before = min_face_angle(old_faces), after = candidate_angle(tris);
             if (after < before + kMinGain || after <= best_angle) continue;
-            std::vector<Vec3> old_points = {m_.position(m_.from_vertex(o.h))};
-            if (o.moves_kept) old_points.push_back(m_.position(m_.to_vertex(o.h)));
-            for (int g : {o.h, SurfaceMesh::opposite(o.h)})
-                if (!m_.is_border_halfedge(g)) old_points.push_back(centroid(m_.face(g)));
-            if (!within_error(tris, {o.p}, old_points)) continue;
+            if (!within_error(tris, {o.p}, old_faces)) continue;
             best = i;
             best_angle = after;
         }
         if (best < 0) return false;
         const Option& o = options[best];
         const int kept = m_.to_vertex(o.h);
+        collapse_patch(o.h, o.p, old_faces, tris);
+        const std::vector<Vec3> taken = take_samples(old_faces);
         m_.set_position(kept, o.p);
         m_.collapse(o.h);
+        give_samples(taken, faces_of(kept));
         ++collapses;
         push_around(kept);
         return true;
@@ -276,18 +331,30 @@ private:
         const std::vector<Tri> tris = {{u, d, c, n}, {d, w, c, n}};
         const double before = std::min(face_angle(f0), face_angle(f1));
         if (candidate_angle(tris) < before + kMinGain) return false;
-        if (!within_error(tris, {}, {0.5 * (u + w)})) return false;
+        const std::array<int, 2> faces = {f0, f1};
+        if (!within_error(tris, {}, faces)) return false;
+        const std::vector<Vec3> taken = take_samples(faces);
         m_.flip(e);
+        give_samples(taken, faces);
         ++flips;
         push(f0);
         push(f1);
         return true;
     }
+    //! Flips one of the edges of f next to its smallest angle (longer first), else the third
+    //! edge, else an edge at the small corner (which lowers its valence).
     bool try_flips(int f) {
         const int h_short = halfedge_opposite_smallest_angle(f);
         int h1 = m_.next(h_short), h2 = m_.next(h1);
         if (m_.edge_length(SurfaceMesh::edge(h2)) > m_.edge_length(SurfaceMesh::edge(h1))) std::swap(h1, h2);
-        return try_flip(SurfaceMesh::edge(h1)) || try_flip(SurfaceMesh::edge(h2));
+        if (try_flip(SurfaceMesh::edge(h1)) || try_flip(SurfaceMesh::edge(h2)) ||
+            try_flip(SurfaceMesh::edge(h_short)))
+            return true;
+        std::vector<int> edges;
+        m_.for_each_outgoing(m_.to_vertex(m_.next(h_short)), [&](int h) { edges.push_back(SurfaceMesh::edge(h)); });
+        for (int e : edges)
+            if (try_flip(e)) return true;
+        return false;
     }
 
     // ---- relocation ---------------------------------------------------------------------------
@@ -359,14 +426,15 @@ private:
             if (a >= before + kMinGain) ranked.emplace_back(a, i);
         }
         std::sort(ranked.begin(), ranked.end(), std::greater<>());
-        const Vec3 old = m_.position(v);
+        std::vector<int> faces;
+        for (const RingFace& r : ring) faces.push_back(r.f);
         for (int k = 0; k < std::min<int>(kErrorChecked, ranked.size()); ++k) {
             const Vec3& p = candidates[ranked[k].second];
             ring_angle_at(ring, p, tris);
-            std::vector<Vec3> old_points = {old};
-            for (const RingFace& r : ring) old_points.push_back(centroid(r.f));
-            if (!within_error(tris, {p}, old_points)) continue;
+            if (!within_error(tris, {p}, faces)) continue;
+            const std::vector<Vec3> taken = take_samples(faces);
             m_.set_position(v, p);
+            give_samples(taken, faces);
             ++relocations;
             push_around(v);
             return true;
@@ -422,8 +490,10 @@ private:
         const Vec3 mid = 0.5 * (u + w);
         const Vec3 p = constrained(e) ? mid : project(mid);
         std::vector<Tri> tris;
+        std::vector<int> old_faces;
         for (int g : {h, SurfaceMesh::opposite(h)}) {
             if (m_.is_border_halfedge(g)) continue;
+            old_faces.push_back(m_.face(g));
             const Vec3& a = m_.position(m_.from_vertex(g));
             const Vec3& b = m_.position(m_.to_vertex(g));
             const Vec3& c = m_.position(m_.to_vertex(m_.next(g)));
@@ -431,8 +501,10 @@ private:
             tris.push_back({a, p, c, n});
             tris.push_back({p, b, c, n});
         }
-        if (candidate_angle(tris) < 0 || !within_error(tris, {p}, {mid})) return false;
+        if (candidate_angle(tris) < 0 || !within_error(tris, {p}, old_faces)) return false;
+        const std::vector<Vec3> taken = take_samples(old_faces);
         const int x = m_.split(e, p);
+        give_samples(taken, faces_of(x));
         ++splits;
         --split_budget;
         tabu_.push_back(x);
@@ -455,6 +527,7 @@ private:
     std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue_;
     std::vector<int> visits_;
     std::vector<int> tabu_;
+    std::vector<std::vector<Vec3>> samples_;  // per face
 };
 
 struct AngleCount {
@@ -497,6 +570,7 @@ SmallAngleReport remove_small_angles(SurfaceMesh& mesh, const AabbTree& referenc
     report.bad_before = before.bad;
     report.min_angle_before = before.min_angle;
 
+    if (mesh.has_garbage()) mesh.garbage_collection();
     SmallAngleRemover remover(mesh, reference, options.min_angle_deg, max_error);
     remover.split_budget = 2L * mesh.n_faces() + 1000;
     long budget = 50L * mesh.n_faces() + 10000;  // accepted operations, over all passes

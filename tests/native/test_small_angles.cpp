@@ -2,6 +2,7 @@
 #include "measures/hausdorff.h"
 #include "measures/quality.h"
 #include "remeshing/small_angle_removal.h"
+#include "measures/triangle_quality.h"
 
 #include <gtest/gtest.h>
 
@@ -43,6 +44,13 @@ TEST_P(SmallAngles, SharedMeshReachesThresholdWithinHausdorffBound) {
     EXPECT_EQ(bad, r.bad_after) << "the report must agree with an independent count";
     EXPECT_EQ(r.bad_after, 0) << c.name << ": " << r.bad_after << " triangles below " << c.min_angle;
     EXPECT_NEAR(r.min_angle_after, angles.minCoeff(), 1e-9);
+    for (int f = 0; f < F.rows(); ++f) if (angles[f] < c.min_angle) {
+        const auto t = mesh.face_vertices(f);
+        auto ang = triangle_angles(mesh.position(t[0]), mesh.position(t[1]), mesh.position(t[2]));
+        std::printf("  bad face %d: angles %.1f %.1f %.1f border %d %d %d valence %d %d %d\n", f, ang[0], ang[1], ang[2],
+          mesh.is_border_vertex(t[0]), mesh.is_border_vertex(t[1]), mesh.is_border_vertex(t[2]),
+          mesh.valence(t[0]), mesh.valence(t[1]), mesh.valence(t[2]));
+    }
     const double h = hausdorff_percent(in.V, in.F, V, F);
     EXPECT_LE(h, 0.3);
     const QualityReport q0 = quality(in.V, in.F), q1 = quality(V, F);
