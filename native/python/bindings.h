@@ -6,5 +6,6 @@ namespace lwr::python {
 
 void bind_mesh(pybind11::module_& m);
 void bind_measures(pybind11::module_& m);
+void bind_small_angles(pybind11::module_& m);
 
 }  // namespace lwr::python

@@ -7,4 +7,5 @@ PYBIND11_MODULE(_native, m) {
     pybind11::register_exception<lwr::Cancelled>(m, "Cancelled");
     lwr::python::bind_mesh(m);
     lwr::python::bind_measures(m);
+    lwr::python::bind_small_angles(m);
 }

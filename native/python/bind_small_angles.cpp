@@ -1,0 +1,87 @@
+#include "measures/quality.h"
+#include "mesh/surface_mesh.h"
+#include "python/arrays.h"
+#include "python/bindings.h"
+#include "python/progress.h"
+#include "remeshing/small_angle_removal.h"
+#include "spatial/aabb_tree.h"
+
+#include <optional>
+
+namespace lwr::python {
+
+namespace {
+
+py::dict to_dict(const SmallAngleReport& r) {
+    py::dict d;
+    d["bad_before"] = r.bad_before;
+    d["bad_after"] = r.bad_after;
+    d["min_angle_before"] = r.min_angle_before;
+    d["min_angle_after"] = r.min_angle_after;
+    d["collapses"] = r.collapses;
+    d["flips"] = r.flips;
+    d["splits"] = r.splits;
+    d["relocations"] = r.relocations;
+    d["passes"] = r.passes;
+    d["seconds"] = r.seconds;
+    return d;
+}
+
+}  // namespace
+
+void bind_small_angles(py::module_& m) {
+    m.def(
+        "remove_small_angles",
+        [](const py::handle& V_, const py::handle& F_, const py::object& labels_, const py::object& reference_,
+           double min_angle, const py::object& max_error_, const py::object& locked_, const py::object& progress_) {
+            const Points V = to_points(V_);
+            const Faces F = to_faces(F_, static_cast<int>(V.rows()));
+            if (F.rows() == 0) throw py::value_error("F: the mesh has no faces");
+            std::optional<Labels> labels;
+            if (!labels_.is_none()) labels = to_labels(labels_, static_cast<int>(F.rows()));
+            Points V0;
+            Faces F0;
+            if (!reference_.is_none()) {
+                const py::tuple ref = reference_.cast<py::tuple>();
+                if (ref.size() != 2) throw py::value_error("reference: expected a (V0, F0) tuple");
+                V0 = to_points(ref[0], "reference V0");
+                F0 = to_faces(ref[1], static_cast<int>(V0.rows()), "reference F0");
+                if (F0.rows() == 0) throw py::value_error("reference F0: the reference has no faces");
+            }
+            std::vector<int> locked;
+            if (!locked_.is_none()) locked = to_indices(locked_, static_cast<int>(V.rows()), "locked_vertices");
+            SmallAngleOptions options;
+            options.min_angle_deg = min_angle;
+            options.progress = wrap_progress(progress_);
+            if (!max_error_.is_none()) {
+                options.max_error = max_error_.cast<double>();
+                if (!(options.max_error > 0)) throw py::value_error("max_error must be > 0 (or None)");
+            }
+            SmallAngleReport report;
+            SurfaceMesh mesh;
+            {
+                py::gil_scoped_release release;
+                mesh = SurfaceMesh::from_arrays(V, F);
+                if (labels) mesh.set_labels(*labels);
+                for (int v : locked) mesh.set_locked(v, true);
+                const bool own = V0.rows() == 0;
+                const AabbTree reference(own ? V : V0, own ? F : F0);
+                if (options.max_error == 0)
+                    options.max_error = 0.002 * bounding_box_diagonal(own ? V : V0);
+                report = remove_small_angles(mesh, reference, options);
+            }
+            py::object labels_out = py::none();
+            if (labels) labels_out = py::cast(mesh.labels());
+            return py::make_tuple(py::cast(mesh.points()), py::cast(mesh.faces()), labels_out, to_dict(report));
+        },
+        py::arg("V"), py::arg("F"), py::arg("labels") = py::none(), py::kw_only(),
+        py::arg("reference") = py::none(), py::arg("min_angle") = 30.0, py::arg("max_error") = py::none(),
+        py::arg("locked_vertices") = py::none(), py::arg("progress") = py::none(),
+        "Phase 2 of the paper's remeshing: remove every angle below min_angle (degrees) with local\n"
+        "collapses, flips, relocations and splits, staying within max_error (default 0.2% of the\n"
+        "reference's bounding-box diagonal) of reference = (V0, F0) (default: the input itself).\n"
+        "Locked vertices stay; borders keep their shape. Returns (V, F, labels, report); labels is\n"
+        "None when none were given; report['bad_after'] says how many bad triangles remain.");
+}
+
+}  // namespace lwr::python
