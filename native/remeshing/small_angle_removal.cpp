@@ -37,7 +37,7 @@ constexpr int kDirections = 8;
 // Positions tried along a border / feature edge, as fractions of the edge.
 constexpr std::array<double, 6> kSlideSteps = {1.0 / 2, 1.0 / 3, 1.0 / 4, 1.0 / 6, 1.0 / 8, 1.0 / 16};
 // How many of the best relocation candidates get the (costly) error check.
-constexpr int kErrorChecked = 3;
+constexpr int kErrorChecked = 1000;
 // Longest-edge propagation depth (Rivara).
 constexpr int kMaxLeppDepth = 32;
 // Default bound on the distance to the reference, as a fraction of the bounding-box diagonal
