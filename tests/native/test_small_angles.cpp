@@ -1,11 +1,13 @@
 #include "io/mesh_io.h"
 #include "measures/hausdorff.h"
 #include "measures/quality.h"
-#include "remeshing/small_angle_removal.h"
+#include "remeshing/segment_remeshing.h"
 #include "measures/triangle_quality.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -73,3 +75,63 @@ INSTANTIATE_TEST_SUITE_P(
             if (ch == '-') ch = '_';
         return n;
     });
+
+TEST(SegmentRemesh, TwoPhasesKeepLabelsLocksAndReachThirtyDegrees) {
+    const std::string path = mesh_path("elephant");
+    if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not present";
+    const MeshArrays in = read_mesh(path);
+    SurfaceMesh mesh = SurfaceMesh::from_arrays(in.V, in.F);
+    // Two segments split by the plane x = median of the face centroids.
+    std::vector<double> xs;
+    for (int f = 0; f < mesh.faces_size(); ++f) xs.push_back(mesh.position(mesh.face_vertices(f)[0]).x());
+    std::nth_element(xs.begin(), xs.begin() + xs.size() / 2, xs.end());
+    const double cut = xs[xs.size() / 2];
+    for (int f = 0; f < mesh.faces_size(); ++f) {
+        const auto t = mesh.face_vertices(f);
+        const double cx = (mesh.position(t[0]).x() + mesh.position(t[1]).x() + mesh.position(t[2]).x()) / 3;
+        mesh.set_label(f, cx > cut ? 1 : 0);
+    }
+    const int user_locked = 7;
+    mesh.set_locked(user_locked, true);
+    const Vec3 locked_position = mesh.position(user_locked);
+
+    RemeshOptions rar;
+    rar.mode = RemeshOptions::Mode::Adaptive;  // a tight sizing tolerance keeps phase 1 close to the input
+    rar.tolerance = 0.0005 * bounding_box_diagonal(in.V);
+    rar.iterations = 5;
+    SmallAngleOptions angles;
+    const SegmentRemeshReport r = segment_remesh(mesh, rar, angles);
+    EXPECT_EQ(mesh.check_invariants(true), "");
+    EXPECT_GT(r.boundary_edges, 0);
+    EXPECT_EQ(r.angles.bad_after, 0) << r.angles.bad_after << " triangles below 30 degrees";
+    const Points V = mesh.points();
+    const Faces F = mesh.faces();
+    EXPECT_EQ((face_min_angles(V, F).array() < 30.0).count(), r.angles.bad_after);
+    const double h = hausdorff_percent(in.V, in.F, V, F);
+    EXPECT_LE(h, 0.3);
+    // The caller's lock survives both phases, the phase-1 locks do not.
+    int locked = 0;
+    bool found = false;
+    for (int v = 0; v < mesh.vertices_size(); ++v) {
+        if (!mesh.is_locked(v)) continue;
+        ++locked;
+        found |= mesh.position(v) == locked_position;
+    }
+    EXPECT_EQ(locked, 1);
+    EXPECT_TRUE(found);
+    // Both segments survive, still on their side of the cut away from it.
+    const double diag = bounding_box_diagonal(in.V);
+    int wrong = 0, seen[2] = {0, 0};
+    for (int f = 0; f < mesh.faces_size(); ++f) {
+        const auto t = mesh.face_vertices(f);
+        const double cx = (mesh.position(t[0]).x() + mesh.position(t[1]).x() + mesh.position(t[2]).x()) / 3;
+        ++seen[mesh.label(f)];
+        if (std::abs(cx - cut) > 0.02 * diag && mesh.label(f) != (cx > cut ? 1 : 0)) ++wrong;
+    }
+    EXPECT_EQ(wrong, 0);
+    EXPECT_GT(seen[0], 0);
+    EXPECT_GT(seen[1], 0);
+    std::printf("[segment_remesh elephant] #v %d -> %d, RAR min angle %.2f, bad %d -> %d, min angle %.2f, "
+                "hausdorff %.3f%%, %.2f s\n", static_cast<int>(in.V.rows()), mesh.n_vertices(),
+                r.remesh.min_angle, r.angles.bad_before, r.angles.bad_after, r.angles.min_angle_after, h, r.seconds);
+}

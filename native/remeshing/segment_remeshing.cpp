@@ -1,0 +1,67 @@
+#include "remeshing/segment_remeshing.h"
+
+#include "measures/quality.h"
+#include "spatial/aabb_tree.h"
+
+#include <chrono>
+#include <set>
+#include <stdexcept>
+#include <tuple>
+
+namespace lwr {
+
+namespace {
+
+bool is_label_boundary(const SurfaceMesh& mesh, int e) {
+    if (mesh.is_border_edge(e)) return false;
+    const int h = SurfaceMesh::halfedge_of_edge(e, 0);
+    return mesh.label(mesh.face(h)) != mesh.label(mesh.face(SurfaceMesh::opposite(h)));
+}
+
+using Key = std::tuple<double, double, double>;
+Key key_of(const Vec3& p) { return {p.x(), p.y(), p.z()}; }
+
+}  // namespace
+
+SegmentRemeshReport segment_remesh(SurfaceMesh& mesh, const RemeshOptions& rar, const SmallAngleOptions& angles) {
+    if (mesh.n_faces() == 0) throw std::invalid_argument("segment_remesh: the mesh has no faces");
+    const auto start = std::chrono::steady_clock::now();
+    if (mesh.has_garbage()) mesh.garbage_collection();
+    const Points V0 = mesh.points();
+    const Faces F0 = mesh.faces();
+    const AabbTree reference(V0, F0);
+    SmallAngleOptions phase2 = angles;
+    if (phase2.max_error == 0) phase2.max_error = 0.002 * bounding_box_diagonal(V0);
+
+    // Locked vertices never move, so the caller's ones are recognised by position after phase 1
+    // (indices change when RAR collects garbage).
+    std::set<Key> caller_locked;
+    for (int v = 0; v < mesh.vertices_size(); ++v)
+        if (mesh.is_locked(v)) caller_locked.insert(key_of(mesh.position(v)));
+
+    SegmentRemeshReport report;
+    for (int e = 0; e < mesh.edges_size(); ++e) {
+        if (!is_label_boundary(mesh, e)) continue;
+        ++report.boundary_edges;
+        mesh.set_feature(e, true);
+        for (int i : {0, 1}) {
+            const int v = mesh.to_vertex(SurfaceMesh::halfedge_of_edge(e, i));
+            if (!mesh.is_locked(v)) {
+                mesh.set_locked(v, true);
+                ++report.boundary_vertices;
+            }
+        }
+    }
+    report.remesh = remesh(mesh, rar);
+
+    for (int v = 0; v < mesh.vertices_size(); ++v)
+        if (!mesh.is_deleted_vertex(v) && mesh.is_locked(v) && !caller_locked.count(key_of(mesh.position(v))))
+            mesh.set_locked(v, false);
+    for (int e = 0; e < mesh.edges_size(); ++e)
+        if (!mesh.is_deleted_edge(e) && is_label_boundary(mesh, e)) mesh.set_feature(e, false);
+    report.angles = remove_small_angles(mesh, reference, phase2);
+    report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return report;
+}
+
+}  // namespace lwr

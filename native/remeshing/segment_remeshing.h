@@ -1,0 +1,30 @@
+// The paper's two-phase remeshing of a segmented mesh (Khan et al. 2018, Sec. 3.3): phase 1 runs
+// RAR on every segment with the segment boundaries locked, phase 2 unlocks them and removes the
+// small angles globally against the original surface.
+#pragma once
+
+#include "remeshing/remeshing.h"
+#include "remeshing/small_angle_removal.h"
+
+namespace lwr {
+
+struct SegmentRemeshReport {
+    RemeshReport remesh;        //!< phase 1
+    SmallAngleReport angles;    //!< phase 2
+    int boundary_vertices = 0;  //!< vertices on label boundaries locked during phase 1
+    int boundary_edges = 0;     //!< label-boundary edges constrained during phase 1
+    double seconds = 0;
+};
+
+//! Remeshes \p mesh in place in the two phases of the paper. Phase 1: every vertex on a label
+//! boundary is locked and every label-boundary edge constrained, then remesh(mesh, rar). Phase 2:
+//! those locks are cleared (the caller's own locked vertices stay locked) and the label-boundary
+//! edges are no longer constrained, so the boundaries may move; then remove_small_angles() against
+//! the surface \p mesh had on entry. angles.max_error == 0 means 0.002 * that surface's bbox diagonal.
+//! Labels stay on the faces throughout.
+//! \throw std::invalid_argument for a mesh without faces and for invalid options (see remesh()
+//!        and remove_small_angles())
+//! \throw Cancelled when a progress callback asks to stop
+SegmentRemeshReport segment_remesh(SurfaceMesh& mesh, const RemeshOptions& rar, const SmallAngleOptions& angles);
+
+}  // namespace lwr
