@@ -470,8 +470,8 @@ private:
             if (m_.edge_length(SurfaceMesh::edge(h)) > m_.edge_length(SurfaceMesh::edge(best))) best = h;
         return best;
     }
-    //! Splits the terminal edge of f's longest-edge propagation path at its midpoint (projected
-    //! onto the reference unless the edge is constrained), then flips and relocates around it.
+    //! Splits the terminal edge of f's longest-edge propagation path at its midpoint projected
+    //! onto the reference, then flips and relocates around the new vertex.
     bool try_split(int f) {
         if (split_budget <= 0) return false;
         int h = longest_halfedge(f);
@@ -487,8 +487,9 @@ private:
         const int e = SurfaceMesh::edge(h);
         const Vec3& u = m_.position(m_.from_vertex(h));
         const Vec3& w = m_.position(m_.to_vertex(h));
-        const Vec3 mid = 0.5 * (u + w);
-        const Vec3 p = constrained(e) ? mid : project(mid);
+        // Projected also on a border or feature edge: its chord may stray from the reference
+        // between the samples checked when it was made, and the projection pulls it back.
+        const Vec3 p = project(0.5 * (u + w));
         std::vector<Tri> tris;
         std::vector<int> old_faces;
         for (int g : {h, SurfaceMesh::opposite(h)}) {
