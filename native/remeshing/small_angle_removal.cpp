@@ -94,6 +94,29 @@ public:
         return changed;
     }
 
+    //! When a pass is stuck: relocates the vertices within two rings of every bad face (each
+    //! where that raises its ring's smallest angle), to give the next pass room. Returns whether
+    //! anything moved.
+    bool loosen() {
+        std::vector<int> region;
+        for (int f = 0; f < m_.faces_size(); ++f) {
+            if (m_.is_deleted_face(f) || face_angle(f) >= theta_) continue;
+            const auto corners = m_.face_vertices(f);
+            std::vector<int> ring(corners.begin(), corners.end());
+            for (int round = 0; round < 2; ++round) {
+                const size_t n = ring.size();
+                for (size_t i = 0; i < n; ++i)
+                    m_.for_each_outgoing(ring[i], [&](int h) { ring.push_back(m_.to_vertex(h)); });
+            }
+            region.insert(region.end(), ring.begin(), ring.end());
+        }
+        std::sort(region.begin(), region.end());
+        region.erase(std::unique(region.begin(), region.end()), region.end());
+        bool moved = false;
+        for (int v : region) moved |= relocate(v);
+        return moved;
+    }
+
     int collapses = 0, flips = 0, splits = 0, relocations = 0;
     long split_budget = 0;
 
@@ -373,7 +396,7 @@ private:
         for (const RingFace& r : ring) tris.push_back({p, m_.position(r.a), m_.position(r.b), m_.face_normal(r.f)});
         return candidate_angle(tris);
     }
-    //! Candidate positions for v: the paper's Laplacian-centre search for a free vertex, positions
+    //! Candidate positions for v: the paper's Laplacian-centre search (also around v) for a free vertex, positions
     //! along its two constrained edges for a sliding one.
     void relocation_candidates(int v, Freedom fr, std::vector<Vec3>& out) const {
         out.clear();
@@ -401,12 +424,15 @@ private:
         const Vec3 normal = m_.vertex_normal(v);
         c -= normal.dot(c - pv) * normal;  // into the tangent plane
         out.push_back(project(c));
+        // Around c as in the paper, and around v itself: when the surface pulls c far away (near a
+        // crease), only small moves of v stay within the error bound.
         const Vec3 t1 = normal.unitOrthogonal(), t2 = normal.cross(t1);
-        for (double d : kRelocationSteps)
-            for (int k = 0; k < kDirections; ++k) {
-                const double phi = 2 * M_PI * k / kDirections;
-                out.push_back(project(c + d * length * (std::cos(phi) * t1 + std::sin(phi) * t2)));
-            }
+        for (const Vec3& centre : {c, pv})
+            for (double d : kRelocationSteps)
+                for (int k = 0; k < kDirections; ++k) {
+                    const double phi = 2 * M_PI * k / kDirections;
+                    out.push_back(project(centre + d * length * (std::cos(phi) * t1 + std::sin(phi) * t2)));
+                }
     }
     //! Moves v to the candidate maximising its ring's smallest angle, if that rises.
     bool relocate(int v) {
@@ -582,7 +608,7 @@ SmallAngleReport remove_small_angles(SurfaceMesh& mesh, const AabbTree& referenc
         ++report.passes;
         const bool changed = remover.pass(options.progress, fraction, budget);
         bad = count_bad(mesh, options.min_angle_deg).bad;
-        if (!changed) break;
+        if (!changed && (bad == 0 || !remover.loosen())) break;
     }
     mesh.garbage_collection();
     report_progress(options.progress, 1.0);
