@@ -38,6 +38,8 @@ constexpr int kDirections = 8;
 constexpr std::array<double, 6> kSlideSteps = {1.0 / 2, 1.0 / 3, 1.0 / 4, 1.0 / 6, 1.0 / 8, 1.0 / 16};
 // How many of the best relocation candidates get the (costly) error check.
 constexpr int kErrorChecked = 1000;
+// Rings around a stuck face whose vertices are relocated before the next pass.
+constexpr int kLoosenRings = 3;
 // Longest-edge propagation depth (Rivara).
 constexpr int kMaxLeppDepth = 32;
 // Default bound on the distance to the reference, as a fraction of the bounding-box diagonal
@@ -94,7 +96,7 @@ public:
         return changed;
     }
 
-    //! When a pass is stuck: relocates the vertices within two rings of every bad face (each
+    //! When a pass is stuck: relocates the vertices within kLoosenRings rings of every bad face (each
     //! where that raises its ring's smallest angle), to give the next pass room. Returns whether
     //! anything moved.
     bool loosen() {
@@ -103,7 +105,7 @@ public:
             if (m_.is_deleted_face(f) || face_angle(f) >= theta_) continue;
             const auto corners = m_.face_vertices(f);
             std::vector<int> ring(corners.begin(), corners.end());
-            for (int round = 0; round < 2; ++round) {
+            for (int round = 0; round < kLoosenRings; ++round) {
                 const size_t n = ring.size();
                 for (size_t i = 0; i < n; ++i)
                     m_.for_each_outgoing(ring[i], [&](int h) { ring.push_back(m_.to_vertex(h)); });
@@ -396,7 +398,7 @@ private:
         for (const RingFace& r : ring) tris.push_back({p, m_.position(r.a), m_.position(r.b), m_.face_normal(r.f)});
         return candidate_angle(tris);
     }
-    //! Candidate positions for v: the paper's Laplacian-centre search (also around v) for a free vertex, positions
+    //! Candidate positions for v: the paper's Laplacian-centre search for a free vertex, positions
     //! along its two constrained edges for a sliding one.
     void relocation_candidates(int v, Freedom fr, std::vector<Vec3>& out) const {
         out.clear();
@@ -424,15 +426,12 @@ private:
         const Vec3 normal = m_.vertex_normal(v);
         c -= normal.dot(c - pv) * normal;  // into the tangent plane
         out.push_back(project(c));
-        // Around c as in the paper, and around v itself: when the surface pulls c far away (near a
-        // crease), only small moves of v stay within the error bound.
         const Vec3 t1 = normal.unitOrthogonal(), t2 = normal.cross(t1);
-        for (const Vec3& centre : {c, pv})
-            for (double d : kRelocationSteps)
-                for (int k = 0; k < kDirections; ++k) {
-                    const double phi = 2 * M_PI * k / kDirections;
-                    out.push_back(project(centre + d * length * (std::cos(phi) * t1 + std::sin(phi) * t2)));
-                }
+        for (double d : kRelocationSteps)
+            for (int k = 0; k < kDirections; ++k) {
+                const double phi = 2 * M_PI * k / kDirections;
+                out.push_back(project(c + d * length * (std::cos(phi) * t1 + std::sin(phi) * t2)));
+            }
     }
     //! Moves v to the candidate maximising its ring's smallest angle, if that rises.
     bool relocate(int v) {
