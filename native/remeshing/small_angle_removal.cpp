@@ -178,44 +178,67 @@ private:
                 !near_reference(0.5 * (t.b + t.c)) || !near_reference(0.5 * (t.c + t.a)))
                 return false;
         }
+        std::vector<int> around;  // filled when first needed
         for (int f : old_faces)
             for (const Vec3& q : samples_[f]) {
                 double best = std::numeric_limits<double>::infinity();
                 Vec3 bary;
                 for (const Tri& t : tris)
                     best = std::min(best, (closest_point_on_triangle(q, t.a, t.b, t.c, bary) - q).squaredNorm());
-                if (best > max_error_sq_) return false;
+                if (best <= max_error_sq_) continue;
+                // A sample near the patch's rim may be covered by a face just outside it.
+                if (around.empty()) around = surrounding(old_faces);
+                if (nearest_face(q, around).second > max_error_sq_) return false;
             }
         return true;
     }
-    //! Takes the samples off the faces an operation is about to replace.
+    //! The faces sharing a vertex with old_faces but not among them; operations leave them as they are.
     template <class Faces_>
-    std::vector<Vec3> take_samples(const Faces_& old_faces) {
-        std::vector<Vec3> taken;
+    std::vector<int> surrounding(const Faces_& old_faces) const {
+        std::vector<int> out;
+        for (int f : old_faces)
+            for (int v : m_.face_vertices(f))
+                m_.for_each_face_of_vertex(v, [&](int g) {
+                    if (std::find(std::begin(old_faces), std::end(old_faces), g) == std::end(old_faces)) out.push_back(g);
+                });
+        std::sort(out.begin(), out.end());
+        out.erase(std::unique(out.begin(), out.end()), out.end());
+        return out;
+    }
+    //! The face of `faces` nearest to q and the squared distance (-1, inf for none).
+    std::pair<int, double> nearest_face(const Vec3& q, const std::vector<int>& faces) const {
+        std::pair<int, double> best = {kInvalid, std::numeric_limits<double>::infinity()};
+        Vec3 bary;
+        for (int f : faces) {
+            const auto t = m_.face_vertices(f);
+            const double d = (closest_point_on_triangle(q, m_.position(t[0]), m_.position(t[1]),
+                                                        m_.position(t[2]), bary) - q).squaredNorm();
+            if (d < best.second) best = {f, d};
+        }
+        return best;
+    }
+    //! The samples taken off the faces an operation is about to replace, and the faces around them.
+    struct Taken {
+        std::vector<Vec3> samples;
+        std::vector<int> around;
+    };
+    template <class Faces_>
+    Taken take_samples(const Faces_& old_faces) {
+        Taken taken{{}, surrounding(old_faces)};
         for (int f : old_faces) {
-            taken.insert(taken.end(), samples_[f].begin(), samples_[f].end());
+            taken.samples.insert(taken.samples.end(), samples_[f].begin(), samples_[f].end());
             samples_[f].clear();
         }
         return taken;
     }
-    //! Hands samples to the nearest of the faces an operation created.
+    //! Hands the samples to the nearest of the faces an operation created and those around them.
     template <class Faces_>
-    void give_samples(const std::vector<Vec3>& taken, const Faces_& new_faces) {
+    void give_samples(Taken& taken, const Faces_& new_faces) {
         if (samples_.size() < static_cast<size_t>(m_.faces_size())) samples_.resize(m_.faces_size());
-        for (const Vec3& q : taken) {
-            double best = std::numeric_limits<double>::infinity();
-            int best_face = kInvalid;
-            Vec3 bary;
-            for (int f : new_faces) {
-                const auto t = m_.face_vertices(f);
-                const double d = (closest_point_on_triangle(q, m_.position(t[0]), m_.position(t[1]),
-                                                            m_.position(t[2]), bary) - q).squaredNorm();
-                if (d < best) {
-                    best = d;
-                    best_face = f;
-                }
-            }
-            if (best_face != kInvalid) samples_[best_face].push_back(q);
+        taken.around.insert(taken.around.end(), std::begin(new_faces), std::end(new_faces));
+        for (const Vec3& q : taken.samples) {
+            const int f = nearest_face(q, taken.around).first;
+            if (f != kInvalid) samples_[f].push_back(q);
         }
     }
     std::vector<int> faces_of(int v) const {
@@ -328,7 +351,7 @@ private:
         const Option& o = options[best];
         const int kept = m_.to_vertex(o.h);
         collapse_patch(o.h, o.p, old_faces, tris);
-        const std::vector<Vec3> taken = take_samples(old_faces);
+        Taken taken = take_samples(old_faces);
         m_.set_position(kept, o.p);
         m_.collapse(o.h);
         give_samples(taken, faces_of(kept));
@@ -358,7 +381,7 @@ private:
         if (candidate_angle(tris) < before + kMinGain) return false;
         const std::array<int, 2> faces = {f0, f1};
         if (!within_error(tris, {}, faces)) return false;
-        const std::vector<Vec3> taken = take_samples(faces);
+        Taken taken = take_samples(faces);
         m_.flip(e);
         give_samples(taken, faces);
         ++flips;
@@ -457,7 +480,7 @@ private:
             const Vec3& p = candidates[ranked[k].second];
             ring_angle_at(ring, p, tris);
             if (!within_error(tris, {p}, faces)) continue;
-            const std::vector<Vec3> taken = take_samples(faces);
+            Taken taken = take_samples(faces);
             m_.set_position(v, p);
             give_samples(taken, faces);
             ++relocations;
@@ -528,7 +551,7 @@ private:
             tris.push_back({p, b, c, n});
         }
         if (candidate_angle(tris) < 0 || !within_error(tris, {p}, old_faces)) return false;
-        const std::vector<Vec3> taken = take_samples(old_faces);
+        Taken taken = take_samples(old_faces);
         const int x = m_.split(e, p);
         give_samples(taken, faces_of(x));
         ++splits;
