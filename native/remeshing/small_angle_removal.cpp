@@ -28,7 +28,7 @@ constexpr double kFoldCos = 0.5;
 // Recently inserted vertices that collapses must not remove again (the tabu list of Hu et al.).
 constexpr int kTabuSize = 16;
 // How often one face may be processed within one pass.
-constexpr int kMaxVisitsPerPass = 6;
+constexpr int kMaxVisitsPerPass = 12;
 // Relocation search around the Laplacian centre: step lengths (fractions of the local edge
 // length, the paper's d = 1, 1/2, 1/4, 1/6, ..., eps) and the number of directions.
 constexpr std::array<double, 9> kRelocationSteps = {1.0,       1.0 / 2,  1.0 / 4,  1.0 / 6, 1.0 / 8,
@@ -36,8 +36,6 @@ constexpr std::array<double, 9> kRelocationSteps = {1.0,       1.0 / 2,  1.0 / 4
 constexpr int kDirections = 8;
 // Positions tried along a border / feature edge, as fractions of the edge.
 constexpr std::array<double, 6> kSlideSteps = {1.0 / 2, 1.0 / 3, 1.0 / 4, 1.0 / 6, 1.0 / 8, 1.0 / 16};
-// How many of the best relocation candidates get the (costly) error check.
-constexpr int kErrorChecked = 1000;
 // Rings around a stuck face whose vertices are relocated before the next pass.
 constexpr int kLoosenRings = 3;
 // Longest-edge propagation depth (Rivara).
@@ -476,7 +474,7 @@ private:
         std::sort(ranked.begin(), ranked.end(), std::greater<>());
         std::vector<int> faces;
         for (const RingFace& r : ring) faces.push_back(r.f);
-        for (int k = 0; k < std::min<int>(kErrorChecked, ranked.size()); ++k) {
+        for (size_t k = 0; k < ranked.size(); ++k) {  // best first; the error check is the costly part
             const Vec3& p = candidates[ranked[k].second];
             ring_angle_at(ring, p, tris);
             if (!within_error(tris, {p}, faces)) continue;
