@@ -163,15 +163,16 @@ private:
         }
         return a;
     }
-    //! Forward: centroids and edge midpoints of the new triangles and the moved points lie within
-    //! max_error of the reference. Backward: the reference samples riding on the replaced faces lie
-    //! within max_error of the new triangles.
+    //! Forward: centroids and edge midpoints of the new triangles (unless !sample_new) and the
+    //! moved points lie within max_error of the reference. Backward: the reference samples riding
+    //! on the replaced faces lie within max_error of the new triangles.
     template <class Faces_>
     bool within_error(const std::vector<Tri>& tris, const std::vector<Vec3>& moved,
-                      const Faces_& old_faces) const {
+                      const Faces_& old_faces, bool sample_new = true) const {
         for (const Vec3& p : moved)
             if (!near_reference(p)) return false;
         for (const Tri& t : tris) {
+            if (!sample_new) break;
             if (!near_reference((t.a + t.b + t.c) / 3) || !near_reference(0.5 * (t.a + t.b)) ||
                 !near_reference(0.5 * (t.b + t.c)) || !near_reference(0.5 * (t.c + t.a)))
                 return false;
@@ -548,7 +549,10 @@ private:
             tris.push_back({a, p, c, n});
             tris.push_back({p, b, c, n});
         }
-        if (candidate_angle(tris) < 0 || !within_error(tris, {p}, old_faces)) return false;
+        // The children lie between the old faces and p, which is on the reference; sampling them
+        // would test points of the old faces that were never sampled, and block the very split
+        // that brings a coarse patch closer to the reference.
+        if (candidate_angle(tris) < 0 || !within_error(tris, {p}, old_faces, false)) return false;
         Taken taken = take_samples(old_faces);
         const int x = m_.split(e, p);
         give_samples(taken, faces_of(x));
