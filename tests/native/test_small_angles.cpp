@@ -10,6 +10,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
+#include <set>
 #include <string>
 
 using namespace lwr;
@@ -134,4 +136,52 @@ TEST(SegmentRemesh, TwoPhasesKeepLabelsLocksAndReachThirtyDegrees) {
     std::printf("[segment_remesh elephant] #v %d -> %d, RAR min angle %.2f, bad %d -> %d, min angle %.2f, "
                 "hausdorff %.3f%%, %.2f s\n", static_cast<int>(in.V.rows()), mesh.n_vertices(),
                 r.remesh.min_angle, r.angles.bad_before, r.angles.bad_after, r.angles.min_angle_after, h, r.seconds);
+}
+
+TEST(SmallAngles, LockedVerticesStayAndBordersKeepTheirShape) {
+    const std::string path = mesh_path("lion-head");
+    if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not present";
+    const MeshArrays in = read_mesh(path);
+    SurfaceMesh mesh = SurfaceMesh::from_arrays(in.V, in.F);
+    // Border polyline of the input, and a lock on every 10th vertex.
+    std::vector<std::pair<Vec3, Vec3>> border;
+    for (int e = 0; e < mesh.edges_size(); ++e)
+        if (mesh.is_border_edge(e))
+            border.emplace_back(mesh.position(mesh.to_vertex(2 * e)), mesh.position(mesh.to_vertex(2 * e + 1)));
+    ASSERT_FALSE(border.empty());
+    std::vector<Vec3> locked;
+    for (int v = 0; v < mesh.vertices_size(); v += 10) {
+        mesh.set_locked(v, true);
+        locked.push_back(mesh.position(v));
+    }
+    for (int f = 0; f < mesh.faces_size(); ++f) mesh.set_label(f, f % 3);
+    const AabbTree reference(in.V, in.F);
+    SmallAngleOptions options;
+    const SmallAngleReport r = remove_small_angles(mesh, reference, options);
+    EXPECT_EQ(mesh.check_invariants(true), "");
+    const double max_error = 0.002 * bounding_box_diagonal(in.V);
+
+    std::vector<Vec3> locked_after;
+    for (int v = 0; v < mesh.vertices_size(); ++v)
+        if (mesh.is_locked(v)) locked_after.push_back(mesh.position(v));
+    ASSERT_EQ(locked_after.size(), locked.size());
+    for (const Vec3& p : locked)
+        EXPECT_NE(std::find(locked_after.begin(), locked_after.end(), p), locked_after.end());
+
+    double worst = 0;
+    for (int v = 0; v < mesh.vertices_size(); ++v) {
+        if (!mesh.is_border_vertex(v)) continue;
+        double best = std::numeric_limits<double>::infinity();
+        for (const auto& [a, b] : border) {
+            const double t = std::clamp((mesh.position(v) - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+            best = std::min(best, (a + t * (b - a) - mesh.position(v)).norm());
+        }
+        worst = std::max(worst, best);
+    }
+    EXPECT_LE(worst, max_error) << "a border vertex left the input's border";
+    std::set<int> labels;
+    for (int f = 0; f < mesh.faces_size(); ++f) labels.insert(mesh.label(f));
+    EXPECT_EQ(labels, (std::set<int>{0, 1, 2}));
+    std::printf("[lion-head locked] bad %d -> %d (locks on every 10th vertex), border deviation %.2g of %.2g\n",
+                r.bad_before, r.bad_after, worst, max_error);
 }
