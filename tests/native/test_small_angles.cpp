@@ -1,0 +1,187 @@
+#include "io/mesh_io.h"
+#include "measures/hausdorff.h"
+#include "measures/quality.h"
+#include "remeshing/segment_remeshing.h"
+#include "measures/triangle_quality.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <set>
+#include <string>
+
+using namespace lwr;
+
+namespace {
+
+struct Case {
+    const char* name;
+    double min_angle;
+};
+
+class SmallAngles : public ::testing::TestWithParam<Case> {};
+
+std::string mesh_path(const char* name) { return std::string(LWR_MESH_DIR) + "/" + name + ".off"; }
+
+}  // namespace
+
+TEST_P(SmallAngles, SharedMeshReachesThresholdWithinHausdorffBound) {
+    const Case c = GetParam();
+    const std::string path = mesh_path(c.name);
+    if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not present";
+    const MeshArrays in = read_mesh(path);
+    SurfaceMesh mesh = SurfaceMesh::from_arrays(in.V, in.F);
+    const AabbTree reference(in.V, in.F);
+    SmallAngleOptions options;
+    options.min_angle_deg = c.min_angle;
+    const SmallAngleReport r = remove_small_angles(mesh, reference, options);
+
+    EXPECT_EQ(mesh.check_invariants(), "");
+    const Points V = mesh.points();
+    const Faces F = mesh.faces();
+    const Eigen::VectorXd angles = face_min_angles(V, F);
+    const int bad = static_cast<int>((angles.array() < c.min_angle).count());
+    EXPECT_EQ(bad, r.bad_after) << "the report must agree with an independent count";
+    EXPECT_EQ(r.bad_after, 0) << c.name << ": " << r.bad_after << " triangles below " << c.min_angle;
+    EXPECT_NEAR(r.min_angle_after, angles.minCoeff(), 1e-9);
+    for (int f = 0; f < F.rows(); ++f) if (angles[f] < c.min_angle) {
+        const auto t = mesh.face_vertices(f);
+        auto ang = triangle_angles(mesh.position(t[0]), mesh.position(t[1]), mesh.position(t[2]));
+        std::printf("  bad face %d: angles %.1f %.1f %.1f border %d %d %d valence %d %d %d\n", f, ang[0], ang[1], ang[2],
+          mesh.is_border_vertex(t[0]), mesh.is_border_vertex(t[1]), mesh.is_border_vertex(t[2]),
+          mesh.valence(t[0]), mesh.valence(t[1]), mesh.valence(t[2]));
+    }
+    const double h = hausdorff_percent(in.V, in.F, V, F);
+    EXPECT_LE(h, 0.3);
+    const QualityReport q0 = quality(in.V, in.F), q1 = quality(V, F);
+    std::printf("[%s %.0f] bad %d -> %d, min angle %.2f -> %.2f, Q_avg %.4f -> %.4f, #v %d -> %d, "
+                "hausdorff %.3f%%, collapses %d flips %d splits %d relocations %d passes %d, %.2f s\n",
+                c.name, c.min_angle, r.bad_before, r.bad_after, r.min_angle_before, r.min_angle_after,
+                q0.q_avg, q1.q_avg, q0.vertices, q1.vertices, h, r.collapses, r.flips, r.splits,
+                r.relocations, r.passes, r.seconds);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    SharedMeshes, SmallAngles,
+    ::testing::Values(Case{"lion-head", 30}, Case{"fandisk", 30}, Case{"elephant", 30}, Case{"camel", 30},
+                      Case{"mannequin-devil", 30}, Case{"knot1", 30}, Case{"lion-head", 35},
+                      Case{"fandisk", 35}, Case{"elephant", 35}, Case{"camel", 35},
+                      Case{"mannequin-devil", 35}, Case{"knot1", 35}),
+    [](const ::testing::TestParamInfo<Case>& info) {
+        std::string n = std::string(info.param.name) + "_" + std::to_string(int(info.param.min_angle));
+        for (char& ch : n)
+            if (ch == '-') ch = '_';
+        return n;
+    });
+
+TEST(SegmentRemesh, TwoPhasesKeepLabelsLocksAndReachThirtyDegrees) {
+    const std::string path = mesh_path("elephant");
+    if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not present";
+    const MeshArrays in = read_mesh(path);
+    SurfaceMesh mesh = SurfaceMesh::from_arrays(in.V, in.F);
+    // Two segments split by the plane x = median of the face centroids.
+    std::vector<double> xs;
+    for (int f = 0; f < mesh.faces_size(); ++f) xs.push_back(mesh.position(mesh.face_vertices(f)[0]).x());
+    std::nth_element(xs.begin(), xs.begin() + xs.size() / 2, xs.end());
+    const double cut = xs[xs.size() / 2];
+    for (int f = 0; f < mesh.faces_size(); ++f) {
+        const auto t = mesh.face_vertices(f);
+        const double cx = (mesh.position(t[0]).x() + mesh.position(t[1]).x() + mesh.position(t[2]).x()) / 3;
+        mesh.set_label(f, cx > cut ? 1 : 0);
+    }
+    const int user_locked = 7;
+    mesh.set_locked(user_locked, true);
+    const Vec3 locked_position = mesh.position(user_locked);
+
+    RemeshOptions rar;
+    rar.mode = RemeshOptions::Mode::Adaptive;  // a tight sizing tolerance keeps phase 1 close to the input
+    rar.tolerance = 0.0005 * bounding_box_diagonal(in.V);
+    rar.iterations = 5;
+    SmallAngleOptions angles;
+    const SegmentRemeshReport r = segment_remesh(mesh, rar, angles);
+    EXPECT_EQ(mesh.check_invariants(true), "");
+    EXPECT_GT(r.boundary_edges, 0);
+    EXPECT_EQ(r.angles.bad_after, 0) << r.angles.bad_after << " triangles below 30 degrees";
+    const Points V = mesh.points();
+    const Faces F = mesh.faces();
+    EXPECT_EQ((face_min_angles(V, F).array() < 30.0).count(), r.angles.bad_after);
+    const double h = hausdorff_percent(in.V, in.F, V, F);
+    EXPECT_LE(h, 0.3);
+    // The caller's lock survives both phases, the phase-1 locks do not.
+    int locked = 0;
+    bool found = false;
+    for (int v = 0; v < mesh.vertices_size(); ++v) {
+        if (!mesh.is_locked(v)) continue;
+        ++locked;
+        found |= mesh.position(v) == locked_position;
+    }
+    EXPECT_EQ(locked, 1);
+    EXPECT_TRUE(found);
+    // Both segments survive, still on their side of the cut away from it.
+    const double diag = bounding_box_diagonal(in.V);
+    int wrong = 0, seen[2] = {0, 0};
+    for (int f = 0; f < mesh.faces_size(); ++f) {
+        const auto t = mesh.face_vertices(f);
+        const double cx = (mesh.position(t[0]).x() + mesh.position(t[1]).x() + mesh.position(t[2]).x()) / 3;
+        ++seen[mesh.label(f)];
+        if (std::abs(cx - cut) > 0.02 * diag && mesh.label(f) != (cx > cut ? 1 : 0)) ++wrong;
+    }
+    EXPECT_EQ(wrong, 0);
+    EXPECT_GT(seen[0], 0);
+    EXPECT_GT(seen[1], 0);
+    std::printf("[segment_remesh elephant] #v %d -> %d, RAR min angle %.2f, bad %d -> %d, min angle %.2f, "
+                "hausdorff %.3f%%, %.2f s\n", static_cast<int>(in.V.rows()), mesh.n_vertices(),
+                r.remesh.min_angle, r.angles.bad_before, r.angles.bad_after, r.angles.min_angle_after, h, r.seconds);
+}
+
+TEST(SmallAngles, LockedVerticesStayAndBordersKeepTheirShape) {
+    const std::string path = mesh_path("lion-head");
+    if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not present";
+    const MeshArrays in = read_mesh(path);
+    SurfaceMesh mesh = SurfaceMesh::from_arrays(in.V, in.F);
+    // Border polyline of the input, and a lock on every 10th vertex.
+    std::vector<std::pair<Vec3, Vec3>> border;
+    for (int e = 0; e < mesh.edges_size(); ++e)
+        if (mesh.is_border_edge(e))
+            border.emplace_back(mesh.position(mesh.to_vertex(2 * e)), mesh.position(mesh.to_vertex(2 * e + 1)));
+    ASSERT_FALSE(border.empty());
+    std::vector<Vec3> locked;
+    for (int v = 0; v < mesh.vertices_size(); v += 10) {
+        mesh.set_locked(v, true);
+        locked.push_back(mesh.position(v));
+    }
+    for (int f = 0; f < mesh.faces_size(); ++f) mesh.set_label(f, f % 3);
+    const AabbTree reference(in.V, in.F);
+    SmallAngleOptions options;
+    const SmallAngleReport r = remove_small_angles(mesh, reference, options);
+    EXPECT_EQ(mesh.check_invariants(true), "");
+    const double max_error = 0.002 * bounding_box_diagonal(in.V);
+
+    std::vector<Vec3> locked_after;
+    for (int v = 0; v < mesh.vertices_size(); ++v)
+        if (mesh.is_locked(v)) locked_after.push_back(mesh.position(v));
+    ASSERT_EQ(locked_after.size(), locked.size());
+    for (const Vec3& p : locked)
+        EXPECT_NE(std::find(locked_after.begin(), locked_after.end(), p), locked_after.end());
+
+    double worst = 0;
+    for (int v = 0; v < mesh.vertices_size(); ++v) {
+        if (!mesh.is_border_vertex(v)) continue;
+        double best = std::numeric_limits<double>::infinity();
+        for (const auto& [a, b] : border) {
+            const double t = std::clamp((mesh.position(v) - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+            best = std::min(best, (a + t * (b - a) - mesh.position(v)).norm());
+        }
+        worst = std::max(worst, best);
+    }
+    EXPECT_LE(worst, max_error) << "a border vertex left the input's border";
+    std::set<int> labels;
+    for (int f = 0; f < mesh.faces_size(); ++f) labels.insert(mesh.label(f));
+    EXPECT_EQ(labels, (std::set<int>{0, 1, 2}));
+    std::printf("[lion-head locked] bad %d -> %d (locks on every 10th vertex), border deviation %.2g of %.2g\n",
+                r.bad_before, r.bad_after, worst, max_error);
+}
