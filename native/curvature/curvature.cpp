@@ -119,4 +119,38 @@ Curvature principal_curvatures(const SurfaceMesh& mesh, int smoothing_iterations
     return c;
 }
 
+Eigen::VectorXd max_abs_curvature_one_ring(const SurfaceMesh& m) {
+    const int n = m.vertices_size();
+    std::vector<double> laplace_x(3 * n, 0.0), area(n, 0.0), angle_sum(n, 0.0);
+    for (int f = 0; f < m.faces_size(); ++f) {
+        if (m.is_deleted_face(f)) continue;
+        const auto c = m.face_vertices(f);
+        const double a = m.face_area(f);
+        for (int i = 0; i < 3; ++i) {
+            const int v = c[i], vj = c[(i + 1) % 3], vk = c[(i + 2) % 3];
+            const Vec3 u = m.position(vj) - m.position(v), w = m.position(vk) - m.position(v);
+            const double cr = u.cross(w).norm();
+            area[v] += a / 3.0;
+            angle_sum[v] += std::atan2(cr, u.dot(w));
+            if (cr <= 0) continue;
+            // cot of the angle at v weighs the opposite edge (vj, vk).
+            const double cot = u.dot(w) / cr;
+            const Vec3 d = m.position(vk) - m.position(vj);
+            for (int k = 0; k < 3; ++k) {
+                laplace_x[3 * vj + k] += 0.5 * cot * d[k];
+                laplace_x[3 * vk + k] -= 0.5 * cot * d[k];
+            }
+        }
+    }
+    Eigen::VectorXd kappa = Eigen::VectorXd::Constant(n, -1.0);
+    for (int v = 0; v < n; ++v) {
+        if (m.is_deleted_vertex(v) || area[v] <= 0) continue;
+        const Vec3 lap(laplace_x[3 * v], laplace_x[3 * v + 1], laplace_x[3 * v + 2]);
+        const double H = 0.5 * lap.norm() / area[v];
+        const double K = (2 * M_PI - angle_sum[v]) / area[v];
+        kappa[v] = H + std::sqrt(std::max(H * H - K, 0.0));
+    }
+    return kappa;
+}
+
 }  // namespace lwr

@@ -25,4 +25,9 @@ struct Curvature {
 //! \throw std::invalid_argument if smoothing_iterations is outside [0, 1000].
 Curvature principal_curvatures(const SurfaceMesh& mesh, int smoothing_iterations = 2);
 
+//! Unsmoothed max |principal curvature| per vertex, |H| + sqrt(max(H^2 - K, 0)), with H from
+//! the cotangent Laplacian and K from the angle defect over the barycentric area: cheap, and it
+//! keeps the peaks that remeshing's sizing field needs. -1 for deleted, isolated or zero-area vertices.
+Eigen::VectorXd max_abs_curvature_one_ring(const SurfaceMesh& mesh);
+
 }  // namespace lwr

@@ -98,17 +98,15 @@ int mark_constraints(SurfaceMesh& m, double feature_angle_deg) {
     return count;
 }
 
-//! Per-vertex max |principal curvature|. Vertices that are not Free (borders, constraint lines)
-//! get a value smoothed from their neighbours, as in pmp: curvature across a crease or at a
-//! border is not meaningful.
+//! Per-vertex max |principal curvature| (the curvature module's one-ring estimate). Vertices
+//! that are not Free (borders, constraint lines) get a value smoothed from their neighbours, as
+//! in pmp: curvature across a crease or at a border is not meaningful. Two smoothing rounds.
 std::vector<double> max_abs_curvature(const SurfaceMesh& m) {
     const int n = m.vertices_size();
-    const Curvature c = principal_curvatures(m);
+    const Eigen::VectorXd raw = max_abs_curvature_one_ring(m);
     std::vector<double> kappa(n, -1.0);
-    for (int v = 0; v < n; ++v) {
-        if (m.is_deleted_vertex(v) || vertex_kind(m, v) != Kind::Free) continue;
-        kappa[v] = std::max(std::abs(c.k1[v]), std::abs(c.k2[v]));
-    }
+    for (int v = 0; v < n; ++v)
+        if (!m.is_deleted_vertex(v) && vertex_kind(m, v) == Kind::Free && raw[v] >= 0) kappa[v] = raw[v];
     for (int round = 0; round < 2; ++round) {
         std::vector<double> smoothed(n, -1.0);
         for (int v = 0; v < n; ++v) {
