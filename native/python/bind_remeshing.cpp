@@ -2,6 +2,7 @@
 #include "python/bindings.h"
 #include "python/progress.h"
 #include "remeshing/remeshing.h"
+#include "remeshing/segment_remeshing.h"
 
 #include <cmath>
 #include <string>
@@ -28,7 +29,8 @@ void bind_remeshing(py::module_& m) {
            const py::object& target_vertices, const py::object& tolerance,
            const py::object& min_edge_length, const py::object& max_edge_length, int iterations,
            const py::object& locked_vertices, const py::object& feature_angle,
-           const py::object& progress) {
+           bool segment_phase, double min_angle, const py::object& max_error,
+           bool return_report, const py::object& progress) {
             const Points V = to_points(V_);
             const int n = static_cast<int>(V.rows());
             const Faces F = to_faces(F_, n);
@@ -60,7 +62,19 @@ void bind_remeshing(py::module_& m) {
             const std::vector<int> locked = locked_vertices.is_none()
                                                 ? std::vector<int>()
                                                 : to_indices(locked_vertices, n, "locked_vertices");
+            SmallAngleOptions angles;
+            if (!(min_angle > 0 && min_angle < 60))
+                throw py::value_error("min_angle must be in (0, 60) degrees");
+            angles.min_angle_deg = min_angle;
+            angles.max_error = positive_or_default(max_error, "max_error");
             opt.progress = wrap_progress(progress);
+            // Phase 1 reports [0, 0.5], phase 2 [0.5, 1] when both run.
+            if (segment_phase && opt.progress) {
+                const Progress whole = opt.progress;
+                opt.progress = [whole](double f) { return whole(0.5 * f); };
+                angles.progress = [whole](double f) { return whole(0.5 + 0.5 * f); };
+            }
+            SegmentRemeshReport report;
             Points Vo;
             Faces Fo;
             Labels Lo;
@@ -69,23 +83,39 @@ void bind_remeshing(py::module_& m) {
                 SurfaceMesh mesh = SurfaceMesh::from_arrays(V, F);
                 mesh.set_labels(labels);
                 for (int v : locked) mesh.set_locked(v, true);
-                remesh(mesh, opt);
+                if (segment_phase) report = segment_remesh(mesh, opt, angles);
+                else report.remesh = remesh(mesh, opt);
                 Vo = mesh.points();
                 Fo = mesh.faces();
                 Lo = mesh.labels();
             }
-            return py::make_tuple(py::cast(std::move(Vo)), py::cast(std::move(Fo)),
-                                  py::array_t<int32_t>(Lo.size(), Lo.data()));
+            py::tuple result = py::make_tuple(py::cast(std::move(Vo)), py::cast(std::move(Fo)),
+                                              py::array_t<int32_t>(Lo.size(), Lo.data()));
+            if (!return_report) return py::object(result);
+            py::dict d;
+            d["iterations"] = report.remesh.iterations_done;
+            d["target_edge_length"] = report.remesh.target_edge_length;
+            d["rar_min_angle"] = report.remesh.min_angle;
+            d["rar_seconds"] = report.remesh.seconds;
+            d["small_angles"] = segment_phase ? py::object(to_dict(report.angles)) : py::object(py::none());
+            d["seconds"] = segment_phase ? report.seconds : report.remesh.seconds;
+            return py::object(py::make_tuple(result[0], result[1], result[2], d));
         },
         py::arg("V"), py::arg("F"), py::arg("labels") = py::none(), py::kw_only(),
         py::arg("mode") = "uniform", py::arg("target_edge_length") = py::none(),
         py::arg("target_vertices") = py::none(), py::arg("tolerance") = py::none(),
         py::arg("min_edge_length") = py::none(), py::arg("max_edge_length") = py::none(),
         py::arg("iterations") = 10, py::arg("locked_vertices") = py::none(),
-        py::arg("feature_angle") = py::none(), py::arg("progress") = py::none(),
-        "Isotropic remeshing after Dunyach et al. 2013, uniform or curvature-adaptive. Locked "
-        "vertices stay bit-identical, label boundaries, borders and (feature_angle) sharp edges "
-        "are kept. progress(fraction) returning False raises Cancelled. Returns (V, F, labels).");
+        py::arg("feature_angle") = py::none(), py::arg("segment_phase") = false,
+        py::arg("min_angle") = 30.0, py::arg("max_error") = py::none(),
+        py::arg("return_report") = false, py::arg("progress") = py::none(),
+        "Isotropic remeshing after Dunyach et al. 2013 (RAR), uniform or curvature-adaptive.\n"
+        "Locked vertices stay bit-identical; label boundaries, borders and (feature_angle) sharp\n"
+        "edges are kept. segment_phase=True runs the paper's two phases: RAR with the segment\n"
+        "boundaries locked, then the global removal of every angle below min_angle (degrees)\n"
+        "within max_error (default 0.2% of the bbox diagonal) of the input. progress(fraction)\n"
+        "returning False raises Cancelled. Returns (V, F, labels), plus a report dict with\n"
+        "return_report=True (report['small_angles']['bad_after'] = bad triangles left).");
 }
 
 }  // namespace lwr::python

@@ -10,8 +10,6 @@
 
 namespace lwr::python {
 
-namespace {
-
 py::dict to_dict(const SmallAngleReport& r) {
     py::dict d;
     d["bad_before"] = r.bad_before;
@@ -27,7 +25,6 @@ py::dict to_dict(const SmallAngleReport& r) {
     return d;
 }
 
-}  // namespace
 
 void bind_small_angles(py::module_& m) {
     m.def(
@@ -67,7 +64,7 @@ void bind_small_angles(py::module_& m) {
                 const bool own = V0.rows() == 0;
                 const AabbTree reference(own ? V : V0, own ? F : F0);
                 if (options.max_error == 0)
-                    options.max_error = 0.002 * bounding_box_diagonal(own ? V : V0);
+                    options.max_error = kDefaultMaxErrorFraction * bounding_box_diagonal(own ? V : V0);
                 report = remove_small_angles(mesh, reference, options);
             }
             py::object labels_out = py::none();

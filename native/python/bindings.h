@@ -2,7 +2,14 @@
 
 #include <pybind11/pybind11.h>
 
+namespace lwr {
+struct SmallAngleReport;
+}
+
 namespace lwr::python {
+
+//! The phase-2 report as a Python dict (bad_before, bad_after, min angles, operation counts).
+pybind11::dict to_dict(const SmallAngleReport& report);
 
 void bind_mesh(pybind11::module_& m);
 void bind_measures(pybind11::module_& m);

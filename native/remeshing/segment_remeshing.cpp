@@ -31,7 +31,7 @@ SegmentRemeshReport segment_remesh(SurfaceMesh& mesh, const RemeshOptions& rar, 
     const Faces F0 = mesh.faces();
     const AabbTree reference(V0, F0);
     SmallAngleOptions phase2 = angles;
-    if (phase2.max_error == 0) phase2.max_error = 0.002 * bounding_box_diagonal(V0);
+    if (phase2.max_error == 0) phase2.max_error = kDefaultMaxErrorFraction * bounding_box_diagonal(V0);
 
     // Locked vertices never move, so the caller's ones are recognised by position after phase 1
     // (indices change when RAR collects garbage).

@@ -42,7 +42,6 @@ constexpr int kLoosenRings = 3;
 constexpr int kMaxLeppDepth = 32;
 // Default bound on the distance to the reference, as a fraction of the bounding-box diagonal
 // (Hu et al.'s 0.2%).
-constexpr double kDefaultErrorFraction = 0.002;
 
 //! How a vertex may move.
 enum class Freedom { Free, Slide, Fixed };
@@ -614,7 +613,7 @@ SmallAngleReport remove_small_angles(SurfaceMesh& mesh, const AabbTree& referenc
     const auto start = std::chrono::steady_clock::now();
     double max_error = options.max_error;
     // The tree does not expose its box; the mesh approximates the reference, so its box serves.
-    if (max_error == 0) max_error = kDefaultErrorFraction * bounding_box_diagonal(mesh.points());
+    if (max_error == 0) max_error = kDefaultMaxErrorFraction * bounding_box_diagonal(mesh.points());
 
     SmallAngleReport report;
     const AngleCount before = count_bad(mesh, options.min_angle_deg);

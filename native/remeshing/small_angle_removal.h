@@ -12,6 +12,9 @@
 
 namespace lwr {
 
+//! Default bound on the distance to the reference, as a fraction of its bounding-box diagonal.
+constexpr double kDefaultMaxErrorFraction = 0.002;
+
 struct SmallAngleOptions {
     double min_angle_deg = 30;  //!< triangles with a smaller angle are bad
     double max_error = 0;       //!< bound on the distance to the reference; 0 -> 0.002 * the mesh's bbox diagonal
