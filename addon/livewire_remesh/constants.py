@@ -1,0 +1,42 @@
+"""Every constant of the add-on, in one place (no bpy here)."""
+
+ADDON_ID = "livewire_remesh"
+PANEL_CATEGORY = "Live-wire Remesh"
+
+# Attribute / face-map names written on result meshes.
+SEGMENT_ATTRIBUTE = "segment"
+SMALL_ANGLE_ATTRIBUTE = "small_angle"
+FACE_MAP_PREFIX = "Segment "          # face maps "Segment 1" .. "Segment N"
+
+# Result object names.
+SEGMENTED_SUFFIX = "_segmented"
+REMESHED_SUFFIX = "_remeshed"
+
+# Defaults of the remesh parameters (the native contract's defaults).
+DEFAULT_MIN_ANGLE = 30.0
+DEFAULT_ITERATIONS = 10
+REMESH_MODES = ("uniform", "adaptive")
+SEGMENT_METHODS = ("refine", "cut")
+
+# A stored control-vertex position matches the current one when closer than this fraction of the
+# bounding-box diagonal (detects renumbered vertices).
+POSITION_TOLERANCE = 1e-5
+
+# Keys of core.quality(V, F), in display order, with labels.
+QUALITY_KEYS = (
+    ("vertices", "Vertices"),
+    ("faces", "Faces"),
+    ("q_min", "Q min"),
+    ("q_avg", "Q avg"),
+    ("angle_min", "Angle min"),
+    ("angle_min_avg", "Angle min avg"),
+    ("angle_max", "Angle max"),
+    ("small_angle_percent", "Small angles %"),
+    ("ar_max", "Aspect ratio max"),
+    ("ar_avg", "Aspect ratio avg"),
+    ("regular_percent", "Regular vertices %"),
+)
+QUALITY_INT_KEYS = ("vertices", "faces")
+
+# How often the UI timer polls a running native job (seconds).
+JOB_POLL_INTERVAL = 0.1

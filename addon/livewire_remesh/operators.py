@@ -1,0 +1,549 @@
+"""Operators. Each native stage is prepared (validation + arrays) on the main thread, run on arrays
+only (possibly in a worker thread from the UI), then written back to Blender on the main thread."""
+
+import hashlib
+import queue
+import threading
+
+import bmesh
+import bpy
+import numpy as np
+from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty, StringProperty
+
+from . import constants as C
+from . import convert, native, pipeline, properties, validate
+from .native import StageUnavailable
+from .validate import ValidationError
+
+
+class JobCancelled(Exception):
+    pass
+
+
+def _digest(*parts):
+    h = hashlib.blake2b(digest_size=16)
+    for p in parts:
+        if isinstance(p, np.ndarray):
+            h.update(str(p.dtype).encode() + str(p.shape).encode())
+            h.update(np.ascontiguousarray(p).tobytes())
+        else:
+            h.update(repr(p).encode())
+    return h.hexdigest()
+
+
+# Last result of a native job, keyed by operator, input arrays and parameters: the redo panel
+# (which calls execute()) reuses it instead of recomputing when nothing relevant changed.
+_result_cache = {"key": None, "result": None}
+
+
+class Job:
+    """What a native operator does: ``run`` uses arrays only (thread-safe, no bpy);
+    ``finish`` writes the result into Blender on the main thread."""
+
+    def __init__(self, key, run, finish):
+        self.key, self.run, self.finish = key, run, finish
+
+
+class NativeJobOperator:
+    """Mixin: execute() runs the job synchronously; invoke() runs it in a worker thread with a
+    timer, progress and ESC to cancel (in background mode invoke() is execute())."""
+
+    stage = None             # native.STAGES key
+    _timer = None
+
+    @classmethod
+    def poll(cls, context):
+        reason = native.unavailable_reason(cls.stage)
+        if reason:
+            cls.poll_message_set(reason)
+            return False
+        obj = context.active_object
+        if obj is None or obj.type != 'MESH':
+            cls.poll_message_set("The active object must be a mesh")
+            return False
+        return True
+
+    # subclasses: prepare(context) -> Job (raise ValidationError / StageUnavailable)
+
+    def _prepare(self, context):
+        try:
+            return self.prepare(context)
+        except (ValidationError, StageUnavailable, ValueError) as exc:
+            self.report({'ERROR'}, str(exc))
+            return None
+
+    def _finish(self, context, job, result):
+        try:
+            job.finish(context, result)
+        except (ValidationError, StageUnavailable, ValueError) as exc:
+            self.report({'ERROR'}, str(exc))
+            return {'CANCELLED'}
+        return {'FINISHED'}
+
+    def execute(self, context):
+        job = self._prepare(context)
+        if job is None:
+            return {'CANCELLED'}
+        if job.key is not None and _result_cache["key"] == job.key:
+            result = _result_cache["result"]
+        else:
+            try:
+                result = job.run(None)
+            except (ValueError, StageUnavailable) as exc:
+                self.report({'ERROR'}, "%s failed: %s" % (self.stage, exc))
+                return {'CANCELLED'}
+            _result_cache.update(key=job.key, result=result)
+        return self._finish(context, job, result)
+
+    def _copy_scene_settings(self, context):
+        settings = context.scene.livewire_remesh
+        for name in getattr(self, "scene_props", ()):
+            if not self.properties.is_property_set(name):
+                setattr(self, name, getattr(settings, name))
+
+    def invoke(self, context, event):
+        self._copy_scene_settings(context)
+        if bpy.app.background or context.window is None:
+            return self.execute(context)
+        job = self._prepare(context)
+        if job is None:
+            return {'CANCELLED'}
+        if job.key is not None and _result_cache["key"] == job.key:
+            return self._finish(context, job, _result_cache["result"])
+        self._job = job
+        self._queue = queue.Queue()
+        self._cancel = threading.Event()
+        self._outcome = {}
+
+        def progress(fraction):
+            self._queue.put(float(fraction))
+            return not self._cancel.is_set()
+
+        def work():
+            try:
+                self._outcome["result"] = job.run(progress)
+            except BaseException as exc:  # reported on the main thread
+                self._outcome["error"] = exc
+
+        self._thread = threading.Thread(target=work, name="livewire_remesh " + self.stage,
+                                        daemon=True)
+        wm = context.window_manager
+        wm.progress_begin(0.0, 1.0)
+        self._timer = wm.event_timer_add(C.JOB_POLL_INTERVAL, window=context.window)
+        context.workspace.status_text_set("Live-wire Remesh: %s running... (Esc to cancel)"
+                                          % self.stage)
+        wm.modal_handler_add(self)
+        self._thread.start()
+        return {'RUNNING_MODAL'}
+
+    def _end_modal(self, context):
+        wm = context.window_manager
+        if self._timer is not None:
+            wm.event_timer_remove(self._timer)
+            self._timer = None
+        wm.progress_end()
+        context.workspace.status_text_set(None)
+
+    def modal(self, context, event):
+        if event.type == 'ESC':
+            # The native side sees the cancel at its next progress call; its result is dropped.
+            self._cancel.set()
+            self._end_modal(context)
+            self.report({'INFO'}, "%s cancelled: nothing was changed" % self.stage)
+            return {'CANCELLED'}
+        if event.type == 'TIMER':
+            fraction = None
+            while not self._queue.empty():
+                fraction = self._queue.get_nowait()
+            if fraction is not None:
+                context.window_manager.progress_update(fraction)
+                context.workspace.status_text_set(
+                    "Live-wire Remesh: %s %d%% (Esc to cancel)" % (self.stage, 100 * fraction))
+            if not self._thread.is_alive():
+                self._end_modal(context)
+                if "error" in self._outcome:
+                    self.report({'ERROR'}, "%s failed: %s" % (self.stage, self._outcome["error"]))
+                    return {'CANCELLED'}
+                result = self._outcome["result"]
+                _result_cache.update(key=self._job.key, result=result)
+                return self._finish(context, self._job, result)
+        if event.type in {'MIDDLEMOUSE', 'WHEELUPMOUSE', 'WHEELDOWNMOUSE', 'TRACKPADPAN',
+                          'TRACKPADZOOM', 'MOUSEMOVE'}:
+            return {'PASS_THROUGH'}   # let the user look around, not edit
+        return {'RUNNING_MODAL'}
+
+
+# ---------------------------------------------------------------------------------------------
+# Shared preparation
+
+
+def _source(context):
+    """(obj, V, F, tri_to_poly) of the active object, checked by the core."""
+    obj = validate.mesh_object(context.active_object)
+    V, F, tri_to_poly = convert.mesh_to_arrays(obj)
+    validate.mesh_arrays(V, F, obj.name)
+    return obj, V, F, tri_to_poly
+
+
+def _source_curves(obj, V):
+    curves = validate.curves(obj, V)
+    if not curves:
+        raise ValidationError("'%s' has no live-wire curves: add one in Edit Mode first"
+                              % obj.name)
+    return curves
+
+
+def _poly_materials(obj):
+    """Material index per polygon when there is more than one slot to carry over (main thread)."""
+    if len(obj.data.materials) <= 1:
+        return None
+    return convert.material_indices(obj.data)
+
+
+def _carry_materials(poly_mat, V_src, F_src, tri_to_poly, V_new, F_new):
+    """Material index per new face from the closest source face (None when not needed).
+    Arrays only: safe in the worker thread."""
+    if poly_mat is None or not native.available("closest_faces"):
+        return None
+    nearest = pipeline.closest_faces(V_src, F_src, V_new[F_new].mean(axis=1))
+    return poly_mat[tri_to_poly[nearest]]
+
+
+def _remove_object(obj):
+    mesh = obj.data
+    bpy.data.objects.remove(obj)
+    if mesh is not None and mesh.users == 0:
+        bpy.data.meshes.remove(mesh)
+
+
+# ---------------------------------------------------------------------------------------------
+# Curves
+
+
+class LIVEWIRE_REMESH_OT_add_curve(bpy.types.Operator):
+    """Add a live-wire curve through the vertices clicked in Edit Mode, in click order"""
+    bl_idname = "livewire_remesh.add_curve"
+    bl_label = "Add Curve"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    name: StringProperty(name="Name", description="Empty: Curve N")
+    closed: BoolProperty(name="Closed", description="Close the curve (default: the panel toggle)")
+
+    def execute(self, context):
+        obj = context.active_object
+        try:
+            validate.mesh_object(obj)
+        except ValidationError as exc:
+            self.report({'ERROR'}, str(exc))
+            return {'CANCELLED'}
+        if obj.mode != 'EDIT':
+            self.report({'ERROR'}, "Enter Edit Mode and click the control vertices in order")
+            return {'CANCELLED'}
+        bm = bmesh.from_edit_mesh(obj.data)
+        bm.verts.index_update()
+        verts = [e for e in bm.select_history if isinstance(e, bmesh.types.BMVert) and e.select]
+        closed = (self.closed if self.properties.is_property_set("closed")
+                  else context.scene.livewire_remesh.closed)
+        if len(verts) >= 3 and verts[-1] == verts[0]:
+            verts, closed = verts[:-1], True
+        if len(set(verts)) < 2:
+            self.report({'ERROR'}, "Fewer than two vertices in the selection history: click at "
+                                   "least two vertices, in order, in vertex select mode")
+            return {'CANCELLED'}
+        if closed and len(set(verts)) < 3:
+            self.report({'ERROR'}, "A closed curve needs at least three different vertices")
+            return {'CANCELLED'}
+        curves = obj.livewire_remesh.curves
+        crv = curves.add()
+        crv.name = self.name or "Curve %d" % len(curves)
+        crv.closed = closed
+        for v in verts:
+            cv = crv.control_vertices.add()
+            cv.index = v.index
+            cv.co = v.co
+        obj.livewire_remesh.active_curve_index = len(curves) - 1
+        self.report({'INFO'}, "%s: %d control vertices%s" % (crv.name, len(verts),
+                                                              ", closed" if closed else ""))
+        return {'FINISHED'}
+
+
+class LIVEWIRE_REMESH_OT_remove_curve(bpy.types.Operator):
+    """Remove a live-wire curve"""
+    bl_idname = "livewire_remesh.remove_curve"
+    bl_label = "Remove Curve"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    index: IntProperty(name="Index", default=-1, description="-1: the active curve")
+
+    def execute(self, context):
+        obj = context.active_object
+        if obj is None or obj.type != 'MESH':
+            self.report({'ERROR'}, "The active object must be a mesh")
+            return {'CANCELLED'}
+        settings = obj.livewire_remesh
+        index = settings.active_curve_index if self.index < 0 else self.index
+        if not 0 <= index < len(settings.curves):
+            self.report({'ERROR'}, "No curve %d on '%s' (it has %d)"
+                        % (index, obj.name, len(settings.curves)))
+            return {'CANCELLED'}
+        settings.curves.remove(index)
+        settings.active_curve_index = min(index, len(settings.curves) - 1) if settings.curves else 0
+        return {'FINISHED'}
+
+
+class LIVEWIRE_REMESH_OT_select_curve(bpy.types.Operator):
+    """Select the control vertices of the active curve (Edit Mode)"""
+    bl_idname = "livewire_remesh.select_curve"
+    bl_label = "Select Curve Vertices"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    def execute(self, context):
+        obj = context.active_object
+        if obj is None or obj.type != 'MESH' or obj.mode != 'EDIT':
+            self.report({'ERROR'}, "Needs a mesh object in Edit Mode")
+            return {'CANCELLED'}
+        settings = obj.livewire_remesh
+        if not 0 <= settings.active_curve_index < len(settings.curves):
+            self.report({'ERROR'}, "No active curve")
+            return {'CANCELLED'}
+        crv = settings.curves[settings.active_curve_index]
+        bm = bmesh.from_edit_mesh(obj.data)
+        bm.verts.ensure_lookup_table()
+        V = np.array([tuple(v.co) for v in bm.verts], dtype=np.float64).reshape(-1, 3)
+        try:
+            validate.curve(crv, V, obj.name)
+        except ValidationError as exc:
+            self.report({'ERROR'}, str(exc))
+            return {'CANCELLED'}
+        bm.select_history.clear()
+        for i in crv.indices():
+            bm.verts[i].select = True
+            bm.select_history.add(bm.verts[i])
+        bm.select_flush_mode()
+        bmesh.update_edit_mesh(obj.data)
+        return {'FINISHED'}
+
+
+# ---------------------------------------------------------------------------------------------
+# Native stages
+
+
+class LIVEWIRE_REMESH_OT_measure(NativeJobOperator, bpy.types.Operator):
+    """Measure the quality of the active mesh"""
+    bl_idname = "livewire_remesh.measure"
+    bl_label = "Measure Quality"
+    bl_options = {'REGISTER'}
+    stage = "quality"
+
+    def prepare(self, context):
+        obj, V, F, _ = _source(context)
+
+        def finish(context, q):
+            properties.store_quality(context.scene.livewire_remesh.quality_input, q, obj.name)
+        return Job(None, lambda progress: pipeline.quality(V, F), finish)
+
+
+class LIVEWIRE_REMESH_OT_trace(NativeJobOperator, bpy.types.Operator):
+    """Trace the live-wire (anisotropic geodesic) path of every curve of the active mesh"""
+    bl_idname = "livewire_remesh.trace"
+    bl_label = "Trace Curves"
+    bl_options = {'REGISTER', 'UNDO'}
+    stage = "trace"
+
+    def prepare(self, context):
+        obj, V, F, _ = _source(context)
+        curves = _source_curves(obj, V)
+        name = obj.name
+
+        def finish(context, paths):
+            target = bpy.data.objects.get(name)
+            for crv, pts in zip(target.livewire_remesh.curves, paths):
+                crv.path.clear()
+                for p in pts:
+                    crv.path.add().co = p
+            self.report({'INFO'}, "Traced %d curve(s)" % len(paths))
+        return Job(None, lambda progress: pipeline.trace(V, F, curves), finish)
+
+
+_SEGMENT_ITEMS = [(m, m.capitalize(), "") for m in C.SEGMENT_METHODS]
+_MODE_ITEMS = [(m, m.capitalize(), "") for m in C.REMESH_MODES]
+
+
+class LIVEWIRE_REMESH_OT_segment(NativeJobOperator, bpy.types.Operator):
+    """Segment the active mesh along its live-wire curves (writes a new object by default)"""
+    bl_idname = "livewire_remesh.segment"
+    bl_label = "Segment"
+    bl_options = {'REGISTER', 'UNDO'}
+    stage = "segment"
+    scene_props = ("segmentation", "in_place")
+
+    segmentation: EnumProperty(name="Segmentation", items=_SEGMENT_ITEMS)
+    in_place: BoolProperty(name="Apply in place",
+                           description="Replace the active object's mesh instead of writing "
+                                       "<name>_segmented")
+
+    def prepare(self, context):
+        obj, V, F, tri_to_poly = _source(context)
+        if self.in_place and obj.mode == 'EDIT':
+            raise ValidationError("Leave Edit Mode to segment '%s' in place" % obj.name)
+        curves = _source_curves(obj, V)
+        method = self.segmentation
+        name, in_place = obj.name, self.in_place
+        poly_mat = _poly_materials(obj)
+
+        def run(progress):
+            V2, F2, labels = pipeline.segment(V, F, curves, method=method)
+            out = {"V": V2, "F": F2, "labels": labels, "q_in": None, "q_out": None,
+                   "materials": _carry_materials(poly_mat, V, F, tri_to_poly, V2, F2)}
+            if native.available("quality"):
+                out["q_in"], out["q_out"] = pipeline.quality(V, F), pipeline.quality(V2, F2)
+            return out
+
+        def finish(context, r):
+            src = bpy.data.objects[name]
+            if in_place:
+                new_mesh = convert.fill_mesh(bpy.data.meshes.new(src.data.name), r["V"], r["F"])
+                for mat in src.data.materials:
+                    new_mesh.materials.append(mat)
+                old = src.data
+                src.data = new_mesh
+                if old.users == 0:
+                    bpy.data.meshes.remove(old)
+                src.livewire_remesh.curves.clear()   # their vertex indices no longer apply
+                target = src
+            else:
+                target = convert.new_object_from_arrays(name + C.SEGMENTED_SUFFIX, r["V"],
+                                                        r["F"], like=src)
+            try:
+                n = convert.write_segments(target, r["labels"])
+                if r["materials"] is not None:
+                    convert.write_material_indices(target.data, r["materials"])
+            except Exception:
+                if not in_place:
+                    _remove_object(target)
+                raise
+            settings = context.scene.livewire_remesh
+            if r["q_in"] is not None:
+                properties.store_quality(settings.quality_input, r["q_in"], name)
+                properties.store_quality(settings.quality_segmented, r["q_out"], target.name)
+            _select_only(context, target)
+            self.report({'INFO'}, "%s: %d segments" % (target.name, n))
+
+        key = _digest("segment", name, V, F, curves, method)
+        return Job(None if in_place else key, run, finish)
+
+
+def _select_only(context, obj):
+    if context.mode != 'OBJECT':
+        return
+    for o in context.selected_objects:
+        o.select_set(False)
+    obj.select_set(True)
+    context.view_layer.objects.active = obj
+
+
+class LIVEWIRE_REMESH_OT_remesh(NativeJobOperator, bpy.types.Operator):
+    """Remesh the active mesh segment by segment without angles below the minimum angle.
+    Writes <name>_remeshed; the active object is not modified"""
+    bl_idname = "livewire_remesh.remesh"
+    bl_label = "Remesh"
+    bl_options = {'REGISTER', 'UNDO'}
+    stage = "remesh"
+    scene_props = ("mode", "target_edge_length", "target_vertices", "tolerance", "iterations",
+                   "min_angle", "segment_phase", "segmentation")
+
+    mode: EnumProperty(name="Mode", items=_MODE_ITEMS)
+    target_edge_length: FloatProperty(name="Edge length", min=0.0, description="0: core's choice")
+    target_vertices: IntProperty(name="Target vertices", min=0, description="0: core's choice")
+    tolerance: FloatProperty(name="Tolerance", min=0.0, description="0: core's choice")
+    iterations: IntProperty(name="Iterations", min=1, default=C.DEFAULT_ITERATIONS)
+    min_angle: FloatProperty(name="Min angle", min=0.0, max=60.0, default=C.DEFAULT_MIN_ANGLE)
+    segment_phase: BoolProperty(name="Segment phase", default=True)
+    segmentation: EnumProperty(name="Segmentation", items=_SEGMENT_ITEMS,
+                               description="Used when the mesh has curves but no segment "
+                                           "attribute yet")
+
+    def prepare(self, context):
+        obj, V, F, tri_to_poly = _source(context)
+        labels = convert.read_triangle_labels(obj, tri_to_poly)
+        curves = []
+        if labels is None and len(obj.livewire_remesh.curves):
+            curves = validate.curves(obj, V)
+            native.require("segment")
+        params = dict(mode=self.mode,
+                      target_edge_length=self.target_edge_length or None,
+                      target_vertices=self.target_vertices or None,
+                      tolerance=self.tolerance or None,
+                      iterations=self.iterations, min_angle=self.min_angle,
+                      segment_phase=self.segment_phase)
+        method, name = self.segmentation, obj.name
+        poly_mat = _poly_materials(obj)
+
+        def run(progress):
+            out = {"warnings": []}
+            Vs, Fs, ls = V, F, labels
+            if curves:
+                Vs, Fs, ls = pipeline.segment(V, F, curves, method=method)
+            V2, F2, l2 = pipeline.remesh(Vs, Fs, labels=ls, progress=progress, **params)
+            out.update(V=V2, F=F2, labels=l2,
+                       materials=_carry_materials(poly_mat, V, F, tri_to_poly, V2, F2))
+            if native.available("face_min_angles"):
+                out["small_angle"] = pipeline.small_angle_flags(V2, F2, params["min_angle"])
+            else:
+                out["small_angle"] = None
+                out["warnings"].append("small_angle attribute not written: "
+                                       + native.unavailable_reason("face_min_angles"))
+            out["q_in"] = pipeline.quality(V, F) if native.available("quality") else None
+            out["q_seg"] = pipeline.quality(Vs, Fs) if curves and out["q_in"] else None
+            out["q_out"] = pipeline.quality(V2, F2) if out["q_in"] else None
+            out["hausdorff"] = (pipeline.hausdorff_percent(V, F, V2, F2)
+                                if native.available("hausdorff") else None)
+            return out
+
+        def finish(context, r):
+            src = bpy.data.objects[name]
+            target = convert.new_object_from_arrays(name + C.REMESHED_SUFFIX, r["V"], r["F"],
+                                                    like=src)
+            try:
+                n = convert.write_segments(target, r["labels"] if r["labels"] is not None
+                                           else np.zeros(len(r["F"]), np.int32))
+                if r["materials"] is not None:
+                    convert.write_material_indices(target.data, r["materials"])
+                if r["small_angle"] is not None:
+                    convert.write_int_face_attribute(target.data, C.SMALL_ANGLE_ATTRIBUTE,
+                                                     r["small_angle"])
+            except Exception:
+                _remove_object(target)
+                raise
+            settings = context.scene.livewire_remesh
+            if r["q_in"] is not None:
+                properties.store_quality(settings.quality_input, r["q_in"], name)
+                properties.store_quality(settings.quality_remeshed, r["q_out"], target.name)
+            if r["q_seg"] is not None:
+                properties.store_quality(settings.quality_segmented, r["q_seg"], name)
+            settings.hausdorff_percent = -1.0 if r["hausdorff"] is None else r["hausdorff"]
+            for w in r["warnings"]:
+                self.report({'WARNING'}, w)
+            _select_only(context, target)
+            self.report({'INFO'}, "%s: %d vertices, %d faces, %d segments"
+                        % (target.name, len(r["V"]), len(r["F"]), n))
+
+        key = _digest("remesh", name, V, F, labels if labels is not None else 0, curves,
+                      method, sorted(params.items()))
+        return Job(key, run, finish)
+
+
+classes = (LIVEWIRE_REMESH_OT_add_curve, LIVEWIRE_REMESH_OT_remove_curve,
+           LIVEWIRE_REMESH_OT_select_curve, LIVEWIRE_REMESH_OT_measure,
+           LIVEWIRE_REMESH_OT_trace, LIVEWIRE_REMESH_OT_segment, LIVEWIRE_REMESH_OT_remesh)
+
+
+def register():
+    for cls in classes:
+        bpy.utils.register_class(cls)
+
+
+def unregister():
+    _result_cache.update(key=None, result=None)
+    for cls in reversed(classes):
+        bpy.utils.unregister_class(cls)

@@ -1,0 +1,113 @@
+"""Array-level steps of the pipeline (no bpy): thin, timed calls into the native core.
+
+Used by the operators and by ``blender_scripts/remesh.py`` so both run the same sequence.
+No geometry is computed here.
+"""
+
+import time
+
+import numpy as np
+
+from . import constants as C
+from . import native
+
+
+def as_arrays(V, F):
+    """The contract's dtypes: V float64 (n, 3), F int32 (m, 3), contiguous."""
+    V = np.ascontiguousarray(V, dtype=np.float64).reshape(-1, 3)
+    F = np.ascontiguousarray(F, dtype=np.int32).reshape(-1, 3)
+    return V, F
+
+
+def check(V, F):
+    """Raise ValueError when (V, F) is not acceptable for the core (its own message)."""
+    if len(V) == 0 or len(F) == 0:
+        raise ValueError("the mesh is empty (%d vertices, %d triangles)" % (len(V), len(F)))
+    core = native.require("check")
+    core.check_mesh(V, F)
+
+
+def quality(V, F):
+    """core.quality as a plain dict of floats/ints."""
+    core = native.require("quality")
+    q = core.quality(V, F)
+    return {k: (int(q[k]) if k in C.QUALITY_INT_KEYS else float(q[k])) for k, _ in C.QUALITY_KEYS
+            if k in q}
+
+
+def curve_args(curves):
+    """[(list of int, bool), ...] from any iterable of (indices, closed)."""
+    return [([int(i) for i in verts], bool(closed)) for verts, closed in curves]
+
+
+def trace(V, F, curves):
+    """Traced polylines (list of K x 3 float arrays), one per curve."""
+    core = native.require("trace")
+    lw = core.LiveWire(V, F)
+    return [np.asarray(lw.trace(verts, closed=closed).points, dtype=np.float64)
+            for verts, closed in curve_args(curves)]
+
+
+def segment(V, F, curves, method="refine"):
+    core = native.require("segment")
+    V2, F2, labels = core.segment(V, F, curve_args(curves), method=method)
+    V2, F2 = as_arrays(V2, F2)
+    return V2, F2, np.ascontiguousarray(labels, dtype=np.int32)
+
+
+def remesh(V, F, labels=None, mode="uniform", target_edge_length=None, target_vertices=None,
+           tolerance=None, iterations=C.DEFAULT_ITERATIONS, min_angle=C.DEFAULT_MIN_ANGLE,
+           segment_phase=True, progress=None):
+    core = native.require("remesh")
+    if mode not in C.REMESH_MODES:
+        raise ValueError("mode must be one of %s, not %r" % (C.REMESH_MODES, mode))
+    V2, F2, labels2 = core.remesh(
+        V, F, labels=labels, mode=mode, target_edge_length=target_edge_length,
+        target_vertices=target_vertices, tolerance=tolerance, iterations=iterations,
+        min_angle=min_angle, segment_phase=segment_phase, progress=progress)
+    V2, F2 = as_arrays(V2, F2)
+    if labels2 is not None:
+        labels2 = np.ascontiguousarray(labels2, dtype=np.int32)
+    return V2, F2, labels2
+
+
+def small_angle_flags(V, F, min_angle):
+    """int32 per face: 1 where the native per-face minimum angle is below ``min_angle``."""
+    core = native.require("face_min_angles")
+    angles = np.asarray(core.face_min_angles(V, F), dtype=np.float64)
+    return (angles < min_angle).astype(np.int32)
+
+
+def closest_faces(V, F, points):
+    core = native.require("closest_faces")
+    return np.asarray(core.closest_faces(V, F, np.ascontiguousarray(points, np.float64)),
+                      dtype=np.int32)
+
+
+def hausdorff_percent(V1, F1, V2, F2):
+    core = native.require("hausdorff")
+    return float(core.hausdorff_percent(V1, F1, V2, F2))
+
+
+class Timer:
+    """Collects wall-clock seconds per named stage."""
+
+    def __init__(self):
+        self.seconds = {}
+        self._t0 = time.perf_counter()
+
+    def stage(self, name):
+        timer = self
+
+        class _Ctx:
+            def __enter__(self):
+                self.t = time.perf_counter()
+
+            def __exit__(self, *exc):
+                timer.seconds[name] = timer.seconds.get(name, 0.0) + time.perf_counter() - self.t
+                return False
+        return _Ctx()
+
+    def total(self):
+        self.seconds["total"] = time.perf_counter() - self._t0
+        return self.seconds
