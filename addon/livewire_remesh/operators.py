@@ -220,6 +220,20 @@ def _remove_object(obj):
 # Curves
 
 
+def ordered_control_vertices(indices, closed):
+    """(indices, closed) of a new curve from clicked vertex indices in order: a last index equal
+    to the first closes the curve. Raises ValidationError for too few vertices."""
+    indices = list(indices)
+    if len(indices) >= 3 and indices[-1] == indices[0]:
+        indices, closed = indices[:-1], True
+    if len(set(indices)) < 2:
+        raise ValidationError("Fewer than two vertices in the selection history: click at least "
+                              "two vertices, in order, in vertex select mode")
+    if closed and len(set(indices)) < 3:
+        raise ValidationError("A closed curve needs at least three different vertices")
+    return indices, bool(closed)
+
+
 class LIVEWIRE_REMESH_OT_add_curve(bpy.types.Operator):
     """Add a live-wire curve through the vertices clicked in Edit Mode, in click order"""
     bl_idname = "livewire_remesh.add_curve"
@@ -244,15 +258,13 @@ class LIVEWIRE_REMESH_OT_add_curve(bpy.types.Operator):
         verts = [e for e in bm.select_history if isinstance(e, bmesh.types.BMVert) and e.select]
         closed = (self.closed if self.properties.is_property_set("closed")
                   else context.scene.livewire_remesh.closed)
-        if len(verts) >= 3 and verts[-1] == verts[0]:
-            verts, closed = verts[:-1], True
-        if len(set(verts)) < 2:
-            self.report({'ERROR'}, "Fewer than two vertices in the selection history: click at "
-                                   "least two vertices, in order, in vertex select mode")
+        try:
+            indices, closed = ordered_control_vertices([v.index for v in verts], closed)
+        except ValidationError as exc:
+            self.report({'ERROR'}, str(exc))
             return {'CANCELLED'}
-        if closed and len(set(verts)) < 3:
-            self.report({'ERROR'}, "A closed curve needs at least three different vertices")
-            return {'CANCELLED'}
+        bm.verts.ensure_lookup_table()
+        verts = [bm.verts[i] for i in indices]
         curves = obj.livewire_remesh.curves
         crv = curves.add()
         crv.name = self.name or "Curve %d" % len(curves)

@@ -1,0 +1,154 @@
+import bmesh
+import bpy
+import numpy as np
+import pytest
+
+from conftest import make_mesh_object, select_in_order
+from livewire_remesh import constants as C, convert, native, validate
+from livewire_remesh.validate import ValidationError
+
+
+def test_mesh_to_arrays_triangulates_quads():
+    obj = make_mesh_object(kind="grid")
+    V, F, tri_to_poly = convert.mesh_to_arrays(obj)
+    assert V.dtype == np.float64 and V.shape == (len(obj.data.vertices), 3)
+    assert F.dtype == np.int32 and F.shape == (2 * len(obj.data.polygons), 3)
+    assert tri_to_poly.dtype == np.int32
+    assert np.bincount(tri_to_poly).tolist() == [2] * len(obj.data.polygons)
+    for t, p in enumerate(tri_to_poly):
+        assert set(F[t]) <= set(obj.data.polygons[p].vertices)
+
+
+def test_mesh_to_arrays_in_edit_mode_sees_edits():
+    obj = make_mesh_object()
+    bpy.ops.object.mode_set(mode='EDIT')
+    bm = bmesh.from_edit_mesh(obj.data)
+    bm.verts.ensure_lookup_table()
+    bm.verts[0].co.x = 42.0
+    bmesh.update_edit_mesh(obj.data)
+    V, _, _ = convert.mesh_to_arrays(obj)
+    assert V[0, 0] == 42.0
+
+
+def test_arrays_round_trip():
+    src = make_mesh_object()
+    V, F, _ = convert.mesh_to_arrays(src)
+    obj = convert.new_object_from_arrays("Copy", V, F, like=src)
+    V2, F2, _ = convert.mesh_to_arrays(obj)
+    assert np.allclose(V, V2, atol=1e-6)
+    assert np.array_equal(F, F2)
+    assert obj.name in bpy.context.scene.collection.objects
+
+
+def test_write_segments_attribute_and_face_maps():
+    obj = make_mesh_object(kind="grid")
+    n = len(obj.data.polygons)
+    labels = np.array([7 if i < n // 2 else 3 for i in range(n)], dtype=np.int32)
+    labels[0] = 11
+    assert convert.write_segments(obj, labels) == 3
+    got = convert.read_int_face_attribute(obj.data, C.SEGMENT_ATTRIBUTE)
+    assert np.array_equal(got, labels)
+    if convert.has_face_maps():
+        assert [fm.name for fm in obj.face_maps] == ["Segment 1", "Segment 2", "Segment 3"]
+        values = np.empty(n, dtype=np.int32)
+        obj.data.face_maps[0].data.foreach_get("value", values)
+        # distinct labels in increasing order: 3 -> Segment 1, 7 -> Segment 2, 11 -> Segment 3
+        expected = np.searchsorted([3, 7, 11], labels)
+        assert np.array_equal(values, expected)
+        # rewriting replaces, never duplicates, the segment face maps
+        convert.write_segments(obj, np.zeros(n, np.int32))
+        assert [fm.name for fm in obj.face_maps] == ["Segment 1"]
+    else:
+        pytest.skip("no face maps in this Blender (4.x): the attribute is the segment store")
+
+
+def test_write_segments_wrong_length_raises():
+    obj = make_mesh_object(kind="grid")
+    with pytest.raises(ValueError, match="values for"):
+        convert.write_segments(obj, np.zeros(3, np.int32))
+
+
+def test_small_angle_attribute_writing():
+    obj = make_mesh_object(kind="grid")
+    flags = np.arange(len(obj.data.polygons), dtype=np.int32) % 2
+    convert.write_int_face_attribute(obj.data, C.SMALL_ANGLE_ATTRIBUTE, flags)
+    assert np.array_equal(convert.read_int_face_attribute(obj.data, C.SMALL_ANGLE_ATTRIBUTE), flags)
+
+
+def test_read_triangle_labels():
+    obj = make_mesh_object(kind="grid")
+    n = len(obj.data.polygons)
+    labels = np.arange(n, dtype=np.int32)
+    convert.write_segments(obj, labels)
+    _, _, tri_to_poly = convert.mesh_to_arrays(obj)
+    assert np.array_equal(convert.read_triangle_labels(obj, tri_to_poly), labels[tri_to_poly])
+
+
+# ---- validation -------------------------------------------------------------------------------
+
+
+def test_validate_not_a_mesh():
+    cam = bpy.data.objects.new("Cam", bpy.data.cameras.new("Cam"))
+    with pytest.raises(ValidationError, match="not a mesh"):
+        validate.mesh_object(cam)
+    with pytest.raises(ValidationError, match="No active object"):
+        validate.mesh_object(None)
+
+
+def test_validate_empty_mesh():
+    obj = make_mesh_object(kind="empty")
+    V, F, _ = convert.mesh_to_arrays(obj)
+    with pytest.raises(ValidationError, match="empty"):
+        validate.mesh_arrays(V, F, obj.name)
+
+
+def _curve_on(obj, indices):
+    select_in_order(obj, indices)
+    bpy.ops.livewire_remesh.add_curve()
+    bpy.ops.object.mode_set(mode='OBJECT')
+    return obj.livewire_remesh.curves[-1]
+
+
+def test_validate_curve_ok():
+    obj = make_mesh_object()
+    crv = _curve_on(obj, [0, 5, 9])
+    V, _, _ = convert.mesh_to_arrays(obj)
+    assert validate.curves(obj, V) == [([0, 5, 9], False)]
+
+
+def test_validate_curve_index_out_of_range():
+    obj = make_mesh_object()
+    _curve_on(obj, [0, 40])
+    bpy.ops.object.mode_set(mode='EDIT')
+    bpy.ops.mesh.select_all(action='DESELECT')
+    bm = bmesh.from_edit_mesh(obj.data)
+    bmesh.ops.delete(bm, geom=[v for v in bm.verts if v.index >= 20], context='VERTS')
+    bmesh.update_edit_mesh(obj.data)
+    bpy.ops.object.mode_set(mode='OBJECT')
+    V, _, _ = convert.mesh_to_arrays(obj)
+    with pytest.raises(ValidationError, match="redraw the curve"):
+        validate.curves(obj, V)
+
+
+def test_validate_curve_renumbered():
+    obj = make_mesh_object()
+    _curve_on(obj, [0, 5, 9])
+    bpy.ops.object.mode_set(mode='EDIT')
+    bpy.ops.mesh.select_all(action='SELECT')
+    bpy.ops.mesh.sort_elements(type='REVERSE', elements={'VERT'})
+    bpy.ops.object.mode_set(mode='OBJECT')
+    V, _, _ = convert.mesh_to_arrays(obj)
+    with pytest.raises(ValidationError, match="renumbered.*redraw the curve"):
+        validate.curves(obj, V)
+
+
+def test_validate_non_manifold_uses_core():
+    if native.unavailable_reason("check"):
+        pytest.skip(native.unavailable_reason("check"))
+    obj = make_mesh_object(kind="grid")
+    V, F, _ = convert.mesh_to_arrays(obj)
+    # three triangles sharing one edge: non-manifold
+    V = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1]], float)
+    F = np.array([[0, 1, 2], [1, 0, 3], [0, 1, 4]], np.int32)
+    with pytest.raises(ValidationError, match="cannot be processed"):
+        validate.mesh_arrays(V, F, "bad")

@@ -1,0 +1,110 @@
+import bpy
+import pytest
+
+from conftest import make_mesh_object, select_in_order
+
+
+def curves_of(obj):
+    return obj.livewire_remesh.curves
+
+
+def test_add_curve_from_select_history_in_click_order():
+    obj = make_mesh_object()
+    order = [7, 2, 11, 5]
+    select_in_order(obj, order)
+    assert bpy.ops.livewire_remesh.add_curve() == {'FINISHED'}
+    crv = curves_of(obj)[0]
+    assert crv.indices() == order
+    assert not crv.closed
+    bpy.ops.object.mode_set(mode='OBJECT')
+    for cv in crv.control_vertices:
+        assert tuple(cv.co) == pytest.approx(tuple(obj.data.vertices[cv.index].co))
+    assert crv.name == "Curve 1"
+
+
+def test_closed_when_last_equals_first():
+    # Blender's select_history holds each vertex once (re-clicking moves it to the end), so the
+    # rule is checked on the ordering helper the operator uses.
+    from livewire_remesh.operators import ordered_control_vertices
+    assert ordered_control_vertices([1, 4, 9, 1], False) == ([1, 4, 9], True)
+    assert ordered_control_vertices([1, 4, 9], False) == ([1, 4, 9], False)
+    assert ordered_control_vertices([1, 4, 9], True) == ([1, 4, 9], True)
+
+
+def test_closed_toggle():
+    obj = make_mesh_object()
+    select_in_order(obj, [1, 4, 9])
+    bpy.context.scene.livewire_remesh.closed = True
+    assert bpy.ops.livewire_remesh.add_curve() == {'FINISHED'}
+    assert curves_of(obj)[0].closed
+    assert bpy.ops.livewire_remesh.add_curve(closed=False) == {'FINISHED'}
+    assert not curves_of(obj)[1].closed
+
+
+def test_error_not_a_mesh():
+    obj = bpy.data.objects.new("Empty", None)
+    bpy.context.scene.collection.objects.link(obj)
+    bpy.context.view_layer.objects.active = obj
+    with pytest.raises(RuntimeError, match="not a mesh"):
+        bpy.ops.livewire_remesh.add_curve()
+
+
+def test_error_fewer_than_two_vertices():
+    obj = make_mesh_object()
+    select_in_order(obj, [3])
+    with pytest.raises(RuntimeError, match="Fewer than two"):
+        bpy.ops.livewire_remesh.add_curve()
+    assert len(curves_of(obj)) == 0
+
+
+def test_error_same_vertex_twice_is_not_a_curve():
+    obj = make_mesh_object()
+    select_in_order(obj, [3, 3])
+    with pytest.raises(RuntimeError, match="Fewer than two"):
+        bpy.ops.livewire_remesh.add_curve()
+    assert len(curves_of(obj)) == 0
+
+
+def test_error_closed_needs_three():
+    obj = make_mesh_object()
+    select_in_order(obj, [3, 4])
+    with pytest.raises(RuntimeError, match="at least three"):
+        bpy.ops.livewire_remesh.add_curve(closed=True)
+    assert len(curves_of(obj)) == 0
+
+
+def test_error_not_in_edit_mode():
+    obj = make_mesh_object()
+    with pytest.raises(RuntimeError, match="Edit Mode"):
+        bpy.ops.livewire_remesh.add_curve()
+    assert len(curves_of(obj)) == 0
+
+
+def test_remove_rename_toggle():
+    obj = make_mesh_object()
+    for order in ([0, 1], [2, 3], [4, 5]):
+        select_in_order(obj, order)
+        bpy.ops.livewire_remesh.add_curve()
+    curves = curves_of(obj)
+    assert [c.name for c in curves] == ["Curve 1", "Curve 2", "Curve 3"]
+    curves[1].name = "Ear"
+    curves[1].closed = True
+    obj.livewire_remesh.active_curve_index = 0
+    assert bpy.ops.livewire_remesh.remove_curve() == {'FINISHED'}
+    assert [c.name for c in curves] == ["Ear", "Curve 3"]
+    assert curves[0].closed
+    assert bpy.ops.livewire_remesh.remove_curve(index=1) == {'FINISHED'}
+    assert [c.name for c in curves] == ["Ear"]
+    with pytest.raises(RuntimeError, match="No curve 5"):
+        bpy.ops.livewire_remesh.remove_curve(index=5)
+
+
+def test_select_curve_restores_history():
+    import bmesh
+    obj = make_mesh_object()
+    select_in_order(obj, [6, 2, 8])
+    bpy.ops.livewire_remesh.add_curve()
+    bpy.ops.mesh.select_all(action='DESELECT')
+    assert bpy.ops.livewire_remesh.select_curve() == {'FINISHED'}
+    bm = bmesh.from_edit_mesh(obj.data)
+    assert [v.index for v in bm.select_history] == [6, 2, 8]
