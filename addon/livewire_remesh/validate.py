@@ -23,6 +23,11 @@ def mesh_arrays(V, F, name):
     """The core's own check (non-manifold, bad index, degenerate face, ...), as ValidationError."""
     if len(V) == 0 or len(F) == 0:
         raise ValidationError("'%s' is empty (%d vertices, %d faces)" % (name, len(V), len(F)))
+    if F.min() >= 0 and F.max() < len(V):
+        loose = int(np.count_nonzero(np.bincount(F.ravel(), minlength=len(V)) == 0))
+        if loose:
+            raise ValidationError("'%s' has %d loose vertices (used by no face): remove them "
+                                  "(Mesh > Clean Up > Delete Loose)" % (name, loose))
     try:
         pipeline.check(V, F)
     except ValueError as exc:

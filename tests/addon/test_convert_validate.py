@@ -152,3 +152,43 @@ def test_validate_non_manifold_uses_core():
     F = np.array([[0, 1, 2], [1, 0, 3], [0, 1, 4]], np.int32)
     with pytest.raises(ValidationError, match="cannot be processed"):
         validate.mesh_arrays(V, F, "bad")
+
+
+def test_validate_loose_vertex():
+    obj = make_mesh_object()
+    obj.data.vertices.add(1)
+    V, F, _ = convert.mesh_to_arrays(obj)
+    with pytest.raises(ValidationError, match="1 loose vertices"):
+        validate.mesh_arrays(V, F, obj.name)
+
+
+def test_measure_operator_fills_quality_box():
+    if native.unavailable_reason("quality"):
+        pytest.skip(native.unavailable_reason("quality"))
+    obj = make_mesh_object("Ico")
+    assert bpy.ops.livewire_remesh.measure() == {'FINISHED'}
+    q = bpy.context.scene.livewire_remesh.quality_input
+    assert q.valid and q.source == "Ico"
+    assert q.faces == len(obj.data.polygons) and q.vertices == len(obj.data.vertices)
+    assert 0 < q.angle_min <= q.angle_max
+
+
+def test_measure_operator_rejects_bad_mesh_untouched():
+    if native.unavailable_reason("check"):
+        pytest.skip(native.unavailable_reason("check"))
+    obj = make_mesh_object("Open", kind="grid")
+    bpy.ops.object.mode_set(mode='EDIT')
+    bm = bmesh.from_edit_mesh(obj.data)
+    # a fin: a third face on an existing edge makes the mesh non-manifold
+    e = [e for e in bm.edges if len(e.link_faces) == 2][0]
+    extra = bm.verts.new((0.0, 0.0, 5.0))
+    bm.faces.new((e.verts[0], e.verts[1], extra))
+    bmesh.update_edit_mesh(obj.data)
+    bpy.ops.object.mode_set(mode='OBJECT')
+    from conftest import mesh_snapshot
+    before = mesh_snapshot(obj)
+    with pytest.raises(RuntimeError, match="cannot be processed"):
+        bpy.ops.livewire_remesh.measure()
+    after = mesh_snapshot(obj)
+    assert all(np.array_equal(a, b) for a, b in zip(before, after))
+    assert not bpy.context.scene.livewire_remesh.quality_input.valid
