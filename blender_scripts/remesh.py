@@ -1,0 +1,460 @@
+"""Batch live-wire segmentation + remeshing inside Blender.
+
+    blender -b --factory-startup --python blender_scripts/remesh.py -- [INPUT] [--curves C.json]
+        [--mode uniform|adaptive] [--target-vertices N | --edge-length L] [--min-angle DEG]
+        [--segmentation refine|cut] [--output OUT.obj|.ply|.blend] [--report R.json]
+        [--output-dir DIR]
+
+INPUT: .off (core.read_mesh), .obj/.ply/.stl (Blender's importers, axes kept as in the file) or a
+.blend whose mesh object carries live-wire curves. Without INPUT: Blender's Suzanne, subdivided and
+triangulated, with a closed curve around the base of her left ear.
+
+Writes the remeshed result (default ``<output-dir>/<stem>_remeshed.blend``: input, segmented and
+remeshed objects with their ``segment``/``small_angle`` attributes) and a JSON report (default
+``<output-dir>/<stem>_report.json``), each through a temporary file renamed at the end.
+Exit codes: 0 = every stage ran; 1 = bad input or a failed stage (one line on stderr);
+2 = bad arguments; 3 = finished what the native core offers, but some stages are not available
+in it yet (listed in the report and on stdout; no mesh output is written then).
+"""
+
+import argparse
+import json
+import os
+import sys
+import tempfile
+import traceback
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(os.path.dirname(HERE), "addon"))
+
+import bpy  # noqa: E402
+import bmesh  # noqa: E402
+import numpy as np  # noqa: E402
+
+import livewire_remesh  # noqa: E402
+from livewire_remesh import constants as C  # noqa: E402
+from livewire_remesh import native, pipeline  # noqa: E402
+
+EXIT_OK, EXIT_ERROR, EXIT_USAGE, EXIT_INCOMPLETE = 0, 1, 2, 3
+MESH_SUFFIXES = (".off", ".obj", ".ply", ".stl")
+
+
+class UserError(Exception):
+    """Bad input or a failed stage: reported on one line, exit 1."""
+
+
+def parse_args(argv):
+    p = argparse.ArgumentParser(prog="remesh.py", description=__doc__.split("\n\n")[0])
+    p.add_argument("input", nargs="?", help=".off/.obj/.ply/.stl/.blend (default: Suzanne demo)")
+    p.add_argument("--curves", help='JSON {"curves": [{"vertices": [i, j, ...], "closed": true}]}')
+    p.add_argument("--mode", choices=C.REMESH_MODES, default=C.REMESH_MODES[0])
+    size = p.add_mutually_exclusive_group()
+    size.add_argument("--target-vertices", type=int)
+    size.add_argument("--edge-length", type=float)
+    p.add_argument("--min-angle", type=float, default=C.DEFAULT_MIN_ANGLE)
+    p.add_argument("--segmentation", choices=C.SEGMENT_METHODS, default=C.SEGMENT_METHODS[0])
+    p.add_argument("--output", help="result mesh: .obj, .ply (core.write_mesh) or .blend")
+    p.add_argument("--report", help="JSON report path")
+    p.add_argument("--output-dir", default="out")
+    args = p.parse_args(argv)
+    if args.target_vertices is not None and args.target_vertices <= 0:
+        p.error("--target-vertices must be positive")
+    if args.edge_length is not None and not args.edge_length > 0:
+        p.error("--edge-length must be positive")
+    if not 0 < args.min_angle < 60:
+        p.error("--min-angle must be between 0 and 60 degrees")
+    return args
+
+
+# ---- input ------------------------------------------------------------------------------------
+
+
+def _reset_scene():
+    bpy.ops.wm.read_homefile(use_empty=True)
+
+
+def _op_exists(module, name):
+    try:
+        getattr(getattr(bpy.ops, module), name).get_rna_type()
+        return True
+    except (AttributeError, KeyError):
+        return False
+
+
+def _import_with_blender(path):
+    """Import .obj/.ply/.stl keeping the file's axes; returns the single mesh object."""
+    suffix = os.path.splitext(path)[1].lower()
+    candidates = {
+        ".obj": [("wm", "obj_import", dict(forward_axis='Y', up_axis='Z')),
+                 ("import_scene", "obj", dict(axis_forward='Y', axis_up='Z', use_split_objects=False,
+                                              use_split_groups=False))],
+        ".ply": [("wm", "ply_import", dict(forward_axis='Y', up_axis='Z')),
+                 ("import_mesh", "ply", {})],
+        ".stl": [("wm", "stl_import", dict(forward_axis='Y', up_axis='Z')),
+                 ("import_mesh", "stl", dict(axis_forward='Y', axis_up='Z'))],
+    }[suffix]
+    before = set(bpy.data.objects)
+    for module, name, kwargs in candidates:
+        if _op_exists(module, name):
+            try:
+                getattr(getattr(bpy.ops, module), name)(filepath=path, **kwargs)
+            except RuntimeError as exc:
+                raise UserError("Blender could not import %s: %s" % (path, str(exc).strip()))
+            break
+    else:
+        raise UserError("this Blender has no %s importer" % suffix)
+    meshes = [o for o in bpy.data.objects if o not in before and o.type == 'MESH']
+    if len(meshes) != 1:
+        raise UserError("%s holds %d mesh objects; expected exactly one" % (path, len(meshes)))
+    return meshes[0]
+
+
+def _object_arrays(obj):
+    from livewire_remesh import convert
+    return convert.mesh_to_arrays(obj)
+
+
+def load_input(args):
+    """(name, V, F, curves, labels, source_object_or_None)."""
+    if args.input is None:
+        return demo_suzanne()
+    path = args.input
+    if not os.path.isfile(path):
+        raise UserError("input file not found: %s" % path)
+    stem = os.path.splitext(os.path.basename(path))[0]
+    suffix = os.path.splitext(path)[1].lower()
+    if suffix == ".off":
+        if not native.available("read"):
+            raise UserError("cannot read .off: " + native.unavailable_reason("read"))
+        try:
+            V, F = native.get_core().read_mesh(path)
+        except (ValueError, OSError, RuntimeError) as exc:
+            raise UserError("cannot read %s: %s" % (path, exc))
+        V, F = pipeline.as_arrays(V, F)
+        _reset_scene()
+        from livewire_remesh import convert
+        obj = convert.new_object_from_arrays(stem, V, F)
+        return stem, V, F, [], None, obj
+    if suffix in (".obj", ".ply", ".stl"):
+        _reset_scene()
+        obj = _import_with_blender(os.path.abspath(path))
+        V, F, _ = _object_arrays(obj)
+        return stem, V, F, [], None, obj
+    if suffix == ".blend":
+        try:
+            bpy.ops.wm.open_mainfile(filepath=os.path.abspath(path))
+        except RuntimeError as exc:
+            raise UserError("cannot open %s: %s" % (path, str(exc).strip()))
+        from livewire_remesh import convert, validate
+        meshes = [o for o in bpy.context.scene.objects if o.type == 'MESH']
+        with_curves = [o for o in meshes if len(o.livewire_remesh.curves)]
+        pick = with_curves or meshes
+        if not pick:
+            raise UserError("%s has no mesh object" % path)
+        obj = pick[0]
+        V, F, tri_to_poly = _object_arrays(obj)
+        try:
+            curves = validate.curves(obj, V)
+        except validate.ValidationError as exc:
+            raise UserError(str(exc))
+        labels = convert.read_triangle_labels(obj, tri_to_poly)
+        return obj.name, V, F, curves, labels, obj
+    raise UserError("unsupported input type %r (use %s or .blend)"
+                    % (suffix, "/".join(MESH_SUFFIXES)))
+
+
+def demo_suzanne():
+    """Suzanne without her eyes, subdivided twice, triangulated, and a closed curve around the
+    base of the ear on the +x side: the vertices nearest a plane x = c cutting the ear only,
+    ordered by angle around their centre."""
+    _reset_scene()
+    bpy.ops.mesh.primitive_monkey_add()
+    obj = bpy.context.active_object
+    obj.name = "Suzanne"
+    bm = bmesh.new()
+    bm.from_mesh(obj.data)
+    # Keep the head only: the eyes are separate parts (loose parts are rejected).
+    bm.verts.ensure_lookup_table()
+    start = min(bm.verts, key=lambda v: v.co.z)   # the chin belongs to the head
+    head, todo = {start}, [start]
+    while todo:   # flood fill over edges from the chin
+        for e in todo.pop().link_edges:
+            for w in e.verts:
+                if w not in head:
+                    head.add(w)
+                    todo.append(w)
+    bmesh.ops.delete(bm, geom=[v for v in bm.verts if v not in head], context='VERTS')
+    bm.to_mesh(obj.data)
+    bm.free()
+    mod = obj.modifiers.new("subdiv", 'SUBSURF')
+    mod.levels = 2
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    mesh = bpy.data.meshes.new_from_object(obj.evaluated_get(depsgraph))
+    obj.modifiers.remove(mod)
+    old, obj.data = obj.data, mesh
+    bpy.data.meshes.remove(old)
+    bm = bmesh.new()
+    bm.from_mesh(obj.data)
+    bmesh.ops.triangulate(bm, faces=bm.faces[:])
+    bm.to_mesh(obj.data)
+    bm.free()
+    V, F, _ = _object_arrays(obj)
+    curves = [(ear_ring(V, F), True)]
+    return "suzanne", V, F, curves, None, obj
+
+
+def ear_ring(V, F, fraction=0.75, count=10):
+    """Control vertices (ordered, closed loop) of the ring where the plane x = fraction * max x
+    crosses the ear: the nearer end of every edge crossing the plane, ordered by angle around
+    the ring's centre in the (y, z) plane, thinned to ``count`` vertices."""
+    c = fraction * V[:, 0].max()
+    edges = F[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2)
+    da, db = V[edges[:, 0], 0] - c, V[edges[:, 1], 0] - c
+    crossing = edges[da * db < 0]
+    near = np.where(np.abs(V[crossing[:, 0], 0] - c) <= np.abs(V[crossing[:, 1], 0] - c),
+                    crossing[:, 0], crossing[:, 1])
+    ring = np.unique(near)
+    if len(ring) < 3:
+        raise UserError("demo: the plane x = %.3f does not cut the ear" % c)
+    yz = V[ring][:, 1:3]
+    centre = yz.mean(axis=0)
+    angle = np.arctan2(yz[:, 1] - centre[1], yz[:, 0] - centre[0])
+    ring = ring[np.argsort(angle)]
+    step = max(1, len(ring) // count)
+    return [int(i) for i in ring[::step]]
+
+
+def load_curves_json(path, n_vertices):
+    try:
+        with open(path) as f:
+            data = json.load(f)
+    except OSError as exc:
+        raise UserError("cannot read curves file %s: %s" % (path, exc.strerror))
+    except json.JSONDecodeError as exc:
+        raise UserError("curves file %s is not valid JSON: %s" % (path, exc))
+    if not isinstance(data, dict) or not isinstance(data.get("curves"), list):
+        raise UserError('curves file %s: expected {"curves": [...]}' % path)
+    curves = []
+    for k, c in enumerate(data["curves"]):
+        verts = c.get("vertices") if isinstance(c, dict) else None
+        if (not isinstance(verts, list) or len(verts) < 2
+                or not all(isinstance(i, int) and not isinstance(i, bool) for i in verts)):
+            raise UserError("curves file %s: curve %d needs \"vertices\": a list of at least two "
+                            "integers" % (path, k))
+        bad = [i for i in verts if not 0 <= i < n_vertices]
+        if bad:
+            raise UserError("curves file %s: curve %d refers to vertex %d but the input has %d "
+                            "vertices" % (path, k, bad[0], n_vertices))
+        closed = c.get("closed", False)
+        if not isinstance(closed, bool):
+            raise UserError("curves file %s: curve %d: \"closed\" must be true or false"
+                            % (path, k))
+        curves.append((verts, closed))
+    return curves
+
+
+# ---- output -----------------------------------------------------------------------------------
+
+
+def _atomic_target(path):
+    d = os.path.dirname(os.path.abspath(path))
+    os.makedirs(d, exist_ok=True)
+    root, ext = os.path.splitext(os.path.basename(path))
+    fd, tmp = tempfile.mkstemp(prefix="." + root + ".", suffix=".tmp" + ext, dir=d)
+    os.close(fd)
+    return tmp
+
+
+def write_json_atomic(path, data):
+    tmp = _atomic_target(path)
+    try:
+        with open(tmp, "w") as f:
+            json.dump(data, f, indent=2)
+            f.write("\n")
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+
+
+def write_mesh_atomic(path, V, F, build_blend=None):
+    tmp = _atomic_target(path)
+    try:
+        if path.lower().endswith(".blend"):
+            os.remove(tmp)  # Blender writes the file itself
+            build_blend()
+            bpy.ops.wm.save_as_mainfile(filepath=tmp, copy=True, compress=True)
+        else:
+            native.require("write").write_mesh(tmp, V, F)
+        os.replace(tmp, path)
+    finally:
+        for p in (tmp, tmp + "1"):
+            if os.path.exists(p):
+                os.remove(p)
+
+
+def check_output_possible(path):
+    ext = os.path.splitext(path)[1].lower()
+    if ext == ".blend":
+        return
+    if ext not in (".obj", ".ply", ".off", ".stl"):
+        raise UserError("unsupported output type %r (use .obj, .ply or .blend)" % ext)
+    if not native.available("write"):
+        raise UserError("cannot write %s: %s; use a .blend output" % (
+            ext, native.unavailable_reason("write")))
+
+
+def print_table(report):
+    cols = [k for k in ("input", "segmented", "remeshed") if report.get(k)]
+    print("%-22s" % "measure" + "".join("%14s" % c for c in cols))
+    for key, label in C.QUALITY_KEYS:
+        row = "%-22s" % label
+        for c in cols:
+            v = report[c].get(key)
+            row += "%14s" % ("-" if v is None else (v if isinstance(v, int) else "%.4f" % v))
+        print(row)
+    if report.get("hausdorff_percent") is not None:
+        print("%-22s%14.5f" % ("Hausdorff % diag", report["hausdorff_percent"]))
+    print("%-22s%14s" % ("segments", report.get("segments")))
+    print("seconds: " + ", ".join("%s %s" % (k, "-" if v is None else "%.3f" % v)
+                                  for k, v in report["seconds"].items()))
+    for stage, reason in report.get("unavailable", {}).items():
+        print("NOT AVAILABLE: %s" % reason)
+
+
+# ---- main -------------------------------------------------------------------------------------
+
+
+def run(args):
+    livewire_remesh.register()
+    if native.get_core() is None:
+        raise UserError(native.import_error())
+    out_dir = args.output_dir
+    name, V, F, curves, labels, src = load_input(args)
+    stem = name.lower() if args.input is None else os.path.splitext(os.path.basename(args.input))[0]
+    if args.curves:
+        curves = load_curves_json(args.curves, len(V))
+    output = args.output or os.path.join(out_dir, stem + C.REMESHED_SUFFIX + ".blend")
+    report_path = args.report or os.path.join(out_dir, stem + "_report.json")
+    check_output_possible(output)
+
+    from livewire_remesh import validate
+    try:
+        validate.mesh_arrays(V, F, name)
+    except validate.ValidationError as exc:
+        raise UserError(str(exc))
+    except native.StageUnavailable as exc:
+        raise UserError("cannot check the input: %s" % exc)
+
+    timer = pipeline.Timer()
+    report = {"input_file": args.input or "<Suzanne demo>", "input": None, "segmented": None,
+              "remeshed": None, "hausdorff_percent": None, "segments": None,
+              "curves": [{"vertices": v, "closed": c} for v, c in curves],
+              "parameters": {"mode": args.mode, "target_vertices": args.target_vertices,
+                             "edge_length": args.edge_length, "min_angle": args.min_angle,
+                             "segmentation": args.segmentation},
+              "unavailable": {}}
+
+    def skip(stage):
+        report["unavailable"][stage] = native.unavailable_reason(stage)
+
+    try:
+        if native.available("quality"):
+            report["input"] = pipeline.quality(V, F)
+        else:
+            skip("quality")
+        Vs, Fs, ls = V, F, labels
+        if curves:
+            if native.available("trace"):
+                with timer.stage("trace"):
+                    pipeline.trace(V, F, curves)
+            else:
+                skip("trace")
+            if native.available("segment"):
+                with timer.stage("segment"):
+                    Vs, Fs, ls = pipeline.segment(V, F, curves, method=args.segmentation)
+                report["segmented"] = pipeline.quality(Vs, Fs)
+            else:
+                skip("segment")
+        if ls is not None:
+            report["segments"] = int(len(np.unique(ls)))
+        result = None
+        if native.available("remesh") and "segment" not in report["unavailable"]:
+            with timer.stage("remesh"):
+                V2, F2, l2 = pipeline.remesh(Vs, Fs, labels=ls, mode=args.mode,
+                                             target_edge_length=args.edge_length,
+                                             target_vertices=args.target_vertices,
+                                             min_angle=args.min_angle)
+            result = (V2, F2, l2)
+            report["remeshed"] = pipeline.quality(V2, F2)
+            if l2 is not None:
+                report["segments"] = int(len(np.unique(l2)))
+            if native.available("hausdorff"):
+                report["hausdorff_percent"] = pipeline.hausdorff_percent(V, F, V2, F2)
+            else:
+                skip("hausdorff")
+        elif not native.available("remesh"):
+            skip("remesh")
+        else:
+            report["unavailable"]["remesh"] = "remesh not run: segmentation is not available"
+    except (ValueError, native.StageUnavailable) as exc:
+        raise UserError("%s: %s" % (name, exc))
+    # A stage that did not run has no time (null), not 0.
+    report["seconds"] = {k: timer.seconds.get(k) for k in ("trace", "segment", "remesh")}
+    report["seconds"]["total"] = timer.total()["total"]
+
+    if result is not None:
+        V2, F2, l2 = result
+
+        def build_blend():
+            store_blend(src, name, Vs, Fs, ls if curves else None, V2, F2, l2, args, report)
+        write_mesh_atomic(output, V2, F2, build_blend)
+        report["output"] = os.path.abspath(output)
+    write_json_atomic(report_path, report)
+    print_table(report)
+    print("report: %s" % os.path.abspath(report_path))
+    if result is not None:
+        print("output: %s" % os.path.abspath(output))
+    else:
+        print("no mesh output written: the remeshed result is not available")
+    return EXIT_INCOMPLETE if report["unavailable"] else EXIT_OK
+
+
+def store_blend(src, name, Vs, Fs, ls, V2, F2, l2, args, report):
+    """Objects of the .blend output: the input as loaded, the segmented and remeshed results with
+    segment / small_angle attributes, and the quality box filled."""
+    from livewire_remesh import convert, properties
+    if ls is not None:
+        seg = convert.new_object_from_arrays(name + C.SEGMENTED_SUFFIX, Vs, Fs, like=src)
+        convert.write_segments(seg, ls)
+    rem = convert.new_object_from_arrays(name + C.REMESHED_SUFFIX, V2, F2, like=src)
+    convert.write_segments(rem, l2 if l2 is not None else np.zeros(len(F2), np.int32))
+    if native.available("face_min_angles"):
+        convert.write_int_face_attribute(rem.data, C.SMALL_ANGLE_ATTRIBUTE,
+                                         pipeline.small_angle_flags(V2, F2, args.min_angle))
+    settings = bpy.context.scene.livewire_remesh
+    for key, prop in (("input", settings.quality_input), ("segmented", settings.quality_segmented),
+                      ("remeshed", settings.quality_remeshed)):
+        if report.get(key):
+            properties.store_quality(prop, report[key])
+    if report.get("hausdorff_percent") is not None:
+        settings.hausdorff_percent = report["hausdorff_percent"]
+
+
+def main(argv):
+    args = parse_args(argv)
+    try:
+        return run(args)
+    except UserError as exc:
+        print("remesh.py: error: %s" % exc, file=sys.stderr)
+        return EXIT_ERROR
+    except Exception as exc:  # an unexpected failure: one clear line first, details after
+        print("remesh.py: internal error: %s: %s" % (type(exc).__name__, exc), file=sys.stderr)
+        if os.environ.get("LWR_DEBUG"):
+            traceback.print_exc()
+        return EXIT_ERROR
+
+
+if __name__ == "__main__":
+    argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
+    sys.exit(main(argv))
