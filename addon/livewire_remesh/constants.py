@@ -11,6 +11,7 @@ FACE_MAP_PREFIX = "Segment "          # face maps "Segment 1" .. "Segment N"
 # Result object names.
 SEGMENTED_SUFFIX = "_segmented"
 REMESHED_SUFFIX = "_remeshed"
+TRACE_SUFFIX = "_livewire"            # poly-curve object showing the traced curves
 
 # Defaults of the remesh parameters (the native contract's defaults).
 DEFAULT_MIN_ANGLE = 30.0

@@ -132,3 +132,30 @@ def material_indices(mesh):
 def write_material_indices(mesh, values):
     mesh.polygons.foreach_set("material_index", np.ascontiguousarray(values, np.int32).ravel())
     mesh.update()
+
+
+def paths_to_curve_object(name, paths, closed, like):
+    """Show traced polylines as a poly-curve object ``name`` (replaced if it exists), with
+    ``like``'s transform. Returns the object."""
+    old = bpy.data.objects.get(name)
+    if old is not None:
+        data = old.data
+        bpy.data.objects.remove(old)
+        if data is not None and data.users == 0:
+            bpy.data.curves.remove(data)
+    cu = bpy.data.curves.new(name, 'CURVE')
+    cu.dimensions = '3D'
+    for pts, is_closed in zip(paths, closed):
+        pts = np.asarray(pts, dtype=np.float64).reshape(-1, 3)
+        if len(pts) < 2:
+            continue
+        spline = cu.splines.new('POLY')
+        spline.points.add(len(pts) - 1)
+        co = np.hstack([pts, np.ones((len(pts), 1))]).astype(np.float32)
+        spline.points.foreach_set("co", co.ravel())
+        spline.use_cyclic_u = bool(is_closed)
+    obj = bpy.data.objects.new(name, cu)
+    collections = like.users_collection or (bpy.context.scene.collection,)
+    collections[0].objects.link(obj)
+    obj.matrix_world = like.matrix_world.copy()
+    return obj

@@ -373,6 +373,8 @@ class LIVEWIRE_REMESH_OT_trace(NativeJobOperator, bpy.types.Operator):
                 crv.path.clear()
                 for p in pts:
                     crv.path.add().co = p
+            convert.paths_to_curve_object(name + C.TRACE_SUFFIX, paths,
+                                          [closed for _, closed in curves], target)
             self.report({'INFO'}, "Traced %d curve(s)" % len(paths))
         return Job(None, lambda progress: pipeline.trace(V, F, curves), finish)
 

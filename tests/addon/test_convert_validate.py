@@ -192,3 +192,13 @@ def test_measure_operator_rejects_bad_mesh_untouched():
     after = mesh_snapshot(obj)
     assert all(np.array_equal(a, b) for a, b in zip(before, after))
     assert not bpy.context.scene.livewire_remesh.quality_input.valid
+
+
+def test_paths_to_curve_object_replaces():
+    obj = make_mesh_object()
+    paths = [np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0]], float), np.zeros((1, 3))]
+    cobj = convert.paths_to_curve_object("Test_livewire", paths, [True, False], obj)
+    assert len(cobj.data.splines) == 1 and cobj.data.splines[0].use_cyclic_u
+    assert tuple(cobj.data.splines[0].points[2].co) == (1, 1, 0, 1)
+    convert.paths_to_curve_object("Test_livewire", paths[:1], [False], obj)
+    assert len([o for o in bpy.data.objects if o.name.startswith("Test_livewire")]) == 1
