@@ -8,7 +8,7 @@ import sys
 import bpy
 import pytest
 
-from conftest import REPO, make_mesh_object, select_in_order
+from addon_helpers import REPO, make_mesh_object, select_in_order
 from livewire_remesh import native
 
 SCRIPT = os.path.join(REPO, "blender_scripts", "remesh.py")

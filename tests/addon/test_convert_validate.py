@@ -3,7 +3,7 @@ import bpy
 import numpy as np
 import pytest
 
-from conftest import make_mesh_object, select_in_order
+from addon_helpers import make_mesh_object, select_in_order
 from livewire_remesh import constants as C, convert, native, validate
 from livewire_remesh.validate import ValidationError
 
@@ -185,7 +185,7 @@ def test_measure_operator_rejects_bad_mesh_untouched():
     bm.faces.new((e.verts[0], e.verts[1], extra))
     bmesh.update_edit_mesh(obj.data)
     bpy.ops.object.mode_set(mode='OBJECT')
-    from conftest import mesh_snapshot
+    from addon_helpers import mesh_snapshot
     before = mesh_snapshot(obj)
     with pytest.raises(RuntimeError, match="cannot be processed"):
         bpy.ops.livewire_remesh.measure()

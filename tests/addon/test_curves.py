@@ -1,7 +1,7 @@
 import bpy
 import pytest
 
-from conftest import make_mesh_object, select_in_order
+from addon_helpers import make_mesh_object, select_in_order
 
 
 def curves_of(obj):

@@ -5,7 +5,7 @@ import bpy
 import numpy as np
 import pytest
 
-from conftest import make_mesh_object, mesh_snapshot, needs, select_in_order
+from addon_helpers import make_mesh_object, mesh_snapshot, needs, select_in_order
 from livewire_remesh import constants as C, convert, operators
 
 

@@ -2,7 +2,7 @@ import os
 import subprocess
 import tomllib
 
-from conftest import ADDON_DIR, REPO
+from addon_helpers import ADDON_DIR, REPO
 
 import livewire_remesh
 
@@ -39,7 +39,7 @@ def test_unavailable_stage_cannot_run():
     """An operator whose native stage is missing refuses to run (poll) and says why."""
     import bpy
     from livewire_remesh import native
-    from conftest import make_mesh_object
+    from addon_helpers import make_mesh_object
     make_mesh_object()
     for stage, op in (("trace", bpy.ops.livewire_remesh.trace),
                       ("segment", bpy.ops.livewire_remesh.segment),

@@ -2,7 +2,7 @@ import os
 
 import bpy
 
-from conftest import make_mesh_object, select_in_order
+from addon_helpers import make_mesh_object, select_in_order
 
 
 def test_curves_saved_in_blend(tmp_path):

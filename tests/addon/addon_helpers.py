@@ -1,0 +1,71 @@
+"""Helpers for the add-on tests (a unique module name: tests/python has its own conftest)."""
+
+import os
+import sys
+
+import bmesh
+import bpy
+import pytest
+
+REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+ADDON_DIR = os.path.join(REPO, "addon")
+if ADDON_DIR not in sys.path:
+    sys.path.insert(0, ADDON_DIR)
+
+from livewire_remesh import native  # noqa: E402
+
+
+def needs(stage):
+    """Skip the test when the native core lacks ``stage`` (naming the missing function)."""
+    reason = native.unavailable_reason(stage)
+    if reason:
+        pytest.skip(reason)
+
+
+def link_active(obj):
+    bpy.context.scene.collection.objects.link(obj)
+    bpy.context.view_layer.objects.active = obj
+    obj.select_set(True)
+    return obj
+
+
+def make_mesh_object(name="Test", kind="sphere", subdivisions=2):
+    """A mesh object built here: 'sphere' (closed ico sphere), 'grid' (open quad grid) or
+    'empty' (no geometry)."""
+    mesh = bpy.data.meshes.new(name)
+    bm = bmesh.new()
+    if kind == "sphere":
+        bmesh.ops.create_icosphere(bm, subdivisions=subdivisions, radius=1.0)
+    elif kind == "grid":
+        bmesh.ops.create_grid(bm, x_segments=4, y_segments=4, size=1.0)
+    elif kind != "empty":
+        raise ValueError(kind)
+    bm.to_mesh(mesh)
+    bm.free()
+    return link_active(bpy.data.objects.new(name, mesh))
+
+
+def select_in_order(obj, indices):
+    """In Edit Mode: select the vertices and put them into bm.select_history in that order."""
+    if obj.mode != 'EDIT':
+        bpy.ops.object.mode_set(mode='EDIT')
+    bpy.ops.mesh.select_mode(type='VERT')
+    bpy.ops.mesh.select_all(action='DESELECT')
+    bm = bmesh.from_edit_mesh(obj.data)
+    bm.verts.ensure_lookup_table()
+    bm.select_history.clear()
+    for i in indices:
+        bm.verts[i].select = True
+        bm.select_history.add(bm.verts[i])
+    bmesh.update_edit_mesh(obj.data)
+
+
+def mesh_snapshot(obj):
+    """Vertex positions and face indices of an object's mesh, for 'untouched' checks."""
+    import numpy as np
+    me = obj.data
+    co = np.empty(len(me.vertices) * 3)
+    me.vertices.foreach_get("co", co)
+    loops = np.empty(len(me.loops), dtype=np.int32)
+    me.loops.foreach_get("vertex_index", loops)
+    return co, loops
