@@ -2,8 +2,6 @@
 only (possibly in a worker thread from the UI), then written back to Blender on the main thread."""
 
 import hashlib
-import queue
-import threading
 
 import bmesh
 import bpy
@@ -11,7 +9,7 @@ import numpy as np
 from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty, StringProperty
 
 from . import constants as C
-from . import convert, native, pipeline, properties, validate
+from . import convert, jobs, native, pipeline, properties, validate
 from .native import StageUnavailable
 from .validate import ValidationError
 
@@ -111,29 +109,14 @@ class NativeJobOperator:
         if job.key is not None and _result_cache["key"] == job.key:
             return self._finish(context, job, _result_cache["result"])
         self._job = job
-        self._queue = queue.Queue()
-        self._cancel = threading.Event()
-        self._outcome = {}
-
-        def progress(fraction):
-            self._queue.put(float(fraction))
-            return not self._cancel.is_set()
-
-        def work():
-            try:
-                self._outcome["result"] = job.run(progress)
-            except BaseException as exc:  # reported on the main thread
-                self._outcome["error"] = exc
-
-        self._thread = threading.Thread(target=work, name="livewire_remesh " + self.stage,
-                                        daemon=True)
+        self._bg = jobs.BackgroundJob(job.run, name="livewire_remesh " + self.stage)
         wm = context.window_manager
         wm.progress_begin(0.0, 1.0)
         self._timer = wm.event_timer_add(C.JOB_POLL_INTERVAL, window=context.window)
         context.workspace.status_text_set("Live-wire Remesh: %s running... (Esc to cancel)"
                                           % self.stage)
         wm.modal_handler_add(self)
-        self._thread.start()
+        self._bg.start()
         return {'RUNNING_MODAL'}
 
     def _end_modal(self, context):
@@ -147,26 +130,23 @@ class NativeJobOperator:
     def modal(self, context, event):
         if event.type == 'ESC':
             # The native side sees the cancel at its next progress call; its result is dropped.
-            self._cancel.set()
+            self._bg.cancel()
             self._end_modal(context)
             self.report({'INFO'}, "%s cancelled: nothing was changed" % self.stage)
             return {'CANCELLED'}
         if event.type == 'TIMER':
-            fraction = None
-            while not self._queue.empty():
-                fraction = self._queue.get_nowait()
+            fraction, done = self._bg.poll()
             if fraction is not None:
                 context.window_manager.progress_update(fraction)
                 context.workspace.status_text_set(
                     "Live-wire Remesh: %s %d%% (Esc to cancel)" % (self.stage, 100 * fraction))
-            if not self._thread.is_alive():
+            if done:
                 self._end_modal(context)
-                if "error" in self._outcome:
-                    self.report({'ERROR'}, "%s failed: %s" % (self.stage, self._outcome["error"]))
+                if self._bg.error is not None:
+                    self.report({'ERROR'}, "%s failed: %s" % (self.stage, self._bg.error))
                     return {'CANCELLED'}
-                result = self._outcome["result"]
-                _result_cache.update(key=self._job.key, result=result)
-                return self._finish(context, self._job, result)
+                _result_cache.update(key=self._job.key, result=self._bg.result)
+                return self._finish(context, self._job, self._bg.result)
         if event.type in {'MIDDLEMOUSE', 'WHEELUPMOUSE', 'WHEELDOWNMOUSE', 'TRACKPADPAN',
                           'TRACKPADZOOM', 'MOUSEMOVE'}:
             return {'PASS_THROUGH'}   # let the user look around, not edit
