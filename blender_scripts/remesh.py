@@ -14,7 +14,7 @@ remeshed objects with their ``segment``/``small_angle`` attributes) and a JSON r
 ``<output-dir>/<stem>_report.json``), each through a temporary file renamed at the end.
 Exit codes: 0 = every stage ran; 1 = bad input or a failed stage (one line on stderr);
 2 = bad arguments; 3 = finished what the native core offers, but some stages are not available
-in it yet (listed in the report and on stdout; no mesh output is written then).
+in it yet (listed in the report and on stdout; without core.remesh no mesh output is written).
 """
 
 import argparse
@@ -200,7 +200,7 @@ def demo_suzanne():
     bm.free()
     V, F, _ = _object_arrays(obj)
     curves = [(ear_ring(V, F), True)]
-    return "suzanne", V, F, curves, None, obj
+    return obj.name, V, F, curves, None, obj
 
 
 def ear_ring(V, F, fraction=0.75, count=10):
@@ -326,7 +326,8 @@ def print_table(report):
 
 
 def run(args):
-    livewire_remesh.register()
+    if not hasattr(bpy.types.Scene, "livewire_remesh"):
+        livewire_remesh.register()
     if native.get_core() is None:
         raise UserError(native.import_error())
     out_dir = args.output_dir

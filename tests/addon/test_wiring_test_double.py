@@ -159,3 +159,46 @@ def test_remesh_rejects_non_manifold_nothing_changed(double_core):
         bpy.ops.livewire_remesh.remesh()
     assert double_core["remesh"] == 0
     assert list(bpy.data.objects.keys()) == ["Fin"]
+
+
+def test_trace_stores_paths_and_curve_object(double_core, monkeypatch):
+    class LiveWire:       # test double: the "path" is just the control vertices
+        def __init__(self, V, F):
+            self.V = V
+
+        def trace(self, control_vertices, closed=False):
+            return types.SimpleNamespace(points=self.V[list(control_vertices)])
+    if not native.available("trace"):
+        monkeypatch.setattr(native._core, "LiveWire", LiveWire, raising=False)
+    obj = _ball_with_curve()
+    before = mesh_snapshot(obj)
+    assert bpy.ops.livewire_remesh.trace() == {'FINISHED'}
+    crv = obj.livewire_remesh.curves[0]
+    assert len(crv.path) >= len(crv.control_vertices)
+    shown = bpy.data.objects["Ball" + C.TRACE_SUFFIX]
+    assert shown.type == 'CURVE' and shown.data.splines[0].use_cyclic_u
+    assert _same(before, mesh_snapshot(obj))
+
+
+def test_batch_script_pipeline_in_process(double_core, tmp_path):
+    """blender_scripts/remesh.py's full path (demo input, .blend output, report) in this Blender,
+    with the doubles above standing in for the missing stages."""
+    import json
+    import runpy
+    from addon_helpers import REPO
+    script = runpy.run_path(REPO + "/blender_scripts/remesh.py", run_name="remesh_lib")
+    out = tmp_path / "out"
+    code = script["main"](["--output-dir", str(out), "--min-angle", "50"])
+    report = json.loads((out / "suzanne_report.json").read_text())
+    assert code == (0 if not report["unavailable"] else 3)
+    assert set(report["unavailable"]) <= {"trace", "hausdorff"}
+    assert report["segments"] == 2 and report["remeshed"]["faces"] == report["input"]["faces"]
+    assert report["seconds"]["segment"] is not None and report["seconds"]["remesh"] is not None
+    blend = out / "suzanne_remeshed.blend"
+    assert sorted(p.name for p in out.iterdir()) == ["suzanne_remeshed.blend", "suzanne_report.json"]
+    bpy.ops.wm.open_mainfile(filepath=str(blend))
+    rem = bpy.data.objects["Suzanne" + C.REMESHED_SUFFIX]
+    assert convert.read_int_face_attribute(rem.data, C.SEGMENT_ATTRIBUTE) is not None
+    assert convert.read_int_face_attribute(rem.data, C.SMALL_ANGLE_ATTRIBUTE).sum() > 0
+    assert "Suzanne" + C.SEGMENTED_SUFFIX in bpy.data.objects
+    assert bpy.context.scene.livewire_remesh.quality_remeshed.valid
