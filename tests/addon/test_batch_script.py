@@ -138,3 +138,21 @@ def test_bad_arguments_exit_2(tmp_path):
     proc = run_script("--target-vertices", "10", "--edge-length", "0.1")
     assert proc.returncode == 2
     assert "not allowed with argument" in proc.stderr
+
+
+def test_off_input_from_shared_meshes(tmp_path):
+    path = os.path.join(REPO, "..", "shared", "data", "meshes", "elephant.off")
+    if not os.path.exists(path):
+        pytest.skip("shared test mesh %s not present" % path)
+    out = tmp_path / "out"
+    proc = run_script(path, "--output-dir", out, timeout=600)
+    if not native.available("read"):
+        assert proc.returncode == 1
+        lines = stderr_lines(proc)
+        assert len(lines) == 1 and "core.read_mesh" in lines[0]
+        assert files_under(out) == []
+        return
+    assert proc.returncode == expected_code(), proc.stdout + proc.stderr
+    report = json.loads((out / "elephant_report.json").read_text())
+    check_report(report, proc)
+    assert report["input"]["vertices"] == 2775 and report["input"]["faces"] == 5558
