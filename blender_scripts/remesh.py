@@ -365,10 +365,13 @@ def run(args):
         else:
             skip("quality")
         Vs, Fs, ls = V, F, labels
+        paths = None
         if curves:
             if native.available("trace"):
                 with timer.stage("trace"):
-                    pipeline.trace(V, F, curves)
+                    paths = pipeline.trace(V, F, curves)
+                for entry, pts in zip(report["curves"], paths):
+                    entry["traced_points"] = int(len(pts))
             else:
                 skip("trace")
             if native.available("segment"):
@@ -408,7 +411,8 @@ def run(args):
         V2, F2, l2 = result
 
         def build_blend():
-            store_blend(src, name, Vs, Fs, ls if curves else None, V2, F2, l2, args, report)
+            store_blend(src, name, Vs, Fs, ls if curves else None, V2, F2, l2, args, report,
+                        paths, [c for _, c in curves])
         write_mesh_atomic(output, V2, F2, build_blend)
         report["output"] = os.path.abspath(output)
     write_json_atomic(report_path, report)
@@ -421,10 +425,12 @@ def run(args):
     return EXIT_INCOMPLETE if report["unavailable"] else EXIT_OK
 
 
-def store_blend(src, name, Vs, Fs, ls, V2, F2, l2, args, report):
+def store_blend(src, name, Vs, Fs, ls, V2, F2, l2, args, report, paths=None, closed=()):
     """Objects of the .blend output: the input as loaded, the segmented and remeshed results with
     segment / small_angle attributes, and the quality box filled."""
     from livewire_remesh import convert, properties
+    if paths:
+        convert.paths_to_curve_object(name + C.TRACE_SUFFIX, paths, closed, src)
     if ls is not None:
         seg = convert.new_object_from_arrays(name + C.SEGMENTED_SUFFIX, Vs, Fs, like=src)
         convert.write_segments(seg, ls)

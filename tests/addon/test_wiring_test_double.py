@@ -186,12 +186,21 @@ def test_batch_script_pipeline_in_process(double_core, tmp_path):
     import json
     import runpy
     from addon_helpers import REPO
+    class LiveWire:       # test double: the "path" is just the control vertices
+        def __init__(self, V, F):
+            self.V = V
+
+        def trace(self, control_vertices, closed=False):
+            return types.SimpleNamespace(points=self.V[list(control_vertices)])
+    if not native.available("trace"):
+        native._core.LiveWire = LiveWire
     script = runpy.run_path(REPO + "/blender_scripts/remesh.py", run_name="remesh_lib")
     out = tmp_path / "out"
     code = script["main"](["--output-dir", str(out), "--min-angle", "50"])
     report = json.loads((out / "suzanne_report.json").read_text())
     assert code == (0 if not report["unavailable"] else 3)
-    assert set(report["unavailable"]) <= {"trace", "hausdorff"}
+    assert set(report["unavailable"]) <= {"hausdorff"}
+    assert report["curves"][0]["traced_points"] >= 3
     assert report["segments"] == 2 and report["remeshed"]["faces"] == report["input"]["faces"]
     assert report["seconds"]["segment"] is not None and report["seconds"]["remesh"] is not None
     blend = out / "suzanne_remeshed.blend"
@@ -201,4 +210,5 @@ def test_batch_script_pipeline_in_process(double_core, tmp_path):
     assert convert.read_int_face_attribute(rem.data, C.SEGMENT_ATTRIBUTE) is not None
     assert convert.read_int_face_attribute(rem.data, C.SMALL_ANGLE_ATTRIBUTE).sum() > 0
     assert "Suzanne" + C.SEGMENTED_SUFFIX in bpy.data.objects
+    assert bpy.data.objects["Suzanne" + C.TRACE_SUFFIX].type == 'CURVE'
     assert bpy.context.scene.livewire_remesh.quality_remeshed.valid
