@@ -74,14 +74,14 @@ def remesh(V, F, labels=None, mode="uniform", target_edge_length=None, target_ve
 def small_angle_flags(V, F, min_angle):
     """int32 per face: 1 where the native per-face minimum angle is below ``min_angle``."""
     core = native.require("face_min_angles")
-    angles = np.asarray(core.face_min_angles(V, F), dtype=np.float64)
+    angles = np.asarray(core.face_min_angles(V, F), dtype=np.float64).ravel()
     return (angles < min_angle).astype(np.int32)
 
 
 def closest_faces(V, F, points):
     core = native.require("closest_faces")
     return np.asarray(core.closest_faces(V, F, np.ascontiguousarray(points, np.float64)),
-                      dtype=np.int32)
+                      dtype=np.int32).ravel()
 
 
 def hausdorff_percent(V1, F1, V2, F2):

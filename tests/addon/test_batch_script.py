@@ -29,17 +29,18 @@ def files_under(path):
     return sorted(p for _, _, fs in os.walk(path) for p in fs) if os.path.exists(path) else []
 
 
-def expected_code():
-    full = all(native.available(s) for s in ("trace", "segment", "remesh", "hausdorff", "quality"))
-    return 0 if full else 3
+def expected_code(curves=True):
+    stages = ("trace", "segment", "remesh", "hausdorff", "quality") if curves else \
+        ("remesh", "hausdorff", "quality")
+    return 0 if all(native.available(s) for s in stages) else 3
 
 
-def check_report(report, proc):
+def check_report(report, proc, curves=True):
     assert REPORT_KEYS <= set(report)
     assert set(report["seconds"]) == {"trace", "segment", "remesh", "total"}
     if native.available("quality"):
         assert report["input"]["faces"] > 0
-    for stage in ("segment", "remesh"):
+    for stage in ("segment", "remesh") if curves else ("remesh",):
         if not native.available(stage):
             assert stage in report["unavailable"]
             assert report["seconds"][stage] is None      # no fake numbers
@@ -146,6 +147,8 @@ def test_off_input_from_shared_meshes(tmp_path):
         pytest.skip("shared test mesh %s not present" % path)
     out = tmp_path / "out"
     proc = run_script(path, "--output-dir", out, timeout=600)
+    if native.available("read"):
+        assert proc.returncode == expected_code(curves=False), proc.stdout + proc.stderr
     if not native.available("read"):
         assert proc.returncode == 1
         lines = stderr_lines(proc)
@@ -154,5 +157,22 @@ def test_off_input_from_shared_meshes(tmp_path):
         return
     assert proc.returncode == expected_code(), proc.stdout + proc.stderr
     report = json.loads((out / "elephant_report.json").read_text())
-    check_report(report, proc)
+    check_report(report, proc, curves=False)
     assert report["input"]["vertices"] == 2775 and report["input"]["faces"] == 5558
+
+
+def test_obj_output_only_when_remeshed(tmp_path):
+    (tmp_path / "tet.obj").write_text(TET)
+    target = tmp_path / "res" / "tet_out.obj"
+    proc = run_script(tmp_path / "tet.obj", "--output", target, "--output-dir", tmp_path / "out")
+    if not native.available("write"):
+        assert proc.returncode == 1 and "core.write_mesh" in proc.stderr
+        assert not target.exists()
+    elif not native.available("remesh"):
+        assert proc.returncode == 3
+        assert not target.exists() and files_under(tmp_path / "res") == []
+        assert "no mesh output written" in proc.stdout
+    else:
+        assert proc.returncode in (0, 1, 3)   # a remesher may refuse a 4-triangle input
+        if proc.returncode != 1:
+            assert target.exists()
