@@ -14,6 +14,6 @@ sys.path.insert(0, os.path.join(REPO, "addon"))
 
 import pytest  # noqa: E402
 
+# Arguments are passed as given (relative paths are relative to the caller's directory).
 args = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
-os.chdir(REPO)
-sys.exit(int(pytest.main(["-p", "no:cacheprovider"] + args)))
+sys.exit(int(pytest.main(args)))
