@@ -111,7 +111,7 @@ def _curve_on(obj, indices):
 
 def test_validate_curve_ok():
     obj = make_mesh_object()
-    crv = _curve_on(obj, [0, 5, 9])
+    _curve_on(obj, [0, 5, 9])
     V, _, _ = convert.mesh_to_arrays(obj)
     assert validate.curves(obj, V) == [([0, 5, 9], False)]
 

@@ -59,7 +59,7 @@ def test_segment_in_place():
 
 def test_segment_without_curves_errors():
     needs("segment")
-    obj = make_mesh_object()
+    make_mesh_object()
     with pytest.raises(RuntimeError, match="no live-wire curves"):
         bpy.ops.livewire_remesh.segment()
     assert len(bpy.data.objects) == 1
@@ -67,7 +67,7 @@ def test_segment_without_curves_errors():
 
 def test_segment_renumbered_curve_errors():
     needs("segment")
-    obj = _ball_with_curve()
+    _ball_with_curve()
     bpy.ops.object.mode_set(mode='EDIT')
     bpy.ops.mesh.select_all(action='SELECT')
     bpy.ops.mesh.sort_elements(type='REVERSE', elements={'VERT'})
@@ -134,7 +134,7 @@ def test_remesh_execute_reuses_result_for_same_parameters(monkeypatch):
 
 def test_remesh_bad_input_nothing_changed():
     needs("remesh")
-    obj = make_mesh_object("Empty", kind="empty")
+    make_mesh_object("Empty", kind="empty")
     with pytest.raises(RuntimeError, match="empty"):
         bpy.ops.livewire_remesh.remesh()
     assert list(bpy.data.objects.keys()) == ["Empty"]
