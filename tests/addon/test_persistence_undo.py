@@ -1,5 +1,7 @@
 import os
 
+import pytest
+
 import bpy
 
 from addon_helpers import make_mesh_object, select_in_order
@@ -44,3 +46,18 @@ def test_undo_restores_curve_removal_and_rename():
     assert curves[0].indices() == [0, 1]
     bpy.ops.ed.redo()
     assert len(bpy.data.objects["Undo"].livewire_remesh.curves) == 0
+
+
+@pytest.mark.xfail(strict=True, reason="known limitation: in Edit Mode Blender's undo steps hold "
+                   "the edit mesh only, so Ctrl+Z there does not remove a curve stored on the "
+                   "object; remove it with the list's X button")
+def test_edit_mode_undo_removes_added_curve():
+    obj = make_mesh_object("EditUndo")
+    bpy.ops.ed.undo_push(message="object mode")
+    bpy.ops.object.mode_set(mode='EDIT')
+    bpy.ops.ed.undo_push(message="edit before")
+    select_in_order(obj, [0, 1])
+    bpy.ops.livewire_remesh.add_curve()
+    bpy.ops.ed.undo_push(message="edit after")
+    bpy.ops.ed.undo()
+    assert len(bpy.data.objects["EditUndo"].livewire_remesh.curves) == 0
