@@ -75,7 +75,7 @@ def test_obj_input_with_curves_json(tmp_path):
         return
     report = json.loads(report_path.read_text())
     check_report(report, proc)
-    assert report["curves"] == [{"vertices": [0, 1, 2], "closed": True}]
+    assert [(c["vertices"], c["closed"]) for c in report["curves"]] == [([0, 1, 2], True)]
     if native.available("quality"):
         assert report["input"]["vertices"] == 4 and report["input"]["faces"] == 4
 
@@ -90,7 +90,10 @@ def test_blend_input_uses_stored_curves(tmp_path):
     proc = run_script(blend, "--output-dir", tmp_path / "out")
     assert proc.returncode == expected_code(), proc.stdout + proc.stderr
     report = json.loads((tmp_path / "out" / "ball_report.json").read_text())
-    assert report["curves"] == [{"vertices": [0, 7, 30], "closed": True}]
+    assert [(c["vertices"], c["closed"]) for c in report["curves"]] == [([0, 7, 30], True)]
+    if native.available("trace"):
+        assert report["curves"][0]["traced_points"] >= 3
+        assert report["seconds"]["trace"] > 0
 
 
 @pytest.mark.parametrize("case", ["missing", "bad_index", "bad_json", "non_manifold", "suffix",
