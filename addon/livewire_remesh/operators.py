@@ -214,6 +214,17 @@ def ordered_control_vertices(indices, closed):
     return indices, bool(closed)
 
 
+def _show_paths(obj, paths):
+    """Store traced polylines on the object's curves and show them as a curve object."""
+    curves = obj.livewire_remesh.curves
+    for crv, pts in zip(curves, paths):
+        crv.path.clear()
+        for p in pts:
+            crv.path.add().co = p
+    convert.paths_to_curve_object(obj.name + C.TRACE_SUFFIX, paths, [c.closed for c in curves],
+                                  obj)
+
+
 class LIVEWIRE_REMESH_OT_add_curve(bpy.types.Operator):
     """Add a live-wire curve through the vertices clicked in Edit Mode, in click order"""
     bl_idname = "livewire_remesh.add_curve"
@@ -222,6 +233,9 @@ class LIVEWIRE_REMESH_OT_add_curve(bpy.types.Operator):
 
     name: StringProperty(name="Name", description="Empty: Curve N")
     closed: BoolProperty(name="Closed", description="Close the curve (default: the panel toggle)")
+    trace: BoolProperty(name="Trace", default=True,
+                        description="Trace the object's curves right away to show them (when "
+                                    "the native live-wire is available)")
 
     def execute(self, context):
         obj = context.active_object
@@ -256,6 +270,14 @@ class LIVEWIRE_REMESH_OT_add_curve(bpy.types.Operator):
         obj.livewire_remesh.active_curve_index = len(curves) - 1
         self.report({'INFO'}, "%s: %d control vertices%s" % (crv.name, len(verts),
                                                               ", closed" if closed else ""))
+        if self.trace and native.available("trace"):
+            # Display only: a mesh or curve the core refuses keeps the curve, with a warning.
+            try:
+                V, F, _ = convert.mesh_to_arrays(obj)
+                validate.mesh_arrays(V, F, obj.name)
+                _show_paths(obj, pipeline.trace(V, F, validate.curves(obj, V)))
+            except (ValidationError, StageUnavailable, ValueError) as exc:
+                self.report({'WARNING'}, "Curve added but not traced: %s" % exc)
         return {'FINISHED'}
 
 
@@ -348,13 +370,7 @@ class LIVEWIRE_REMESH_OT_trace(NativeJobOperator, bpy.types.Operator):
         name = obj.name
 
         def finish(context, paths):
-            target = bpy.data.objects.get(name)
-            for crv, pts in zip(target.livewire_remesh.curves, paths):
-                crv.path.clear()
-                for p in pts:
-                    crv.path.add().co = p
-            convert.paths_to_curve_object(name + C.TRACE_SUFFIX, paths,
-                                          [closed for _, closed in curves], target)
+            _show_paths(bpy.data.objects[name], paths)
             self.report({'INFO'}, "Traced %d curve(s)" % len(paths))
         return Job(None, lambda progress: pipeline.trace(V, F, curves), finish)
 

@@ -108,3 +108,29 @@ def test_select_curve_restores_history():
     assert bpy.ops.livewire_remesh.select_curve() == {'FINISHED'}
     bm = bmesh.from_edit_mesh(obj.data)
     assert [v.index for v in bm.select_history] == [6, 2, 8]
+
+
+def test_add_curve_traces_when_available():
+    from livewire_remesh import constants as C, native
+    if native.unavailable_reason("trace"):
+        pytest.skip(native.unavailable_reason("trace"))
+    obj = make_mesh_object("Traced", subdivisions=3)
+    select_in_order(obj, [0, 7, 30])
+    assert bpy.ops.livewire_remesh.add_curve(closed=True) == {'FINISHED'}
+    crv = obj.livewire_remesh.curves[0]
+    assert len(crv.path) >= 3
+    shown = bpy.data.objects["Traced" + C.TRACE_SUFFIX]
+    assert shown.data.splines[0].use_cyclic_u
+    assert obj.mode == 'EDIT'
+
+
+def test_add_curve_untraceable_mesh_still_adds_with_warning():
+    """A mesh the core refuses (here: loose vertex) still gets the curve; tracing is skipped."""
+    from livewire_remesh import native
+    if native.unavailable_reason("trace"):
+        pytest.skip(native.unavailable_reason("trace"))
+    obj = make_mesh_object("Loose")
+    obj.data.vertices.add(1)
+    select_in_order(obj, [0, 1])
+    assert bpy.ops.livewire_remesh.add_curve() == {'FINISHED'}
+    assert len(obj.livewire_remesh.curves) == 1 and len(obj.livewire_remesh.curves[0].path) == 0

@@ -48,16 +48,32 @@ def test_undo_restores_curve_removal_and_rename():
     assert len(bpy.data.objects["Undo"].livewire_remesh.curves) == 0
 
 
-@pytest.mark.xfail(strict=True, reason="known limitation: in Edit Mode Blender's undo steps hold "
-                   "the edit mesh only, so Ctrl+Z there does not remove a curve stored on the "
-                   "object; remove it with the list's X button")
-def test_edit_mode_undo_removes_added_curve():
-    obj = make_mesh_object("EditUndo")
+def _edit_mode_add_then_undo(trace):
+    obj = make_mesh_object("EditUndo", subdivisions=3)
     bpy.ops.ed.undo_push(message="object mode")
     bpy.ops.object.mode_set(mode='EDIT')
     bpy.ops.ed.undo_push(message="edit before")
-    select_in_order(obj, [0, 1])
-    bpy.ops.livewire_remesh.add_curve()
+    select_in_order(obj, [0, 7, 30])
+    bpy.ops.livewire_remesh.add_curve(trace=trace)
     bpy.ops.ed.undo_push(message="edit after")
     bpy.ops.ed.undo()
-    assert len(bpy.data.objects["EditUndo"].livewire_remesh.curves) == 0
+    return bpy.data.objects["EditUndo"]
+
+
+@pytest.mark.xfail(strict=True, reason="known limitation: in Edit Mode Blender's undo steps hold "
+                   "the edit mesh only, so Ctrl+Z there does not remove an untraced curve stored "
+                   "on the object; remove it with the list's X button")
+def test_edit_mode_undo_removes_untraced_curve():
+    assert len(_edit_mode_add_then_undo(trace=False).livewire_remesh.curves) == 0
+
+
+def test_edit_mode_undo_removes_traced_curve():
+    """Observed on Blender 3.4: the traced display object (a new ID) makes the step a global
+    one, so Ctrl+Z in Edit Mode takes back both the curve and its display."""
+    from livewire_remesh import constants as C, native
+    if native.unavailable_reason("trace"):
+        pytest.skip(native.unavailable_reason("trace"))
+    obj = _edit_mode_add_then_undo(trace=True)
+    assert len(obj.livewire_remesh.curves) == 0
+    assert "EditUndo" + C.TRACE_SUFFIX not in bpy.data.objects
+    assert obj.mode == 'EDIT'
