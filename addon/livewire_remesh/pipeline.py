@@ -4,6 +4,8 @@ Used by the operators and by ``blender_scripts/remesh.py`` so both run the same 
 No geometry is computed here.
 """
 
+import hashlib
+import threading
 import time
 
 import numpy as np
@@ -40,10 +42,28 @@ def curve_args(curves):
     return [([int(i) for i in verts], bool(closed)) for verts, closed in curves]
 
 
+# The last LiveWire built, by mesh content: building it costs ~10x a trace, and adding curves one
+# after the other traces the same mesh again and again.
+_live_wire_cache = {"key": None, "lw": None}
+_live_wire_lock = threading.Lock()
+
+
+def live_wire(V, F):
+    core = native.require("trace")
+    h = hashlib.blake2b(digest_size=16)
+    h.update(np.ascontiguousarray(V).tobytes())
+    h.update(np.ascontiguousarray(F).tobytes())
+    key = (V.shape, F.shape, h.digest())
+    with _live_wire_lock:
+        if _live_wire_cache["key"] != key:
+            _live_wire_cache.update(key=None, lw=None)
+            _live_wire_cache.update(key=key, lw=core.LiveWire(V, F))
+        return _live_wire_cache["lw"]
+
+
 def trace(V, F, curves):
     """Traced polylines (list of K x 3 float arrays), one per curve."""
-    core = native.require("trace")
-    lw = core.LiveWire(V, F)
+    lw = live_wire(V, F)
     return [np.asarray(lw.trace(verts, closed=closed).points, dtype=np.float64)
             for verts, closed in curve_args(curves)]
 

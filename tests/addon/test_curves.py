@@ -134,3 +134,18 @@ def test_add_curve_untraceable_mesh_still_adds_with_warning():
     select_in_order(obj, [0, 1])
     assert bpy.ops.livewire_remesh.add_curve() == {'FINISHED'}
     assert len(obj.livewire_remesh.curves) == 1 and len(obj.livewire_remesh.curves[0].path) == 0
+
+
+def test_live_wire_reused_for_same_mesh_only():
+    from livewire_remesh import native, pipeline
+    if native.unavailable_reason("trace"):
+        pytest.skip(native.unavailable_reason("trace"))
+    import numpy as np
+    V, F = native.get_core().icosphere(2)
+    V, F = pipeline.as_arrays(V, F)
+    lw = pipeline.live_wire(V, F)
+    assert pipeline.live_wire(V.copy(), F.copy()) is lw
+    V2 = V.copy()
+    V2[0] *= 1.01
+    assert pipeline.live_wire(V2, F) is not lw
+    assert np.asarray(pipeline.trace(V2, F, [([0, 5], False)])[0]).shape[1] == 3
