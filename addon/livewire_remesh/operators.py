@@ -14,10 +14,6 @@ from .native import StageUnavailable
 from .validate import ValidationError
 
 
-class JobCancelled(Exception):
-    pass
-
-
 def _digest(*parts):
     h = hashlib.blake2b(digest_size=16)
     for p in parts:
@@ -51,13 +47,10 @@ class NativeJobOperator:
 
     @classmethod
     def poll(cls, context):
+        # Only the stage's availability: a wrong object is reported by execute() as an ERROR.
         reason = native.unavailable_reason(cls.stage)
         if reason:
             cls.poll_message_set(reason)
-            return False
-        obj = context.active_object
-        if obj is None or obj.type != 'MESH':
-            cls.poll_message_set("The active object must be a mesh")
             return False
         return True
 

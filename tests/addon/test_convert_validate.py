@@ -202,3 +202,27 @@ def test_paths_to_curve_object_replaces():
     assert tuple(cobj.data.splines[0].points[2].co) == (1, 1, 0, 1)
     convert.paths_to_curve_object("Test_livewire", paths[:1], [False], obj)
     assert len([o for o in bpy.data.objects if o.name.startswith("Test_livewire")]) == 1
+
+
+@pytest.mark.parametrize("op", ["measure", "trace", "segment", "remesh"])
+def test_operators_report_non_mesh_and_no_object(op):
+    stage = {"measure": "quality"}.get(op, op)
+    if native.unavailable_reason(stage):
+        pytest.skip(native.unavailable_reason(stage))
+    call = getattr(bpy.ops.livewire_remesh, op)
+    with pytest.raises(RuntimeError, match="No active object"):
+        call()
+    cam = bpy.data.objects.new("Cam", bpy.data.cameras.new("Cam"))
+    bpy.context.scene.collection.objects.link(cam)
+    bpy.context.view_layer.objects.active = cam
+    with pytest.raises(RuntimeError, match="'Cam' is not a mesh"):
+        call()
+    assert list(bpy.data.objects.keys()) == ["Cam"]
+
+
+def test_trace_errors_without_curves():
+    if native.unavailable_reason("trace"):
+        pytest.skip(native.unavailable_reason("trace"))
+    make_mesh_object("NoCurves")
+    with pytest.raises(RuntimeError, match="no live-wire curves"):
+        bpy.ops.livewire_remesh.trace()
