@@ -182,6 +182,18 @@ def _carry_materials(poly_mat, V_src, F_src, tri_to_poly, V_new, F_new):
     return poly_mat[tri_to_poly[nearest]]
 
 
+def _check_result(r):
+    """Refuse a native result whose per-face arrays do not match its faces, before any change."""
+    m = len(r["F"])
+    if len(r["F"]) == 0:
+        raise ValueError("the native stage returned an empty mesh")
+    if r["F"].min() < 0 or r["F"].max() >= len(r["V"]):
+        raise ValueError("the native stage returned a face index out of range")
+    for key in ("labels", "materials", "small_angle"):
+        if r.get(key) is not None and len(r[key]) != m:
+            raise ValueError("the native stage returned %d %s for %d faces" % (len(r[key]), key, m))
+
+
 def _remove_object(obj):
     mesh = obj.data
     bpy.data.objects.remove(obj)
@@ -403,6 +415,7 @@ class LIVEWIRE_REMESH_OT_segment(NativeJobOperator, bpy.types.Operator):
             return out
 
         def finish(context, r):
+            _check_result(r)
             src = bpy.data.objects[name]
             if in_place:
                 new_mesh = convert.fill_mesh(bpy.data.meshes.new(src.data.name), r["V"], r["F"])
@@ -504,6 +517,7 @@ class LIVEWIRE_REMESH_OT_remesh(NativeJobOperator, bpy.types.Operator):
             return out
 
         def finish(context, r):
+            _check_result(r)
             src = bpy.data.objects[name]
             target = convert.new_object_from_arrays(name + C.REMESHED_SUFFIX, r["V"], r["F"],
                                                     like=src)

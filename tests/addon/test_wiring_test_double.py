@@ -212,3 +212,17 @@ def test_batch_script_pipeline_in_process(double_core, tmp_path):
     assert "Suzanne" + C.SEGMENTED_SUFFIX in bpy.data.objects
     assert bpy.data.objects["Suzanne" + C.TRACE_SUFFIX].type == 'CURVE'
     assert bpy.context.scene.livewire_remesh.quality_remeshed.valid
+
+
+def test_malformed_native_result_changes_nothing(double_core, monkeypatch):
+    """A result whose labels do not match its faces is refused before anything is written."""
+    obj = _ball_with_curve()
+    before = mesh_snapshot(obj)
+    monkeypatch.setattr(native._core, "segment",
+                        lambda V, F, curves, method="refine": (V, F, np.zeros(3, np.int32)))
+    with pytest.raises(RuntimeError, match="3 labels"):
+        bpy.ops.livewire_remesh.segment(in_place=True)
+    assert _same(before, mesh_snapshot(bpy.data.objects["Ball"]))
+    assert len(bpy.data.objects["Ball"].livewire_remesh.curves) == 1
+    assert sorted(bpy.data.objects.keys()) == sorted(["Ball", "Ball" + C.TRACE_SUFFIX]) or \
+        list(bpy.data.objects.keys()) == ["Ball"]
