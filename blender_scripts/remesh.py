@@ -304,6 +304,20 @@ def check_output_possible(path):
             ext, native.unavailable_reason("write")))
 
 
+class ProgressPrinter:
+    """progress(fraction) for the core: one stdout line per further 10 %; never cancels."""
+
+    def __init__(self, stage):
+        self.stage, self.next = stage, 0.1
+
+    def __call__(self, fraction):
+        if fraction >= self.next:
+            print("%s %3d%%" % (self.stage, int(100 * fraction)), flush=True)
+            while self.next <= fraction:
+                self.next += 0.1
+        return True
+
+
 def print_table(report):
     cols = [k for k in ("input", "segmented", "remeshed") if report.get(k)]
     print("%-22s" % "measure" + "".join("%14s" % c for c in cols))
@@ -388,7 +402,8 @@ def run(args):
                 V2, F2, l2 = pipeline.remesh(Vs, Fs, labels=ls, mode=args.mode,
                                              target_edge_length=args.edge_length,
                                              target_vertices=args.target_vertices,
-                                             min_angle=args.min_angle)
+                                             min_angle=args.min_angle,
+                                             progress=ProgressPrinter("remesh"))
             result = (V2, F2, l2)
             report["remeshed"] = pipeline.quality(V2, F2)
             if l2 is not None:
