@@ -8,5 +8,6 @@ void bind_mesh(pybind11::module_& m);
 void bind_measures(pybind11::module_& m);
 void bind_io(pybind11::module_& m);
 void bind_livewire(pybind11::module_& m);
+void bind_segmentation(pybind11::module_& m);
 
 }  // namespace lwr::python
