@@ -203,7 +203,7 @@ def demo_suzanne():
     return obj.name, V, F, curves, None, obj
 
 
-def ear_ring(V, F, fraction=0.75, count=10):
+def ear_ring(V, F, fraction=0.8, count=6):
     """Control vertices (ordered, closed loop) of the ring where the plane x = fraction * max x
     crosses the ear: the nearer end of every edge crossing the plane, ordered by angle around
     the ring's centre in the (y, z) plane, thinned to ``count`` vertices."""
@@ -216,10 +216,16 @@ def ear_ring(V, F, fraction=0.75, count=10):
     ring = np.unique(near)
     if len(ring) < 3:
         raise UserError("demo: the plane x = %.3f does not cut the ear" % c)
-    yz = V[ring][:, 1:3]
-    centre = yz.mean(axis=0)
-    angle = np.arctan2(yz[:, 1] - centre[1], yz[:, 0] - centre[0])
-    ring = ring[np.argsort(angle)]
+    # Order by walking to the nearest unvisited ring vertex (the ear's section is thin, so an
+    # angular order around the centre zigzags between its two sides).
+    P = V[ring]
+    order, left = [0], set(range(1, len(ring)))
+    while left:
+        last = P[order[-1]]
+        nxt = min(left, key=lambda j: float(((P[j] - last) ** 2).sum()))
+        order.append(nxt)
+        left.discard(nxt)
+    ring = ring[order]
     step = max(1, len(ring) // count)
     return [int(i) for i in ring[::step]]
 

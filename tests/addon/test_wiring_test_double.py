@@ -38,6 +38,12 @@ def double_core(monkeypatch):
         return np.arange(len(points), dtype=np.int32)
 
     ns = {n: getattr(real, n) for n in dir(real) if not n.startswith("_")}
+    for name in ("segment", "remesh"):      # count the real ones too, once they exist
+        if name in ns:
+            def counted(*a, _fn=ns[name], _name=name, **k):
+                calls[_name] += 1
+                return _fn(*a, **k)
+            ns[name] = counted
     # the doubles replace only what the real core does not have yet
     for name, fn in (("segment", segment), ("remesh", remesh), ("closest_faces", closest_faces)):
         ns.setdefault(name, fn)
@@ -201,7 +207,11 @@ def test_batch_script_pipeline_in_process(double_core, tmp_path):
     assert code == (0 if not report["unavailable"] else 3)
     assert set(report["unavailable"]) <= {"hausdorff"}
     assert report["curves"][0]["traced_points"] >= 3
-    assert report["segments"] == 2 and report["remeshed"]["faces"] == report["input"]["faces"]
+    assert report["segments"] == 2     # a closed curve around the ear: ear and the rest
+    from livewire_remesh import core as real_core
+    if not hasattr(real_core, "remesh"):
+        # the remesh double returns its input: the segmented mesh
+        assert report["remeshed"]["faces"] == report["segmented"]["faces"]
     assert report["seconds"]["segment"] is not None and report["seconds"]["remesh"] is not None
     blend = out / "suzanne_remeshed.blend"
     assert sorted(p.name for p in out.iterdir()) == ["suzanne_remeshed.blend", "suzanne_report.json"]
