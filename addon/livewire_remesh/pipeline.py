@@ -81,10 +81,16 @@ def remesh(V, F, labels=None, mode="uniform", target_edge_length=None, target_ve
     core = native.require("remesh")
     if mode not in C.REMESH_MODES:
         raise ValueError("mode must be one of %s, not %r" % (C.REMESH_MODES, mode))
-    V2, F2, labels2 = core.remesh(
-        V, F, labels=labels, mode=mode, target_edge_length=target_edge_length,
-        target_vertices=target_vertices, tolerance=tolerance, iterations=iterations,
-        min_angle=min_angle, segment_phase=segment_phase, progress=progress)
+    kwargs = dict(labels=labels, mode=mode, target_edge_length=target_edge_length,
+                  target_vertices=target_vertices, tolerance=tolerance, iterations=iterations,
+                  min_angle=min_angle, segment_phase=segment_phase, progress=progress)
+    # The contract's min_angle / segment_phase are passed only when this build's core.remesh
+    # accepts them (its signature is in the pybind11 docstring).
+    doc = core.remesh.__doc__ or ""
+    for name in ("min_angle", "segment_phase"):
+        if name not in doc:
+            kwargs.pop(name)
+    V2, F2, labels2 = core.remesh(V, F, **kwargs)
     V2, F2 = as_arrays(V2, F2)
     if labels2 is not None:
         labels2 = np.ascontiguousarray(labels2, dtype=np.int32)
