@@ -28,8 +28,8 @@ COLUMNS = [
 ]
 
 
-def header(first=("Model", "Method")):
-    names = list(first) + [c[0] for c in COLUMNS]
+def header(first=("Model", "Method"), extra=()):
+    names = list(first) + [c[0] for c in COLUMNS] + list(extra)
     return "| " + " | ".join(names) + " |\n|" + "---|" * len(names)
 
 

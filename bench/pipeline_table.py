@@ -1,0 +1,119 @@
+"""The whole pipeline on every shared mesh, as the paper's Tables 1-3.
+
+    /usr/bin/python3 bench/pipeline_table.py [MESH ...]
+
+For each mesh a closed curve is drawn by one rule, the same for every mesh (no tuning per mesh):
+the plane across the longest bounding-box axis at 75% of its length, the section loop nearest
+that axis point, six control vertices spread along it, traced with the live-wire. Then:
+- Table 1: Input / cut / refine segmentation rows;
+- Tables 2 and 3: plain RAR versus ours (segment + both phases) at the input's vertex count,
+  uniform and adaptive, with the Hausdorff distance to the input and the time;
+- ours at min_angle = 35.
+"""
+import os
+import sys
+import time
+
+import numpy as np
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "addon"))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+from livewire_remesh import core  # noqa: E402
+from quality_table import COLUMNS, header, row  # noqa: E402
+
+MESH_DIR = os.path.join(ROOT, "..", "shared", "data", "meshes")
+
+
+def section_controls(V, F, count=6):
+    """Control vertices of a closed loop: see the module docstring."""
+    lo, hi = V.min(axis=0), V.max(axis=0)
+    axis = int(np.argmax(hi - lo))
+    level = lo[axis] + 0.75 * (hi[axis] - lo[axis])
+    side = V[:, axis] > level
+    # Edges crossing the plane, keyed by vertex pair; faces join the two crossings they hold.
+    crossings, links = {}, []
+    for f in F:
+        keys = []
+        for i in range(3):
+            a, b = int(f[i]), int(f[(i + 1) % 3])
+            if side[a] != side[b]:
+                keys.append((min(a, b), max(a, b)))
+        if len(keys) == 2:
+            for k in keys:
+                crossings.setdefault(k, len(crossings))
+            links.append((crossings[keys[0]], crossings[keys[1]]))
+    if not crossings:
+        raise ValueError("the plane misses the mesh")
+    keys = list(crossings)
+    point = np.array([(V[a] + V[b]) / 2 for a, b in keys])
+    adjacency = [[] for _ in keys]
+    for i, j in links:
+        adjacency[i].append(j)
+        adjacency[j].append(i)
+    centre = (lo + hi) / 2
+    centre[axis] = level
+    start = int(np.argmin(((point - centre) ** 2).sum(axis=1)))
+    loop, previous, current = [start], -1, start
+    while True:  # walk the loop through the faces it crosses
+        nxt = [j for j in adjacency[current] if j != previous]
+        if not nxt or nxt[0] == start or len(loop) > len(keys):
+            break
+        previous, current = current, nxt[0]
+        loop.append(current)
+    picks = [loop[int(i * len(loop) / count)] for i in range(count)]
+    controls = []
+    for p in picks:
+        a, b = keys[p]
+        v = a if abs(V[a, axis] - level) < abs(V[b, axis] - level) else b
+        if v not in controls:
+            controls.append(v)
+    return controls
+
+
+def timed(fn, *args, **kwargs):
+    t = time.perf_counter()
+    result = fn(*args, **kwargs)
+    return result, time.perf_counter() - t
+
+
+def main():
+    names = sys.argv[1:] or sorted(n for n in os.listdir(MESH_DIR) if n.endswith(".off"))
+    print(header(extra=("Hausdorff %", "seconds")))
+    for name in names:
+        V, F = core.read_mesh(os.path.join(MESH_DIR, name))
+        model = os.path.splitext(name)[0]
+        n = len(V)
+
+        def line(method, q, hausdorff=None, seconds=None):
+            h = "" if hausdorff is None else "%.3f" % hausdorff
+            s = "" if seconds is None else "%.2f" % seconds
+            print(row((model, method), q) + " %s | %s |" % (h, s))
+
+        line("Input", core.quality(V, F))
+        lw, t_build = timed(core.LiveWire, V, F)
+        curve, t_trace = timed(lw.trace, section_controls(V, F), closed=True)
+        segmented = {}
+        for method in ("cut", "refine"):
+            (Vs, Fs, Ls), t = timed(core.segment, V, F, [curve], method=method)
+            segmented[method] = (Vs, Fs, Ls)
+            line("segment %s (%d segments)" % (method, len(set(Ls))), core.quality(Vs, Fs),
+                 core.hausdorff_percent(V, F, Vs, Fs), t)
+        Vs, Fs, Ls = segmented["refine"]
+        for mode in ("uniform", "adaptive"):
+            target = dict(target_vertices=n) if mode == "uniform" else {}
+            (Vr, Fr, _), t = timed(core.remesh, V, F, mode=mode, **target)
+            line("RAR %s" % mode, core.quality(Vr, Fr), core.hausdorff_percent(V, F, Vr, Fr), t)
+            for min_angle in (30.0, 35.0):
+                (Vo, Fo, Lo, report), t = timed(core.remesh, Vs, Fs, Ls, mode=mode, segment_phase=True,
+                                                min_angle=min_angle, return_report=True, **target)
+                left = report["small_angles"]["bad_after"]
+                label = "ours %s %g°%s" % (mode, min_angle, " (%d bad left)" % left if left else "")
+                line(label, core.quality(Vo, Fo), core.hausdorff_percent(V, F, Vo, Fo), t)
+        print("| %s | live-wire build %.2f s, trace %.3f s, %d curve points |%s" % (
+            model, t_build, t_trace, len(curve), " |" * (len(COLUMNS) + 2)))
+
+
+if __name__ == "__main__":
+    main()
