@@ -53,6 +53,19 @@ pybind11_add_module(_native ${LWR_PY_SOURCES})
 target_link_libraries(_native PRIVATE lwr_core)
 set_target_properties(_native PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${LWR_MODULE_DIR})
 
+# The add-on as the zip that Blender's "Install from file" takes: the package folder with the
+# compiled module, no caches.
+file(GLOB LWR_ADDON_FILES CONFIGURE_DEPENDS RELATIVE ${CMAKE_SOURCE_DIR}/addon
+     ${CMAKE_SOURCE_DIR}/addon/livewire_remesh/*.py ${CMAKE_SOURCE_DIR}/addon/livewire_remesh/*.toml
+     ${CMAKE_SOURCE_DIR}/addon/livewire_remesh/*.md)
+add_custom_target(addon_zip ALL
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/dist
+  COMMAND ${CMAKE_COMMAND} -E tar cf ${CMAKE_BINARY_DIR}/dist/livewire_remesh.zip --format=zip --
+          ${LWR_ADDON_FILES} livewire_remesh/$<TARGET_FILE_NAME:_native>
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}/addon
+  DEPENDS _native
+  COMMENT "Packaging the add-on into ${CMAKE_BINARY_DIR}/dist/livewire_remesh.zip")
+
 # C++ tests.
 enable_testing()
 find_package(GTest REQUIRED)
