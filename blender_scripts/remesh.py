@@ -12,9 +12,11 @@ triangulated, with a closed curve around the base of her left ear.
 Writes the remeshed result (default ``<output-dir>/<stem>_remeshed.blend``: input, segmented and
 remeshed objects with their ``segment``/``small_angle`` attributes) and a JSON report (default
 ``<output-dir>/<stem>_report.json``), each through a temporary file renamed at the end.
-Exit codes: 0 = every stage ran; 1 = bad input or a failed stage (one line on stderr);
-2 = bad arguments; 3 = finished what the native core offers, but some stages are not available
-in it yet (listed in the report and on stdout; without core.remesh no mesh output is written).
+The report holds the quality of the input, segmented and remeshed meshes (core.quality), the
+Hausdorff distance, the segment count, the seconds per stage, core.remesh's own report and
+``remeshed_bad_angles``: the triangles still below --min-angle (a WARNING line when non-zero).
+Exit codes: 0 = done; 1 = bad input, a failed stage or a missing native build (one line on
+stderr); 2 = bad arguments.
 """
 
 import argparse
@@ -33,9 +35,9 @@ import numpy as np  # noqa: E402
 
 import livewire_remesh  # noqa: E402
 from livewire_remesh import constants as C  # noqa: E402
-from livewire_remesh import native, pipeline  # noqa: E402
+from livewire_remesh import pipeline  # noqa: E402
 
-EXIT_OK, EXIT_ERROR, EXIT_USAGE, EXIT_INCOMPLETE = 0, 1, 2, 3
+EXIT_OK, EXIT_ERROR = 0, 1
 MESH_SUFFIXES = (".off", ".obj", ".ply", ".stl")
 
 
@@ -124,10 +126,9 @@ def load_input(args):
     stem = os.path.splitext(os.path.basename(path))[0]
     suffix = os.path.splitext(path)[1].lower()
     if suffix == ".off":
-        if not native.available("read"):
-            raise UserError("cannot read .off: " + native.unavailable_reason("read"))
+        from livewire_remesh import core
         try:
-            V, F = native.get_core().read_mesh(path)
+            V, F = core.read_mesh(path)
         except (ValueError, OSError, RuntimeError) as exc:
             raise UserError("cannot read %s: %s" % (path, exc))
         V, F = pipeline.as_arrays(V, F)
@@ -291,7 +292,8 @@ def write_mesh_atomic(path, V, F, build_blend=None):
             build_blend()
             bpy.ops.wm.save_as_mainfile(filepath=tmp, copy=True, compress=True)
         else:
-            native.require("write").write_mesh(tmp, V, F)
+            from livewire_remesh import core
+            core.write_mesh(tmp, V, F)
         os.replace(tmp, path)
     finally:
         for p in (tmp, tmp + "1"):
@@ -305,9 +307,6 @@ def check_output_possible(path):
         return
     if ext not in (".obj", ".ply", ".off", ".stl"):
         raise UserError("unsupported output type %r (use .obj, .ply or .blend)" % ext)
-    if not native.available("write"):
-        raise UserError("cannot write %s: %s; use a .blend output" % (
-            ext, native.unavailable_reason("write")))
 
 
 class ProgressPrinter:
@@ -338,18 +337,20 @@ def print_table(report):
     print("%-22s%14s" % ("segments", report.get("segments")))
     print("seconds: " + ", ".join("%s %s" % (k, "-" if v is None else "%.3f" % v)
                                   for k, v in report["seconds"].items()))
-    for stage, reason in report.get("unavailable", {}).items():
-        print("NOT AVAILABLE: %s" % reason)
+    if report["remeshed_bad_angles"]:
+        print("WARNING: %d remeshed triangles still have an angle below %g degrees"
+              % (report["remeshed_bad_angles"], report["parameters"]["min_angle"]))
 
 
 # ---- main -------------------------------------------------------------------------------------
 
 
 def run(args):
+    error = pipeline.core_error()
+    if error:
+        raise UserError(error)
     if not hasattr(bpy.types.Scene, "livewire_remesh"):
         livewire_remesh.register()
-    if native.get_core() is None:
-        raise UserError(native.import_error())
     out_dir = args.output_dir
     name, V, F, curves, labels, src = load_input(args)
     stem = name.lower() if args.input is None else os.path.splitext(os.path.basename(args.input))[0]
@@ -364,8 +365,6 @@ def run(args):
         validate.mesh_arrays(V, F, name)
     except validate.ValidationError as exc:
         raise UserError(str(exc))
-    except native.StageUnavailable as exc:
-        raise UserError("cannot check the input: %s" % exc)
 
     timer = pipeline.Timer()
     report = {"input_file": args.input or "<Suzanne demo>", "input": None, "segmented": None,
@@ -373,77 +372,45 @@ def run(args):
               "curves": [{"vertices": v, "closed": c} for v, c in curves],
               "parameters": {"mode": args.mode, "target_vertices": args.target_vertices,
                              "edge_length": args.edge_length, "min_angle": args.min_angle,
-                             "segmentation": args.segmentation},
-              "unavailable": {}}
-
-    def skip(stage):
-        report["unavailable"][stage] = native.unavailable_reason(stage)
-
+                             "segmentation": args.segmentation}}
     try:
-        if native.available("quality"):
-            report["input"] = pipeline.quality(V, F)
-        else:
-            skip("quality")
+        report["input"] = pipeline.quality(V, F)
         Vs, Fs, ls = V, F, labels
         paths = None
         if curves:
-            if native.available("trace"):
-                with timer.stage("trace"):
-                    paths = pipeline.trace(V, F, curves)
-                for entry, pts in zip(report["curves"], paths):
-                    entry["traced_points"] = int(len(pts))
-            else:
-                skip("trace")
-            if native.available("segment"):
-                with timer.stage("segment"):
-                    Vs, Fs, ls = pipeline.segment(V, F, curves, method=args.segmentation)
-                report["segmented"] = pipeline.quality(Vs, Fs)
-            else:
-                skip("segment")
-        if ls is not None:
-            report["segments"] = int(len(np.unique(ls)))
-        result = None
-        if native.available("remesh") and "segment" not in report["unavailable"]:
-            with timer.stage("remesh"):
-                V2, F2, l2 = pipeline.remesh(Vs, Fs, labels=ls, mode=args.mode,
-                                             target_edge_length=args.edge_length,
-                                             target_vertices=args.target_vertices,
-                                             min_angle=args.min_angle,
-                                             progress=ProgressPrinter("remesh"))
-            result = (V2, F2, l2)
-            report["remeshed"] = pipeline.quality(V2, F2)
-            if l2 is not None:
-                report["segments"] = int(len(np.unique(l2)))
-            if native.available("hausdorff"):
-                report["hausdorff_percent"] = pipeline.hausdorff_percent(V, F, V2, F2)
-            else:
-                skip("hausdorff")
-        elif not native.available("remesh"):
-            skip("remesh")
-        else:
-            report["unavailable"]["remesh"] = "remesh not run: segmentation is not available"
-    except (ValueError, native.StageUnavailable) as exc:
+            with timer.stage("trace"):
+                paths = pipeline.trace(V, F, curves)
+            for entry, pts in zip(report["curves"], paths):
+                entry["traced_points"] = int(len(pts))
+            with timer.stage("segment"):
+                Vs, Fs, ls = pipeline.segment(V, F, curves, method=args.segmentation)
+            report["segmented"] = pipeline.quality(Vs, Fs)
+        with timer.stage("remesh"):
+            V2, F2, l2, remesh_report = pipeline.remesh(
+                Vs, Fs, labels=ls, mode=args.mode, target_edge_length=args.edge_length,
+                target_vertices=args.target_vertices, min_angle=args.min_angle,
+                progress=ProgressPrinter("remesh"))
+        report["remeshed"] = pipeline.quality(V2, F2)
+        report["remeshed_bad_angles"] = pipeline.bad_angles(remesh_report)
+        report["remesh_report"] = remesh_report
+        report["segments"] = int(len(np.unique(l2)))
+        report["hausdorff_percent"] = pipeline.hausdorff_percent(V, F, V2, F2)
+    except ValueError as exc:
         raise UserError("%s: %s" % (name, exc))
-    # A stage that did not run has no time (null), not 0.
+    # A stage that did not run (no curves: no trace, no segmentation) has no time (null), not 0.
     report["seconds"] = {k: timer.seconds.get(k) for k in ("trace", "segment", "remesh")}
     report["seconds"]["total"] = timer.total()["total"]
 
-    if result is not None:
-        V2, F2, l2 = result
-
-        def build_blend():
-            store_blend(src, name, Vs, Fs, ls if curves else None, V2, F2, l2, args, report,
-                        paths, [c for _, c in curves])
-        write_mesh_atomic(output, V2, F2, build_blend)
-        report["output"] = os.path.abspath(output)
+    def build_blend():
+        store_blend(src, name, Vs, Fs, ls if curves else None, V2, F2, l2, args, report,
+                    paths, [c for _, c in curves])
+    write_mesh_atomic(output, V2, F2, build_blend)
+    report["output"] = os.path.abspath(output)
     write_json_atomic(report_path, report)
     print_table(report)
     print("report: %s" % os.path.abspath(report_path))
-    if result is not None:
-        print("output: %s" % os.path.abspath(output))
-    else:
-        print("no mesh output written: the remeshed result is not available")
-    return EXIT_INCOMPLETE if report["unavailable"] else EXIT_OK
+    print("output: %s" % os.path.abspath(output))
+    return EXIT_OK
 
 
 def store_blend(src, name, Vs, Fs, ls, V2, F2, l2, args, report, paths=None, closed=()):
@@ -456,17 +423,15 @@ def store_blend(src, name, Vs, Fs, ls, V2, F2, l2, args, report, paths=None, clo
         seg = convert.new_object_from_arrays(name + C.SEGMENTED_SUFFIX, Vs, Fs, like=src)
         convert.write_segments(seg, ls)
     rem = convert.new_object_from_arrays(name + C.REMESHED_SUFFIX, V2, F2, like=src)
-    convert.write_segments(rem, l2 if l2 is not None else np.zeros(len(F2), np.int32))
-    if native.available("face_min_angles"):
-        convert.write_int_face_attribute(rem.data, C.SMALL_ANGLE_ATTRIBUTE,
-                                         pipeline.small_angle_flags(V2, F2, args.min_angle))
+    convert.write_segments(rem, l2)
+    convert.write_int_face_attribute(rem.data, C.SMALL_ANGLE_ATTRIBUTE,
+                                     pipeline.small_angle_flags(V2, F2, args.min_angle))
     settings = bpy.context.scene.livewire_remesh
     for key, prop in (("input", settings.quality_input), ("segmented", settings.quality_segmented),
                       ("remeshed", settings.quality_remeshed)):
         if report.get(key):
             properties.store_quality(prop, report[key])
-    if report.get("hausdorff_percent") is not None:
-        settings.hausdorff_percent = report["hausdorff_percent"]
+    settings.hausdorff_percent = report["hausdorff_percent"]
 
 
 def main(argv):

@@ -9,8 +9,7 @@ import numpy as np
 from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty, StringProperty
 
 from . import constants as C
-from . import convert, jobs, native, pipeline, properties, validate
-from .native import StageUnavailable
+from . import convert, jobs, pipeline, properties, validate
 from .validate import ValidationError
 
 
@@ -42,34 +41,40 @@ class NativeJobOperator:
     """Mixin: execute() runs the job synchronously; invoke() runs it in a worker thread with a
     timer, progress and ESC to cancel (in background mode invoke() is execute())."""
 
-    stage = None             # native.STAGES key
+    stage = None             # name shown in reports
     _timer = None
 
     @classmethod
     def poll(cls, context):
-        # Only the stage's availability: a wrong object is reported by execute() as an ERROR.
-        reason = native.unavailable_reason(cls.stage)
+        # Only whether the native core is there: a wrong object is reported by execute().
+        reason = pipeline.core_error()
         if reason:
             cls.poll_message_set(reason)
             return False
         return True
 
-    # subclasses: prepare(context) -> Job (raise ValidationError / StageUnavailable)
+    # subclasses: prepare(context) -> Job (raise ValidationError / ValueError)
 
     def _prepare(self, context):
         try:
             return self.prepare(context)
-        except (ValidationError, StageUnavailable, ValueError) as exc:
+        except ValueError as exc:      # ValidationError is one
             self.report({'ERROR'}, str(exc))
             return None
 
     def _finish(self, context, job, result):
         try:
             job.finish(context, result)
-        except (ValidationError, StageUnavailable, ValueError) as exc:
+        except ValueError as exc:
             self.report({'ERROR'}, str(exc))
             return {'CANCELLED'}
         return {'FINISHED'}
+
+    def _failed(self, exc):
+        """A native run that raised: a cancel is clean (nothing was changed), else an ERROR."""
+        level, message = failure_report(self.stage, exc)
+        self.report({level}, message)
+        return {'CANCELLED'}
 
     def execute(self, context):
         job = self._prepare(context)
@@ -80,9 +85,10 @@ class NativeJobOperator:
         else:
             try:
                 result = job.run(None)
-            except (ValueError, StageUnavailable) as exc:
-                self.report({'ERROR'}, "%s failed: %s" % (self.stage, exc))
-                return {'CANCELLED'}
+            except Exception as exc:
+                if not (isinstance(exc, ValueError) or is_cancel(exc)):
+                    raise
+                return self._failed(exc)
             _result_cache.update(key=job.key, result=result)
         return self._finish(context, job, result)
 
@@ -136,14 +142,26 @@ class NativeJobOperator:
             if done:
                 self._end_modal(context)
                 if self._bg.error is not None:
-                    self.report({'ERROR'}, "%s failed: %s" % (self.stage, self._bg.error))
-                    return {'CANCELLED'}
+                    return self._failed(self._bg.error)
                 _result_cache.update(key=self._job.key, result=self._bg.result)
                 return self._finish(context, self._job, self._bg.result)
         if event.type in {'MIDDLEMOUSE', 'WHEELUPMOUSE', 'WHEELDOWNMOUSE', 'TRACKPADPAN',
                           'TRACKPADZOOM', 'MOUSEMOVE'}:
             return {'PASS_THROUGH'}   # let the user look around, not edit
         return {'RUNNING_MODAL'}
+
+
+def is_cancel(exc):
+    """Whether ``exc`` is the core's cancel (progress returned False)."""
+    from . import core
+    return isinstance(exc, core.Cancelled)
+
+
+def failure_report(stage, exc):
+    """(report level, message) for a native run of ``stage`` that raised ``exc``."""
+    if is_cancel(exc):
+        return 'INFO', "%s cancelled: nothing was changed" % stage
+    return 'ERROR', "%s failed: %s" % (stage, exc)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -176,7 +194,7 @@ def _poly_materials(obj):
 def _carry_materials(poly_mat, V_src, F_src, tri_to_poly, V_new, F_new):
     """Material index per new face from the closest source face (None when not needed).
     Arrays only: safe in the worker thread."""
-    if poly_mat is None or not native.available("closest_faces"):
+    if poly_mat is None:
         return None
     nearest = pipeline.closest_faces(V_src, F_src, V_new[F_new].mean(axis=1))
     return poly_mat[tri_to_poly[nearest]]
@@ -239,8 +257,7 @@ class LIVEWIRE_REMESH_OT_add_curve(bpy.types.Operator):
     name: StringProperty(name="Name", description="Empty: Curve N")
     closed: BoolProperty(name="Closed", description="Close the curve (default: the panel toggle)")
     trace: BoolProperty(name="Trace", default=True,
-                        description="Trace the object's curves right away to show them (when "
-                                    "the native live-wire is available)")
+                        description="Trace the object's curves right away to show them")
 
     def execute(self, context):
         obj = context.active_object
@@ -275,13 +292,13 @@ class LIVEWIRE_REMESH_OT_add_curve(bpy.types.Operator):
         obj.livewire_remesh.active_curve_index = len(curves) - 1
         self.report({'INFO'}, "%s: %d control vertices%s" % (crv.name, len(verts),
                                                               ", closed" if closed else ""))
-        if self.trace and native.available("trace"):
+        if self.trace and pipeline.core_error() is None:
             # Display only: a mesh or curve the core refuses keeps the curve, with a warning.
             try:
                 V, F, _ = convert.mesh_to_arrays(obj)
                 validate.mesh_arrays(V, F, obj.name)
                 _show_paths(obj, pipeline.trace(V, F, validate.curves(obj, V)))
-            except (ValidationError, StageUnavailable, ValueError) as exc:
+            except ValueError as exc:
                 self.report({'WARNING'}, "Curve added but not traced: %s" % exc)
         return {'FINISHED'}
 
@@ -408,11 +425,9 @@ class LIVEWIRE_REMESH_OT_segment(NativeJobOperator, bpy.types.Operator):
 
         def run(progress):
             V2, F2, labels = pipeline.segment(V, F, curves, method=method)
-            out = {"V": V2, "F": F2, "labels": labels, "q_in": None, "q_out": None,
-                   "materials": _carry_materials(poly_mat, V, F, tri_to_poly, V2, F2)}
-            if native.available("quality"):
-                out["q_in"], out["q_out"] = pipeline.quality(V, F), pipeline.quality(V2, F2)
-            return out
+            return {"V": V2, "F": F2, "labels": labels,
+                    "materials": _carry_materials(poly_mat, V, F, tri_to_poly, V2, F2),
+                    "q_in": pipeline.quality(V, F), "q_out": pipeline.quality(V2, F2)}
 
         def finish(context, r):
             _check_result(r)
@@ -439,9 +454,8 @@ class LIVEWIRE_REMESH_OT_segment(NativeJobOperator, bpy.types.Operator):
                     _remove_object(target)
                 raise
             settings = context.scene.livewire_remesh
-            if r["q_in"] is not None:
-                properties.store_quality(settings.quality_input, r["q_in"], name)
-                properties.store_quality(settings.quality_segmented, r["q_out"], target.name)
+            properties.store_quality(settings.quality_input, r["q_in"], name)
+            properties.store_quality(settings.quality_segmented, r["q_out"], target.name)
             _select_only(context, target)
             self.report({'INFO'}, "%s: %d segments" % (target.name, n))
 
@@ -459,14 +473,14 @@ def _select_only(context, obj):
 
 
 class LIVEWIRE_REMESH_OT_remesh(NativeJobOperator, bpy.types.Operator):
-    """Remesh the active mesh segment by segment without angles below the minimum angle.
-    Writes <name>_remeshed; the active object is not modified"""
+    """Remesh the active mesh segment by segment, then remove every angle below the minimum
+    angle. Writes <name>_remeshed; the active object is not modified"""
     bl_idname = "livewire_remesh.remesh"
     bl_label = "Remesh"
     bl_options = {'REGISTER', 'UNDO'}
     stage = "remesh"
     scene_props = ("mode", "target_edge_length", "target_vertices", "tolerance", "iterations",
-                   "min_angle", "segment_phase", "segmentation")
+                   "min_angle", "segmentation")
 
     mode: EnumProperty(name="Mode", items=_MODE_ITEMS)
     target_edge_length: FloatProperty(name="Edge length", min=0.0, description="0: core's choice")
@@ -474,7 +488,6 @@ class LIVEWIRE_REMESH_OT_remesh(NativeJobOperator, bpy.types.Operator):
     tolerance: FloatProperty(name="Tolerance", min=0.0, description="0: core's choice")
     iterations: IntProperty(name="Iterations", min=1, default=C.DEFAULT_ITERATIONS)
     min_angle: FloatProperty(name="Min angle", min=0.0, max=60.0, default=C.DEFAULT_MIN_ANGLE)
-    segment_phase: BoolProperty(name="Segment phase", default=True)
     segmentation: EnumProperty(name="Segmentation", items=_SEGMENT_ITEMS,
                                description="Used when the mesh has curves but no segment "
                                            "attribute yet")
@@ -485,36 +498,26 @@ class LIVEWIRE_REMESH_OT_remesh(NativeJobOperator, bpy.types.Operator):
         curves = []
         if labels is None and len(obj.livewire_remesh.curves):
             curves = validate.curves(obj, V)
-            native.require("segment")
         params = dict(mode=self.mode,
                       target_edge_length=self.target_edge_length or None,
                       target_vertices=self.target_vertices or None,
                       tolerance=self.tolerance or None,
-                      iterations=self.iterations, min_angle=self.min_angle,
-                      segment_phase=self.segment_phase)
+                      iterations=self.iterations, min_angle=self.min_angle)
         method, name = self.segmentation, obj.name
         poly_mat = _poly_materials(obj)
 
         def run(progress):
-            out = {"warnings": []}
             Vs, Fs, ls = V, F, labels
             if curves:
                 Vs, Fs, ls = pipeline.segment(V, F, curves, method=method)
-            V2, F2, l2 = pipeline.remesh(Vs, Fs, labels=ls, progress=progress, **params)
-            out.update(V=V2, F=F2, labels=l2,
-                       materials=_carry_materials(poly_mat, V, F, tri_to_poly, V2, F2))
-            if native.available("face_min_angles"):
-                out["small_angle"] = pipeline.small_angle_flags(V2, F2, params["min_angle"])
-            else:
-                out["small_angle"] = None
-                out["warnings"].append("small_angle attribute not written: "
-                                       + native.unavailable_reason("face_min_angles"))
-            out["q_in"] = pipeline.quality(V, F) if native.available("quality") else None
-            out["q_seg"] = pipeline.quality(Vs, Fs) if curves and out["q_in"] else None
-            out["q_out"] = pipeline.quality(V2, F2) if out["q_in"] else None
-            out["hausdorff"] = (pipeline.hausdorff_percent(V, F, V2, F2)
-                                if native.available("hausdorff") else None)
-            return out
+            V2, F2, l2, report = pipeline.remesh(Vs, Fs, labels=ls, progress=progress, **params)
+            return {"V": V2, "F": F2, "labels": l2, "report": report,
+                    "materials": _carry_materials(poly_mat, V, F, tri_to_poly, V2, F2),
+                    "small_angle": pipeline.small_angle_flags(V2, F2, params["min_angle"]),
+                    "q_in": pipeline.quality(V, F),
+                    "q_seg": pipeline.quality(Vs, Fs) if curves else None,
+                    "q_out": pipeline.quality(V2, F2),
+                    "hausdorff": pipeline.hausdorff_percent(V, F, V2, F2)}
 
         def finish(context, r):
             _check_result(r)
@@ -522,25 +525,26 @@ class LIVEWIRE_REMESH_OT_remesh(NativeJobOperator, bpy.types.Operator):
             target = convert.new_object_from_arrays(name + C.REMESHED_SUFFIX, r["V"], r["F"],
                                                     like=src)
             try:
-                n = convert.write_segments(target, r["labels"] if r["labels"] is not None
-                                           else np.zeros(len(r["F"]), np.int32))
+                n = convert.write_segments(target, r["labels"])
                 if r["materials"] is not None:
                     convert.write_material_indices(target.data, r["materials"])
-                if r["small_angle"] is not None:
-                    convert.write_int_face_attribute(target.data, C.SMALL_ANGLE_ATTRIBUTE,
-                                                     r["small_angle"])
+                convert.write_int_face_attribute(target.data, C.SMALL_ANGLE_ATTRIBUTE,
+                                                 r["small_angle"])
             except Exception:
                 _remove_object(target)
                 raise
             settings = context.scene.livewire_remesh
-            if r["q_in"] is not None:
-                properties.store_quality(settings.quality_input, r["q_in"], name)
-                properties.store_quality(settings.quality_remeshed, r["q_out"], target.name)
+            properties.store_quality(settings.quality_input, r["q_in"], name)
+            properties.store_quality(settings.quality_remeshed, r["q_out"], target.name)
             if r["q_seg"] is not None:
                 properties.store_quality(settings.quality_segmented, r["q_seg"], name)
-            settings.hausdorff_percent = -1.0 if r["hausdorff"] is None else r["hausdorff"]
-            for w in r["warnings"]:
-                self.report({'WARNING'}, w)
+            settings.hausdorff_percent = r["hausdorff"]
+            bad = pipeline.bad_angles(r["report"])
+            if bad:
+                self.report({'WARNING'}, "%s: %d triangles still have an angle below %g degrees "
+                            "(marked by the '%s' attribute)" % (target.name, bad,
+                                                                 params["min_angle"],
+                                                                 C.SMALL_ANGLE_ATTRIBUTE))
             _select_only(context, target)
             self.report({'INFO'}, "%s: %d vertices, %d faces, %d segments"
                         % (target.name, len(r["V"]), len(r["F"]), n))

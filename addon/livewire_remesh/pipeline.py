@@ -1,7 +1,8 @@
 """Array-level steps of the pipeline (no bpy): thin, timed calls into the native core.
 
 Used by the operators and by ``blender_scripts/remesh.py`` so both run the same sequence.
-No geometry is computed here.
+No geometry is computed here. ``core`` is imported inside the functions, so the add-on registers
+(and shows ``core_error()``) when the compiled module is missing.
 """
 
 import hashlib
@@ -11,7 +12,15 @@ import time
 import numpy as np
 
 from . import constants as C
-from . import native
+
+
+def core_error():
+    """None when the native core imports, else its ImportError message (the one check)."""
+    try:
+        from . import core  # noqa: F401
+    except ImportError as exc:
+        return str(exc)
+    return None
 
 
 def as_arrays(V, F):
@@ -25,13 +34,13 @@ def check(V, F):
     """Raise ValueError when (V, F) is not acceptable for the core (its own message)."""
     if len(V) == 0 or len(F) == 0:
         raise ValueError("the mesh is empty (%d vertices, %d triangles)" % (len(V), len(F)))
-    core = native.require("check")
+    from . import core
     core.check_mesh(V, F)
 
 
 def quality(V, F):
     """core.quality as a plain dict of floats/ints."""
-    core = native.require("quality")
+    from . import core
     q = core.quality(V, F)
     return {k: (int(q[k]) if k in C.QUALITY_INT_KEYS else float(q[k])) for k, _ in C.QUALITY_KEYS
             if k in q}
@@ -49,7 +58,7 @@ _live_wire_lock = threading.Lock()
 
 
 def live_wire(V, F):
-    core = native.require("trace")
+    from . import core
     h = hashlib.blake2b(digest_size=16)
     h.update(np.ascontiguousarray(V).tobytes())
     h.update(np.ascontiguousarray(F).tobytes())
@@ -69,7 +78,7 @@ def trace(V, F, curves):
 
 
 def segment(V, F, curves, method="refine"):
-    core = native.require("segment")
+    from . import core
     V2, F2, labels = core.segment(V, F, curve_args(curves), method=method)
     V2, F2 = as_arrays(V2, F2)
     return V2, F2, np.ascontiguousarray(labels, dtype=np.int32)
@@ -77,41 +86,39 @@ def segment(V, F, curves, method="refine"):
 
 def remesh(V, F, labels=None, mode="uniform", target_edge_length=None, target_vertices=None,
            tolerance=None, iterations=C.DEFAULT_ITERATIONS, min_angle=C.DEFAULT_MIN_ANGLE,
-           segment_phase=True, progress=None):
-    core = native.require("remesh")
-    if mode not in C.REMESH_MODES:
-        raise ValueError("mode must be one of %s, not %r" % (C.REMESH_MODES, mode))
-    kwargs = dict(labels=labels, mode=mode, target_edge_length=target_edge_length,
-                  target_vertices=target_vertices, tolerance=tolerance, iterations=iterations,
-                  min_angle=min_angle, segment_phase=segment_phase, progress=progress)
-    # The contract's min_angle / segment_phase are passed only when this build's core.remesh
-    # accepts them (its signature is in the pybind11 docstring).
-    doc = core.remesh.__doc__ or ""
-    for name in ("min_angle", "segment_phase"):
-        if name not in doc:
-            kwargs.pop(name)
-    V2, F2, labels2 = core.remesh(V, F, **kwargs)
+           progress=None):
+    """The paper's two phases (RAR per segment, then global small-angle removal):
+    (V, F, labels, report); report["small_angles"]["bad_after"] counts the triangles still below
+    ``min_angle``. ``progress`` returning False raises core.Cancelled."""
+    from . import core
+    V2, F2, labels2, report = core.remesh(
+        V, F, labels, mode=mode, target_edge_length=target_edge_length,
+        target_vertices=target_vertices, tolerance=tolerance, iterations=iterations,
+        segment_phase=True, min_angle=min_angle, return_report=True, progress=progress)
     V2, F2 = as_arrays(V2, F2)
-    if labels2 is not None:
-        labels2 = np.ascontiguousarray(labels2, dtype=np.int32)
-    return V2, F2, labels2
+    return V2, F2, np.ascontiguousarray(labels2, dtype=np.int32), report
+
+
+def bad_angles(report):
+    """Triangles of a remesh result still below the minimum angle (from its report)."""
+    return int(report["small_angles"]["bad_after"])
 
 
 def small_angle_flags(V, F, min_angle):
     """int32 per face: 1 where the native per-face minimum angle is below ``min_angle``."""
-    core = native.require("face_min_angles")
+    from . import core
     angles = np.asarray(core.face_min_angles(V, F), dtype=np.float64).ravel()
     return (angles < min_angle).astype(np.int32)
 
 
 def closest_faces(V, F, points):
-    core = native.require("closest_faces")
+    from . import core
     return np.asarray(core.closest_faces(V, F, np.ascontiguousarray(points, np.float64)),
                       dtype=np.int32).ravel()
 
 
 def hausdorff_percent(V1, F1, V2, F2):
-    core = native.require("hausdorff")
+    from . import core
     return float(core.hausdorff_percent(V1, F1, V2, F2))
 
 

@@ -70,7 +70,6 @@ class LWR_SceneSettings(bpy.types.PropertyGroup):
                              description="Adaptive mode tolerance; 0 = chosen by the core")
     iterations: IntProperty(name="Iterations", min=1, default=C.DEFAULT_ITERATIONS)
     min_angle: FloatProperty(name="Min angle", min=0.0, max=60.0, default=C.DEFAULT_MIN_ANGLE)
-    segment_phase: BoolProperty(name="Segment phase", default=True)
 
     quality_input: PointerProperty(type=LWR_Quality)
     quality_segmented: PointerProperty(type=LWR_Quality)

@@ -3,7 +3,7 @@
 import bpy
 
 from . import constants as C
-from . import native
+from . import pipeline
 
 
 class LIVEWIRE_REMESH_UL_curves(bpy.types.UIList):
@@ -17,13 +17,11 @@ class LIVEWIRE_REMESH_UL_curves(bpy.types.UIList):
         op.index = index
 
 
-def _stage_button(layout, idname, stage, text):
-    reason = native.unavailable_reason(stage)
+def _core_button(layout, idname, text):
+    """An operator button, greyed out when the native core is missing (see the panel's error)."""
     col = layout.column()
-    col.enabled = reason is None
+    col.enabled = pipeline.core_error() is None
     col.operator(idname, text=text)
-    if reason:
-        layout.label(text="Unavailable: no core." + native.STAGES[stage][0], icon='ERROR')
 
 
 def _quality_column(layout, title, q):
@@ -51,8 +49,9 @@ class LIVEWIRE_REMESH_PT_main(bpy.types.Panel):
         layout = self.layout
         settings = context.scene.livewire_remesh
         obj = context.active_object
-        if native.get_core() is None:
-            layout.label(text="Native core missing", icon='ERROR')
+        error = pipeline.core_error()
+        if error:
+            layout.label(text=error, icon='ERROR')
         if obj is None or obj.type != 'MESH':
             layout.label(text="Select a mesh object")
             return
@@ -68,13 +67,13 @@ class LIVEWIRE_REMESH_PT_main(bpy.types.Panel):
         layout.prop(settings, "closed", text="New curves closed")
         if obj.mode == 'EDIT':
             layout.label(text="Click control vertices in order, then +")
-        _stage_button(layout, "livewire_remesh.trace", "trace", "Trace")
+        _core_button(layout, "livewire_remesh.trace", "Trace")
 
         box = layout.box()
         box.label(text="Segmentation")
         box.prop(settings, "segmentation")
         box.prop(settings, "in_place")
-        _stage_button(box, "livewire_remesh.segment", "segment", "Segment")
+        _core_button(box, "livewire_remesh.segment", "Segment")
 
         box = layout.box()
         box.label(text="Remesh")
@@ -85,8 +84,7 @@ class LIVEWIRE_REMESH_PT_main(bpy.types.Panel):
             box.prop(settings, "tolerance")
         box.prop(settings, "iterations")
         box.prop(settings, "min_angle")
-        box.prop(settings, "segment_phase")
-        _stage_button(box, "livewire_remesh.remesh", "remesh", "Remesh")
+        _core_button(box, "livewire_remesh.remesh", "Remesh")
 
 
 class LIVEWIRE_REMESH_PT_quality(bpy.types.Panel):
@@ -100,7 +98,7 @@ class LIVEWIRE_REMESH_PT_quality(bpy.types.Panel):
     def draw(self, context):
         layout = self.layout
         settings = context.scene.livewire_remesh
-        _stage_button(layout, "livewire_remesh.measure", "quality", "Measure Active")
+        _core_button(layout, "livewire_remesh.measure", "Measure Active")
         _quality_column(layout, "Input", settings.quality_input)
         _quality_column(layout, "Segmented", settings.quality_segmented)
         _quality_column(layout, "Remeshed", settings.quality_remeshed)

@@ -1,25 +1,15 @@
-"""Helpers for the add-on tests (a unique module name: tests/python has its own conftest)."""
+"""Helpers for the add-on tests (imported by name: ``from addon_helpers import ...``)."""
 
 import os
 import sys
 
 import bmesh
 import bpy
-import pytest
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 ADDON_DIR = os.path.join(REPO, "addon")
 if ADDON_DIR not in sys.path:
     sys.path.insert(0, ADDON_DIR)
-
-from livewire_remesh import native  # noqa: E402
-
-
-def needs(stage):
-    """Skip the test when the native core lacks ``stage`` (naming the missing function)."""
-    reason = native.unavailable_reason(stage)
-    if reason:
-        pytest.skip(reason)
 
 
 def link_active(obj):

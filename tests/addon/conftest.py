@@ -24,15 +24,3 @@ def fresh_scene():
     bpy.ops.wm.read_homefile(use_empty=True)
     yield
 
-
-
-
-_THIS_MODULE = sys.modules[__name__]
-
-
-def pytest_sessionstart(session):
-    # pytest imports each rootless conftest.py under the module name "conftest"; the last one
-    # loaded stays in sys.modules and would answer tests/python's `from conftest import ...`.
-    # Ours is not meant to be imported by name (helpers are in addon_helpers.py): step aside.
-    if sys.modules.get("conftest") is _THIS_MODULE:
-        del sys.modules["conftest"]

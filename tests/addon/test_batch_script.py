@@ -5,14 +5,14 @@ import os
 import subprocess
 
 import bpy
+import numpy as np
 import pytest
 
 from addon_helpers import REPO, make_mesh_object, select_in_order
-from livewire_remesh import native
-
 SCRIPT = os.path.join(REPO, "blender_scripts", "remesh.py")
 TET = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 2 3 4\nf 3 1 4\n"
-REPORT_KEYS = {"input", "segmented", "remeshed", "hausdorff_percent", "segments", "seconds"}
+REPORT_KEYS = {"input", "segmented", "remeshed", "hausdorff_percent", "segments", "seconds",
+               "remesh_report", "remeshed_bad_angles"}
 
 
 def run_script(*args, timeout=300):
@@ -28,39 +28,56 @@ def files_under(path):
     return sorted(p for _, _, fs in os.walk(path) for p in fs) if os.path.exists(path) else []
 
 
-def expected_code(curves=True):
-    stages = ("trace", "segment", "remesh", "hausdorff", "quality") if curves else \
-        ("remesh", "hausdorff", "quality")
-    return 0 if all(native.available(s) for s in stages) else 3
-
-
 def check_report(report, proc, curves=True):
     assert REPORT_KEYS <= set(report)
     assert set(report["seconds"]) == {"trace", "segment", "remesh", "total"}
-    if native.available("quality"):
-        assert report["input"]["faces"] > 0
-    for stage in ("segment", "remesh") if curves else ("remesh",):
-        if not native.available(stage):
-            assert stage in report["unavailable"]
-            assert report["seconds"][stage] is None      # no fake numbers
-            assert "NOT AVAILABLE: %s" % stage in proc.stdout
-    if not native.available("remesh"):
-        assert report["remeshed"] is None and report["hausdorff_percent"] is None
+    assert report["input"]["faces"] > 0 and report["remeshed"]["faces"] > 0
+    assert report["hausdorff_percent"] >= 0
+    assert report["seconds"]["remesh"] > 0
+    for stage in ("trace", "segment"):    # a stage that did not run has no time, not 0
+        assert (report["seconds"][stage] is not None) == curves
+    assert (report["segmented"] is not None) == curves
+    bad = report["remeshed_bad_angles"]
+    assert bad == report["remesh_report"]["small_angles"]["bad_after"]
+    assert ("WARNING: %d remeshed triangles" % bad in proc.stdout) == (bad > 0)
 
 
 def test_default_demo(tmp_path):
     out = tmp_path / "out"
     proc = run_script("--output-dir", out)
-    assert proc.returncode == expected_code(), proc.stdout + proc.stderr
+    assert proc.returncode == 0, proc.stdout + proc.stderr
     report = json.loads((out / "suzanne_report.json").read_text())
     check_report(report, proc)
     assert len(report["curves"]) == 1 and report["curves"][0]["closed"]
     assert len(report["curves"][0]["vertices"]) >= 3
-    if proc.returncode == 0:
-        assert (out / "suzanne_remeshed.blend").exists()
-        assert report["remeshed"]["angle_min"] >= 30.0 - 1e-6
-    else:
-        assert files_under(out) == ["suzanne_report.json"]   # no mesh output, no temp leftovers
+    assert report["curves"][0]["traced_points"] >= 3
+    assert report["segments"] == 2     # a closed curve around the ear: the ear and the rest
+    assert files_under(out) == ["suzanne_remeshed.blend", "suzanne_report.json"]  # no temp files
+    assert report["remeshed"]["angle_min"] >= 30.0 - 1e-6
+    assert report["remeshed_bad_angles"] == 0
+
+
+def test_default_demo_blend_contents(tmp_path):
+    """The .blend output: input, segmented and remeshed objects with their attributes, the traced
+    curve and the quality box."""
+    from livewire_remesh import constants as C, convert, core
+    out = tmp_path / "out"
+    proc = run_script("--output-dir", out, "--min-angle", "35")
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    report = json.loads((out / "suzanne_report.json").read_text())
+    bpy.ops.wm.open_mainfile(filepath=str(out / "suzanne_remeshed.blend"))
+    rem = bpy.data.objects["Suzanne" + C.REMESHED_SUFFIX]
+    labels = convert.read_int_face_attribute(rem.data, C.SEGMENT_ATTRIBUTE)
+    assert len(np.unique(labels)) == report["segments"] == 2
+    V, F, _ = convert.mesh_to_arrays(rem)
+    small = convert.read_int_face_attribute(rem.data, C.SMALL_ANGLE_ATTRIBUTE)
+    assert np.array_equal(small, (np.asarray(core.face_min_angles(V, F)) < 35.0).astype(np.int32))
+    assert small.sum() == report["remeshed_bad_angles"]
+    assert "Suzanne" + C.SEGMENTED_SUFFIX in bpy.data.objects
+    assert bpy.data.objects["Suzanne" + C.TRACE_SUFFIX].type == 'CURVE'
+    settings = bpy.context.scene.livewire_remesh
+    assert settings.quality_remeshed.valid and settings.quality_remeshed.faces == len(F)
+    assert settings.hausdorff_percent == pytest.approx(report["hausdorff_percent"])
 
 
 def test_obj_input_with_curves_json(tmp_path):
@@ -69,15 +86,14 @@ def test_obj_input_with_curves_json(tmp_path):
     report_path = tmp_path / "r.json"
     proc = run_script(tmp_path / "tet.obj", "--curves", tmp_path / "c.json", "--report",
                       report_path, "--output-dir", tmp_path / "out")
-    assert proc.returncode in (0, 3, 1), proc.stderr
+    assert proc.returncode in (0, 1), proc.stderr
     if proc.returncode == 1:    # a remesher may refuse a 4-triangle input: it must say so clearly
         assert len(stderr_lines(proc)) == 1
         return
     report = json.loads(report_path.read_text())
     check_report(report, proc)
     assert [(c["vertices"], c["closed"]) for c in report["curves"]] == [([0, 1, 2], True)]
-    if native.available("quality"):
-        assert report["input"]["vertices"] == 4 and report["input"]["faces"] == 4
+    assert report["input"]["vertices"] == 4 and report["input"]["faces"] == 4
 
 
 def test_blend_input_uses_stored_curves(tmp_path):
@@ -88,12 +104,12 @@ def test_blend_input_uses_stored_curves(tmp_path):
     blend = str(tmp_path / "ball.blend")
     bpy.ops.wm.save_as_mainfile(filepath=blend, copy=True)
     proc = run_script(blend, "--output-dir", tmp_path / "out")
-    assert proc.returncode == expected_code(), proc.stdout + proc.stderr
+    assert proc.returncode == 0, proc.stdout + proc.stderr
     report = json.loads((tmp_path / "out" / "ball_report.json").read_text())
+    check_report(report, proc)
     assert [(c["vertices"], c["closed"]) for c in report["curves"]] == [([0, 7, 30], True)]
-    if native.available("trace"):
-        assert report["curves"][0]["traced_points"] >= 3
-        assert report["seconds"]["trace"] > 0
+    assert report["curves"][0]["traced_points"] >= 3
+    assert report["segments"] == 2
 
 
 @pytest.mark.parametrize("case", ["missing", "bad_index", "bad_json", "non_manifold", "suffix",
@@ -114,8 +130,6 @@ def test_bad_input_one_line_no_output(tmp_path, case):
         args += ["--curves", tmp_path / "c.json"]
         message = "not valid JSON"
     elif case == "non_manifold":
-        if native.unavailable_reason("check"):
-            pytest.skip(native.unavailable_reason("check"))
         (tmp_path / "fin.obj").write_text(
             "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nf 1 2 3\nf 2 1 4\nf 1 2 5\n")
         args = [tmp_path / "fin.obj"]
@@ -149,15 +163,7 @@ def test_off_input_from_shared_meshes(tmp_path):
         pytest.skip("shared test mesh %s not present" % path)
     out = tmp_path / "out"
     proc = run_script(path, "--output-dir", out, timeout=600)
-    if native.available("read"):
-        assert proc.returncode == expected_code(curves=False), proc.stdout + proc.stderr
-    if not native.available("read"):
-        assert proc.returncode == 1
-        lines = stderr_lines(proc)
-        assert len(lines) == 1 and "core.read_mesh" in lines[0]
-        assert files_under(out) == []
-        return
-    assert proc.returncode == expected_code(), proc.stdout + proc.stderr
+    assert proc.returncode == 0, proc.stdout + proc.stderr
     report = json.loads((out / "elephant_report.json").read_text())
     check_report(report, proc, curves=False)
     assert report["input"]["vertices"] == 2775 and report["input"]["faces"] == 5558
@@ -167,14 +173,8 @@ def test_obj_output_only_when_remeshed(tmp_path):
     (tmp_path / "tet.obj").write_text(TET)
     target = tmp_path / "res" / "tet_out.obj"
     proc = run_script(tmp_path / "tet.obj", "--output", target, "--output-dir", tmp_path / "out")
-    if not native.available("write"):
-        assert proc.returncode == 1 and "core.write_mesh" in proc.stderr
-        assert not target.exists()
-    elif not native.available("remesh"):
-        assert proc.returncode == 3
-        assert not target.exists() and files_under(tmp_path / "res") == []
-        assert "no mesh output written" in proc.stdout
+    assert proc.returncode in (0, 1)   # a remesher may refuse a 4-triangle input
+    if proc.returncode == 0:
+        assert files_under(tmp_path / "res") == ["tet_out.obj"]
     else:
-        assert proc.returncode in (0, 1, 3)   # a remesher may refuse a 4-triangle input
-        if proc.returncode != 1:
-            assert target.exists()
+        assert len(stderr_lines(proc)) == 1 and files_under(tmp_path / "res") == []

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from addon_helpers import make_mesh_object, select_in_order
-from livewire_remesh import constants as C, convert, native, validate
+from livewire_remesh import constants as C, convert, validate
 from livewire_remesh.validate import ValidationError
 
 
@@ -143,8 +143,6 @@ def test_validate_curve_renumbered():
 
 
 def test_validate_non_manifold_uses_core():
-    if native.unavailable_reason("check"):
-        pytest.skip(native.unavailable_reason("check"))
     obj = make_mesh_object(kind="grid")
     V, F, _ = convert.mesh_to_arrays(obj)
     # three triangles sharing one edge: non-manifold
@@ -163,8 +161,6 @@ def test_validate_loose_vertex():
 
 
 def test_measure_operator_fills_quality_box():
-    if native.unavailable_reason("quality"):
-        pytest.skip(native.unavailable_reason("quality"))
     obj = make_mesh_object("Ico")
     assert bpy.ops.livewire_remesh.measure() == {'FINISHED'}
     q = bpy.context.scene.livewire_remesh.quality_input
@@ -174,8 +170,6 @@ def test_measure_operator_fills_quality_box():
 
 
 def test_measure_operator_rejects_bad_mesh_untouched():
-    if native.unavailable_reason("check"):
-        pytest.skip(native.unavailable_reason("check"))
     obj = make_mesh_object("Open", kind="grid")
     bpy.ops.object.mode_set(mode='EDIT')
     bm = bmesh.from_edit_mesh(obj.data)
@@ -206,9 +200,6 @@ def test_paths_to_curve_object_replaces():
 
 @pytest.mark.parametrize("op", ["measure", "trace", "segment", "remesh"])
 def test_operators_report_non_mesh_and_no_object(op):
-    stage = {"measure": "quality"}.get(op, op)
-    if native.unavailable_reason(stage):
-        pytest.skip(native.unavailable_reason(stage))
     call = getattr(bpy.ops.livewire_remesh, op)
     with pytest.raises(RuntimeError, match="No active object"):
         call()
@@ -221,8 +212,6 @@ def test_operators_report_non_mesh_and_no_object(op):
 
 
 def test_trace_errors_without_curves():
-    if native.unavailable_reason("trace"):
-        pytest.skip(native.unavailable_reason("trace"))
     make_mesh_object("NoCurves")
     with pytest.raises(RuntimeError, match="no live-wire curves"):
         bpy.ops.livewire_remesh.trace()

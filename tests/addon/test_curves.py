@@ -111,9 +111,7 @@ def test_select_curve_restores_history():
 
 
 def test_add_curve_traces_when_available():
-    from livewire_remesh import constants as C, native
-    if native.unavailable_reason("trace"):
-        pytest.skip(native.unavailable_reason("trace"))
+    from livewire_remesh import constants as C
     obj = make_mesh_object("Traced", subdivisions=3)
     select_in_order(obj, [0, 7, 30])
     assert bpy.ops.livewire_remesh.add_curve(closed=True) == {'FINISHED'}
@@ -126,9 +124,6 @@ def test_add_curve_traces_when_available():
 
 def test_add_curve_untraceable_mesh_still_adds_with_warning():
     """A mesh the core refuses (here: loose vertex) still gets the curve; tracing is skipped."""
-    from livewire_remesh import native
-    if native.unavailable_reason("trace"):
-        pytest.skip(native.unavailable_reason("trace"))
     obj = make_mesh_object("Loose")
     obj.data.vertices.add(1)
     select_in_order(obj, [0, 1])
@@ -137,11 +132,9 @@ def test_add_curve_untraceable_mesh_still_adds_with_warning():
 
 
 def test_live_wire_reused_for_same_mesh_only():
-    from livewire_remesh import native, pipeline
-    if native.unavailable_reason("trace"):
-        pytest.skip(native.unavailable_reason("trace"))
+    from livewire_remesh import core, pipeline
     import numpy as np
-    V, F = native.get_core().icosphere(2)
+    V, F = core.icosphere(2)
     V, F = pipeline.as_arrays(V, F)
     lw = pipeline.live_wire(V, F)
     assert pipeline.live_wire(V.copy(), F.copy()) is lw

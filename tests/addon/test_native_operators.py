@@ -1,23 +1,31 @@
-"""trace / segment / remesh operators. Each test is skipped, naming the missing core function,
-until the core team's module provides it."""
+"""trace / segment / remesh operators with the real core on a small ico sphere whose equator
+curve comes from the Edit Mode selection history."""
 
+import bmesh
 import bpy
 import numpy as np
 import pytest
 
-from addon_helpers import make_mesh_object, mesh_snapshot, needs, select_in_order
-from livewire_remesh import constants as C, convert, operators
+from addon_helpers import make_mesh_object, mesh_snapshot, select_in_order
+from livewire_remesh import constants as C, convert, core, operators
+
+
+@pytest.fixture(autouse=True)
+def empty_result_cache():
+    operators._result_cache.update(key=None, result=None)
+    yield
+    operators._result_cache.update(key=None, result=None)
 
 
 def _ball_with_curve(name="Ball"):
     obj = make_mesh_object(name, subdivisions=3)
-    # a closed loop of vertices around the equator, ordered by angle
+    # a closed loop of vertices around the equator, in angular order
     V, _, _ = convert.mesh_to_arrays(obj)
     ring = np.where(np.abs(V[:, 2]) < 0.2)[0]
     ring = ring[np.argsort(np.arctan2(V[ring, 1], V[ring, 0]))]
     ring = [int(i) for i in ring[::max(1, len(ring) // 6)]]
     select_in_order(obj, ring)
-    bpy.ops.livewire_remesh.add_curve(closed=True)
+    assert bpy.ops.livewire_remesh.add_curve(closed=True) == {'FINISHED'}
     bpy.ops.object.mode_set(mode='OBJECT')
     return obj
 
@@ -26,40 +34,70 @@ def _same(a, b):
     return all(np.array_equal(x, y) for x, y in zip(a, b))
 
 
-def test_trace_stores_paths():
-    needs("trace")
+def _face_centres_z(obj):
+    return np.array([p.center.z for p in obj.data.polygons])
+
+
+def _check_segments(obj, count):
+    """`segment` attribute with ``count`` segments, split at the equator; face maps
+    "Segment 1..N" where this Blender has face maps."""
+    labels = convert.read_int_face_attribute(obj.data, C.SEGMENT_ATTRIBUTE)
+    assert labels is not None and len(np.unique(labels)) == count
+    z = _face_centres_z(obj)
+    far = np.abs(z) > 0.3      # away from the curve: one label per hemisphere
+    assert len(np.unique(labels[far & (z > 0)])) == 1 and len(np.unique(labels[far & (z < 0)])) == 1
+    assert labels[far & (z > 0)][0] != labels[far & (z < 0)][0]
+    if convert.has_face_maps():
+        assert [fm.name for fm in obj.face_maps] == ["Segment %d" % (k + 1) for k in range(count)]
+    return labels
+
+
+def test_trace_stores_paths_and_curve_object():
     obj = _ball_with_curve()
     before = mesh_snapshot(obj)
     assert bpy.ops.livewire_remesh.trace() == {'FINISHED'}
     crv = obj.livewire_remesh.curves[0]
     assert len(crv.path) >= len(crv.control_vertices)
+    path = np.array([tuple(p.co) for p in crv.path])
+    assert np.allclose(np.linalg.norm(path, axis=1), 1.0, atol=0.05)   # on the sphere
+    assert np.abs(path[:, 2]).max() < 0.3                                # near the equator
+    shown = bpy.data.objects["Ball" + C.TRACE_SUFFIX]
+    assert shown.type == 'CURVE' and shown.data.splines[0].use_cyclic_u
     assert _same(before, mesh_snapshot(obj))
 
 
 def test_segment_new_object_source_untouched():
-    needs("segment")
     obj = _ball_with_curve()
     before = mesh_snapshot(obj)
     assert bpy.ops.livewire_remesh.segment() == {'FINISHED'}
     assert _same(before, mesh_snapshot(obj))
     seg = bpy.data.objects["Ball" + C.SEGMENTED_SUFFIX]
-    labels = convert.read_int_face_attribute(seg.data, C.SEGMENT_ATTRIBUTE)
-    assert labels is not None and len(np.unique(labels)) >= 2   # a closed loop splits a sphere
-    if convert.has_face_maps():
-        assert [fm.name for fm in seg.face_maps] == [
-            "Segment %d" % (k + 1) for k in range(len(np.unique(labels)))]
+    assert seg.matrix_world == obj.matrix_world
+    _check_segments(seg, 2)
+    settings = bpy.context.scene.livewire_remesh
+    assert settings.quality_input.valid and settings.quality_input.source == "Ball"
+    assert settings.quality_segmented.valid and settings.quality_segmented.source == seg.name
+    assert settings.quality_segmented.faces == len(seg.data.polygons)
 
 
-def test_segment_in_place():
-    needs("segment")
+def test_segment_in_place_and_undo():
     obj = _ball_with_curve()
+    before = mesh_snapshot(obj)
+    bpy.ops.ed.undo_push(message="before")
     assert bpy.ops.livewire_remesh.segment(in_place=True) == {'FINISHED'}
+    bpy.ops.ed.undo_push(message="after")
+    obj = bpy.data.objects["Ball"]
     assert "Ball" + C.SEGMENTED_SUFFIX not in bpy.data.objects
-    assert convert.read_int_face_attribute(obj.data, C.SEGMENT_ATTRIBUTE) is not None
+    _check_segments(obj, 2)
+    assert len(obj.livewire_remesh.curves) == 0    # their vertex indices no longer apply
+    bpy.ops.ed.undo()
+    obj = bpy.data.objects["Ball"]
+    assert convert.read_int_face_attribute(obj.data, C.SEGMENT_ATTRIBUTE) is None
+    assert len(obj.livewire_remesh.curves) == 1
+    assert _same(before, mesh_snapshot(obj))
 
 
 def test_segment_without_curves_errors():
-    needs("segment")
     make_mesh_object()
     with pytest.raises(RuntimeError, match="no live-wire curves"):
         bpy.ops.livewire_remesh.segment()
@@ -67,7 +105,6 @@ def test_segment_without_curves_errors():
 
 
 def test_segment_renumbered_curve_errors():
-    needs("segment")
     _ball_with_curve()
     bpy.ops.object.mode_set(mode='EDIT')
     bpy.ops.mesh.select_all(action='SELECT')
@@ -79,35 +116,69 @@ def test_segment_renumbered_curve_errors():
     assert sorted(bpy.data.objects.keys()) == names
 
 
-def test_remesh_result_attributes_materials_source_untouched():
-    needs("remesh")
-    needs("segment")
+def test_remesh_result_attributes_materials_quality_source_untouched():
     obj = _ball_with_curve()
-    red, blue = bpy.data.materials.new("red"), bpy.data.materials.new("blue")
-    obj.data.materials.append(red)
-    obj.data.materials.append(blue)
-    z = np.array([p.center.z for p in obj.data.polygons])
-    convert.write_material_indices(obj.data, (z > 0).astype(np.int32))
+    for n in ("red", "blue"):
+        obj.data.materials.append(bpy.data.materials.new(n))
+    convert.write_material_indices(obj.data, (_face_centres_z(obj) > 0.5).astype(np.int32))
     before = mesh_snapshot(obj)
     assert bpy.ops.livewire_remesh.remesh(min_angle=30.0) == {'FINISHED'}
     assert _same(before, mesh_snapshot(obj))
     rem = bpy.data.objects["Ball" + C.REMESHED_SUFFIX]
+    assert bpy.context.active_object == rem
+    _check_segments(rem, 2)      # segmented from the curve first, segments kept by the remesh
+    # materials carried from the closest source face (core.closest_faces)
     assert [m.name for m in rem.data.materials] == ["red", "blue"]
-    assert convert.read_int_face_attribute(rem.data, C.SEGMENT_ATTRIBUTE) is not None
+    mats, zr = convert.material_indices(rem.data), _face_centres_z(rem)
+    far = np.abs(zr - 0.5) > 0.15
+    assert np.array_equal(mats[far], (zr[far] > 0.5).astype(np.int32))
+    # small_angle: the core's per-face minimum angle below min_angle; none left at 30 degrees
+    V, F, _ = convert.mesh_to_arrays(rem)
     small = convert.read_int_face_attribute(rem.data, C.SMALL_ANGLE_ATTRIBUTE)
-    if small is not None:
-        assert small.sum() == 0
-    if operators.native.available("closest_faces"):
-        mats = convert.material_indices(rem.data)
-        zr = np.array([p.center.z for p in rem.data.polygons])
-        assert np.mean(mats[np.abs(zr) > 0.3] == (zr[np.abs(zr) > 0.3] > 0)) > 0.95
+    assert np.array_equal(small, (np.asarray(core.face_min_angles(V, F)) < 30.0).astype(np.int32))
+    assert small.sum() == 0
     settings = bpy.context.scene.livewire_remesh
-    assert settings.quality_input.valid and settings.quality_remeshed.valid
+    assert settings.quality_input.valid and settings.quality_input.source == "Ball"
+    assert settings.quality_segmented.valid
+    assert settings.quality_remeshed.valid and settings.quality_remeshed.source == rem.name
+    assert settings.quality_remeshed.faces == len(F)
     assert settings.quality_remeshed.angle_min >= 30.0 - 1e-6
+    assert 0 <= settings.hausdorff_percent < 5
+
+
+def test_remesh_uses_segment_attribute_and_redo_cache():
+    """A segmented object (no curves of its own) is remeshed by its `segment` attribute; the redo
+    panel's execute() with unchanged input and parameters reuses the result."""
+    _ball_with_curve()
+    assert bpy.ops.livewire_remesh.segment() == {'FINISHED'}
+    seg = bpy.data.objects["Ball" + C.SEGMENTED_SUFFIX]
+    assert len(seg.livewire_remesh.curves) == 0
+    assert bpy.ops.livewire_remesh.remesh() == {'FINISHED'}
+    rem = bpy.data.objects[seg.name + C.REMESHED_SUFFIX]
+    _check_segments(rem, 2)
+    first = operators._result_cache["result"]
+    bpy.context.view_layer.objects.active = seg
+    assert bpy.ops.livewire_remesh.remesh() == {'FINISHED'}          # as the redo panel would
+    assert operators._result_cache["result"] is first                 # not recomputed
+    bpy.context.view_layer.objects.active = seg
+    assert bpy.ops.livewire_remesh.remesh(iterations=3) == {'FINISHED'}
+    assert operators._result_cache["result"] is not first             # new parameters: rerun
+
+
+def test_remesh_reports_bad_angles_as_warning(capfd):
+    """A minimum angle the core cannot reach everywhere (a flat grid of right triangles with its
+    border kept) is reported as a WARNING and marked, not hidden."""
+    make_mesh_object("Hard", kind="grid")
+    assert bpy.ops.livewire_remesh.remesh(min_angle=55.0) == {'FINISHED'}
+    bad = operators._result_cache["result"]["report"]["small_angles"]["bad_after"]
+    rem = bpy.data.objects["Hard" + C.REMESHED_SUFFIX]
+    small = convert.read_int_face_attribute(rem.data, C.SMALL_ANGLE_ATTRIBUTE)
+    assert bad > 0 and small.sum() == bad
+    assert ("Warning: %s: %d triangles still have an angle below 55 degrees" % (rem.name, bad)
+            in capfd.readouterr().out)
 
 
 def test_remesh_undo_removes_result_keeps_source():
-    needs("remesh")
     obj = make_mesh_object("Plain", subdivisions=3)
     before = mesh_snapshot(obj)
     bpy.ops.ed.undo_push(message="before remesh")
@@ -119,24 +190,22 @@ def test_remesh_undo_removes_result_keeps_source():
     assert _same(before, mesh_snapshot(bpy.data.objects["Plain"]))
 
 
-def test_remesh_execute_reuses_result_for_same_parameters(monkeypatch):
-    """The redo panel calls execute(): same input and parameters must not recompute."""
-    needs("remesh")
-    make_mesh_object("Cache", subdivisions=3)
-    assert bpy.ops.livewire_remesh.remesh() == {'FINISHED'}
-    calls = []
-    real = operators.pipeline.remesh
-    monkeypatch.setattr(operators.pipeline, "remesh", lambda *a, **k: calls.append(1) or real(*a, **k))
-    bpy.context.view_layer.objects.active = bpy.data.objects["Cache"]
-    assert bpy.ops.livewire_remesh.remesh() == {'FINISHED'}
-    assert calls == []
-    assert bpy.ops.livewire_remesh.remesh(min_angle=25.0) == {'FINISHED'}
-    assert calls == [1]
-
-
 def test_remesh_bad_input_nothing_changed():
-    needs("remesh")
     make_mesh_object("Empty", kind="empty")
     with pytest.raises(RuntimeError, match="empty"):
         bpy.ops.livewire_remesh.remesh()
     assert list(bpy.data.objects.keys()) == ["Empty"]
+
+
+def test_remesh_rejects_non_manifold_nothing_changed():
+    obj = make_mesh_object("Fin", kind="grid")
+    bpy.ops.object.mode_set(mode='EDIT')
+    bm = bmesh.from_edit_mesh(obj.data)
+    e = [e for e in bm.edges if len(e.link_faces) == 2][0]
+    bm.faces.new((e.verts[0], e.verts[1], bm.verts.new((0, 0, 3))))
+    bmesh.update_edit_mesh(obj.data)
+    bpy.ops.object.mode_set(mode='OBJECT')
+    with pytest.raises(RuntimeError, match="cannot be processed"):
+        bpy.ops.livewire_remesh.remesh()
+    assert list(bpy.data.objects.keys()) == ["Fin"]
+    assert operators._result_cache["key"] is None      # the core was never asked

@@ -1,4 +1,5 @@
 import os
+import shutil
 import subprocess
 import tomllib
 
@@ -9,7 +10,8 @@ import livewire_remesh
 
 def test_package_imports_without_bpy():
     code = ("import sys; sys.path.insert(0, 'addon'); import livewire_remesh, "
-            "livewire_remesh.native, livewire_remesh.pipeline, livewire_remesh.constants; "
+            "livewire_remesh.pipeline, livewire_remesh.constants; "
+            "from livewire_remesh import core; core.quality; "
             "assert 'bpy' not in sys.modules; print('ok')")
     out = subprocess.run(["/usr/bin/python3", "-c", code], cwd=REPO, capture_output=True,
                          text=True, timeout=60)
@@ -35,17 +37,66 @@ def test_operators_registered():
     assert hasattr(bpy.types.Object, "livewire_remesh")
 
 
-def test_unavailable_stage_cannot_run():
-    """An operator whose native stage is missing refuses to run (poll) and says why."""
+def _package_without_build(tmp_path):
+    """A copy of the repository's add-on package and batch script without the compiled module."""
+    def skip_build(folder, names):
+        return [n for n in names if n.startswith("_native") or n == "__pycache__"]
+    shutil.copytree(os.path.join(ADDON_DIR, "livewire_remesh"),
+                    tmp_path / "addon" / "livewire_remesh", ignore=skip_build)
+    shutil.copytree(os.path.join(REPO, "blender_scripts"), tmp_path / "blender_scripts")
+    return tmp_path
+
+
+def test_missing_build_plain_python(tmp_path):
+    root = _package_without_build(tmp_path)
+    code = ("import sys; sys.path.insert(0, 'addon'); import livewire_remesh\n"
+            "from livewire_remesh import pipeline; print(pipeline.core_error())\n"
+            "from livewire_remesh import core")
+    out = subprocess.run(["/usr/bin/python3", "-c", code], cwd=root, capture_output=True,
+                         text=True, timeout=60)
+    assert out.returncode != 0
+    assert "compiled module '_native' is missing" in out.stdout
+    assert "ImportError: livewire_remesh: the compiled module '_native'" in out.stderr
+
+
+def test_missing_build_registers_panel_shows_error_operators_disabled(tmp_path):
+    """Without the build the add-on still registers; the panel shows the one import error and
+    every native operator's poll fails with it."""
     import bpy
-    from livewire_remesh import native
-    from addon_helpers import make_mesh_object
-    make_mesh_object()
-    for stage, op in (("trace", bpy.ops.livewire_remesh.trace),
-                      ("segment", bpy.ops.livewire_remesh.segment),
-                      ("remesh", bpy.ops.livewire_remesh.remesh)):
-        reason = native.unavailable_reason(stage)
-        if reason is None:
-            continue
-        assert "unavailable" in reason
-        assert not op.poll()
+    root = _package_without_build(tmp_path)
+    code = "\n".join([
+        "import sys, types; sys.path.insert(0, 'addon')",
+        "import bpy, livewire_remesh; livewire_remesh.register()",
+        "from livewire_remesh import pipeline, ui",
+        "error = pipeline.core_error(); assert 'missing' in error, error",
+        "bpy.ops.mesh.primitive_ico_sphere_add()",
+        "for op in ('measure', 'trace', 'segment', 'remesh'):",
+        "    assert not getattr(bpy.ops.livewire_remesh, op).poll(), op",
+        "assert bpy.ops.livewire_remesh.add_curve.poll()",
+        "labels = []",
+        "class L:",
+        "    enabled = True",
+        "    def __getattr__(self, name): return lambda *a, **k: L()",
+        "    def label(self, text='', icon='NONE', **k): labels.append((text, icon))",
+        "ui.LIVEWIRE_REMESH_PT_main.draw(types.SimpleNamespace(layout=L()), bpy.context)",
+        "assert labels[0] == (error, 'ERROR'), labels",
+        "print('checked')",
+    ])
+    out = subprocess.run([bpy.app.binary_path, "-b", "--factory-startup", "--python-exit-code",
+                          "1", "--python-expr", code], cwd=root, capture_output=True, text=True,
+                         timeout=120)
+    assert out.returncode == 0 and "checked" in out.stdout, out.stdout + out.stderr
+
+
+def test_missing_build_batch_script_one_line_error(tmp_path):
+    import bpy
+    root = _package_without_build(tmp_path)
+    out = subprocess.run([bpy.app.binary_path, "-b", "--factory-startup", "--python",
+                          str(root / "blender_scripts" / "remesh.py"), "--", "--output-dir",
+                          str(root / "out")], cwd=root, capture_output=True, text=True,
+                         timeout=120)
+    assert out.returncode == 1
+    lines = [l for l in out.stderr.splitlines() if l.strip()]
+    assert len(lines) == 1 and lines[0].startswith("remesh.py: error: livewire_remesh: the "
+                                                   "compiled module '_native' is missing"), lines
+    assert not (root / "out").exists()

@@ -70,9 +70,7 @@ def test_edit_mode_undo_removes_untraced_curve():
 def test_edit_mode_undo_removes_traced_curve():
     """Observed on Blender 3.4: the traced display object (a new ID) makes the step a global
     one, so Ctrl+Z in Edit Mode takes back both the curve and its display."""
-    from livewire_remesh import constants as C, native
-    if native.unavailable_reason("trace"):
-        pytest.skip(native.unavailable_reason("trace"))
+    from livewire_remesh import constants as C
     obj = _edit_mode_add_then_undo(trace=True)
     assert len(obj.livewire_remesh.curves) == 0
     assert "EditUndo" + C.TRACE_SUFFIX not in bpy.data.objects

@@ -72,9 +72,7 @@ def test_panel_without_mesh():
 
 
 def test_quality_box_shows_measures():
-    from livewire_remesh import native, ui
-    if native.unavailable_reason("quality"):
-        pytest.skip(native.unavailable_reason("quality"))
+    from livewire_remesh import ui
     obj = make_mesh_object("Q")
     bpy.ops.livewire_remesh.measure()
     log = draw(ui.LIVEWIRE_REMESH_PT_quality, bpy.context)

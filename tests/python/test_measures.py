@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from conftest import shared_mesh
+from mesh_paths import shared_mesh
 from livewire_remesh import core
 
 
