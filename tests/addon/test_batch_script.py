@@ -1,14 +1,19 @@
-"""blender_scripts/remesh.py run as a subprocess (a separate Blender)."""
+"""blender_scripts/remesh.py: the default demo in a separate Blender (exit code through Blender
+itself), every other case through the script's main() in this Blender (fast; output captured at
+the file-descriptor level, so Blender's own messages count too)."""
 
 import json
 import os
+import runpy
 import subprocess
+import types
 
 import bpy
 import numpy as np
 import pytest
 
 from addon_helpers import REPO, make_mesh_object, select_in_order
+
 SCRIPT = os.path.join(REPO, "blender_scripts", "remesh.py")
 TET = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 2 3 4\nf 3 1 4\n"
 REPORT_KEYS = {"input", "segmented", "remeshed", "hausdorff_percent", "segments", "seconds",
@@ -18,6 +23,22 @@ REPORT_KEYS = {"input", "segmented", "remeshed", "hausdorff_percent", "segments"
 def run_script(*args, timeout=300):
     cmd = [bpy.app.binary_path, "-b", "--factory-startup", "--python", SCRIPT, "--"] + [str(a) for a in args]
     return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, cwd=REPO)
+
+
+@pytest.fixture
+def run_main(capfd):
+    """run_main(*args): the script's main(args) here; (returncode, stdout, stderr) like a run."""
+    main = runpy.run_path(SCRIPT, run_name="remesh_script")["main"]
+
+    def run(*args):
+        capfd.readouterr()
+        try:
+            code = main([str(a) for a in args])
+        except SystemExit as exc:      # argparse
+            code = exc.code
+        out = capfd.readouterr()
+        return types.SimpleNamespace(returncode=code, stdout=out.out, stderr=out.err)
+    return run
 
 
 def stderr_lines(proc):
@@ -57,12 +78,12 @@ def test_default_demo(tmp_path):
     assert report["remeshed_bad_angles"] == 0
 
 
-def test_default_demo_blend_contents(tmp_path):
+def test_default_demo_blend_contents(tmp_path, run_main):
     """The .blend output: input, segmented and remeshed objects with their attributes, the traced
     curve and the quality box."""
     from livewire_remesh import constants as C, convert, core
     out = tmp_path / "out"
-    proc = run_script("--output-dir", out, "--min-angle", "35")
+    proc = run_main("--output-dir", out, "--min-angle", "35")
     assert proc.returncode == 0, proc.stdout + proc.stderr
     report = json.loads((out / "suzanne_report.json").read_text())
     bpy.ops.wm.open_mainfile(filepath=str(out / "suzanne_remeshed.blend"))
@@ -80,11 +101,11 @@ def test_default_demo_blend_contents(tmp_path):
     assert settings.hausdorff_percent == pytest.approx(report["hausdorff_percent"])
 
 
-def test_obj_input_with_curves_json(tmp_path):
+def test_obj_input_with_curves_json(tmp_path, run_main):
     (tmp_path / "tet.obj").write_text(TET)
     (tmp_path / "c.json").write_text(json.dumps({"curves": [{"vertices": [0, 1, 2], "closed": True}]}))
     report_path = tmp_path / "r.json"
-    proc = run_script(tmp_path / "tet.obj", "--curves", tmp_path / "c.json", "--report",
+    proc = run_main(tmp_path / "tet.obj", "--curves", tmp_path / "c.json", "--report",
                       report_path, "--output-dir", tmp_path / "out")
     assert proc.returncode in (0, 1), proc.stderr
     if proc.returncode == 1:    # a remesher may refuse a 4-triangle input: it must say so clearly
@@ -96,14 +117,14 @@ def test_obj_input_with_curves_json(tmp_path):
     assert report["input"]["vertices"] == 4 and report["input"]["faces"] == 4
 
 
-def test_blend_input_uses_stored_curves(tmp_path):
+def test_blend_input_uses_stored_curves(tmp_path, run_main):
     obj = make_mesh_object("Ball", subdivisions=3)
     select_in_order(obj, [0, 7, 30])
     bpy.ops.livewire_remesh.add_curve(closed=True)
     bpy.ops.object.mode_set(mode='OBJECT')
     blend = str(tmp_path / "ball.blend")
     bpy.ops.wm.save_as_mainfile(filepath=blend, copy=True)
-    proc = run_script(blend, "--output-dir", tmp_path / "out")
+    proc = run_main(blend, "--output-dir", tmp_path / "out")
     assert proc.returncode == 0, proc.stdout + proc.stderr
     report = json.loads((tmp_path / "out" / "ball_report.json").read_text())
     check_report(report, proc)
@@ -114,7 +135,7 @@ def test_blend_input_uses_stored_curves(tmp_path):
 
 @pytest.mark.parametrize("case", ["missing", "bad_index", "bad_json", "non_manifold", "suffix",
                                   "output_suffix"])
-def test_bad_input_one_line_no_output(tmp_path, case):
+def test_bad_input_one_line_no_output(tmp_path, case, run_main):
     out = tmp_path / "out"
     (tmp_path / "tet.obj").write_text(TET)
     args = [tmp_path / "tet.obj"]
@@ -141,7 +162,7 @@ def test_bad_input_one_line_no_output(tmp_path, case):
     else:
         args += ["--output", tmp_path / "res.xyz"]
         message = "unsupported output type"
-    proc = run_script(*args, "--output-dir", out)
+    proc = run_main(*args, "--output-dir", out)
     assert proc.returncode == 1
     lines = stderr_lines(proc)
     assert len(lines) == 1 and lines[0].startswith("remesh.py: error:") and message in lines[0], \
@@ -151,28 +172,28 @@ def test_bad_input_one_line_no_output(tmp_path, case):
     assert not (tmp_path / "res.xyz").exists()
 
 
-def test_bad_arguments_exit_2(tmp_path):
-    proc = run_script("--target-vertices", "10", "--edge-length", "0.1")
+def test_bad_arguments_exit_2(tmp_path, run_main):
+    proc = run_main("--target-vertices", "10", "--edge-length", "0.1")
     assert proc.returncode == 2
     assert "not allowed with argument" in proc.stderr
 
 
-def test_off_input_from_shared_meshes(tmp_path):
+def test_off_input_from_shared_meshes(tmp_path, run_main):
     path = os.path.join(REPO, "..", "shared", "data", "meshes", "elephant.off")
     if not os.path.exists(path):
         pytest.skip("shared test mesh %s not present" % path)
     out = tmp_path / "out"
-    proc = run_script(path, "--output-dir", out, timeout=600)
+    proc = run_main(path, "--output-dir", out)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     report = json.loads((out / "elephant_report.json").read_text())
     check_report(report, proc, curves=False)
     assert report["input"]["vertices"] == 2775 and report["input"]["faces"] == 5558
 
 
-def test_obj_output_only_when_remeshed(tmp_path):
+def test_obj_output_only_when_remeshed(tmp_path, run_main):
     (tmp_path / "tet.obj").write_text(TET)
     target = tmp_path / "res" / "tet_out.obj"
-    proc = run_script(tmp_path / "tet.obj", "--output", target, "--output-dir", tmp_path / "out")
+    proc = run_main(tmp_path / "tet.obj", "--output", target, "--output-dir", tmp_path / "out")
     assert proc.returncode in (0, 1)   # a remesher may refuse a 4-triangle input
     if proc.returncode == 0:
         assert files_under(tmp_path / "res") == ["tet_out.obj"]

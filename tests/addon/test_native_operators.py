@@ -166,15 +166,16 @@ def test_remesh_uses_segment_attribute_and_redo_cache():
 
 
 def test_remesh_reports_bad_angles_as_warning(capfd):
-    """A minimum angle the core cannot reach everywhere (a flat grid of right triangles with its
-    border kept) is reported as a WARNING and marked, not hidden."""
-    make_mesh_object("Hard", kind="grid")
-    assert bpy.ops.livewire_remesh.remesh(min_angle=55.0) == {'FINISHED'}
+    """A minimum angle the core cannot reach everywhere (a cube: right triangles between sharp
+    edges it keeps) is reported as a WARNING and marked, not hidden."""
+    bpy.ops.mesh.primitive_cube_add()
+    bpy.context.active_object.name = "Hard"
+    assert bpy.ops.livewire_remesh.remesh(min_angle=50.0) == {'FINISHED'}
     bad = operators._result_cache["result"]["report"]["small_angles"]["bad_after"]
     rem = bpy.data.objects["Hard" + C.REMESHED_SUFFIX]
     small = convert.read_int_face_attribute(rem.data, C.SMALL_ANGLE_ATTRIBUTE)
     assert bad > 0 and small.sum() == bad
-    assert ("Warning: %s: %d triangles still have an angle below 55 degrees" % (rem.name, bad)
+    assert ("Warning: %s: %d triangles still have an angle below 50 degrees" % (rem.name, bad)
             in capfd.readouterr().out)
 
 
