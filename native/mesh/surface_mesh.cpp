@@ -83,6 +83,14 @@ SurfaceMesh SurfaceMesh::from_arrays(const Points& V, const Faces& F) {
                   << " (non-manifold edge or inconsistent orientation)";
                 throw std::invalid_argument(s.str());
             }
+            // Two faces on the same three vertices (a face and its reverse) close a two-face
+            // pillow that no operation can keep valid.
+            if (F(c0 / 3, (c0 % 3 + 2) % 3) == F(c1 / 3, (c1 % 3 + 2) % 3)) {
+                std::ostringstream s;
+                s << "face " << c1 / 3 << " duplicates face " << c0 / 3
+                  << " (same three vertices, duplicate face)";
+                throw std::invalid_argument(s.str());
+            }
             partner[c0] = c1;
             partner[c1] = c0;
         }

@@ -53,6 +53,12 @@ TEST(SurfaceMesh, RejectsBadInput) {
     } catch (const std::invalid_argument& e) {
         EXPECT_NE(std::string(e.what()).find("non-manifold vertex 0"), std::string::npos) << e.what();
     }
+    // A triangle and its reverse: a two-face pillow.
+    Points P(4, 3);
+    P << 0, 0, 0, 4, 0, 0, 0, 4, 0, 0, 0, 4;
+    Faces pillow(2, 3);
+    pillow << 0, 2, 3, 0, 3, 2;
+    EXPECT_THROW(SurfaceMesh::from_arrays(P, pillow), std::invalid_argument);
     // Three faces on one edge.
     Points W(5, 3);
     W << 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 1;
