@@ -1,6 +1,7 @@
 // Reading and writing triangle meshes in the common interchange formats.
 #pragma once
 
+#include "mesh/primitives.h"
 #include "mesh/types.h"
 
 #include <string>
