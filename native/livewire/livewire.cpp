@@ -1,4 +1,5 @@
 #include "livewire/livewire.h"
+#include "mesh/validate.h"
 
 #include <algorithm>
 #include <array>
@@ -345,10 +346,8 @@ struct LiveWire::Impl {
 
 LiveWire::LiveWire(const Points& V, const Faces& F, const LiveWireOptions& options) : impl_(new Impl) {
     check_options(options);
-    if (!V.allFinite()) throw std::invalid_argument("LiveWire: vertex positions must be finite");
-    if (F.rows() == 0) throw std::invalid_argument("LiveWire: the mesh has no faces");
     Impl& m = *impl_;
-    m.mesh = SurfaceMesh::from_arrays(V, F);
+    m.mesh = validated_mesh(V, F, "LiveWire");
     m.component = connected_components(m.mesh);
     std::vector<MetricField> fields;
     // The graph does not depend on the metric: build both at once.

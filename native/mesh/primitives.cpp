@@ -3,6 +3,7 @@
 #include <cmath>
 #include <map>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace lwr {
@@ -43,9 +44,36 @@ MeshArrays param_grid(int n, int m, bool wrap_u, bool wrap_v, Param param) {
     return from_lists(pts, tris);
 }
 
+MeshArrays subdivide_once(const MeshArrays& mesh);
+
+// Sizes are checked before anything is allocated, so a typo cannot exhaust the memory.
+void require_size(const char* who, double faces) {
+    if (!(faces <= kMaxPrimitiveFaces))
+        throw std::invalid_argument(std::string(who) + ": would make " + std::to_string(faces) +
+                                    " faces, more than " + std::to_string(kMaxPrimitiveFaces));
+}
+
+bool finite_positive(double x) { return x > 0 && std::isfinite(x); }
+
 }  // namespace
 
-MeshArrays subdivide_midpoint(const MeshArrays& mesh) {
+MeshArrays subdivide_midpoint(const MeshArrays& mesh, int times) {
+    if (times < 0 || times > 16) throw std::invalid_argument("subdivide: times must be in 0..16");
+    require_size("subdivide", static_cast<double>(mesh.F.rows()) * std::pow(4.0, times));
+    const int n = static_cast<int>(mesh.V.rows());
+    for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
+        for (int k = 0; k < 3; ++k)
+            if (mesh.F(f, k) < 0 || mesh.F(f, k) >= n)
+                throw std::invalid_argument("subdivide: face " + std::to_string(f) + " has vertex index " +
+                                            std::to_string(mesh.F(f, k)) + " out of range");
+    MeshArrays m = mesh;
+    for (int i = 0; i < times; ++i) m = subdivide_once(m);
+    return m;
+}
+
+namespace {
+
+MeshArrays subdivide_once(const MeshArrays& mesh) {
     std::vector<Vec3> pts;
     for (Eigen::Index i = 0; i < mesh.V.rows(); ++i) pts.push_back(mesh.V.row(i));
     std::map<std::pair<int, int>, int> mid;
@@ -68,6 +96,8 @@ MeshArrays subdivide_midpoint(const MeshArrays& mesh) {
     return from_lists(pts, tris);
 }
 
+}  // namespace
+
 MeshArrays icosphere(int level) {
     if (level < 0 || level > 8) throw std::invalid_argument("icosphere: level must be in 0..8");
     const double t = (1.0 + std::sqrt(5.0)) / 2.0;
@@ -79,13 +109,15 @@ MeshArrays icosphere(int level) {
         {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
         {3, 8, 9},  {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
     MeshArrays m = from_lists(pts, tris);
-    for (int i = 0; i < level; ++i) m = subdivide_midpoint(m);
+    m = subdivide_midpoint(m, level);
     m.V.rowwise().normalize();
     return m;
 }
 
 MeshArrays torus(double R, double r, int n, int m) {
-    if (n < 3 || m < 3 || !(R > r) || !(r > 0)) throw std::invalid_argument("torus: need R > r > 0, n, m >= 3");
+    if (n < 3 || m < 3 || !(R > r) || !finite_positive(r) || !std::isfinite(R))
+        throw std::invalid_argument("torus: need finite R > r > 0, n, m >= 3");
+    require_size("torus", 2.0 * n * m);
     return param_grid(n, m, true, true, [&](double u, double v) {
         const double a = 2 * M_PI * u, b = 2 * M_PI * v;
         return Vec3((R + r * std::cos(b)) * std::cos(a), (R + r * std::cos(b)) * std::sin(a),
@@ -94,7 +126,9 @@ MeshArrays torus(double R, double r, int n, int m) {
 }
 
 MeshArrays cylinder(double r, double h, int n_around, int n_up) {
-    if (n_around < 3 || n_up < 1 || !(r > 0) || !(h > 0)) throw std::invalid_argument("cylinder: bad size");
+    if (n_around < 3 || n_up < 1 || !finite_positive(r) || !finite_positive(h))
+        throw std::invalid_argument("cylinder: need finite r, h > 0, n_around >= 3, n_up >= 1");
+    require_size("cylinder", 2.0 * n_around * n_up);
     return param_grid(n_around, n_up, true, false, [&](double u, double v) {
         const double a = 2 * M_PI * u;
         return Vec3(r * std::cos(a), r * std::sin(a), h * v);
@@ -103,11 +137,13 @@ MeshArrays cylinder(double r, double h, int n_around, int n_up) {
 
 MeshArrays grid(int nx, int ny) {
     if (nx < 1 || ny < 1) throw std::invalid_argument("grid: need at least one cell");
+    require_size("grid", 2.0 * nx * ny);
     return param_grid(nx, ny, false, false, [](double u, double v) { return Vec3(u, v, 0); });
 }
 
 MeshArrays box(int n) {
     if (n < 1) throw std::invalid_argument("box: need at least one cell per side");
+    require_size("box", 12.0 * n * n);
     // Points on the cube surface, shared between sides by exact position.
     std::map<std::array<long, 3>, int> index;
     std::vector<Vec3> pts;

@@ -96,7 +96,7 @@ Labels to_labels(const py::handle& obj, int n_faces, const char* what) {
         const int64_t v = d.data()[i];
         if (v < 0 || v > 1'000'000'000)
             throw py::value_error(std::string(what) + '[' + std::to_string(i) + "]: label " +
-                                  std::to_string(v) + " must be >= 0");
+                                  std::to_string(v) + " must be in [0, 1e9]");
         L[i] = static_cast<int>(v);
     }
     return L;

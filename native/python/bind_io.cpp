@@ -23,11 +23,17 @@ void bind_io(py::module_& m) {
         [](const std::string& path, const py::handle& V_, const py::handle& F_) {
             const Points V = to_points(V_);
             const Faces F = to_faces(F_, static_cast<int>(V.rows()));
-            py::gil_scoped_release release;
-            write_mesh(path, V, F);
+            try {
+                py::gil_scoped_release release;
+                write_mesh(path, V, F);
+            } catch (const std::runtime_error& e) {  // the file system's refusal: OSError
+                PyErr_SetString(PyExc_OSError, e.what());
+                throw py::error_already_set();
+            }
         },
         py::arg("path"), py::arg("V"), py::arg("F"),
-        "Write (V, F) as .off, .obj, .ply or .stl; the file appears whole or not at all.");
+        "Write (V, F) as .off, .obj, .ply or .stl; the file appears whole or not at all. ValueError for "
+        "bad arrays or an unknown extension, OSError naming the path when the file system refuses.");
 }
 
 }  // namespace lwr::python

@@ -1,5 +1,6 @@
 #include "mesh/primitives.h"
 #include "mesh/surface_mesh.h"
+#include "mesh/validate.h"
 #include "spatial/aabb_tree.h"
 #include "python/arrays.h"
 #include "python/bindings.h"
@@ -21,8 +22,7 @@ void bind_mesh(py::module_& m) {
             const Points V = to_points(V_);
             const Faces F = to_faces(F_, static_cast<int>(V.rows()));
             py::gil_scoped_release release;
-            if (F.rows() == 0) throw std::invalid_argument("the mesh has no faces");
-            const SurfaceMesh mesh = SurfaceMesh::from_arrays(V, F);
+            const SurfaceMesh mesh = validated_mesh(V, F, "check_mesh");
             const std::string err = mesh.check_invariants();
             if (!err.empty()) throw std::invalid_argument(err);
         },
@@ -42,7 +42,10 @@ void bind_mesh(py::module_& m) {
           [](const py::handle& V_, const py::handle& F_, int times) {
               MeshArrays a{to_points(V_), Faces()};
               a.F = to_faces(F_, static_cast<int>(a.V.rows()));
-              for (int i = 0; i < times; ++i) a = subdivide_midpoint(a);
+              {
+                  py::gil_scoped_release release;
+                  a = subdivide_midpoint(a, times);
+              }
               return to_python(std::move(a));
           },
           py::arg("V"), py::arg("F"), py::arg("times") = 1,
@@ -53,7 +56,7 @@ void bind_mesh(py::module_& m) {
             const Points V = to_points(V_);
             const Faces F = to_faces(F_, static_cast<int>(V.rows()));
             const Points P = to_points(P_, "points");
-            if (F.rows() == 0) throw std::invalid_argument("the mesh has no faces");
+            if (F.rows() == 0) throw std::invalid_argument("closest_faces: the mesh has no faces");
             py::gil_scoped_release release;
             const AabbTree tree(V, F);
             Eigen::VectorXi faces(P.rows());

@@ -1,3 +1,4 @@
+#include "mesh/validate.h"
 #include "python/arrays.h"
 #include "python/bindings.h"
 #include "python/progress.h"
@@ -32,7 +33,6 @@ void bind_remeshing(py::module_& m) {
             const Points V = to_points(V_);
             const int n = static_cast<int>(V.rows());
             const Faces F = to_faces(F_, n);
-            if (F.rows() == 0) throw py::value_error("F: the mesh has no faces");
             RemeshOptions opt;
             if (mode == "uniform") opt.mode = RemeshOptions::Mode::Uniform;
             else if (mode == "adaptive") opt.mode = RemeshOptions::Mode::Adaptive;
@@ -66,7 +66,7 @@ void bind_remeshing(py::module_& m) {
             Labels Lo;
             {
                 py::gil_scoped_release release;
-                SurfaceMesh mesh = SurfaceMesh::from_arrays(V, F);
+                SurfaceMesh mesh = validated_mesh(V, F, "remesh");
                 mesh.set_labels(labels);
                 for (int v : locked) mesh.set_locked(v, true);
                 remesh(mesh, opt);

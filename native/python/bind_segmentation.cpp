@@ -28,6 +28,13 @@ int checked_int(long long x, const std::string& what) {
     return static_cast<int>(x);
 }
 
+//! True/False (Python or numpy); anything else is a ValueError naming the curve.
+bool closed_flag(const py::handle& x, const std::string& what) {
+    if (py::isinstance<py::bool_>(x) || py::isinstance(x, py::module_::import("numpy").attr("bool_")))
+        return x.cast<bool>();
+    throw py::value_error(what + ": closed must be True or False, got " + std::string(py::repr(x)));
+}
+
 //! A curve given as a dict of arrays: vertex (K,), edges (K, 2), t (K,), closed.
 Curve curve_from_dict(const py::dict& d, const std::string& what) {
     for (const char* key : {"vertex", "edges", "t"})
@@ -41,7 +48,7 @@ Curve curve_from_dict(const py::dict& d, const std::string& what) {
         throw py::value_error(what + "['edges'] must be a (K, 2) integer array, K = len(vertex)");
     if (!t || t.ndim() != 1 || t.shape(0) != k) throw py::value_error(what + "['t'] must be a (K,) array");
     Curve c;
-    c.closed = d.contains("closed") && py::cast<bool>(d["closed"]);
+    c.closed = d.contains("closed") && closed_flag(d["closed"], what);
     auto v = vertex.unchecked<1>();
     auto e = edges.unchecked<2>();
     auto tt = t.unchecked<1>();
@@ -90,7 +97,7 @@ void bind_segmentation(py::module_& m) {
                         throw py::value_error(what + ": expected (control_vertices, closed)");
                     to_trace.push_back({i, to_indices(pair[0], static_cast<int>(V.rows()),
                                                       (what + " control_vertices").c_str())});
-                    closed[i] = py::cast<bool>(pair[1]);
+                    closed[i] = closed_flag(pair[1], what);
                 } else {
                     throw py::value_error(what + ": expected a Curve, a dict of arrays or (control_vertices, closed)");
                 }

@@ -1,5 +1,6 @@
 #include "measures/quality.h"
 #include "mesh/surface_mesh.h"
+#include "mesh/validate.h"
 #include "python/arrays.h"
 #include "python/bindings.h"
 #include "python/progress.h"
@@ -36,7 +37,6 @@ void bind_small_angles(py::module_& m) {
            double min_angle, const py::object& max_error_, const py::object& locked_, const py::object& progress_) {
             const Points V = to_points(V_);
             const Faces F = to_faces(F_, static_cast<int>(V.rows()));
-            if (F.rows() == 0) throw py::value_error("F: the mesh has no faces");
             std::optional<Labels> labels;
             if (!labels_.is_none()) labels = to_labels(labels_, static_cast<int>(F.rows()));
             Points V0;
@@ -61,7 +61,7 @@ void bind_small_angles(py::module_& m) {
             SurfaceMesh mesh;
             {
                 py::gil_scoped_release release;
-                mesh = SurfaceMesh::from_arrays(V, F);
+                mesh = validated_mesh(V, F, "remove_small_angles");
                 if (labels) mesh.set_labels(*labels);
                 for (int v : locked) mesh.set_locked(v, true);
                 const bool own = V0.rows() == 0;

@@ -1,4 +1,5 @@
 #include "segmentation/segmentation.h"
+#include "mesh/validate.h"
 
 #include "measures/triangle_quality.h"
 #include "segmentation/embedding.h"
@@ -109,7 +110,7 @@ SegmentResult segment(const Points& V, const Faces& F, const std::vector<Curve>&
     if (!(options.min_angle_deg >= 0 && options.min_angle_deg < 60))
         throw std::invalid_argument("segment: min_angle_deg must be in [0, 60)");
     SegmentResult result;
-    result.mesh = SurfaceMesh::from_arrays(V, F);
+    result.mesh = validated_mesh(V, F, "segment");
     SurfaceMesh& mesh = result.mesh;
     std::vector<Polyline> lines;
     for (int c = 0; c < static_cast<int>(curves.size()); ++c)
