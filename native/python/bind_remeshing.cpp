@@ -29,7 +29,7 @@ void bind_remeshing(py::module_& m) {
            const py::object& target_vertices, const py::object& tolerance,
            const py::object& min_edge_length, const py::object& max_edge_length, int iterations,
            const py::object& locked_vertices, const py::object& feature_angle,
-           const py::object& progress) {
+           const py::object& progress, bool return_report) -> py::object {
             const Points V = to_points(V_);
             const int n = static_cast<int>(V.rows());
             const Faces F = to_faces(F_, n);
@@ -64,28 +64,46 @@ void bind_remeshing(py::module_& m) {
             Points Vo;
             Faces Fo;
             Labels Lo;
+            RemeshReport r;
             {
                 py::gil_scoped_release release;
                 SurfaceMesh mesh = validated_mesh(V, F, "remesh");
                 mesh.set_labels(labels);
                 for (int v : locked) mesh.set_locked(v, true);
-                remesh(mesh, opt);
+                r = remesh(mesh, opt);
                 Vo = mesh.points();
                 Fo = mesh.faces();
                 Lo = mesh.labels();
             }
-            return py::make_tuple(py::cast(std::move(Vo)), py::cast(std::move(Fo)),
-                                  py::array_t<int32_t>(Lo.size(), Lo.data()));
+            py::tuple out = py::make_tuple(py::cast(std::move(Vo)), py::cast(std::move(Fo)),
+                                           py::array_t<int32_t>(Lo.size(), Lo.data()));
+            if (!return_report) return out;
+            py::dict d;
+            d["iterations_done"] = r.iterations_done;
+            d["target_edge_length"] = r.target_edge_length;
+            d["tolerance"] = r.tolerance;
+            d["min_edge_length"] = r.min_edge_length;
+            d["max_edge_length"] = r.max_edge_length;
+            d["input_vertices"] = r.input_vertices;
+            d["output_vertices"] = r.output_vertices;
+            d["target_vertices"] = opt.target_vertices;
+            d["constrained_edges"] = r.constrained_edges;
+            d["fixed_vertices"] = r.fixed_vertices;
+            d["min_angle"] = r.min_angle;
+            d["seconds"] = r.seconds;
+            return py::make_tuple(out[0], out[1], out[2], d);
         },
         py::arg("V"), py::arg("F"), py::arg("labels") = py::none(), py::kw_only(),
         py::arg("mode") = "uniform", py::arg("target_edge_length") = py::none(),
         py::arg("target_vertices") = py::none(), py::arg("tolerance") = py::none(),
         py::arg("min_edge_length") = py::none(), py::arg("max_edge_length") = py::none(),
         py::arg("iterations") = 10, py::arg("locked_vertices") = py::none(),
-        py::arg("feature_angle") = py::none(), py::arg("progress") = py::none(),
+        py::arg("feature_angle") = py::none(), py::arg("progress") = py::none(), py::arg("return_report") = false,
         "Isotropic remeshing after Dunyach et al. 2013, uniform or curvature-adaptive. Locked "
         "vertices stay bit-identical, label boundaries, borders and (feature_angle) sharp edges "
-        "are kept. progress(fraction) returning False raises Cancelled. Returns (V, F, labels).");
+        "are kept. progress(fraction) returning False raises Cancelled. Returns (V, F, labels), plus "
+        "a report dict (iterations_done, output_vertices vs target_vertices, min_angle, ...) when "
+        "return_report, so a missed goal is visible.");
 }
 
 }  // namespace lwr::python

@@ -214,9 +214,7 @@ bool slide_along_curve(Embedding& emb, const std::vector<Polyline>& lines, int v
     auto unwrap = [&](double s) {
         if (!line.closed) return s;
         const double segs = line.segments();
-        while (s - sv > 0.5 * segs) s -= segs;
-        while (sv - s > 0.5 * segs) s += segs;
-        return s;
+        return s - segs * std::round((s - sv) / segs);  // one step: no loop that a bad s could stall
     };
     const double s0 = unwrap(emb.s_of[neighbours[0]]), s1 = unwrap(emb.s_of[neighbours[1]]);
     double best = emb.min_angle_around(v) + 1e-9, best_s = sv;

@@ -1,0 +1,40 @@
+// Remeshing of small valid meshes (uniform or adaptive, 1-2 iterations, random labels and locks),
+// then small-angle removal against the input: every result must stay valid.
+#include "fuzz_input.h"
+#include "remeshing/remeshing.h"
+#include "remeshing/small_angle_removal.h"
+#include "spatial/aabb_tree.h"
+
+#include <stdexcept>
+
+using namespace lwr;
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+    fuzz::Bytes in(data, size);
+    Points V;
+    Faces F;
+    fuzz::valid_mesh(in, V, F);
+    SurfaceMesh mesh = SurfaceMesh::from_arrays(V, F);
+    Labels labels(mesh.n_faces());
+    const int n_labels = 1 + in.index(3);
+    for (int f = 0; f < labels.size(); ++f) labels[f] = in.index(n_labels);
+    mesh.set_labels(labels);
+    for (int i = in.index(4); i > 0; --i) mesh.set_locked(in.index(mesh.n_vertices()), true);
+    try {
+        RemeshOptions rar;
+        rar.mode = in.index(2) ? RemeshOptions::Mode::Adaptive : RemeshOptions::Mode::Uniform;
+        rar.iterations = 1 + in.index(2);
+        rar.target_edge_length = in.index(3) == 0 ? 0.05 + in.unit() : 0;
+        rar.feature_angle_deg = in.index(2) ? 45 : 0;
+        remesh(mesh, rar);
+        fuzz::require_valid(mesh, true, "remesh");
+        const AabbTree reference(V, F);
+        SmallAngleOptions angles;
+        angles.min_angle_deg = 20 + in.index(20);
+        angles.max_passes = 1 + in.index(5);
+        remove_small_angles(mesh, reference, angles);
+        fuzz::require_valid(mesh, true, "remove_small_angles");
+    } catch (const std::invalid_argument&) {
+    }
+    return 0;
+}
