@@ -24,7 +24,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         RemeshOptions rar;
         rar.mode = in.index(2) ? RemeshOptions::Mode::Adaptive : RemeshOptions::Mode::Uniform;
         rar.iterations = 1 + in.index(2);
-        rar.target_edge_length = in.index(3) == 0 ? 0.05 + in.unit() : 0;
+        // Relative to the unit-sized primitives: at most a few hundred faces, so runs stay fast.
+        rar.target_edge_length = in.index(3) == 0 ? 0.25 + in.unit() : 0;
         rar.feature_angle_deg = in.index(2) ? 45 : 0;
         remesh(mesh, rar);
         fuzz::require_valid(mesh, true, "remesh");
