@@ -1,3 +1,4 @@
+#include "mesh/validate.h"
 #include "python/arrays.h"
 #include "python/bindings.h"
 #include "python/progress.h"
@@ -34,7 +35,6 @@ void bind_remeshing(py::module_& m) {
             const Points V = to_points(V_);
             const int n = static_cast<int>(V.rows());
             const Faces F = to_faces(F_, n);
-            if (F.rows() == 0) throw py::value_error("F: the mesh has no faces");
             RemeshOptions opt;
             if (mode == "uniform") opt.mode = RemeshOptions::Mode::Uniform;
             else if (mode == "adaptive") opt.mode = RemeshOptions::Mode::Adaptive;
@@ -80,7 +80,7 @@ void bind_remeshing(py::module_& m) {
             Labels Lo;
             {
                 py::gil_scoped_release release;
-                SurfaceMesh mesh = SurfaceMesh::from_arrays(V, F);
+                SurfaceMesh mesh = validated_mesh(V, F, "remesh");
                 mesh.set_labels(labels);
                 for (int v : locked) mesh.set_locked(v, true);
                 if (segment_phase) report = segment_remesh(mesh, opt, angles);
@@ -93,10 +93,19 @@ void bind_remeshing(py::module_& m) {
                                               py::array_t<int32_t>(Lo.size(), Lo.data()));
             if (!return_report) return py::object(result);
             py::dict d;
-            d["iterations"] = report.remesh.iterations_done;
-            d["target_edge_length"] = report.remesh.target_edge_length;
-            d["rar_min_angle"] = report.remesh.min_angle;
-            d["rar_seconds"] = report.remesh.seconds;
+            const RemeshReport& r = report.remesh;
+            d["iterations_done"] = r.iterations_done;
+            d["target_edge_length"] = r.target_edge_length;
+            d["tolerance"] = r.tolerance;
+            d["min_edge_length"] = r.min_edge_length;
+            d["max_edge_length"] = r.max_edge_length;
+            d["input_vertices"] = r.input_vertices;
+            d["output_vertices"] = r.output_vertices;
+            d["target_vertices"] = opt.target_vertices;
+            d["constrained_edges"] = r.constrained_edges;
+            d["fixed_vertices"] = r.fixed_vertices;
+            d["rar_min_angle"] = r.min_angle;
+            d["rar_seconds"] = r.seconds;
             d["small_angles"] = segment_phase ? py::object(to_dict(report.angles)) : py::object(py::none());
             d["seconds"] = segment_phase ? report.seconds : report.remesh.seconds;
             return py::object(py::make_tuple(result[0], result[1], result[2], d));
