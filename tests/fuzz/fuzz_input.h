@@ -94,4 +94,15 @@ inline void require_valid(const SurfaceMesh& mesh, bool labels, const char* afte
     }
 }
 
+//! (V, F) as a SurfaceMesh with 1-3 random face labels and up to 3 locked vertices.
+inline SurfaceMesh labelled_mesh(Bytes& in, const Points& V, const Faces& F) {
+    SurfaceMesh mesh = SurfaceMesh::from_arrays(V, F);
+    Labels labels(mesh.n_faces());
+    const int n_labels = 1 + in.index(3);
+    for (int f = 0; f < labels.size(); ++f) labels[f] = in.index(n_labels);
+    mesh.set_labels(labels);
+    for (int i = in.index(4); i > 0; --i) mesh.set_locked(in.index(mesh.n_vertices()), true);
+    return mesh;
+}
+
 }  // namespace lwr::fuzz

@@ -14,12 +14,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     Points V;
     Faces F;
     fuzz::valid_mesh(in, V, F);
-    SurfaceMesh mesh = SurfaceMesh::from_arrays(V, F);
-    Labels labels(mesh.n_faces());
-    const int n_labels = 1 + in.index(3);
-    for (int f = 0; f < labels.size(); ++f) labels[f] = in.index(n_labels);
-    mesh.set_labels(labels);
-    for (int i = in.index(4); i > 0; --i) mesh.set_locked(in.index(mesh.n_vertices()), true);
+    SurfaceMesh mesh = fuzz::labelled_mesh(in, V, F);
     try {
         RemeshOptions rar;
         rar.mode = in.index(2) ? RemeshOptions::Mode::Adaptive : RemeshOptions::Mode::Uniform;
