@@ -5,9 +5,21 @@
 #include "mesh/surface_mesh.h"
 #include "mesh/types.h"
 
+#include <string>
+
 namespace lwr {
 
-//! Builds the mesh after checking, in this order: at least one face, finite positions, then
+//! Largest accepted coordinate magnitude: beyond it squared lengths and the live-wire's float
+//! distances overflow (a mesh at 1e50 traced curves with no points). Blender scenes are far below.
+constexpr double kMaxCoordinate = 1e15;
+
+//! Finite and within +-kMaxCoordinate: the one test of an input position.
+inline bool is_valid_position(const Vec3& p) { return p.allFinite() && p.cwiseAbs().maxCoeff() <= kMaxCoordinate; }
+
+//! "vertex <v> has a non-finite coordinate" or "... a coordinate beyond +-1e15", for messages.
+std::string position_problem(const Vec3& p, long v);
+
+//! Builds the mesh after checking, in this order: at least one face, valid positions, then
 //! everything SurfaceMesh::from_arrays checks (index range, repeated vertex in a face,
 //! inconsistent orientation, non-manifold edges and vertices). Loose parts are allowed.
 //! \throw std::invalid_argument "<who>: <what>" naming the vertex or face at fault

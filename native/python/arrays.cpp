@@ -1,5 +1,7 @@
 #include "python/arrays.h"
 
+#include "mesh/validate.h"
+
 #include <sstream>
 #include <string>
 
@@ -63,9 +65,8 @@ Points to_points(const py::handle& obj, const char* what) {
     Points V(n, 3);
     std::copy(d.data(), d.data() + 3 * n, V.data());
     for (py::ssize_t i = 0; i < n; ++i)
-        if (!V.row(i).allFinite())
-            throw py::value_error(std::string(what) + ": vertex " + std::to_string(i) +
-                                  " has a non-finite coordinate");
+        if (!is_valid_position(V.row(i).transpose()))
+            throw py::value_error(std::string(what) + ": " + position_problem(V.row(i).transpose(), i));
     return V;
 }
 

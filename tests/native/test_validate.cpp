@@ -30,6 +30,10 @@ TEST(Validate, NamesTheEntryPointAndTheElement) {
     Points V = s.V;
     V(7, 1) = std::numeric_limits<double>::quiet_NaN();
     EXPECT_EQ(message_of([&] { validated_mesh(V, s.F, "who"); }), "who: vertex 7 has a non-finite coordinate");
+    V = s.V;
+    V(2, 0) = 1e50;  // the live-wire's float distances would overflow
+    EXPECT_EQ(message_of([&] { validated_mesh(V, s.F, "who"); }),
+              "who: vertex 2 has a coordinate beyond +-1e15 (use smaller units)");
     Faces F = s.F;
     F(3, 1) = F(3, 0);
     EXPECT_NE(message_of([&] { validated_mesh(s.V, F, "who"); }).find("who: degenerate face 3"), std::string::npos);

@@ -100,6 +100,7 @@ BAD_ARRAYS = [
     ("bool points", lambda: (V0 > 0, F0), "V must be a real array, got dtype bool"),
     ("complex points", lambda: (V0.astype(complex), F0), "V must be a real array"),
     ("NaN coordinate", lambda: (np.where(np.arange(len(V0))[:, None] == 5, np.nan, V0), F0), "V: vertex 5 has a non-finite coordinate"),
+    ("huge coordinate", lambda: (np.where(np.arange(len(V0))[:, None] == 3, 1e50, V0), F0), "V: vertex 3 has a coordinate beyond"),
     ("inf coordinate", lambda: (np.where(np.arange(len(V0))[:, None] == 9, np.inf, V0), F0), "V: vertex 9 has a non-finite coordinate"),
 ]
 
