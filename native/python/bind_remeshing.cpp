@@ -6,6 +6,7 @@
 #include "remeshing/segment_remeshing.h"
 
 #include <cmath>
+#include <limits>
 #include <string>
 
 namespace lwr::python {
@@ -66,7 +67,11 @@ void bind_remeshing(py::module_& m) {
             if (!(min_angle > 0 && min_angle < 60))
                 throw py::value_error("min_angle must be in (0, 60) degrees");
             angles.min_angle_deg = min_angle;
-            angles.max_error = positive_or_default(max_error, "max_error");
+            // One bound for both phases; infinity turns RAR's error control off.
+            if (!max_error.is_none() && std::isinf(max_error.cast<double>()) && max_error.cast<double>() > 0)
+                opt.max_error = angles.max_error = std::numeric_limits<double>::infinity();
+            else
+                opt.max_error = angles.max_error = positive_or_default(max_error, "max_error");
             opt.progress = wrap_progress(progress);
             // Phase 1 reports [0, 0.5], phase 2 [0.5, 1] when both run.
             if (segment_phase && opt.progress) {
@@ -106,6 +111,9 @@ void bind_remeshing(py::module_& m) {
             d["fixed_vertices"] = r.fixed_vertices;
             d["rar_min_angle"] = r.min_angle;
             d["rar_seconds"] = r.seconds;
+            d["max_error"] = r.max_error;
+            d["rar_measured_error"] = r.measured_error;
+            d["rar_samples_over_target"] = r.samples_over_target;
             d["small_angles"] = segment_phase ? py::object(to_dict(report.angles)) : py::object(py::none());
             d["seconds"] = segment_phase ? report.seconds : report.remesh.seconds;
             return py::object(py::make_tuple(result[0], result[1], result[2], d));

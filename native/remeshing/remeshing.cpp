@@ -1,4 +1,7 @@
 #include "remeshing/remeshing.h"
+#include "remeshing/parallel.h"
+#include "remeshing/sizing.h"
+#include "remeshing/small_angle_removal.h"
 
 #include "curvature/curvature.h"
 
@@ -35,6 +38,10 @@ constexpr double kFlipNormalCos = 0.5;
 // Uniform mode: a collapse or flip may move the surface by at most this fraction of the local
 // target length (adaptive mode uses the tolerance). Keeps thin tips and ridges (the lion's ears).
 constexpr double kShapeDeviation = 0.1;
+// Error control: the sizing field shrinks where samples are farther from the input than this
+// fraction of max_error (the sampled Hausdorff distance also sees points between the samples),
+// down to this fraction of the base length, with this gradation (length change per distance).
+constexpr double kErrorTarget = 0.4, kMinSizeFactor = 1.0 / 8, kGradation = 0.25;
 // Smoothing slows down where face normals deviate from the vertex normal (cosines below
 // kSmoothCos), and leaves a vertex in place below kSharpCos (a tip or a ridge).
 constexpr double kSharpCos = 0.3, kSmoothCos = 0.8;
@@ -44,22 +51,6 @@ constexpr double kReliableNormalAngle = 5.0;
 double point_triangle_distance(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
     Vec3 bary;
     return (closest_point_on_triangle(p, a, b, c, bary) - p).norm();
-}
-
-//! Runs fn(i) for i in [0, n) on up to two threads (the queries it makes must be const).
-template <class Fn>
-void parallel_for(int n, const Fn& fn) {
-    const int threads = std::min(2, static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
-    if (threads < 2 || n < 4096) {
-        for (int i = 0; i < n; ++i) fn(i);
-        return;
-    }
-    const int half = n / 2;
-    std::thread worker([&] {
-        for (int i = half; i < n; ++i) fn(i);
-    });
-    for (int i = 0; i < half; ++i) fn(i);
-    worker.join();
 }
 
 //! How a vertex may move: freely on the surface, along its constraint line, or not at all.
@@ -168,6 +159,7 @@ void check_options(const RemeshOptions& o) {
         fail("max_edge_length must be positive (or 0 for the default)");
     if (o.min_edge_length > 0 && o.max_edge_length > 0 && o.min_edge_length > o.max_edge_length)
         fail("min_edge_length must not exceed max_edge_length");
+    if (!(o.max_error >= 0)) fail("max_error must be positive (or 0 for the default)");
     if (!(o.feature_angle_deg >= 0) || !(o.feature_angle_deg < 180))
         fail("feature_angle_deg must be in [0, 180)");
 }
@@ -193,6 +185,9 @@ private:
         return adaptive_ ? tolerance_ : kShapeDeviation * std::min(size_[v0], size_[v1]);
     }
     void setup_sizing(RemeshReport& report);
+    double uniform_length() const;
+    //! Caps the sizing field by the measured error and steers it towards the vertex count.
+    void update_sizing(bool correct_count, RemeshReport& report);
     //! Moves v onto the input (its line or the surface) and takes the input's sizing there.
     //! hint_sq_distance: an upper bound guess of the squared distance, for the tree search.
     void project(int v, Kind kind, double hint_sq_distance);
@@ -214,7 +209,9 @@ private:
     Faces ref_F_;
     std::unique_ptr<AabbTree> surface_, lines_;  // the input surface and its constraint lines
     Faces line_F_;                               // (i, j, j) per constrained input edge
-    std::vector<double> ref_size_;               // sizing per input vertex (adaptive)
+    std::unique_ptr<SizingField> sizing_;       // the field on the input, capped by the error
+    std::vector<double> ref_size_;               // its lengths per input vertex
+    std::vector<int> fixed_inputs_;              // vertices that never move (nor get projected)
     std::vector<double> size_;                   // sizing per vertex of m_
 };
 
@@ -228,15 +225,25 @@ void Remesher::setup_sizing(RemeshReport& report) {
         if (report.min_edge_length > report.max_edge_length)
             throw std::invalid_argument("remesh: min_edge_length exceeds the (default) max_edge_length");
         const std::vector<double> kappa = max_abs_curvature(m_);
-        ref_size_.resize(kappa.size());
+        std::vector<double> base(kappa.size());
         for (size_t v = 0; v < kappa.size(); ++v)
-            ref_size_[v] = sizing_from_curvature(kappa[v], report.tolerance, report.min_edge_length,
-                                                 report.max_edge_length);
-        size_ = ref_size_;
+            base[v] = sizing_from_curvature(kappa[v], report.tolerance, report.min_edge_length,
+                                            report.max_edge_length);
         if (vertices_for_length(surface_area(m_), report.min_edge_length) > kMaxVertices)
             throw std::invalid_argument("remesh: min_edge_length too small (more than 2e7 vertices)");
-        return;
+        sizing_ = std::make_unique<SizingField>(ref_V_, ref_F_, std::move(base), kMinSizeFactor, kGradation);
+    } else {
+        const double length = uniform_length();
+        sizing_ = std::make_unique<SizingField>(ref_V_, ref_F_, std::vector<double>(m_.vertices_size(), length),
+                                                kMinSizeFactor, kGradation);
+        report.target_edge_length = length;
     }
+    ref_size_ = sizing_->sizes();
+    size_ = ref_size_;  // the vertices of m_ are those of the input
+    report.max_error = opt_.max_error > 0 ? opt_.max_error : kDefaultMaxErrorFraction * diag;
+}
+
+double Remesher::uniform_length() const {
     double length = opt_.target_edge_length;
     if (length == 0 && opt_.target_vertices > 0)
         length = std::sqrt(2.0 * surface_area(m_) / (std::sqrt(3.0) * opt_.target_vertices));
@@ -244,8 +251,7 @@ void Remesher::setup_sizing(RemeshReport& report) {
     if (!(length > 0)) throw std::invalid_argument("remesh: the mesh has no extent");
     if (vertices_for_length(surface_area(m_), length) > kMaxVertices)
         throw std::invalid_argument("remesh: target_edge_length too small (more than 2e7 vertices)");
-    size_.assign(m_.vertices_size(), length);
-    report.target_edge_length = length;
+    return length;
 }
 
 void Remesher::project(int v, Kind kind, double hint_sq_distance) {
@@ -253,14 +259,40 @@ void Remesher::project(int v, Kind kind, double hint_sq_distance) {
     const bool on_line = kind == Kind::Line;
     const ClosestPoint cp =
         (on_line ? lines_ : surface_)->closest_point(m_.position(v), hint_sq_distance);
-    // A closest point farther than half the local length lies on another sheet or another
-    // constraint line (thin parts, nearby creases): moving there would fold the mesh.
-    if (cp.sq_distance > 0.25 * size_[v] * size_[v]) return;
+    // A closest point farther than half the local length and than the caller's bound lies on
+    // another sheet or another constraint line (thin parts, nearby creases): moving there would
+    // fold the mesh. (The bound matters where error control shrank the length below the edges.)
+    if (cp.sq_distance > std::max(0.25 * size_[v] * size_[v], hint_sq_distance)) return;
     if (opt_.project) m_.set_position(v, cp.point);
-    if (!adaptive_) return;
     const auto& F = on_line ? line_F_ : ref_F_;
     size_[v] = cp.bary[0] * ref_size_[F(cp.face, 0)] + cp.bary[1] * ref_size_[F(cp.face, 1)] +
                cp.bary[2] * ref_size_[F(cp.face, 2)];
+}
+
+void Remesher::update_sizing(bool correct_count, RemeshReport& report) {
+    // The mesh's vertices per vertex the field predicts, before the field changes.
+    const double calibration = m_.n_vertices() / sizing_->expected_vertices();
+    bool resized = false;
+    if (std::isfinite(report.max_error)) {
+        const ErrorSample e = sizing_->cap_by_error(m_, kErrorTarget * report.max_error);
+        report.measured_error = e.max_distance;
+        report.samples_over_target = e.over_target;
+        resized = e.over_target > 0;
+    }
+    if (correct_count) {  // steer the lengths towards the requested vertex count
+        sizing_->scale_to_vertices(opt_.target_vertices / calibration);
+        resized = true;
+    }
+    if (!resized) return;
+    ref_size_ = sizing_->sizes();
+    for (int v : fixed_inputs_)
+        if (!m_.is_deleted_vertex(v)) size_[v] = ref_size_[v];
+    // The others were just projected: projecting again finds their place quickly.
+    parallel_for(m_.vertices_size(), [&](int v) {
+        if (m_.is_deleted_vertex(v)) return;
+        const Kind kind = vertex_kind(m_, v);
+        if (kind != Kind::Fixed) project(v, kind, 1e-12 * size_[v] * size_[v]);
+    });
 }
 
 void Remesher::split_long_edges() {
@@ -275,9 +307,10 @@ void Remesher::split_long_edges() {
             const int v = m_.split(e, 0.5 * (m_.position(v0) + m_.position(v1)));
             size_.resize(m_.vertices_size());
             size_[v] = 0.5 * (size_[v0] + size_[v1]);
-            // A constrained edge's new vertex stays on the edge until the line projection.
-            // The endpoints lie on the input, so the midpoint is within half the length of it.
-            if (!constrained) project(v, Kind::Free, 0.25 * (m_.position(v0) - m_.position(v1)).squaredNorm() * 1.01);
+            // The endpoints lie on the input (its line for a constrained edge), so the midpoint
+            // is within half the length of it.
+            project(v, constrained ? Kind::Line : Kind::Free,
+                    0.25 * (m_.position(v0) - m_.position(v1)).squaredNorm() * 1.01);
             changed = true;
         }
         if (!changed) break;
@@ -489,7 +522,8 @@ RemeshReport Remesher::run() {
     report.input_vertices = m_.n_vertices();
     report.constrained_edges = mark_constraints(m_, opt_.feature_angle_deg);
     for (int v = 0; v < m_.vertices_size(); ++v)
-        report.fixed_vertices += vertex_kind(m_, v) == Kind::Fixed && !m_.is_isolated(v);
+        if (vertex_kind(m_, v) == Kind::Fixed) fixed_inputs_.push_back(v);
+    for (int v : fixed_inputs_) report.fixed_vertices += !m_.is_isolated(v);
 
     ref_V_ = m_.points();
     ref_F_ = m_.faces();
@@ -506,7 +540,6 @@ RemeshReport Remesher::run() {
     }
     setup_sizing(report);
 
-    double length = report.target_edge_length;
     const bool correct_count =
         !adaptive_ && opt_.target_edge_length == 0 && opt_.target_vertices > 0;
     for (int it = 0; it < opt_.iterations; ++it) {
@@ -519,18 +552,13 @@ RemeshReport Remesher::run() {
         progress(it, 3);
         smooth_and_project();
         report.iterations_done = it + 1;
-        // Steer the length towards the requested vertex count; the last iterations settle.
-        if (correct_count && it + 2 < opt_.iterations) {
-            const double ratio = static_cast<double>(m_.n_vertices()) / opt_.target_vertices;
-            length *= std::sqrt(std::clamp(ratio, 0.25, 4.0));
-            std::fill(size_.begin(), size_.end(), length);
-        }
+        // The last two iterations settle with the field they have.
+        if (it + 2 < opt_.iterations) update_sizing(correct_count, report);
     }
     progress(opt_.iterations, 0);
     m_.garbage_collection();
 
-    report.target_edge_length = length;
-    if (adaptive_) report.target_edge_length = mean_edge_length(m_);
+    report.target_edge_length = adaptive_ ? mean_edge_length(m_) : sizing_->base().front();
     report.output_vertices = m_.n_vertices();
     report.min_angle = 180;
     for (int f = 0; f < m_.faces_size(); ++f) {

@@ -21,6 +21,12 @@ struct RemeshOptions {
     double tolerance = 0;
     //! Adaptive clamps of the sizing field. 0 -> 0.002 resp. 0.05 * bbox diagonal.
     double min_edge_length = 0, max_edge_length = 0;
+    //! Bound on the distance between the result and the input, both ways (both modes): every
+    //! other iteration the distance is measured on samples and the sizing field shrinks where
+    //! it exceeds a fraction of this (graded, so lengths change smoothly; uniform mode with
+    //! target_vertices keeps the count by rescaling the other lengths). 0 -> 0.002 * bbox
+    //! diagonal; infinity -> no error control (plain RAR).
+    double max_error = 0;
     int iterations = 10;  //!< in [1, 1000]
     //! > 0: edges whose faces' normals differ by more than this (degrees) are constrained too.
     double feature_angle_deg = 0;
@@ -32,13 +38,20 @@ struct RemeshOptions {
 
 struct RemeshReport {
     int iterations_done = 0;
-    double target_edge_length = 0;  //!< uniform: the final length; adaptive: mean edge length of the result
+    //! Uniform: the final base length (error control shortens edges locally); adaptive: the
+    //! mean edge length of the result.
+    double target_edge_length = 0;
     double tolerance = 0;           //!< adaptive: the eps used
     double min_edge_length = 0, max_edge_length = 0;  //!< adaptive: the clamps used
     int input_vertices = 0, output_vertices = 0;
     int constrained_edges = 0;  //!< constrained edges of the input (features, label boundaries, borders)
     int fixed_vertices = 0;     //!< locked vertices and constraint corners of the input
     double min_angle = 0;       //!< degrees, smallest angle of the result
+    double max_error = 0;       //!< the bound used (infinity: no error control)
+    //! The largest sampled distance to the input, both ways, at the last error measurement
+    //! (0 when none was made); samples over the bound's target fraction then.
+    double measured_error = 0;
+    int samples_over_target = 0;
     double seconds = 0;
 };
 

@@ -87,9 +87,10 @@ TEST(Remeshing, LionHeadUniformBeatsPaperRar) {
     EXPECT_LE(q.angle_max, 119.87);
     EXPECT_LE(q.small_angle_percent, 0.29);
     EXPECT_LE(q.ar_max, 2.27);
-    // The brief asks for 0.5%; the ear ridges and the mouth crease still leave about 0.59%
-    // (CGAL's isotropic_remeshing at the same length: about 1.1%). Tighten when that is fixed.
-    EXPECT_LE(hd, 0.6);
+    // Error control (default bound 0.2% of the diagonal) keeps the ear ridges and the mouth
+    // crease; without it uniform RAR leaves about 0.59%.
+    EXPECT_LE(hd, 0.5);
+    EXPECT_LE(rep.measured_error, rep.max_error * 1.5);
     EXPECT_EQ(rep.iterations_done, 10);
     EXPECT_NEAR(rep.min_angle, q.angle_min, 1e-9);
 }

@@ -1,0 +1,65 @@
+// Error-driven sizing for the remesher: a target edge length per vertex of the reference (input)
+// surface, capped where the remesh strays from the reference by more than a bound and graded so
+// that neighbouring lengths differ by a bounded slope (what keeps the triangles well shaped).
+#pragma once
+
+#include "mesh/surface_mesh.h"
+#include "mesh/types.h"
+
+#include <array>
+#include <vector>
+
+namespace lwr {
+
+//! How far a remesh is from its reference, measured on samples (see SizingField::cap_by_error).
+struct ErrorSample {
+    double max_distance = 0;   //!< the largest sample distance, both directions
+    int over_target = 0;       //!< samples farther than the target
+};
+
+//! A sizing field on a fixed reference mesh: size(i) = graded(base(i) * factor(i)), where the
+//! factors in (0, 1] only shrink, by cap_by_error(). Interpolate it inside a reference face with
+//! the barycentric coordinates of a closest point.
+class SizingField {
+public:
+    //! \p V, \p F: the reference (the tree of the remesher's input); \p base: a length per vertex
+    //! of V (uniform remeshing: a constant). \p min_factor: the least factor cap_by_error() may
+    //! reach; \p gradation: the largest size change per unit of distance along reference edges.
+    //! \throw std::invalid_argument when base has the wrong size or a non-positive entry.
+    SizingField(const Points& V, const Faces& F, std::vector<double> base, double min_factor,
+                double gradation);
+
+    //! Multiplies every base length by \p s > 0 (keeps the factors).
+    void scale_base(double s);
+    //! About how many vertices a mesh of equilateral triangles following the field has.
+    double expected_vertices() const;
+    //! Scales the base lengths so that expected_vertices() is about \p count > 0.
+    void scale_to_vertices(double count);
+
+    //! Measures the distance from the reference to \p mesh on samples (reference vertices and
+    //! edge midpoints; the reverse direction follows: where the remesh is close to every
+    //! reference point its chords are close too, as long as it stays on the reference, which the
+    //! remesher's projection ensures). Where a sample is farther than \p target, the factors of
+    //! its reference vertices shrink by sqrt(target / distance) (chord error grows with the
+    //! square of the length), at most by half per call, then the sizes are graded again.
+    ErrorSample cap_by_error(const SurfaceMesh& mesh, double target);
+
+    //! The base length per reference vertex.
+    const std::vector<double>& base() const { return base_; }
+    //! The graded size per reference vertex.
+    const std::vector<double>& sizes() const { return size_; }
+
+private:
+    void grade();
+
+    Points V_;
+    Faces F_;
+    std::vector<double> base_, factor_, size_, area_;  // area_ per reference face
+    double min_factor_, gradation_;
+    std::vector<int> adjacency_start_, adjacency_;  // reference vertex neighbours (CSR)
+    std::vector<std::array<int, 2>> edges_;          // unique reference edges
+    std::vector<double> distance_;                   // last distance per sample (vertices, then edges)
+    int calls_ = 0;
+};
+
+}  // namespace lwr
