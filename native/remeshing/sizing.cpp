@@ -21,6 +21,8 @@ namespace {
 constexpr double kMaxShrink = 0.5;
 // Margin of the search hint around the last distance of a sample, in local lengths.
 constexpr double kHintMargin = 0.05;
+// At most this fraction of the samples refine per call.
+constexpr double kMaxOverFraction = 0.1;
 // Samples closer than this fraction of the target are measured every other call.
 constexpr double kRecheck = 0.5;
 
@@ -120,6 +122,13 @@ ErrorSample SizingField::cap_by_error(const SurfaceMesh& mesh, double target) {
         const double hint = distance_[i] < 0 ? 0.25 * s * s : std::pow(2 * distance_[i] + kHintMargin * s, 2);
         distance_[i] = std::sqrt(current.closest_point(q, hint).sq_distance);
     });
+    // Where the target cannot be met everywhere with the lengths at hand (a fixed vertex count),
+    // only the worst samples refine per call, so that the error evens out instead of every
+    // length shrinking and the count steering scaling them all back up.
+    std::vector<double> sorted = distance_;
+    const auto quantile = sorted.begin() + static_cast<long>((1 - kMaxOverFraction) * (sorted.size() - 1));
+    std::nth_element(sorted.begin(), quantile, sorted.end());
+    target = std::max(target, *quantile);
     ErrorSample result;
     std::vector<double> ratio(n, 1.0);  // per reference vertex: the smallest sqrt(target / distance)
     for (int i = 0; i < n + ne; ++i) {
