@@ -129,10 +129,16 @@ void bind_remeshing(py::module_& m) {
         "Isotropic remeshing after Dunyach et al. 2013 (RAR), uniform or curvature-adaptive.\n"
         "Locked vertices stay bit-identical; label boundaries, borders and (feature_angle) sharp\n"
         "edges are kept. segment_phase=True runs the paper's two phases: RAR with the segment\n"
-        "boundaries locked, then the global removal of every angle below min_angle (degrees)\n"
-        "within max_error (default 0.2% of the bbox diagonal) of the input. progress(fraction)\n"
-        "returning False raises Cancelled. Returns (V, F, labels), plus a report dict with\n"
-        "return_report=True (report['small_angles']['bad_after'] = bad triangles left).");
+        "boundaries locked, then the global removal of every angle below min_angle (degrees).\n"
+        "max_error bounds the distance to the input (default 0.2% of its bbox diagonal) in both\n"
+        "phases: RAR measures it every iteration (input vertices and edge midpoints against the\n"
+        "remesh) and shortens the edges where it is exceeded, graded and, with target_vertices,\n"
+        "keeping the count; phase 2 accepts only operations within it. max_error=float('inf')\n"
+        "turns the bound off (plain RAR, phase 2 unbounded). progress(fraction) returning False raises\n"
+        "Cancelled. Returns (V, F, labels), plus a report dict with return_report=True\n"
+        "(report['small_angles']['bad_after'] = bad triangles left; report['max_error'] = the\n"
+        "bound; report['rar_measured_error'] = the largest sampled distance at RAR's last\n"
+        "measurement, report['rar_samples_over_target'] the samples then above 0.4 * max_error).");
 }
 
 }  // namespace lwr::python

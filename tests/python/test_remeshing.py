@@ -79,4 +79,7 @@ def test_lion_head_vertex_count_and_quality():
     V2, F2, _ = core.remesh(V, F, target_vertices=8356)
     assert abs(len(V2) - 8356) <= 0.02 * 8356
     q = core.quality(V2, F2)
-    assert q["angle_min"] >= 21.61 and q["q_min"] >= 0.439
+    # The paper's RAR row (Table 2, lion head), and the error bound.
+    assert q["angle_min"] >= 21.61 and q["q_min"] >= 0.439 and q["q_avg"] >= 0.8667
+    assert q["angle_max"] <= 119.87 and q["small_angle_percent"] <= 0.29 and q["ar_max"] <= 2.27
+    assert core.hausdorff_percent(V, F, V2, F2) <= 0.5

@@ -1,0 +1,52 @@
+"""The two-phase pipeline on every shared mesh, with the one curve rule of bench/pipeline_table.py:
+no angle left below min_angle, and the surface within 0.3% of the input's bbox diagonal
+(two-sided sampled Hausdorff distance) where that is reached today."""
+import os
+import sys
+
+import pytest
+
+from mesh_paths import ROOT, shared_mesh
+from livewire_remesh import core
+
+sys.path.insert(0, os.path.join(ROOT, "bench"))
+from pipeline_table import section_controls  # noqa: E402  (the same curve as the bench table)
+
+MESHES = ["camel", "elephant", "fandisk", "knot1", "lion-head", "mannequin-devil"]
+# Not within 0.3% yet (bench/README.md has the numbers): fandisk's sharp creases are not
+# features unless feature_angle is set (with feature_angle=45 plain RAR gets 0.11%), and
+# elephant's coarse input cannot be followed that closely at its own vertex count.
+OVER_BOUND = {("fandisk", "uniform"), ("fandisk", "adaptive"), ("elephant", "uniform")}
+
+_segmented = {}
+
+
+def segmented(name):
+    if name not in _segmented:
+        V, F = core.read_mesh(shared_mesh(name + ".off"))
+        curve = core.LiveWire(V, F).trace(section_controls(V, F), closed=True)
+        _segmented[name] = (V, F) + tuple(core.segment(V, F, [curve], method="refine"))
+    return _segmented[name]
+
+
+@pytest.mark.parametrize("min_angle", [30.0, 35.0])
+@pytest.mark.parametrize("mode", ["uniform", "adaptive"])
+@pytest.mark.parametrize("name", MESHES)
+def test_pipeline_removes_small_angles_within_error_bound(name, mode, min_angle):
+    V, F, Vs, Fs, Ls = segmented(name)
+    target = dict(target_vertices=len(V)) if mode == "uniform" else {}
+    Vo, Fo, Lo, report = core.remesh(Vs, Fs, Ls, mode=mode, segment_phase=True, min_angle=min_angle,
+                                      return_report=True, **target)
+    core.check_mesh(Vo, Fo)
+    assert report["small_angles"]["bad_after"] == 0
+    assert core.quality(Vo, Fo)["angle_min"] >= min_angle
+    if (name, mode) not in OVER_BOUND:
+        assert core.hausdorff_percent(V, F, Vo, Fo) <= 0.3
+
+
+def test_error_control_can_be_switched_off():
+    V, F = core.read_mesh(shared_mesh("lion-head.off"))
+    _, _, _, plain = core.remesh(V, F, target_vertices=len(V), max_error=float("inf"), return_report=True)
+    V2, F2, _, bounded = core.remesh(V, F, target_vertices=len(V), return_report=True)
+    assert plain["rar_measured_error"] == 0 and bounded["rar_measured_error"] > 0
+    assert core.hausdorff_percent(V, F, V2, F2) <= 0.5
