@@ -187,7 +187,7 @@ private:
     void setup_sizing(RemeshReport& report);
     double uniform_length() const;
     //! Caps the sizing field by the measured error and steers it towards the vertex count.
-    void update_sizing(bool correct_count, RemeshReport& report);
+    void update_sizing(int it, bool correct_count, RemeshReport& report);
     //! Moves v onto the input (its line or the surface) and takes the input's sizing there.
     //! hint_sq_distance: an upper bound guess of the squared distance, for the tree search.
     void project(int v, Kind kind, double hint_sq_distance);
@@ -269,11 +269,13 @@ void Remesher::project(int v, Kind kind, double hint_sq_distance) {
                cp.bary[2] * ref_size_[F(cp.face, 2)];
 }
 
-void Remesher::update_sizing(bool correct_count, RemeshReport& report) {
+void Remesher::update_sizing(int it, bool correct_count, RemeshReport& report) {
     // The mesh's vertices per vertex the field predicts, before the field changes.
     const double calibration = m_.n_vertices() / sizing_->expected_vertices();
     bool resized = false;
-    if (std::isfinite(report.max_error)) {
+    // The error is measured up to one iteration before the count is last steered, so that the
+    // last steering sees a mesh that has followed the field.
+    if (std::isfinite(report.max_error) && it + 3 < opt_.iterations) {
         const ErrorSample e = sizing_->cap_by_error(m_, kErrorTarget * report.max_error);
         report.measured_error = e.max_distance;
         report.samples_over_target = e.over_target;
@@ -553,7 +555,7 @@ RemeshReport Remesher::run() {
         smooth_and_project();
         report.iterations_done = it + 1;
         // The last two iterations settle with the field they have.
-        if (it + 2 < opt_.iterations) update_sizing(correct_count, report);
+        if (it + 2 < opt_.iterations) update_sizing(it, correct_count, report);
     }
     progress(opt_.iterations, 0);
     m_.garbage_collection();

@@ -23,8 +23,9 @@ constexpr double kMaxShrink = 0.5;
 constexpr double kHintMargin = 0.05;
 // At most this fraction of the samples refine per call.
 constexpr double kMaxOverFraction = 0.1;
-// Samples closer than this fraction of the target are measured every other call.
+// Samples closer than this fraction of the target are measured every kRecheckEvery-th call.
 constexpr double kRecheck = 0.5;
+constexpr int kRecheckEvery = 3;
 
 Vec3 row(const Points& V, int i) { return V.row(i).transpose(); }
 
@@ -71,8 +72,8 @@ double SizingField::expected_vertices() const {
 }
 
 void SizingField::scale_to_vertices(double count) {
-    // The gradation term does not scale with the base: a few rounds converge.
-    for (int round = 0; round < 3; ++round) scale_base(std::sqrt(expected_vertices() / count));
+    // The gradation term does not scale with the base: two rounds come close enough.
+    for (int round = 0; round < 2; ++round) scale_base(std::sqrt(expected_vertices() / count));
 }
 
 void SizingField::scale_base(double s) {
@@ -112,9 +113,9 @@ ErrorSample SizingField::cap_by_error(const SurfaceMesh& mesh, double target) {
     if (distance_.empty()) distance_.assign(n + ne, -1.0);
     ++calls_;
     parallel_for(n + ne, [&](int i) {
-        // Samples well within the target are measured every other call only: the mesh changes
-        // little between two iterations.
-        if (distance_[i] >= 0 && distance_[i] < kRecheck * target && (i + calls_) % 2 == 0) return;
+        // Samples well within the target are measured every third call only: the mesh changes
+        // little between iterations.
+        if (distance_[i] >= 0 && distance_[i] < kRecheck * target && (i + calls_) % kRecheckEvery != 0) return;
         const int a = i < n ? i : edges_[i - n][0], b = i < n ? i : edges_[i - n][1];
         const Vec3 q = 0.5 * (row(V_, a) + row(V_, b));
         // The last distance, with a margin, prunes the search well (a miss only costs a second search).
