@@ -227,6 +227,7 @@ TEST(Remeshing, InvalidOptionsThrow) {
         return o;
     };
     EXPECT_THROW(remesh(mesh, with([](RemeshOptions& o) { o.iterations = 0; })), std::invalid_argument);
+    EXPECT_THROW(remesh(mesh, with([](RemeshOptions& o) { o.max_error = -1; })), std::invalid_argument);
     EXPECT_THROW(remesh(mesh, with([](RemeshOptions& o) { o.target_edge_length = -1; })), std::invalid_argument);
     EXPECT_THROW(remesh(mesh, with([](RemeshOptions& o) { o.target_edge_length = 1e-6; })), std::invalid_argument);
     EXPECT_THROW(remesh(mesh, with([](RemeshOptions& o) {

@@ -55,6 +55,7 @@ def test_cancel_raises_and_leaves_input_untouched():
         (dict(iterations=1001), "iterations"),
         (dict(locked_vertices=np.array([10**6])), "locked_vertices"),
         (dict(min_edge_length=0.5, max_edge_length=0.1), "min_edge_length"),
+        (dict(max_error=-1.0), "max_error"),
     ],
 )
 def test_invalid_options_raise_value_error(kwargs, name):
