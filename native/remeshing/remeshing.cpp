@@ -231,11 +231,12 @@ void Remesher::setup_sizing(RemeshReport& report) {
                                             report.max_edge_length);
         if (vertices_for_length(surface_area(m_), report.min_edge_length) > kMaxVertices)
             throw std::invalid_argument("remesh: min_edge_length too small (more than 2e7 vertices)");
-        sizing_ = std::make_unique<SizingField>(ref_V_, ref_F_, std::move(base), kMinSizeFactor, kGradation);
+        sizing_ = std::make_unique<SizingField>(ref_V_, ref_F_, std::move(base), kMinSizeFactor,
+                                                report.min_edge_length, kGradation);
     } else {
         const double length = uniform_length();
         sizing_ = std::make_unique<SizingField>(ref_V_, ref_F_, std::vector<double>(m_.vertices_size(), length),
-                                                kMinSizeFactor, kGradation);
+                                                kMinSizeFactor, 0.0, kGradation);
         report.target_edge_length = length;
     }
     ref_size_ = sizing_->sizes();

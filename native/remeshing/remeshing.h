@@ -19,13 +19,17 @@ struct RemeshOptions {
     int target_vertices = 0;
     //! Adaptive: the approximation error eps of the sizing field. 0 -> 0.001 * bbox diagonal.
     double tolerance = 0;
-    //! Adaptive clamps of the sizing field. 0 -> 0.002 resp. 0.05 * bbox diagonal.
+    //! Adaptive clamps of the sizing field (error control too stays above min_edge_length).
+    //! 0 -> 0.002 resp. 0.05 * bbox diagonal.
     double min_edge_length = 0, max_edge_length = 0;
-    //! Bound on the distance between the result and the input, both ways (both modes): every
-    //! other iteration the distance is measured on samples and the sizing field shrinks where
-    //! it exceeds a fraction of this (graded, so lengths change smoothly; uniform mode with
-    //! target_vertices keeps the count by rescaling the other lengths). 0 -> 0.002 * bbox
-    //! diagonal; infinity -> no error control (plain RAR).
+    //! Error control (both modes): after each iteration but the last three, the distance from
+    //! the input's vertices and edge midpoints to the remesh is measured, and the sizing field
+    //! (on the input) shrinks where it exceeds 0.4 * max_error, by sqrt(target / distance),
+    //! graded so that lengths change smoothly; uniform mode with target_vertices keeps the
+    //! count by rescaling all lengths. Where the count cannot meet the bound, only the worst
+    //! 10% of the samples refine per iteration (the error evens out). A goal, not a guarantee:
+    //! the report says what was measured. 0 -> 0.002 * bbox diagonal; infinity -> no error
+    //! control (plain RAR).
     double max_error = 0;
     int iterations = 10;  //!< in [1, 1000]
     //! > 0: edges whose faces' normals differ by more than this (degrees) are constrained too.
@@ -48,8 +52,8 @@ struct RemeshReport {
     int fixed_vertices = 0;     //!< locked vertices and constraint corners of the input
     double min_angle = 0;       //!< degrees, smallest angle of the result
     double max_error = 0;       //!< the bound used (infinity: no error control)
-    //! The largest sampled distance to the input, both ways, at the last error measurement
-    //! (0 when none was made); samples over the bound's target fraction then.
+    //! The largest distance from an input sample to the remesh at the last error measurement
+    //! (0 when none was made), and the samples then over the target 0.4 * max_error.
     double measured_error = 0;
     int samples_over_target = 0;
     double seconds = 0;

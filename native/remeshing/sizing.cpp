@@ -32,8 +32,8 @@ Vec3 row(const Points& V, int i) { return V.row(i).transpose(); }
 }  // namespace
 
 SizingField::SizingField(const Points& V, const Faces& F, std::vector<double> base, double min_factor,
-                         double gradation)
-    : V_(V), F_(F), base_(std::move(base)), min_factor_(min_factor), gradation_(gradation) {
+                         double min_size, double gradation)
+    : V_(V), F_(F), base_(std::move(base)), min_factor_(min_factor), min_size_(min_size), gradation_(gradation) {
     const int n = static_cast<int>(V_.rows());
     if (static_cast<int>(base_.size()) != n)
         throw std::invalid_argument("SizingField: base has " + std::to_string(base_.size()) +
@@ -89,7 +89,7 @@ void SizingField::grade() {
     using Entry = std::pair<double, int>;
     std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
     for (int i = 0; i < n; ++i) {
-        size_[i] = base_[i] * factor_[i];
+        size_[i] = std::max(min_size_, base_[i] * factor_[i]);
         queue.emplace(size_[i], i);
     }
     while (!queue.empty()) {

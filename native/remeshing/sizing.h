@@ -24,10 +24,11 @@ class SizingField {
 public:
     //! \p V, \p F: the reference (the tree of the remesher's input); \p base: a length per vertex
     //! of V (uniform remeshing: a constant). \p min_factor: the least factor cap_by_error() may
-    //! reach; \p gradation: the largest size change per unit of distance along reference edges.
+    //! reach; \p min_size: no size goes below it (the adaptive mode's min_edge_length; 0: none);
+    //! \p gradation: the largest size change per unit of distance along reference edges.
     //! \throw std::invalid_argument when base has the wrong size or a non-positive entry.
     SizingField(const Points& V, const Faces& F, std::vector<double> base, double min_factor,
-                double gradation);
+                double min_size, double gradation);
 
     //! Multiplies every base length by \p s > 0 (keeps the factors).
     void scale_base(double s);
@@ -55,7 +56,7 @@ private:
     Points V_;
     Faces F_;
     std::vector<double> base_, factor_, size_, area_;  // area_ per reference face
-    double min_factor_, gradation_;
+    double min_factor_, min_size_, gradation_;
     std::vector<int> adjacency_start_, adjacency_;  // reference vertex neighbours (CSR)
     std::vector<std::array<int, 2>> edges_;          // unique reference edges
     std::vector<double> distance_;                   // last distance per sample (vertices, then edges)

@@ -32,7 +32,7 @@ TEST(Sizing, ShrinksWhereTheRemeshIsFarAndStaysGraded) {
         if (dented.V(v, 2) > 0.9) dented.V.row(v) *= 0.9;
     const SurfaceMesh mesh = SurfaceMesh::from_arrays(dented.V, dented.F);
     const double base = 0.2, gradation = 0.25;
-    SizingField field(ref.V, ref.F, std::vector<double>(ref.V.rows(), base), 1.0 / 8, gradation);
+    SizingField field(ref.V, ref.F, std::vector<double>(ref.V.rows(), base), 1.0 / 8, 0.0, gradation);
     const ErrorSample e = field.cap_by_error(mesh, 0.01);
     EXPECT_GT(e.over_target, 0);
     EXPECT_NEAR(e.max_distance, 0.1, 1e-9);
@@ -52,8 +52,8 @@ TEST(Sizing, ShrinksWhereTheRemeshIsFarAndStaysGraded) {
 
 TEST(Sizing, RejectsBadBase) {
     const MeshArrays ref = icosphere(1);
-    EXPECT_THROW(SizingField(ref.V, ref.F, std::vector<double>(3, 1.0), 0.125, 0.25), std::invalid_argument);
+    EXPECT_THROW(SizingField(ref.V, ref.F, std::vector<double>(3, 1.0), 0.125, 0.0, 0.25), std::invalid_argument);
     std::vector<double> base(ref.V.rows(), 1.0);
     base[5] = 0;
-    EXPECT_THROW(SizingField(ref.V, ref.F, base, 0.125, 0.25), std::invalid_argument);
+    EXPECT_THROW(SizingField(ref.V, ref.F, base, 0.125, 0.0, 0.25), std::invalid_argument);
 }
