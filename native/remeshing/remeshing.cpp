@@ -272,18 +272,18 @@ void Remesher::project(int v, Kind kind, double hint_sq_distance) {
 
 void Remesher::update_sizing(int it, bool correct_count, RemeshReport& report) {
     // The mesh's vertices per vertex the field predicts, before the field changes.
-    const double calibration = m_.n_vertices() / sizing_->expected_vertices();
+    const double expected = sizing_->expected_vertices();
     bool resized = false;
     // The error is measured up to one iteration before the count is last steered, so that the
     // last steering sees a mesh that has followed the field.
     if (std::isfinite(report.max_error) && it + 3 < opt_.iterations) {
-        const ErrorSample e = sizing_->cap_by_error(m_, kErrorTarget * report.max_error);
+        const ErrorSample e = sizing_->cap_by_error(m_, kErrorTarget * report.max_error, correct_count);
         report.measured_error = e.max_distance;
         report.samples_over_target = e.over_target;
         resized = e.over_target > 0;
     }
-    if (correct_count) {  // steer the lengths towards the requested vertex count
-        sizing_->scale_to_vertices(opt_.target_vertices / calibration);
+    if (correct_count && expected > 0) {  // steer the lengths towards the requested vertex count
+        sizing_->scale_to_vertices(opt_.target_vertices * expected / m_.n_vertices());
         resized = true;
     }
     if (!resized) return;

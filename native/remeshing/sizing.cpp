@@ -73,7 +73,11 @@ double SizingField::expected_vertices() const {
 
 void SizingField::scale_to_vertices(double count) {
     // The gradation term does not scale with the base: two rounds come close enough.
-    for (int round = 0; round < 2; ++round) scale_base(std::sqrt(expected_vertices() / count));
+    for (int round = 0; round < 2; ++round) {
+        const double expected = expected_vertices();
+        if (!(expected > 0) || !(count > 0) || !std::isfinite(expected / count)) return;  // no area
+        scale_base(std::sqrt(expected / count));
+    }
 }
 
 void SizingField::scale_base(double s) {
@@ -107,7 +111,7 @@ void SizingField::grade() {
     }
 }
 
-ErrorSample SizingField::cap_by_error(const SurfaceMesh& mesh, double target) {
+ErrorSample SizingField::cap_by_error(const SurfaceMesh& mesh, double target, bool fixed_count) {
     const int n = static_cast<int>(V_.rows()), ne = static_cast<int>(edges_.size());
     const AabbTree current(mesh.points(), mesh.faces());
     if (distance_.empty()) distance_.assign(n + ne, -1.0);
@@ -126,10 +130,12 @@ ErrorSample SizingField::cap_by_error(const SurfaceMesh& mesh, double target) {
     // Where the target cannot be met everywhere with the lengths at hand (a fixed vertex count),
     // only the worst samples refine per call, so that the error evens out instead of every
     // length shrinking and the count steering scaling them all back up.
-    std::vector<double> sorted = distance_;
-    const auto quantile = sorted.begin() + static_cast<long>((1 - kMaxOverFraction) * (sorted.size() - 1));
-    std::nth_element(sorted.begin(), quantile, sorted.end());
-    target = std::max(target, *quantile);
+    if (fixed_count) {
+        std::vector<double> sorted = distance_;
+        const auto quantile = sorted.begin() + static_cast<long>((1 - kMaxOverFraction) * (sorted.size() - 1));
+        std::nth_element(sorted.begin(), quantile, sorted.end());
+        target = std::max(target, *quantile);
+    }
     ErrorSample result;
     std::vector<double> ratio(n, 1.0);  // per reference vertex: the smallest sqrt(target / distance)
     for (int i = 0; i < n + ne; ++i) {

@@ -34,7 +34,8 @@ public:
     void scale_base(double s);
     //! About how many vertices a mesh of equilateral triangles following the field has.
     double expected_vertices() const;
-    //! Scales the base lengths so that expected_vertices() is about \p count > 0.
+    //! Scales the base lengths so that expected_vertices() is about \p count (nothing happens
+    //! when either is not positive, e.g. for a reference without area).
     void scale_to_vertices(double count);
 
     //! Measures the distance from the reference to \p mesh on samples (reference vertices and
@@ -43,7 +44,11 @@ public:
     //! remesher's projection ensures). Where a sample is farther than \p target, the factors of
     //! its reference vertices shrink by sqrt(target / distance) (chord error grows with the
     //! square of the length), at most by half per call, then the sizes are graded again.
-    ErrorSample cap_by_error(const SurfaceMesh& mesh, double target);
+    //! \p fixed_count: the caller keeps the vertex count (scale_to_vertices()); then at most the
+    //! worst 10% of the samples refine per call, so that where the count cannot meet the target
+    //! the error evens out instead of every length shrinking and the steering scaling them all
+    //! back up.
+    ErrorSample cap_by_error(const SurfaceMesh& mesh, double target, bool fixed_count);
 
     //! The base length per reference vertex.
     const std::vector<double>& base() const { return base_; }

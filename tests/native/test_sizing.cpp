@@ -33,7 +33,7 @@ TEST(Sizing, ShrinksWhereTheRemeshIsFarAndStaysGraded) {
     const SurfaceMesh mesh = SurfaceMesh::from_arrays(dented.V, dented.F);
     const double base = 0.2, gradation = 0.25;
     SizingField field(ref.V, ref.F, std::vector<double>(ref.V.rows(), base), 1.0 / 8, 0.0, gradation);
-    const ErrorSample e = field.cap_by_error(mesh, 0.01);
+    const ErrorSample e = field.cap_by_error(mesh, 0.01, false);
     EXPECT_GT(e.over_target, 0);
     EXPECT_NEAR(e.max_distance, 0.1, 1e-9);
     const std::vector<double>& s = field.sizes();
