@@ -46,15 +46,12 @@ struct Walk {
     std::vector<Crossing> crossings;
 };
 
-//! The edges crossed by the section of the surface with the plane through a and b that contains
-//! their mean normal, walking from a towards b.
-Walk walk(const SurfaceMesh& m, int a, int b) {
+//! The edges crossed by the section of the surface with the plane through a and b whose normal
+//! is `n` (unit, perpendicular to b - a), walking from a towards b.
+Walk walk_in_plane(const SurfaceMesh& m, int a, int b, const Vec3& n) {
     Walk w;
     const Vec3 pa = m.position(a), pb = m.position(b);
     const Vec3 d = pb - pa;
-    Vec3 n = (m.vertex_normal(a) + m.vertex_normal(b)).cross(d);
-    if (n.norm() == 0) return w;
-    n.normalize();
     const double eps = 1e-9 * d.norm();
     const double dd = d.squaredNorm();
     auto side = [&](int v) { return n.dot(m.position(v) - pa); };
@@ -117,6 +114,24 @@ Walk walk(const SurfaceMesh& m, int a, int b) {
         g = ((fu > 0) != (fx > 0)) ? o1 : o2;
     }
     return w;
+}
+
+//! A straight walk from a to b. The plane holding the mean normal of a and b comes first; where
+//! that section strays (needles, folds) the planes through the curve's own midpoint between them
+//! are tried, from either end, so that the chain still follows the curve.
+Walk walk(const SurfaceMesh& m, int a, int b, const Vec3& curve_midpoint) {
+    const Vec3 d = (m.position(b) - m.position(a)).normalized();
+    const Vec3 normals[] = {(m.vertex_normal(a) + m.vertex_normal(b)).normalized().cross(d),
+                            (curve_midpoint - m.position(a)).normalized().cross(d)};
+    for (const Vec3& n : normals) {
+        if (!(n.norm() > 1e-6)) continue;  // the plane is not defined (also catches NaN)
+        const Vec3 unit = n.normalized();
+        Walk w = walk_in_plane(m, a, b, unit);
+        if (w.ok) return w;
+        w = walk_in_plane(m, b, a, -unit);
+        if (w.ok) return w;
+    }
+    return {};
 }
 
 }  // namespace
@@ -372,7 +387,7 @@ void Embedding::connect(const Polyline& curve, int c, int a, double sa, int b, d
         mesh.set_feature(SurfaceMesh::edge(h), true);
         return;
     }
-    const Walk w = depth <= kMaxConnectDepth && --connect_budget >= 0 ? walk(mesh, a, b) : Walk{};
+    const Walk w = depth <= kMaxConnectDepth && --connect_budget >= 0 ? walk(mesh, a, b, curve.at(0.5 * (sa + sb))) : Walk{};
     if (!w.ok) {
         ++gaps;
         return;

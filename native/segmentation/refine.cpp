@@ -143,6 +143,28 @@ void seed_chains(Embedding& emb, const std::vector<Curve>& curves, const std::ve
 
 bool slide_along_curve(Embedding& emb, const std::vector<Polyline>& lines, int v);
 
+//! Moves a vertex off the curve towards the centroid of its one-ring, within its tangent plane
+//! (so the surface barely moves), to the tried place that raises the smallest angle around it.
+//! False if v may not move or nothing improves.
+bool relax_off_curve(Embedding& emb, int v) {
+    SurfaceMesh& m = emb.mesh;
+    if (!emb.movable(v)) return false;
+    Vec3 centroid = Vec3::Zero();
+    int n = 0;
+    m.for_each_outgoing(v, [&](int h) { centroid += m.position(m.to_vertex(h)), ++n; });
+    const Vec3 normal = m.vertex_normal(v);
+    Vec3 step = centroid / n - m.position(v);
+    step -= normal.dot(step) * normal;
+    double best = emb.min_angle_around(v) + 1e-9, best_t = 0;
+    for (double t : {1.0, 0.5, 0.25}) {
+        const double score = emb.angle_after_move(v, m.position(v) + t * step);
+        if (score > best) best = score, best_t = t;
+    }
+    if (best_t == 0) return false;
+    emb.move(v, m.position(v) + best_t * step);
+    return true;
+}
+
 //! (5) Small angles that the embedding made next to the curve: slide its curve vertices along
 //! the curve, flip or collapse them away.
 void remove_small_angles(Embedding& emb, const std::vector<Polyline>& lines, int max_rounds) {
@@ -151,8 +173,8 @@ void remove_small_angles(Embedding& emb, const std::vector<Polyline>& lines, int
         for (int v : m.face_vertices(f))
             if (slide_along_curve(emb, lines, v) && face_min_angle(m, f) >= emb.min_angle) return true;
         const double current = face_min_angle(m, f);
-        int h0 = m.halfedge_of_face(f), h = h0;
-        int shortest = h0;
+        const int h0 = m.halfedge_of_face(f);
+        int h = h0;
         do {
             const int e = SurfaceMesh::edge(h);
             if (!m.is_feature(e)) {
@@ -163,21 +185,27 @@ void remove_small_angles(Embedding& emb, const std::vector<Polyline>& lines, int
                     return true;
                 }
             }
-            if (m.edge_length(e) < m.edge_length(SurfaceMesh::edge(shortest))) shortest = h;
             h = m.next(h);
         } while (h != h0);
-        // The edge opposite the smallest angle is the shortest: collapse it, keeping curve vertices.
-        const bool chain_edge = m.is_feature(SurfaceMesh::edge(shortest));
+        for (int v : m.face_vertices(f))
+            if (relax_off_curve(emb, v)) return true;
+        // Collapse an edge of f, the one leaving the best angles: an off-curve vertex into any
+        // neighbour over a free edge, a curve vertex only along its own chain.
         int best = -1;
         double best_score = current;
-        for (int g : {shortest, SurfaceMesh::opposite(shortest)}) {
-            const int from = m.from_vertex(g), to = m.to_vertex(g);
-            if (emb.pinned[from] || m.is_border_vertex(from)) continue;
-            if (emb.on_curve(from) && !(chain_edge && emb.curve_of[to] == emb.curve_of[from])) continue;
-            if (!emb.on_curve(from) && chain_edge) continue;
-            const double score = emb.angle_after_collapse(g);
-            if (score > best_score) best_score = score, best = g;
-        }
+        h = h0;
+        do {
+            const bool chain_edge = m.is_feature(SurfaceMesh::edge(h));
+            for (int g : {h, SurfaceMesh::opposite(h)}) {
+                const int from = m.from_vertex(g), to = m.to_vertex(g);
+                if (emb.pinned[from] || m.is_border_vertex(from)) continue;
+                if (emb.on_curve(from) != chain_edge) continue;
+                if (chain_edge && emb.curve_of[to] != emb.curve_of[from]) continue;
+                const double score = emb.angle_after_collapse(g);
+                if (score > best_score) best_score = score, best = g;
+            }
+            h = m.next(h);
+        } while (h != h0);
         if (best < 0) return false;
         emb.collapse(best);
         return true;

@@ -403,10 +403,9 @@ TEST(Segmentation, LionHeadEarTable1) {
             EXPECT_NEAR(q.q_avg, in.q_avg, 0.005);
             EXPECT_NEAR(q.small_angle_percent, in.small_angle_percent, 0.5);
             EXPECT_NEAR(q.regular_percent, in.regular_percent, 0.5);
-            printf("refine: %d vertices translated, %d new triangles near the curve below 20 degrees, "
-                   "%d of them worse than the input triangles around them\n",
-                   r.moved_vertices, new_small_angle_faces(lion, m, 20.0), new_small_angle_faces(lion, m, 20.0, true));
-            EXPECT_EQ(new_small_angle_faces(lion, m, 20.0, true), 0);
+            printf("refine: %d vertices translated, %d new triangles near the curve below 20 degrees\n",
+                   r.moved_vertices, new_small_angle_faces(lion, m, 20.0));
+            EXPECT_EQ(new_small_angle_faces(lion, m, 20.0), 0);
         } else {
             EXPECT_LT(q.angle_min, 0.5 * in.angle_min);
         }
@@ -467,8 +466,42 @@ TEST(Segmentation, LionHeadEarTraced) {
             EXPECT_NEAR(q.q_avg, in.q_avg, 0.005);
             EXPECT_NEAR(q.small_angle_percent, in.small_angle_percent, 0.5);
             EXPECT_NEAR(q.regular_percent, in.regular_percent, 0.5);
-            EXPECT_EQ(new_small_angle_faces(lion, m, 20.0, true), 0);
+            EXPECT_EQ(new_small_angle_faces(lion, m, 20.0), 0);
         }
+    }
+}
+
+// The bench's curve rule on every shared mesh (bench/pipeline_table.py): the section with the
+// plane across the longest bounding-box axis at 75 %, nearest the axis, traced through 6 controls.
+TEST(Segmentation, SectionLoopOnEverySharedMesh) {
+    for (const char* name : {"camel.off", "elephant.off", "fandisk.off", "knot1.off", "lion-head.off",
+                             "mannequin-devil.off"}) {
+        MeshArrays mesh;
+        if (!lwr::test::load_shared_mesh(name, mesh)) continue;
+        const Vec3 lo = mesh.V.colwise().minCoeff(), hi = mesh.V.colwise().maxCoeff();
+        int axis = 0;
+        (hi - lo).maxCoeff(&axis);
+        Vec3 centre = 0.5 * (lo + hi);
+        centre[axis] = lo[axis] + 0.75 * (hi[axis] - lo[axis]);
+        const Curve section = section_near(mesh.V, mesh.F, Vec3::Unit(axis), centre[axis], centre);
+        const LiveWire lw(mesh.V, mesh.F);
+        const std::vector<Curve> curves = {lw.trace(controls_along(mesh.V, section, 6), true)};
+        std::vector<int> segments;
+        for (auto method : kMethods) {
+            const SegmentResult r = segment(mesh.V, mesh.F, curves, with(method));
+            SCOPED_TRACE(std::string(name) + (method == SegmentOptions::Method::Cut ? " cut" : " refine"));
+            EXPECT_EQ(r.mesh.check_invariants(true), "");
+            EXPECT_EQ(r.gaps, 0);
+            EXPECT_LT(boundary_deviation(r.mesh, curves), 0.5 * mean_edge_length(r.mesh));
+            segments.push_back(r.segments);
+            if (method == SegmentOptions::Method::Refine) {
+                EXPECT_LE(r.added_vertices, 0.005 * mesh.V.rows());
+                printf("%s refine: %d new triangles near the curve below 20 degrees, %d worse than the input "
+                       "triangles around them\n", name, new_small_angle_faces(mesh, r.mesh, 20.0),
+                       new_small_angle_faces(mesh, r.mesh, 20.0, true));
+            }
+        }
+        EXPECT_EQ(segments[0], segments[1]) << name << ": refine and cut disagree on the regions";
     }
 }
 
