@@ -362,9 +362,12 @@ def run(args):
 
     from livewire_remesh import validate
     try:
-        validate.mesh_arrays(V, F, name)
+        F, flipped = validate.mesh_arrays(V, F, name)
     except validate.ValidationError as exc:
         raise UserError(str(exc))
+    note = validate.orientation_note(name, flipped)
+    if note:
+        print("remesh.py: warning: " + note)
 
     timer = pipeline.Timer()
     report = {"input_file": args.input or "<Suzanne demo>", "input": None, "segmented": None,

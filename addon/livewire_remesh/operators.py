@@ -168,12 +168,21 @@ def failure_report(stage, exc):
 # Shared preparation
 
 
-def _source(context):
+def _checked_arrays(obj, op):
+    """(V, F, tri_to_poly) of mesh object ``obj``, consistently oriented (``op`` warns when
+    faces had to be turned) and checked by the core."""
+    V, F, tri_to_poly = convert.mesh_to_arrays(obj)
+    F, flipped = validate.mesh_arrays(V, F, obj.name)
+    note = validate.orientation_note(obj.name, flipped)
+    if note:
+        op.report({'WARNING'}, note)
+    return V, F, tri_to_poly
+
+
+def _source(context, op):
     """(obj, V, F, tri_to_poly) of the active object, checked by the core."""
     obj = validate.mesh_object(context.active_object)
-    V, F, tri_to_poly = convert.mesh_to_arrays(obj)
-    validate.mesh_arrays(V, F, obj.name)
-    return obj, V, F, tri_to_poly
+    return (obj,) + _checked_arrays(obj, op)
 
 
 def _source_curves(obj, V):
@@ -295,8 +304,7 @@ class LIVEWIRE_REMESH_OT_add_curve(bpy.types.Operator):
         if self.trace and pipeline.core_error() is None:
             # Display only: a mesh or curve the core refuses keeps the curve, with a warning.
             try:
-                V, F, _ = convert.mesh_to_arrays(obj)
-                validate.mesh_arrays(V, F, obj.name)
+                V, F, _ = _checked_arrays(obj, self)
                 _show_paths(obj, pipeline.trace(V, F, validate.curves(obj, V)))
             except ValueError as exc:
                 self.report({'WARNING'}, "Curve added but not traced: %s" % exc)
@@ -372,7 +380,7 @@ class LIVEWIRE_REMESH_OT_measure(NativeJobOperator, bpy.types.Operator):
     stage = "quality"
 
     def prepare(self, context):
-        obj, V, F, _ = _source(context)
+        obj, V, F, _ = _source(context, self)
 
         def finish(context, q):
             properties.store_quality(context.scene.livewire_remesh.quality_input, q, obj.name)
@@ -387,7 +395,7 @@ class LIVEWIRE_REMESH_OT_trace(NativeJobOperator, bpy.types.Operator):
     stage = "trace"
 
     def prepare(self, context):
-        obj, V, F, _ = _source(context)
+        obj, V, F, _ = _source(context, self)
         curves = _source_curves(obj, V)
         name = obj.name
 
@@ -415,7 +423,7 @@ class LIVEWIRE_REMESH_OT_segment(NativeJobOperator, bpy.types.Operator):
                                        "<name>_segmented")
 
     def prepare(self, context):
-        obj, V, F, tri_to_poly = _source(context)
+        obj, V, F, tri_to_poly = _source(context, self)
         if self.in_place and obj.mode == 'EDIT':
             raise ValidationError("Leave Edit Mode to segment '%s' in place" % obj.name)
         curves = _source_curves(obj, V)
@@ -493,7 +501,7 @@ class LIVEWIRE_REMESH_OT_remesh(NativeJobOperator, bpy.types.Operator):
                                            "attribute yet")
 
     def prepare(self, context):
-        obj, V, F, tri_to_poly = _source(context)
+        obj, V, F, tri_to_poly = _source(context, self)
         labels = convert.read_triangle_labels(obj, tri_to_poly)
         curves = []
         if labels is None and len(obj.livewire_remesh.curves):

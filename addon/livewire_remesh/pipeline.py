@@ -30,6 +30,15 @@ def as_arrays(V, F):
     return V, F
 
 
+def orient(V, F):
+    """(F, flipped): F with faces turned to agree with their neighbours (core.orient_faces), the
+    repair for imported meshes with mixed normals; F itself when none had to turn. ValueError
+    (the core's message) when no orientation exists: a non-manifold edge, a Moebius strip."""
+    from . import core
+    F2, flipped = core.orient_faces(V, F)
+    return (as_arrays(V, F2)[1], int(flipped)) if flipped else (F, 0)
+
+
 def check(V, F):
     """Raise ValueError when (V, F) is not acceptable for the core (its own message)."""
     if len(V) == 0 or len(F) == 0:

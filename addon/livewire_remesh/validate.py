@@ -19,8 +19,18 @@ def mesh_object(obj):
     return obj
 
 
+def orientation_note(name, flipped):
+    """What the user is told when the pipeline turned faces of ``name`` (None when none were)."""
+    if not flipped:
+        return None
+    return ("'%s': %d faces pointed the other way than their neighbours; the result has them "
+            "turned (Mesh > Normals > Recalculate Outside fixes the source)" % (name, flipped))
+
+
 def mesh_arrays(V, F, name):
-    """The core's own check (non-manifold, bad index, degenerate face, ...), as ValidationError."""
+    """(F, flipped): the faces consistently oriented (pipeline.orient, ``flipped`` of them
+    turned) and passed by the core's own check (non-manifold, bad index, degenerate face, ...);
+    ValidationError naming the problem otherwise."""
     if len(V) == 0 or len(F) == 0:
         raise ValidationError("'%s' is empty (%d vertices, %d faces)" % (name, len(V), len(F)))
     if F.min() >= 0 and F.max() < len(V):
@@ -30,8 +40,15 @@ def mesh_arrays(V, F, name):
                                   "(Mesh > Clean Up > Delete Loose)" % (name, loose))
     try:
         pipeline.check(V, F)
+        return F, 0
+    except ValueError:
+        pass    # a mesh with mixed normals can be repaired; anything else is named below
+    try:
+        F, flipped = pipeline.orient(V, F)
+        pipeline.check(V, F)
     except ValueError as exc:
         raise ValidationError("'%s' cannot be processed: %s" % (name, exc)) from exc
+    return F, flipped
 
 
 def curve(crv, V, name):

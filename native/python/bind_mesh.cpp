@@ -1,3 +1,4 @@
+#include "mesh/orientation.h"
 #include "mesh/primitives.h"
 #include "mesh/surface_mesh.h"
 #include "mesh/validate.h"
@@ -29,6 +30,23 @@ void bind_mesh(py::module_& m) {
         py::arg("V"), py::arg("F"),
         "Raise ValueError naming what is wrong if (V, F) is not a valid oriented manifold "
         "triangle mesh.");
+
+    m.def(
+        "orient_faces",
+        [](const py::handle& V_, const py::handle& F_) {
+            const Points V = to_points(V_);
+            Faces F = to_faces(F_, static_cast<int>(V.rows()));
+            OrientReport report;
+            {
+                py::gil_scoped_release release;
+                report = orient_faces(F, static_cast<int>(V.rows()));
+            }
+            return py::make_tuple(py::cast(std::move(F)), report.flipped);
+        },
+        py::arg("V"), py::arg("F"),
+        "The documented repair for inconsistent orientation: (F2, flipped), F2 a copy of F with "
+        "faces reversed so that neighbours agree; each connected part keeps the orientation of "
+        "most of its faces. Raises ValueError for a non-manifold edge or a non-orientable part.");
 
     m.def("icosphere", [](int level) { return to_python(icosphere(level)); }, py::arg("level"),
           "Unit sphere: icosahedron subdivided `level` times. Returns (V, F).");

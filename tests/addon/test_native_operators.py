@@ -210,3 +210,54 @@ def test_remesh_rejects_non_manifold_nothing_changed():
         bpy.ops.livewire_remesh.remesh()
     assert list(bpy.data.objects.keys()) == ["Fin"]
     assert operators._result_cache["key"] is None      # the core was never asked
+
+
+def test_remesh_turns_mixed_normals_and_warns(capfd):
+    """An object whose faces disagree about outside (a third of them flipped) is remeshed
+    instead of refused: the result is consistently oriented, the user is warned with the count,
+    and the source keeps its flipped faces."""
+    obj = make_mesh_object("Mixed", subdivisions=3)
+    bpy.ops.object.mode_set(mode='EDIT')
+    bm = bmesh.from_edit_mesh(obj.data)
+    bm.faces.ensure_lookup_table()
+    flipped = [f for f in bm.faces if f.index % 3 == 0]
+    bmesh.ops.reverse_faces(bm, faces=flipped)
+    bmesh.update_edit_mesh(obj.data)
+    bpy.ops.object.mode_set(mode='OBJECT')
+    V, F, _ = convert.mesh_to_arrays(obj)
+    with pytest.raises(ValueError, match="same direction"):
+        core.check_mesh(V, F)
+    before = mesh_snapshot(obj)
+    assert bpy.ops.livewire_remesh.remesh() == {'FINISHED'}
+    assert _same(before, mesh_snapshot(obj))
+    out = capfd.readouterr().out
+    assert "'Mixed': %d faces pointed the other way" % len(flipped) in out
+    rem = bpy.data.objects["Mixed" + C.REMESHED_SUFFIX]
+    V2, F2, _ = convert.mesh_to_arrays(rem)
+    core.check_mesh(V2, F2)
+    # the majority kept its orientation, so the normals of the result point outwards
+    n = np.cross(V2[F2[:, 1]] - V2[F2[:, 0]], V2[F2[:, 2]] - V2[F2[:, 0]])
+    assert (np.einsum("ij,ij->i", n, V2[F2].mean(axis=1)) > 0).all()
+
+
+def test_moebius_strip_is_refused_with_its_reason():
+    """No orientation exists: the check's own message reaches the user, nothing is written."""
+    k = 6
+    mesh = bpy.data.meshes.new("Strip")
+    verts, faces = [], []
+    for i in range(k):
+        a = 2 * np.pi * i / k
+        w = np.pi * i / k                      # half a turn over the loop
+        c = np.array([np.cos(a), np.sin(a), 0.0])
+        d = 0.3 * (np.cos(w) * c + np.sin(w) * np.array([0, 0, 1.0]))
+        verts += [tuple(c - d), tuple(c + d)]
+    for i in range(k):
+        a, b = 2 * i, 2 * i + 1
+        c, d = (2 * (i + 1), 2 * (i + 1) + 1) if i < k - 1 else (1, 0)
+        faces += [(a, b, d), (a, d, c)]
+    mesh.from_pydata(verts, [], faces)
+    from addon_helpers import link_active
+    link_active(bpy.data.objects.new("Strip", mesh))
+    with pytest.raises(RuntimeError, match="'Strip' cannot be processed: .*not orientable"):
+        bpy.ops.livewire_remesh.remesh()
+    assert list(bpy.data.objects.keys()) == ["Strip"]

@@ -1,11 +1,15 @@
 // Mesh construction from arbitrary arrays, then random topological operations: every accepted
 // input must stay valid by the invariant checker, every rejected one must throw invalid_argument.
+// Half the inputs are first repaired by orient_faces, after which no edge may be refused for
+// running the same way in both of its faces.
 #include "fuzz_input.h"
+#include "mesh/orientation.h"
 #include "mesh/surface_mesh.h"
 
 #include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
+#include <string>
 
 using namespace lwr;
 
@@ -14,10 +18,22 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     Points V;
     Faces F;
     fuzz::small_mesh(in, V, F);
+    const bool oriented = in.index(2) == 1;
+    if (oriented) {
+        try {
+            orient_faces(F, static_cast<int>(V.rows()));
+        } catch (const std::invalid_argument&) {
+            return 0;
+        }
+    }
     SurfaceMesh mesh;
     try {
         mesh = SurfaceMesh::from_arrays(V, F);
-    } catch (const std::invalid_argument&) {
+    } catch (const std::invalid_argument& e) {
+        if (oriented && std::string(e.what()).find("same direction") != std::string::npos) {
+            std::fprintf(stderr, "orient_faces left an inconsistent edge: %s\n", e.what());
+            std::abort();
+        }
         return 0;
     }
     auto check = [&](const char* after) {

@@ -66,7 +66,9 @@ MANIFOLD = {
     "remesh": lambda V, F: core.remesh(V, F, iterations=1),
     "remove_small_angles": lambda V, F: core.remove_small_angles(V, F),
 }
-ALL = {**ARRAY_LEVEL, **MANIFOLD}
+# The repair takes what an orientation exists for (bowties, mixed normals, no faces at all).
+REPAIR = {"orient_faces": lambda V, F: core.orient_faces(V, F)}
+ALL = {**ARRAY_LEVEL, **MANIFOLD, **REPAIR}
 
 
 def call_ok(fn, V, F):

@@ -39,3 +39,28 @@ def test_quality_of_icosphere():
     assert q["faces"] == 1280 and q["small_angle_percent"] == 0.0 and q["regular_percent"] == 100.0
     angles = core.face_min_angles(V, F)
     assert angles.shape == (1280,) and abs(angles.min() - q["angle_min"]) < 1e-12
+
+
+def test_orient_faces_repairs_mixed_normals():
+    V, F = core.icosphere(3)
+    G = F.copy()
+    G[::3] = G[::3][:, [0, 2, 1]]
+    with pytest.raises(ValueError, match="same direction"):
+        core.check_mesh(V, G)
+    F2, flipped = core.orient_faces(V, G)
+    assert flipped == len(G[::3])
+    assert np.array_equal(F2, F)
+    assert np.array_equal(G[1::3], F[1::3]), "input modified in place"
+    core.check_mesh(V, F2)
+    F3, none = core.orient_faces(V, F)
+    assert none == 0 and np.array_equal(F3, F)
+
+
+@pytest.mark.parametrize("F, message", [
+    ([[0, 1, 2], [1, 0, 3], [0, 1, 4]], r"edge \(0, 1\) is shared by 3 faces"),
+    ([[0, 1, 1]], "degenerate face 0: repeats a vertex"),
+])
+def test_orient_faces_names_what_cannot_be_oriented(F, message):
+    V = np.random.default_rng(0).random((5, 3))
+    with pytest.raises(ValueError, match=message):
+        core.orient_faces(V, np.array(F))
