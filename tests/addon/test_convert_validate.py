@@ -215,3 +215,16 @@ def test_trace_errors_without_curves():
     make_mesh_object("NoCurves")
     with pytest.raises(RuntimeError, match="no live-wire curves"):
         bpy.ops.livewire_remesh.trace()
+
+
+def test_write_segments_without_face_maps(monkeypatch):
+    """Blender 4.x has no face maps: the `segment` attribute alone carries the segments, and no
+    face-map call is made (the feature test, not the version, decides)."""
+    monkeypatch.setattr(convert, "has_face_maps", lambda: False)
+    obj = make_mesh_object(kind="grid")
+    n = len(obj.data.polygons)
+    labels = (np.arange(n) % 3).astype(np.int32)
+    assert convert.write_segments(obj, labels) == 3
+    assert np.array_equal(convert.read_int_face_attribute(obj.data, C.SEGMENT_ATTRIBUTE), labels)
+    if hasattr(obj, "face_maps"):
+        assert len(obj.face_maps) == 0
