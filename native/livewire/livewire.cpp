@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <exception>
 #include <limits>
 #include <mutex>
@@ -11,6 +13,8 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <tuple>
+#include <utility>
 
 namespace lwr {
 
@@ -41,254 +45,246 @@ void run_both(A&& a, B&& b) {
     if (error) std::rethrow_exception(error);
 }
 
-// Runs fn(begin, end) over [0, n) split in two halves, one per core.
-template <class Fn>
-void parallel_ranges(int n, Fn fn) {
-    run_both([&] { fn(n / 2, n); }, [&] { fn(0, n / 2); });
-}
-
 // Mesh vertices plus k points inside every edge (at t = (j + 1) / (k + 1) from the edge's smaller
 // vertex), with arcs between every two nodes on the boundary of a face that do not lie on one
-// edge, and between consecutive nodes along each edge. Nodes are numbered in order of first
-// appearance over the faces, so that neighbours sit close in memory (Dijkstra is bound by the
-// random accesses to its distance array). Adjacency in CSR form.
-struct SteinerGraph {
-    std::vector<MetricSite> site;  // per node; a vertex node has v0 == v1 and t == 0
-    std::vector<Vec3> position;    // per node
-    std::vector<int> vertex_node;  // per mesh vertex
-    std::vector<int> offset, target;
+// edge, and between consecutive nodes along each edge. Implicit: node v is vertex v, node
+// n_vertices + k e + j is point j of edge e, and the arcs of a node are enumerated from the mesh
+// around it, so nothing per node or per arc is stored (1M faces have 40M arcs).
+class SteinerGraph {
+public:
+    SteinerGraph() = default;
+    SteinerGraph(const SurfaceMesh& mesh, int k) : mesh_(&mesh), k_(k), n_vertices_(mesh.vertices_size()) {}
 
-    int size() const { return static_cast<int>(site.size()); }
+    int size() const { return n_vertices_ + k_ * mesh_->edges_size(); }
+    bool is_vertex(int node) const { return node < n_vertices_; }
+    int first_point(int e) const { return n_vertices_ + k_ * e; }
+    //! Parameter of point j from the edge's smaller vertex.
+    double t(int j) const { return double(j + 1) / (k_ + 1); }
+    std::pair<int, int> edge_vertices(int e) const {
+        const int h = SurfaceMesh::halfedge_of_edge(e, 0);
+        return std::minmax(mesh_->from_vertex(h), mesh_->to_vertex(h));
+    }
+    static Vec3 point_position(const Vec3& p0, const Vec3& p1, double t) { return (1 - t) * p0 + t * p1; }
+
     CurvePoint curve_point(int node) const {
         CurvePoint p;
-        p.position = position[node];
-        const MetricSite& s = site[node];
-        if (s.v0 == s.v1) {
-            p.vertex = s.v0;
-        } else {
-            p.edge_v0 = s.v0;
-            p.edge_v1 = s.v1;
-            p.t = s.t;
+        if (is_vertex(node)) {
+            p.vertex = node;
+            p.position = mesh_->position(node);
+            return p;
         }
+        const int e = (node - n_vertices_) / k_, j = (node - n_vertices_) % k_;
+        std::tie(p.edge_v0, p.edge_v1) = edge_vertices(e);
+        p.t = t(j);
+        p.position = point_position(mesh_->position(p.edge_v0), mesh_->position(p.edge_v1), p.t);
         return p;
     }
+
+    //! Calls on_vertex(v) for every neighbour that is a mesh vertex and on_points(e, j0, j1) for
+    //! the neighbours that are points j0 <= j < j1 of edge e.
+    template <class OnVertex, class OnPoints>
+    void for_each_neighbor(int node, OnVertex&& on_vertex, OnPoints&& on_points) const {
+        const SurfaceMesh& m = *mesh_;
+        if (is_vertex(node)) {
+            m.for_each_outgoing(node, [&](int h) {
+                const int w = m.to_vertex(h);
+                if (k_ == 0)
+                    on_vertex(w);
+                else
+                    on_points(SurfaceMesh::edge(h), node < w ? 0 : k_ - 1, node < w ? 1 : k_);
+                if (!m.is_border_halfedge(h)) on_points(SurfaceMesh::edge(m.next(h)), 0, k_);
+            });
+            return;
+        }
+        const int e = (node - n_vertices_) / k_, j = (node - n_vertices_) % k_;
+        const auto [v0, v1] = edge_vertices(e);
+        if (j == 0)
+            on_vertex(v0);
+        else
+            on_points(e, j - 1, j);
+        if (j == k_ - 1)
+            on_vertex(v1);
+        else
+            on_points(e, j + 1, j + 2);
+        for (int i = 0; i < 2; ++i) {
+            const int h = SurfaceMesh::halfedge_of_edge(e, i);
+            if (m.is_border_halfedge(h)) continue;
+            const int hn = m.next(h);
+            on_vertex(m.to_vertex(hn));
+            on_points(SurfaceMesh::edge(hn), 0, k_);
+            on_points(SurfaceMesh::edge(m.next(hn)), 0, k_);
+        }
+    }
+
+private:
+    const SurfaceMesh* mesh_ = nullptr;
+    int k_ = 0, n_vertices_ = 0;
 };
 
-// Calls fn(a, b) once for every arc: the chain along each edge, then the arcs across each face.
-template <class Fn>
-void for_each_arc(const SurfaceMesh& mesh, const SteinerGraph& g, const std::vector<int>& edge_first, int k, Fn fn) {
-    for (int e = 0; e < mesh.edges_size(); ++e) {
-        const int h = SurfaceMesh::halfedge_of_edge(e, 0);
-        int prev = g.vertex_node[std::min(mesh.from_vertex(h), mesh.to_vertex(h))];
-        for (int j = 0; j < k; ++j) {
-            fn(prev, edge_first[e] + j);
-            prev = edge_first[e] + j;
-        }
-        fn(prev, g.vertex_node[std::max(mesh.from_vertex(h), mesh.to_vertex(h))]);
+// What the search reads of a mesh vertex under one metric field: position and tensor (float:
+// distances are float anyway).
+struct VertexSite {
+    Vec3 p;
+    Eigen::Vector3f a;
+};
+
+std::vector<VertexSite> vertex_sites(const SurfaceMesh& mesh, const MetricField& field) {
+    std::vector<VertexSite> sites(mesh.vertices_size());
+    for (int v = 0; v < mesh.vertices_size(); ++v) {
+        sites[v].p = mesh.position(v);
+        sites[v].a = field.isotropic() ? Eigen::Vector3f::Zero() : Eigen::Vector3f(field.a[v].cast<float>());
     }
-    for (int f = 0; f < mesh.faces_size(); ++f) {
-        std::array<int, 3> edge, corner;  // corner[i] is the node opposite edge[i]
-        int h = mesh.halfedge_of_face(f);
-        for (int i = 0; i < 3; ++i, h = mesh.next(h)) {
-            edge[i] = SurfaceMesh::edge(h);
-            corner[i] = g.vertex_node[mesh.to_vertex(mesh.next(h))];
-        }
-        for (int i = 0; i < 3; ++i)
-            for (int a = 0; a < k; ++a) {
-                const int x = edge_first[edge[i]] + a;
-                fn(corner[i], x);
-                for (int j = i + 1; j < 3; ++j)
-                    for (int b = 0; b < k; ++b) fn(x, edge_first[edge[j]] + b);
-            }
-    }
+    return sites;
 }
 
-SteinerGraph build_graph(const SurfaceMesh& mesh, int k) {
-    SteinerGraph g;
-    const int n_vertices = mesh.vertices_size(), n_edges = mesh.edges_size();
-    const size_t n_nodes = static_cast<size_t>(n_vertices) + static_cast<size_t>(n_edges) * k;
-    g.site.reserve(n_nodes);
-    g.position.reserve(n_nodes);
-    g.vertex_node.assign(n_vertices, -1);
-    std::vector<int> edge_first(n_edges, -1);  // node of the edge's point j is edge_first + j
-    auto add_vertex = [&](int v) {
-        if (g.vertex_node[v] >= 0) return;
-        g.vertex_node[v] = g.size();
-        g.site.push_back({v, v, 0.0});
-        g.position.push_back(mesh.position(v));
-    };
-    for (int f = 0; f < mesh.faces_size(); ++f) {
-        for (int v : mesh.face_vertices(f)) add_vertex(v);
-        int h = mesh.halfedge_of_face(f);
-        for (int i = 0; i < 3; ++i, h = mesh.next(h)) {
-            const int e = SurfaceMesh::edge(h);
-            if (edge_first[e] >= 0) continue;
-            const int v0 = std::min(mesh.from_vertex(h), mesh.to_vertex(h));
-            const int v1 = std::max(mesh.from_vertex(h), mesh.to_vertex(h));
-            edge_first[e] = g.size();
-            for (int j = 0; j < k; ++j) {
-                const double t = double(j + 1) / (k + 1);
-                g.site.push_back({v0, v1, t});
-                g.position.push_back((1 - t) * mesh.position(v0) + t * mesh.position(v1));
-            }
-        }
+// A node as the cost sees it: position, and the tensors it interpolates between at t.
+struct NodeSite {
+    Vec3 p;
+    Eigen::Vector3f a0, a1;
+    float t;
+};
+
+NodeSite node_site(const SteinerGraph& g, const std::vector<VertexSite>& sites, int node) {
+    if (g.is_vertex(node)) {
+        const VertexSite& s = sites[node];
+        return {s.p, s.a, s.a, 0.0f};
     }
-    for (int v = 0; v < n_vertices; ++v)
-        if (!mesh.is_deleted_vertex(v)) add_vertex(v);  // isolated vertices: nodes without arcs
-
-    // CSR in two passes over the arcs (counting, then filling): no arc list in memory.
-    const int n = g.size();
-    g.offset.assign(n + 1, 0);
-    for_each_arc(mesh, g, edge_first, k, [&](int a, int b) {
-        ++g.offset[a + 1];
-        ++g.offset[b + 1];
-    });
-    std::partial_sum(g.offset.begin(), g.offset.end(), g.offset.begin());
-    g.target.resize(g.offset[n]);
-    std::vector<int> fill(g.offset.begin(), g.offset.end() - 1);
-    for_each_arc(mesh, g, edge_first, k, [&](int a, int b) {
-        g.target[fill[a]++] = b;
-        g.target[fill[b]++] = a;
-    });
-    return g;
+    const CurvePoint c = g.curve_point(node);
+    return {c.position, sites[c.edge_v0].a, sites[c.edge_v1].a, static_cast<float>(c.t)};
 }
 
-// Arc costs of one metric field, aligned with SteinerGraph::target. Left uninitialised by the
-// allocation so that the parallel workers touch (and fault in) their own halves.
-using ArcCosts = std::unique_ptr<float[]>;
-
-std::vector<ArcCosts> arc_costs(const SteinerGraph& g, const std::vector<MetricField>& fields) {
-    std::vector<ArcCosts> cost;
-    for (size_t i = 0; i < fields.size(); ++i) cost.emplace_back(new float[g.target.size()]);
-    parallel_ranges(g.size(), [&](int begin, int end) {
-        for (int u = begin; u < end; ++u) {
-            const MetricSite& su = g.site[u];
-            for (int a = g.offset[u]; a < g.offset[u + 1]; ++a) {
-                const int v = g.target[a];
-                const MetricSite& sv = g.site[v];
-                const Vec3 e = g.position[v] - g.position[u];
-                for (size_t i = 0; i < fields.size(); ++i)
-                    cost[i][a] = static_cast<float>(step_cost(fields[i], su, sv, e));
-            }
-        }
-    });
-    return cost;
+// The arc cost, step_cost of metric.h in float. Symmetric bit for bit: e flips sign exactly.
+float arc_cost(const NodeSite& a, const NodeSite& b) {
+    const Eigen::Vector3f e = (b.p - a.p).cast<float>();
+    return step_cost_of_squared_norms(interpolated_squared_norm(a.a0, a.a1, a.t, e),
+                                      interpolated_squared_norm(b.a0, b.a1, b.t, e));
 }
 
-// Min-heap of nodes keyed by tentative distance, 4-ary (half the depth of a binary heap) and
-// indexed, so a node whose distance drops moves up in place instead of being pushed again.
-class NodeHeap {
+// Monotone priority queue of nodes keyed by non-negative float distance (a radix heap on the
+// key's bits, which order like the floats): pushes must not be below the last key popped, as
+// in Dijkstra. A node whose distance drops is pushed again; the caller skips stale entries.
+class RadixHeap {
 public:
-    void reset(int n_nodes) {
-        slot_.assign(n_nodes, -1);
-        heap_.clear();
+    void clear() {
+        for (auto& b : buckets_) b.clear();
+        last_ = 0;
+        size_ = 0;
     }
-    bool empty() const { return heap_.empty(); }
-    //! Inserts the node, or lowers its key if it is queued already.
-    void push_or_decrease(int node, float dist) {
-        int i = slot_[node];
-        if (i < 0) {
-            i = static_cast<int>(heap_.size());
-            heap_.push_back({dist, node});
+    bool empty() const { return size_ == 0; }
+    void push(float key, int node) {
+        const uint32_t k = bits(key);
+        buckets_[bucket(k)].push_back({k, node});
+        ++size_;
+    }
+    std::pair<float, int> pop() {
+        if (buckets_[0].empty()) {
+            size_t i = 1;
+            while (buckets_[i].empty()) ++i;
+            std::vector<Entry>& b = buckets_[i];
+            last_ = std::min_element(b.begin(), b.end(), [](const Entry& x, const Entry& y) {
+                        return x.key < y.key;
+                    })->key;
+            for (const Entry& x : b) buckets_[bucket(x.key)].push_back(x);
+            b.clear();
         }
-        sift_up(i, {dist, node});
-    }
-    std::pair<int, float> pop() {
-        const Entry top = heap_[0];
-        const Entry last = heap_.back();
-        heap_.pop_back();
-        slot_[top.node] = -1;
-        if (!heap_.empty()) sift_down(last);
-        return {top.node, top.dist};
+        const Entry top = buckets_[0].back();
+        buckets_[0].pop_back();
+        --size_;
+        float key;
+        std::memcpy(&key, &top.key, sizeof key);
+        return {key, top.node};
     }
 
 private:
     struct Entry {
-        float dist;
+        uint32_t key;
         int node;
     };
-    void place(int i, const Entry& e) {
-        heap_[i] = e;
-        slot_[e.node] = i;
+    static uint32_t bits(float key) {
+        uint32_t k;
+        std::memcpy(&k, &key, sizeof k);
+        return k;
     }
-    void sift_up(int i, const Entry& e) {
-        while (i > 0) {
-            const int parent = (i - 1) / 4;
-            if (heap_[parent].dist <= e.dist) break;
-            place(i, heap_[parent]);
-            i = parent;
-        }
-        place(i, e);
-    }
-    void sift_down(const Entry& e) {
-        const int n = static_cast<int>(heap_.size());
-        int i = 0;
-        for (;;) {
-            const int first = 4 * i + 1;
-            if (first >= n) break;
-            int best = first;
-            for (int c = first + 1; c < std::min(first + 4, n); ++c)
-                if (heap_[c].dist < heap_[best].dist) best = c;
-            if (heap_[best].dist >= e.dist) break;
-            place(i, heap_[best]);
-            i = best;
-        }
-        place(i, e);
-    }
-    std::vector<int> slot_;  // per node: index in heap_, or -1
-    std::vector<Entry> heap_;
+    // Entries differing from last_ first at bit b - 1 go to bucket b; equal to last_: bucket 0.
+    size_t bucket(uint32_t k) const { return k == last_ ? 0 : 32 - __builtin_clz(k ^ last_); }
+    std::array<std::vector<Entry>, 33> buckets_;
+    uint32_t last_ = 0;
+    size_t size_ = 0;
 };
 
-// Distances (float: half the memory traffic, ample precision for choosing paths) and
-// shortest-path predecessors from one source.
+// Distance (float: half the memory traffic, ample precision for choosing paths) and
+// shortest-path predecessor of a node, side by side: a relaxation touches one cache line.
+struct Label {
+    float dist;
+    int pred;
+};
+
 struct Search {
-    std::vector<float> dist;
-    std::vector<int> pred;
-    NodeHeap heap;  // kept with the search so that repeated searches reuse its memory
+    std::vector<Label> label;
+    RadixHeap heap;  // kept with the search so that repeated searches reuse its memory
 };
 
 // Dijkstra; stops once `stop_at` is settled (-1: never).
-void propagate(const SteinerGraph& g, const float* cost, int source, int stop_at, Search& s) {
-    s.dist.assign(g.size(), kUnreached);
-    s.pred.assign(g.size(), -1);
-    s.heap.reset(g.size());
-    s.dist[source] = 0;
-    s.heap.push_or_decrease(source, 0.0f);
+void propagate(const SteinerGraph& g, const std::vector<VertexSite>& sites, int source, int stop_at, Search& s) {
+    s.label.assign(g.size(), {kUnreached, -1});
+    s.heap.clear();
+    s.label[source].dist = 0;
+    s.heap.push(0.0f, source);
     while (!s.heap.empty()) {
-        const auto [u, d] = s.heap.pop();
+        const auto [d, u] = s.heap.pop();
+        if (d != s.label[u].dist) continue;  // stale: u was reached cheaper since
         if (u == stop_at) break;
-        for (int a = g.offset[u]; a < g.offset[u + 1]; ++a) {
-            const int v = g.target[a];
-            const float nd = d + cost[a];
-            if (nd < s.dist[v]) {
-                s.dist[v] = nd;
-                s.pred[v] = u;
-                s.heap.push_or_decrease(v, nd);
+        const NodeSite su = node_site(g, sites, u);
+        auto relax = [&](int v, const NodeSite& sv) {
+            const float nd = d + arc_cost(su, sv);
+            Label& l = s.label[v];
+            if (nd < l.dist) {
+                l = {nd, u};
+                s.heap.push(nd, v);
             }
-        }
+        };
+        // A neighbour at distance <= d cannot improve (costs are >= 0): skip it before paying
+        // for its cost. That is every settled neighbour.
+        g.for_each_neighbor(
+            u,
+            [&](int w) {
+                if (s.label[w].dist <= d) return;
+                const VertexSite& sw = sites[w];
+                relax(w, {sw.p, sw.a, sw.a, 0.0f});
+            },
+            [&](int e, int j0, int j1) {
+                const int first = g.first_point(e);
+                const auto [v0, v1] = g.edge_vertices(e);
+                const VertexSite &s0 = sites[v0], &s1 = sites[v1];
+                for (int j = j0; j < j1; ++j) {
+                    if (s.label[first + j].dist <= d) continue;
+                    const double t = g.t(j);
+                    relax(first + j, {SteinerGraph::point_position(s0.p, s1.p, t), s0.a, s1.a, static_cast<float>(t)});
+                }
+            });
     }
 }
 
 // Runs one propagation per field (in parallel when there are two).
-void propagate_all(const SteinerGraph& g, const std::vector<ArcCosts>& costs, int source,
+void propagate_all(const SteinerGraph& g, const std::vector<std::vector<VertexSite>>& sites, int source,
                    int stop_at, std::vector<Search>& searches) {
-    searches.resize(costs.size());
-    if (costs.size() == 1) {
-        propagate(g, costs[0].get(), source, stop_at, searches[0]);
+    searches.resize(sites.size());
+    if (sites.size() == 1) {
+        propagate(g, sites[0], source, stop_at, searches[0]);
         return;
     }
-    run_both([&] { propagate(g, costs[1].get(), source, stop_at, searches[1]); },
-             [&] { propagate(g, costs[0].get(), source, stop_at, searches[0]); });
+    run_both([&] { propagate(g, sites[1], source, stop_at, searches[1]); },
+             [&] { propagate(g, sites[0], source, stop_at, searches[0]); });
 }
 
 // The cheapest search's node path source -> w (w reachable in at least one of them).
 std::vector<int> best_path(const std::vector<Search>& searches, int w) {
     const Search* best = &searches[0];
     for (const Search& s : searches)
-        if (s.dist[w] < best->dist[w]) best = &s;
+        if (s.label[w].dist < best->label[w].dist) best = &s;
     std::vector<int> path;
-    const size_t bound = best->pred.size();
-    for (int u = w; u != -1 && path.size() <= bound; u = best->pred[u]) path.push_back(u);
+    const size_t bound = best->label.size();
+    for (int u = w; u != -1 && path.size() <= bound; u = best->label[u].pred) path.push_back(u);
     std::reverse(path.begin(), path.end());
     return path;
 }
@@ -323,7 +319,7 @@ struct LiveWire::Impl {
     Curvature curvature;
     std::vector<int> component;
     SteinerGraph graph;
-    std::vector<ArcCosts> costs;  // one per metric field
+    std::vector<std::vector<VertexSite>> sites;  // one per metric field
     // seed() propagates into `spare` and swaps it in, so path_to() (under result_mutex) always
     // reads a complete propagation, even while another thread seeds.
     std::mutex seed_mutex, result_mutex;
@@ -349,19 +345,14 @@ LiveWire::LiveWire(const Points& V, const Faces& F, const LiveWireOptions& optio
     Impl& m = *impl_;
     m.mesh = validated_mesh(V, F, "LiveWire");
     m.component = connected_components(m.mesh);
-    std::vector<MetricField> fields;
-    // The graph does not depend on the metric: build both at once.
-    run_both([&] { m.graph = build_graph(m.mesh, options.steiner_points); },
-             [&] {
-                 if (options.metric == LiveWireOptions::Metric::Anisotropic) {
-                     m.curvature = principal_curvatures(m.mesh, options.curvature_smoothing);
-                     fields.push_back(anisotropic_metric(m.curvature, PrincipalDirection::Max, options.alpha));
-                     fields.push_back(anisotropic_metric(m.curvature, PrincipalDirection::Min, options.alpha));
-                 } else {
-                     fields.emplace_back();
-                 }
-             });
-    m.costs = arc_costs(m.graph, fields);
+    m.graph = SteinerGraph(m.mesh, options.steiner_points);
+    if (options.metric == LiveWireOptions::Metric::Anisotropic) {
+        m.curvature = principal_curvatures(m.mesh, options.curvature_smoothing);
+        for (PrincipalDirection d : {PrincipalDirection::Max, PrincipalDirection::Min})
+            m.sites.push_back(vertex_sites(m.mesh, anisotropic_metric(m.curvature, d, options.alpha)));
+    } else {
+        m.sites.push_back(vertex_sites(m.mesh, MetricField()));
+    }
 }
 
 LiveWire::~LiveWire() = default;
@@ -399,12 +390,12 @@ Curve LiveWire::trace(const std::vector<int>& control_vertices, bool closed) con
     Curve curve;
     curve.closed = closed;
     std::vector<Search> searches;
-    curve.points.push_back(m.graph.curve_point(m.graph.vertex_node[control_vertices[0]]));
+    curve.points.push_back(m.graph.curve_point(control_vertices[0]));
     curve.control_points.push_back(0);
     for (int i = 0; i < pieces; ++i) {
         const int a = control_vertices[i], b = control_vertices[(i + 1) % n];
-        const int target = m.graph.vertex_node[b];
-        propagate_all(m.graph, m.costs, m.graph.vertex_node[a], target, searches);
+        const int target = b;
+        propagate_all(m.graph, m.sites, a, target, searches);
         const std::vector<int> path = best_path(searches, target);
         for (size_t j = 1; j < path.size(); ++j) curve.points.push_back(m.graph.curve_point(path[j]));
         if (i + 1 < n) curve.control_points.push_back(static_cast<int>(curve.points.size()) - 1);
@@ -417,7 +408,7 @@ void LiveWire::seed(int v) {
     Impl& m = *impl_;
     m.check_vertex(v, "seed: vertex");
     const std::lock_guard<std::mutex> seeding(m.seed_mutex);
-    propagate_all(m.graph, m.costs, m.graph.vertex_node[v], -1, m.spare);
+    propagate_all(m.graph, m.sites, v, -1, m.spare);
     const std::lock_guard<std::mutex> publishing(m.result_mutex);
     m.seeded.swap(m.spare);
     m.seed = v;
@@ -430,7 +421,7 @@ Curve LiveWire::path_to(int w) const {
     m.check_vertex(w, "path_to: vertex");
     m.check_connected(m.seed, w);
     Curve curve;
-    for (int node : best_path(m.seeded, m.graph.vertex_node[w])) curve.points.push_back(m.graph.curve_point(node));
+    for (int node : best_path(m.seeded, w)) curve.points.push_back(m.graph.curve_point(node));
     curve.control_points.push_back(0);
     if (curve.points.size() > 1) curve.control_points.push_back(static_cast<int>(curve.points.size()) - 1);
     return curve;

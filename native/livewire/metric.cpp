@@ -31,10 +31,4 @@ MetricField anisotropic_metric(const Curvature& curvature, PrincipalDirection di
     return m;
 }
 
-double step_cost(const MetricField& m, const MetricSite& a, const MetricSite& b, const Vec3& e) {
-    // The forms are >= |e|^2 / alpha^2 up to rounding; clamp the rounding.
-    return 0.5 * (std::sqrt(std::max(0.0, metric_squared_norm(m, a, e))) +
-                  std::sqrt(std::max(0.0, metric_squared_norm(m, b, e))));
-}
-
 }  // namespace lwr

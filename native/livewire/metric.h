@@ -5,6 +5,8 @@
 
 #include "curvature/curvature.h"
 
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 namespace lwr {
@@ -32,15 +34,32 @@ struct MetricSite {
     double t = 0.0;
 };
 
+//! e^T M e with M interpolated linearly between the tensors a0 (at t = 0) and a1 (at t = 1),
+//! each stored as in MetricField. The one formula of the metric, for any scalar type (the
+//! live-wire's search evaluates it in float).
+template <class Vector, class Scalar>
+inline Scalar interpolated_squared_norm(const Vector& a0, const Vector& a1, Scalar t, const Vector& e) {
+    const Scalar p0 = a0.dot(e), p1 = a1.dot(e);
+    return e.squaredNorm() - (1 - t) * p0 * p0 - t * p1 * p1;
+}
+
+//! The step cost from the squared norms of the step at its two ends: 0.5 (|e|_{M_a} + |e|_{M_b}).
+//! The forms are >= |e|^2 / alpha^2 up to rounding; the rounding is clamped.
+template <class Scalar>
+inline Scalar step_cost_of_squared_norms(Scalar qa, Scalar qb) {
+    using std::max, std::sqrt;
+    return Scalar(0.5) * (sqrt(max(Scalar(0), qa)) + sqrt(max(Scalar(0), qb)));
+}
+
 //! e^T M e with M interpolated linearly between the site's two vertices.
 inline double metric_squared_norm(const MetricField& m, const MetricSite& s, const Vec3& e) {
-    double q = e.squaredNorm();
-    if (m.isotropic()) return q;
-    const double p0 = m.a[s.v0].dot(e), p1 = m.a[s.v1].dot(e);
-    return q - (1.0 - s.t) * p0 * p0 - s.t * p1 * p1;
+    if (m.isotropic()) return e.squaredNorm();
+    return interpolated_squared_norm(m.a[s.v0], m.a[s.v1], s.t, e);
 }
 
 //! Cost of the straight step e from site a to site b: 0.5 (|e|_{M_a} + |e|_{M_b}).
-double step_cost(const MetricField& m, const MetricSite& a, const MetricSite& b, const Vec3& e);
+inline double step_cost(const MetricField& m, const MetricSite& a, const MetricSite& b, const Vec3& e) {
+    return step_cost_of_squared_norms(metric_squared_norm(m, a, e), metric_squared_norm(m, b, e));
+}
 
 }  // namespace lwr
