@@ -53,13 +53,20 @@ void run_both(A&& a, B&& b) {
 class SteinerGraph {
 public:
     SteinerGraph() = default;
-    SteinerGraph(const SurfaceMesh& mesh, int k) : mesh_(&mesh), k_(k), n_vertices_(mesh.vertices_size()) {}
+    SteinerGraph(const SurfaceMesh& mesh, int k) : mesh_(&mesh), k_(k), n_vertices_(mesh.vertices_size()) {
+        for (int j = 0; j < k; ++j) t_[j] = double(j + 1) / (k + 1);
+    }
 
     int size() const { return n_vertices_ + k_ * mesh_->edges_size(); }
     bool is_vertex(int node) const { return node < n_vertices_; }
     int first_point(int e) const { return n_vertices_ + k_ * e; }
+    //! Edge and index along it of a node that is not a vertex.
+    std::pair<int, int> point_of(int node) const {
+        const int i = node - n_vertices_, e = i / k_;
+        return {e, i - e * k_};
+    }
     //! Parameter of point j from the edge's smaller vertex.
-    double t(int j) const { return double(j + 1) / (k_ + 1); }
+    double t(int j) const { return t_[j]; }
     std::pair<int, int> edge_vertices(int e) const {
         const int h = SurfaceMesh::halfedge_of_edge(e, 0);
         return std::minmax(mesh_->from_vertex(h), mesh_->to_vertex(h));
@@ -73,7 +80,7 @@ public:
             p.position = mesh_->position(node);
             return p;
         }
-        const int e = (node - n_vertices_) / k_, j = (node - n_vertices_) % k_;
+        const auto [e, j] = point_of(node);
         std::tie(p.edge_v0, p.edge_v1) = edge_vertices(e);
         p.t = t(j);
         p.position = point_position(mesh_->position(p.edge_v0), mesh_->position(p.edge_v1), p.t);
@@ -81,23 +88,23 @@ public:
     }
 
     //! Calls on_vertex(v) for every neighbour that is a mesh vertex and on_points(e, j0, j1) for
-    //! the neighbours that are points j0 <= j < j1 of edge e.
+    //! the neighbours that are points j0 <= j < j1 of edge e. For a point node, (e, j) and the
+    //! edge's vertices (v0, v1) are the caller's (it needs them anyway).
     template <class OnVertex, class OnPoints>
-    void for_each_neighbor(int node, OnVertex&& on_vertex, OnPoints&& on_points) const {
+    void for_each_neighbor_of_vertex(int v, OnVertex&& on_vertex, OnPoints&& on_points) const {
         const SurfaceMesh& m = *mesh_;
-        if (is_vertex(node)) {
-            m.for_each_outgoing(node, [&](int h) {
-                const int w = m.to_vertex(h);
-                if (k_ == 0)
-                    on_vertex(w);
-                else
-                    on_points(SurfaceMesh::edge(h), node < w ? 0 : k_ - 1, node < w ? 1 : k_);
-                if (!m.is_border_halfedge(h)) on_points(SurfaceMesh::edge(m.next(h)), 0, k_);
-            });
-            return;
-        }
-        const int e = (node - n_vertices_) / k_, j = (node - n_vertices_) % k_;
-        const auto [v0, v1] = edge_vertices(e);
+        m.for_each_outgoing(v, [&](int h) {
+            const int w = m.to_vertex(h);
+            if (k_ == 0)
+                on_vertex(w);
+            else
+                on_points(SurfaceMesh::edge(h), v < w ? 0 : k_ - 1, v < w ? 1 : k_);
+            if (!m.is_border_halfedge(h)) on_points(SurfaceMesh::edge(m.next(h)), 0, k_);
+        });
+    }
+    template <class OnVertex, class OnPoints>
+    void for_each_neighbor_of_point(int e, int j, int v0, int v1, OnVertex&& on_vertex, OnPoints&& on_points) const {
+        const SurfaceMesh& m = *mesh_;
         if (j == 0)
             on_vertex(v0);
         else
@@ -119,6 +126,7 @@ public:
 private:
     const SurfaceMesh* mesh_ = nullptr;
     int k_ = 0, n_vertices_ = 0;
+    std::array<double, kMaxSteinerPoints> t_{};
 };
 
 // What the search reads of a mesh vertex under one metric field: position and tensor (float:
@@ -144,13 +152,9 @@ struct NodeSite {
     float t;
 };
 
-NodeSite node_site(const SteinerGraph& g, const std::vector<VertexSite>& sites, int node) {
-    if (g.is_vertex(node)) {
-        const VertexSite& s = sites[node];
-        return {s.p, s.a, s.a, 0.0f};
-    }
-    const CurvePoint c = g.curve_point(node);
-    return {c.position, sites[c.edge_v0].a, sites[c.edge_v1].a, static_cast<float>(c.t)};
+NodeSite vertex_node_site(const VertexSite& s) { return {s.p, s.a, s.a, 0.0f}; }
+NodeSite point_node_site(const VertexSite& s0, const VertexSite& s1, double t) {
+    return {SteinerGraph::point_position(s0.p, s1.p, t), s0.a, s1.a, static_cast<float>(t)};
 }
 
 // The arc cost, step_cost of metric.h in float. Symmetric bit for bit: e flips sign exactly.
@@ -225,43 +229,47 @@ struct Search {
 };
 
 // Dijkstra; stops once `stop_at` is settled (-1: never).
-void propagate(const SteinerGraph& g, const std::vector<VertexSite>& sites, int source, int stop_at, Search& s) {
+void propagate(const SteinerGraph& g, const std::vector<VertexSite>& site_vector, int source, int stop_at, Search& s) {
     s.label.assign(g.size(), {kUnreached, -1});
     s.heap.clear();
-    s.label[source].dist = 0;
-    s.heap.push(0.0f, source);
-    while (!s.heap.empty()) {
-        const auto [d, u] = s.heap.pop();
-        if (d != s.label[u].dist) continue;  // stale: u was reached cheaper since
+    Label* const label = s.label.data();
+    const VertexSite* const sites = site_vector.data();
+    RadixHeap& heap = s.heap;
+    label[source].dist = 0;
+    heap.push(0.0f, source);
+    while (!heap.empty()) {
+        const auto [d, u] = heap.pop();
+        if (d != label[u].dist) continue;  // stale: u was reached cheaper since
         if (u == stop_at) break;
-        const NodeSite su = node_site(g, sites, u);
+        NodeSite su;
         auto relax = [&](int v, const NodeSite& sv) {
             const float nd = d + arc_cost(su, sv);
-            Label& l = s.label[v];
-            if (nd < l.dist) {
-                l = {nd, u};
-                s.heap.push(nd, v);
+            if (nd < label[v].dist) {
+                label[v] = {nd, u};
+                heap.push(nd, v);
             }
         };
         // A neighbour at distance <= d cannot improve (costs are >= 0): skip it before paying
         // for its cost. That is every settled neighbour.
-        g.for_each_neighbor(
-            u,
-            [&](int w) {
-                if (s.label[w].dist <= d) return;
-                const VertexSite& sw = sites[w];
-                relax(w, {sw.p, sw.a, sw.a, 0.0f});
-            },
-            [&](int e, int j0, int j1) {
-                const int first = g.first_point(e);
-                const auto [v0, v1] = g.edge_vertices(e);
-                const VertexSite &s0 = sites[v0], &s1 = sites[v1];
-                for (int j = j0; j < j1; ++j) {
-                    if (s.label[first + j].dist <= d) continue;
-                    const double t = g.t(j);
-                    relax(first + j, {SteinerGraph::point_position(s0.p, s1.p, t), s0.a, s1.a, static_cast<float>(t)});
-                }
-            });
+        auto on_vertex = [&](int w) {
+            if (label[w].dist > d) relax(w, vertex_node_site(sites[w]));
+        };
+        auto on_points = [&](int e, int j0, int j1) {
+            const int first = g.first_point(e);
+            const auto [v0, v1] = g.edge_vertices(e);
+            const VertexSite &s0 = sites[v0], &s1 = sites[v1];
+            for (int j = j0; j < j1; ++j)
+                if (label[first + j].dist > d) relax(first + j, point_node_site(s0, s1, g.t(j)));
+        };
+        if (g.is_vertex(u)) {
+            su = vertex_node_site(sites[u]);
+            g.for_each_neighbor_of_vertex(u, on_vertex, on_points);
+        } else {
+            const auto [e, j] = g.point_of(u);
+            const auto [v0, v1] = g.edge_vertices(e);
+            su = point_node_site(sites[v0], sites[v1], g.t(j));
+            g.for_each_neighbor_of_point(e, j, v0, v1, on_vertex, on_points);
+        }
     }
 }
 
