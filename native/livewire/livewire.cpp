@@ -55,6 +55,23 @@ public:
     SteinerGraph() = default;
     SteinerGraph(const SurfaceMesh& mesh, int k) : mesh_(&mesh), k_(k), n_vertices_(mesh.vertices_size()) {
         for (int j = 0; j < k; ++j) t_[j] = double(j + 1) / (k + 1);
+        edges_.resize(mesh.edges_size());
+        for (int e = 0; e < mesh.edges_size(); ++e) {
+            EdgeRecord& r = edges_[e];
+            int h = SurfaceMesh::halfedge_of_edge(e, 0);
+            if (mesh.to_vertex(h) < mesh.from_vertex(h)) h = SurfaceMesh::opposite(h);
+            r.v0 = mesh.from_vertex(h);
+            r.v1 = mesh.to_vertex(h);
+            for (int i = 0; i < 2; ++i, h = SurfaceMesh::opposite(h)) {
+                r.corner[i] = r.to_v0[i] = r.to_v1[i] = -1;
+                if (mesh.is_border_halfedge(h)) continue;
+                // h runs v0 -> v1 (i = 0) or v1 -> v0 (i = 1); next(h) leaves its end for the corner.
+                const int hn = mesh.next(h), hp = mesh.next(hn);
+                r.corner[i] = mesh.to_vertex(hn);
+                r.to_v1[i] = SurfaceMesh::edge(i == 0 ? hn : hp);
+                r.to_v0[i] = SurfaceMesh::edge(i == 0 ? hp : hn);
+            }
+        }
     }
 
     int size() const { return n_vertices_ + k_ * mesh_->edges_size(); }
@@ -67,10 +84,7 @@ public:
     }
     //! Parameter of point j from the edge's smaller vertex.
     double t(int j) const { return t_[j]; }
-    std::pair<int, int> edge_vertices(int e) const {
-        const int h = SurfaceMesh::halfedge_of_edge(e, 0);
-        return std::minmax(mesh_->from_vertex(h), mesh_->to_vertex(h));
-    }
+    std::pair<int, int> edge_vertices(int e) const { return {edges_[e].v0, edges_[e].v1}; }
     static Vec3 point_position(const Vec3& p0, const Vec3& p1, double t) { return (1 - t) * p0 + t * p1; }
 
     CurvePoint curve_point(int node) const {
@@ -94,32 +108,35 @@ public:
     void for_each_neighbor_of_vertex(int v, OnVertex&& on_vertex, OnPoints&& on_points) const {
         const SurfaceMesh& m = *mesh_;
         m.for_each_outgoing(v, [&](int h) {
-            const int w = m.to_vertex(h);
+            const int w = m.to_vertex(h), e = SurfaceMesh::edge(h);
             if (k_ == 0)
                 on_vertex(w);
             else
-                on_points(SurfaceMesh::edge(h), v < w ? 0 : k_ - 1, v < w ? 1 : k_);
-            if (!m.is_border_halfedge(h)) on_points(SurfaceMesh::edge(m.next(h)), 0, k_);
+                on_points(e, v < w ? 0 : k_ - 1, v < w ? 1 : k_, edges_[e].v0, edges_[e].v1);
+            if (!m.is_border_halfedge(h)) {
+                const int across = SurfaceMesh::edge(m.next(h));
+                on_points(across, 0, k_, edges_[across].v0, edges_[across].v1);
+            }
         });
     }
+    //! The same for point j of edge e; on_points also receives the edge's vertices.
     template <class OnVertex, class OnPoints>
-    void for_each_neighbor_of_point(int e, int j, int v0, int v1, OnVertex&& on_vertex, OnPoints&& on_points) const {
-        const SurfaceMesh& m = *mesh_;
+    void for_each_neighbor_of_point(int e, int j, OnVertex&& on_vertex, OnPoints&& on_points) const {
+        const EdgeRecord& r = edges_[e];
         if (j == 0)
-            on_vertex(v0);
+            on_vertex(r.v0);
         else
-            on_points(e, j - 1, j);
+            on_points(e, j - 1, j, r.v0, r.v1);
         if (j == k_ - 1)
-            on_vertex(v1);
+            on_vertex(r.v1);
         else
-            on_points(e, j + 1, j + 2);
+            on_points(e, j + 1, j + 2, r.v0, r.v1);
         for (int i = 0; i < 2; ++i) {
-            const int h = SurfaceMesh::halfedge_of_edge(e, i);
-            if (m.is_border_halfedge(h)) continue;
-            const int hn = m.next(h);
-            on_vertex(m.to_vertex(hn));
-            on_points(SurfaceMesh::edge(hn), 0, k_);
-            on_points(SurfaceMesh::edge(m.next(hn)), 0, k_);
+            const int c = r.corner[i];
+            if (c < 0) continue;
+            on_vertex(c);
+            on_points(r.to_v0[i], 0, k_, std::min(c, r.v0), std::max(c, r.v0));
+            on_points(r.to_v1[i], 0, k_, std::min(c, r.v1), std::max(c, r.v1));
         }
     }
 
@@ -127,6 +144,14 @@ private:
     const SurfaceMesh* mesh_ = nullptr;
     int k_ = 0, n_vertices_ = 0;
     std::array<double, kMaxSteinerPoints> t_{};
+    // Per edge: vertices v0 < v1, and per side (face of the halfedge v0 -> v1, then of v1 -> v0)
+    // the opposite corner and the face's edges from it to v0 and to v1 (-1 on a border), so that
+    // a point's neighbours come from one record instead of a walk through the halfedges.
+    struct EdgeRecord {
+        int v0, v1;
+        int corner[2], to_v0[2], to_v1[2];
+    };
+    std::vector<EdgeRecord> edges_;
 };
 
 // What the search reads of a mesh vertex under one metric field: position and tensor (float:
@@ -254,9 +279,8 @@ void propagate(const SteinerGraph& g, const std::vector<VertexSite>& site_vector
         auto on_vertex = [&](int w) {
             if (label[w].dist > d) relax(w, vertex_node_site(sites[w]));
         };
-        auto on_points = [&](int e, int j0, int j1) {
+        auto on_points = [&](int e, int j0, int j1, int v0, int v1) {
             const int first = g.first_point(e);
-            const auto [v0, v1] = g.edge_vertices(e);
             const VertexSite &s0 = sites[v0], &s1 = sites[v1];
             for (int j = j0; j < j1; ++j)
                 if (label[first + j].dist > d) relax(first + j, point_node_site(s0, s1, g.t(j)));
@@ -268,7 +292,7 @@ void propagate(const SteinerGraph& g, const std::vector<VertexSite>& site_vector
             const auto [e, j] = g.point_of(u);
             const auto [v0, v1] = g.edge_vertices(e);
             su = point_node_site(sites[v0], sites[v1], g.t(j));
-            g.for_each_neighbor_of_point(e, j, v0, v1, on_vertex, on_points);
+            g.for_each_neighbor_of_point(e, j, on_vertex, on_points);
         }
     }
 }
