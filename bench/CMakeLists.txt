@@ -5,3 +5,8 @@ if(CGAL_FOUND)
   target_link_libraries(bench_remesh_cgal PRIVATE lwr_core CGAL::CGAL)
   target_compile_definitions(bench_remesh_cgal PRIVATE LWR_MESH_DIR="${CMAKE_SOURCE_DIR}/../shared/data/meshes")
 endif()
+
+# Live-wire speed per stage (bench/README.md, live-wire section).
+add_executable(bench_livewire bench_livewire.cpp)
+target_link_libraries(bench_livewire PRIVATE lwr_core)
+target_compile_definitions(bench_livewire PRIVATE LWR_MESH_DIR="${CMAKE_SOURCE_DIR}/../shared/data/meshes")

@@ -49,7 +49,7 @@ void run_both(A&& a, B&& b) {
 // vertex), with arcs between every two nodes on the boundary of a face that do not lie on one
 // edge, and between consecutive nodes along each edge. Implicit: node v is vertex v, node
 // n_vertices + k e + j is point j of edge e, and the arcs of a node are enumerated from the mesh
-// around it, so nothing per node or per arc is stored (1M faces have 40M arcs).
+// around it: nothing per node or per arc is stored (1M faces have 40M arcs), only a record per edge.
 class SteinerGraph {
 public:
     SteinerGraph() = default;
@@ -101,9 +101,9 @@ public:
         return p;
     }
 
-    //! Calls on_vertex(v) for every neighbour that is a mesh vertex and on_points(e, j0, j1) for
-    //! the neighbours that are points j0 <= j < j1 of edge e. For a point node, (e, j) and the
-    //! edge's vertices (v0, v1) are the caller's (it needs them anyway).
+    //! Calls on_vertex(w) for every neighbour of vertex v that is a mesh vertex, and
+    //! on_points(e, j0, j1, v0, v1) for its neighbours that are points j0 <= j < j1 of edge
+    //! e = (v0, v1), v0 < v1.
     template <class OnVertex, class OnPoints>
     void for_each_neighbor_of_vertex(int v, OnVertex&& on_vertex, OnPoints&& on_points) const {
         const SurfaceMesh& m = *mesh_;
@@ -119,7 +119,7 @@ public:
             }
         });
     }
-    //! The same for point j of edge e; on_points also receives the edge's vertices.
+    //! The same for point j of edge e.
     template <class OnVertex, class OnPoints>
     void for_each_neighbor_of_point(int e, int j, OnVertex&& on_vertex, OnPoints&& on_points) const {
         const EdgeRecord& r = edges_[e];
@@ -376,15 +376,21 @@ LiveWire::LiveWire(const Points& V, const Faces& F, const LiveWireOptions& optio
     check_options(options);
     Impl& m = *impl_;
     m.mesh = validated_mesh(V, F, "LiveWire");
-    m.component = connected_components(m.mesh);
-    m.graph = SteinerGraph(m.mesh, options.steiner_points);
-    if (options.metric == LiveWireOptions::Metric::Anisotropic) {
-        m.curvature = principal_curvatures(m.mesh, options.curvature_smoothing);
-        for (PrincipalDirection d : {PrincipalDirection::Max, PrincipalDirection::Min})
-            m.sites.push_back(vertex_sites(m.mesh, anisotropic_metric(m.curvature, d, options.alpha)));
-    } else {
-        m.sites.push_back(vertex_sites(m.mesh, MetricField()));
-    }
+    // The graph does not depend on the metric: build both at once.
+    run_both(
+        [&] {
+            m.component = connected_components(m.mesh);
+            m.graph = SteinerGraph(m.mesh, options.steiner_points);
+        },
+        [&] {
+            if (options.metric == LiveWireOptions::Metric::Anisotropic) {
+                m.curvature = principal_curvatures(m.mesh, options.curvature_smoothing);
+                for (PrincipalDirection d : {PrincipalDirection::Max, PrincipalDirection::Min})
+                    m.sites.push_back(vertex_sites(m.mesh, anisotropic_metric(m.curvature, d, options.alpha)));
+            } else {
+                m.sites.push_back(vertex_sites(m.mesh, MetricField()));
+            }
+        });
 }
 
 LiveWire::~LiveWire() = default;

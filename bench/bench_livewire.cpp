@@ -1,0 +1,100 @@
+// Live-wire speed per stage (issue #4): ./build/bench/bench_livewire [lion-head.off path]
+// On icosphere(6) (81,920 faces) and lion-head subdivided twice (266,784 faces): the stages of
+// the LiveWire build, one seed (both metric variants, in parallel), path_to and a trace. Wall and
+// CPU (all threads of the process) per stage, the load average of the machine and the peak RSS.
+#include "curvature/curvature.h"
+#include "io/mesh_io.h"
+#include "livewire/livewire.h"
+#include "livewire/metric.h"
+#include "mesh/primitives.h"
+#include "mesh/validate.h"
+
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <fstream>
+#include <string>
+#include <vector>
+
+using namespace lwr;
+
+namespace {
+
+struct Stopwatch {
+    std::chrono::steady_clock::time_point wall = std::chrono::steady_clock::now();
+    std::clock_t cpu = std::clock();
+    // {wall ms, CPU ms} since construction or the last lap.
+    std::pair<double, double> lap() {
+        const auto w = std::chrono::steady_clock::now();
+        const std::clock_t c = std::clock();
+        const std::pair<double, double> r{std::chrono::duration<double, std::milli>(w - wall).count(),
+                                          1e3 * double(c - cpu) / CLOCKS_PER_SEC};
+        wall = w;
+        cpu = c;
+        return r;
+    }
+};
+
+void row(const char* stage, std::pair<double, double> t) {
+    std::printf("| %s | %.1f | %.1f |\n", stage, t.first, t.second);
+}
+
+double peak_mb() {
+    rusage r;
+    getrusage(RUSAGE_SELF, &r);
+    return r.ru_maxrss / 1024.0;
+}
+
+void report(const std::string& name, const MeshArrays& m) {
+    double load[3] = {0, 0, 0};
+    getloadavg(load, 3);
+    std::printf("\n%s: %ld faces, load average %.2f\n\n| stage | wall ms | CPU ms |\n|---|---:|---:|\n", name.c_str(),
+                static_cast<long>(m.F.rows()), load[0]);
+    Stopwatch sw;
+    const SurfaceMesh mesh = validated_mesh(m.V, m.F, "bench");
+    row("SurfaceMesh (validated)", sw.lap());
+    const Curvature c = principal_curvatures(mesh);
+    row("principal_curvatures", sw.lap());
+    const MetricField a = anisotropic_metric(c, PrincipalDirection::Max), b = anisotropic_metric(c, PrincipalDirection::Min);
+    row("two metric fields", sw.lap());
+    LiveWire lw(m.V, m.F);
+    row("LiveWire build (all of the above + graph)", sw.lap());
+    // Median of 5 seeds spread over the mesh.
+    std::vector<std::pair<double, double>> seeds;
+    for (int i = 0; i < 5; ++i) {
+        lw.seed((i * 104729) % mesh.vertices_size());
+        seeds.push_back(sw.lap());
+    }
+    std::sort(seeds.begin(), seeds.end());
+    row("seed, both variants (median of 5)", seeds[2]);
+    const int n = 1000;
+    size_t points = 0;
+    for (int i = 0; i < n; ++i) points += lw.path_to((i * 7919) % mesh.vertices_size()).points.size();
+    const auto q = sw.lap();
+    std::printf("| path_to (mean of %d, %zu points) | %.4f | %.4f |\n", n, points / n, q.first / n, q.second / n);
+    lw.trace({0, mesh.vertices_size() / 2});
+    row("trace, one piece", sw.lap());
+    LiveWireOptions iso;
+    iso.metric = LiveWireOptions::Metric::Isotropic;
+    LiveWire lw_iso(m.V, m.F, iso);
+    sw.lap();
+    lw_iso.seed(0);
+    row("seed, isotropic (one propagation)", sw.lap());
+    std::printf("\npeak RSS %.0f MB\n", peak_mb());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    report("icosphere(6)", icosphere(6));
+    const std::string lion = argc > 1 ? argv[1] : std::string(LWR_MESH_DIR) + "/lion-head.off";
+    if (!std::ifstream(lion)) {
+        std::printf("\n%s not readable: lion-head skipped\n", lion.c_str());
+        return 0;
+    }
+    report("lion-head subdivided twice", subdivide_midpoint(read_mesh(lion), 2));
+}
