@@ -241,49 +241,48 @@ private:
     size_t size_ = 0;
 };
 
-// Distance (float: half the memory traffic, ample precision for choosing paths) and
-// shortest-path predecessor of a node, side by side: a relaxation touches one cache line.
-struct Label {
-    float dist;
-    int pred;
-};
-
+// Distances (float: half the memory traffic, ample precision for choosing paths) and
+// shortest-path predecessors from one source, apart: most accesses only read a distance.
 struct Search {
-    std::vector<Label> label;
+    std::vector<float> dist;
+    std::vector<int> pred;
     RadixHeap heap;  // kept with the search so that repeated searches reuse its memory
 };
 
 // Dijkstra; stops once `stop_at` is settled (-1: never).
 void propagate(const SteinerGraph& g, const std::vector<VertexSite>& site_vector, int source, int stop_at, Search& s) {
-    s.label.assign(g.size(), {kUnreached, -1});
+    s.dist.assign(g.size(), kUnreached);
+    s.pred.assign(g.size(), -1);
     s.heap.clear();
-    Label* const label = s.label.data();
+    float* const dist = s.dist.data();
+    int* const pred = s.pred.data();
     const VertexSite* const sites = site_vector.data();
     RadixHeap& heap = s.heap;
-    label[source].dist = 0;
+    dist[source] = 0;
     heap.push(0.0f, source);
     while (!heap.empty()) {
         const auto [d, u] = heap.pop();
-        if (d != label[u].dist) continue;  // stale: u was reached cheaper since
+        if (d != dist[u]) continue;  // stale: u was reached cheaper since
         if (u == stop_at) break;
         NodeSite su;
         auto relax = [&](int v, const NodeSite& sv) {
             const float nd = d + arc_cost(su, sv);
-            if (nd < label[v].dist) {
-                label[v] = {nd, u};
+            if (nd < dist[v]) {
+                dist[v] = nd;
+                pred[v] = u;
                 heap.push(nd, v);
             }
         };
         // A neighbour at distance <= d cannot improve (costs are >= 0): skip it before paying
         // for its cost. That is every settled neighbour.
         auto on_vertex = [&](int w) {
-            if (label[w].dist > d) relax(w, vertex_node_site(sites[w]));
+            if (dist[w] > d) relax(w, vertex_node_site(sites[w]));
         };
         auto on_points = [&](int e, int j0, int j1, int v0, int v1) {
             const int first = g.first_point(e);
             const VertexSite &s0 = sites[v0], &s1 = sites[v1];
             for (int j = j0; j < j1; ++j)
-                if (label[first + j].dist > d) relax(first + j, point_node_site(s0, s1, g.t(j)));
+                if (dist[first + j] > d) relax(first + j, point_node_site(s0, s1, g.t(j)));
         };
         if (g.is_vertex(u)) {
             su = vertex_node_site(sites[u]);
@@ -313,10 +312,10 @@ void propagate_all(const SteinerGraph& g, const std::vector<std::vector<VertexSi
 std::vector<int> best_path(const std::vector<Search>& searches, int w) {
     const Search* best = &searches[0];
     for (const Search& s : searches)
-        if (s.label[w].dist < best->label[w].dist) best = &s;
+        if (s.dist[w] < best->dist[w]) best = &s;
     std::vector<int> path;
-    const size_t bound = best->label.size();
-    for (int u = w; u != -1 && path.size() <= bound; u = best->label[u].pred) path.push_back(u);
+    const size_t bound = best->pred.size();
+    for (int u = w; u != -1 && path.size() <= bound; u = best->pred[u]) path.push_back(u);
     std::reverse(path.begin(), path.end());
     return path;
 }
