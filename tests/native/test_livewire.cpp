@@ -5,11 +5,10 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
-#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <queue>
 #include <set>
 
 using namespace lwr;
@@ -331,43 +330,114 @@ TEST(LiveWire, WorksWithoutSteinerPoints) {
     for (const CurvePoint& p : c.points) EXPECT_TRUE(p.on_vertex());
 }
 
-TEST(LiveWireSpeed, Report) {
-    const MeshArrays s = icosphere(6);
-    using Clock = std::chrono::steady_clock;
-    auto ms = [](Clock::time_point a, Clock::time_point b) {
-        return std::chrono::duration<double, std::milli>(b - a).count();
-    };
-    auto cpu_ms = [] { return 1e3 * double(std::clock()) / CLOCKS_PER_SEC; };  // all threads
-    const auto t0 = Clock::now();
-    const double c0 = cpu_ms();
-    LiveWire lw(s.V, s.F);
-    const auto t1 = Clock::now();
-    const double c1 = cpu_ms();
-    lw.seed(0);
-    const auto t2 = Clock::now();
-    const double c2 = cpu_ms();
-    const int n_queries = 200;
-    size_t points = 0;
-    for (int i = 0; i < n_queries; ++i) points += lw.path_to((i * 7919) % lw.mesh().vertices_size()).points.size();
-    const auto t3 = Clock::now();
-    const int far = nearest_vertex(s.V, -s.V.row(0).transpose() + Vec3(0.3, 0.2, 0.1));
-    lw.trace({0, far});
-    const auto t4 = Clock::now();
-    std::printf("icosphere(6), %d faces, anisotropic: construction %.0f ms wall (%.0f ms CPU), seed %.0f ms wall "
-                "(%.0f ms CPU, two propagations), path_to %.3f ms (mean of %d, %zu points), trace to a far vertex "
-                "%.0f ms\n",
-                lw.mesh().n_faces(), ms(t0, t1), c1 - c0, ms(t1, t2), c2 - c1, ms(t2, t3) / n_queries, n_queries,
-                points / n_queries, ms(t3, t4));
-    EXPECT_GT(points, 0u);
+namespace {
 
-    MeshArrays lion;
-    if (!lwr::test::load_shared_mesh("lion-head.off", lion)) return;
-    lion = subdivide_midpoint(lion);
-    const auto l0 = Clock::now();
-    LiveWire lw_lion(lion.V, lion.F);
-    const auto l1 = Clock::now();
-    lw_lion.seed(0);
-    const auto l2 = Clock::now();
-    std::printf("lion-head subdivided once, %d faces: construction %.0f ms, seed %.0f ms\n", lw_lion.mesh().n_faces(),
-                ms(l0, l1), ms(l1, l2));
+// The Steiner graph written out arc by arc (the definition in livewire.h: vertices and k points
+// per edge, joined across every face except along one edge, and consecutive along each edge),
+// with double step costs and a plain Dijkstra: what the live-wire's implicit graph must match.
+struct ReferenceGraph {
+    std::vector<MetricSite> site;
+    std::vector<Vec3> position;
+    std::vector<std::vector<std::pair<int, double>>> arcs;
+
+    ReferenceGraph(const SurfaceMesh& mesh, int k, const MetricField& field) {
+        for (int v = 0; v < mesh.vertices_size(); ++v) add({v, v, 0.0}, mesh.position(v));
+        std::map<std::pair<int, int>, std::vector<int>> edge_nodes;  // vertex, points, vertex
+        for (int e = 0; e < mesh.edges_size(); ++e) {
+            const int a = std::min(mesh.from_vertex(2 * e), mesh.to_vertex(2 * e));
+            const int b = std::max(mesh.from_vertex(2 * e), mesh.to_vertex(2 * e));
+            std::vector<int>& nodes = edge_nodes[{a, b}];
+            nodes.push_back(a);
+            for (int j = 0; j < k; ++j) {
+                const double t = double(j + 1) / (k + 1);
+                nodes.push_back(add({a, b, t}, (1 - t) * mesh.position(a) + t * mesh.position(b)));
+            }
+            nodes.push_back(b);
+            for (size_t j = 0; j + 1 < nodes.size(); ++j) join(nodes[j], nodes[j + 1], field);
+        }
+        for (int f = 0; f < mesh.faces_size(); ++f) {
+            const auto fv = mesh.face_vertices(f);
+            std::vector<std::vector<int>> inside(3);  // points inside edge i (corner i to i + 1)
+            for (int i = 0; i < 3; ++i) {
+                const std::vector<int>& nodes =
+                    edge_nodes.at({std::min(fv[i], fv[(i + 1) % 3]), std::max(fv[i], fv[(i + 1) % 3])});
+                inside[i].assign(nodes.begin() + 1, nodes.end() - 1);
+            }
+            for (int i = 0; i < 3; ++i) {
+                for (int x : inside[i]) join(fv[(i + 2) % 3], x, field);
+                for (int j = i + 1; j < 3; ++j)
+                    for (int x : inside[i])
+                        for (int y : inside[j]) join(x, y, field);
+            }
+        }
+    }
+    int add(const MetricSite& s, const Vec3& p) {
+        site.push_back(s);
+        position.push_back(p);
+        arcs.emplace_back();
+        return static_cast<int>(site.size()) - 1;
+    }
+    void join(int a, int b, const MetricField& field) {
+        const double c = step_cost(field, site[a], site[b], position[b] - position[a]);
+        arcs[a].push_back({b, c});
+        arcs[b].push_back({a, c});
+    }
+    double distance(int from, int to) const {
+        std::vector<double> dist(site.size(), std::numeric_limits<double>::infinity());
+        std::priority_queue<std::pair<double, int>, std::vector<std::pair<double, int>>, std::greater<>> queue;
+        dist[from] = 0;
+        queue.push({0.0, from});
+        while (!queue.empty()) {
+            const auto [d, u] = queue.top();
+            queue.pop();
+            if (u == to) return d;
+            if (d > dist[u]) continue;
+            for (const auto& [v, c] : arcs[u])
+                if (d + c < dist[v]) {
+                    dist[v] = d + c;
+                    queue.push({dist[v], v});
+                }
+        }
+        return dist[to];
+    }
+};
+
+// Cost of a traced curve under one metric field.
+double curve_cost(const Curve& c, const MetricField& field) {
+    auto site = [](const CurvePoint& p) {
+        return p.on_vertex() ? MetricSite{p.vertex, p.vertex, 0.0} : MetricSite{p.edge_v0, p.edge_v1, p.t};
+    };
+    double cost = 0;
+    for (size_t i = 0; i + 1 < c.points.size(); ++i)
+        cost += step_cost(field, site(c.points[i]), site(c.points[i + 1]), c.points[i + 1].position - c.points[i].position);
+    return cost;
+}
+
+}  // namespace
+
+// The implicit graph and float search give the shortest paths of the graph as defined: a traced
+// piece costs what a double Dijkstra on the explicit graph finds, under the variant it took.
+// On an open cylinder (borders) and a box (creases), for several Steiner point counts.
+TEST(LiveWire, TracesAreShortestPathsOfTheSteinerGraph) {
+    for (const MeshArrays& m : {cylinder(1.0, 2.0, 16, 6), box(4)}) {
+        const SurfaceMesh mesh = SurfaceMesh::from_arrays(m.V, m.F);
+        const Curvature c = principal_curvatures(mesh);
+        const std::vector<MetricField> fields = {anisotropic_metric(c, PrincipalDirection::Max),
+                                                 anisotropic_metric(c, PrincipalDirection::Min)};
+        for (int k : {0, 1, 3}) {
+            LiveWireOptions o;
+            o.steiner_points = k;
+            const LiveWire lw(m.V, m.F, o);
+            std::vector<ReferenceGraph> reference;
+            for (const MetricField& f : fields) reference.emplace_back(mesh, k, f);
+            const int n = mesh.vertices_size();
+            for (const auto& [a, b] : std::vector<std::pair<int, int>>{{0, n - 1}, {3, n / 2}, {n / 3, 2 * n / 3}}) {
+                const Curve curve = lw.trace({a, b});
+                expect_valid_curve(lw, curve, {a, b});
+                const double best = std::min(reference[0].distance(a, b), reference[1].distance(a, b));
+                const double traced = std::min(curve_cost(curve, fields[0]), curve_cost(curve, fields[1]));
+                EXPECT_NEAR(traced, best, 1e-5 * best) << "k " << k << ", " << a << " -> " << b;
+            }
+        }
+    }
 }
