@@ -375,6 +375,11 @@ LiveWire::LiveWire(const Points& V, const Faces& F, const LiveWireOptions& optio
     check_options(options);
     Impl& m = *impl_;
     m.mesh = validated_mesh(V, F, "LiveWire");
+    const long long nodes = m.mesh.vertices_size() + static_cast<long long>(options.steiner_points) * m.mesh.edges_size();
+    if (nodes > std::numeric_limits<int>::max())
+        throw std::invalid_argument("LiveWire: " + std::to_string(m.mesh.edges_size()) + " edges with " +
+                                    std::to_string(options.steiner_points) +
+                                    " Steiner points each are too many graph nodes; use fewer points");
     // The graph does not depend on the metric: build both at once.
     run_both(
         [&] {
