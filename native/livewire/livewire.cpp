@@ -182,7 +182,7 @@ NodeSite point_node_site(const VertexSite& s0, const VertexSite& s1, double t) {
     return {SteinerGraph::point_position(s0.p, s1.p, t), s0.a, s1.a, static_cast<float>(t)};
 }
 
-// The arc cost, step_cost of metric.h in float. Symmetric bit for bit: e flips sign exactly.
+// The arc cost, step_cost of metric.h in float. Symmetric: e only flips sign.
 float arc_cost(const NodeSite& a, const NodeSite& b) {
     const Eigen::Vector3f e = (b.p - a.p).cast<float>();
     return step_cost_of_squared_norms(interpolated_squared_norm(a.a0, a.a1, a.t, e),
