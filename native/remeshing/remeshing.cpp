@@ -200,6 +200,7 @@ private:
     double collapse_min_angle(int h) const;
     void collapse_short_edges();
     void flip_edges();
+    void cache_faces();
     Vec3 smoothing_step(int v, Kind kind) const;
     void smooth_and_project();
     void progress(int iteration, int pass) const {
@@ -216,6 +217,17 @@ private:
     Faces line_F_;                               // (i, j, j) per constrained input edge
     std::vector<double> ref_size_;               // sizing per input vertex (adaptive)
     std::vector<double> size_;                   // sizing per vertex of m_
+    // Per vertex of m_: the input face resp. constraint line its last projection hit (-1: none
+    // yet), the start of its next search.
+    std::vector<int> surface_face_, line_face_;
+    // Per face of m_ for the current smoothing step (cache_faces).
+    struct FaceCache {
+        Vec3 normal;    // unit normal, zero when degenerate
+        Vec3 centroid;
+        double area2;   // twice the area
+    };
+    std::vector<FaceCache> faces_;
+    std::vector<double> corner_angle_;  // per halfedge h: the angle at from_vertex(h) in face(h)
 };
 
 void Remesher::setup_sizing(RemeshReport& report) {
@@ -251,8 +263,11 @@ void Remesher::setup_sizing(RemeshReport& report) {
 void Remesher::project(int v, Kind kind, double hint_sq_distance) {
     if (kind == Kind::Fixed) return;
     const bool on_line = kind == Kind::Line;
-    const ClosestPoint cp =
-        (on_line ? lines_ : surface_)->closest_point(m_.position(v), hint_sq_distance);
+    const AabbTree& tree = on_line ? *lines_ : *surface_;
+    int& hint_face = (on_line ? line_face_ : surface_face_)[v];
+    const ClosestPoint cp = hint_face >= 0 ? tree.closest_point_near(m_.position(v), hint_face)
+                                           : tree.closest_point(m_.position(v), hint_sq_distance);
+    hint_face = cp.face;
     // A closest point farther than half the local length lies on another sheet or another
     // constraint line (thin parts, nearby creases): moving there would fold the mesh.
     if (cp.sq_distance > 0.25 * size_[v] * size_[v]) return;
@@ -275,6 +290,9 @@ void Remesher::split_long_edges() {
             const int v = m_.split(e, 0.5 * (m_.position(v0) + m_.position(v1)));
             size_.resize(m_.vertices_size());
             size_[v] = 0.5 * (size_[v0] + size_[v1]);
+            surface_face_.resize(m_.vertices_size(), -1);
+            line_face_.resize(m_.vertices_size(), -1);
+            surface_face_[v] = surface_face_[v0] >= 0 ? surface_face_[v0] : surface_face_[v1];
             // A constrained edge's new vertex stays on the edge until the line projection.
             // The endpoints lie on the input, so the midpoint is within half the length of it.
             if (!constrained) project(v, Kind::Free, 0.25 * (m_.position(v0) - m_.position(v1)).squaredNorm() * 1.01);
@@ -415,6 +433,33 @@ void Remesher::flip_edges() {
     }
 }
 
+// One pass over the faces computes what every smoothing step of their corners needs.
+void Remesher::cache_faces() {
+    faces_.resize(m_.faces_size());
+    corner_angle_.resize(m_.halfedges_size());
+    parallel_for(m_.faces_size(), [&](int f) {
+        if (m_.is_deleted_face(f)) return;
+        const int h[3] = {m_.halfedge_of_face(f), m_.next(h[0]), m_.next(h[1])};
+        // Corner k is from_vertex(h[k]) = to_vertex(h[k + 2]).
+        const Vec3* p[3] = {&m_.position(m_.to_vertex(h[2])), &m_.position(m_.to_vertex(h[0])),
+                            &m_.position(m_.to_vertex(h[1]))};
+        const Vec3 cross = (*p[1] - *p[0]).cross(*p[2] - *p[0]);
+        FaceCache& c = faces_[f];
+        c.area2 = cross.norm();
+        c.normal = c.area2 > 0 ? Vec3(cross / c.area2) : Vec3::Zero();
+        c.centroid = (*p[0] + *p[1] + *p[2]) / 3.0;
+        // Edge k runs from corner k to corner k + 1; corner k lies between edges k and k + 2.
+        const Vec3 e[3] = {*p[1] - *p[0], *p[2] - *p[1], *p[0] - *p[2]};
+        const double len[3] = {e[0].norm(), e[1].norm(), e[2].norm()};
+        for (int k = 0; k < 3; ++k) {
+            const int j = (k + 2) % 3;
+            corner_angle_[h[k]] = len[k] > 0 && len[j] > 0
+                                      ? std::acos(std::clamp(-e[k].dot(e[j]) / (len[k] * len[j]), -1.0, 1.0))
+                                      : 0.0;
+        }
+    });
+}
+
 // Tangential displacement of v towards the (size- and area-weighted) centroid of its faces;
 // on a constraint line, along the line towards the weighted mean of its two line neighbours.
 Vec3 Remesher::smoothing_step(int v, Kind kind) const {
@@ -437,20 +482,23 @@ Vec3 Remesher::smoothing_step(int v, Kind kind) const {
         tangent.normalize();
         return tangent * tangent.dot(mean / weight - p);
     }
-    const Vec3 n = m_.vertex_normal(v);
+    // Angle-weighted vertex normal (as SurfaceMesh::vertex_normal).
+    Vec3 n = Vec3::Zero();
+    m_.for_each_outgoing(v, [&](int h) {
+        if (!m_.is_border_halfedge(h)) n += corner_angle_[h] * faces_[m_.face(h)].normal;
+    });
+    const double n_len = n.norm();
+    if (n_len > 0) n /= n_len;
     Vec3 centroid = Vec3::Zero();
     double weight = 0;
     double min_cos = 1;
     m_.for_each_outgoing(v, [&](int h) {
         if (m_.is_border_halfedge(h)) return;
-        const int a = m_.to_vertex(h), b = m_.to_vertex(m_.next(h));
-        const Vec3 &pa = m_.position(a), &pb = m_.position(b);
-        const Vec3 cross = (pa - p).cross(pb - p);
-        const double area2 = cross.norm();
-        if (area2 > 0) min_cos = std::min(min_cos, cross.dot(n) / area2);
-        const double s = (size_[v] + size_[a] + size_[b]) / 3.0;
-        const double wt = std::max(0.5 * area2, 1e-300) / (s * s);
-        centroid += wt * (p + pa + pb) / 3.0;
+        const FaceCache& f = faces_[m_.face(h)];
+        if (f.area2 > 0) min_cos = std::min(min_cos, f.normal.dot(n));
+        const double s = (size_[v] + size_[m_.to_vertex(h)] + size_[m_.to_vertex(m_.next(h))]) / 3.0;
+        const double wt = std::max(0.5 * f.area2, 1e-300) / (s * s);
+        centroid += wt * f.centroid;
         weight += wt;
     });
     if (weight <= 0) return Vec3::Zero();
@@ -467,7 +515,10 @@ void Remesher::smooth_and_project() {
         if (!m_.is_deleted_vertex(v)) kind[v] = vertex_kind(m_, v);
     std::vector<Vec3> update(n, Vec3::Zero()), start(n);
     for (int v = 0; v < n; ++v) start[v] = m_.position(v);
+    surface_face_.resize(n, -1);
+    line_face_.resize(n, -1);
     for (int step = 0; step < kSmoothingSteps; ++step) {
+        cache_faces();
         parallel_for(n, [&](int v) {
             if (kind[v] != Kind::Fixed) update[v] = smoothing_step(v, kind[v]);
         });

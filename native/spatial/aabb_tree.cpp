@@ -18,7 +18,7 @@ constexpr int kStackSize = 64;
 double box_sq_distance(const Vec3& q, const Vec3& lo, const Vec3& hi) {
   double d = 0;
   for (int k = 0; k < 3; ++k) {
-    const double e = std::max({lo[k] - q[k], 0.0, q[k] - hi[k]});
+    const double e = q[k] < lo[k] ? lo[k] - q[k] : q[k] > hi[k] ? q[k] - hi[k] : 0.0;
     d += e * e;
   }
   return d;
@@ -159,15 +159,23 @@ AabbTree::AabbTree(const Points& V, const Faces& F) {
 
   corners_.reserve(3 * m);
   face_.reserve(m);
+  slot_.resize(m);
   for (int t : order) {
     for (int k = 0; k < 3; ++k) corners_.push_back(V.row(F(t, k)));
+    slot_[t] = static_cast<int>(face_.size());
     face_.push_back(t);
   }
 }
 
-ClosestPoint AabbTree::search(const Vec3& q, double bound) const {
-  ClosestPoint best;
-  best.sq_distance = bound;
+ClosestPoint AabbTree::on_slot(const Vec3& q, int slot) const {
+  ClosestPoint r;
+  r.point = closest_point_on_triangle(q, corners_[3 * slot], corners_[3 * slot + 1], corners_[3 * slot + 2], r.bary);
+  r.face = face_[slot];
+  r.sq_distance = (r.point - q).squaredNorm();
+  return r;
+}
+
+ClosestPoint AabbTree::search(const Vec3& q, ClosestPoint best) const {
   struct Entry {
     int node;
     double sq_distance;
@@ -205,15 +213,24 @@ ClosestPoint AabbTree::search(const Vec3& q, double bound) const {
 }
 
 ClosestPoint AabbTree::closest_point(const Vec3& q) const {
-  return search(q, std::numeric_limits<double>::infinity());
+  ClosestPoint none;
+  none.sq_distance = std::numeric_limits<double>::infinity();
+  return search(q, none);
 }
 
 ClosestPoint AabbTree::closest_point(const Vec3& q, double hint_sq_distance) const {
   if (hint_sq_distance >= 0) {
-    ClosestPoint hit = search(q, hint_sq_distance);
+    ClosestPoint none;
+    none.sq_distance = hint_sq_distance;
+    ClosestPoint hit = search(q, none);
     if (hit.face >= 0) return hit;
   }
   return closest_point(q);
+}
+
+ClosestPoint AabbTree::closest_point_near(const Vec3& q, int hint_face) const {
+  if (hint_face < 0 || hint_face >= face_count()) return closest_point(q);
+  return search(q, on_slot(q, slot_[hint_face]));
 }
 
 }  // namespace lwr

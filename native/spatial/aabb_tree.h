@@ -38,6 +38,11 @@ class AabbTree {
   //! lies within it the search runs again unbounded, so a bad hint costs time, never correctness.
   ClosestPoint closest_point(const Vec3& q, double hint_sq_distance) const;
 
+  //! Same result as closest_point(q) (up to ties between equally near triangles); the distance
+  //! to triangle \p hint_face (e.g. the answer for a nearby earlier query) prunes from the start.
+  //! A hint outside [0, face_count()) is ignored.
+  ClosestPoint closest_point_near(const Vec3& q, int hint_face) const;
+
   //! Number of triangles in the tree.
   int face_count() const { return static_cast<int>(face_.size()); }
 
@@ -48,12 +53,16 @@ class AabbTree {
     int count;  // leaf: number of triangles; 0 for an inner node
   };
 
-  // Searches with `bound` as the initial squared distance; face == -1 when nothing is within it.
-  ClosestPoint search(const Vec3& q, double bound) const;
+  // Searches for anything nearer than `best` (face == -1: nothing yet, then within its
+  // sq_distance) and returns the better of the two.
+  ClosestPoint search(const Vec3& q, ClosestPoint best) const;
+  // The closest point of the triangle in `slot`.
+  ClosestPoint on_slot(const Vec3& q, int slot) const;
 
   std::vector<Node> nodes_;
   std::vector<Vec3> corners_;  // 3 per triangle, in leaf order
   std::vector<int> face_;      // original face index per triangle slot
+  std::vector<int> slot_;      // triangle slot per original face index
 };
 
 }  // namespace lwr
