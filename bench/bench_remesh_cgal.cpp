@@ -1,6 +1,9 @@
 // Our uniform remesher against CGAL's Polygon_mesh_processing::isotropic_remeshing on the shared
 // meshes: same target edge length (the mean input edge length), 10 iterations, borders kept as
-// constraints on both sides. Prints a markdown table; usage: bench_remesh_cgal [mesh.off ...].
+// constraints on both sides. Prints a markdown table; usage:
+//   bench_remesh_cgal [--runs N] [mesh.off ...]
+// Each mesh is remeshed N times (default 5) by both, alternating, so that both see the same load;
+// the table gives the median seconds of each and the median of the N per-run time ratios.
 #include "io/mesh_io.h"
 #include "measures/hausdorff.h"
 #include "measures/quality.h"
@@ -10,6 +13,7 @@
 #include <CGAL/Polygon_mesh_processing/remesh.h>
 #include <CGAL/Surface_mesh.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -79,6 +83,12 @@ double mean_edge_length(const lwr::MeshArrays& m) {
     return sum / (3.0 * m.F.rows());  // interior edges counted twice, border edges once: close enough
 }
 
+double median(std::vector<double> x) {
+    std::sort(x.begin(), x.end());
+    const size_t n = x.size();
+    return n % 2 ? x[n / 2] : 0.5 * (x[n / 2 - 1] + x[n / 2]);
+}
+
 void print_row(const std::string& name, const char* who, const Run& r, const lwr::MeshArrays& in) {
     const lwr::QualityReport q = lwr::quality(r.V, r.F);
     const double hd = lwr::hausdorff_percent(in.V, in.F, r.V, r.F);
@@ -91,7 +101,12 @@ void print_row(const std::string& name, const char* who, const Run& r, const lwr
 
 int main(int argc, char** argv) {
     std::vector<std::string> paths;
-    for (int i = 1; i < argc; ++i) paths.push_back(argv[i]);
+    int runs = 5;
+    for (int i = 1; i < argc; ++i) {
+        const std::string arg = argv[i];
+        if (arg == "--runs" && i + 1 < argc) runs = std::max(1, std::stoi(argv[++i]));
+        else paths.push_back(arg);
+    }
     if (paths.empty())
         for (const auto& entry : std::filesystem::directory_iterator(LWR_MESH_DIR))
             if (entry.path().extension() == ".off") paths.push_back(entry.path().string());
@@ -103,15 +118,25 @@ int main(int argc, char** argv) {
         const lwr::MeshArrays in = lwr::read_mesh(path);
         const std::string name = std::filesystem::path(path).stem().string();
         const double length = mean_edge_length(in);
-        const Run ours = run_ours(in, length);
-        const Run cgal = run_cgal(in, length);
+        Run ours, cgal;
+        std::vector<double> t_ours, t_cgal, ratio;
+        for (int r = 0; r < runs; ++r) {
+            ours = run_ours(in, length);
+            cgal = run_cgal(in, length);
+            t_ours.push_back(ours.seconds);
+            t_cgal.push_back(cgal.seconds);
+            ratio.push_back(ours.seconds / cgal.seconds);
+        }
+        ours.seconds = median(t_ours);
+        cgal.seconds = median(t_cgal);
         print_row(name, "ours", ours, in);
         print_row(name, "CGAL", cgal, in);
-        char buf[128];
-        std::snprintf(buf, sizeof buf, "%s: %.2f", name.c_str(), ours.seconds / cgal.seconds);
+        const auto [lo, hi] = std::minmax_element(ratio.begin(), ratio.end());
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "%s: %.2f (%.2f-%.2f)", name.c_str(), median(ratio), *lo, *hi);
         ratios.push_back(buf);
     }
-    std::printf("\ntime ours / CGAL:");
+    std::printf("\ntime ours / CGAL, median of %d runs (min-max):", runs);
     for (const auto& r : ratios) std::printf(" %s;", r.c_str());
     std::printf("\n");
 }

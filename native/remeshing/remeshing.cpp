@@ -348,27 +348,41 @@ double vertex_min_angle(const SurfaceMesh& m, int v) {
 }
 
 void Remesher::collapse_short_edges() {
+    // Whether an edge may collapse depends only on the one-rings of its ends: an edge refused
+    // at time rejected[e] is refused again while neither end's ring has changed since (changed[v],
+    // the time of the last collapse that touched it).
+    std::vector<int> changed(m_.vertices_size(), 0), rejected(m_.edges_size(), -1);
+    int clock = 0;
+    auto refuse = [&](int e) { rejected[e] = clock; };
     for (int sweep = 0; sweep < kMaxSweeps; ++sweep) {
-        bool changed = false;
+        const int collapses = clock;
         for (int e = 0; e < m_.edges_size(); ++e) {
             if (m_.is_deleted_edge(e)) continue;
             const int h01 = 2 * e, h10 = 2 * e + 1;
             const int v0 = m_.from_vertex(h01), v1 = m_.to_vertex(h01);
-            if (!too_short(v0, v1)) continue;
+            if (!too_short(v0, v1) || std::max(changed[v0], changed[v1]) <= rejected[e]) continue;
             const double a01 = collapse_min_angle(h01), a10 = collapse_min_angle(h10);
-            if (a01 < 0 && a10 < 0) continue;
+            if (a01 < 0 && a10 < 0) {
+                refuse(e);
+                continue;
+            }
             const bool prefer01 =
                 a01 > a10 || (a01 == a10 && m_.valence(v1) >= m_.valence(v0));
             const int h = prefer01 ? h01 : h10;
             // Never create an angle below the small-angle threshold that was not there already.
             const double best = std::max(a01, a10);
             if (best < kSmallAngleDeg &&
-                best < std::min(vertex_min_angle(m_, v0), vertex_min_angle(m_, v1)))
+                best < std::min(vertex_min_angle(m_, v0), vertex_min_angle(m_, v1))) {
+                refuse(e);
                 continue;
+            }
+            const int kept = m_.to_vertex(h);
             m_.collapse(h);
-            changed = true;
+            // The rings that changed: the kept vertex's and those of the removed one's neighbours.
+            changed[kept] = ++clock;
+            m_.for_each_outgoing(kept, [&](int g) { changed[m_.to_vertex(g)] = clock; });
         }
-        if (!changed) break;
+        if (clock == collapses) break;
     }
 }
 
@@ -382,21 +396,27 @@ void Remesher::flip_edges() {
     auto unit_normal = [](const Vec3& a, const Vec3& b, const Vec3& c) {
         return (b - a).cross(c - a).normalized();
     };
+    // A flip depends only on its four vertices (valences, positions, c's ring): an edge refused
+    // at time rejected[e] is refused again while none of them was in a flip since (changed[v]).
+    std::vector<int> changed(m_.vertices_size(), 0), rejected(m_.edges_size(), -1);
+    int clock = 0;
     for (int sweep = 0; sweep < kMaxSweeps; ++sweep) {
-        bool changed = false;
+        const int flips = clock;
         for (int e = 0; e < m_.edges_size(); ++e) {
-            if (m_.is_deleted_edge(e) || m_.is_feature(e) || !m_.is_flip_ok(e)) continue;
+            if (m_.is_deleted_edge(e) || m_.is_feature(e) || m_.is_border_edge(e)) continue;
             // Faces (b, a, c) and (a, b, d) become (c, b, d) and (d, a, c).
             const int h0 = 2 * e, h1 = 2 * e + 1;
             const int a = m_.to_vertex(h0), b = m_.to_vertex(h1);
             const int c = m_.to_vertex(m_.next(h0)), d = m_.to_vertex(m_.next(h1));
+            if (std::max({changed[a], changed[b], changed[c], changed[d]}) <= rejected[e]) continue;
+            rejected[e] = clock;  // until the flip below
             auto dev = [&](int v, int delta) {
                 const int x = valence[v] + delta - target[v];
                 return x * x;
             };
             const int before = dev(a, 0) + dev(b, 0) + dev(c, 0) + dev(d, 0);
             const int after = dev(a, -1) + dev(b, -1) + dev(c, 1) + dev(d, 1);
-            if (after > before) continue;
+            if (after > before || !m_.is_flip_ok(e)) continue;
             const Vec3 &pa = m_.position(a), &pb = m_.position(b), &pc = m_.position(c),
                        &pd = m_.position(d);
             // Equal-valence flips only for non-Delaunay edges (opposite angles above 180 degrees,
@@ -427,9 +447,9 @@ void Remesher::flip_edges() {
                 continue;
             m_.flip(e);
             --valence[a], --valence[b], ++valence[c], ++valence[d];
-            changed = true;
+            changed[a] = changed[b] = changed[c] = changed[d] = ++clock;
         }
-        if (!changed) break;
+        if (clock == flips) break;
     }
 }
 
