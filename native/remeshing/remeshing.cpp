@@ -46,11 +46,14 @@ double point_triangle_distance(const Vec3& p, const Vec3& a, const Vec3& b, cons
     return (closest_point_on_triangle(p, a, b, c, bary) - p).norm();
 }
 
+// Below this many items a second thread costs more than it saves (start-up about 30 us).
+constexpr int kMinParallel = 1024;
+
 //! Runs fn(i) for i in [0, n) on up to two threads (the queries it makes must be const).
 template <class Fn>
 void parallel_for(int n, const Fn& fn) {
     const int threads = std::min(2, static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
-    if (threads < 2 || n < 4096) {
+    if (threads < 2 || n < kMinParallel) {
         for (int i = 0; i < n; ++i) fn(i);
         return;
     }
@@ -221,10 +224,11 @@ private:
     // yet), the start of its next search.
     std::vector<int> surface_face_, line_face_;
     // Per face of m_ for the current smoothing step (cache_faces).
-    struct FaceCache {
+    struct alignas(64) FaceCache {  // one cache line
         Vec3 normal;    // unit normal, zero when degenerate
         Vec3 centroid;
         double area2;   // twice the area
+        double weight;  // its weight in the centroid of its corners: area / (mean size)^2
     };
     std::vector<FaceCache> faces_;
     std::vector<double> corner_angle_;  // per halfedge h: the angle at from_vertex(h) in face(h)
@@ -468,6 +472,8 @@ void Remesher::cache_faces() {
         c.area2 = cross.norm();
         c.normal = c.area2 > 0 ? Vec3(cross / c.area2) : Vec3::Zero();
         c.centroid = (*p[0] + *p[1] + *p[2]) / 3.0;
+        const double s = (size_[m_.to_vertex(h[2])] + size_[m_.to_vertex(h[0])] + size_[m_.to_vertex(h[1])]) / 3.0;
+        c.weight = std::max(0.5 * c.area2, 1e-300) / (s * s);
         // Edge k runs from corner k to corner k + 1; corner k lies between edges k and k + 2.
         const Vec3 e[3] = {*p[1] - *p[0], *p[2] - *p[1], *p[0] - *p[2]};
         const double len[3] = {e[0].norm(), e[1].norm(), e[2].norm()};
@@ -502,26 +508,23 @@ Vec3 Remesher::smoothing_step(int v, Kind kind) const {
         tangent.normalize();
         return tangent * tangent.dot(mean / weight - p);
     }
-    // Angle-weighted vertex normal (as SurfaceMesh::vertex_normal).
-    Vec3 n = Vec3::Zero();
-    m_.for_each_outgoing(v, [&](int h) {
-        if (!m_.is_border_halfedge(h)) n += corner_angle_[h] * faces_[m_.face(h)].normal;
-    });
-    const double n_len = n.norm();
-    if (n_len > 0) n /= n_len;
-    Vec3 centroid = Vec3::Zero();
+    // Angle-weighted vertex normal (as SurfaceMesh::vertex_normal) and weighted centroid.
+    Vec3 n = Vec3::Zero(), centroid = Vec3::Zero();
     double weight = 0;
-    double min_cos = 1;
     m_.for_each_outgoing(v, [&](int h) {
         if (m_.is_border_halfedge(h)) return;
         const FaceCache& f = faces_[m_.face(h)];
-        if (f.area2 > 0) min_cos = std::min(min_cos, f.normal.dot(n));
-        const double s = (size_[v] + size_[m_.to_vertex(h)] + size_[m_.to_vertex(m_.next(h))]) / 3.0;
-        const double wt = std::max(0.5 * f.area2, 1e-300) / (s * s);
-        centroid += wt * f.centroid;
-        weight += wt;
+        n += corner_angle_[h] * f.normal;
+        centroid += f.weight * f.centroid;
+        weight += f.weight;
     });
     if (weight <= 0) return Vec3::Zero();
+    const double n_len = n.norm();
+    if (n_len > 0) n /= n_len;
+    double min_cos = 1;
+    m_.for_each_face_of_vertex(v, [&](int f) {
+        if (faces_[f].area2 > 0) min_cos = std::min(min_cos, faces_[f].normal.dot(n));
+    });
     // A vertex on a tip or ridge moves less: sliding off it would cut the ridge.
     const double damping = std::clamp((min_cos - kSharpCos) / (kSmoothCos - kSharpCos), 0.0, 1.0);
     const Vec3 u = centroid / weight - p;
