@@ -203,6 +203,7 @@ private:
     double collapse_min_angle(int h) const;
     void collapse_short_edges();
     void flip_edges();
+    void flatten_rings();
     void cache_faces();
     Vec3 smoothing_step(int v, Kind kind) const;
     void smooth_and_project();
@@ -231,7 +232,17 @@ private:
         double weight;  // its weight in the centroid of its corners: area / (mean size)^2
     };
     std::vector<FaceCache> faces_;
-    std::vector<double> corner_angle_;  // per halfedge h: the angle at from_vertex(h) in face(h)
+    // The topology, fixed while smoothing, flattened by flatten_rings(): per face its corners
+    // and their slots in ring_face_; per vertex v its faces in ring order at
+    // ring_face_[ring_begin_[v] .. ring_begin_[v + 1]), and per slot v's angle in that face.
+    struct FaceCorners {
+        int v[3];      // v[0] == -1: a deleted face
+        int slot[3];
+        double size;   // mean sizing of the corners
+    };
+    std::vector<FaceCorners> corners_;
+    std::vector<int> ring_begin_, ring_face_;
+    std::vector<double> ring_angle_;
 };
 
 void Remesher::setup_sizing(RemeshReport& report) {
@@ -457,31 +468,58 @@ void Remesher::flip_edges() {
     }
 }
 
-// One pass over the faces computes what every smoothing step of their corners needs.
+void Remesher::flatten_rings() {
+    const int n = m_.vertices_size();
+    std::vector<int> slot_of(m_.halfedges_size(), -1);
+    ring_begin_.resize(n + 1);
+    ring_face_.clear();
+    for (int v = 0; v < n; ++v) {
+        ring_begin_[v] = static_cast<int>(ring_face_.size());
+        if (m_.is_deleted_vertex(v)) continue;
+        m_.for_each_outgoing(v, [&](int h) {
+            if (m_.is_border_halfedge(h)) return;
+            slot_of[h] = static_cast<int>(ring_face_.size());
+            ring_face_.push_back(m_.face(h));
+        });
+    }
+    ring_begin_[n] = static_cast<int>(ring_face_.size());
+    ring_angle_.resize(ring_face_.size());
+    corners_.resize(m_.faces_size());
+    for (int f = 0; f < m_.faces_size(); ++f) {
+        FaceCorners& c = corners_[f];
+        c.v[0] = -1;
+        if (m_.is_deleted_face(f)) continue;
+        // Corner k is from_vertex(h[k]) = to_vertex(h[k + 2]).
+        const int h[3] = {m_.halfedge_of_face(f), m_.next(h[0]), m_.next(h[1])};
+        for (int k = 0; k < 3; ++k) {
+            c.v[k] = m_.to_vertex(h[(k + 2) % 3]);
+            c.slot[k] = slot_of[h[k]];
+        }
+        c.size = (size_[c.v[0]] + size_[c.v[1]] + size_[c.v[2]]) / 3.0;
+    }
+}
+
+// One pass over the faces computes what a smoothing step of their corners needs.
 void Remesher::cache_faces() {
     faces_.resize(m_.faces_size());
-    corner_angle_.resize(m_.halfedges_size());
     parallel_for(m_.faces_size(), [&](int f) {
-        if (m_.is_deleted_face(f)) return;
-        const int h[3] = {m_.halfedge_of_face(f), m_.next(h[0]), m_.next(h[1])};
-        // Corner k is from_vertex(h[k]) = to_vertex(h[k + 2]).
-        const Vec3* p[3] = {&m_.position(m_.to_vertex(h[2])), &m_.position(m_.to_vertex(h[0])),
-                            &m_.position(m_.to_vertex(h[1]))};
+        const FaceCorners& fc = corners_[f];
+        if (fc.v[0] < 0) return;
+        const Vec3* p[3] = {&m_.position(fc.v[0]), &m_.position(fc.v[1]), &m_.position(fc.v[2])};
         const Vec3 cross = (*p[1] - *p[0]).cross(*p[2] - *p[0]);
         FaceCache& c = faces_[f];
         c.area2 = cross.norm();
         c.normal = c.area2 > 0 ? Vec3(cross / c.area2) : Vec3::Zero();
         c.centroid = (*p[0] + *p[1] + *p[2]) / 3.0;
-        const double s = (size_[m_.to_vertex(h[2])] + size_[m_.to_vertex(h[0])] + size_[m_.to_vertex(h[1])]) / 3.0;
-        c.weight = std::max(0.5 * c.area2, 1e-300) / (s * s);
+        c.weight = std::max(0.5 * c.area2, 1e-300) / (fc.size * fc.size);
         // Edge k runs from corner k to corner k + 1; corner k lies between edges k and k + 2.
         const Vec3 e[3] = {*p[1] - *p[0], *p[2] - *p[1], *p[0] - *p[2]};
         const double len[3] = {e[0].norm(), e[1].norm(), e[2].norm()};
         for (int k = 0; k < 3; ++k) {
             const int j = (k + 2) % 3;
-            corner_angle_[h[k]] = len[k] > 0 && len[j] > 0
-                                      ? std::acos(std::clamp(-e[k].dot(e[j]) / (len[k] * len[j]), -1.0, 1.0))
-                                      : 0.0;
+            ring_angle_[fc.slot[k]] = len[k] > 0 && len[j] > 0
+                                          ? std::acos(std::clamp(-e[k].dot(e[j]) / (len[k] * len[j]), -1.0, 1.0))
+                                          : 0.0;
         }
     });
 }
@@ -511,20 +549,21 @@ Vec3 Remesher::smoothing_step(int v, Kind kind) const {
     // Angle-weighted vertex normal (as SurfaceMesh::vertex_normal) and weighted centroid.
     Vec3 n = Vec3::Zero(), centroid = Vec3::Zero();
     double weight = 0;
-    m_.for_each_outgoing(v, [&](int h) {
-        if (m_.is_border_halfedge(h)) return;
-        const FaceCache& f = faces_[m_.face(h)];
-        n += corner_angle_[h] * f.normal;
+    const int begin = ring_begin_[v], end = ring_begin_[v + 1];
+    for (int k = begin; k < end; ++k) {
+        const FaceCache& f = faces_[ring_face_[k]];
+        n += ring_angle_[k] * f.normal;
         centroid += f.weight * f.centroid;
         weight += f.weight;
-    });
+    }
     if (weight <= 0) return Vec3::Zero();
     const double n_len = n.norm();
     if (n_len > 0) n /= n_len;
     double min_cos = 1;
-    m_.for_each_face_of_vertex(v, [&](int f) {
-        if (faces_[f].area2 > 0) min_cos = std::min(min_cos, faces_[f].normal.dot(n));
-    });
+    for (int k = begin; k < end; ++k) {
+        const FaceCache& f = faces_[ring_face_[k]];
+        if (f.area2 > 0) min_cos = std::min(min_cos, f.normal.dot(n));
+    }
     // A vertex on a tip or ridge moves less: sliding off it would cut the ridge.
     const double damping = std::clamp((min_cos - kSharpCos) / (kSmoothCos - kSharpCos), 0.0, 1.0);
     const Vec3 u = centroid / weight - p;
@@ -540,6 +579,7 @@ void Remesher::smooth_and_project() {
     for (int v = 0; v < n; ++v) start[v] = m_.position(v);
     surface_face_.resize(n, -1);
     line_face_.resize(n, -1);
+    flatten_rings();
     for (int step = 0; step < kSmoothingSteps; ++step) {
         cache_faces();
         parallel_for(n, [&](int v) {
