@@ -24,6 +24,17 @@ double box_sq_distance(const Vec3& q, const Vec3& lo, const Vec3& hi) {
   return d;
 }
 
+// Squared distance from q to the bounding box of triangle (a, b, c): a cheap lower bound.
+double triangle_box_sq_distance(const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c) {
+  double d = 0;
+  for (int k = 0; k < 3; ++k) {
+    const double lo = std::min(std::min(a[k], b[k]), c[k]), hi = std::max(std::max(a[k], b[k]), c[k]);
+    const double e = q[k] < lo ? lo - q[k] : q[k] > hi ? q[k] - hi : 0.0;
+    d += e * e;
+  }
+  return d;
+}
+
 // Closest point of segment ab to p as the weight t of b.
 double closest_on_segment(const Vec3& p, const Vec3& a, const Vec3& b) {
   const Vec3 ab = b - a;
@@ -189,8 +200,10 @@ ClosestPoint AabbTree::search(const Vec3& q, ClosestPoint best) const {
     const Node& n = nodes_[e.node];
     if (n.count > 0) {
       for (int s = n.first; s < n.first + n.count; ++s) {
+        const Vec3 &a = corners_[3 * s], &b = corners_[3 * s + 1], &c = corners_[3 * s + 2];
+        if (triangle_box_sq_distance(q, a, b, c) > best.sq_distance) continue;
         Vec3 bary;
-        const Vec3 p = closest_point_on_triangle(q, corners_[3 * s], corners_[3 * s + 1], corners_[3 * s + 2], bary);
+        const Vec3 p = closest_point_on_triangle(q, a, b, c, bary);
         const double d = (p - q).squaredNorm();
         // `<=` only until the first hit, so that a hint equal to the distance still finds it.
         if (d < best.sq_distance || (best.face < 0 && d <= best.sq_distance)) {
