@@ -9,12 +9,14 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -57,12 +59,30 @@ void parallel_for(int n, const Fn& fn) {
         for (int i = 0; i < n; ++i) fn(i);
         return;
     }
-    const int half = n / 2;
-    std::thread worker([&] {
-        for (int i = half; i < n; ++i) fn(i);
-    });
-    for (int i = 0; i < half; ++i) fn(i);
-    worker.join();
+    // Both threads take chunks from a shared counter, so on a busy machine a helper that is
+    // scheduled late takes less work. The helper is detached: one that starts after all chunks
+    // are taken is never waited for, and it then touches only the shared counters.
+    struct Chunks {
+        std::atomic<int> next{0}, done{0};
+    };
+    const auto chunks = std::make_shared<Chunks>();
+    const int size = std::max(64, n / 32);
+    auto work = [chunks, size, n, &fn] {
+        for (;;) {
+            const int begin = chunks->next.fetch_add(size);
+            if (begin >= n) return;
+            const int end = std::min(n, begin + size);
+            for (int i = begin; i < end; ++i) fn(i);
+            chunks->done.fetch_add(end - begin, std::memory_order_release);
+        }
+    };
+    try {
+        std::thread(work).detach();
+    } catch (const std::system_error&) {
+        // No thread to be had: this one does all chunks.
+    }
+    work();
+    while (chunks->done.load(std::memory_order_acquire) < n) std::this_thread::yield();
 }
 
 //! How a vertex may move: freely on the surface, along its constraint line, or not at all.
