@@ -15,7 +15,17 @@ constexpr int kLeafSize = 4;
 // than depth + 1 entries.
 constexpr int kStackSize = 64;
 
-double box_sq_distance(const Vec3& q, const Vec3& lo, const Vec3& hi) {
+// Outward rounding to float, so that the float box contains the double one.
+float float_below(double x) {
+  const float f = static_cast<float>(x);
+  return f > x ? std::nextafter(f, -std::numeric_limits<float>::infinity()) : f;
+}
+float float_above(double x) {
+  const float f = static_cast<float>(x);
+  return f < x ? std::nextafter(f, std::numeric_limits<float>::infinity()) : f;
+}
+
+double box_sq_distance(const Vec3& q, const float* lo, const float* hi) {
   double d = 0;
   for (int k = 0; k < 3; ++k) {
     const double e = q[k] < lo[k] ? lo[k] - q[k] : q[k] > hi[k] ? q[k] - hi[k] : 0.0;
@@ -131,13 +141,19 @@ AabbTree::AabbTree(const Points& V, const Faces& F) {
   std::iota(order.begin(), order.end(), 0);
 
   // Splits are done from an explicit work list, so no recursion depth issue on big meshes.
-  nodes_.reserve(2 * (m / kLeafSize + 1));
-  nodes_.push_back({Vec3::Zero(), Vec3::Zero(), 0, static_cast<int>(m)});
+  // The children of a node are (first, first + 1), left children at odd indices.
+  struct BuildNode {
+    Vec3 lo, hi;
+    int first, count;
+  };
+  std::vector<BuildNode> build;
+  build.reserve(2 * (m / kLeafSize + 1));
+  build.push_back({Vec3::Zero(), Vec3::Zero(), 0, static_cast<int>(m)});
   std::vector<int> todo{0};
   while (!todo.empty()) {
     const int ni = todo.back();
     todo.pop_back();
-    const int first = nodes_[ni].first, count = nodes_[ni].count;
+    const int first = build[ni].first, count = build[ni].count;
     Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
     Vec3 clo = lo, chi = hi;
     for (int s = first; s < first + count; ++s) {
@@ -150,8 +166,8 @@ AabbTree::AabbTree(const Points& V, const Faces& F) {
       clo = clo.cwiseMin(centroid[t]);
       chi = chi.cwiseMax(centroid[t]);
     }
-    nodes_[ni].lo = lo;
-    nodes_[ni].hi = hi;
+    build[ni].lo = lo;
+    build[ni].hi = hi;
     if (count <= kLeafSize) continue;
     // The longest axis of the centroids' box separates them best.
     int axis = 0;
@@ -159,14 +175,27 @@ AabbTree::AabbTree(const Points& V, const Faces& F) {
     const int mid = first + count / 2;
     std::nth_element(order.begin() + first, order.begin() + mid, order.begin() + first + count,
                      [&](int x, int y) { return centroid[x][axis] < centroid[y][axis]; });
-    const int left = static_cast<int>(nodes_.size());
-    nodes_.push_back({Vec3::Zero(), Vec3::Zero(), first, mid - first});
-    nodes_.push_back({Vec3::Zero(), Vec3::Zero(), mid, first + count - mid});
-    nodes_[ni].first = left;
-    nodes_[ni].count = 0;
+    const int left = static_cast<int>(build.size());
+    build.push_back({Vec3::Zero(), Vec3::Zero(), first, mid - first});
+    build.push_back({Vec3::Zero(), Vec3::Zero(), mid, first + count - mid});
+    build[ni].first = left;
+    build[ni].count = 0;
     todo.push_back(left);
     todo.push_back(left + 1);
   }
+  auto to_node = [](const BuildNode& b) {
+    Node n;
+    for (int k = 0; k < 3; ++k) {
+      n.lo[k] = float_below(b.lo[k]);
+      n.hi[k] = float_above(b.hi[k]);
+    }
+    n.first = b.count > 0 ? b.first : (b.first - 1) / 2;
+    n.count = b.count;
+    return n;
+  };
+  root_ = to_node(build[0]);
+  children_.resize(build.size() / 2);
+  for (size_t i = 1; i < build.size(); ++i) children_[(i - 1) / 2].node[(i - 1) % 2] = to_node(build[i]);
 
   corners_.reserve(3 * m);
   face_.reserve(m);
@@ -188,16 +217,16 @@ ClosestPoint AabbTree::on_slot(const Vec3& q, int slot) const {
 
 ClosestPoint AabbTree::search(const Vec3& q, ClosestPoint best) const {
   struct Entry {
-    int node;
+    const Node* node;
     double sq_distance;
   };
   Entry stack[kStackSize];
   int top = 0;
-  stack[top++] = {0, box_sq_distance(q, nodes_[0].lo, nodes_[0].hi)};
+  stack[top++] = {&root_, box_sq_distance(q, root_.lo, root_.hi)};
   while (top > 0) {
     const Entry e = stack[--top];
     if (e.sq_distance > best.sq_distance) continue;
-    const Node& n = nodes_[e.node];
+    const Node& n = *e.node;
     if (n.count > 0) {
       for (int s = n.first; s < n.first + n.count; ++s) {
         const Vec3 &a = corners_[3 * s], &b = corners_[3 * s + 1], &c = corners_[3 * s + 2];
@@ -215,8 +244,9 @@ ClosestPoint AabbTree::search(const Vec3& q, ClosestPoint best) const {
       }
       continue;
     }
-    Entry near{n.first, box_sq_distance(q, nodes_[n.first].lo, nodes_[n.first].hi)};
-    Entry far{n.first + 1, box_sq_distance(q, nodes_[n.first + 1].lo, nodes_[n.first + 1].hi)};
+    const Node* c = children_[n.first].node;
+    Entry near{&c[0], box_sq_distance(q, c[0].lo, c[0].hi)};
+    Entry far{&c[1], box_sq_distance(q, c[1].lo, c[1].hi)};
     if (far.sq_distance < near.sq_distance) std::swap(near, far);
     // The nearer child goes on top so it is searched first and tightens the bound.
     if (far.sq_distance <= best.sq_distance) stack[top++] = far;

@@ -47,10 +47,15 @@ class AabbTree {
   int face_count() const { return static_cast<int>(face_.size()); }
 
  private:
+  // Boxes in float, rounded outwards (they still contain their triangles): two sibling nodes
+  // share one cache line.
   struct Node {
-    Vec3 lo, hi;
-    int first;  // leaf: first triangle slot; inner node: index of the left child (right is first + 1)
+    float lo[3], hi[3];
+    int first;  // leaf: first triangle slot; inner node: index of its pair in children_
     int count;  // leaf: number of triangles; 0 for an inner node
+  };
+  struct alignas(64) Children {
+    Node node[2];
   };
 
   // Searches for anything nearer than `best` (face == -1: nothing yet, then within its
@@ -59,7 +64,8 @@ class AabbTree {
   // The closest point of the triangle in `slot`.
   ClosestPoint on_slot(const Vec3& q, int slot) const;
 
-  std::vector<Node> nodes_;
+  Node root_;
+  std::vector<Children> children_;
   std::vector<Vec3> corners_;  // 3 per triangle, in leaf order
   std::vector<int> face_;      // original face index per triangle slot
   std::vector<int> slot_;      // triangle slot per original face index
