@@ -88,11 +88,16 @@ void parallel_for(int n, const Fn& fn) {
 //! How a vertex may move: freely on the surface, along its constraint line, or not at all.
 enum class Kind : uint8_t { Free, Line, Fixed };
 
-Kind vertex_kind(const SurfaceMesh& m, int v) {
+//! The kind of a vertex with `constrained` constrained edges.
+Kind kind_of(const SurfaceMesh& m, int v, int constrained) {
     if (m.is_locked(v) || m.is_isolated(v)) return Kind::Fixed;
+    return constrained == 0 ? Kind::Free : constrained == 2 ? Kind::Line : Kind::Fixed;
+}
+
+Kind vertex_kind(const SurfaceMesh& m, int v) {
     int constrained = 0;
     m.for_each_outgoing(v, [&](int h) { constrained += m.is_feature(SurfaceMesh::edge(h)); });
-    return constrained == 0 ? Kind::Free : constrained == 2 ? Kind::Line : Kind::Fixed;
+    return kind_of(m, v, constrained);
 }
 
 //! A needle's normal is noise: such faces do not make sharp edges.
@@ -223,7 +228,7 @@ private:
     double collapse_min_angle(int h) const;
     void collapse_short_edges();
     void flip_edges();
-    void flatten_rings();
+    void flatten_rings(std::vector<Kind>& kind);
     void cache_faces();
     Vec3 smoothing_step(int v, Kind kind) const;
     void smooth_and_project();
@@ -488,14 +493,21 @@ void Remesher::flip_edges() {
     }
 }
 
-void Remesher::flatten_rings() {
+// Also classifies every vertex into `kind` (Fixed for deleted ones). Only free vertices get
+// ring slots: the others do not use their corner angles.
+void Remesher::flatten_rings(std::vector<Kind>& kind) {
     const int n = m_.vertices_size();
+    kind.assign(n, Kind::Fixed);
     std::vector<int> slot_of(m_.halfedges_size(), -1);
     ring_begin_.resize(n + 1);
     ring_face_.clear();
     for (int v = 0; v < n; ++v) {
         ring_begin_[v] = static_cast<int>(ring_face_.size());
         if (m_.is_deleted_vertex(v)) continue;
+        int constrained = 0;
+        m_.for_each_outgoing(v, [&](int h) { constrained += m_.is_feature(SurfaceMesh::edge(h)); });
+        kind[v] = kind_of(m_, v, constrained);
+        if (kind[v] != Kind::Free) continue;
         m_.for_each_outgoing(v, [&](int h) {
             if (m_.is_border_halfedge(h)) return;
             slot_of[h] = static_cast<int>(ring_face_.size());
@@ -537,6 +549,7 @@ void Remesher::cache_faces() {
         const double len[3] = {e[0].norm(), e[1].norm(), e[2].norm()};
         for (int k = 0; k < 3; ++k) {
             const int j = (k + 2) % 3;
+            if (fc.slot[k] < 0) continue;  // not a free vertex
             ring_angle_[fc.slot[k]] = len[k] > 0 && len[j] > 0
                                           ? std::acos(std::clamp(-e[k].dot(e[j]) / (len[k] * len[j]), -1.0, 1.0))
                                           : 0.0;
@@ -592,14 +605,12 @@ Vec3 Remesher::smoothing_step(int v, Kind kind) const {
 
 void Remesher::smooth_and_project() {
     const int n = m_.vertices_size();
-    std::vector<Kind> kind(n, Kind::Fixed);
-    for (int v = 0; v < n; ++v)
-        if (!m_.is_deleted_vertex(v)) kind[v] = vertex_kind(m_, v);
+    std::vector<Kind> kind;
+    flatten_rings(kind);
     std::vector<Vec3> update(n, Vec3::Zero()), start(n);
     for (int v = 0; v < n; ++v) start[v] = m_.position(v);
     surface_face_.resize(n, -1);
     line_face_.resize(n, -1);
-    flatten_rings();
     for (int step = 0; step < kSmoothingSteps; ++step) {
         cache_faces();
         parallel_for(n, [&](int v) {
