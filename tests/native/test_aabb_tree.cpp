@@ -44,6 +44,14 @@ void expect_matches_brute_force(const Points& V, const Faces& F, const std::vect
     EXPECT_EQ(tree.closest_point(q, got.sq_distance).sq_distance, got.sq_distance);
     EXPECT_EQ(tree.closest_point(q, 0.5 * got.sq_distance).sq_distance, got.sq_distance);
     EXPECT_EQ(tree.closest_point(q, 4 * got.sq_distance + 1).sq_distance, got.sq_distance);
+    // So does a starting face: the nearest, any other, or none (out of range).
+    const int m = static_cast<int>(F.rows());
+    for (const int hint : {got.face, (got.face * 7919 + 13) % m, m / 2, -1, m}) {
+      const ClosestPoint near = tree.closest_point_near(q, hint);
+      EXPECT_EQ(near.sq_distance, got.sq_distance) << "hint " << hint;
+      ASSERT_GE(near.face, 0);
+      EXPECT_NEAR((near.point - q).squaredNorm(), near.sq_distance, 1e-12 * std::max(1.0, near.sq_distance));
+    }
   }
 }
 
