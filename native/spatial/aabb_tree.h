@@ -38,22 +38,37 @@ class AabbTree {
   //! lies within it the search runs again unbounded, so a bad hint costs time, never correctness.
   ClosestPoint closest_point(const Vec3& q, double hint_sq_distance) const;
 
+  //! Same result as closest_point(q) (up to ties between equally near triangles); the distance
+  //! to triangle \p hint_face (e.g. the answer for a nearby earlier query) prunes from the start.
+  //! A hint outside [0, face_count()) is ignored.
+  ClosestPoint closest_point_near(const Vec3& q, int hint_face) const;
+
   //! Number of triangles in the tree.
   int face_count() const { return static_cast<int>(face_.size()); }
 
  private:
+  // Boxes in float, rounded outwards (they still contain their triangles): two sibling nodes
+  // share one cache line.
   struct Node {
-    Vec3 lo, hi;
-    int first;  // leaf: first triangle slot; inner node: index of the left child (right is first + 1)
+    float lo[3], hi[3];
+    int first;  // leaf: first triangle slot; inner node: index of its pair in children_
     int count;  // leaf: number of triangles; 0 for an inner node
   };
+  struct alignas(64) Children {
+    Node node[2];
+  };
 
-  // Searches with `bound` as the initial squared distance; face == -1 when nothing is within it.
-  ClosestPoint search(const Vec3& q, double bound) const;
+  // Searches for anything nearer than `best` (face == -1: nothing yet, then within its
+  // sq_distance) and returns the better of the two.
+  ClosestPoint search(const Vec3& q, ClosestPoint best) const;
+  // The closest point of the triangle in `slot`.
+  ClosestPoint on_slot(const Vec3& q, int slot) const;
 
-  std::vector<Node> nodes_;
+  Node root_;
+  std::vector<Children> children_;
   std::vector<Vec3> corners_;  // 3 per triangle, in leaf order
   std::vector<int> face_;      // original face index per triangle slot
+  std::vector<int> slot_;      // triangle slot per original face index
 };
 
 }  // namespace lwr
