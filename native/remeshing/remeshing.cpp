@@ -56,11 +56,16 @@ double point_triangle_distance(const Vec3& p, const Vec3& a, const Vec3& b, cons
 //! How a vertex may move: freely on the surface, along its constraint line, or not at all.
 enum class Kind : uint8_t { Free, Line, Fixed };
 
-Kind vertex_kind(const SurfaceMesh& m, int v) {
+//! The kind of a vertex with `constrained` constrained edges.
+Kind kind_of(const SurfaceMesh& m, int v, int constrained) {
     if (m.is_locked(v) || m.is_isolated(v)) return Kind::Fixed;
+    return constrained == 0 ? Kind::Free : constrained == 2 ? Kind::Line : Kind::Fixed;
+}
+
+Kind vertex_kind(const SurfaceMesh& m, int v) {
     int constrained = 0;
     m.for_each_outgoing(v, [&](int h) { constrained += m.is_feature(SurfaceMesh::edge(h)); });
-    return constrained == 0 ? Kind::Free : constrained == 2 ? Kind::Line : Kind::Fixed;
+    return kind_of(m, v, constrained);
 }
 
 //! A needle's normal is noise: such faces do not make sharp edges.
@@ -195,6 +200,8 @@ private:
     double collapse_min_angle(int h) const;
     void collapse_short_edges();
     void flip_edges();
+    void flatten_rings(std::vector<Kind>& kind);
+    void cache_faces();
     Vec3 smoothing_step(int v, Kind kind) const;
     void smooth_and_project();
     void progress(int iteration, int pass) const {
@@ -213,6 +220,28 @@ private:
     std::vector<double> ref_size_;               // its lengths per input vertex
     std::vector<int> fixed_inputs_;              // vertices that never move (nor get projected)
     std::vector<double> size_;                   // sizing per vertex of m_
+    // Per vertex of m_: the input face resp. constraint line its last projection hit (-1: none
+    // yet), the start of its next search.
+    std::vector<int> surface_face_, line_face_;
+    // Per face of m_ for the current smoothing step (cache_faces).
+    struct alignas(64) FaceCache {  // one cache line
+        Vec3 normal;    // unit normal, zero when degenerate
+        Vec3 centroid;
+        double area2;   // twice the area
+        double weight;  // its weight in the centroid of its corners: area / (mean size)^2
+    };
+    std::vector<FaceCache> faces_;
+    // The topology, fixed while smoothing, flattened by flatten_rings(): per face its corners
+    // and their slots in ring_face_; per vertex v its faces in ring order at
+    // ring_face_[ring_begin_[v] .. ring_begin_[v + 1]), and per slot v's angle in that face.
+    struct FaceCorners {
+        int v[3];      // v[0] == -1: a deleted face
+        int slot[3];
+        double size;   // mean sizing of the corners
+    };
+    std::vector<FaceCorners> corners_;
+    std::vector<int> ring_begin_, ring_face_;
+    std::vector<double> ring_angle_;
 };
 
 void Remesher::setup_sizing(RemeshReport& report) {
@@ -258,8 +287,11 @@ double Remesher::uniform_length() const {
 void Remesher::project(int v, Kind kind, double hint_sq_distance) {
     if (kind == Kind::Fixed) return;
     const bool on_line = kind == Kind::Line;
-    const ClosestPoint cp =
-        (on_line ? lines_ : surface_)->closest_point(m_.position(v), hint_sq_distance);
+    const AabbTree& tree = on_line ? *lines_ : *surface_;
+    int& hint_face = (on_line ? line_face_ : surface_face_)[v];
+    const ClosestPoint cp = hint_face >= 0 ? tree.closest_point_near(m_.position(v), hint_face)
+                                           : tree.closest_point(m_.position(v), hint_sq_distance);
+    hint_face = cp.face;
     // A closest point farther than half the local length and than the caller's bound lies on
     // another sheet or another constraint line (thin parts, nearby creases): moving there would
     // fold the mesh. (The bound matters where error control shrank the length below the edges.)
@@ -310,6 +342,10 @@ void Remesher::split_long_edges() {
             const int v = m_.split(e, 0.5 * (m_.position(v0) + m_.position(v1)));
             size_.resize(m_.vertices_size());
             size_[v] = 0.5 * (size_[v0] + size_[v1]);
+            surface_face_.resize(m_.vertices_size(), -1);
+            line_face_.resize(m_.vertices_size(), -1);
+            surface_face_[v] = surface_face_[v0] >= 0 ? surface_face_[v0] : surface_face_[v1];
+            if (constrained) line_face_[v] = line_face_[v0] >= 0 ? line_face_[v0] : line_face_[v1];
             // The endpoints lie on the input (its line for a constrained edge), so the midpoint
             // is within half the length of it.
             project(v, constrained ? Kind::Line : Kind::Free,
@@ -366,27 +402,41 @@ double vertex_min_angle(const SurfaceMesh& m, int v) {
 }
 
 void Remesher::collapse_short_edges() {
+    // Whether an edge may collapse depends only on the one-rings of its ends: an edge refused
+    // at time rejected[e] is refused again while neither end's ring has changed since (changed[v],
+    // the time of the last collapse that touched it).
+    std::vector<int> changed(m_.vertices_size(), 0), rejected(m_.edges_size(), -1);
+    int clock = 0;
+    auto refuse = [&](int e) { rejected[e] = clock; };
     for (int sweep = 0; sweep < kMaxSweeps; ++sweep) {
-        bool changed = false;
+        const int collapses = clock;
         for (int e = 0; e < m_.edges_size(); ++e) {
             if (m_.is_deleted_edge(e)) continue;
             const int h01 = 2 * e, h10 = 2 * e + 1;
             const int v0 = m_.from_vertex(h01), v1 = m_.to_vertex(h01);
-            if (!too_short(v0, v1)) continue;
+            if (!too_short(v0, v1) || std::max(changed[v0], changed[v1]) <= rejected[e]) continue;
             const double a01 = collapse_min_angle(h01), a10 = collapse_min_angle(h10);
-            if (a01 < 0 && a10 < 0) continue;
+            if (a01 < 0 && a10 < 0) {
+                refuse(e);
+                continue;
+            }
             const bool prefer01 =
                 a01 > a10 || (a01 == a10 && m_.valence(v1) >= m_.valence(v0));
             const int h = prefer01 ? h01 : h10;
             // Never create an angle below the small-angle threshold that was not there already.
             const double best = std::max(a01, a10);
             if (best < kSmallAngleDeg &&
-                best < std::min(vertex_min_angle(m_, v0), vertex_min_angle(m_, v1)))
+                best < std::min(vertex_min_angle(m_, v0), vertex_min_angle(m_, v1))) {
+                refuse(e);
                 continue;
+            }
+            const int kept = m_.to_vertex(h);
             m_.collapse(h);
-            changed = true;
+            // The rings that changed: the kept vertex's and those of the removed one's neighbours.
+            changed[kept] = ++clock;
+            m_.for_each_outgoing(kept, [&](int g) { changed[m_.to_vertex(g)] = clock; });
         }
-        if (!changed) break;
+        if (clock == collapses) break;
     }
 }
 
@@ -400,21 +450,27 @@ void Remesher::flip_edges() {
     auto unit_normal = [](const Vec3& a, const Vec3& b, const Vec3& c) {
         return (b - a).cross(c - a).normalized();
     };
+    // A flip depends only on its four vertices (valences, positions, c's ring): an edge refused
+    // at time rejected[e] is refused again while none of them was in a flip since (changed[v]).
+    std::vector<int> changed(m_.vertices_size(), 0), rejected(m_.edges_size(), -1);
+    int clock = 0;
     for (int sweep = 0; sweep < kMaxSweeps; ++sweep) {
-        bool changed = false;
+        const int flips = clock;
         for (int e = 0; e < m_.edges_size(); ++e) {
-            if (m_.is_deleted_edge(e) || m_.is_feature(e) || !m_.is_flip_ok(e)) continue;
+            if (m_.is_deleted_edge(e) || m_.is_feature(e) || m_.is_border_edge(e)) continue;
             // Faces (b, a, c) and (a, b, d) become (c, b, d) and (d, a, c).
             const int h0 = 2 * e, h1 = 2 * e + 1;
             const int a = m_.to_vertex(h0), b = m_.to_vertex(h1);
             const int c = m_.to_vertex(m_.next(h0)), d = m_.to_vertex(m_.next(h1));
+            if (std::max({changed[a], changed[b], changed[c], changed[d]}) <= rejected[e]) continue;
+            rejected[e] = clock;  // until the flip below
             auto dev = [&](int v, int delta) {
                 const int x = valence[v] + delta - target[v];
                 return x * x;
             };
             const int before = dev(a, 0) + dev(b, 0) + dev(c, 0) + dev(d, 0);
             const int after = dev(a, -1) + dev(b, -1) + dev(c, 1) + dev(d, 1);
-            if (after > before) continue;
+            if (after > before || !m_.is_flip_ok(e)) continue;
             const Vec3 &pa = m_.position(a), &pb = m_.position(b), &pc = m_.position(c),
                        &pd = m_.position(d);
             // Equal-valence flips only for non-Delaunay edges (opposite angles above 180 degrees,
@@ -445,10 +501,74 @@ void Remesher::flip_edges() {
                 continue;
             m_.flip(e);
             --valence[a], --valence[b], ++valence[c], ++valence[d];
-            changed = true;
+            changed[a] = changed[b] = changed[c] = changed[d] = ++clock;
         }
-        if (!changed) break;
+        if (clock == flips) break;
     }
+}
+
+// Also classifies every vertex into `kind` (Fixed for deleted ones). Only free vertices get
+// ring slots: the others do not use their corner angles.
+void Remesher::flatten_rings(std::vector<Kind>& kind) {
+    const int n = m_.vertices_size();
+    kind.assign(n, Kind::Fixed);
+    std::vector<int> slot_of(m_.halfedges_size(), -1);
+    ring_begin_.resize(n + 1);
+    ring_face_.clear();
+    for (int v = 0; v < n; ++v) {
+        ring_begin_[v] = static_cast<int>(ring_face_.size());
+        if (m_.is_deleted_vertex(v)) continue;
+        int constrained = 0;
+        m_.for_each_outgoing(v, [&](int h) { constrained += m_.is_feature(SurfaceMesh::edge(h)); });
+        kind[v] = kind_of(m_, v, constrained);
+        if (kind[v] != Kind::Free) continue;
+        m_.for_each_outgoing(v, [&](int h) {
+            if (m_.is_border_halfedge(h)) return;
+            slot_of[h] = static_cast<int>(ring_face_.size());
+            ring_face_.push_back(m_.face(h));
+        });
+    }
+    ring_begin_[n] = static_cast<int>(ring_face_.size());
+    ring_angle_.resize(ring_face_.size());
+    corners_.resize(m_.faces_size());
+    for (int f = 0; f < m_.faces_size(); ++f) {
+        FaceCorners& c = corners_[f];
+        c.v[0] = -1;
+        if (m_.is_deleted_face(f)) continue;
+        // Corner k is from_vertex(h[k]) = to_vertex(h[k + 2]).
+        const int h[3] = {m_.halfedge_of_face(f), m_.next(h[0]), m_.next(h[1])};
+        for (int k = 0; k < 3; ++k) {
+            c.v[k] = m_.to_vertex(h[(k + 2) % 3]);
+            c.slot[k] = slot_of[h[k]];
+        }
+        c.size = (size_[c.v[0]] + size_[c.v[1]] + size_[c.v[2]]) / 3.0;
+    }
+}
+
+// One pass over the faces computes what a smoothing step of their corners needs.
+void Remesher::cache_faces() {
+    faces_.resize(m_.faces_size());
+    parallel_for(m_.faces_size(), [&](int f) {
+        const FaceCorners& fc = corners_[f];
+        if (fc.v[0] < 0) return;
+        const Vec3* p[3] = {&m_.position(fc.v[0]), &m_.position(fc.v[1]), &m_.position(fc.v[2])};
+        const Vec3 cross = (*p[1] - *p[0]).cross(*p[2] - *p[0]);
+        FaceCache& c = faces_[f];
+        c.area2 = cross.norm();
+        c.normal = c.area2 > 0 ? Vec3(cross / c.area2) : Vec3::Zero();
+        c.centroid = (*p[0] + *p[1] + *p[2]) / 3.0;
+        c.weight = std::max(0.5 * c.area2, 1e-300) / (fc.size * fc.size);
+        // Edge k runs from corner k to corner k + 1; corner k lies between edges k and k + 2.
+        const Vec3 e[3] = {*p[1] - *p[0], *p[2] - *p[1], *p[0] - *p[2]};
+        const double len[3] = {e[0].norm(), e[1].norm(), e[2].norm()};
+        for (int k = 0; k < 3; ++k) {
+            const int j = (k + 2) % 3;
+            if (fc.slot[k] < 0) continue;  // not a free vertex
+            ring_angle_[fc.slot[k]] = len[k] > 0 && len[j] > 0
+                                          ? std::acos(std::clamp(-e[k].dot(e[j]) / (len[k] * len[j]), -1.0, 1.0))
+                                          : 0.0;
+        }
+    });
 }
 
 // Tangential displacement of v towards the (size- and area-weighted) centroid of its faces;
@@ -473,23 +593,24 @@ Vec3 Remesher::smoothing_step(int v, Kind kind) const {
         tangent.normalize();
         return tangent * tangent.dot(mean / weight - p);
     }
-    const Vec3 n = m_.vertex_normal(v);
-    Vec3 centroid = Vec3::Zero();
+    // Angle-weighted vertex normal (as SurfaceMesh::vertex_normal) and weighted centroid.
+    Vec3 n = Vec3::Zero(), centroid = Vec3::Zero();
     double weight = 0;
-    double min_cos = 1;
-    m_.for_each_outgoing(v, [&](int h) {
-        if (m_.is_border_halfedge(h)) return;
-        const int a = m_.to_vertex(h), b = m_.to_vertex(m_.next(h));
-        const Vec3 &pa = m_.position(a), &pb = m_.position(b);
-        const Vec3 cross = (pa - p).cross(pb - p);
-        const double area2 = cross.norm();
-        if (area2 > 0) min_cos = std::min(min_cos, cross.dot(n) / area2);
-        const double s = (size_[v] + size_[a] + size_[b]) / 3.0;
-        const double wt = std::max(0.5 * area2, 1e-300) / (s * s);
-        centroid += wt * (p + pa + pb) / 3.0;
-        weight += wt;
-    });
+    const int begin = ring_begin_[v], end = ring_begin_[v + 1];
+    for (int k = begin; k < end; ++k) {
+        const FaceCache& f = faces_[ring_face_[k]];
+        n += ring_angle_[k] * f.normal;
+        centroid += f.weight * f.centroid;
+        weight += f.weight;
+    }
     if (weight <= 0) return Vec3::Zero();
+    const double n_len = n.norm();
+    if (n_len > 0) n /= n_len;
+    double min_cos = 1;
+    for (int k = begin; k < end; ++k) {
+        const FaceCache& f = faces_[ring_face_[k]];
+        if (f.area2 > 0) min_cos = std::min(min_cos, f.normal.dot(n));
+    }
     // A vertex on a tip or ridge moves less: sliding off it would cut the ridge.
     const double damping = std::clamp((min_cos - kSharpCos) / (kSmoothCos - kSharpCos), 0.0, 1.0);
     const Vec3 u = centroid / weight - p;
@@ -498,12 +619,14 @@ Vec3 Remesher::smoothing_step(int v, Kind kind) const {
 
 void Remesher::smooth_and_project() {
     const int n = m_.vertices_size();
-    std::vector<Kind> kind(n, Kind::Fixed);
-    for (int v = 0; v < n; ++v)
-        if (!m_.is_deleted_vertex(v)) kind[v] = vertex_kind(m_, v);
+    std::vector<Kind> kind;
+    flatten_rings(kind);
     std::vector<Vec3> update(n, Vec3::Zero()), start(n);
     for (int v = 0; v < n; ++v) start[v] = m_.position(v);
+    surface_face_.resize(n, -1);
+    line_face_.resize(n, -1);
     for (int step = 0; step < kSmoothingSteps; ++step) {
+        cache_faces();
         parallel_for(n, [&](int v) {
             if (kind[v] != Kind::Fixed) update[v] = smoothing_step(v, kind[v]);
         });
