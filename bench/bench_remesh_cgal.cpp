@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -37,6 +38,9 @@ Run run_ours(const lwr::MeshArrays& in, double length) {
     lwr::RemeshOptions opt;
     opt.target_edge_length = length;
     opt.iterations = 10;
+    // Plain RAR, like CGAL's: no error control (with it, at a fixed length, ours refines where
+    // the chords stray and makes more vertices; see bench/README.md).
+    opt.max_error = std::numeric_limits<double>::infinity();
     const auto t0 = std::chrono::steady_clock::now();
     lwr::remesh(mesh, opt);
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
