@@ -1,5 +1,5 @@
 #include "remeshing/remeshing.h"
-#include "remeshing/parallel.h"
+#include "mesh/parallel.h"
 #include "remeshing/sizing.h"
 #include "remeshing/small_angle_removal.h"
 

@@ -1,6 +1,6 @@
 #include "remeshing/sizing.h"
 
-#include "remeshing/parallel.h"
+#include "mesh/parallel.h"
 #include "spatial/aabb_tree.h"
 
 #include <algorithm>
