@@ -109,7 +109,9 @@ def main():
                 (Vo, Fo, Lo, report), t = timed(core.remesh, Vs, Fs, Ls, mode=mode, segment_phase=True,
                                                 min_angle=min_angle, return_report=True, **target)
                 left = report["small_angles"]["bad_after"]
-                label = "ours %s %g°%s" % (mode, min_angle, " (%d bad left)" % left if left else "")
+                wide = report["small_angles"]["wide_after"]
+                label = "ours %s %g°%s%s" % (mode, min_angle, " (%d bad left)" % left if left else "",
+                                             " (%d wide left)" % wide if wide else "")
                 line(label, core.quality(Vo, Fo), core.hausdorff_percent(V, F, Vo, Fo), t)
         print("| %s | live-wire build %.2f s, trace %.3f s, %d curve points |%s" % (
             model, t_build, t_trace, len(curve), " |" * (len(COLUMNS) + 2)))

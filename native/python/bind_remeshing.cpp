@@ -31,7 +31,7 @@ void bind_remeshing(py::module_& m) {
            const py::object& target_vertices, const py::object& tolerance,
            const py::object& min_edge_length, const py::object& max_edge_length, int iterations,
            const py::object& locked_vertices, const py::object& feature_angle,
-           bool segment_phase, double min_angle, const py::object& max_error,
+           bool segment_phase, double min_angle, double max_angle, const py::object& max_error,
            bool return_report, const py::object& progress) {
             const Points V = to_points(V_);
             const int n = static_cast<int>(V.rows());
@@ -67,6 +67,7 @@ void bind_remeshing(py::module_& m) {
             if (!(min_angle > 0 && min_angle < 60))
                 throw py::value_error("min_angle must be in (0, 60) degrees");
             angles.min_angle_deg = min_angle;
+            angles.max_angle_deg = checked_max_angle(max_angle);
             // One bound for both phases; infinity turns RAR's error control off.
             if (!max_error.is_none() && std::isinf(max_error.cast<double>()) && max_error.cast<double>() > 0)
                 opt.max_error = angles.max_error = std::numeric_limits<double>::infinity();
@@ -124,12 +125,13 @@ void bind_remeshing(py::module_& m) {
         py::arg("min_edge_length") = py::none(), py::arg("max_edge_length") = py::none(),
         py::arg("iterations") = 10, py::arg("locked_vertices") = py::none(),
         py::arg("feature_angle") = py::none(), py::arg("segment_phase") = false,
-        py::arg("min_angle") = 30.0, py::arg("max_error") = py::none(),
-        py::arg("return_report") = false, py::arg("progress") = py::none(),
+        py::arg("min_angle") = 30.0, py::arg("max_angle") = kDefaultMaxAngleDeg,
+        py::arg("max_error") = py::none(), py::arg("return_report") = false, py::arg("progress") = py::none(),
         "Isotropic remeshing after Dunyach et al. 2013 (RAR), uniform or curvature-adaptive.\n"
         "Locked vertices stay bit-identical; label boundaries, borders and (feature_angle) sharp\n"
         "edges are kept. segment_phase=True runs the paper's two phases: RAR with the segment\n"
-        "boundaries locked, then the global removal of every angle below min_angle (degrees).\n"
+        "boundaries locked, then the global removal of every angle below min_angle (degrees), and\n"
+        "after those of every angle above max_angle (180 turns that off).\n"
         "max_error bounds the distance to the input (default 0.2% of its bbox diagonal) in both\n"
         "phases: RAR measures it every iteration (input vertices and edge midpoints against the\n"
         "remesh) and shortens the edges where it is exceeded, graded and, with target_vertices,\n"

@@ -11,10 +11,17 @@
 
 namespace lwr::python {
 
+double checked_max_angle(double max_angle) {
+    if (!(max_angle > 60 && max_angle <= 180)) throw py::value_error("max_angle must be in (60, 180] degrees");
+    return max_angle;
+}
+
 py::dict to_dict(const SmallAngleReport& r) {
     py::dict d;
     d["bad_before"] = r.bad_before;
     d["bad_after"] = r.bad_after;
+    d["wide_before"] = r.wide_before;
+    d["wide_after"] = r.wide_after;
     d["min_angle_before"] = r.min_angle_before;
     d["min_angle_after"] = r.min_angle_after;
     d["collapses"] = r.collapses;
@@ -31,7 +38,8 @@ void bind_small_angles(py::module_& m) {
     m.def(
         "remove_small_angles",
         [](const py::handle& V_, const py::handle& F_, const py::object& labels_, const py::object& reference_,
-           double min_angle, const py::object& max_error_, const py::object& locked_, const py::object& progress_) {
+           double min_angle, double max_angle, const py::object& max_error_, const py::object& locked_,
+           const py::object& progress_) {
             const Points V = to_points(V_);
             const Faces F = to_faces(F_, static_cast<int>(V.rows()));
             std::optional<Labels> labels;
@@ -49,6 +57,7 @@ void bind_small_angles(py::module_& m) {
             if (!locked_.is_none()) locked = to_indices(locked_, static_cast<int>(V.rows()), "locked_vertices");
             SmallAngleOptions options;
             options.min_angle_deg = min_angle;
+            options.max_angle_deg = checked_max_angle(max_angle);
             options.progress = wrap_progress(progress_);
             if (!max_error_.is_none()) {
                 options.max_error = max_error_.cast<double>();
@@ -72,9 +81,11 @@ void bind_small_angles(py::module_& m) {
             return py::make_tuple(py::cast(mesh.points()), py::cast(mesh.faces()), labels_out, to_dict(report));
         },
         py::arg("V"), py::arg("F"), py::arg("labels") = py::none(), py::kw_only(),
-        py::arg("reference") = py::none(), py::arg("min_angle") = 30.0, py::arg("max_error") = py::none(),
+        py::arg("reference") = py::none(), py::arg("min_angle") = 30.0,
+        py::arg("max_angle") = kDefaultMaxAngleDeg, py::arg("max_error") = py::none(),
         py::arg("locked_vertices") = py::none(), py::arg("progress") = py::none(),
-        "Phase 2 of the paper's remeshing: remove every angle below min_angle (degrees) with local\n"
+        "Phase 2 of the paper's remeshing: remove every angle below min_angle (degrees), then every\n"
+        "one above max_angle (180 turns that off; report['wide_after'] counts those left), with local\n"
         "collapses, flips, relocations and splits, staying within max_error (default 0.2% of the\n"
         "reference's bounding-box diagonal) of reference = (V0, F0) (default: the input itself).\n"
         "Locked vertices stay; borders keep their shape. Returns (V, F, labels, report); labels is\n"

@@ -10,6 +10,8 @@ namespace lwr::python {
 
 //! The phase-2 report as a Python dict (bad_before, bad_after, min angles, operation counts).
 pybind11::dict to_dict(const SmallAngleReport& report);
+//! max_angle checked for phase 2: in (60, 180] degrees, else ValueError.
+double checked_max_angle(double max_angle);
 
 void bind_mesh(pybind11::module_& m);
 void bind_measures(pybind11::module_& m);

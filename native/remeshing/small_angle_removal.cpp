@@ -55,8 +55,9 @@ struct Tri {
 class SmallAngleRemover {
 public:
     //! \pre mesh has no garbage
-    SmallAngleRemover(SurfaceMesh& mesh, const AabbTree& reference, double theta, double max_error)
-        : m_(mesh), ref_(reference), theta_(theta), max_error_sq_(max_error * max_error) {
+    SmallAngleRemover(SurfaceMesh& mesh, const AabbTree& reference, double theta, double max_angle,
+                      double max_error)
+        : m_(mesh), ref_(reference), theta_(theta), max_angle_(max_angle), max_error_sq_(max_error * max_error) {
         // Points of the reference (the start mesh's vertices and face centroids, projected onto it)
         // that must stay within max_error of the mesh; each rides on the face nearest to it, so
         // that an operation needs to check only those of the faces it replaces.
@@ -121,9 +122,16 @@ public:
 
 private:
     // ---- basic queries ----------------------------------------------------------------------
+    //! What every decision ranks by: the smallest angle, lowered below theta by as much as the
+    //! largest angle exceeds max_angle (so a wide triangle is bad, after the narrow ones).
+    double score(const Vec3& a, const Vec3& b, const Vec3& c) const {
+        const auto t = triangle_angles(a, b, c);
+        const double lo = std::min({t[0], t[1], t[2]}), hi = std::max({t[0], t[1], t[2]});
+        return hi > max_angle_ ? std::min(lo, theta_ - (hi - max_angle_)) : lo;
+    }
     double face_angle(int f) const {
         const auto t = m_.face_vertices(f);
-        return triangle_min_angle(m_.position(t[0]), m_.position(t[1]), m_.position(t[2]));
+        return score(m_.position(t[0]), m_.position(t[1]), m_.position(t[2]));
     }
     void push(int f) {
         const double a = face_angle(f);
@@ -151,14 +159,14 @@ private:
         return a;
     }
     //! Smallest angle of candidate triangles, or -1 when one turns over or degenerates.
-    static double candidate_angle(const std::vector<Tri>& tris) {
+    double candidate_angle(const std::vector<Tri>& tris) const {
         double a = std::numeric_limits<double>::infinity();
         for (const Tri& t : tris) {
             const Vec3 n = (t.b - t.a).cross(t.c - t.a);
             const double len = n.norm();
             if (!(len > 0)) return -1;
             if (t.normal_ref.squaredNorm() > 0 && n.dot(t.normal_ref) < kFoldCos * len) return -1;
-            a = std::min(a, triangle_min_angle(t.a, t.b, t.c));
+            a = std::min(a, score(t.a, t.b, t.c));
         }
         return a;
     }
@@ -572,7 +580,7 @@ private:
 
     SurfaceMesh& m_;
     const AabbTree& ref_;
-    const double theta_, max_error_sq_;
+    const double theta_, max_angle_, max_error_sq_;
     using Entry = std::pair<double, int>;
     std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue_;
     std::vector<int> visits_;
@@ -581,18 +589,21 @@ private:
 };
 
 struct AngleCount {
-    int bad = 0;
+    int bad = 0;   //!< below theta
+    int wide = 0;  //!< above max_angle
     double min_angle = 180;
 };
 
-AngleCount count_bad(const SurfaceMesh& mesh, double theta) {
+AngleCount count_bad(const SurfaceMesh& mesh, double theta, double max_angle) {
     AngleCount c;
     for (int f = 0; f < mesh.faces_size(); ++f) {
         if (mesh.is_deleted_face(f)) continue;
         const auto t = mesh.face_vertices(f);
-        const double a = triangle_min_angle(mesh.position(t[0]), mesh.position(t[1]), mesh.position(t[2]));
-        c.bad += a < theta;
-        c.min_angle = std::min(c.min_angle, a);
+        const auto a = triangle_angles(mesh.position(t[0]), mesh.position(t[1]), mesh.position(t[2]));
+        const double lo = std::min({a[0], a[1], a[2]});
+        c.bad += lo < theta;
+        c.wide += std::max({a[0], a[1], a[2]}) > max_angle;
+        c.min_angle = std::min(c.min_angle, lo);
     }
     return c;
 }
@@ -607,6 +618,9 @@ SmallAngleReport remove_small_angles(SurfaceMesh& mesh, const AabbTree& referenc
     if (!(options.max_error >= 0))
         throw std::invalid_argument("remove_small_angles: max_error must be >= 0, got " +
                                     std::to_string(options.max_error));
+    if (!(options.max_angle_deg > 60 && options.max_angle_deg <= 180))
+        throw std::invalid_argument("remove_small_angles: max_angle_deg must be in (60, 180], got " +
+                                    std::to_string(options.max_angle_deg));
     if (options.max_passes < 1)
         throw std::invalid_argument("remove_small_angles: max_passes must be >= 1, got " +
                                     std::to_string(options.max_passes));
@@ -616,28 +630,33 @@ SmallAngleReport remove_small_angles(SurfaceMesh& mesh, const AabbTree& referenc
     if (max_error == 0) max_error = kDefaultMaxErrorFraction * bounding_box_diagonal(mesh.points());
 
     SmallAngleReport report;
-    const AngleCount before = count_bad(mesh, options.min_angle_deg);
+    const double max_angle = options.max_angle_deg;
+    const AngleCount before = count_bad(mesh, options.min_angle_deg, max_angle);
     report.bad_before = before.bad;
+    report.wide_before = before.wide;
     report.min_angle_before = before.min_angle;
 
     if (mesh.has_garbage()) mesh.garbage_collection();
-    SmallAngleRemover remover(mesh, reference, options.min_angle_deg, max_error);
+    SmallAngleRemover remover(mesh, reference, options.min_angle_deg, max_angle, max_error);
     remover.split_budget = 2L * mesh.n_faces() + 1000;
     long budget = 50L * mesh.n_faces() + 10000;  // accepted operations, over all passes
-    int bad = before.bad;
+    const int bad_start = before.bad + before.wide;
+    int bad = bad_start;
     while (bad > 0 && report.passes < options.max_passes && budget > 0) {
-        const double fraction = before.bad > 0 ? 1.0 - static_cast<double>(bad) / before.bad : 1.0;
+        const double fraction = 1.0 - static_cast<double>(bad) / bad_start;
         report_progress(options.progress, fraction);
         ++report.passes;
         const bool changed = remover.pass(options.progress, fraction, budget);
-        bad = count_bad(mesh, options.min_angle_deg).bad;
+        const AngleCount now = count_bad(mesh, options.min_angle_deg, max_angle);
+        bad = now.bad + now.wide;
         if (!changed && (bad == 0 || !remover.loosen())) break;
     }
     mesh.garbage_collection();
     report_progress(options.progress, 1.0);
 
-    const AngleCount after = count_bad(mesh, options.min_angle_deg);
+    const AngleCount after = count_bad(mesh, options.min_angle_deg, max_angle);
     report.bad_after = after.bad;
+    report.wide_after = after.wide;
     report.min_angle_after = after.min_angle;
     report.collapses = remover.collapses;
     report.flips = remover.flips;

@@ -3,7 +3,8 @@
 // triangles are processed smallest angle first; for each, edge collapse, edge flip, vertex
 // relocation and Rivara longest-edge splitting are tried in that order, each simulated on its local
 // patch and accepted only when the patch's minimum angle rises (splits, the last resort, only need
-// valid, unfolded children) and the surface stays within max_error of the reference.
+// valid, unfolded children) and the surface stays within max_error of the reference. Triangles
+// wider than max_angle are bad too and go through the same operations, after the narrow ones.
 #pragma once
 
 #include "mesh/progress.h"
@@ -15,8 +16,15 @@ namespace lwr {
 //! Default bound on the distance to the reference, as a fraction of its bounding-box diagonal.
 constexpr double kDefaultMaxErrorFraction = 0.002;
 
+//! Default largest angle: the paper's own result (its Table 2, "Ours") stays below it; with
+//! min_angle_deg >= 33.75 it holds by itself.
+constexpr double kDefaultMaxAngleDeg = 112.5;
+
 struct SmallAngleOptions {
     double min_angle_deg = 30;  //!< triangles with a smaller angle are bad
+    //! Triangles with a larger angle are bad too, repaired after the small ones by the same
+    //! operations (a corner 1 degree too wide weighs like one 1 degree too narrow); 180 -> off.
+    double max_angle_deg = kDefaultMaxAngleDeg;
     double max_error = 0;       //!< bound on the distance to the reference; 0 -> 0.002 * the mesh's bbox diagonal
     int max_passes = 100;       //!< full sweeps over the remaining bad triangles
     Progress progress;          //!< fraction of the initially bad triangles repaired
@@ -24,6 +32,7 @@ struct SmallAngleOptions {
 
 struct SmallAngleReport {
     int bad_before = 0, bad_after = 0;  //!< triangles with an angle below min_angle_deg
+    int wide_before = 0, wide_after = 0;  //!< triangles with an angle above max_angle_deg
     double min_angle_before = 0, min_angle_after = 0;  //!< degrees
     int collapses = 0, flips = 0, splits = 0, relocations = 0, passes = 0;
     double seconds = 0;
@@ -37,8 +46,8 @@ struct SmallAngleReport {
 //! stay. Border and constrained edges are never flipped, nor edges between faces of different
 //! labels; labels follow the faces. The mesh is garbage-collected at the end and stays valid.
 //! What could not be repaired is in the report (bad_after), never hidden.
-//! \throw std::invalid_argument when min_angle_deg is outside (0, 60), max_error is negative or
-//!        max_passes < 1
+//! \throw std::invalid_argument when min_angle_deg is outside (0, 60), max_angle_deg outside
+//!        (60, 180], max_error is negative or max_passes < 1
 //! \throw Cancelled when options.progress asks to stop (the mesh is then valid but partly processed)
 SmallAngleReport remove_small_angles(SurfaceMesh& mesh, const AabbTree& reference,
                                      const SmallAngleOptions& options = {});

@@ -3,6 +3,7 @@
 #include "measures/quality.h"
 #include "remeshing/segment_remeshing.h"
 #include "measures/triangle_quality.h"
+#include "mesh/primitives.h"
 
 #include <gtest/gtest.h>
 
@@ -184,4 +185,29 @@ TEST(SmallAngles, LockedVerticesStayAndBordersKeepTheirShape) {
     EXPECT_EQ(labels, (std::set<int>{0, 1, 2}));
     std::printf("[lion-head locked] bad %d -> %d (locks on every 10th vertex), border deviation %.2g of %.2g\n",
                 r.bad_before, r.bad_after, worst, max_error);
+}
+
+TEST(SmallAngles, RejectsBadOptionsNamingThem) {
+    const MeshArrays s = icosphere(1);
+    SurfaceMesh mesh = SurfaceMesh::from_arrays(s.V, s.F);
+    const AabbTree reference(s.V, s.F);
+    auto message = [&](SmallAngleOptions o) {
+        try {
+            remove_small_angles(mesh, reference, o);
+        } catch (const std::invalid_argument& e) {
+            return std::string(e.what());
+        }
+        return std::string();
+    };
+    SmallAngleOptions o;
+    o.min_angle_deg = 60;
+    EXPECT_NE(message(o).find("min_angle_deg must be in (0, 60)"), std::string::npos);
+    o = {};
+    for (double bad : {60.0, 181.0, std::nan("")}) {
+        o.max_angle_deg = bad;
+        EXPECT_NE(message(o).find("max_angle_deg must be in (60, 180]"), std::string::npos) << bad;
+    }
+    o = {};
+    o.max_error = -1;
+    EXPECT_NE(message(o).find("max_error"), std::string::npos);
 }

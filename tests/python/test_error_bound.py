@@ -1,5 +1,5 @@
 """The two-phase pipeline on every shared mesh, with the one curve rule of bench/pipeline_table.py:
-no angle left below min_angle, and the surface within 0.3% of the input's bbox diagonal
+no angle left below min_angle nor above the default max_angle, and the surface within 0.3% of the input's bbox diagonal
 (two-sided sampled Hausdorff distance) where that is reached today."""
 import os
 import sys
@@ -39,7 +39,10 @@ def test_pipeline_removes_small_angles_within_error_bound(name, mode, min_angle)
                                       return_report=True, **target)
     core.check_mesh(Vo, Fo)
     assert report["small_angles"]["bad_after"] == 0
-    assert core.quality(Vo, Fo)["angle_min"] >= min_angle
+    assert report["small_angles"]["wide_after"] == 0
+    q = core.quality(Vo, Fo)
+    assert q["angle_min"] >= min_angle
+    assert q["angle_max"] <= 112.5  # the default max_angle (the paper's own theta_max on lion-head)
     if (name, mode) not in OVER_BOUND:
         assert core.hausdorff_percent(V, F, Vo, Fo) <= 0.3
 

@@ -19,6 +19,31 @@ def test_shared_mesh_has_no_angle_below_30_and_stays_close(name):
     assert core.hausdorff_percent(V, F, V2, F2) <= 0.3
 
 
+def _largest_angles(V, F):
+    P = V[F]
+    out = []
+    for i in range(3):
+        u, w = P[:, (i + 1) % 3] - P[:, i], P[:, (i + 2) % 3] - P[:, i]
+        c = (u * w).sum(1) / np.linalg.norm(u, axis=1) / np.linalg.norm(w, axis=1)
+        out.append(np.degrees(np.arccos(np.clip(c, -1, 1))))
+    return np.max(out, axis=0)
+
+
+@pytest.mark.parametrize("name", ["lion-head", "camel", "mannequin-devil"])
+def test_wide_angles_are_repaired_after_the_small_ones(name):
+    """The inputs have angles up to 179.9 degrees: with max_angle the result has none above it
+    (and still none below min_angle); with max_angle=180 they are only counted."""
+    V, F = core.read_mesh(shared_mesh(name + ".off"))
+    V2, F2, _, report = core.remove_small_angles(V, F, max_angle=110.0)
+    wide = int((_largest_angles(V2, F2) > 110.0).sum())
+    assert report["wide_before"] > 0 and report["wide_after"] == wide == 0
+    assert report["bad_after"] == 0
+    _, _, _, off = core.remove_small_angles(V, F, max_angle=180.0)
+    assert off["wide_before"] == off["wide_after"] == 0
+    _, _, _, counted = core.remove_small_angles(V, F, max_angle=179.0)
+    assert counted["wide_before"] == int((_largest_angles(V, F) > 179.0).sum())
+
+
 def test_labels_follow_faces_and_locked_vertices_stay():
     V, F = core.read_mesh(shared_mesh("camel.off"))
     # two labels split by a plane; lock every vertex of the first 100
@@ -46,6 +71,11 @@ def test_reference_and_bad_arguments():
         core.remove_small_angles(V, F, min_angle=70.0)
     with pytest.raises(ValueError, match="max_error"):
         core.remove_small_angles(V, F, max_error=-1.0)
+    for bad in (50.0, 200.0, float("nan")):
+        with pytest.raises(ValueError, match="max_angle must be in"):
+            core.remove_small_angles(V, F, max_angle=bad)
+        with pytest.raises(ValueError, match="max_angle must be in"):
+            core.remesh(V, F, segment_phase=True, max_angle=bad)
     with pytest.raises(ValueError, match="reference"):
         core.remove_small_angles(V, F, reference=(V,))
     with pytest.raises(ValueError, match="locked_vertices"):
