@@ -55,8 +55,10 @@ void bind_remeshing(py::module_& m) {
             opt.iterations = iterations;
             if (!feature_angle.is_none()) {
                 const double a = feature_angle.cast<double>();
-                if (!(a > 0 && a < 180)) throw py::value_error("feature_angle must be in (0, 180) degrees");
+                if (!(a >= 0 && a < 180)) throw py::value_error("feature_angle must be in [0, 180) degrees");
                 opt.feature_angle_deg = a;
+            } else if (segment_phase) {
+                opt.feature_angle_deg = kDefaultCreaseAngleDeg;
             }
             const Labels labels = labels_.is_none() ? Labels(Labels::Zero(F.rows()))
                                                     : to_labels(labels_, static_cast<int>(F.rows()));
@@ -128,6 +130,8 @@ void bind_remeshing(py::module_& m) {
         py::arg("min_angle") = 30.0, py::arg("max_angle") = kDefaultMaxAngleDeg,
         py::arg("max_error") = py::none(), py::arg("return_report") = false, py::arg("progress") = py::none(),
         "Isotropic remeshing after Dunyach et al. 2013 (RAR), uniform or curvature-adaptive.\n"
+        "feature_angle (degrees, 0 = none; default none, or 80 with segment_phase): edges whose\n"
+        "faces' normals differ by more are creases, kept by RAR (phase 1).\n"
         "Locked vertices stay bit-identical; label boundaries, borders and (feature_angle) sharp\n"
         "edges are kept. segment_phase=True runs the paper's two phases: RAR with the segment\n"
         "boundaries locked, then the global removal of every angle below min_angle (degrees), and\n"

@@ -57,8 +57,10 @@ SegmentRemeshReport segment_remesh(SurfaceMesh& mesh, const RemeshOptions& rar, 
     for (int v = 0; v < mesh.vertices_size(); ++v)
         if (!mesh.is_deleted_vertex(v) && mesh.is_locked(v) && !caller_locked.count(key_of(mesh.position(v))))
             mesh.set_locked(v, false);
+    // Phase 2 may move every boundary and crease: fixed ones would keep the needles next to them
+    // (sharp edges found at needle triangles are not creases); the error bound keeps true ones.
     for (int e = 0; e < mesh.edges_size(); ++e)
-        if (!mesh.is_deleted_edge(e) && is_label_boundary(mesh, e)) mesh.set_feature(e, false);
+        if (!mesh.is_deleted_edge(e)) mesh.set_feature(e, false);
     report.angles = remove_small_angles(mesh, reference, phase2);
     report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return report;

@@ -8,6 +8,12 @@
 
 namespace lwr {
 
+//! Crease angle of the two phases when the caller sets none: phase 1 keeps edges whose faces'
+//! normals differ by more than this, so a CAD crease is not cut by chords (fandisk: 0.54% -> 0.24%
+//! Hausdorff at the input's vertex count); phase 2 frees them like the boundaries, its error bound
+//! keeping them in place. Lower angles catch false creases at needle triangles (mannequin-devil).
+constexpr double kDefaultCreaseAngleDeg = 80;
+
 struct SegmentRemeshReport {
     RemeshReport remesh;        //!< phase 1
     SmallAngleReport angles;    //!< phase 2
@@ -18,8 +24,9 @@ struct SegmentRemeshReport {
 
 //! Remeshes \p mesh in place in the two phases of the paper. Phase 1: every vertex on a label
 //! boundary is locked and every label-boundary edge constrained, then remesh(mesh, rar). Phase 2:
-//! those locks are cleared (the caller's own locked vertices stay locked) and the label-boundary
-//! edges are no longer constrained, so the boundaries may move; then remove_small_angles() against
+//! those locks are cleared (the caller's own locked vertices stay locked) and no edge stays
+//! constrained (label boundaries, creases of rar.feature_angle_deg and the caller's features may
+//! all move, within the error bound; borders stay borders); then remove_small_angles() against
 //! the surface \p mesh had on entry. angles.max_error == 0 means 0.002 * that surface's bbox diagonal.
 //! Labels stay on the faces throughout.
 //! \throw std::invalid_argument for a mesh without faces and for invalid options (see remesh()

@@ -420,7 +420,7 @@ BAD_OPTIONS = [
     ("remesh target_vertices 1e12", lambda: core.remesh(V0, F0, target_vertices=10**12), "target_vertices"),
     ("remesh min > max", lambda: core.remesh(V0, F0, mode="adaptive", min_edge_length=1.0, max_edge_length=0.1), "min_edge_length"),
     ("remesh negative tolerance", lambda: core.remesh(V0, F0, mode="adaptive", tolerance=-1.0), "tolerance"),
-    ("remesh feature_angle 0", lambda: core.remesh(V0, F0, feature_angle=0.0), "feature_angle"),
+    ("remesh feature_angle -1", lambda: core.remesh(V0, F0, feature_angle=-1.0), "feature_angle"),
     ("remesh feature_angle 200", lambda: core.remesh(V0, F0, feature_angle=200.0), "feature_angle"),
     ("remesh labels wrong length", lambda: core.remesh(V0, F0, np.zeros(3, int)), "labels has 3 values"),
     ("remesh labels negative", lambda: core.remesh(V0, F0, -np.ones(len(F0), int)), r"labels\[0\]: label -1"),

@@ -13,10 +13,10 @@ sys.path.insert(0, os.path.join(ROOT, "bench"))
 from pipeline_table import section_controls  # noqa: E402  (the same curve as the bench table)
 
 MESHES = ["camel", "elephant", "fandisk", "knot1", "lion-head", "mannequin-devil"]
-# Not within 0.3% yet (bench/README.md has the numbers): fandisk's sharp creases are not
-# features unless feature_angle is set (with feature_angle=45 plain RAR gets 0.11%), and
-# elephant's coarse input cannot be followed that closely at its own vertex count.
-OVER_BOUND = {("fandisk", "uniform"), ("fandisk", "adaptive"), ("elephant", "uniform")}
+# Not within 0.3% yet (bench/README.md has the numbers): elephant's coarse input cannot be
+# followed that closely at its own vertex count, and on fandisk adaptive at 35 degrees phase 2
+# moves the freed creases to 0.33%.
+OVER_BOUND = {("elephant", "uniform", 30.0), ("elephant", "uniform", 35.0), ("fandisk", "adaptive", 35.0)}
 
 _segmented = {}
 
@@ -43,8 +43,18 @@ def test_pipeline_removes_small_angles_within_error_bound(name, mode, min_angle)
     q = core.quality(Vo, Fo)
     assert q["angle_min"] >= min_angle
     assert q["angle_max"] <= 112.5  # the default max_angle (the paper's own theta_max on lion-head)
-    if (name, mode) not in OVER_BOUND:
+    if (name, mode, min_angle) not in OVER_BOUND:
         assert core.hausdorff_percent(V, F, Vo, Fo) <= 0.3
+
+
+def test_creases_are_kept_by_default_in_the_pipeline():
+    """fandisk's sharp creases: with the default crease angle the uniform pipeline stays within
+    0.3%; with creases turned off (feature_angle=0) chords cut them."""
+    V, F, Vs, Fs, Ls = segmented("fandisk")
+    kept = core.remesh(Vs, Fs, Ls, target_vertices=len(V), segment_phase=True)
+    cut = core.remesh(Vs, Fs, Ls, target_vertices=len(V), segment_phase=True, feature_angle=0.0)
+    assert core.hausdorff_percent(V, F, kept[0], kept[1]) <= 0.3
+    assert core.hausdorff_percent(V, F, cut[0], cut[1]) > 0.4
 
 
 def test_error_control_can_be_switched_off():
