@@ -1,4 +1,5 @@
 #include "remeshing/remeshing.h"
+#include "mesh/creases.h"
 #include "mesh/parallel.h"
 #include "remeshing/sizing.h"
 #include "remeshing/small_angle_removal.h"
@@ -45,8 +46,6 @@ constexpr double kErrorTarget = 0.4, kMinSizeFactor = 1.0 / 8, kGradation = 0.25
 // Smoothing slows down where face normals deviate from the vertex normal (cosines below
 // kSmoothCos), and leaves a vertex in place below kSharpCos (a tip or a ridge).
 constexpr double kSharpCos = 0.3, kSmoothCos = 0.8;
-// Faces with a smaller angle (degrees) are needles whose normals do not define sharp edges.
-constexpr double kReliableNormalAngle = 5.0;
 
 double point_triangle_distance(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
     Vec3 bary;
@@ -69,25 +68,14 @@ Kind vertex_kind(const SurfaceMesh& m, int v) {
 }
 
 //! A needle's normal is noise: such faces do not make sharp edges.
-bool reliable_normal(const SurfaceMesh& m, int f) {
-    const auto c = m.face_vertices(f);
-    return triangle_min_angle(m.position(c[0]), m.position(c[1]), m.position(c[2])) >= kReliableNormalAngle;
-}
-
-//! Flags as features every edge the remesher must keep: the given features, label boundaries,
-//! borders, and edges sharper than feature_angle_deg (if > 0). Returns their number.
 int mark_constraints(SurfaceMesh& m, double feature_angle_deg) {
-    const double cos_limit = std::cos(feature_angle_deg * M_PI / 180.0);
     int count = 0;
     for (int e = 0; e < m.edges_size(); ++e) {
         if (m.is_deleted_edge(e)) continue;
         bool c = m.is_feature(e) || m.is_border_edge(e);
-        if (!c) {
-            const int f0 = m.face(2 * e), f1 = m.face(2 * e + 1);
-            c = m.label(f0) != m.label(f1) ||
-                (feature_angle_deg > 0 && m.face_normal(f0).dot(m.face_normal(f1)) < cos_limit &&
-                 reliable_normal(m, f0) && reliable_normal(m, f1));
-        }
+        if (!c)
+            c = m.label(m.face(2 * e)) != m.label(m.face(2 * e + 1)) ||
+                (feature_angle_deg > 0 && is_sharp_edge(m, e, feature_angle_deg));
         m.set_feature(e, c);
         count += c;
     }

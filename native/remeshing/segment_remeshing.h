@@ -3,16 +3,11 @@
 // small angles globally against the original surface.
 #pragma once
 
+#include "mesh/creases.h"
 #include "remeshing/remeshing.h"
 #include "remeshing/small_angle_removal.h"
 
 namespace lwr {
-
-//! Crease angle of the two phases when the caller sets none: phase 1 keeps edges whose faces'
-//! normals differ by more than this, so a CAD crease is not cut by chords (fandisk: 0.54% -> 0.24%
-//! Hausdorff at the input's vertex count); phase 2 frees them like the boundaries, its error bound
-//! keeping them in place. Lower angles catch false creases at needle triangles (mannequin-devil).
-constexpr double kDefaultCreaseAngleDeg = 80;
 
 struct SegmentRemeshReport {
     RemeshReport remesh;        //!< phase 1

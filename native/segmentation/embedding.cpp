@@ -1,6 +1,7 @@
 #include "segmentation/embedding.h"
 
 #include "measures/triangle_quality.h"
+#include "mesh/creases.h"
 
 #include <Eigen/Geometry>
 
@@ -442,7 +443,9 @@ void Embedding::connect(const Polyline& curve, int c, int a, double sa, int b, d
     // In order of preference: flip, translate a near end of the crossed edge, split it; and when
     // none of these keeps the angles, translate an end from farther away.
     std::vector<Option> options, far_moves;
-    if (k == 1) options.push_back({Option::Kind::Flip, e, Vec3::Zero(), 0, angle_after_flip(e)});
+    // A crease is never flipped: the flipped edge would cut through the solid.
+    if (k == 1 && !is_sharp_edge(mesh, e, kDefaultCreaseAngleDeg))
+        options.push_back({Option::Kind::Flip, e, Vec3::Zero(), 0, angle_after_flip(e)});
     if (by_quality) {
         for (int v : {mesh.from_vertex(x.h), mesh.to_vertex(x.h)}) {
             if (!movable(v)) continue;

@@ -3,6 +3,8 @@
 #include "segmentation/embedding.h"
 
 #include "measures/triangle_quality.h"
+#include "mesh/creases.h"
+#include "spatial/aabb_tree.h"
 
 #include <algorithm>
 #include <cmath>
@@ -143,8 +145,8 @@ void seed_chains(Embedding& emb, const std::vector<Curve>& curves, const std::ve
 
 bool slide_along_curve(Embedding& emb, const std::vector<Polyline>& lines, int v);
 
-//! Moves a vertex off the curve towards the centroid of its one-ring, within its tangent plane
-//! (so the surface barely moves), to the tried place that raises the smallest angle around it.
+//! Moves a vertex off the curve towards the centroid of its one-ring, staying on the faces around
+//! it (so the surface barely moves), to the tried place that raises the smallest angle around it.
 //! False if v may not move or nothing improves.
 bool relax_off_curve(Embedding& emb, int v) {
     SurfaceMesh& m = emb.mesh;
@@ -152,16 +154,28 @@ bool relax_off_curve(Embedding& emb, int v) {
     Vec3 centroid = Vec3::Zero();
     int n = 0;
     m.for_each_outgoing(v, [&](int h) { centroid += m.position(m.to_vertex(h)), ++n; });
-    const Vec3 normal = m.vertex_normal(v);
-    Vec3 step = centroid / n - m.position(v);
-    step -= normal.dot(step) * normal;
-    double best = emb.min_angle_around(v) + 1e-9, best_t = 0;
+    const Vec3 start = m.position(v), step = centroid / n - start;
+    // The nearest point of the ring's faces (as they are before the move) to a target.
+    auto on_ring = [&](const Vec3& q) {
+        Vec3 best = start, bary;
+        double best_sq = std::numeric_limits<double>::infinity();
+        m.for_each_outgoing(v, [&](int h) {
+            if (m.is_border_halfedge(h)) return;
+            const Vec3 p = closest_point_on_triangle(q, start, m.position(m.to_vertex(h)),
+                                                     m.position(m.to_vertex(m.next(h))), bary);
+            if ((p - q).squaredNorm() < best_sq) best_sq = (p - q).squaredNorm(), best = p;
+        });
+        return best;
+    };
+    double best = emb.min_angle_around(v) + 1e-9;
+    Vec3 best_p = start;
     for (double t : {1.0, 0.5, 0.25}) {
-        const double score = emb.angle_after_move(v, m.position(v) + t * step);
-        if (score > best) best = score, best_t = t;
+        const Vec3 p = on_ring(start + t * step);
+        const double score = emb.angle_after_move(v, p);
+        if (score > best) best = score, best_p = p;
     }
-    if (best_t == 0) return false;
-    emb.move(v, m.position(v) + best_t * step);
+    if (best_p == start) return false;
+    emb.move(v, best_p);
     return true;
 }
 
@@ -177,7 +191,7 @@ void remove_small_angles(Embedding& emb, const std::vector<Polyline>& lines, int
         int h = h0;
         do {
             const int e = SurfaceMesh::edge(h);
-            if (!m.is_feature(e)) {
+            if (!m.is_feature(e) && !is_sharp_edge(m, e, kDefaultCreaseAngleDeg)) {
                 const int o = m.face(SurfaceMesh::opposite(h));
                 const double worst = o >= 0 ? std::min(current, face_min_angle(m, o)) : current;
                 if (emb.angle_after_flip(e) > worst) {

@@ -1,4 +1,5 @@
 #include "livewire/livewire.h"
+#include "measures/hausdorff.h"
 #include "measures/quality.h"
 #include "measures/triangle_quality.h"
 #include "mesh/primitives.h"
@@ -496,6 +497,10 @@ TEST(Segmentation, SectionLoopOnEverySharedMesh) {
             segments.push_back(r.segments);
             if (method == SegmentOptions::Method::Refine) {
                 EXPECT_LE(r.added_vertices, 0.005 * mesh.V.rows());
+                // The surface barely changes: it moves by less than a third of a mean edge (fandisk
+                // 0.31, where vertices beside its creases move onto the curve; the others 0.03-0.15).
+                EXPECT_LT(hausdorff_distance(mesh.V, mesh.F, r.mesh.points(), r.mesh.faces()),
+                          0.35 * mean_edge_length(SurfaceMesh::from_arrays(mesh.V, mesh.F)));
                 printf("%s refine: %d new triangles near the curve below 20 degrees, %d worse than the input "
                        "triangles around them\n", name, new_small_angle_faces(mesh, r.mesh, 20.0),
                        new_small_angle_faces(mesh, r.mesh, 20.0, true));
