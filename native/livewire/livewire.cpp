@@ -261,7 +261,10 @@ void propagate(const SteinerGraph& g, const std::vector<VertexSite>& site_vector
     dist[source] = 0;
     heap.push(0.0f, source);
     while (!heap.empty()) {
-        const auto [d, u] = heap.pop();
+        // Named copies, not a structured binding: lambdas below capture them (C++17).
+        const auto top = heap.pop();
+        const float d = top.first;
+        const int u = top.second;
         if (d != dist[u]) continue;  // stale: u was reached cheaper since
         if (u == stop_at) break;
         NodeSite su;
