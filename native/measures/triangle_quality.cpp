@@ -28,10 +28,12 @@ std::array<double, 3> triangle_angles(const Vec3& a, const Vec3& b, const Vec3& 
     return {alpha, beta, std::max(0.0, 180.0 - alpha - beta)};
 }
 
-double triangle_min_angle(const Vec3& a, const Vec3& b, const Vec3& c) {
+AngleRange triangle_angle_range(const Vec3& a, const Vec3& b, const Vec3& c) {
     const auto t = triangle_angles(a, b, c);
-    return std::min({t[0], t[1], t[2]});
+    return {std::min({t[0], t[1], t[2]}), std::max({t[0], t[1], t[2]})};
 }
+
+double triangle_min_angle(const Vec3& a, const Vec3& b, const Vec3& c) { return triangle_angle_range(a, b, c).min; }
 
 TriangleShape triangle_shape(const Vec3& a, const Vec3& b, const Vec3& c) {
     const double la = (c - b).norm(), lb = (a - c).norm(), lc = (b - a).norm();
@@ -42,9 +44,9 @@ TriangleShape triangle_shape(const Vec3& a, const Vec3& b, const Vec3& c) {
     s.q = half_perimeter > 0 ? 6.0 / std::sqrt(3.0) * area / (half_perimeter * longest) : 0.0;
     const double denom = 8.0 * (half_perimeter - la) * (half_perimeter - lb) * (half_perimeter - lc);
     s.ar = denom > 0 ? la * lb * lc / denom : std::numeric_limits<double>::infinity();
-    const auto t = triangle_angles(a, b, c);
-    s.min_angle = std::min({t[0], t[1], t[2]});
-    s.max_angle = std::max({t[0], t[1], t[2]});
+    const AngleRange range = triangle_angle_range(a, b, c);
+    s.min_angle = range.min;
+    s.max_angle = range.max;
     return s;
 }
 

@@ -23,4 +23,10 @@ std::array<double, 3> triangle_angles(const Vec3& a, const Vec3& b, const Vec3& 
 //! Smallest interior angle in degrees (0 for a degenerate triangle).
 double triangle_min_angle(const Vec3& a, const Vec3& b, const Vec3& c);
 
+//! Smallest and largest interior angle in degrees (0 and 180 for a degenerate triangle).
+struct AngleRange {
+    double min, max;
+};
+AngleRange triangle_angle_range(const Vec3& a, const Vec3& b, const Vec3& c);
+
 }  // namespace lwr

@@ -40,8 +40,6 @@ constexpr std::array<double, 6> kSlideSteps = {1.0 / 2, 1.0 / 3, 1.0 / 4, 1.0 / 
 constexpr int kLoosenRings = 3;
 // Longest-edge propagation depth (Rivara).
 constexpr int kMaxLeppDepth = 32;
-// Default bound on the distance to the reference, as a fraction of the bounding-box diagonal
-// (Hu et al.'s 0.2%).
 
 //! How a vertex may move.
 enum class Freedom { Free, Slide, Fixed };
@@ -125,9 +123,8 @@ private:
     //! What every decision ranks by: the smallest angle, lowered below theta by as much as the
     //! largest angle exceeds max_angle (so a wide triangle is bad, after the narrow ones).
     double score(const Vec3& a, const Vec3& b, const Vec3& c) const {
-        const auto t = triangle_angles(a, b, c);
-        const double lo = std::min({t[0], t[1], t[2]}), hi = std::max({t[0], t[1], t[2]});
-        return hi > max_angle_ ? std::min(lo, theta_ - (hi - max_angle_)) : lo;
+        const AngleRange r = triangle_angle_range(a, b, c);
+        return r.max > max_angle_ ? std::min(r.min, theta_ - (r.max - max_angle_)) : r.min;
     }
     double face_angle(int f) const {
         const auto t = m_.face_vertices(f);
@@ -599,11 +596,10 @@ AngleCount count_bad(const SurfaceMesh& mesh, double theta, double max_angle) {
     for (int f = 0; f < mesh.faces_size(); ++f) {
         if (mesh.is_deleted_face(f)) continue;
         const auto t = mesh.face_vertices(f);
-        const auto a = triangle_angles(mesh.position(t[0]), mesh.position(t[1]), mesh.position(t[2]));
-        const double lo = std::min({a[0], a[1], a[2]});
-        c.bad += lo < theta;
-        c.wide += std::max({a[0], a[1], a[2]}) > max_angle;
-        c.min_angle = std::min(c.min_angle, lo);
+        const AngleRange r = triangle_angle_range(mesh.position(t[0]), mesh.position(t[1]), mesh.position(t[2]));
+        c.bad += r.min < theta;
+        c.wide += r.max > max_angle;
+        c.min_angle = std::min(c.min_angle, r.min);
     }
     return c;
 }

@@ -236,6 +236,23 @@ std::vector<int> controls_along(const Points& V, const Curve& c, int count) {
 
 const SegmentOptions::Method kMethods[] = {SegmentOptions::Method::Refine, SegmentOptions::Method::Cut};
 
+//! Refine and cut on the same curves, each valid, without gaps and with its boundary on the
+//! curves, and agreeing on the regions. Returns the results in kMethods order.
+std::vector<SegmentResult> segment_both_ways(const MeshArrays& mesh, const std::vector<Curve>& curves,
+                                             const std::string& name) {
+    std::vector<SegmentResult> results;
+    for (auto method : kMethods) {
+        results.push_back(segment(mesh.V, mesh.F, curves, with(method)));
+        const SegmentResult& r = results.back();
+        SCOPED_TRACE(name + (method == SegmentOptions::Method::Cut ? " cut" : " refine"));
+        EXPECT_EQ(r.mesh.check_invariants(true), "");
+        EXPECT_EQ(r.gaps, 0);
+        EXPECT_LT(boundary_deviation(r.mesh, curves), 0.5 * mean_edge_length(r.mesh));
+    }
+    EXPECT_EQ(results[0].segments, results[1].segments) << name << ": refine and cut disagree on the regions";
+    return results;
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
@@ -487,26 +504,16 @@ TEST(Segmentation, SectionLoopOnEverySharedMesh) {
         const Curve section = section_near(mesh.V, mesh.F, Vec3::Unit(axis), centre[axis], centre);
         const LiveWire lw(mesh.V, mesh.F);
         const std::vector<Curve> curves = {lw.trace(controls_along(mesh.V, section, 6), true)};
-        std::vector<int> segments;
-        for (auto method : kMethods) {
-            const SegmentResult r = segment(mesh.V, mesh.F, curves, with(method));
-            SCOPED_TRACE(std::string(name) + (method == SegmentOptions::Method::Cut ? " cut" : " refine"));
-            EXPECT_EQ(r.mesh.check_invariants(true), "");
-            EXPECT_EQ(r.gaps, 0);
-            EXPECT_LT(boundary_deviation(r.mesh, curves), 0.5 * mean_edge_length(r.mesh));
-            segments.push_back(r.segments);
-            if (method == SegmentOptions::Method::Refine) {
-                EXPECT_LE(r.added_vertices, 0.005 * mesh.V.rows());
-                // The surface barely changes: it moves by less than a third of a mean edge (fandisk
-                // 0.31, where vertices beside its creases move onto the curve; the others 0.03-0.15).
-                EXPECT_LT(hausdorff_distance(mesh.V, mesh.F, r.mesh.points(), r.mesh.faces()),
-                          0.35 * mean_edge_length(SurfaceMesh::from_arrays(mesh.V, mesh.F)));
-                printf("%s refine: %d new triangles near the curve below 20 degrees, %d worse than the input "
-                       "triangles around them\n", name, new_small_angle_faces(mesh, r.mesh, 20.0),
-                       new_small_angle_faces(mesh, r.mesh, 20.0, true));
-            }
-        }
-        EXPECT_EQ(segments[0], segments[1]) << name << ": refine and cut disagree on the regions";
+        const auto results = segment_both_ways(mesh, curves, name);
+        const SegmentResult& r = results[0];  // refine
+        EXPECT_LE(r.added_vertices, 0.005 * mesh.V.rows());
+        // The surface barely changes: it moves by less than a third of a mean edge (fandisk
+        // 0.31, where vertices beside its creases move onto the curve; the others 0.03-0.15).
+        EXPECT_LT(hausdorff_distance(mesh.V, mesh.F, r.mesh.points(), r.mesh.faces()),
+                  0.35 * mean_edge_length(SurfaceMesh::from_arrays(mesh.V, mesh.F)));
+        printf("%s refine: %d new triangles near the curve below 20 degrees, %d worse than the input "
+               "triangles around them\n", name, new_small_angle_faces(mesh, r.mesh, 20.0),
+               new_small_angle_faces(mesh, r.mesh, 20.0, true));
     }
 }
 
@@ -564,19 +571,13 @@ TEST(Segmentation, RandomTracedCurvesOnNeedleMeshes) {
             const int a = nearest_vertex(mesh.V, q), b = nearest_vertex(mesh.V, q + 2 * r * Vec3(1, 0.5, 0.2).normalized());
             if (a != b) curves.push_back(lw.trace({a, b}, false));
         }
-        std::vector<int> segments;
-        for (auto method : kMethods) {
-            const SegmentResult r = segment(mesh.V, mesh.F, curves, with(method));
-            SCOPED_TRACE(std::string(name) + (method == SegmentOptions::Method::Cut ? " cut" : " refine"));
-            EXPECT_EQ(r.mesh.check_invariants(true), "");
-            EXPECT_EQ(r.gaps, 0);
+        const auto results = segment_both_ways(mesh, curves, name);
+        for (size_t i = 0; i < results.size(); ++i) {
+            const SegmentResult& r = results[i];
             EXPECT_GE(r.segments, 1);
-            EXPECT_LT(boundary_deviation(r.mesh, curves), 0.5 * mean_edge_length(r.mesh));
-            segments.push_back(r.segments);
             printf("%s %s: %zu curves, %d segments, %d vertices added, %d moved, %d new small-angle faces\n", name,
-                   method == SegmentOptions::Method::Cut ? "cut" : "refine", curves.size(), r.segments,
+                   kMethods[i] == SegmentOptions::Method::Cut ? "cut" : "refine", curves.size(), r.segments,
                    r.added_vertices, r.moved_vertices, r.small_angle_faces);
         }
-        EXPECT_EQ(segments[0], segments[1]) << name << ": refine and cut disagree on the regions";
     }
 }
