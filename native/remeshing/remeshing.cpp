@@ -52,6 +52,12 @@ double point_triangle_distance(const Vec3& p, const Vec3& a, const Vec3& b, cons
     return (closest_point_on_triangle(p, a, b, c, bary) - p).norm();
 }
 
+//! Frees a vector's memory (clear() keeps it).
+template <class T>
+void release(std::vector<T>& v) {
+    std::vector<T>().swap(v);
+}
+
 //! How a vertex may move: freely on the surface, along its constraint line, or not at all.
 enum class Kind : uint8_t { Free, Line, Fixed };
 
@@ -177,7 +183,8 @@ private:
     double max_deviation(int v0, int v1) const {
         return adaptive_ ? tolerance_ : kShapeDeviation * std::min(size_[v0], size_[v1]);
     }
-    void setup_sizing(RemeshReport& report);
+    //! \p V, \p F: the input's arrays (the field keeps them).
+    void setup_sizing(Points V, Faces F, RemeshReport& report);
     double uniform_length() const;
     //! Caps the sizing field by the measured error and steers it towards the vertex count.
     void update_sizing(int it, bool correct_count, RemeshReport& report);
@@ -188,6 +195,8 @@ private:
     double collapse_min_angle(int h) const;
     void collapse_short_edges();
     void flip_edges();
+    //! Drops the deleted elements (every per-vertex array follows) and the mesh's spare capacity.
+    void collect_garbage();
     void flatten_rings(std::vector<Kind>& kind);
     void cache_faces();
     Vec3 smoothing_step(int v, Kind kind) const;
@@ -200,13 +209,14 @@ private:
     const RemeshOptions& opt_;
     bool adaptive_ = false;
     double tolerance_ = 0;
-    Points ref_V_;
-    Faces ref_F_;
     std::unique_ptr<AabbTree> surface_, lines_;  // the input surface and its constraint lines
     Faces line_F_;                               // (i, j, j) per constrained input edge
-    std::unique_ptr<SizingField> sizing_;       // the field on the input, capped by the error
-    std::vector<double> ref_size_;               // its lengths per input vertex
-    std::vector<int> fixed_inputs_;              // vertices that never move (nor get projected)
+    // The field on the input, capped by the error; it holds the input's arrays.
+    std::unique_ptr<SizingField> sizing_;
+    struct FixedInput {
+        int vertex, input;  // in m_ (changes with collect_garbage()) and in the input
+    };
+    std::vector<FixedInput> fixed_inputs_;       // vertices that never move (nor get projected)
     std::vector<double> size_;                   // sizing per vertex of m_
     // Per vertex of m_: the input face resp. constraint line its last projection hit (-1: none
     // yet), the start of its next search.
@@ -232,8 +242,8 @@ private:
     std::vector<double> ring_angle_;
 };
 
-void Remesher::setup_sizing(RemeshReport& report) {
-    const double diag = bounding_box_diagonal(ref_V_);
+void Remesher::setup_sizing(Points V, Faces F, RemeshReport& report) {
+    const double diag = bounding_box_diagonal(V);
     if (adaptive_) {
         report.tolerance = opt_.tolerance > 0 ? opt_.tolerance : kDefaultTolerance * diag;
         tolerance_ = report.tolerance;
@@ -248,16 +258,15 @@ void Remesher::setup_sizing(RemeshReport& report) {
                                             report.max_edge_length);
         if (vertices_for_length(surface_area(m_), report.min_edge_length) > kMaxVertices)
             throw std::invalid_argument("remesh: min_edge_length too small (more than 2e7 vertices)");
-        sizing_ = std::make_unique<SizingField>(ref_V_, ref_F_, std::move(base), kMinSizeFactor,
+        sizing_ = std::make_unique<SizingField>(std::move(V), std::move(F), std::move(base), kMinSizeFactor,
                                                 report.min_edge_length, kGradation);
     } else {
         const double length = uniform_length();
-        sizing_ = std::make_unique<SizingField>(ref_V_, ref_F_, std::vector<double>(m_.vertices_size(), length),
+        sizing_ = std::make_unique<SizingField>(std::move(V), std::move(F), std::vector<double>(m_.vertices_size(), length),
                                                 kMinSizeFactor, 0.0, kGradation);
         report.target_edge_length = length;
     }
-    ref_size_ = sizing_->sizes();
-    size_ = ref_size_;  // the vertices of m_ are those of the input
+    size_ = sizing_->sizes();  // the vertices of m_ are those of the input
     report.max_error = opt_.max_error > 0 ? opt_.max_error : kDefaultMaxErrorFraction * diag;
 }
 
@@ -285,9 +294,9 @@ void Remesher::project(int v, Kind kind, double hint_sq_distance) {
     // fold the mesh. (The bound matters where error control shrank the length below the edges.)
     if (cp.sq_distance > std::max(0.25 * size_[v] * size_[v], hint_sq_distance)) return;
     if (opt_.project) m_.set_position(v, cp.point);
-    const auto& F = on_line ? line_F_ : ref_F_;
-    size_[v] = cp.bary[0] * ref_size_[F(cp.face, 0)] + cp.bary[1] * ref_size_[F(cp.face, 1)] +
-               cp.bary[2] * ref_size_[F(cp.face, 2)];
+    const Faces& F = on_line ? line_F_ : sizing_->faces();
+    const std::vector<double>& s = sizing_->sizes();
+    size_[v] = cp.bary[0] * s[F(cp.face, 0)] + cp.bary[1] * s[F(cp.face, 1)] + cp.bary[2] * s[F(cp.face, 2)];
 }
 
 void Remesher::update_sizing(int it, bool correct_count, RemeshReport& report) {
@@ -307,9 +316,7 @@ void Remesher::update_sizing(int it, bool correct_count, RemeshReport& report) {
         resized = true;
     }
     if (!resized) return;
-    ref_size_ = sizing_->sizes();
-    for (int v : fixed_inputs_)
-        if (!m_.is_deleted_vertex(v)) size_[v] = ref_size_[v];
+    for (const FixedInput& x : fixed_inputs_) size_[x.vertex] = sizing_->sizes()[x.input];
     // The others were just projected: projecting again finds their place quickly.
     parallel_for(m_.vertices_size(), [&](int v) {
         if (m_.is_deleted_vertex(v)) return;
@@ -495,6 +502,29 @@ void Remesher::flip_edges() {
     }
 }
 
+// garbage_collection() keeps the live elements in their order: a per-vertex array follows by
+// dropping the entries of the deleted vertices. Collecting before smoothing sizes its caches by
+// the live faces (the first splits about double the mesh, the collapses take half of it back).
+void Remesher::collect_garbage() {
+    if (!m_.has_garbage()) return;
+    std::vector<int> index(m_.vertices_size(), -1);
+    int n = 0;
+    for (int v = 0; v < m_.vertices_size(); ++v)
+        if (!m_.is_deleted_vertex(v)) index[v] = n++;
+    auto follow = [&](auto& a) {
+        for (size_t v = 0; v < index.size(); ++v)
+            if (index[v] >= 0) a[index[v]] = a[v];
+        a.resize(n);
+        a.shrink_to_fit();
+    };
+    follow(size_);
+    follow(surface_face_);
+    follow(line_face_);
+    for (FixedInput& x : fixed_inputs_) x.vertex = index[x.vertex];  // never removed
+    m_.garbage_collection();
+    m_ = SurfaceMesh(m_);  // a copy without the capacity the splits left behind
+}
+
 // Also classifies every vertex into `kind` (Fixed for deleted ones). Only free vertices get
 // ring slots: the others do not use their corner angles.
 void Remesher::flatten_rings(std::vector<Kind>& kind) {
@@ -611,8 +641,6 @@ void Remesher::smooth_and_project() {
     flatten_rings(kind);
     std::vector<Vec3> update(n, Vec3::Zero()), start(n);
     for (int v = 0; v < n; ++v) start[v] = m_.position(v);
-    surface_face_.resize(n, -1);
-    line_face_.resize(n, -1);
     for (int step = 0; step < kSmoothingSteps; ++step) {
         cache_faces();
         parallel_for(n, [&](int v) {
@@ -625,6 +653,12 @@ void Remesher::smooth_and_project() {
     parallel_for(n, [&](int v) {
         project(v, kind[v], (m_.position(v) - start[v]).squaredNorm() * 1.01 + 1e-300);
     });
+    // Rebuilt by the next smoothing: freed for the error measurement's tree and the next splits.
+    release(faces_);
+    release(corners_);
+    release(ring_begin_);
+    release(ring_face_);
+    release(ring_angle_);
 }
 
 RemeshReport Remesher::run() {
@@ -636,12 +670,12 @@ RemeshReport Remesher::run() {
     report.input_vertices = m_.n_vertices();
     report.constrained_edges = mark_constraints(m_, opt_.feature_angle_deg);
     for (int v = 0; v < m_.vertices_size(); ++v)
-        if (vertex_kind(m_, v) == Kind::Fixed) fixed_inputs_.push_back(v);
-    for (int v : fixed_inputs_) report.fixed_vertices += !m_.is_isolated(v);
+        if (vertex_kind(m_, v) == Kind::Fixed) fixed_inputs_.push_back({v, v});
+    for (const FixedInput& x : fixed_inputs_) report.fixed_vertices += !m_.is_isolated(x.vertex);
 
-    ref_V_ = m_.points();
-    ref_F_ = m_.faces();
-    surface_ = std::make_unique<AabbTree>(ref_V_, ref_F_);
+    Points V = m_.points();
+    Faces F = m_.faces();
+    surface_ = std::make_unique<AabbTree>(V, F);
     if (report.constrained_edges > 0) {
         line_F_.resize(report.constrained_edges, 3);
         int row = 0;
@@ -650,9 +684,11 @@ RemeshReport Remesher::run() {
                 const int i = m_.to_vertex(2 * e), j = m_.to_vertex(2 * e + 1);
                 line_F_.row(row++) << i, j, j;
             }
-        lines_ = std::make_unique<AabbTree>(ref_V_, line_F_);
+        lines_ = std::make_unique<AabbTree>(V, line_F_);
     }
-    setup_sizing(report);
+    setup_sizing(std::move(V), std::move(F), report);
+    surface_face_.assign(m_.vertices_size(), -1);
+    line_face_.assign(m_.vertices_size(), -1);
 
     const bool correct_count =
         !adaptive_ && opt_.target_edge_length == 0 && opt_.target_vertices > 0;
@@ -663,6 +699,7 @@ RemeshReport Remesher::run() {
         collapse_short_edges();
         progress(it, 2);
         flip_edges();
+        collect_garbage();
         progress(it, 3);
         smooth_and_project();
         report.iterations_done = it + 1;

@@ -29,7 +29,6 @@ SegmentRemeshReport segment_remesh(SurfaceMesh& mesh, const RemeshOptions& rar, 
     if (mesh.has_garbage()) mesh.garbage_collection();
     const Points V0 = mesh.points();
     const Faces F0 = mesh.faces();
-    const AabbTree reference(V0, F0);
     SmallAngleOptions phase2 = angles;
     if (phase2.max_error == 0) phase2.max_error = kDefaultMaxErrorFraction * bounding_box_diagonal(V0);
 
@@ -61,6 +60,7 @@ SegmentRemeshReport segment_remesh(SurfaceMesh& mesh, const RemeshOptions& rar, 
     // (sharp edges found at needle triangles are not creases); the error bound keeps true ones.
     for (int e = 0; e < mesh.edges_size(); ++e)
         if (!mesh.is_deleted_edge(e)) mesh.set_feature(e, false);
+    const AabbTree reference(V0, F0);  // built after phase 1, which has a tree of its own
     report.angles = remove_small_angles(mesh, reference, phase2);
     report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return report;

@@ -31,9 +31,9 @@ Vec3 row(const Points& V, int i) { return V.row(i).transpose(); }
 
 }  // namespace
 
-SizingField::SizingField(const Points& V, const Faces& F, std::vector<double> base, double min_factor,
+SizingField::SizingField(Points V, Faces F, std::vector<double> base, double min_factor,
                          double min_size, double gradation)
-    : V_(V), F_(F), base_(std::move(base)), min_factor_(min_factor), min_size_(min_size), gradation_(gradation) {
+    : V_(std::move(V)), F_(std::move(F)), base_(std::move(base)), min_factor_(min_factor), min_size_(min_size), gradation_(gradation) {
     const int n = static_cast<int>(V_.rows());
     if (static_cast<int>(base_.size()) != n)
         throw std::invalid_argument("SizingField: base has " + std::to_string(base_.size()) +
@@ -42,6 +42,7 @@ SizingField::SizingField(const Points& V, const Faces& F, std::vector<double> ba
         if (!(base_[i] > 0) || !std::isfinite(base_[i]))
             throw std::invalid_argument("SizingField: base length of vertex " + std::to_string(i) +
                                         " is not positive");
+    edges_.reserve(3 * F_.rows());
     for (Eigen::Index f = 0; f < F_.rows(); ++f)
         for (int k = 0; k < 3; ++k) {
             const int a = F_(f, k), b = F_(f, (k + 1) % 3);
@@ -49,6 +50,7 @@ SizingField::SizingField(const Points& V, const Faces& F, std::vector<double> ba
         }
     std::sort(edges_.begin(), edges_.end());
     edges_.erase(std::unique(edges_.begin(), edges_.end()), edges_.end());
+    edges_.shrink_to_fit();  // each edge was there twice
     adjacency_start_.assign(n + 1, 0);
     for (const auto& e : edges_) ++adjacency_start_[e[0] + 1], ++adjacency_start_[e[1] + 1];
     for (int i = 0; i < n; ++i) adjacency_start_[i + 1] += adjacency_start_[i];

@@ -22,12 +22,13 @@ struct ErrorSample {
 //! the barycentric coordinates of a closest point.
 class SizingField {
 public:
-    //! \p V, \p F: the reference (the tree of the remesher's input); \p base: a length per vertex
+    //! \p V, \p F: the reference (the remesher's input; the field keeps them, pass them by
+    //! std::move when the caller has no other use for them); \p base: a length per vertex
     //! of V (uniform remeshing: a constant). \p min_factor: the least factor cap_by_error() may
     //! reach; \p min_size: no size goes below it (the adaptive mode's min_edge_length; 0: none);
     //! \p gradation: the largest size change per unit of distance along reference edges.
     //! \throw std::invalid_argument when base has the wrong size or a non-positive entry.
-    SizingField(const Points& V, const Faces& F, std::vector<double> base, double min_factor,
+    SizingField(Points V, Faces F, std::vector<double> base, double min_factor,
                 double min_size, double gradation);
 
     //! Multiplies every base length by \p s > 0 (keeps the factors).
@@ -54,6 +55,8 @@ public:
     const std::vector<double>& base() const { return base_; }
     //! The graded size per reference vertex.
     const std::vector<double>& sizes() const { return size_; }
+    //! The reference's faces (the F given to the constructor).
+    const Faces& faces() const { return F_; }
 
 private:
     void grade();

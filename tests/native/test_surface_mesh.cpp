@@ -119,6 +119,23 @@ TEST(SurfaceMesh, RandomOperationsKeepInvariants) {
     }
 }
 
+// The remesher's per-vertex arrays follow garbage_collection() by dropping deleted entries.
+TEST(SurfaceMesh, GarbageCollectionKeepsTheOrderOfLiveElements) {
+    const MeshArrays in = icosphere(3);
+    SurfaceMesh m = SurfaceMesh::from_arrays(in.V, in.F);
+    for (int e = 0; e < m.edges_size(); e += 5)
+        if (!m.is_deleted_edge(e) && m.is_collapse_ok(2 * e)) m.collapse(2 * e);
+    ASSERT_TRUE(m.has_garbage());
+    std::vector<Vec3> positions;
+    for (int v = 0; v < m.vertices_size(); ++v)
+        if (!m.is_deleted_vertex(v)) positions.push_back(m.position(v));
+    const Faces faces = m.faces();
+    m.garbage_collection();
+    ASSERT_EQ(m.vertices_size(), static_cast<int>(positions.size()));
+    for (int v = 0; v < m.vertices_size(); ++v) EXPECT_EQ(m.position(v), positions[v]) << "vertex " << v;
+    EXPECT_EQ(m.faces(), faces);
+}
+
 TEST(SurfaceMesh, SplitKeepsLabelsAndBorder) {
     MeshArrays g = grid(1, 1);
     SurfaceMesh m = SurfaceMesh::from_arrays(g.V, g.F);
