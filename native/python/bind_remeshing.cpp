@@ -33,9 +33,9 @@ void bind_remeshing(py::module_& m) {
            const py::object& locked_vertices, const py::object& feature_angle,
            bool segment_phase, double min_angle, double max_angle, const py::object& max_error,
            bool return_report, const py::object& progress) {
-            const Points V = to_points(V_);
+            Points V = to_points(V_);
             const int n = static_cast<int>(V.rows());
-            const Faces F = to_faces(F_, n);
+            Faces F = to_faces(F_, n);
             RemeshOptions opt;
             if (mode == "uniform") opt.mode = RemeshOptions::Mode::Uniform;
             else if (mode == "adaptive") opt.mode = RemeshOptions::Mode::Adaptive;
@@ -89,10 +89,12 @@ void bind_remeshing(py::module_& m) {
             {
                 py::gil_scoped_release release;
                 SurfaceMesh mesh = validated_mesh(V, F, "remesh");
+                V = Points();  // the mesh holds the input now
+                F = Faces();
                 mesh.set_labels(labels);
                 for (int v : locked) mesh.set_locked(v, true);
                 if (segment_phase) report = segment_remesh(mesh, opt, angles);
-                else report.remesh = remesh(mesh, opt);
+                else report.remesh = remesh_in_place(mesh, opt);  // dropped on a throw
                 Vo = mesh.points();
                 Fo = mesh.faces();
                 Lo = mesh.labels();

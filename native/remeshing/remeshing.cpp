@@ -724,11 +724,14 @@ RemeshReport Remesher::run() {
 
 }  // namespace
 
-RemeshReport remesh(SurfaceMesh& mesh, const RemeshOptions& options) {
+RemeshReport remesh_in_place(SurfaceMesh& mesh, const RemeshOptions& options) {
     check_options(options);
+    return Remesher(mesh, options).run();
+}
+
+RemeshReport remesh(SurfaceMesh& mesh, const RemeshOptions& options) {
     SurfaceMesh work = mesh;  // the input stays untouched when cancelled or on error
-    Remesher remesher(work, options);
-    const RemeshReport report = remesher.run();
+    const RemeshReport report = remesh_in_place(work, options);
     mesh = std::move(work);
     return report;
 }

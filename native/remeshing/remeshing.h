@@ -74,4 +74,9 @@ struct RemeshReport {
 //! \throw Cancelled when options.progress returns false; `mesh` is then unchanged.
 RemeshReport remesh(SurfaceMesh& mesh, const RemeshOptions& options);
 
+//! remesh() without the copy that keeps `mesh` unchanged on an exception (the input would be
+//! held twice, ~80 bytes per input vertex): then `mesh` is left partly remeshed. For callers that
+//! drop the mesh when it throws.
+RemeshReport remesh_in_place(SurfaceMesh& mesh, const RemeshOptions& options);
+
 }  // namespace lwr

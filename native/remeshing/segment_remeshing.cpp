@@ -51,7 +51,7 @@ SegmentRemeshReport segment_remesh(SurfaceMesh& mesh, const RemeshOptions& rar, 
             }
         }
     }
-    report.remesh = remesh(mesh, rar);
+    report.remesh = remesh_in_place(mesh, rar);  // the mesh is no longer the input on a throw anyway
 
     for (int v = 0; v < mesh.vertices_size(); ++v)
         if (!mesh.is_deleted_vertex(v) && mesh.is_locked(v) && !caller_locked.count(key_of(mesh.position(v))))

@@ -196,6 +196,9 @@ AabbTree::AabbTree(const Points& V, const Faces& F) {
   root_ = to_node(build[0]);
   children_.resize(build.size() / 2);
   for (size_t i = 1; i < build.size(); ++i) children_[(i - 1) / 2].node[(i - 1) % 2] = to_node(build[i]);
+  // Freed before the corners are copied: the build's peak memory is then about the tree's own.
+  std::vector<BuildNode>().swap(build);
+  std::vector<Vec3>().swap(centroid);
 
   corners_.reserve(3 * m);
   face_.reserve(m);

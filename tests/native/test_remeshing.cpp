@@ -218,6 +218,20 @@ TEST(Remeshing, CancelLeavesMeshUntouched) {
     EXPECT_TRUE(mesh.points() == in.V);
 }
 
+TEST(Remeshing, InPlaceMatchesRemesh) {
+    const MeshArrays in = icosphere(3);
+    SurfaceMesh a = SurfaceMesh::from_arrays(in.V, in.F), b = a;
+    RemeshOptions opt;
+    opt.target_edge_length = 0.2;
+    const RemeshReport ra = remesh(a, opt), rb = remesh_in_place(b, opt);
+    ASSERT_EQ(b.check_invariants(), "");
+    EXPECT_GT(rb.iterations_done, 0);
+    EXPECT_EQ(ra.output_vertices, rb.output_vertices);
+    EXPECT_TRUE(a.points() == b.points());
+    EXPECT_TRUE(a.faces() == b.faces());
+    EXPECT_THROW(remesh_in_place(b, [] { RemeshOptions o; o.iterations = 0; return o; }()), std::invalid_argument);
+}
+
 TEST(Remeshing, InvalidOptionsThrow) {
     const MeshArrays in = icosphere(1);
     SurfaceMesh mesh = SurfaceMesh::from_arrays(in.V, in.F);
