@@ -79,6 +79,13 @@ def live_wire(V, F):
         return _live_wire_cache["lw"]
 
 
+def release_live_wire():
+    """Drops the cached LiveWire (about 250 MB on a million triangles): remesh() does so first,
+    so that its peak memory does not hold a live-wire it does not use; the next trace rebuilds it."""
+    with _live_wire_lock:
+        _live_wire_cache.update(key=None, lw=None)
+
+
 def trace(V, F, curves):
     """Traced polylines (list of K x 3 float arrays), one per curve."""
     lw = live_wire(V, F)
@@ -100,6 +107,7 @@ def remesh(V, F, labels=None, mode="uniform", target_edge_length=None, target_ve
     (V, F, labels, report); report["small_angles"]["bad_after"] counts the triangles still below
     ``min_angle``. ``progress`` returning False raises core.Cancelled."""
     from . import core
+    release_live_wire()
     V2, F2, labels2, report = core.remesh(
         V, F, labels, mode=mode, target_edge_length=target_edge_length,
         target_vertices=target_vertices, tolerance=tolerance, iterations=iterations,

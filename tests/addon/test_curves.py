@@ -142,3 +142,14 @@ def test_live_wire_reused_for_same_mesh_only():
     V2[0] *= 1.01
     assert pipeline.live_wire(V2, F) is not lw
     assert np.asarray(pipeline.trace(V2, F, [([0, 5], False)])[0]).shape[1] == 3
+
+
+def test_remesh_releases_the_live_wire():
+    """The remesh stage does not hold the cached live-wire through its peak memory."""
+    import weakref
+    from livewire_remesh import core, pipeline
+    V, F = pipeline.as_arrays(*core.icosphere(2))
+    lw = weakref.ref(pipeline.live_wire(V, F))
+    pipeline.remesh(V, F, iterations=1)
+    assert lw() is None
+    assert pipeline.live_wire(V, F) is not None
