@@ -520,7 +520,11 @@ void Remesher::collect_garbage() {
     follow(size_);
     follow(surface_face_);
     follow(line_face_);
-    for (FixedInput& x : fixed_inputs_) x.vertex = index[x.vertex];  // never removed
+    for (FixedInput& x : fixed_inputs_) x.vertex = index[x.vertex];
+    // Collapses never remove a fixed vertex; should one go, it is dropped rather than indexed.
+    fixed_inputs_.erase(std::remove_if(fixed_inputs_.begin(), fixed_inputs_.end(),
+                                       [](const FixedInput& x) { return x.vertex < 0; }),
+                        fixed_inputs_.end());
     m_.garbage_collection();
     m_ = SurfaceMesh(m_);  // a copy without the capacity the splits left behind
 }
