@@ -293,20 +293,56 @@ void Embedding::apply(const Option& o, int curve) {
 // ---------------------------------------------------------------------------------------------
 // Embedding: predictions
 
-double Embedding::angle_after_move(int v, const Vec3& p) const {
-    double worst = std::numeric_limits<double>::infinity();
+bool improves(const Tally& after, const Tally& before) {
+    if (!after.valid) return false;
+    if (after.bad != before.bad) return after.bad < before.bad;
+    return after.worst > before.worst + 1e-9;
+}
+
+void Embedding::add_new(Tally& t, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& ref0,
+                        const Vec3& ref1) const {
+    const double angle = std::min(score_triangle(a, b, c, ref0), score_triangle(a, b, c, ref1));
+    if (angle <= 0) t.valid = false;
+    t.bad += angle < min_angle;
+    t.worst = std::min(t.worst, angle);
+}
+
+void Embedding::add_face(Tally& t, int f) const {
+    const auto v = mesh.face_vertices(f);
+    const double angle = triangle_min_angle(mesh.position(v[0]), mesh.position(v[1]), mesh.position(v[2]));
+    t.bad += face_changed[f] && angle < min_angle;
+    t.worst = std::min(t.worst, angle);
+}
+
+Tally Embedding::tally_around(int v) const {
+    Tally t;
+    mesh.for_each_face_of_vertex(v, [&](int f) { add_face(t, f); });
+    return t;
+}
+
+Tally Embedding::tally_of_edge(int e) const {
+    Tally t;
+    for (int i = 0; i < 2; ++i) {
+        const int f = mesh.face(SurfaceMesh::halfedge_of_edge(e, i));
+        if (f >= 0) add_face(t, f);
+    }
+    return t;
+}
+
+Tally Embedding::tally_after_move(int v, const Vec3& p) const {
+    Tally t;
     mesh.for_each_outgoing(v, [&](int h) {
         if (mesh.is_border_halfedge(h)) return;
         const Vec3& b = mesh.position(mesh.to_vertex(h));
         const Vec3& c = mesh.position(mesh.to_vertex(mesh.next(h)));
         const Vec3 ref = triangle_normal(mesh.position(v), b, c);
-        worst = std::min(worst, score_triangle(p, b, c, ref));
+        add_new(t, p, b, c, ref, ref);
     });
-    return std::isfinite(worst) ? worst : -1;
+    return t;
 }
 
-double Embedding::angle_after_split(int e, const Vec3& p) const {
-    double worst = std::numeric_limits<double>::infinity();
+Tally Embedding::tally_after_split(int e, const Vec3& p) const {
+    Tally t;
     for (int i = 0; i < 2; ++i) {
         const int h = SurfaceMesh::halfedge_of_edge(e, i);
         if (mesh.is_border_halfedge(h)) continue;
@@ -314,48 +350,46 @@ double Embedding::angle_after_split(int e, const Vec3& p) const {
         const Vec3& y = mesh.position(mesh.to_vertex(h));
         const Vec3& o = mesh.position(mesh.to_vertex(mesh.next(h)));
         const Vec3 ref = triangle_normal(x, y, o);
-        worst = std::min({worst, score_triangle(x, p, o, ref), score_triangle(p, y, o, ref)});
+        add_new(t, x, p, o, ref, ref);
+        add_new(t, p, y, o, ref, ref);
     }
-    return std::isfinite(worst) ? worst : -1;
+    return t;
 }
 
-double Embedding::angle_after_flip(int e) const {
-    if (!mesh.is_flip_ok(e)) return -1;
+Tally Embedding::tally_after_flip(int e) const {
+    Tally t;
+    if (!mesh.is_flip_ok(e)) {
+        t.valid = false;
+        return t;
+    }
     const int h0 = SurfaceMesh::halfedge_of_edge(e, 0), h1 = SurfaceMesh::halfedge_of_edge(e, 1);
     const Vec3& x = mesh.position(mesh.from_vertex(h0));
     const Vec3& y = mesh.position(mesh.to_vertex(h0));
     const Vec3& o0 = mesh.position(mesh.to_vertex(mesh.next(h0)));
     const Vec3& o1 = mesh.position(mesh.to_vertex(mesh.next(h1)));
     const Vec3 ref0 = triangle_normal(x, y, o0), ref1 = triangle_normal(y, x, o1);
-    double worst = std::numeric_limits<double>::infinity();
-    for (const Vec3& ref : {ref0, ref1})
-        worst = std::min({worst, score_triangle(x, o1, o0, ref), score_triangle(o1, y, o0, ref)});
-    return worst;
+    // Each new face must keep the orientation of both old ones.
+    add_new(t, x, o1, o0, ref0, ref1);
+    add_new(t, o1, y, o0, ref0, ref1);
+    return t;
 }
 
-double Embedding::angle_after_collapse(int h) const {
-    if (!mesh.is_collapse_ok(h)) return -1;
+Tally Embedding::tally_after_collapse(int h) const {
+    Tally t;
+    if (!mesh.is_collapse_ok(h)) {
+        t.valid = false;
+        return t;
+    }
     const int v0 = mesh.from_vertex(h), v1 = mesh.to_vertex(h);
     const Vec3& p = mesh.position(v1);
-    double worst = std::numeric_limits<double>::infinity();
     mesh.for_each_outgoing(v0, [&](int g) {
         if (mesh.is_border_halfedge(g)) return;
         const int b = mesh.to_vertex(g), c = mesh.to_vertex(mesh.next(g));
         if (b == v1 || c == v1) return;  // this face disappears
         const Vec3 ref = triangle_normal(mesh.position(v0), mesh.position(b), mesh.position(c));
-        worst = std::min(worst, score_triangle(p, mesh.position(b), mesh.position(c), ref));
+        add_new(t, p, mesh.position(b), mesh.position(c), ref, ref);
     });
-    return std::isfinite(worst) ? worst : -1;
-}
-
-double Embedding::min_angle_around(int v) const {
-    double worst = 180;
-    mesh.for_each_face_of_vertex(v, [&](int f) {
-        const auto t = mesh.face_vertices(f);
-        worst = std::min(worst, triangle_min_angle(mesh.position(t[0]), mesh.position(t[1]),
-                                                   mesh.position(t[2])));
-    });
-    return worst;
+    return t;
 }
 
 double Embedding::shortest_edge_around(int v) const {
@@ -367,13 +401,26 @@ double Embedding::shortest_edge_around(int v) const {
     return shortest;
 }
 
+Option Embedding::option(Option::Kind kind, int element, const Vec3& point, double s) const {
+    switch (kind) {
+        case Option::Kind::Flip: return {kind, element, point, s, tally_of_edge(element), tally_after_flip(element)};
+        case Option::Kind::Move:
+            return {kind, element, point, s, tally_around(element), tally_after_move(element, point)};
+        case Option::Kind::Split:
+            return {kind, element, point, s, tally_of_edge(element), tally_after_split(element, point)};
+    }
+    return {};
+}
+
 int Embedding::choose(const std::vector<Option>& options) const {
     int best = -1;
+    auto added = [&](int i) { return options[i].after.bad - options[i].before.bad; };
     for (int i = 0; i < static_cast<int>(options.size()); ++i) {
-        const double s = options[i].score;
-        if (s <= 0) continue;
-        if (!by_quality || s >= min_angle) return i;
-        if (best < 0 || s > options[best].score) best = i;
+        const Tally& t = options[i].after;
+        if (!t.valid) continue;
+        if (!by_quality || t.bad == 0) return i;
+        if (best < 0 || added(i) < added(best) || (added(i) == added(best) && t.worst > options[best].after.worst))
+            best = i;
     }
     return best;
 }
@@ -445,7 +492,7 @@ void Embedding::connect(const Polyline& curve, int c, int a, double sa, int b, d
     std::vector<Option> options, far_moves;
     // A crease is never flipped: the flipped edge would cut through the solid.
     if (k == 1 && !is_sharp_edge(mesh, e, kDefaultCreaseAngleDeg))
-        options.push_back({Option::Kind::Flip, e, Vec3::Zero(), 0, angle_after_flip(e)});
+        options.push_back(option(Option::Kind::Flip, e));
     if (by_quality) {
         for (int v : {mesh.from_vertex(x.h), mesh.to_vertex(x.h)}) {
             if (!movable(v)) continue;
@@ -453,11 +500,11 @@ void Embedding::connect(const Polyline& curve, int c, int a, double sa, int b, d
             const double shortest = shortest_edge_around(v);
             if (target.distance >= kFarMoveFraction * shortest) continue;
             auto& list = target.distance < snap_fraction * shortest ? options : far_moves;
-            list.push_back({Option::Kind::Move, v, target.point, target.s, angle_after_move(v, target.point)});
+            list.push_back(option(Option::Kind::Move, v, target.point, target.s));
         }
-        options.push_back({Option::Kind::Split, e, near.point, near.s, angle_after_split(e, near.point)});
+        options.push_back(option(Option::Kind::Split, e, near.point, near.s));
     }
-    options.push_back({Option::Kind::Split, e, x.p, near.s, angle_after_split(e, x.p)});
+    options.push_back(option(Option::Kind::Split, e, x.p, near.s));
     options.insert(options.end(), far_moves.begin(), far_moves.end());
     const int pick = choose(options);
     if (pick < 0) {

@@ -29,14 +29,26 @@ struct Polyline {
     Nearest nearest(const Vec3& q, double lo, double hi) const;
 };
 
-//! One choice for resolving a crossing, with the smallest angle it leaves in the faces it changes
-//! (score <= 0: it would fold or degenerate a face).
+//! Triangles before or after an operation as the clean-up judges them: how many have an angle
+//! below min_angle and are not input triangles (every triangle an operation makes counts), and
+//! the smallest angle of them all.
+struct Tally {
+    int bad = 0;
+    double worst = 180;
+    bool valid = true;  //!< no triangle folds or degenerates
+    double angle() const { return valid ? worst : -1; }  //!< the smallest angle, -1 if not valid
+};
+
+//! `after` is better than `before`: fewer bad triangles, or as many and a larger smallest angle.
+bool improves(const Tally& after, const Tally& before);
+
+//! One choice for resolving a crossing, with the triangles it replaces and the ones it makes.
 struct Option {
     enum class Kind { Flip, Move, Split } kind;
     int element;  //!< edge for Flip and Split, vertex for Move
     Vec3 point;
     double s;
-    double score;
+    Tally before, after;
 };
 
 //! A mesh being cut along curves: the operations record which vertices lie on which curve and
@@ -53,7 +65,7 @@ public:
 
     std::vector<int> curve_of;   //!< per vertex: curve it lies on, or -1
     std::vector<double> s_of;    //!< per vertex: its parameter on that curve
-    std::vector<uint8_t> pinned; //!< input curve vertex, junction or curve end: never moved
+    std::vector<uint8_t> pinned; //!< control vertex, junction or curve end: never moved
     std::vector<uint8_t> moved;  //!< input vertex translated
     std::vector<uint8_t> face_changed;  //!< per face: made or changed by an operation
     std::vector<int> changed_faces;     //!< those faces, in the order they changed (may be deleted since)
@@ -73,15 +85,21 @@ public:
     void collapse(int h);
     void apply(const Option& o, int curve);  //!< new or moved vertex put on `curve` at o.s
 
-    double angle_after_move(int v, const Vec3& p) const;
-    double angle_after_split(int e, const Vec3& p) const;
-    double angle_after_flip(int e) const;
-    double angle_after_collapse(int h) const;
-    double min_angle_around(int v) const;
+    //! Predictions: the triangles an operation would make (Tally::valid false if one folds or
+    //! degenerates, or the operation is not allowed), and the ones it would replace.
+    Tally tally_after_move(int v, const Vec3& p) const;
+    Tally tally_after_split(int e, const Vec3& p) const;
+    Tally tally_after_flip(int e) const;
+    Tally tally_after_collapse(int h) const;  //!< replaces tally_around(from_vertex(h))
+    Tally tally_around(int v) const;
+    Tally tally_of_edge(int e) const;
     double shortest_edge_around(int v) const;  //!< over the edges of the faces around v
 
-    //! Refine: the first option (in the order given) reaching min_angle, else the best valid one;
-    //! Cut: the first valid one. -1 if none is valid.
+    //! An option with its tallies (Flip: point and s unused).
+    Option option(Option::Kind kind, int element, const Vec3& point = Vec3::Zero(), double s = 0) const;
+    //! Refine: the first option (in the order given) whose triangles all reach min_angle, else
+    //! the one adding the fewest bad triangles (then: the largest smallest angle); Cut: the first
+    //! valid one. -1 if none is valid.
     int choose(const std::vector<Option>& options) const;
 
     //! Joins vertices a and b, both on curve c at sa < sb, by constrained edges, inserting
@@ -93,6 +111,9 @@ public:
 
 private:
     void grow();
+    //! Adds a triangle an operation would make; it must keep the orientation of ref0 and ref1.
+    void add_new(Tally& t, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& ref0, const Vec3& ref1) const;
+    void add_face(Tally& t, int f) const;  //!< adds an existing face
     void mark_changed(int f);
 };
 

@@ -60,7 +60,7 @@ void translate_vertices(Embedding& emb, const std::vector<Curve>& curves, const 
         m.for_each_outgoing(v, [&](int h) {
             if ((m.position(m.to_vertex(h)) - t.p).norm() < t.distance) nearest = false;
         });
-        if (!nearest || emb.angle_after_move(v, t.p) < emb.min_angle) continue;
+        if (!nearest || emb.tally_after_move(v, t.p).angle() < emb.min_angle) continue;
         emb.move(v, t.p);
         emb.put_on_curve(v, t.curve, t.s, false);
     }
@@ -87,9 +87,9 @@ int place_point(Embedding& emb, EdgePointInserter& inserter, const Curve& curve,
         const int h = SurfaceMesh::halfedge_of_edge(place.edge, 0);
         for (int v : {m.from_vertex(h), m.to_vertex(h)}) {
             if (emb.movable(v) && (m.position(v) - q).norm() < emb.snap_fraction * emb.shortest_edge_around(v))
-                options.push_back({Option::Kind::Move, v, q, double(i), emb.angle_after_move(v, q)});
+                options.push_back(emb.option(Option::Kind::Move, v, q, i));
         }
-        options.push_back({Option::Kind::Split, place.edge, q, double(i), emb.angle_after_split(place.edge, q)});
+        options.push_back(emb.option(Option::Kind::Split, place.edge, q, i));
         index_of.resize(options.size(), i);
     }
     const int pick = emb.choose(options);
@@ -167,12 +167,12 @@ bool relax_off_curve(Embedding& emb, int v) {
         });
         return best;
     };
-    double best = emb.min_angle_around(v) + 1e-9;
+    Tally best = emb.tally_around(v);
     Vec3 best_p = start;
     for (double t : {1.0, 0.5, 0.25}) {
         const Vec3 p = on_ring(start + t * step);
-        const double score = emb.angle_after_move(v, p);
-        if (score > best) best = score, best_p = p;
+        const Tally after = emb.tally_after_move(v, p);
+        if (improves(after, best)) best = after, best_p = p;
     }
     if (best_p == start) return false;
     emb.move(v, best_p);
@@ -186,27 +186,23 @@ void remove_small_angles(Embedding& emb, const std::vector<Polyline>& lines, int
     auto improve = [&](int f) {
         for (int v : m.face_vertices(f))
             if (slide_along_curve(emb, lines, v) && face_min_angle(m, f) >= emb.min_angle) return true;
-        const double current = face_min_angle(m, f);
         const int h0 = m.halfedge_of_face(f);
         int h = h0;
         do {
             const int e = SurfaceMesh::edge(h);
-            if (!m.is_feature(e) && !is_sharp_edge(m, e, kDefaultCreaseAngleDeg)) {
-                const int o = m.face(SurfaceMesh::opposite(h));
-                const double worst = o >= 0 ? std::min(current, face_min_angle(m, o)) : current;
-                if (emb.angle_after_flip(e) > worst) {
-                    emb.flip(e);
-                    return true;
-                }
+            if (!m.is_feature(e) && !is_sharp_edge(m, e, kDefaultCreaseAngleDeg) &&
+                improves(emb.tally_after_flip(e), emb.tally_of_edge(e))) {
+                emb.flip(e);
+                return true;
             }
             h = m.next(h);
         } while (h != h0);
         for (int v : m.face_vertices(f))
             if (relax_off_curve(emb, v)) return true;
-        // Collapse an edge of f, the one leaving the best angles: an off-curve vertex into any
+        // Collapse an edge of f, the one that improves most: an off-curve vertex into any
         // neighbour over a free edge, a curve vertex only along its own chain.
-        int best = -1;
-        double best_score = current;
+        int best = -1, best_gain = 0;
+        Tally best_after;
         h = h0;
         do {
             const bool chain_edge = m.is_feature(SurfaceMesh::edge(h));
@@ -215,8 +211,11 @@ void remove_small_angles(Embedding& emb, const std::vector<Polyline>& lines, int
                 if (emb.pinned[from] || m.is_border_vertex(from)) continue;
                 if (emb.on_curve(from) != chain_edge) continue;
                 if (chain_edge && emb.curve_of[to] != emb.curve_of[from]) continue;
-                const double score = emb.angle_after_collapse(g);
-                if (score > best_score) best_score = score, best = g;
+                const Tally before = emb.tally_around(from), after = emb.tally_after_collapse(g);
+                if (!improves(after, before)) continue;
+                const int gain = before.bad - after.bad;
+                if (best < 0 || gain > best_gain || (gain == best_gain && after.worst > best_after.worst))
+                    best = g, best_gain = gain, best_after = after;
             }
             h = m.next(h);
         } while (h != h0);
@@ -259,13 +258,14 @@ bool slide_along_curve(Embedding& emb, const std::vector<Polyline>& lines, int v
         return s - segs * std::round((s - sv) / segs);  // one step: no loop that a bad s could stall
     };
     const double s0 = unwrap(emb.s_of[neighbours[0]]), s1 = unwrap(emb.s_of[neighbours[1]]);
-    double best = emb.min_angle_around(v) + 1e-9, best_s = sv;
+    Tally best = emb.tally_around(v);
+    double best_s = sv;
     for (double target : {s0, s1, 0.5 * (s0 + s1)}) {
         for (double step : {1.0, 0.7, 0.5, 0.35, 0.2, 0.1}) {
             if (target != 0.5 * (s0 + s1) && step > 0.5) continue;  // not onto a neighbour
             const double s = sv + step * (target - sv);
-            const double score = emb.angle_after_move(v, line.at(s));
-            if (score > best) best = score, best_s = s;
+            const Tally after = emb.tally_after_move(v, line.at(s));
+            if (improves(after, best)) best = after, best_s = s;
         }
     }
     if (best_s == sv) return false;
@@ -289,9 +289,16 @@ void smooth_boundary(Embedding& emb, const std::vector<Polyline>& lines, int max
 
 void refine(Embedding& emb, const std::vector<Curve>& curves, const std::vector<Polyline>& lines,
             const SegmentOptions& options) {
-    for (int c = 0; c < static_cast<int>(curves.size()); ++c)
-        for (int i = 0; i < static_cast<int>(curves[c].points.size()); ++i)
-            if (curves[c].points[i].on_vertex()) emb.put_on_curve(curves[c].points[i].vertex, c, i, true);
+    // Curve points at input vertices stay on the curve but may slide along it, except the control
+    // vertices the user picked and the ends of an open curve.
+    for (int c = 0; c < static_cast<int>(curves.size()); ++c) {
+        const int n = static_cast<int>(curves[c].points.size());
+        std::vector<uint8_t> fixed(n, 0);
+        for (int i : curves[c].control_points) fixed[i] = 1;
+        if (!curves[c].closed) fixed[0] = fixed[n - 1] = 1;
+        for (int i = 0; i < n; ++i)
+            if (curves[c].points[i].on_vertex()) emb.put_on_curve(curves[c].points[i].vertex, c, i, fixed[i]);
+    }
     translate_vertices(emb, curves, lines);
     seed_chains(emb, curves, lines);
     emb.connect_chains(lines);
