@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <queue>
+#include <unordered_map>
 
 namespace lwr::segmentation_detail {
 
@@ -24,6 +26,13 @@ constexpr double kFarMoveFraction = 0.5;
 constexpr size_t kConnectCallsPerPoint = 64;
 //! Bound of the faces a straight walk between two curve vertices may cross.
 constexpr int kMaxWalkSteps = 256;
+//! A chain may follow existing edges instead of cutting through input triangles when its vertices
+//! and edge midpoints stay this close to the curve, in mean edge lengths of the input.
+constexpr double kDetourTolerance = 0.3;
+//! Cost factor of an existing chain edge on such a path (an edge of the input costs 1).
+constexpr double kChainEdgeCost = 0.25;
+//! Bound of the vertices the search for such a path visits.
+constexpr int kMaxDetourVisits = 256;
 
 Vec3 triangle_normal(const Vec3& a, const Vec3& b, const Vec3& c) { return (b - a).cross(c - a); }
 
@@ -182,6 +191,9 @@ Polyline::Nearest Polyline::nearest(const Vec3& q, double lo, double hi) const {
 
 Embedding::Embedding(SurfaceMesh& m, int n_curves, double min_angle_deg, bool quality, double snap)
     : mesh(m), min_angle(min_angle_deg), by_quality(quality), snap_fraction(snap), chains(n_curves) {
+    double sum = 0;
+    for (int e = 0; e < mesh.edges_size(); ++e) sum += mesh.edge_length(e);
+    detour_tolerance = mesh.edges_size() ? kDetourTolerance * sum / mesh.edges_size() : 0.0;
     grow();
 }
 
@@ -428,6 +440,43 @@ int Embedding::choose(const std::vector<Option>& options) const {
 // ---------------------------------------------------------------------------------------------
 // Embedding: joining two curve vertices
 
+std::vector<int> Embedding::detour(const Polyline& curve, int c, int a, double sa, int b, double sb) const {
+    auto near = [&](const Vec3& q) { return curve.nearest(q, sa, sb).distance < detour_tolerance; };
+    // Dijkstra over edge lengths from a, through vertices near the curve and not on another curve.
+    std::unordered_map<int, std::pair<double, int>> reached;  // vertex -> (distance, previous)
+    using Item = std::pair<double, int>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+    reached[a] = {0.0, -1};
+    queue.push({0.0, a});
+    int visits = 0;
+    while (!queue.empty() && visits < kMaxDetourVisits) {
+        const auto [d, v] = queue.top();
+        queue.pop();
+        if (d > reached[v].first) continue;
+        ++visits;
+        if (v == b) break;
+        mesh.for_each_outgoing(v, [&](int h) {
+            const int w = mesh.to_vertex(h);
+            if (w != b && ((curve_of[w] >= 0 && curve_of[w] != c) || !near(mesh.position(w)))) return;
+            // Chain edges of this curve are preferred (a curve running back along itself keeps one
+            // chain); those of another curve are not crossed lengthwise.
+            const bool chain = mesh.is_feature(SurfaceMesh::edge(h));
+            if (chain && (curve_of[v] != c || curve_of[w] != c)) return;
+            if (!near(0.5 * (mesh.position(v) + mesh.position(w)))) return;
+            const double dw = d + (chain ? kChainEdgeCost : 1.0) * mesh.edge_length(SurfaceMesh::edge(h));
+            const auto it = reached.find(w);
+            if (it != reached.end() && it->second.first <= dw) return;
+            reached[w] = {dw, v};
+            queue.push({dw, w});
+        });
+    }
+    std::vector<int> path;
+    if (!reached.count(b)) return path;
+    for (int v = b; v >= 0; v = reached[v].second) path.push_back(v);
+    std::reverse(path.begin(), path.end());
+    return path;
+}
+
 void Embedding::connect(const Polyline& curve, int c, int a, double sa, int b, double sb, int depth) {
     if (a == b) return;
     const int h = mesh.find_halfedge(a, b);
@@ -507,6 +556,22 @@ void Embedding::connect(const Polyline& curve, int c, int a, double sa, int b, d
     options.push_back(option(Option::Kind::Split, e, x.p, near.s));
     options.insert(options.end(), far_moves.begin(), far_moves.end());
     const int pick = choose(options);
+    // Cutting through would make bad triangles (the curve runs through slivers): follow existing
+    // edges near the curve instead, leaving the triangles as they are.
+    if (by_quality && (pick < 0 || options[pick].after.bad > options[pick].before.bad)) {
+        const std::vector<int> path = detour(curve, c, a, sa, b, sb);
+        if (!path.empty()) {
+            for (size_t i = 0; i + 1 < path.size(); ++i) {
+                const int v = path[i + 1];
+                if (v != b) {
+                    if (on_curve(v)) pinned[v] = 1;  // shared with another stretch of this curve
+                    put_on_curve(v, c, on_curve_near(mesh.position(v)).s, false);
+                }
+                mesh.set_feature(SurfaceMesh::edge(mesh.find_halfedge(path[i], v)), true);
+            }
+            return;
+        }
+    }
     if (pick < 0) {
         ++gaps;
         return;

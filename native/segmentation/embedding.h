@@ -73,6 +73,7 @@ public:
     std::vector<std::vector<std::pair<double, int>>> chains;
     int added = 0, removed = 0, moved_count = 0, gaps = 0;
     int connect_budget = 0;  //!< connect() calls left (set by connect_chains)
+    double detour_tolerance = 0;  //!< how far from the curve a detour() may run
 
     void put_on_curve(int v, int curve, double s, bool pin);
     bool on_curve(int v) const { return curve_of[v] >= 0; }
@@ -105,6 +106,11 @@ public:
     //! Joins vertices a and b, both on curve c at sa < sb, by constrained edges, inserting
     //! curve vertices as needed. Counts a gap when it cannot.
     void connect(const Polyline& curve, int c, int a, double sa, int b, double sb, int depth = 0);
+
+    //! The shortest path of existing edges from a to b (both on curve c, sa < sb) whose vertices
+    //! and edge midpoints lie within detour_tolerance of the curve between them, avoiding other
+    //! curves; empty if the bounded search finds none.
+    std::vector<int> detour(const Polyline& curve, int c, int a, double sa, int b, double sb) const;
 
     //! Joins the vertices of every chain in order of s (the last to the first if closed).
     void connect_chains(const std::vector<Polyline>& curves);

@@ -74,6 +74,7 @@ int place_point(Embedding& emb, EdgePointInserter& inserter, const Curve& curve,
     SurfaceMesh& m = emb.mesh;
     std::vector<Option> options;
     std::vector<int> index_of;
+    std::vector<std::pair<int, int>> crossed;  // (curve point, edge holding it)
     for (int i : indices) {
         const CurvePoint& p = curve.points[i];
         if (p.on_vertex()) return p.vertex;  // pinned already
@@ -91,8 +92,22 @@ int place_point(Embedding& emb, EdgePointInserter& inserter, const Curve& curve,
         }
         options.push_back(emb.option(Option::Kind::Split, place.edge, q, i));
         index_of.resize(options.size(), i);
+        crossed.push_back({i, place.edge});
     }
     const int pick = emb.choose(options);
+    // Every choice would make bad triangles (the curve runs through slivers): an end of a crossed
+    // edge near the curve joins the chain where it is, leaving the triangles as they are.
+    if (pick < 0 || options[pick].after.bad > options[pick].before.bad) {
+        for (const auto& [i, e] : crossed) {
+            for (int k = 0; k < 2; ++k) {
+                const int v = m.to_vertex(SurfaceMesh::halfedge_of_edge(e, k));
+                const auto near = line.nearest(m.position(v), i - 1, i + 1);
+                if (emb.on_curve(v) || near.distance >= emb.detour_tolerance) continue;
+                emb.put_on_curve(v, c, near.s, false);
+                return v;
+            }
+        }
+    }
     if (pick < 0) return -1;
     const Option& o = options[pick];
     const int before = m.vertices_size();
