@@ -65,7 +65,7 @@ public:
 
     std::vector<int> curve_of;   //!< per vertex: curve it lies on, or -1
     std::vector<double> s_of;    //!< per vertex: its parameter on that curve
-    std::vector<uint8_t> pinned; //!< control vertex, junction or curve end: never moved
+    std::vector<uint8_t> pinned; //!< junction or end of an open curve: never moved
     std::vector<uint8_t> moved;  //!< input vertex translated
     std::vector<uint8_t> face_changed;  //!< per face: made or changed by an operation
     std::vector<int> changed_faces;     //!< those faces, in the order they changed (may be deleted since)

@@ -214,26 +214,25 @@ void remove_small_angles(Embedding& emb, const std::vector<Polyline>& lines, int
         } while (h != h0);
         for (int v : m.face_vertices(f))
             if (relax_off_curve(emb, v)) return true;
-        // Collapse an edge of f, the one that improves most: an off-curve vertex into any
+        // Collapse a vertex of f, the collapse that improves most: an off-curve vertex into any
         // neighbour over a free edge, a curve vertex only along its own chain.
         int best = -1, best_gain = 0;
         Tally best_after;
-        h = h0;
-        do {
-            const bool chain_edge = m.is_feature(SurfaceMesh::edge(h));
-            for (int g : {h, SurfaceMesh::opposite(h)}) {
-                const int from = m.from_vertex(g), to = m.to_vertex(g);
-                if (emb.pinned[from] || m.is_border_vertex(from)) continue;
-                if (emb.on_curve(from) != chain_edge) continue;
-                if (chain_edge && emb.curve_of[to] != emb.curve_of[from]) continue;
-                const Tally before = emb.tally_around(from), after = emb.tally_after_collapse(g);
-                if (!improves(after, before)) continue;
+        for (int from : m.face_vertices(f)) {
+            if (emb.pinned[from] || m.is_border_vertex(from)) continue;
+            const Tally before = emb.tally_around(from);
+            m.for_each_outgoing(from, [&](int g) {
+                const int to = m.to_vertex(g);
+                const bool chain_edge = m.is_feature(SurfaceMesh::edge(g));
+                if (emb.on_curve(from) != chain_edge) return;
+                if (chain_edge && emb.curve_of[to] != emb.curve_of[from]) return;
+                const Tally after = emb.tally_after_collapse(g);
+                if (!improves(after, before)) return;
                 const int gain = before.bad - after.bad;
                 if (best < 0 || gain > best_gain || (gain == best_gain && after.worst > best_after.worst))
                     best = g, best_gain = gain, best_after = after;
-            }
-            h = m.next(h);
-        } while (h != h0);
+            });
+        }
         if (best < 0) return false;
         emb.collapse(best);
         return true;
@@ -304,15 +303,14 @@ void smooth_boundary(Embedding& emb, const std::vector<Polyline>& lines, int max
 
 void refine(Embedding& emb, const std::vector<Curve>& curves, const std::vector<Polyline>& lines,
             const SegmentOptions& options) {
-    // Curve points at input vertices stay on the curve but may slide along it, except the control
-    // vertices the user picked and the ends of an open curve.
+    // Curve points at input vertices stay on the curve but may slide along it, except the ends of
+    // an open curve (control vertices are points like any other: the result depends on the curve
+    // alone, however it was given).
     for (int c = 0; c < static_cast<int>(curves.size()); ++c) {
         const int n = static_cast<int>(curves[c].points.size());
-        std::vector<uint8_t> fixed(n, 0);
-        for (int i : curves[c].control_points) fixed[i] = 1;
-        if (!curves[c].closed) fixed[0] = fixed[n - 1] = 1;
         for (int i = 0; i < n; ++i)
-            if (curves[c].points[i].on_vertex()) emb.put_on_curve(curves[c].points[i].vertex, c, i, fixed[i]);
+            if (curves[c].points[i].on_vertex())
+                emb.put_on_curve(curves[c].points[i].vertex, c, i, !curves[c].closed && (i == 0 || i == n - 1));
     }
     translate_vertices(emb, curves, lines);
     seed_chains(emb, curves, lines);

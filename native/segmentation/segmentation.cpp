@@ -49,10 +49,6 @@ Polyline validated_polyline(const SurfaceMesh& mesh, const Curve& curve, int c) 
                                         " is outside (0, 1)");
         line.p.push_back((1 - p.t) * mesh.position(p.edge_v0) + p.t * mesh.position(p.edge_v1));
     }
-    for (int i : curve.control_points)
-        if (i < 0 || i >= n)
-            throw std::invalid_argument("segment: curve " + std::to_string(c) + ": control point index " +
-                                        std::to_string(i) + " is outside [0, " + std::to_string(n) + ")");
     for (int i = 0; i < line.segments(); ++i) {
         const int j = (i + 1) % n;
         if (segmentation_detail::common_face(mesh, curve.points[i], curve.points[j]) < 0)

@@ -234,6 +234,72 @@ std::vector<int> controls_along(const Points& V, const Curve& c, int count) {
     return controls;
 }
 
+//! The bench's curve rule (bench/pipeline_table.py section_controls, the same steps in the same
+//! order): the plane across bounding-box axis `axis` (-1: the longest) at `fraction` of its
+//! length, the section loop from the crossed edge nearest the box's axis point, `count` control
+//! vertices spread along it, each the end of its crossed edge nearer the plane.
+std::vector<int> section_controls(const Points& V, const Faces& F, int count = 6, double fraction = 0.75,
+                                  int axis = -1) {
+    const Vec3 lo = V.colwise().minCoeff(), hi = V.colwise().maxCoeff();
+    if (axis < 0) (hi - lo).maxCoeff(&axis);
+    const double level = lo[axis] + fraction * (hi[axis] - lo[axis]);
+    auto above = [&](int v) { return V(v, axis) > level; };
+    std::map<std::pair<int, int>, int> crossing;
+    std::vector<std::pair<int, int>> keys;
+    std::vector<std::vector<int>> adjacency;
+    for (int f = 0; f < F.rows(); ++f) {
+        std::vector<int> ids;
+        for (int i = 0; i < 3; ++i) {
+            const int a = F(f, i), b = F(f, (i + 1) % 3);
+            if (above(a) == above(b)) continue;
+            const auto key = std::minmax(a, b);
+            auto [it, fresh] = crossing.emplace(key, static_cast<int>(keys.size()));
+            if (fresh) keys.push_back(key), adjacency.emplace_back();
+            ids.push_back(it->second);
+        }
+        if (ids.size() != 2) continue;
+        adjacency[ids[0]].push_back(ids[1]);
+        adjacency[ids[1]].push_back(ids[0]);
+    }
+    if (keys.empty()) throw std::logic_error("section_controls: the plane misses the mesh");
+    Vec3 centre = 0.5 * (lo + hi);
+    centre[axis] = level;
+    auto point = [&](int k) { return Vec3(0.5 * (V.row(keys[k].first) + V.row(keys[k].second)).transpose()); };
+    int start = 0;
+    for (int k = 1; k < static_cast<int>(keys.size()); ++k)
+        if ((point(k) - centre).squaredNorm() < (point(start) - centre).squaredNorm()) start = k;
+    std::vector<int> loop = {start};
+    for (int previous = -1, current = start;;) {
+        int next = -1;
+        for (int j : adjacency[current])
+            if (j != previous) {
+                next = j;
+                break;
+            }
+        if (next < 0 || next == start || loop.size() > keys.size()) break;
+        previous = current;
+        current = next;
+        loop.push_back(current);
+    }
+    std::vector<int> controls;
+    for (int i = 0; i < count; ++i) {
+        const auto [a, b] = keys[loop[i * loop.size() / count]];
+        const int v = std::abs(V(a, axis) - level) < std::abs(V(b, axis) - level) ? a : b;
+        if (std::find(controls.begin(), controls.end(), v) == controls.end()) controls.push_back(v);
+    }
+    return controls;
+}
+
+//! Faces across an edge that is not constrained have the same label.
+int label_disagreements(const SurfaceMesh& m) {
+    int n = 0;
+    for (int e = 0; e < m.edges_size(); ++e) {
+        const int f0 = m.face(SurfaceMesh::halfedge_of_edge(e, 0)), f1 = m.face(SurfaceMesh::halfedge_of_edge(e, 1));
+        n += f0 >= 0 && f1 >= 0 && !m.is_feature(e) && m.label(f0) != m.label(f1);
+    }
+    return n;
+}
+
 const SegmentOptions::Method kMethods[] = {SegmentOptions::Method::Refine, SegmentOptions::Method::Cut};
 
 //! Refine and cut on the same curves, each valid, without gaps and with its boundary on the
@@ -489,31 +555,42 @@ TEST(Segmentation, LionHeadEarTraced) {
     }
 }
 
-// The bench's curve rule on every shared mesh (bench/pipeline_table.py): the section with the
-// plane across the longest bounding-box axis at 75 %, nearest the axis, traced through 6 controls.
+// The bench's curve rule on every shared mesh (bench/pipeline_table.py): the section loop with the
+// plane across the longest bounding-box axis at 75 %, traced closed through 6 control vertices.
+// Refine meets Table 1's aims there: no new triangle below 20 degrees at the new boundary (camel
+// and mannequin-devil have needle regions, lion-head a curve that runs back along itself), at most
+// 0.5 % more vertices, the input's Q_avg, share below 30 degrees and regular share.
 TEST(Segmentation, SectionLoopOnEverySharedMesh) {
     for (const char* name : {"camel.off", "elephant.off", "fandisk.off", "knot1.off", "lion-head.off",
                              "mannequin-devil.off"}) {
         MeshArrays mesh;
         if (!lwr::test::load_shared_mesh(name, mesh)) continue;
-        const Vec3 lo = mesh.V.colwise().minCoeff(), hi = mesh.V.colwise().maxCoeff();
-        int axis = 0;
-        (hi - lo).maxCoeff(&axis);
-        Vec3 centre = 0.5 * (lo + hi);
-        centre[axis] = lo[axis] + 0.75 * (hi[axis] - lo[axis]);
-        const Curve section = section_near(mesh.V, mesh.F, Vec3::Unit(axis), centre[axis], centre);
+        const auto t0 = std::chrono::steady_clock::now();
         const LiveWire lw(mesh.V, mesh.F);
-        const std::vector<Curve> curves = {lw.trace(controls_along(mesh.V, section, 6), true)};
+        const auto t1 = std::chrono::steady_clock::now();
+        const std::vector<Curve> curves = {lw.trace(section_controls(mesh.V, mesh.F), true)};
+        const auto t2 = std::chrono::steady_clock::now();
         const auto results = segment_both_ways(mesh, curves, name);
+        const auto t3 = std::chrono::steady_clock::now();
         const SegmentResult& r = results[0];  // refine
+        SCOPED_TRACE(name);
+        const QualityReport in = quality(mesh.V, mesh.F), q = quality(r.mesh.points(), r.mesh.faces());
         EXPECT_LE(r.added_vertices, 0.005 * mesh.V.rows());
-        // The surface barely changes: it moves by less than a third of a mean edge (fandisk
-        // 0.31, where vertices beside its creases move onto the curve; the others 0.03-0.15).
+        EXPECT_NEAR(q.q_avg, in.q_avg, 0.005);
+        EXPECT_NEAR(q.small_angle_percent, in.small_angle_percent, 0.5);
+        EXPECT_NEAR(q.regular_percent, in.regular_percent, 0.5);
+        EXPECT_EQ(new_small_angle_faces(mesh, r.mesh, 20.0), 0);
+        EXPECT_EQ(r.small_angle_faces, 0);
+        EXPECT_EQ(label_disagreements(r.mesh), 0);
+        // The surface barely changes: it moves by less than a third of a mean edge.
         EXPECT_LT(hausdorff_distance(mesh.V, mesh.F, r.mesh.points(), r.mesh.faces()),
                   0.35 * mean_edge_length(SurfaceMesh::from_arrays(mesh.V, mesh.F)));
-        printf("%s refine: %d new triangles near the curve below 20 degrees, %d worse than the input "
-               "triangles around them\n", name, new_small_angle_faces(mesh, r.mesh, 20.0),
-               new_small_angle_faces(mesh, r.mesh, 20.0, true));
+        auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
+        printf("%s: %zu curve points; refine +%d vertices, %d moved, Qavg %+.4f, <30 %+.2f, regular %+.2f; "
+               "live-wire build %.0f ms, trace %.0f ms, refine + cut %.0f ms\n",
+               name, curves[0].points.size(), r.added_vertices, r.moved_vertices, q.q_avg - in.q_avg,
+               q.small_angle_percent - in.small_angle_percent, q.regular_percent - in.regular_percent,
+               ms(t0, t1), ms(t1, t2), ms(t2, t3));
     }
 }
 
