@@ -26,11 +26,12 @@ from quality_table import COLUMNS, header, row  # noqa: E402
 MESH_DIR = os.path.join(ROOT, "..", "shared", "data", "meshes")
 
 
-def section_controls(V, F, count=6):
-    """Control vertices of a closed loop: see the module docstring."""
+def section_controls(V, F, count=6, fraction=0.75, axis=None):
+    """Control vertices of a closed loop: see the module docstring (axis None: the longest)."""
     lo, hi = V.min(axis=0), V.max(axis=0)
-    axis = int(np.argmax(hi - lo))
-    level = lo[axis] + 0.75 * (hi[axis] - lo[axis])
+    if axis is None:
+        axis = int(np.argmax(hi - lo))
+    level = lo[axis] + fraction * (hi[axis] - lo[axis])
     side = V[:, axis] > level
     # Edges crossing the plane, keyed by vertex pair; faces join the two crossings they hold.
     crossings, links = {}, []

@@ -316,7 +316,11 @@ void refine(Embedding& emb, const std::vector<Curve>& curves, const std::vector<
     seed_chains(emb, curves, lines);
     emb.connect_chains(lines);
     remove_small_angles(emb, lines, options.max_rounds);
-    if (options.smooth) smooth_boundary(emb, lines, options.max_rounds);
+    if (options.smooth) {
+        smooth_boundary(emb, lines, options.max_rounds);
+        // A slide may raise a small angle without clearing it; the clean-up finishes it.
+        remove_small_angles(emb, lines, options.max_rounds);
+    }
 }
 
 }  // namespace lwr::segmentation_detail
