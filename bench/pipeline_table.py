@@ -1,6 +1,6 @@
 """The whole pipeline on every shared mesh, as the paper's Tables 1-3.
 
-    /usr/bin/python3 bench/pipeline_table.py [MESH ...]
+    /usr/bin/python3 bench/pipeline_table.py [--segment-only] [MESH ...]
 
 For each mesh a closed curve is drawn by one rule, the same for every mesh (no tuning per mesh):
 the plane across the longest bounding-box axis at 75% of its length, the section loop nearest
@@ -9,6 +9,7 @@ that axis point, six control vertices spread along it, traced with the live-wire
 - Tables 2 and 3: plain RAR versus ours (segment + both phases) at the input's vertex count,
   uniform and adaptive, with the Hausdorff distance to the input and the time;
 - ours at min_angle = 35.
+With --segment-only, only the Table 1 rows (and the live-wire line).
 """
 import os
 import sys
@@ -80,7 +81,10 @@ def timed(fn, *args, **kwargs):
 
 
 def main():
-    names = sys.argv[1:] or sorted(n for n in os.listdir(MESH_DIR) if n.endswith(".off"))
+    args = sys.argv[1:]
+    segment_only = "--segment-only" in args
+    names = [a for a in args if a != "--segment-only"] or sorted(
+        n for n in os.listdir(MESH_DIR) if n.endswith(".off"))
     print(header(extra=("Hausdorff %", "seconds")))
     for name in names:
         V, F = core.read_mesh(os.path.join(MESH_DIR, name))
@@ -102,7 +106,7 @@ def main():
             line("segment %s (%d segments)" % (method, len(set(Ls))), core.quality(Vs, Fs),
                  core.hausdorff_percent(V, F, Vs, Fs), t)
         Vs, Fs, Ls = segmented["refine"]
-        for mode in ("uniform", "adaptive"):
+        for mode in () if segment_only else ("uniform", "adaptive"):
             target = dict(target_vertices=n) if mode == "uniform" else {}
             (Vr, Fr, _), t = timed(core.remesh, V, F, mode=mode, **target)
             line("RAR %s" % mode, core.quality(Vr, Fr), core.hausdorff_percent(V, F, Vr, Fr), t)

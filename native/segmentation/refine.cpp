@@ -291,11 +291,23 @@ bool slide_along_curve(Embedding& emb, const std::vector<Polyline>& lines, int v
 //! (6) Slides every free curve vertex along its curve while that raises the angles around it.
 void smooth_boundary(Embedding& emb, const std::vector<Polyline>& lines, int max_rounds) {
     SurfaceMesh& m = emb.mesh;
-    for (int pass = 0; pass < std::min(kSmoothingPasses, max_rounds); ++pass) {
-        int moved = 0;
-        for (int v = 0; v < m.vertices_size(); ++v)
-            if (!m.is_deleted_vertex(v)) moved += slide_along_curve(emb, lines, v);
-        if (!moved) break;
+    // Each pass visits the curve vertices whose ring a slide changed in the pass before.
+    std::vector<int> visit, next;
+    std::vector<uint8_t> queued(m.vertices_size(), 0);
+    for (int v = 0; v < m.vertices_size(); ++v)
+        if (!m.is_deleted_vertex(v) && emb.on_curve(v)) visit.push_back(v);
+    for (int pass = 0; pass < std::min(kSmoothingPasses, max_rounds) && !visit.empty(); ++pass) {
+        next.clear();
+        for (int v : visit) {
+            if (m.is_deleted_vertex(v) || !slide_along_curve(emb, lines, v)) continue;
+            m.for_each_outgoing(v, [&](int h) {
+                const int w = m.to_vertex(h);
+                if (emb.on_curve(w) && !queued[w]) queued[w] = 1, next.push_back(w);
+            });
+            if (!queued[v]) queued[v] = 1, next.push_back(v);
+        }
+        for (int v : next) queued[v] = 0;
+        visit.swap(next);
     }
 }
 
