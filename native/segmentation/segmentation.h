@@ -4,7 +4,10 @@
 // Two methods. `Refine` is the paper's refinement (Khan et al. 2018, Sec. 3.2): vertices near the
 // curve are translated onto it, crossed edges are flipped or (every second one) split with the new
 // vertex on the curve, small angles near the new boundary are collapsed or flipped away, and the
-// boundary is smoothed along the curve; the mesh barely changes. `Cut` is the Live-wire baseline of
+// boundary is smoothed along the curve; the mesh barely changes. Where cutting through would make
+// triangles below min_angle_deg (the curve runs through input slivers, or back along itself), the
+// chain follows existing edges within 0.3 mean edges of the curve instead, leaving the input's
+// triangles as they are. `Cut` is the Live-wire baseline of
 // the paper's Table 1: every curve point becomes a vertex and the crossed faces are split, slivers
 // and all.
 #pragma once
