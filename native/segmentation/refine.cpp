@@ -60,7 +60,7 @@ void translate_vertices(Embedding& emb, const std::vector<Curve>& curves, const 
         m.for_each_outgoing(v, [&](int h) {
             if ((m.position(m.to_vertex(h)) - t.p).norm() < t.distance) nearest = false;
         });
-        if (!nearest || emb.angle_after_move(v, t.p) < emb.min_angle) continue;
+        if (!nearest || emb.tally_after_move(v, t.p).angle() < emb.min_angle) continue;
         emb.move(v, t.p);
         emb.put_on_curve(v, t.curve, t.s, false);
     }
@@ -74,6 +74,7 @@ int place_point(Embedding& emb, EdgePointInserter& inserter, const Curve& curve,
     SurfaceMesh& m = emb.mesh;
     std::vector<Option> options;
     std::vector<int> index_of;
+    std::vector<std::pair<int, int>> crossed;  // (curve point, edge holding it)
     for (int i : indices) {
         const CurvePoint& p = curve.points[i];
         if (p.on_vertex()) return p.vertex;  // pinned already
@@ -87,12 +88,26 @@ int place_point(Embedding& emb, EdgePointInserter& inserter, const Curve& curve,
         const int h = SurfaceMesh::halfedge_of_edge(place.edge, 0);
         for (int v : {m.from_vertex(h), m.to_vertex(h)}) {
             if (emb.movable(v) && (m.position(v) - q).norm() < emb.snap_fraction * emb.shortest_edge_around(v))
-                options.push_back({Option::Kind::Move, v, q, double(i), emb.angle_after_move(v, q)});
+                options.push_back(emb.option(Option::Kind::Move, v, q, i));
         }
-        options.push_back({Option::Kind::Split, place.edge, q, double(i), emb.angle_after_split(place.edge, q)});
+        options.push_back(emb.option(Option::Kind::Split, place.edge, q, i));
         index_of.resize(options.size(), i);
+        crossed.push_back({i, place.edge});
     }
     const int pick = emb.choose(options);
+    // Every choice would make bad triangles (the curve runs through slivers): an end of a crossed
+    // edge near the curve joins the chain where it is, leaving the triangles as they are.
+    if (pick < 0 || options[pick].after.bad > options[pick].before.bad) {
+        for (const auto& [i, e] : crossed) {
+            for (int k = 0; k < 2; ++k) {
+                const int v = m.to_vertex(SurfaceMesh::halfedge_of_edge(e, k));
+                const auto near = line.nearest(m.position(v), i - 1, i + 1);
+                if (emb.on_curve(v) || near.distance >= emb.detour_tolerance) continue;
+                emb.put_on_curve(v, c, near.s, false);
+                return v;
+            }
+        }
+    }
     if (pick < 0) return -1;
     const Option& o = options[pick];
     const int before = m.vertices_size();
@@ -167,12 +182,12 @@ bool relax_off_curve(Embedding& emb, int v) {
         });
         return best;
     };
-    double best = emb.min_angle_around(v) + 1e-9;
+    Tally best = emb.tally_around(v);
     Vec3 best_p = start;
     for (double t : {1.0, 0.5, 0.25}) {
         const Vec3 p = on_ring(start + t * step);
-        const double score = emb.angle_after_move(v, p);
-        if (score > best) best = score, best_p = p;
+        const Tally after = emb.tally_after_move(v, p);
+        if (improves(after, best)) best = after, best_p = p;
     }
     if (best_p == start) return false;
     emb.move(v, best_p);
@@ -186,40 +201,38 @@ void remove_small_angles(Embedding& emb, const std::vector<Polyline>& lines, int
     auto improve = [&](int f) {
         for (int v : m.face_vertices(f))
             if (slide_along_curve(emb, lines, v) && face_min_angle(m, f) >= emb.min_angle) return true;
-        const double current = face_min_angle(m, f);
         const int h0 = m.halfedge_of_face(f);
         int h = h0;
         do {
             const int e = SurfaceMesh::edge(h);
-            if (!m.is_feature(e) && !is_sharp_edge(m, e, kDefaultCreaseAngleDeg)) {
-                const int o = m.face(SurfaceMesh::opposite(h));
-                const double worst = o >= 0 ? std::min(current, face_min_angle(m, o)) : current;
-                if (emb.angle_after_flip(e) > worst) {
-                    emb.flip(e);
-                    return true;
-                }
+            if (!m.is_feature(e) && !is_sharp_edge(m, e, kDefaultCreaseAngleDeg) &&
+                improves(emb.tally_after_flip(e), emb.tally_of_edge(e))) {
+                emb.flip(e);
+                return true;
             }
             h = m.next(h);
         } while (h != h0);
         for (int v : m.face_vertices(f))
             if (relax_off_curve(emb, v)) return true;
-        // Collapse an edge of f, the one leaving the best angles: an off-curve vertex into any
+        // Collapse a vertex of f, the collapse that improves most: an off-curve vertex into any
         // neighbour over a free edge, a curve vertex only along its own chain.
-        int best = -1;
-        double best_score = current;
-        h = h0;
-        do {
-            const bool chain_edge = m.is_feature(SurfaceMesh::edge(h));
-            for (int g : {h, SurfaceMesh::opposite(h)}) {
-                const int from = m.from_vertex(g), to = m.to_vertex(g);
-                if (emb.pinned[from] || m.is_border_vertex(from)) continue;
-                if (emb.on_curve(from) != chain_edge) continue;
-                if (chain_edge && emb.curve_of[to] != emb.curve_of[from]) continue;
-                const double score = emb.angle_after_collapse(g);
-                if (score > best_score) best_score = score, best = g;
-            }
-            h = m.next(h);
-        } while (h != h0);
+        int best = -1, best_gain = 0;
+        Tally best_after;
+        for (int from : m.face_vertices(f)) {
+            if (emb.pinned[from] || m.is_border_vertex(from)) continue;
+            const Tally before = emb.tally_around(from);
+            m.for_each_outgoing(from, [&](int g) {
+                const int to = m.to_vertex(g);
+                const bool chain_edge = m.is_feature(SurfaceMesh::edge(g));
+                if (emb.on_curve(from) != chain_edge) return;
+                if (chain_edge && emb.curve_of[to] != emb.curve_of[from]) return;
+                const Tally after = emb.tally_after_collapse(g);
+                if (!improves(after, before)) return;
+                const int gain = before.bad - after.bad;
+                if (best < 0 || gain > best_gain || (gain == best_gain && after.worst > best_after.worst))
+                    best = g, best_gain = gain, best_after = after;
+            });
+        }
         if (best < 0) return false;
         emb.collapse(best);
         return true;
@@ -259,13 +272,14 @@ bool slide_along_curve(Embedding& emb, const std::vector<Polyline>& lines, int v
         return s - segs * std::round((s - sv) / segs);  // one step: no loop that a bad s could stall
     };
     const double s0 = unwrap(emb.s_of[neighbours[0]]), s1 = unwrap(emb.s_of[neighbours[1]]);
-    double best = emb.min_angle_around(v) + 1e-9, best_s = sv;
+    Tally best = emb.tally_around(v);
+    double best_s = sv;
     for (double target : {s0, s1, 0.5 * (s0 + s1)}) {
         for (double step : {1.0, 0.7, 0.5, 0.35, 0.2, 0.1}) {
             if (target != 0.5 * (s0 + s1) && step > 0.5) continue;  // not onto a neighbour
             const double s = sv + step * (target - sv);
-            const double score = emb.angle_after_move(v, line.at(s));
-            if (score > best) best = score, best_s = s;
+            const Tally after = emb.tally_after_move(v, line.at(s));
+            if (improves(after, best)) best = after, best_s = s;
         }
     }
     if (best_s == sv) return false;
@@ -277,11 +291,23 @@ bool slide_along_curve(Embedding& emb, const std::vector<Polyline>& lines, int v
 //! (6) Slides every free curve vertex along its curve while that raises the angles around it.
 void smooth_boundary(Embedding& emb, const std::vector<Polyline>& lines, int max_rounds) {
     SurfaceMesh& m = emb.mesh;
-    for (int pass = 0; pass < std::min(kSmoothingPasses, max_rounds); ++pass) {
-        int moved = 0;
-        for (int v = 0; v < m.vertices_size(); ++v)
-            if (!m.is_deleted_vertex(v)) moved += slide_along_curve(emb, lines, v);
-        if (!moved) break;
+    // Each pass visits the curve vertices whose ring a slide changed in the pass before.
+    std::vector<int> visit, next;
+    std::vector<uint8_t> queued(m.vertices_size(), 0);
+    for (int v = 0; v < m.vertices_size(); ++v)
+        if (!m.is_deleted_vertex(v) && emb.on_curve(v)) visit.push_back(v);
+    for (int pass = 0; pass < std::min(kSmoothingPasses, max_rounds) && !visit.empty(); ++pass) {
+        next.clear();
+        for (int v : visit) {
+            if (m.is_deleted_vertex(v) || !slide_along_curve(emb, lines, v)) continue;
+            m.for_each_outgoing(v, [&](int h) {
+                const int w = m.to_vertex(h);
+                if (emb.on_curve(w) && !queued[w]) queued[w] = 1, next.push_back(w);
+            });
+            if (!queued[v]) queued[v] = 1, next.push_back(v);
+        }
+        for (int v : next) queued[v] = 0;
+        visit.swap(next);
     }
 }
 
@@ -289,14 +315,24 @@ void smooth_boundary(Embedding& emb, const std::vector<Polyline>& lines, int max
 
 void refine(Embedding& emb, const std::vector<Curve>& curves, const std::vector<Polyline>& lines,
             const SegmentOptions& options) {
-    for (int c = 0; c < static_cast<int>(curves.size()); ++c)
-        for (int i = 0; i < static_cast<int>(curves[c].points.size()); ++i)
-            if (curves[c].points[i].on_vertex()) emb.put_on_curve(curves[c].points[i].vertex, c, i, true);
+    // Curve points at input vertices stay on the curve but may slide along it, except the ends of
+    // an open curve (control vertices are points like any other: the result depends on the curve
+    // alone, however it was given).
+    for (int c = 0; c < static_cast<int>(curves.size()); ++c) {
+        const int n = static_cast<int>(curves[c].points.size());
+        for (int i = 0; i < n; ++i)
+            if (curves[c].points[i].on_vertex())
+                emb.put_on_curve(curves[c].points[i].vertex, c, i, !curves[c].closed && (i == 0 || i == n - 1));
+    }
     translate_vertices(emb, curves, lines);
     seed_chains(emb, curves, lines);
     emb.connect_chains(lines);
     remove_small_angles(emb, lines, options.max_rounds);
-    if (options.smooth) smooth_boundary(emb, lines, options.max_rounds);
+    if (options.smooth) {
+        smooth_boundary(emb, lines, options.max_rounds);
+        // A slide may raise a small angle without clearing it; the clean-up finishes it.
+        remove_small_angles(emb, lines, options.max_rounds);
+    }
 }
 
 }  // namespace lwr::segmentation_detail
