@@ -255,6 +255,15 @@ int common_face(const SurfaceMesh& mesh, const CurvePoint& a, const CurvePoint& 
     return -1;
 }
 
+bool Embedding::on_crease(int v) const {
+    bool sharp = false;
+    mesh.for_each_outgoing(v, [&](int h) {
+        const int e = SurfaceMesh::edge(h);
+        sharp = sharp || (!mesh.is_feature(e) && is_sharp_edge(mesh, e, kDefaultCreaseAngleDeg));
+    });
+    return sharp;
+}
+
 void Embedding::mark_changed(int f) {
     if (face_changed[f]) return;
     face_changed[f] = 1;
@@ -551,7 +560,9 @@ void Embedding::connect(const Polyline& curve, int c, int a, double sa, int b, d
             auto& list = target.distance < snap_fraction * shortest ? options : far_moves;
             list.push_back(option(Option::Kind::Move, v, target.point, target.s));
         }
-        options.push_back(option(Option::Kind::Split, e, near.point, near.s));
+        // On a crease only at the crossing itself: the curve's nearest point is off the crease.
+        if (!is_sharp_edge(mesh, e, kDefaultCreaseAngleDeg))
+            options.push_back(option(Option::Kind::Split, e, near.point, near.s));
     }
     options.push_back(option(Option::Kind::Split, e, x.p, near.s));
     options.insert(options.end(), far_moves.begin(), far_moves.end());

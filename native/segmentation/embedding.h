@@ -78,7 +78,10 @@ public:
     void put_on_curve(int v, int curve, double s, bool pin);
     bool on_curve(int v) const { return curve_of[v] >= 0; }
     //! A vertex that may be translated: not on a curve, not on the mesh border.
-    bool movable(int v) const { return !on_curve(v) && !mesh.is_border_vertex(v); }
+    //! Off the curve, not on a border, not on a crease (moving it would cut the crease).
+    bool movable(int v) const { return !on_curve(v) && !mesh.is_border_vertex(v) && !on_crease(v); }
+    //! Whether v has a sharp edge that is not a chain edge: a crease it must not leave.
+    bool on_crease(int v) const;
 
     void move(int v, const Vec3& p);
     int split(int e, const Vec3& p);

@@ -224,6 +224,8 @@ void remove_small_angles(Embedding& emb, const std::vector<Polyline>& lines, int
             m.for_each_outgoing(from, [&](int g) {
                 const int to = m.to_vertex(g);
                 const bool chain_edge = m.is_feature(SurfaceMesh::edge(g));
+                // A crease vertex only along its crease (else the crease is cut).
+                if (emb.on_crease(from) && !is_sharp_edge(m, SurfaceMesh::edge(g), kDefaultCreaseAngleDeg)) return;
                 if (emb.on_curve(from) != chain_edge) return;
                 if (chain_edge && emb.curve_of[to] != emb.curve_of[from]) return;
                 const Tally after = emb.tally_after_collapse(g);
@@ -256,7 +258,7 @@ void remove_small_angles(Embedding& emb, const std::vector<Polyline>& lines, int
 //! that raises the smallest angle around it most. False if v is not free or nothing improves.
 bool slide_along_curve(Embedding& emb, const std::vector<Polyline>& lines, int v) {
     SurfaceMesh& m = emb.mesh;
-    if (!emb.on_curve(v) || emb.pinned[v] || m.is_border_vertex(v)) return false;
+    if (!emb.on_curve(v) || emb.pinned[v] || m.is_border_vertex(v) || emb.on_crease(v)) return false;
     const int c = emb.curve_of[v];
     std::vector<int> neighbours;
     m.for_each_outgoing(v, [&](int h) {

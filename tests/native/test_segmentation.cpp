@@ -381,6 +381,21 @@ TEST(Segmentation, BoxCutAroundOneFace) {
     EXPECT_EQ(count_features(r.mesh), static_cast<int>(rim.points.size()));
 }
 
+// Every face of a box is flat, so any change of its surface cuts a crease: refine must not.
+TEST(Segmentation, BoxCreasesAreNotCut) {
+    const MeshArrays b = box(5);
+    for (const Vec3& n : {Vec3(0.35, 0.25, 1.0), Vec3(1.0, 0.6, 0.3), Vec3(0.2, 1.0, -0.45)}) {
+        const std::vector<Curve> curves = plane_sections(b.V, b.F, n.normalized(), 0.11);
+        ASSERT_EQ(curves.size(), 1u);
+        const SegmentResult r = segment(b.V, b.F, curves);
+        EXPECT_EQ(r.mesh.check_invariants(true), "");
+        EXPECT_EQ(r.segments, 2);
+        const Points V = r.mesh.points();
+        const Faces F = r.mesh.faces();
+        EXPECT_LT(hausdorff_distance(b.V, b.F, V, F), 1e-9) << "plane normal " << n.transpose();
+    }
+}
+
 TEST(Segmentation, CrossingCurvesMakeJunctions) {
     const MeshArrays s = rotated_sphere(3);
     const std::vector<Curve> equator = plane_sections(s.V, s.F, Vec3::UnitZ(), 0.0);
