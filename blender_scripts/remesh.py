@@ -54,6 +54,13 @@ def parse_args(argv):
     size.add_argument("--target-vertices", type=int)
     size.add_argument("--edge-length", type=float)
     p.add_argument("--min-angle", type=float, default=C.DEFAULT_MIN_ANGLE)
+    p.add_argument("--max-angle", type=float, default=C.DEFAULT_MAX_ANGLE,
+                   help="wider angles are repaired too (180 = off)")
+    p.add_argument("--crease-angle", type=float, default=C.DEFAULT_CREASE_ANGLE,
+                   help="edges bending more are kept by the segment remeshing (0 = none)")
+    p.add_argument("--max-error", type=float,
+                   help="largest distance from the input (default %g%% of the bounding-box "
+                        "diagonal; inf = no bound)" % C.DEFAULT_MAX_ERROR_PERCENT)
     p.add_argument("--segmentation", choices=C.SEGMENT_METHODS, default=C.SEGMENT_METHODS[0])
     p.add_argument("--output", help="result mesh: .obj, .ply (core.write_mesh) or .blend")
     p.add_argument("--report", help="JSON report path")
@@ -65,6 +72,12 @@ def parse_args(argv):
         p.error("--edge-length must be positive")
     if not 0 < args.min_angle < 60:
         p.error("--min-angle must be between 0 and 60 degrees")
+    if not 60 < args.max_angle <= 180:
+        p.error("--max-angle must be above 60 and at most 180 degrees")
+    if not 0 <= args.crease_angle < 180:
+        p.error("--crease-angle must be at least 0 and below 180 degrees")
+    if args.max_error is not None and not args.max_error > 0:
+        p.error("--max-error must be positive")
     return args
 
 
@@ -375,7 +388,8 @@ def run(args):
               "curves": [{"vertices": v, "closed": c} for v, c in curves],
               "parameters": {"mode": args.mode, "target_vertices": args.target_vertices,
                              "edge_length": args.edge_length, "min_angle": args.min_angle,
-                             "segmentation": args.segmentation}}
+                             "max_angle": args.max_angle, "crease_angle": args.crease_angle,
+                             "max_error": args.max_error, "segmentation": args.segmentation}}
     try:
         report["input"] = pipeline.quality(V, F)
         Vs, Fs, ls = V, F, labels
@@ -392,7 +406,8 @@ def run(args):
             V2, F2, l2, remesh_report = pipeline.remesh(
                 Vs, Fs, labels=ls, mode=args.mode, target_edge_length=args.edge_length,
                 target_vertices=args.target_vertices, min_angle=args.min_angle,
-                progress=ProgressPrinter("remesh"))
+                max_angle=args.max_angle, feature_angle=args.crease_angle,
+                max_error=args.max_error, progress=ProgressPrinter("remesh"))
         report["remeshed"] = pipeline.quality(V2, F2)
         report["remeshed_bad_angles"] = pipeline.bad_angles(remesh_report)
         report["remesh_report"] = remesh_report

@@ -13,8 +13,12 @@ SEGMENTED_SUFFIX = "_segmented"
 REMESHED_SUFFIX = "_remeshed"
 TRACE_SUFFIX = "_livewire"            # poly-curve object showing the traced curves
 
-# Defaults of the remesh parameters (the native contract's defaults).
+# Defaults of the remesh parameters: the core's own (core.DEFAULT_*; a test keeps them equal).
+# Spelled out because the add-on must register, and say what is missing, without a build.
 DEFAULT_MIN_ANGLE = 30.0
+DEFAULT_MAX_ANGLE = 112.5          # 180 = no bound on wide angles
+DEFAULT_CREASE_ANGLE = 80.0        # 0 = no creases kept
+DEFAULT_MAX_ERROR_PERCENT = 0.2    # of the bounding-box diagonal
 DEFAULT_ITERATIONS = 10
 REMESH_MODES = ("uniform", "adaptive")
 SEGMENT_METHODS = ("refine", "cut")

@@ -488,7 +488,8 @@ class LIVEWIRE_REMESH_OT_remesh(NativeJobOperator, bpy.types.Operator):
     bl_options = {'REGISTER', 'UNDO'}
     stage = "remesh"
     scene_props = ("mode", "target_edge_length", "target_vertices", "tolerance", "iterations",
-                   "min_angle", "segmentation")
+                   "min_angle", "max_angle", "crease_angle", "error_bound", "max_error",
+                   "segmentation")
 
     mode: EnumProperty(name="Mode", items=_MODE_ITEMS)
     target_edge_length: FloatProperty(name="Edge length", min=0.0, description="0: core's choice")
@@ -496,6 +497,16 @@ class LIVEWIRE_REMESH_OT_remesh(NativeJobOperator, bpy.types.Operator):
     tolerance: FloatProperty(name="Tolerance", min=0.0, description="0: core's choice")
     iterations: IntProperty(name="Iterations", min=1, default=C.DEFAULT_ITERATIONS)
     min_angle: FloatProperty(name="Min angle", min=0.0, max=60.0, default=C.DEFAULT_MIN_ANGLE)
+    max_angle: FloatProperty(name="Max angle", min=60.0, max=180.0, default=C.DEFAULT_MAX_ANGLE,
+                             description="Triangles with a wider angle are repaired too; 180 = off")
+    crease_angle: FloatProperty(name="Crease angle", min=0.0, max=179.0, default=C.DEFAULT_CREASE_ANGLE,
+                                description="Edges whose faces bend more are kept by the segment "
+                                            "remeshing; 0 = none")
+    error_bound: BoolProperty(name="Error bound", default=True,
+                              description="Keep the result close to the input (both phases)")
+    max_error: FloatProperty(name="Max error", min=0.0, default=0.0, subtype='DISTANCE',
+                             description="Largest distance from the input; 0 = %g%% of the "
+                                         "bounding-box diagonal" % C.DEFAULT_MAX_ERROR_PERCENT)
     segmentation: EnumProperty(name="Segmentation", items=_SEGMENT_ITEMS,
                                description="Used when the mesh has curves but no segment "
                                            "attribute yet")
@@ -510,7 +521,9 @@ class LIVEWIRE_REMESH_OT_remesh(NativeJobOperator, bpy.types.Operator):
                       target_edge_length=self.target_edge_length or None,
                       target_vertices=self.target_vertices or None,
                       tolerance=self.tolerance or None,
-                      iterations=self.iterations, min_angle=self.min_angle)
+                      iterations=self.iterations, min_angle=self.min_angle,
+                      max_angle=self.max_angle, feature_angle=self.crease_angle,
+                      max_error=pipeline.max_error(self.error_bound, self.max_error))
         method, name = self.segmentation, obj.name
         poly_mat = _poly_materials(obj)
 
@@ -553,6 +566,10 @@ class LIVEWIRE_REMESH_OT_remesh(NativeJobOperator, bpy.types.Operator):
                             "(marked by the '%s' attribute)" % (target.name, bad,
                                                                  params["min_angle"],
                                                                  C.SMALL_ANGLE_ATTRIBUTE))
+            wide = pipeline.wide_angles(r["report"])
+            if wide:
+                self.report({'WARNING'}, "%s: %d triangles still have an angle above %g degrees"
+                            % (target.name, wide, params["max_angle"]))
             _select_only(context, target)
             self.report({'INFO'}, "%s: %d vertices, %d faces, %d segments"
                         % (target.name, len(r["V"]), len(r["F"]), n))

@@ -100,18 +100,28 @@ def segment(V, F, curves, method="refine"):
     return V2, F2, np.ascontiguousarray(labels, dtype=np.int32)
 
 
+def max_error(bounded, distance):
+    """core.remesh's max_error for the UI's pair: off -> no bound, 0 -> the core's default."""
+    if not bounded:
+        return float("inf")
+    return distance if distance > 0 else None
+
+
 def remesh(V, F, labels=None, mode="uniform", target_edge_length=None, target_vertices=None,
            tolerance=None, iterations=C.DEFAULT_ITERATIONS, min_angle=C.DEFAULT_MIN_ANGLE,
+           max_angle=C.DEFAULT_MAX_ANGLE, feature_angle=C.DEFAULT_CREASE_ANGLE, max_error=None,
            progress=None):
     """The paper's two phases (RAR per segment, then global small-angle removal):
     (V, F, labels, report); report["small_angles"]["bad_after"] counts the triangles still below
-    ``min_angle``. ``progress`` returning False raises core.Cancelled."""
+    ``min_angle`` (and ``wide_after`` those above ``max_angle``). ``max_error``: None = the
+    core's default bound, inf = none. ``progress`` returning False raises core.Cancelled."""
     from . import core
     release_live_wire()
     V2, F2, labels2, report = core.remesh(
         V, F, labels, mode=mode, target_edge_length=target_edge_length,
         target_vertices=target_vertices, tolerance=tolerance, iterations=iterations,
-        segment_phase=True, min_angle=min_angle, return_report=True, progress=progress)
+        feature_angle=feature_angle, segment_phase=True, min_angle=min_angle,
+        max_angle=max_angle, max_error=max_error, return_report=True, progress=progress)
     V2, F2 = as_arrays(V2, F2)
     return V2, F2, np.ascontiguousarray(labels2, dtype=np.int32), report
 
@@ -119,6 +129,11 @@ def remesh(V, F, labels=None, mode="uniform", target_edge_length=None, target_ve
 def bad_angles(report):
     """Triangles of a remesh result still below the minimum angle (from its report)."""
     return int(report["small_angles"]["bad_after"])
+
+
+def wide_angles(report):
+    """Triangles of a remesh result still above the maximum angle (from its report)."""
+    return int(report["small_angles"]["wide_after"])
 
 
 def small_angle_flags(V, F, min_angle):

@@ -84,6 +84,13 @@ class LIVEWIRE_REMESH_PT_main(bpy.types.Panel):
             box.prop(settings, "tolerance")
         box.prop(settings, "iterations")
         box.prop(settings, "min_angle")
+        box.prop(settings, "max_angle")
+        box.prop(settings, "crease_angle")
+        row = box.row()
+        row.prop(settings, "error_bound")
+        sub = row.row()
+        sub.enabled = settings.error_bound
+        sub.prop(settings, "max_error")
         _core_button(box, "livewire_remesh.remesh", "Remesh")
 
 

@@ -1,3 +1,5 @@
+#include "measures/triangle_quality.h"
+#include "mesh/creases.h"
 #include "mesh/validate.h"
 #include "python/arrays.h"
 #include "python/bindings.h"
@@ -24,6 +26,11 @@ double positive_or_default(const py::object& value, const char* what) {
 }  // namespace
 
 void bind_remeshing(py::module_& m) {
+    // The defaults, so that front ends show the core's values instead of copies of them.
+    m.attr("DEFAULT_MIN_ANGLE") = kSmallAngleDeg;
+    m.attr("DEFAULT_MAX_ANGLE") = kDefaultMaxAngleDeg;
+    m.attr("DEFAULT_CREASE_ANGLE") = kDefaultCreaseAngleDeg;
+    m.attr("DEFAULT_MAX_ERROR_FRACTION") = kDefaultMaxErrorFraction;
     m.def(
         "remesh",
         [](const py::handle& V_, const py::handle& F_, const py::object& labels_,
@@ -129,7 +136,7 @@ void bind_remeshing(py::module_& m) {
         py::arg("min_edge_length") = py::none(), py::arg("max_edge_length") = py::none(),
         py::arg("iterations") = 10, py::arg("locked_vertices") = py::none(),
         py::arg("feature_angle") = py::none(), py::arg("segment_phase") = false,
-        py::arg("min_angle") = 30.0, py::arg("max_angle") = kDefaultMaxAngleDeg,
+        py::arg("min_angle") = kSmallAngleDeg, py::arg("max_angle") = kDefaultMaxAngleDeg,
         py::arg("max_error") = py::none(), py::arg("return_report") = false, py::arg("progress") = py::none(),
         "Isotropic remeshing after Dunyach et al. 2013 (RAR), uniform or curvature-adaptive.\n"
         "feature_angle (degrees, 0 = none; default none, or 80 with segment_phase): edges whose\n"

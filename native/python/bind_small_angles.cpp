@@ -1,4 +1,5 @@
 #include "measures/quality.h"
+#include "measures/triangle_quality.h"
 #include "mesh/surface_mesh.h"
 #include "mesh/validate.h"
 #include "python/arrays.h"
@@ -81,7 +82,7 @@ void bind_small_angles(py::module_& m) {
             return py::make_tuple(py::cast(mesh.points()), py::cast(mesh.faces()), labels_out, to_dict(report));
         },
         py::arg("V"), py::arg("F"), py::arg("labels") = py::none(), py::kw_only(),
-        py::arg("reference") = py::none(), py::arg("min_angle") = 30.0,
+        py::arg("reference") = py::none(), py::arg("min_angle") = kSmallAngleDeg,
         py::arg("max_angle") = kDefaultMaxAngleDeg, py::arg("max_error") = py::none(),
         py::arg("locked_vertices") = py::none(), py::arg("progress") = py::none(),
         "Phase 2 of the paper's remeshing: remove every angle below min_angle (degrees), then every\n"

@@ -178,6 +178,30 @@ def test_bad_arguments_exit_2(tmp_path, run_main):
     assert "not allowed with argument" in proc.stderr
 
 
+@pytest.mark.parametrize("args, message", [
+    (("--max-angle", "50"), "--max-angle must be above 60"),
+    (("--crease-angle", "180"), "--crease-angle must be at least 0 and below 180"),
+    (("--max-error", "0"), "--max-error must be positive"),
+    (("--max-error", "nan"), "--max-error must be positive"),
+])
+def test_bad_angle_and_error_arguments_exit_2(tmp_path, run_main, args, message):
+    proc = run_main(*args, "--output-dir", tmp_path / "out")
+    assert proc.returncode == 2 and message in proc.stderr
+    assert not (tmp_path / "out").exists()
+
+
+def test_angle_and_error_arguments_reach_the_core(tmp_path, run_main):
+    out = tmp_path / "out"
+    proc = run_main("--output-dir", out, "--max-error", "inf", "--crease-angle", "0",
+                    "--max-angle", "180")
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    report = json.loads((out / "suzanne_report.json").read_text())
+    check_report(report, proc)
+    assert report["parameters"]["max_angle"] == 180 and report["parameters"]["crease_angle"] == 0
+    assert report["remesh_report"]["max_error"] == float("inf")
+    assert report["remesh_report"]["small_angles"]["wide_before"] == 0   # 180: none is wide
+
+
 def test_off_input_from_shared_meshes(tmp_path, run_main):
     path = os.path.join(REPO, "..", "shared", "data", "meshes", "elephant.off")
     if not os.path.exists(path):

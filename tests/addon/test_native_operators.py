@@ -179,6 +179,26 @@ def test_remesh_reports_bad_angles_as_warning(capfd):
             in capfd.readouterr().out)
 
 
+def test_remesh_passes_angle_and_error_options():
+    """The panel's crease angle, error bound and max angle reach the core: its report shows
+    them, and the result has no angle above max_angle exactly when none is reported left."""
+    bpy.ops.mesh.primitive_cube_add()
+    box = bpy.context.active_object
+    box.name = "Box"
+    assert bpy.ops.livewire_remesh.remesh(crease_angle=0.0, error_bound=False,
+                                          max_angle=180.0) == {'FINISHED'}
+    report = operators._result_cache["result"]["report"]
+    assert report["constrained_edges"] == 0 and np.isinf(report["max_error"])
+    bpy.context.view_layer.objects.active = box
+    assert bpy.ops.livewire_remesh.remesh(max_error=0.01, max_angle=100.0) == {'FINISHED'}
+    result = operators._result_cache["result"]
+    report = result["report"]
+    assert report["constrained_edges"] > 0          # the cube's 90 degree edges, kept
+    assert report["max_error"] == pytest.approx(0.01)
+    wide = report["small_angles"]["wide_after"]
+    assert (core.quality(result["V"], result["F"])["angle_max"] <= 100.0 + 1e-9) == (wide == 0)
+
+
 def test_remesh_undo_removes_result_keeps_source():
     obj = make_mesh_object("Plain", subdivisions=3)
     before = mesh_snapshot(obj)

@@ -28,6 +28,15 @@ def test_bl_info_and_manifest_agree():
     assert tuple(int(x) for x in manifest["version"].split(".")) == livewire_remesh.bl_info["version"]
 
 
+def test_defaults_are_the_cores():
+    """constants.py spells the core's defaults out (it must import without a build): equal."""
+    from livewire_remesh import constants as C, core
+    assert C.DEFAULT_MIN_ANGLE == core.DEFAULT_MIN_ANGLE
+    assert C.DEFAULT_MAX_ANGLE == core.DEFAULT_MAX_ANGLE
+    assert C.DEFAULT_CREASE_ANGLE == core.DEFAULT_CREASE_ANGLE
+    assert C.DEFAULT_MAX_ERROR_PERCENT == 100 * core.DEFAULT_MAX_ERROR_FRACTION
+
+
 def test_operators_registered():
     import bpy
     for name in ("add_curve", "remove_curve", "select_curve", "trace", "segment", "remesh",
