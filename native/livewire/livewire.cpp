@@ -13,7 +13,6 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
-#include <tuple>
 #include <utility>
 
 namespace lwr {
@@ -45,15 +44,83 @@ void run_both(A&& a, B&& b) {
     if (error) std::rethrow_exception(error);
 }
 
+// A cache-friendly vertex order: by the Morton code of the position (21 bits per axis in the
+// bounding box), so that vertices close on the surface are close in memory. The search is bound
+// by its random loads (distance, edge record, vertex site per neighbour); subdivided meshes
+// append their new vertices at the end, which scatters every neighbourhood over the arrays.
+// Returns the caller's vertex of each new index.
+std::vector<int> spatial_order(const SurfaceMesh& mesh) {
+    const int n = mesh.vertices_size();
+    Vec3 lo = Vec3::Constant(std::numeric_limits<double>::max()), hi = -lo;
+    for (int v = 0; v < n; ++v) {
+        lo = lo.cwiseMin(mesh.position(v));
+        hi = hi.cwiseMax(mesh.position(v));
+    }
+    const double cells = double((1 << 21) - 1);
+    const Vec3 scale = (hi - lo).cwiseMax(std::numeric_limits<double>::min()).cwiseInverse() * cells;
+    auto spread = [](uint64_t x) {  // bit i of x to bit 3 i
+        x &= 0x1fffff;
+        x = (x | x << 32) & 0x1f00000000ffffULL;
+        x = (x | x << 16) & 0x1f0000ff0000ffULL;
+        x = (x | x << 8) & 0x100f00f00f00f00fULL;
+        x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
+        x = (x | x << 2) & 0x1249249249249249ULL;
+        return x;
+    };
+    std::vector<std::pair<uint64_t, int>> keyed(n);
+    for (int v = 0; v < n; ++v) {
+        const Vec3 q = (mesh.position(v) - lo).cwiseProduct(scale);
+        keyed[v] = {spread(uint64_t(q.x())) | spread(uint64_t(q.y())) << 1 | spread(uint64_t(q.z())) << 2, v};
+    }
+    std::sort(keyed.begin(), keyed.end());
+    std::vector<int> order(n);
+    for (int i = 0; i < n; ++i) order[i] = keyed[i].second;
+    return order;
+}
+
+// The mesh renumbered: vertex i is order[i] of `mesh`, faces sorted by their smallest new vertex
+// (SurfaceMesh numbers edges in face order, so edges follow the vertices too).
+SurfaceMesh renumbered(const SurfaceMesh& mesh, const std::vector<int>& order) {
+    const int n = mesh.vertices_size();
+    std::vector<int> index(n);
+    Points V(n, 3);
+    for (int i = 0; i < n; ++i) {
+        index[order[i]] = i;
+        V.row(i) = mesh.position(order[i]).transpose();
+    }
+    std::vector<std::pair<int, std::array<int, 3>>> faces;
+    faces.reserve(mesh.faces_size());
+    for (int f = 0; f < mesh.faces_size(); ++f) {
+        const auto fv = mesh.face_vertices(f);
+        const std::array<int, 3> c = {index[fv[0]], index[fv[1]], index[fv[2]]};
+        faces.push_back({std::min({c[0], c[1], c[2]}), c});
+    }
+    std::stable_sort(faces.begin(), faces.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    Faces F(faces.size(), 3);
+    for (size_t f = 0; f < faces.size(); ++f)
+        for (int i = 0; i < 3; ++i) F(f, i) = faces[f].second[i];
+    return SurfaceMesh::from_arrays(V, F);
+}
+
 // Mesh vertices plus k points inside every edge (at t = (j + 1) / (k + 1) from the edge's smaller
 // vertex), with arcs between every two nodes on the boundary of a face that do not lie on one
 // edge, and between consecutive nodes along each edge. Implicit: node v is vertex v, node
 // n_vertices + k e + j is point j of edge e, and the arcs of a node are enumerated from the mesh
 // around it: nothing per node or per arc is stored (1M faces have 40M arcs), only a record per edge.
+// The graph numbers the vertices and edges of its own copy of the mesh in spatial_order;
+// vertex_of/node_of_vertex and curve_point translate to the caller's indices.
 class SteinerGraph {
 public:
     SteinerGraph() = default;
-    SteinerGraph(const SurfaceMesh& mesh, int k) : mesh_(&mesh), k_(k), n_vertices_(mesh.vertices_size()) {
+    SteinerGraph(const SurfaceMesh& caller_mesh, int k)
+        : vertex_of_(spatial_order(caller_mesh)),
+          mesh_(renumbered(caller_mesh, vertex_of_)),
+          k_(k),
+          n_vertices_(mesh_.vertices_size()) {
+        const SurfaceMesh& mesh = mesh_;
+        node_of_.resize(n_vertices_);
+        for (int i = 0; i < n_vertices_; ++i) node_of_[vertex_of_[i]] = i;
         for (int j = 0; j < k; ++j) t_[j] = double(j + 1) / (k + 1);
         edges_.resize(mesh.edges_size());
         for (int e = 0; e < mesh.edges_size(); ++e) {
@@ -72,9 +139,18 @@ public:
                 r.to_v0[i] = SurfaceMesh::edge(i == 0 ? hp : hn);
             }
         }
+        measure_arcs();
     }
 
-    int size() const { return n_vertices_ + k_ * mesh_->edges_size(); }
+    int size() const { return n_vertices_ + k_ * mesh_.edges_size(); }
+    //! Euclidean lengths of the shortest arc (a lower bound: the closest two nodes on a face's
+    //! boundary) and of the longest (the longest edge).
+    double shortest_arc() const { return shortest_arc_; }
+    double longest_arc() const { return longest_arc_; }
+    const SurfaceMesh& mesh() const { return mesh_; }
+    //! The caller's vertex of graph vertex i, and the graph node of the caller's vertex v.
+    int vertex_of(int i) const { return vertex_of_[i]; }
+    int node_of_vertex(int v) const { return node_of_[v]; }
     bool is_vertex(int node) const { return node < n_vertices_; }
     int first_point(int e) const { return n_vertices_ + k_ * e; }
     //! Edge and index along it of a node that is not a vertex.
@@ -87,17 +163,24 @@ public:
     std::pair<int, int> edge_vertices(int e) const { return {edges_[e].v0, edges_[e].v1}; }
     static Vec3 point_position(const Vec3& p0, const Vec3& p1, double t) { return (1 - t) * p0 + t * p1; }
 
+    //! The node as a point of the caller's mesh (its vertex indices; t from the smaller one).
     CurvePoint curve_point(int node) const {
         CurvePoint p;
         if (is_vertex(node)) {
-            p.vertex = node;
-            p.position = mesh_->position(node);
+            p.vertex = vertex_of_[node];
+            p.position = mesh_.position(node);
             return p;
         }
         const auto [e, j] = point_of(node);
-        std::tie(p.edge_v0, p.edge_v1) = edge_vertices(e);
+        const auto [v0, v1] = edge_vertices(e);
+        p.edge_v0 = vertex_of_[v0];
+        p.edge_v1 = vertex_of_[v1];
         p.t = t(j);
-        p.position = point_position(mesh_->position(p.edge_v0), mesh_->position(p.edge_v1), p.t);
+        if (p.edge_v0 > p.edge_v1) {  // point j from v0 is point k - 1 - j from v1
+            std::swap(p.edge_v0, p.edge_v1);
+            p.t = t(k_ - 1 - j);
+        }
+        p.position = point_position(mesh_.position(node_of_[p.edge_v0]), mesh_.position(node_of_[p.edge_v1]), p.t);
         return p;
     }
 
@@ -106,7 +189,7 @@ public:
     //! e = (v0, v1), v0 < v1.
     template <class OnVertex, class OnPoints>
     void for_each_neighbor_of_vertex(int v, OnVertex&& on_vertex, OnPoints&& on_points) const {
-        const SurfaceMesh& m = *mesh_;
+        const SurfaceMesh& m = mesh_;
         m.for_each_outgoing(v, [&](int h) {
             const int w = m.to_vertex(h), e = SurfaceMesh::edge(h);
             if (k_ == 0)
@@ -141,7 +224,8 @@ public:
     }
 
 private:
-    const SurfaceMesh* mesh_ = nullptr;
+    std::vector<int> vertex_of_, node_of_;
+    SurfaceMesh mesh_;
     int k_ = 0, n_vertices_ = 0;
     std::array<double, kMaxSteinerPoints> t_{};
     // Per edge: vertices v0 < v1, and per side (face of the halfedge v0 -> v1, then of v1 -> v0)
@@ -152,6 +236,27 @@ private:
         int corner[2], to_v0[2], to_v1[2];
     };
     std::vector<EdgeRecord> edges_;
+    double shortest_arc_ = 0, longest_arc_ = 0;
+
+    void measure_arcs() {
+        shortest_arc_ = std::numeric_limits<double>::infinity();
+        longest_arc_ = 0;
+        std::vector<Vec3> nodes;
+        for (int f = 0; f < mesh_.faces_size(); ++f) {
+            const auto fv = mesh_.face_vertices(f);
+            nodes.clear();
+            for (int i = 0; i < 3; ++i) {
+                const Vec3 &p = mesh_.position(fv[i]), &q = mesh_.position(fv[(i + 1) % 3]);
+                nodes.push_back(p);
+                for (int j = 0; j < k_; ++j) nodes.push_back(point_position(p, q, t_[j]));
+                longest_arc_ = std::max(longest_arc_, (q - p).norm());
+            }
+            for (size_t a = 0; a < nodes.size(); ++a)
+                for (size_t b = a + 1; b < nodes.size(); ++b)
+                    shortest_arc_ = std::min(shortest_arc_, (nodes[b] - nodes[a]).squaredNorm());
+        }
+        shortest_arc_ = std::sqrt(shortest_arc_);
+    }
 };
 
 // What the search reads of a mesh vertex under one metric field: position and tensor (float:
@@ -160,15 +265,6 @@ struct VertexSite {
     Vec3 p;
     Eigen::Vector3f a;
 };
-
-std::vector<VertexSite> vertex_sites(const SurfaceMesh& mesh, const MetricField& field) {
-    std::vector<VertexSite> sites(mesh.vertices_size());
-    for (int v = 0; v < mesh.vertices_size(); ++v) {
-        sites[v].p = mesh.position(v);
-        sites[v].a = field.isotropic() ? Eigen::Vector3f::Zero() : Eigen::Vector3f(field.a[v].cast<float>());
-    }
-    return sites;
-}
 
 // A node as the cost sees it: position, and the tensors it interpolates between at t.
 struct NodeSite {
@@ -189,91 +285,123 @@ float arc_cost(const NodeSite& a, const NodeSite& b) {
                                       interpolated_squared_norm(b.a0, b.a1, b.t, e));
 }
 
-// Monotone priority queue of nodes keyed by non-negative float distance (a radix heap on the
-// key's bits, which order like the floats): pushes must not be below the last key popped, as
-// in Dijkstra. A node whose distance drops is pushed again; the caller skips stale entries.
-class RadixHeap {
+// Queue of nodes keyed by non-negative float distance, in buckets of keys [i w, (i + 1) w) (Dial;
+// Dinitz 1978): with w at most the cheapest arc, any node of the first non-empty bucket is final,
+// so the nodes of a bucket leave in any order, each push and pop O(1), instead of the
+// O(log) moves of a heap. With a wider w (forced on meshes whose arcs span many magnitudes) the
+// search stays exact but is label-correcting: a node may be reached cheaper after it left and is
+// then queued again (first in, first out within the bucket, as in Bellman-Ford, so each bucket
+// costs polynomial work). Keys pushed must not be below the current bucket; a node whose
+// distance drops is pushed again and the caller skips its stale entries. The buckets form a
+// ring of `kQueueBuckets` vectors: a key pushed while bucket i is processed is below
+// (i + 1) w + the longest arc, so w >= longest arc / (kQueueBuckets - 2) keeps them apart.
+constexpr int kQueueBuckets = 1 << 14;
+
+class BucketQueue {
 public:
-    void clear() {
+    //! Empties the queue for keys from 0 in buckets of width w > 0.
+    void reset(double w) {
         for (auto& b : buckets_) b.clear();
-        last_ = 0;
+        inverse_width_ = 1 / w;
+        width_ = w;
+        current_ = 0;
+        cursor_ = 0;
         size_ = 0;
     }
     bool empty() const { return size_ == 0; }
+    //! Every key still queued is at least this.
+    double floor() const { return double(current_) * width_; }
     void push(float key, int node) {
-        const uint32_t k = bits(key);
-        buckets_[bucket(k)].push_back({k, node});
+        const uint64_t i = std::max(current_, static_cast<uint64_t>(double(key) * inverse_width_));
+        buckets_[i % kQueueBuckets].push_back({key, node});
         ++size_;
     }
+    //! Demands !empty().
     std::pair<float, int> pop() {
-        if (buckets_[0].empty()) {
-            size_t i = 1;
-            while (buckets_[i].empty()) ++i;
-            std::vector<Entry>& b = buckets_[i];
-            last_ = std::min_element(b.begin(), b.end(), [](const Entry& x, const Entry& y) {
-                        return x.key < y.key;
-                    })->key;
-            for (const Entry& x : b) buckets_[bucket(x.key)].push_back(x);
+        for (;;) {
+            std::vector<Entry>& b = buckets_[current_ % kQueueBuckets];
+            if (cursor_ < b.size()) {
+                --size_;
+                const Entry top = b[cursor_++];
+                return {top.key, top.node};
+            }
             b.clear();
+            cursor_ = 0;
+            ++current_;
         }
-        const Entry top = buckets_[0].back();
-        buckets_[0].pop_back();
-        --size_;
-        float key;
-        std::memcpy(&key, &top.key, sizeof key);
-        return {key, top.node};
     }
 
 private:
     struct Entry {
-        uint32_t key;
+        float key;
         int node;
     };
-    static uint32_t bits(float key) {
-        uint32_t k;
-        std::memcpy(&k, &key, sizeof k);
-        return k;
-    }
-    // Entries differing from last_ first at bit b - 1 go to bucket b; equal to last_: bucket 0.
-    size_t bucket(uint32_t k) const { return k == last_ ? 0 : 32 - __builtin_clz(k ^ last_); }
-    std::array<std::vector<Entry>, 33> buckets_;
-    uint32_t last_ = 0;
-    size_t size_ = 0;
+    std::array<std::vector<Entry>, kQueueBuckets> buckets_;
+    double width_ = 1, inverse_width_ = 1;
+    uint64_t current_ = 0;
+    size_t cursor_ = 0, size_ = 0;
 };
+
+// What a search reads of one metric field: the sites in the graph's vertex order, and the width
+// of its queue's buckets.
+struct SearchField {
+    std::vector<VertexSite> sites;
+    double bucket_width = 1;
+};
+
+// The field is in the caller's vertex order. A step e costs at least |e| sqrt(min_v (1 - |a_v|^2))
+// (metric.h: e^T M e >= |e|^2 (1 - max |a|^2)), so the cheapest arc costs at least that times the
+// shortest arc; 0.99 of it absorbs the float rounding of the costs.
+SearchField search_field(const SteinerGraph& g, const MetricField& field) {
+    const SurfaceMesh& mesh = g.mesh();
+    SearchField f;
+    f.sites.resize(mesh.vertices_size());
+    double least_weight = 1;
+    for (int i = 0; i < mesh.vertices_size(); ++i) {
+        VertexSite& s = f.sites[i];
+        s.p = mesh.position(i);
+        s.a = field.isotropic() ? Eigen::Vector3f::Zero() : Eigen::Vector3f(field.a[g.vertex_of(i)].cast<float>());
+        if (!mesh.is_isolated(i)) least_weight = std::min(least_weight, 1 - s.a.cast<double>().squaredNorm());
+    }
+    const double exact = 0.99 * g.shortest_arc() * std::sqrt(std::max(0.0, least_weight));
+    f.bucket_width = std::max(exact, g.longest_arc() / (kQueueBuckets - 2));
+    if (!(f.bucket_width > 1e-200)) f.bucket_width = 1;  // arcs of rounding size: one bucket
+    return f;
+}
 
 // Distances (float: half the memory traffic, ample precision for choosing paths) and
 // shortest-path predecessors from one source, apart: most accesses only read a distance.
 struct Search {
     std::vector<float> dist;
     std::vector<int> pred;
-    RadixHeap heap;  // kept with the search so that repeated searches reuse its memory
+    BucketQueue queue;  // kept with the search so that repeated searches reuse its memory
 };
 
-// Dijkstra; stops once `stop_at` is settled (-1: never).
-void propagate(const SteinerGraph& g, const std::vector<VertexSite>& site_vector, int source, int stop_at, Search& s) {
+// Dijkstra with a bucket queue; stops once `stop_at` is final (-1: never).
+void propagate(const SteinerGraph& g, const SearchField& field, int source, int stop_at, Search& s) {
     s.dist.assign(g.size(), kUnreached);
     s.pred.assign(g.size(), -1);
-    s.heap.clear();
+    s.queue.reset(field.bucket_width);
     float* const dist = s.dist.data();
     int* const pred = s.pred.data();
-    const VertexSite* const sites = site_vector.data();
-    RadixHeap& heap = s.heap;
+    const VertexSite* const sites = field.sites.data();
+    BucketQueue& queue = s.queue;
     dist[source] = 0;
-    heap.push(0.0f, source);
-    while (!heap.empty()) {
+    queue.push(0.0f, source);
+    while (!queue.empty()) {
         // Named copies, not a structured binding: lambdas below capture them (C++17).
-        const auto top = heap.pop();
+        const auto top = queue.pop();
         const float d = top.first;
         const int u = top.second;
         if (d != dist[u]) continue;  // stale: u was reached cheaper since
-        if (u == stop_at) break;
+        if (stop_at >= 0 && queue.floor() > dist[stop_at]) break;  // nothing queued can improve it
         NodeSite su;
         auto relax = [&](int v, const NodeSite& sv) {
             const float nd = d + arc_cost(su, sv);
             if (nd < dist[v]) {
                 dist[v] = nd;
                 pred[v] = u;
-                heap.push(nd, v);
+                queue.push(nd, v);
             }
         };
         // A neighbour at distance <= d cannot improve (costs are >= 0): skip it before paying
@@ -300,15 +428,15 @@ void propagate(const SteinerGraph& g, const std::vector<VertexSite>& site_vector
 }
 
 // Runs one propagation per field (in parallel when there are two).
-void propagate_all(const SteinerGraph& g, const std::vector<std::vector<VertexSite>>& sites, int source,
-                   int stop_at, std::vector<Search>& searches) {
-    searches.resize(sites.size());
-    if (sites.size() == 1) {
-        propagate(g, sites[0], source, stop_at, searches[0]);
+void propagate_all(const SteinerGraph& g, const std::vector<SearchField>& fields, int source, int stop_at,
+                   std::vector<Search>& searches) {
+    searches.resize(fields.size());
+    if (fields.size() == 1) {
+        propagate(g, fields[0], source, stop_at, searches[0]);
         return;
     }
-    run_both([&] { propagate(g, sites[1], source, stop_at, searches[1]); },
-             [&] { propagate(g, sites[0], source, stop_at, searches[0]); });
+    run_both([&] { propagate(g, fields[1], source, stop_at, searches[1]); },
+             [&] { propagate(g, fields[0], source, stop_at, searches[0]); });
 }
 
 // The cheapest search's node path source -> w (w reachable in at least one of them).
@@ -353,7 +481,7 @@ struct LiveWire::Impl {
     Curvature curvature;
     std::vector<int> component;
     SteinerGraph graph;
-    std::vector<std::vector<VertexSite>> sites;  // one per metric field
+    std::vector<SearchField> fields;  // one per metric field
     // seed() propagates into `spare` and swaps it in, so path_to() (under result_mutex) always
     // reads a complete propagation, even while another thread seeds.
     std::mutex seed_mutex, result_mutex;
@@ -384,6 +512,7 @@ LiveWire::LiveWire(const Points& V, const Faces& F, const LiveWireOptions& optio
                                     std::to_string(options.steiner_points) +
                                     " Steiner points each are too many graph nodes; use fewer points");
     // The graph does not depend on the metric: build both at once.
+    std::vector<MetricField> metrics;
     run_both(
         [&] {
             m.component = connected_components(m.mesh);
@@ -393,11 +522,12 @@ LiveWire::LiveWire(const Points& V, const Faces& F, const LiveWireOptions& optio
             if (options.metric == LiveWireOptions::Metric::Anisotropic) {
                 m.curvature = principal_curvatures(m.mesh, options.curvature_smoothing);
                 for (PrincipalDirection d : {PrincipalDirection::Max, PrincipalDirection::Min})
-                    m.sites.push_back(vertex_sites(m.mesh, anisotropic_metric(m.curvature, d, options.alpha)));
+                    metrics.push_back(anisotropic_metric(m.curvature, d, options.alpha));
             } else {
-                m.sites.push_back(vertex_sites(m.mesh, MetricField()));
+                metrics.emplace_back();
             }
         });
+    for (const MetricField& f : metrics) m.fields.push_back(search_field(m.graph, f));
 }
 
 LiveWire::~LiveWire() = default;
@@ -435,12 +565,12 @@ Curve LiveWire::trace(const std::vector<int>& control_vertices, bool closed) con
     Curve curve;
     curve.closed = closed;
     std::vector<Search> searches;
-    curve.points.push_back(m.graph.curve_point(control_vertices[0]));
+    curve.points.push_back(m.graph.curve_point(m.graph.node_of_vertex(control_vertices[0])));
     curve.control_points.push_back(0);
     for (int i = 0; i < pieces; ++i) {
         const int a = control_vertices[i], b = control_vertices[(i + 1) % n];
-        const int target = b;
-        propagate_all(m.graph, m.sites, a, target, searches);
+        const int target = m.graph.node_of_vertex(b);
+        propagate_all(m.graph, m.fields, m.graph.node_of_vertex(a), target, searches);
         const std::vector<int> path = best_path(searches, target);
         for (size_t j = 1; j < path.size(); ++j) curve.points.push_back(m.graph.curve_point(path[j]));
         if (i + 1 < n) curve.control_points.push_back(static_cast<int>(curve.points.size()) - 1);
@@ -453,7 +583,7 @@ void LiveWire::seed(int v) {
     Impl& m = *impl_;
     m.check_vertex(v, "seed: vertex");
     const std::lock_guard<std::mutex> seeding(m.seed_mutex);
-    propagate_all(m.graph, m.sites, v, -1, m.spare);
+    propagate_all(m.graph, m.fields, m.graph.node_of_vertex(v), -1, m.spare);
     const std::lock_guard<std::mutex> publishing(m.result_mutex);
     m.seeded.swap(m.spare);
     m.seed = v;
@@ -466,7 +596,7 @@ Curve LiveWire::path_to(int w) const {
     m.check_vertex(w, "path_to: vertex");
     m.check_connected(m.seed, w);
     Curve curve;
-    for (int node : best_path(m.seeded, w)) curve.points.push_back(m.graph.curve_point(node));
+    for (int node : best_path(m.seeded, m.graph.node_of_vertex(w))) curve.points.push_back(m.graph.curve_point(node));
     curve.control_points.push_back(0);
     if (curve.points.size() > 1) curve.control_points.push_back(static_cast<int>(curve.points.size()) - 1);
     return curve;
