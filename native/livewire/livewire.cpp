@@ -278,11 +278,12 @@ NodeSite point_node_site(const VertexSite& s0, const VertexSite& s1, double t) {
     return {SteinerGraph::point_position(s0.p, s1.p, t), s0.a, s1.a, static_cast<float>(t)};
 }
 
-// The arc cost, step_cost of metric.h in float. Symmetric: e only flips sign.
-float arc_cost(const NodeSite& a, const NodeSite& b) {
-    const Eigen::Vector3f e = (b.p - a.p).cast<float>();
+// The cost of the step e from node a to the node interpolating b0, b1 at t: step_cost of
+// metric.h in float. Symmetric: from b to a, e only flips sign.
+float arc_cost(const NodeSite& a, const Eigen::Vector3f& b0, const Eigen::Vector3f& b1, float t,
+               const Eigen::Vector3f& e) {
     return step_cost_of_squared_norms(interpolated_squared_norm(a.a0, a.a1, a.t, e),
-                                      interpolated_squared_norm(b.a0, b.a1, b.t, e));
+                                      interpolated_squared_norm(b0, b1, t, e));
 }
 
 // Queue of nodes keyed by non-negative float distance, in buckets of keys [i w, (i + 1) w) (Dial;
@@ -396,8 +397,8 @@ void propagate(const SteinerGraph& g, const SearchField& field, int source, int 
         if (d != dist[u]) continue;  // stale: u was reached cheaper since
         if (stop_at >= 0 && queue.floor() > dist[stop_at]) break;  // nothing queued can improve it
         NodeSite su;
-        auto relax = [&](int v, const NodeSite& sv) {
-            const float nd = d + arc_cost(su, sv);
+        auto relax = [&](int v, float cost) {
+            const float nd = d + cost;
             if (nd < dist[v]) {
                 dist[v] = nd;
                 pred[v] = u;
@@ -407,13 +408,20 @@ void propagate(const SteinerGraph& g, const SearchField& field, int source, int 
         // A neighbour at distance <= d cannot improve (costs are >= 0): skip it before paying
         // for its cost. That is every settled neighbour.
         auto on_vertex = [&](int w) {
-            if (dist[w] > d) relax(w, vertex_node_site(sites[w]));
+            if (dist[w] <= d) return;
+            const VertexSite& sw = sites[w];
+            relax(w, arc_cost(su, sw.a, sw.a, 0.0f, (sw.p - su.p).cast<float>()));
         };
+        // The steps to the points of one edge, p0 + t (p1 - p0) - su.p, from two vectors.
         auto on_points = [&](int e, int j0, int j1, int v0, int v1) {
             const int first = g.first_point(e);
             const VertexSite &s0 = sites[v0], &s1 = sites[v1];
+            const Eigen::Vector3f base = (s0.p - su.p).cast<float>(), along = (s1.p - s0.p).cast<float>();
             for (int j = j0; j < j1; ++j)
-                if (dist[first + j] > d) relax(first + j, point_node_site(s0, s1, g.t(j)));
+                if (dist[first + j] > d) {
+                    const float t = g.t(j);
+                    relax(first + j, arc_cost(su, s0.a, s1.a, t, base + t * along));
+                }
         };
         if (g.is_vertex(u)) {
             su = vertex_node_site(sites[u]);
