@@ -1,7 +1,8 @@
 // Live-wire speed per stage (issue #4): ./build/bench/bench_livewire [lion-head.off path]
-// On icosphere(6) (81,920 faces) and lion-head subdivided twice (266,784 faces): the stages of
-// the LiveWire build, one seed (both metric variants, in parallel), path_to and a trace. Wall and
-// CPU (all threads of the process) per stage, the load average of the machine and the peak RSS.
+// On icosphere(6) (81,920 faces) and lion-head subdivided once and twice (66,696 and 266,784
+// faces): the stages of the LiveWire build, one seed (both metric variants, in parallel), path_to
+// and a trace. Wall and CPU (all threads of the process) per stage, the load average of the
+// machine and the peak RSS.
 #include "curvature/curvature.h"
 #include "io/mesh_io.h"
 #include "livewire/livewire.h"
@@ -96,5 +97,7 @@ int main(int argc, char** argv) {
         std::printf("\n%s not readable: lion-head skipped\n", lion.c_str());
         return 0;
     }
-    report("lion-head subdivided twice", subdivide_midpoint(read_mesh(lion), 2));
+    const MeshArrays lion_once = subdivide_midpoint(read_mesh(lion), 1);
+    report("lion-head subdivided once", lion_once);
+    report("lion-head subdivided twice", subdivide_midpoint(lion_once, 1));
 }

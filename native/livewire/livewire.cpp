@@ -296,7 +296,7 @@ float arc_cost(const NodeSite& a, const Eigen::Vector3f& b0, const Eigen::Vector
 // distance drops is pushed again and the caller skips its stale entries. The buckets form a
 // ring of `kQueueBuckets` vectors: a key pushed while bucket i is processed is below
 // (i + 1) w + the longest arc, so w >= longest arc / (kQueueBuckets - 2) keeps them apart.
-constexpr int kQueueBuckets = 1 << 14;
+constexpr int kQueueBuckets = 1 << 14;  // a power of two
 
 class BucketQueue {
 public:
@@ -313,14 +313,14 @@ public:
     //! Every key still queued is at least this.
     double floor() const { return double(current_) * width_; }
     void push(float key, int node) {
-        const uint64_t i = std::max(current_, static_cast<uint64_t>(double(key) * inverse_width_));
-        buckets_[i % kQueueBuckets].push_back({key, node});
+        const int64_t i = std::max(current_, static_cast<int64_t>(double(key) * inverse_width_));
+        buckets_[i & (kQueueBuckets - 1)].push_back({key, node});
         ++size_;
     }
     //! Demands !empty().
     std::pair<float, int> pop() {
         for (;;) {
-            std::vector<Entry>& b = buckets_[current_ % kQueueBuckets];
+            std::vector<Entry>& b = buckets_[current_ & (kQueueBuckets - 1)];
             if (cursor_ < b.size()) {
                 --size_;
                 const Entry top = b[cursor_++];
@@ -339,7 +339,7 @@ private:
     };
     std::array<std::vector<Entry>, kQueueBuckets> buckets_;
     double width_ = 1, inverse_width_ = 1;
-    uint64_t current_ = 0;
+    int64_t current_ = 0;
     size_t cursor_ = 0, size_ = 0;
 };
 
