@@ -294,15 +294,22 @@ float arc_cost(const NodeSite& a, const Eigen::Vector3f& b0, const Eigen::Vector
 // then queued again (first in, first out within the bucket, as in Bellman-Ford, so each bucket
 // costs polynomial work). Keys pushed must not be below the current bucket; a node whose
 // distance drops is pushed again and the caller skips its stale entries. The buckets form a
-// ring of `kQueueBuckets` vectors: a key pushed while bucket i is processed is below
-// (i + 1) w + the longest arc, so w >= longest arc / (kQueueBuckets - 2) keeps them apart.
-constexpr int kQueueBuckets = 1 << 14;  // a power of two
+// ring: a key pushed while bucket i is processed is below (i + 1) w + the longest arc, so a ring
+// of longest arc / w + 2 buckets keeps them apart; a ring that small is reused all along, so
+// its memory is that of the front, not of every key ever queued. At most kQueueBuckets:
+// w >= longest arc / (kQueueBuckets - 2).
+constexpr int kQueueBuckets = 1 << 14;
 
 class BucketQueue {
 public:
-    //! Empties the queue for keys from 0 in buckets of width w > 0.
-    void reset(double w) {
+    //! Empties the queue for keys from 0 in buckets of width w > 0, for arcs no longer than
+    //! `longest` <= w (kQueueBuckets - 2).
+    void reset(double w, double longest) {
+        size_t ring = 1;  // a power of two
+        while (ring < kQueueBuckets && ring < longest / w + 2) ring *= 2;
+        buckets_.resize(ring);
         for (auto& b : buckets_) b.clear();
+        mask_ = static_cast<int64_t>(ring) - 1;
         inverse_width_ = 1 / w;
         width_ = w;
         current_ = 0;
@@ -314,13 +321,13 @@ public:
     double floor() const { return double(current_) * width_; }
     void push(float key, int node) {
         const int64_t i = std::max(current_, static_cast<int64_t>(double(key) * inverse_width_));
-        buckets_[i & (kQueueBuckets - 1)].push_back({key, node});
+        buckets_[i & mask_].push_back({key, node});
         ++size_;
     }
     //! Demands !empty().
     std::pair<float, int> pop() {
         for (;;) {
-            std::vector<Entry>& b = buckets_[current_ & (kQueueBuckets - 1)];
+            std::vector<Entry>& b = buckets_[current_ & mask_];
             if (cursor_ < b.size()) {
                 --size_;
                 const Entry top = b[cursor_++];
@@ -337,7 +344,8 @@ private:
         float key;
         int node;
     };
-    std::array<std::vector<Entry>, kQueueBuckets> buckets_;
+    std::vector<std::vector<Entry>> buckets_;
+    int64_t mask_ = 0;
     double width_ = 1, inverse_width_ = 1;
     int64_t current_ = 0;
     size_t cursor_ = 0, size_ = 0;
@@ -382,7 +390,7 @@ struct Search {
 void propagate(const SteinerGraph& g, const SearchField& field, int source, int stop_at, Search& s) {
     s.dist.assign(g.size(), kUnreached);
     s.pred.assign(g.size(), -1);
-    s.queue.reset(field.bucket_width);
+    s.queue.reset(field.bucket_width, g.longest_arc());
     float* const dist = s.dist.data();
     int* const pred = s.pred.data();
     const VertexSite* const sites = field.sites.data();
