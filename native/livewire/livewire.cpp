@@ -307,8 +307,8 @@ public:
     void reset(double w, double longest) {
         size_t ring = 1;  // a power of two
         while (ring < kQueueBuckets && ring < longest / w + 2) ring *= 2;
-        buckets_.resize(ring);
-        for (auto& b : buckets_) b.clear();
+        used_ = std::max(used_, ring);  // buckets a previous search may have left entries in
+        for (size_t i = 0; i < used_; ++i) buckets_[i].clear();
         mask_ = static_cast<int64_t>(ring) - 1;
         inverse_width_ = 1 / w;
         width_ = w;
@@ -344,7 +344,8 @@ private:
         float key;
         int node;
     };
-    std::vector<std::vector<Entry>> buckets_;
+    std::array<std::vector<Entry>, kQueueBuckets> buckets_;  // the first ring = mask_ + 1 in use
+    size_t used_ = 0;
     int64_t mask_ = 0;
     double width_ = 1, inverse_width_ = 1;
     int64_t current_ = 0;
