@@ -5,7 +5,6 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <exception>
 #include <limits>
 #include <mutex>
@@ -45,8 +44,8 @@ void run_both(A&& a, B&& b) {
 }
 
 // A cache-friendly vertex order: by the Morton code of the position (21 bits per axis in the
-// bounding box), so that vertices close on the surface are close in memory. The search is bound
-// by its random loads (distance, edge record, vertex site per neighbour); subdivided meshes
+// bounding box), so that vertices close on the surface are close in memory and the search's
+// loads per neighbour (distance, edge record, vertex site) hit nearby lines; subdivided meshes
 // append their new vertices at the end, which scatters every neighbourhood over the arrays.
 // Returns the caller's vertex of each new index.
 std::vector<int> spatial_order(const SurfaceMesh& mesh) {
