@@ -44,6 +44,12 @@ constexpr int kMaxLeppDepth = 32;
 //! How a vertex may move.
 enum class Freedom { Free, Slide, Fixed };
 
+//! A point of the reference that must stay within sqrt(allowed_sq) of the mesh.
+struct Sample {
+    Vec3 q;
+    double allowed_sq;  //!< max_error^2, or the squared distance at the start when that is larger
+};
+
 //! A triangle an operation would create, with the unit normal it must not turn away from.
 struct Tri {
     Vec3 a, b, c;
@@ -54,19 +60,23 @@ class SmallAngleRemover {
 public:
     //! \pre mesh has no garbage
     SmallAngleRemover(SurfaceMesh& mesh, const AabbTree& reference, double theta, double max_angle,
-                      double max_error)
+                      double max_error, const Points& reference_points)
         : m_(mesh), ref_(reference), theta_(theta), max_angle_(max_angle), max_error_sq_(max_error * max_error) {
-        // Points of the reference (the start mesh's vertices and face centroids, projected onto it)
-        // that must stay within max_error of the mesh; each rides on the face nearest to it, so
-        // that an operation needs to check only those of the faces it replaces.
+        // Points of the reference that must stay within max_error of the mesh (or no farther than
+        // they start): the start mesh's vertices and face centroids projected onto it, and the
+        // caller's points of it (between the start mesh's samples of a coarse face the reference
+        // may bend). Each rides on the face nearest to it, so that an operation needs to check
+        // only those of the faces it replaces.
+        const AabbTree start(m_.points(), m_.faces());
         samples_.resize(m_.faces_size());
-        for (int f = 0; f < m_.faces_size(); ++f) samples_[f].push_back(project(centroid(f)));
-        for (int v = 0; v < m_.vertices_size(); ++v) {
-            const int h = m_.halfedge_of_vertex(v);
-            if (h == kInvalid) continue;
-            const int g = m_.is_border_halfedge(h) ? m_.rotate_cw(h) : h;
-            samples_[m_.face(g)].push_back(project(m_.position(v)));
-        }
+        auto add = [&](const Vec3& q) {
+            const ClosestPoint cp = start.closest_point(q);
+            samples_[cp.face].push_back({q, std::max(max_error_sq_, cp.sq_distance)});
+        };
+        for (int f = 0; f < m_.faces_size(); ++f) add(project(centroid(f)));
+        for (int v = 0; v < m_.vertices_size(); ++v)
+            if (!m_.is_isolated(v)) add(project(m_.position(v)));
+        for (Eigen::Index i = 0; i < reference_points.rows(); ++i) add(reference_points.row(i).transpose());
     }
 
     //! Processes the bad faces once, smallest angle first; returns whether anything changed.
@@ -183,15 +193,15 @@ private:
         }
         std::vector<int> around;  // filled when first needed
         for (int f : old_faces)
-            for (const Vec3& q : samples_[f]) {
+            for (const Sample& s : samples_[f]) {
                 double best = std::numeric_limits<double>::infinity();
                 Vec3 bary;
                 for (const Tri& t : tris)
-                    best = std::min(best, (closest_point_on_triangle(q, t.a, t.b, t.c, bary) - q).squaredNorm());
-                if (best <= max_error_sq_) continue;
+                    best = std::min(best, (closest_point_on_triangle(s.q, t.a, t.b, t.c, bary) - s.q).squaredNorm());
+                if (best <= s.allowed_sq) continue;
                 // A sample near the patch's rim may be covered by a face just outside it.
                 if (around.empty()) around = surrounding(old_faces);
-                if (nearest_face(q, around).second > max_error_sq_) return false;
+                if (nearest_face(s.q, around).second > s.allowed_sq) return false;
             }
         return true;
     }
@@ -222,7 +232,7 @@ private:
     }
     //! The samples taken off the faces an operation is about to replace, and the faces around them.
     struct Taken {
-        std::vector<Vec3> samples;
+        std::vector<Sample> samples;
         std::vector<int> around;
     };
     template <class Faces_>
@@ -239,9 +249,9 @@ private:
     void give_samples(Taken& taken, const Faces_& new_faces) {
         if (samples_.size() < static_cast<size_t>(m_.faces_size())) samples_.resize(m_.faces_size());
         taken.around.insert(taken.around.end(), std::begin(new_faces), std::end(new_faces));
-        for (const Vec3& q : taken.samples) {
-            const int f = nearest_face(q, taken.around).first;
-            if (f != kInvalid) samples_[f].push_back(q);
+        for (const Sample& s : taken.samples) {
+            const int f = nearest_face(s.q, taken.around).first;
+            if (f != kInvalid) samples_[f].push_back(s);
         }
     }
     std::vector<int> faces_of(int v) const {
@@ -582,7 +592,7 @@ private:
     std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue_;
     std::vector<int> visits_;
     std::vector<int> tabu_;
-    std::vector<std::vector<Vec3>> samples_;  // per face
+    std::vector<std::vector<Sample>> samples_;  // per face
 };
 
 struct AngleCount {
@@ -633,7 +643,8 @@ SmallAngleReport remove_small_angles(SurfaceMesh& mesh, const AabbTree& referenc
     report.min_angle_before = before.min_angle;
 
     if (mesh.has_garbage()) mesh.garbage_collection();
-    SmallAngleRemover remover(mesh, reference, options.min_angle_deg, max_angle, max_error);
+    SmallAngleRemover remover(mesh, reference, options.min_angle_deg, max_angle, max_error,
+                              options.reference_points);
     remover.split_budget = 2L * mesh.n_faces() + 1000;
     long budget = 50L * mesh.n_faces() + 10000;  // accepted operations, over all passes
     const int bad_start = before.bad + before.wide;

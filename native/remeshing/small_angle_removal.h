@@ -27,6 +27,10 @@ struct SmallAngleOptions {
     double max_angle_deg = kDefaultMaxAngleDeg;
     double max_error = 0;       //!< bound on the distance to the reference; 0 -> 0.002 * the mesh's bbox diagonal
     int max_passes = 100;       //!< full sweeps over the remaining bad triangles
+    //! Points on the reference that must stay within max_error of the result too (or no farther
+    //! than they start), besides the start mesh's own vertices and face centroids (projected):
+    //! e.g. the reference's vertices and edge midpoints, where the reference is finer than the mesh.
+    Points reference_points;
     Progress progress;          //!< fraction of the initially bad triangles repaired
 };
 
@@ -39,8 +43,9 @@ struct SmallAngleReport {
 };
 
 //! Removes angles below options.min_angle_deg from \p mesh, keeping every vertex, edge midpoint and
-//! face centroid that an operation creates or moves within max_error of \p reference (and the old
-//! surface within max_error of the new one locally).
+//! face centroid that an operation creates or moves within max_error of \p reference, and the
+//! samples of the reference (the start mesh's vertices and centroids projected onto it, and
+//! options.reference_points) within max_error of the mesh, or no farther than they started.
 //! Locked vertices never move and are never removed. Border vertices and vertices on exactly two
 //! constrained (is_feature) edges only slide along those edges; other vertices on constrained edges
 //! stay. Border and constrained edges are never flipped, nor edges between faces of different
