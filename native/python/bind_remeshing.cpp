@@ -110,6 +110,7 @@ void bind_remeshing(py::module_& m) {
             d["input_vertices"] = r.input_vertices;
             d["output_vertices"] = r.output_vertices;
             d["target_vertices"] = opt.target_vertices;
+            d["vertex_goal"] = r.vertex_goal;
             d["constrained_edges"] = r.constrained_edges;
             d["fixed_vertices"] = r.fixed_vertices;
             d["rar_min_angle"] = r.min_angle;
@@ -139,7 +140,8 @@ void bind_remeshing(py::module_& m) {
         "max_error bounds the distance to the input (default 0.2% of its bbox diagonal) in both\n"
         "phases: RAR measures it every iteration (input vertices and edge midpoints against the\n"
         "remesh) and shortens the edges where it is exceeded, graded and, with target_vertices,\n"
-        "keeping the count; phase 2 accepts only operations within it. max_error=float('inf')\n"
+        "keeping the count unless the bound needs more vertices (report['vertex_goal'], at most\n"
+        "4 * target_vertices); phase 2 accepts only operations within it. max_error=float('inf')\n"
         "turns the bound off (plain RAR, phase 2 unbounded). progress(fraction) returning False raises\n"
         "Cancelled. Returns (V, F, labels), plus a report dict with return_report=True\n"
         "(report['small_angles']['bad_after'] = bad triangles left; report['max_error'] = the\n"

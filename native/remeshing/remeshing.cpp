@@ -43,6 +43,12 @@ constexpr double kShapeDeviation = 0.1;
 // fraction of max_error (the sampled Hausdorff distance also sees points between the samples),
 // down to this fraction of the base length, with this gradation (length change per distance).
 constexpr double kErrorTarget = 0.4, kMinSizeFactor = 1.0 / 8, kGradation = 0.25;
+// Uniform mode with target_vertices: where one of the last kCountGrowthMeasurements error
+// measurements exceeds kCountYield * max_error (the count misses the bound by far, not by the
+// margin graded lengths can take back), the vertex goal grows by the ratio to max_error, at most
+// by kMaxCountStep per measurement.
+constexpr int kCountGrowthMeasurements = 2;
+constexpr double kCountYield = 1.5, kMaxCountStep = 2;
 // Smoothing slows down where face normals deviate from the vertex normal (cosines below
 // kSmoothCos), and leaves a vertex in place below kSharpCos (a tip or a ridge).
 constexpr double kSharpCos = 0.3, kSmoothCos = 0.8;
@@ -200,6 +206,7 @@ private:
     const RemeshOptions& opt_;
     bool adaptive_ = false;
     double tolerance_ = 0;
+    double vertex_goal_ = 0;  // the count steered at (uniform with target_vertices)
     Points ref_V_;
     Faces ref_F_;
     std::unique_ptr<AabbTree> surface_, lines_;  // the input surface and its constraint lines
@@ -301,9 +308,15 @@ void Remesher::update_sizing(int it, bool correct_count, RemeshReport& report) {
         report.measured_error = e.max_distance;
         report.samples_over_target = e.over_target;
         resized = e.over_target > 0;
+        // The bound wins over the count: where the count cannot come within the bound (a coarse
+        // input, whose every vertex is a corner the remesh cuts), it grows. Judged by the last
+        // measurements only: the first ones see a mesh that has not followed the field yet.
+        const bool late = it + 3 + kCountGrowthMeasurements >= opt_.iterations;
+        if (correct_count && late && e.max_distance > kCountYield * report.max_error)
+            vertex_goal_ *= std::min(kMaxCountStep, e.max_distance / report.max_error);
     }
-    if (correct_count && expected > 0) {  // steer the lengths towards the requested vertex count
-        sizing_->scale_to_vertices(opt_.target_vertices * expected / m_.n_vertices());
+    if (correct_count && expected > 0) {  // steer the lengths towards the vertex goal
+        sizing_->scale_to_vertices(vertex_goal_ * expected / m_.n_vertices());
         resized = true;
     }
     if (!resized) return;
@@ -656,6 +669,7 @@ RemeshReport Remesher::run() {
 
     const bool correct_count =
         !adaptive_ && opt_.target_edge_length == 0 && opt_.target_vertices > 0;
+    vertex_goal_ = opt_.target_vertices;
     for (int it = 0; it < opt_.iterations; ++it) {
         progress(it, 0);
         split_long_edges();
@@ -674,6 +688,7 @@ RemeshReport Remesher::run() {
 
     report.target_edge_length = adaptive_ ? mean_edge_length(m_) : sizing_->base().front();
     report.output_vertices = m_.n_vertices();
+    report.vertex_goal = static_cast<int>(std::lround(vertex_goal_));
     report.min_angle = 180;
     for (int f = 0; f < m_.faces_size(); ++f) {
         const auto c = m_.face_vertices(f);

@@ -15,7 +15,8 @@ struct RemeshOptions {
     //! else the mean input edge length.
     double target_edge_length = 0;
     //! Uniform, when target_edge_length == 0: aim at about this many vertices (the length is
-    //! estimated from the area, then corrected from the vertex count during the iterations).
+    //! estimated from the area, then corrected from the vertex count during the iterations);
+    //! more where the error control needs them (see max_error).
     int target_vertices = 0;
     //! Adaptive: the approximation error eps of the sizing field. 0 -> 0.001 * bbox diagonal.
     double tolerance = 0;
@@ -27,8 +28,11 @@ struct RemeshOptions {
     //! (on the input) shrinks where it exceeds 0.4 * max_error, by sqrt(target / distance),
     //! graded so that lengths change smoothly; uniform mode with target_vertices keeps the
     //! count by rescaling all lengths. Where the count cannot meet the bound, only the worst
-    //! 10% of the samples refine per iteration (the error evens out). A goal, not a guarantee:
-    //! the report says what was measured. 0 -> 0.002 * bbox diagonal; infinity -> no error
+    //! 10% of the samples refine per iteration (the error evens out), and where the largest
+    //! distance of one of the last two measurements exceeds 1.5 * max_error the count aimed at
+    //! grows by its ratio to max_error (at most 2x per measurement: the bound wins over the
+    //! count; report.vertex_goal).
+    //! A goal, not a guarantee: the report says what was measured. 0 -> 0.002 * bbox diagonal; infinity -> no error
     //! control (plain RAR).
     double max_error = 0;
     int iterations = 10;  //!< in [1, 1000]
@@ -48,6 +52,9 @@ struct RemeshReport {
     double tolerance = 0;           //!< adaptive: the eps used
     double min_edge_length = 0, max_edge_length = 0;  //!< adaptive: the clamps used
     int input_vertices = 0, output_vertices = 0;
+    //! Uniform with target_vertices: the count steered at in the end, above target_vertices
+    //! where the error bound needed more vertices (0 otherwise).
+    int vertex_goal = 0;
     int constrained_edges = 0;  //!< constrained edges of the input (features, label boundaries, borders)
     int fixed_vertices = 0;     //!< locked vertices and constraint corners of the input
     double min_angle = 0;       //!< degrees, smallest angle of the result
