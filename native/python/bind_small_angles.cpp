@@ -28,6 +28,7 @@ py::dict to_dict(const SmallAngleReport& r) {
     d["flips"] = r.flips;
     d["splits"] = r.splits;
     d["relocations"] = r.relocations;
+    d["quality_moves"] = r.quality_moves;
     d["passes"] = r.passes;
     d["seconds"] = r.seconds;
     return d;

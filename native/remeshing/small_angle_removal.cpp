@@ -23,6 +23,10 @@ namespace {
 // The least rise of a local minimum angle (degrees) that counts as an improvement, so that no
 // endless chain of negligible gains can run.
 constexpr double kMinGain = 1e-3;
+// Likewise for the summed quality Q of the faces a move of the quality pass replaces.
+constexpr double kMinQualityGain = 1e-3;
+// The quality pass keeps the surface within this fraction of max_error.
+constexpr double kQualityErrorFraction = 0.5;
 // A triangle an operation creates may turn at most acos(0.5) = 60 degrees from the one it replaces.
 constexpr double kFoldCos = 0.5;
 // Recently inserted vertices that collapses must not remove again (the tabu list of Hu et al.).
@@ -44,16 +48,19 @@ constexpr int kMaxLeppDepth = 32;
 //! How a vertex may move.
 enum class Freedom { Free, Slide, Fixed };
 
-//! A point of the reference that must stay within sqrt(allowed_sq) of the mesh.
+//! A point of the reference that must stay within the bound of the mesh, or no farther than it starts.
 struct Sample {
     Vec3 q;
-    double allowed_sq;  //!< max_error^2, or the squared distance at the start when that is larger
+    double start_sq;  //!< its squared distance to the start mesh
 };
 
 //! A triangle an operation would create, with the unit normal it must not turn away from.
 struct Tri {
     Vec3 a, b, c;
     Vec3 normal_ref;
+    //! One of a closed ring around a: edge (b, c) stays as it is and (c, a) is the next
+    //! triangle's (a, b), so their midpoints need no check of their own.
+    bool in_closed_ring = false;
 };
 
 class SmallAngleRemover {
@@ -71,7 +78,7 @@ public:
         samples_.resize(m_.faces_size());
         auto add = [&](const Vec3& q) {
             const ClosestPoint cp = start.closest_point(q);
-            samples_[cp.face].push_back({q, std::max(max_error_sq_, cp.sq_distance)});
+            samples_[cp.face].push_back({q, cp.sq_distance});
         };
         for (int f = 0; f < m_.faces_size(); ++f) add(project(centroid(f)));
         for (int v = 0; v < m_.vertices_size(); ++v)
@@ -125,6 +132,40 @@ public:
         return moved;
     }
 
+    //! The quality pass: up to \p sweeps sweeps of flips and relocations (to the projected
+    //! Laplacian centre, else halfway there) that raise the summed quality Q of the faces they
+    //! replace, each accepted only when every new face has its angles within [theta, max_angle]
+    //! and the error stays within kQualityErrorFraction of the bound. Returns the accepted moves.
+    int improve_quality(int sweeps) {
+        int total = 0;
+        // Quality is not worth the error the repairs may spend: this pass keeps within a
+        // fraction of the bound.
+        limit_sq_ = kQualityErrorFraction * kQualityErrorFraction * max_error_sq_;
+        // After the first sweep only what changed around is tried again.
+        std::vector<char> active(m_.vertices_size(), 1), next(m_.vertices_size(), 0);
+        auto touch = [&](int v) {
+            next[v] = 1;
+            m_.for_each_outgoing(v, [&](int h) { next[m_.to_vertex(h)] = 1; });
+        };
+        for (int sweep = 0; sweep < sweeps; ++sweep) {
+            int moves = 0;
+            for (int e = 0; e < m_.edges_size(); ++e) {
+                if (m_.is_deleted_edge(e)) continue;
+                const int h = SurfaceMesh::halfedge_of_edge(e, 0);
+                const int a = m_.from_vertex(h), b = m_.to_vertex(h);
+                if (!active[a] && !active[b]) continue;
+                if (quality_flip(e)) ++moves, touch(a), touch(b);
+            }
+            for (int v = 0; v < m_.vertices_size(); ++v)
+                if (active[v] && quality_relocate(v)) ++moves, touch(v);
+            total += moves;
+            if (moves == 0) break;
+            active.swap(next);
+            std::fill(next.begin(), next.end(), 0);
+        }
+        return total;
+    }
+
     int collapses = 0, flips = 0, splits = 0, relocations = 0;
     long split_budget = 0;
 
@@ -156,7 +197,7 @@ private:
     }
     bool is_tabu(int v) const { return std::find(tabu_.begin(), tabu_.end(), v) != tabu_.end(); }
     Vec3 project(const Vec3& q) const { return ref_.closest_point(q).point; }
-    bool near_reference(const Vec3& q) const { return ref_.closest_point(q).sq_distance <= max_error_sq_; }
+    bool near_reference(const Vec3& q) const { return ref_.closest_point(q).sq_distance <= limit_sq_; }
 
     //! Smallest angle over faces; +inf for none.
     template <class Faces_>
@@ -187,8 +228,9 @@ private:
             if (!near_reference(p)) return false;
         for (const Tri& t : tris) {
             if (!sample_new) break;
-            if (!near_reference((t.a + t.b + t.c) / 3) || !near_reference(0.5 * (t.a + t.b)) ||
-                !near_reference(0.5 * (t.b + t.c)) || !near_reference(0.5 * (t.c + t.a)))
+            if (!near_reference((t.a + t.b + t.c) / 3) || !near_reference(0.5 * (t.a + t.b)))
+                return false;
+            if (!t.in_closed_ring && (!near_reference(0.5 * (t.b + t.c)) || !near_reference(0.5 * (t.c + t.a))))
                 return false;
         }
         std::vector<int> around;  // filled when first needed
@@ -198,10 +240,11 @@ private:
                 Vec3 bary;
                 for (const Tri& t : tris)
                     best = std::min(best, (closest_point_on_triangle(s.q, t.a, t.b, t.c, bary) - s.q).squaredNorm());
-                if (best <= s.allowed_sq) continue;
+                const double allowed = std::max(limit_sq_, s.start_sq);
+                if (best <= allowed) continue;
                 // A sample near the patch's rim may be covered by a face just outside it.
                 if (around.empty()) around = surrounding(old_faces);
-                if (nearest_face(s.q, around).second > s.allowed_sq) return false;
+                if (nearest_face(s.q, around).second > allowed) return false;
             }
         return true;
     }
@@ -431,8 +474,88 @@ private:
     }
     double ring_angle_at(const std::vector<RingFace>& ring, const Vec3& p, std::vector<Tri>& tris) const {
         tris.clear();
-        for (const RingFace& r : ring) tris.push_back({p, m_.position(r.a), m_.position(r.b), m_.face_normal(r.f)});
+        // Closed: every face's second corner is another face's first (each spoke is some (a, b)).
+        bool closed = true;
+        for (const RingFace& r : ring)
+            closed &= std::any_of(ring.begin(), ring.end(), [&](const RingFace& o) { return o.a == r.b; });
+        for (const RingFace& r : ring)
+            tris.push_back({p, m_.position(r.a), m_.position(r.b), m_.face_normal(r.f), closed});
         return candidate_angle(tris);
+    }
+    //! Summed quality of candidate triangles, or -1 when one has an angle outside [theta, max_angle],
+    //! turns over or degenerates.
+    double good_quality(const std::vector<Tri>& tris) const {
+        if (candidate_angle(tris) < theta_) return -1;
+        double sum = 0;
+        for (const Tri& t : tris) sum += triangle_shape(t.a, t.b, t.c).q;
+        return sum;
+    }
+    template <class Faces_>
+    double face_quality(const Faces_& faces) const {
+        double sum = 0;
+        for (int f : faces) {
+            const auto t = m_.face_vertices(f);
+            sum += triangle_shape(m_.position(t[0]), m_.position(t[1]), m_.position(t[2])).q;
+        }
+        return sum;
+    }
+    //! Flips e when that raises the quality of its two faces (see improve_quality()).
+    bool quality_flip(int e) {
+        if (!flippable(e)) return false;
+        const int h = SurfaceMesh::halfedge_of_edge(e, 0), o = SurfaceMesh::opposite(h);
+        const std::array<int, 2> faces = {m_.face(h), m_.face(o)};
+        const Vec3& u = m_.position(m_.from_vertex(h));
+        const Vec3& w = m_.position(m_.to_vertex(h));
+        const Vec3& c = m_.position(m_.to_vertex(m_.next(h)));
+        const Vec3& d = m_.position(m_.to_vertex(m_.next(o)));
+        const Vec3 n = (m_.face_normal(faces[0]) + m_.face_normal(faces[1])).normalized();
+        const std::vector<Tri> tris = {{u, d, c, n}, {d, w, c, n}};
+        if (good_quality(tris) < face_quality(faces) + kMinQualityGain || !within_error(tris, {}, faces))
+            return false;
+        Taken taken = take_samples(faces);
+        m_.flip(e);
+        give_samples(taken, faces);
+        return true;
+    }
+    //! Moves a free v where that raises the quality of its faces (see improve_quality()).
+    bool quality_relocate(int v) {
+        if (m_.is_deleted_vertex(v) || m_.is_isolated(v) || freedom(v) != Freedom::Free) return false;
+        std::vector<RingFace> ring;
+        ring_of(v, ring);
+        std::vector<int> faces;
+        for (const RingFace& r : ring) faces.push_back(r.f);
+        const double before = face_quality(faces);
+        const Vec3 p = m_.position(v), c = laplacian_centre(v);
+        std::vector<Tri> tris;
+        for (int k = 0; k < 2; ++k) {
+            const Vec3 q = k == 0 ? c : project(0.5 * (p + c));
+            ring_angle_at(ring, q, tris);
+            if (good_quality(tris) < before + kMinQualityGain || !within_error(tris, {q}, faces)) continue;
+            Taken taken = take_samples(faces);
+            m_.set_position(v, q);
+            give_samples(taken, faces);
+            return true;
+        }
+        return false;
+    }
+    //! The mean of v's neighbours, moved into v's tangent plane and projected onto the reference;
+    //! the mean neighbour distance in \p length.
+    Vec3 laplacian_centre(int v, double* length = nullptr) const {
+        const Vec3& pv = m_.position(v);
+        Vec3 c = Vec3::Zero();
+        double sum = 0;
+        int n = 0;
+        m_.for_each_outgoing(v, [&](int h) {
+            const Vec3& w = m_.position(m_.to_vertex(h));
+            c += w;
+            sum += (w - pv).norm();
+            ++n;
+        });
+        if (length) *length = n > 0 ? sum / n : 0.0;
+        if (n == 0) return pv;
+        c /= n;
+        const Vec3 normal = m_.vertex_normal(v);
+        return project(c - normal.dot(c - pv) * normal);
     }
     //! Candidate positions for v: the paper's Laplacian-centre search for a free vertex, positions
     //! along its two constrained edges for a sliding one.
@@ -447,21 +570,11 @@ private:
             });
             return;
         }
-        Vec3 c = Vec3::Zero();
+        if (m_.is_isolated(v)) return;
         double length = 0;
-        int n = 0;
-        m_.for_each_outgoing(v, [&](int h) {
-            const Vec3& w = m_.position(m_.to_vertex(h));
-            c += w;
-            length += (w - pv).norm();
-            ++n;
-        });
-        if (n == 0) return;
-        c /= n;
-        length /= n;
+        const Vec3 c = laplacian_centre(v, &length);
+        out.push_back(c);
         const Vec3 normal = m_.vertex_normal(v);
-        c -= normal.dot(c - pv) * normal;  // into the tangent plane
-        out.push_back(project(c));
         const Vec3 t1 = normal.unitOrthogonal(), t2 = normal.cross(t1);
         for (double d : kRelocationSteps)
             for (int k = 0; k < kDirections; ++k) {
@@ -588,6 +701,7 @@ private:
     SurfaceMesh& m_;
     const AabbTree& ref_;
     const double theta_, max_angle_, max_error_sq_;
+    double limit_sq_ = max_error_sq_;  // the squared bound of the current pass
     using Entry = std::pair<double, int>;
     std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue_;
     std::vector<int> visits_;
@@ -630,6 +744,9 @@ SmallAngleReport remove_small_angles(SurfaceMesh& mesh, const AabbTree& referenc
     if (options.max_passes < 1)
         throw std::invalid_argument("remove_small_angles: max_passes must be >= 1, got " +
                                     std::to_string(options.max_passes));
+    if (options.quality_sweeps < 0 || options.quality_sweeps > 100)
+        throw std::invalid_argument("remove_small_angles: quality_sweeps must be in [0, 100], got " +
+                                    std::to_string(options.quality_sweeps));
     const auto start = std::chrono::steady_clock::now();
     double max_error = options.max_error;
     // The tree does not expose its box; the mesh approximates the reference, so its box serves.
@@ -658,6 +775,7 @@ SmallAngleReport remove_small_angles(SurfaceMesh& mesh, const AabbTree& referenc
         bad = now.bad + now.wide;
         if (!changed && (bad == 0 || !remover.loosen())) break;
     }
+    report.quality_moves = remover.improve_quality(options.quality_sweeps);
     mesh.garbage_collection();
     report_progress(options.progress, 1.0);
 

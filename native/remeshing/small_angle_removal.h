@@ -5,6 +5,8 @@
 // patch and accepted only when the patch's minimum angle rises (splits, the last resort, only need
 // valid, unfolded children) and the surface stays within max_error of the reference. Triangles
 // wider than max_angle are bad too and go through the same operations, after the narrow ones.
+// A quality pass follows: flips and relocations that raise the triangle quality while keeping
+// every angle in range and the error bound.
 #pragma once
 
 #include "mesh/progress.h"
@@ -31,6 +33,10 @@ struct SmallAngleOptions {
     //! than they start), besides the start mesh's own vertices and face centroids (projected):
     //! e.g. the reference's vertices and edge midpoints, where the reference is finer than the mesh.
     Points reference_points;
+    //! After the repairs: sweeps of flips and relocations that raise the triangle quality Q,
+    //! each kept only when its new faces have every angle in [min_angle_deg, max_angle_deg] and
+    //! the error bound holds (so it adds no bad triangle); 0 -> none.
+    int quality_sweeps = 1;
     Progress progress;          //!< fraction of the initially bad triangles repaired
 };
 
@@ -39,6 +45,7 @@ struct SmallAngleReport {
     int wide_before = 0, wide_after = 0;  //!< triangles with an angle above max_angle_deg
     double min_angle_before = 0, min_angle_after = 0;  //!< degrees
     int collapses = 0, flips = 0, splits = 0, relocations = 0, passes = 0;
+    int quality_moves = 0;  //!< flips and relocations of the quality pass
     double seconds = 0;
 };
 
@@ -52,7 +59,7 @@ struct SmallAngleReport {
 //! labels; labels follow the faces. The mesh is garbage-collected at the end and stays valid.
 //! What could not be repaired is in the report (bad_after), never hidden.
 //! \throw std::invalid_argument when min_angle_deg is outside (0, 60), max_angle_deg outside
-//!        (60, 180], max_error is negative or max_passes < 1
+//!        (60, 180], max_error is negative, max_passes < 1 or quality_sweeps outside [0, 100]
 //! \throw Cancelled when options.progress asks to stop (the mesh is then valid but partly processed)
 SmallAngleReport remove_small_angles(SurfaceMesh& mesh, const AabbTree& reference,
                                      const SmallAngleOptions& options = {});
