@@ -1,6 +1,6 @@
 """The two-phase pipeline on every shared mesh, with the one curve rule of bench/pipeline_table.py:
 no angle left below min_angle nor above the default max_angle, and the surface within 0.3% of the input's bbox diagonal
-(two-sided sampled Hausdorff distance) where that is reached today."""
+(two-sided sampled Hausdorff distance) on every one; and the pipeline's mean quality at least plain RAR's."""
 import os
 import sys
 
@@ -13,10 +13,6 @@ sys.path.insert(0, os.path.join(ROOT, "bench"))
 from pipeline_table import section_controls  # noqa: E402  (the same curve as the bench table)
 
 MESHES = ["camel", "elephant", "fandisk", "knot1", "lion-head", "mannequin-devil"]
-# Not within 0.3% yet (bench/README.md has the numbers): elephant's coarse input cannot be
-# followed that closely at its own vertex count, and on fandisk adaptive at 35 degrees phase 2
-# moves the freed creases to 0.33%.
-OVER_BOUND = {("elephant", "uniform", 30.0), ("elephant", "uniform", 35.0), ("fandisk", "adaptive", 35.0)}
 
 _segmented = {}
 
@@ -43,8 +39,21 @@ def test_pipeline_removes_small_angles_within_error_bound(name, mode, min_angle)
     q = core.quality(Vo, Fo)
     assert q["angle_min"] >= min_angle
     assert q["angle_max"] <= 112.5  # the default max_angle (the paper's own theta_max on lion-head)
-    if (name, mode, min_angle) not in OVER_BOUND:
-        assert core.hausdorff_percent(V, F, Vo, Fo) <= 0.3
+    assert core.hausdorff_percent(V, F, Vo, Fo) <= 0.3
+
+
+@pytest.mark.parametrize("name", ["knot1", "lion-head"])
+def test_pipeline_quality_at_least_plain_rar(name):
+    """Phase 2's quality pass: Q_avg of segment + both phases >= plain RAR's at about the same
+    vertex count (uniform, the input's count), with no angle outside [30, 112.5]."""
+    V, F, Vs, Fs, Ls = segmented(name)
+    Vr, Fr, _ = core.remesh(V, F, target_vertices=len(V))
+    Vo, Fo, _, report = core.remesh(Vs, Fs, Ls, target_vertices=len(V), segment_phase=True,
+                                     return_report=True)
+    assert abs(len(Vo) - len(Vr)) <= 0.05 * len(Vr)
+    assert report["small_angles"]["quality_moves"] > 0
+    assert report["small_angles"]["bad_after"] == 0 and report["small_angles"]["wide_after"] == 0
+    assert core.quality(Vo, Fo)["q_avg"] >= core.quality(Vr, Fr)["q_avg"]
 
 
 def test_creases_are_kept_by_default_in_the_pipeline():
