@@ -29,6 +29,7 @@ py::dict to_dict(const SmallAngleReport& r) {
     d["splits"] = r.splits;
     d["relocations"] = r.relocations;
     d["quality_moves"] = r.quality_moves;
+    d["quality_seconds"] = r.quality_seconds;
     d["passes"] = r.passes;
     d["seconds"] = r.seconds;
     return d;

@@ -24,7 +24,7 @@ namespace {
 // endless chain of negligible gains can run.
 constexpr double kMinGain = 1e-3;
 // Likewise for the summed quality Q of the faces a move of the quality pass replaces.
-constexpr double kMinQualityGain = 1e-3;
+constexpr double kMinQualityGain = 5e-3;
 // The quality pass keeps the surface within this fraction of max_error.
 constexpr double kQualityErrorFraction = 0.5;
 // A triangle an operation creates may turn at most acos(0.5) = 60 degrees from the one it replaces.
@@ -196,8 +196,12 @@ private:
         return n == 0 ? Freedom::Free : n == 2 ? Freedom::Slide : Freedom::Fixed;
     }
     bool is_tabu(int v) const { return std::find(tabu_.begin(), tabu_.end(), v) != tabu_.end(); }
-    Vec3 project(const Vec3& q) const { return ref_.closest_point(q).point; }
-    bool near_reference(const Vec3& q) const { return ref_.closest_point(q).sq_distance <= limit_sq_; }
+    //! \p hint_sq: a guess of the squared distance, for the search (0: none).
+    Vec3 project(const Vec3& q, double hint_sq = 0) const {
+        return (hint_sq > 0 ? ref_.closest_point(q, hint_sq) : ref_.closest_point(q)).point;
+    }
+    //! The bound prunes the search: only a point beyond it costs a full one.
+    bool near_reference(const Vec3& q) const { return ref_.closest_point(q, limit_sq_).sq_distance <= limit_sq_; }
 
     //! Smallest angle over faces; +inf for none.
     template <class Faces_>
@@ -278,23 +282,36 @@ private:
         std::vector<Sample> samples;
         std::vector<int> around;
     };
+    //! \p moving_within: the operation only moves the faces (a relocation, a flip), so that the
+    //! samples stay among them.
     template <class Faces_>
-    Taken take_samples(const Faces_& old_faces) {
-        Taken taken{{}, surrounding(old_faces)};
+    Taken take_samples(const Faces_& old_faces, bool moving_within = false) {
+        Taken taken{{}, moving_within ? std::vector<int>() : surrounding(old_faces)};
         for (int f : old_faces) {
             taken.samples.insert(taken.samples.end(), samples_[f].begin(), samples_[f].end());
             samples_[f].clear();
         }
         return taken;
     }
-    //! Hands the samples to the nearest of the faces an operation created and those around them.
+    //! Hands the samples to the nearest of the faces an operation created and those around them
+    //! (after take_samples(..., moving_within): those around only for a sample the new faces
+    //! do not cover, i.e. one a face around covers).
     template <class Faces_>
     void give_samples(Taken& taken, const Faces_& new_faces) {
         if (samples_.size() < static_cast<size_t>(m_.faces_size())) samples_.resize(m_.faces_size());
+        const bool lazy = taken.around.empty();
         taken.around.insert(taken.around.end(), std::begin(new_faces), std::end(new_faces));
+        std::vector<int> all;  // new faces and those around, when first needed
         for (const Sample& s : taken.samples) {
-            const int f = nearest_face(s.q, taken.around).first;
-            if (f != kInvalid) samples_[f].push_back(s);
+            std::pair<int, double> best = nearest_face(s.q, taken.around);
+            if (lazy && best.second > std::max(limit_sq_, s.start_sq)) {
+                if (all.empty()) {
+                    all = surrounding(new_faces);
+                    all.insert(all.end(), std::begin(new_faces), std::end(new_faces));
+                }
+                best = nearest_face(s.q, all);
+            }
+            if (best.first != kInvalid) samples_[best.first].push_back(s);
         }
     }
     std::vector<int> faces_of(int v) const {
@@ -437,7 +454,7 @@ private:
         if (candidate_angle(tris) < before + kMinGain) return false;
         const std::array<int, 2> faces = {f0, f1};
         if (!within_error(tris, {}, faces)) return false;
-        Taken taken = take_samples(faces);
+        Taken taken = take_samples(faces, true);
         m_.flip(e);
         give_samples(taken, faces);
         ++flips;
@@ -512,7 +529,7 @@ private:
         const std::vector<Tri> tris = {{u, d, c, n}, {d, w, c, n}};
         if (good_quality(tris) < face_quality(faces) + kMinQualityGain || !within_error(tris, {}, faces))
             return false;
-        Taken taken = take_samples(faces);
+        Taken taken = take_samples(faces, true);
         m_.flip(e);
         give_samples(taken, faces);
         return true;
@@ -520,18 +537,24 @@ private:
     //! Moves a free v where that raises the quality of its faces (see improve_quality()).
     bool quality_relocate(int v) {
         if (m_.is_deleted_vertex(v) || m_.is_isolated(v) || freedom(v) != Freedom::Free) return false;
-        std::vector<RingFace> ring;
+        std::vector<RingFace>& ring = ring_buffer_;
+        std::vector<int>& faces = face_buffer_;
+        std::vector<Tri>& tris = tri_buffer_;
         ring_of(v, ring);
-        std::vector<int> faces;
+        faces.clear();
         for (const RingFace& r : ring) faces.push_back(r.f);
         const double before = face_quality(faces);
-        const Vec3 p = m_.position(v), c = laplacian_centre(v);
-        std::vector<Tri> tris;
+        const Vec3 p = m_.position(v), t = tangent_centre(v);
+        // Where the centre in the tangent plane gains nothing, its projection gains little: the
+        // search is not worth it.
+        ring_angle_at(ring, t, tris);
+        if (good_quality(tris) < before + kMinQualityGain) return false;
+        const Vec3 c = project(t, 1.01 * (t - p).squaredNorm() + limit_sq_);
         for (int k = 0; k < 2; ++k) {
-            const Vec3 q = k == 0 ? c : project(0.5 * (p + c));
+            const Vec3 q = k == 0 ? c : project(0.5 * (p + c), 0.26 * (c - p).squaredNorm() + limit_sq_);
             ring_angle_at(ring, q, tris);
             if (good_quality(tris) < before + kMinQualityGain || !within_error(tris, {q}, faces)) continue;
-            Taken taken = take_samples(faces);
+            Taken taken = take_samples(faces, true);
             m_.set_position(v, q);
             give_samples(taken, faces);
             return true;
@@ -541,6 +564,11 @@ private:
     //! The mean of v's neighbours, moved into v's tangent plane and projected onto the reference;
     //! the mean neighbour distance in \p length.
     Vec3 laplacian_centre(int v, double* length = nullptr) const {
+        const Vec3 q = tangent_centre(v, length);
+        return project(q, 1.01 * (q - m_.position(v)).squaredNorm() + limit_sq_);  // v is on the reference, or near
+    }
+    //! The mean of v's neighbours moved into v's tangent plane.
+    Vec3 tangent_centre(int v, double* length = nullptr) const {
         const Vec3& pv = m_.position(v);
         Vec3 c = Vec3::Zero();
         double sum = 0;
@@ -555,7 +583,7 @@ private:
         if (n == 0) return pv;
         c /= n;
         const Vec3 normal = m_.vertex_normal(v);
-        return project(c - normal.dot(c - pv) * normal);
+        return c - normal.dot(c - pv) * normal;
     }
     //! Candidate positions for v: the paper's Laplacian-centre search for a free vertex, positions
     //! along its two constrained edges for a sliding one.
@@ -579,7 +607,8 @@ private:
         for (double d : kRelocationSteps)
             for (int k = 0; k < kDirections; ++k) {
                 const double phi = 2 * M_PI * k / kDirections;
-                out.push_back(project(c + d * length * (std::cos(phi) * t1 + std::sin(phi) * t2)));
+                out.push_back(project(c + d * length * (std::cos(phi) * t1 + std::sin(phi) * t2),
+                                      1.01 * d * d * length * length + limit_sq_));  // c is on it
             }
     }
     //! Moves v to the candidate maximising its ring's smallest angle, if that rises.
@@ -606,7 +635,7 @@ private:
             const Vec3& p = candidates[ranked[k].second];
             ring_angle_at(ring, p, tris);
             if (!within_error(tris, {p}, faces)) continue;
-            Taken taken = take_samples(faces);
+            Taken taken = take_samples(faces, true);
             m_.set_position(v, p);
             give_samples(taken, faces);
             ++relocations;
@@ -702,6 +731,10 @@ private:
     const AabbTree& ref_;
     const double theta_, max_angle_, max_error_sq_;
     double limit_sq_ = max_error_sq_;  // the squared bound of the current pass
+    // Reused by quality_relocate().
+    std::vector<RingFace> ring_buffer_;
+    std::vector<int> face_buffer_;
+    std::vector<Tri> tri_buffer_;
     using Entry = std::pair<double, int>;
     std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue_;
     std::vector<int> visits_;
@@ -775,7 +808,9 @@ SmallAngleReport remove_small_angles(SurfaceMesh& mesh, const AabbTree& referenc
         bad = now.bad + now.wide;
         if (!changed && (bad == 0 || !remover.loosen())) break;
     }
+    const auto quality_start = std::chrono::steady_clock::now();
     report.quality_moves = remover.improve_quality(options.quality_sweeps);
+    report.quality_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - quality_start).count();
     mesh.garbage_collection();
     report_progress(options.progress, 1.0);
 

@@ -46,6 +46,7 @@ struct SmallAngleReport {
     double min_angle_before = 0, min_angle_after = 0;  //!< degrees
     int collapses = 0, flips = 0, splits = 0, relocations = 0, passes = 0;
     int quality_moves = 0;  //!< flips and relocations of the quality pass
+    double quality_seconds = 0;  //!< of seconds, those of the quality pass
     double seconds = 0;
 };
 
