@@ -18,18 +18,6 @@ bool is_label_boundary(const SurfaceMesh& mesh, int e) {
     return mesh.label(mesh.face(h)) != mesh.label(mesh.face(SurfaceMesh::opposite(h)));
 }
 
-//! The vertices and edge midpoints of \p mesh (without garbage), one per row.
-Points vertices_and_midpoints(const SurfaceMesh& mesh) {
-    Points P(mesh.n_vertices() + mesh.n_edges(), 3);
-    int row = 0;
-    for (int v = 0; v < mesh.vertices_size(); ++v) P.row(row++) = mesh.position(v).transpose();
-    for (int e = 0; e < mesh.edges_size(); ++e) {
-        const int h = SurfaceMesh::halfedge_of_edge(e, 0);
-        P.row(row++) = (0.5 * (mesh.position(mesh.from_vertex(h)) + mesh.position(mesh.to_vertex(h)))).transpose();
-    }
-    return P;
-}
-
 using Key = std::tuple<double, double, double>;
 Key key_of(const Vec3& p) { return {p.x(), p.y(), p.z()}; }
 
@@ -45,8 +33,8 @@ SegmentRemeshReport segment_remesh(SurfaceMesh& mesh, const RemeshOptions& rar, 
     SmallAngleOptions phase2 = angles;
     if (phase2.max_error == 0) phase2.max_error = kDefaultMaxErrorFraction * bounding_box_diagonal(V0);
     // Phase 1's faces may be much coarser than the surface (adaptive mode): its own samples
-    // would miss the surface's bends between them.
-    phase2.reference_points = vertices_and_midpoints(mesh);
+    // would miss the surface's bends between them, which are at the surface's vertices.
+    phase2.reference_points = V0;
 
     // Locked vertices never move, so the caller's ones are recognised by position after phase 1
     // (indices change when RAR collects garbage).

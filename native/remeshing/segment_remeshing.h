@@ -22,7 +22,7 @@ struct SegmentRemeshReport {
 //! those locks are cleared (the caller's own locked vertices stay locked) and no edge stays
 //! constrained (label boundaries, creases of rar.feature_angle_deg and the caller's features may
 //! all move, within the error bound; borders stay borders); then remove_small_angles() against
-//! the surface \p mesh had on entry (with its vertices and edge midpoints as reference_points). angles.max_error == 0 means 0.002 * that surface's bbox diagonal.
+//! the surface \p mesh had on entry (with its vertices as reference_points). angles.max_error == 0 means 0.002 * that surface's bbox diagonal.
 //! Labels stay on the faces throughout.
 //! \throw std::invalid_argument for a mesh without faces and for invalid options (see remesh()
 //!        and remove_small_angles())

@@ -2,6 +2,7 @@
 
 #include "measures/quality.h"
 #include "measures/triangle_quality.h"
+#include "mesh/parallel.h"
 
 #include <Eigen/Geometry>
 
@@ -74,16 +75,23 @@ public:
         // caller's points of it (between the start mesh's samples of a coarse face the reference
         // may bend). Each rides on the face nearest to it, so that an operation needs to check
         // only those of the faces it replaces.
+        const int nf = m_.faces_size(), nv = m_.vertices_size();
+        const int n = nf + nv + static_cast<int>(reference_points.rows());
         const AabbTree start(m_.points(), m_.faces());
-        samples_.resize(m_.faces_size());
-        auto add = [&](const Vec3& q) {
+        std::vector<Sample> all(n);
+        std::vector<int> face(n, kInvalid);
+        parallel_for(n, [&](int i) {
+            if (i >= nf && i < nf + nv && m_.is_isolated(i - nf)) return;
+            const Vec3 q = i < nf ? project(centroid(i))
+                           : i < nf + nv ? project(m_.position(i - nf))
+                                         : Vec3(reference_points.row(i - nf - nv).transpose());
             const ClosestPoint cp = start.closest_point(q);
-            samples_[cp.face].push_back({q, cp.sq_distance});
-        };
-        for (int f = 0; f < m_.faces_size(); ++f) add(project(centroid(f)));
-        for (int v = 0; v < m_.vertices_size(); ++v)
-            if (!m_.is_isolated(v)) add(project(m_.position(v)));
-        for (Eigen::Index i = 0; i < reference_points.rows(); ++i) add(reference_points.row(i).transpose());
+            all[i] = {q, cp.sq_distance};
+            face[i] = cp.face;
+        });
+        samples_.resize(nf);
+        for (int i = 0; i < n; ++i)
+            if (face[i] != kInvalid) samples_[face[i]].push_back(all[i]);
     }
 
     //! Processes the bad faces once, smallest angle first; returns whether anything changed.

@@ -31,7 +31,7 @@ struct SmallAngleOptions {
     int max_passes = 100;       //!< full sweeps over the remaining bad triangles
     //! Points on the reference that must stay within max_error of the result too (or no farther
     //! than they start), besides the start mesh's own vertices and face centroids (projected):
-    //! e.g. the reference's vertices and edge midpoints, where the reference is finer than the mesh.
+    //! e.g. the reference's vertices, where the reference is finer than the mesh.
     Points reference_points;
     //! After the repairs: sweeps of flips and relocations that raise the triangle quality Q,
     //! each kept only when its new faces have every angle in [min_angle_deg, max_angle_deg] and
