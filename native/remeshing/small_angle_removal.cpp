@@ -25,7 +25,7 @@ namespace {
 // endless chain of negligible gains can run.
 constexpr double kMinGain = 1e-3;
 // Likewise for the summed quality Q of the faces a move of the quality pass replaces.
-constexpr double kMinQualityGain = 5e-3;
+constexpr double kMinQualityGain = 1e-2;
 // The quality pass keeps the surface within this fraction of max_error.
 constexpr double kQualityErrorFraction = 0.5;
 // A triangle an operation creates may turn at most acos(0.5) = 60 degrees from the one it replaces.
@@ -164,8 +164,11 @@ public:
                 if (!active[a] && !active[b]) continue;
                 if (quality_flip(e)) ++moves, touch(a), touch(b);
             }
+            // Which vertices may gain, judged on both cores before the moves (the moves re-check).
+            std::vector<char> may(m_.vertices_size(), 0);
+            parallel_for(m_.vertices_size(), [&](int v) { may[v] = active[v] && may_gain(v); });
             for (int v = 0; v < m_.vertices_size(); ++v)
-                if (active[v] && quality_relocate(v)) ++moves, touch(v);
+                if (may[v] && quality_relocate(v)) ++moves, touch(v);
             total += moves;
             if (moves == 0) break;
             active.swap(next);
@@ -543,8 +546,20 @@ private:
         return true;
     }
     //! Moves a free v where that raises the quality of its faces (see improve_quality()).
-    bool quality_relocate(int v) {
+    //! Whether moving a free v to the centre of its ring in its tangent plane raises the quality
+    //! (where that gains nothing, the projected centre gains little: no search is worth it).
+    bool may_gain(int v) const {
         if (m_.is_deleted_vertex(v) || m_.is_isolated(v) || freedom(v) != Freedom::Free) return false;
+        std::vector<RingFace> ring;
+        ring_of(v, ring);
+        std::vector<int> faces;
+        for (const RingFace& r : ring) faces.push_back(r.f);
+        std::vector<Tri> tris;
+        ring_angle_at(ring, tangent_centre(v), tris);
+        return good_quality(tris) >= face_quality(faces) + kMinQualityGain;
+    }
+    bool quality_relocate(int v) {
+        if (!may_gain(v)) return false;
         std::vector<RingFace>& ring = ring_buffer_;
         std::vector<int>& faces = face_buffer_;
         std::vector<Tri>& tris = tri_buffer_;
@@ -553,10 +568,6 @@ private:
         for (const RingFace& r : ring) faces.push_back(r.f);
         const double before = face_quality(faces);
         const Vec3 p = m_.position(v), t = tangent_centre(v);
-        // Where the centre in the tangent plane gains nothing, its projection gains little: the
-        // search is not worth it.
-        ring_angle_at(ring, t, tris);
-        if (good_quality(tris) < before + kMinQualityGain) return false;
         const Vec3 c = project(t, 1.01 * (t - p).squaredNorm() + limit_sq_);
         for (int k = 0; k < 2; ++k) {
             const Vec3 q = k == 0 ? c : project(0.5 * (p + c), 0.26 * (c - p).squaredNorm() + limit_sq_);
