@@ -238,3 +238,27 @@ TEST(Remeshing, InvalidOptionsThrow) {
     SurfaceMesh empty;
     EXPECT_THROW(remesh(empty, RemeshOptions()), std::invalid_argument);
 }
+
+TEST(Remeshing, VertexCountYieldsToTheErrorBoundOnlyWhereItMustBe) {
+    // A smooth sphere keeps the requested count.
+    const MeshArrays sphere = icosphere(4);
+    SurfaceMesh smooth = SurfaceMesh::from_arrays(sphere.V, sphere.F);
+    RemeshOptions o;
+    o.target_vertices = static_cast<int>(sphere.V.rows());
+    const RemeshReport rs = remesh(smooth, o);
+    EXPECT_EQ(rs.vertex_goal, o.target_vertices);
+    EXPECT_NEAR(rs.output_vertices, o.target_vertices, 0.05 * o.target_vertices);
+
+    // elephant (2775 v, sharp dihedral angles everywhere) cannot be followed within the bound
+    // at its own count: the count grows and the error falls.
+    const std::string path = mesh_path("elephant.off");
+    if (!exists(path)) GTEST_SKIP() << path << " not present";
+    const MeshArrays in = read_mesh(path);
+    o.target_vertices = static_cast<int>(in.V.rows());
+    SurfaceMesh grown = SurfaceMesh::from_arrays(in.V, in.F);
+    const RemeshReport rg = remesh(grown, o);
+    EXPECT_EQ(grown.check_invariants(), "");
+    EXPECT_GT(rg.vertex_goal, 2 * o.target_vertices);
+    EXPECT_NEAR(rg.output_vertices, rg.vertex_goal, 0.1 * rg.vertex_goal);
+    EXPECT_LE(hausdorff_percent(in.V, in.F, grown.points(), grown.faces()), 0.3);
+}

@@ -5,6 +5,7 @@
 #include "measures/triangle_quality.h"
 #include "mesh/primitives.h"
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -210,4 +211,40 @@ TEST(SmallAngles, RejectsBadOptionsNamingThem) {
     o = {};
     o.max_error = -1;
     EXPECT_NE(message(o).find("max_error"), std::string::npos);
+    o = {};
+    o.quality_sweeps = -1;
+    EXPECT_NE(message(o).find("quality_sweeps must be in [0, 100]"), std::string::npos);
+}
+
+TEST(SmallAngles, QualityPassRaisesQualityKeepingAnglesAndBound) {
+    // An icosphere with its vertices jittered along the sphere: bad angles and uneven triangles.
+    MeshArrays s = icosphere(3);
+    for (Eigen::Index i = 0; i < s.V.rows(); ++i) {
+        const Vec3 p = s.V.row(i).transpose();
+        const Vec3 t1 = p.unitOrthogonal(), t2 = p.cross(t1).normalized();
+        const double a = 0.03 * std::sin(12.9898 * i), b = 0.03 * std::cos(78.233 * i);
+        s.V.row(i) = (p + a * t1 + b * t2).normalized().transpose();
+    }
+    const AabbTree reference(s.V, s.F);
+    const double max_error = 0.002 * bounding_box_diagonal(s.V);
+    double q_avg[2] = {0, 0};
+    for (int sweeps : {0, 1}) {
+        SurfaceMesh mesh = SurfaceMesh::from_arrays(s.V, s.F);
+        SmallAngleOptions o;
+        o.quality_sweeps = sweeps;
+        const SmallAngleReport r = remove_small_angles(mesh, reference, o);
+        EXPECT_EQ(mesh.check_invariants(), "");
+        EXPECT_EQ(r.bad_after, 0);
+        EXPECT_EQ(r.wide_after, 0);
+        EXPECT_EQ(r.quality_moves > 0, sweeps > 0);
+        const Points V = mesh.points();
+        const Faces F = mesh.faces();
+        const QualityReport q = quality(V, F);
+        EXPECT_GE(q.angle_min, o.min_angle_deg);
+        EXPECT_LE(q.angle_max, o.max_angle_deg);
+        EXPECT_LE(hausdorff_distance(s.V, s.F, V, F), 1.5 * max_error);
+        q_avg[sweeps] = q.q_avg;
+    }
+    EXPECT_GT(q_avg[1], q_avg[0] + 0.005) << "the quality pass must raise Q_avg";
+    std::printf("[jittered icosphere] Q_avg %.4f without the quality pass, %.4f with\n", q_avg[0], q_avg[1]);
 }
