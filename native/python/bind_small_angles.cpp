@@ -74,6 +74,7 @@ void bind_small_angles(py::module_& m) {
                 for (int v : locked) mesh.set_locked(v, true);
                 const bool own = V0.rows() == 0;
                 const AabbTree reference(own ? V : V0, own ? F : F0);
+                if (!own) options.reference_points = V0;  // as segment_remesh(): where V0 is finer than V
                 if (options.max_error == 0)
                     options.max_error = kDefaultMaxErrorFraction * bounding_box_diagonal(own ? V : V0);
                 report = remove_small_angles(mesh, reference, options);
@@ -90,6 +91,8 @@ void bind_small_angles(py::module_& m) {
         "one above max_angle (180 turns that off; report['wide_after'] counts those left), with local\n"
         "collapses, flips, relocations and splits, staying within max_error (default 0.2% of the\n"
         "reference's bounding-box diagonal) of reference = (V0, F0) (default: the input itself).\n"
+        "A quality pass follows (flips and relocations raising the triangle quality that keep every\n"
+        "angle in [min_angle, max_angle] and half the error bound; report['quality_moves']).\n"
         "Locked vertices stay; borders keep their shape. Returns (V, F, labels, report); labels is\n"
         "None when none were given; report['bad_after'] says how many bad triangles remain.");
 }
