@@ -31,6 +31,9 @@ SegmentRemeshReport segment_remesh(SurfaceMesh& mesh, const RemeshOptions& rar, 
     const Faces F0 = mesh.faces();
     SmallAngleOptions phase2 = angles;
     if (phase2.max_error == 0) phase2.max_error = kDefaultMaxErrorFraction * bounding_box_diagonal(V0);
+    // Phase 1's faces may be much coarser than the surface (adaptive mode): its own samples
+    // would miss the surface's bends between them, which are at the surface's vertices.
+    phase2.reference_points = V0;
 
     // Locked vertices never move, so the caller's ones are recognised by position after phase 1
     // (indices change when RAR collects garbage).

@@ -2,6 +2,7 @@
 
 #include "measures/quality.h"
 #include "measures/triangle_quality.h"
+#include "mesh/parallel.h"
 
 #include <Eigen/Geometry>
 
@@ -23,6 +24,10 @@ namespace {
 // The least rise of a local minimum angle (degrees) that counts as an improvement, so that no
 // endless chain of negligible gains can run.
 constexpr double kMinGain = 1e-3;
+// Likewise for the summed quality Q of the faces a move of the quality pass replaces.
+constexpr double kMinQualityGain = 1e-2;
+// The quality pass keeps the surface within this fraction of max_error.
+constexpr double kQualityErrorFraction = 0.5;
 // A triangle an operation creates may turn at most acos(0.5) = 60 degrees from the one it replaces.
 constexpr double kFoldCos = 0.5;
 // Recently inserted vertices that collapses must not remove again (the tabu list of Hu et al.).
@@ -44,29 +49,49 @@ constexpr int kMaxLeppDepth = 32;
 //! How a vertex may move.
 enum class Freedom { Free, Slide, Fixed };
 
+//! A point of the reference that must stay within the bound of the mesh, or no farther than it starts.
+struct Sample {
+    Vec3 q;
+    double start_sq;  //!< its squared distance to the start mesh
+};
+
 //! A triangle an operation would create, with the unit normal it must not turn away from.
 struct Tri {
     Vec3 a, b, c;
     Vec3 normal_ref;
+    //! One of a closed ring around a: edge (b, c) stays as it is and (c, a) is the next
+    //! triangle's (a, b), so their midpoints need no check of their own.
+    bool in_closed_ring = false;
 };
 
 class SmallAngleRemover {
 public:
     //! \pre mesh has no garbage
     SmallAngleRemover(SurfaceMesh& mesh, const AabbTree& reference, double theta, double max_angle,
-                      double max_error)
+                      double max_error, const Points& reference_points)
         : m_(mesh), ref_(reference), theta_(theta), max_angle_(max_angle), max_error_sq_(max_error * max_error) {
-        // Points of the reference (the start mesh's vertices and face centroids, projected onto it)
-        // that must stay within max_error of the mesh; each rides on the face nearest to it, so
-        // that an operation needs to check only those of the faces it replaces.
-        samples_.resize(m_.faces_size());
-        for (int f = 0; f < m_.faces_size(); ++f) samples_[f].push_back(project(centroid(f)));
-        for (int v = 0; v < m_.vertices_size(); ++v) {
-            const int h = m_.halfedge_of_vertex(v);
-            if (h == kInvalid) continue;
-            const int g = m_.is_border_halfedge(h) ? m_.rotate_cw(h) : h;
-            samples_[m_.face(g)].push_back(project(m_.position(v)));
-        }
+        // Points of the reference that must stay within max_error of the mesh (or no farther than
+        // they start): the start mesh's vertices and face centroids projected onto it, and the
+        // caller's points of it (between the start mesh's samples of a coarse face the reference
+        // may bend). Each rides on the face nearest to it, so that an operation needs to check
+        // only those of the faces it replaces.
+        const int nf = m_.faces_size(), nv = m_.vertices_size();
+        const int n = nf + nv + static_cast<int>(reference_points.rows());
+        const AabbTree start(m_.points(), m_.faces());
+        std::vector<Sample> all(n);
+        std::vector<int> face(n, kInvalid);
+        parallel_for(n, [&](int i) {
+            if (i >= nf && i < nf + nv && m_.is_isolated(i - nf)) return;
+            const Vec3 q = i < nf ? project(centroid(i))
+                           : i < nf + nv ? project(m_.position(i - nf))
+                                         : Vec3(reference_points.row(i - nf - nv).transpose());
+            const ClosestPoint cp = start.closest_point(q);
+            all[i] = {q, cp.sq_distance};
+            face[i] = cp.face;
+        });
+        samples_.resize(nf);
+        for (int i = 0; i < n; ++i)
+            if (face[i] != kInvalid) samples_[face[i]].push_back(all[i]);
     }
 
     //! Processes the bad faces once, smallest angle first; returns whether anything changed.
@@ -115,6 +140,43 @@ public:
         return moved;
     }
 
+    //! The quality pass: up to \p sweeps sweeps of flips and relocations (to the projected
+    //! Laplacian centre, else halfway there) that raise the summed quality Q of the faces they
+    //! replace, each accepted only when every new face has its angles within [theta, max_angle]
+    //! and the error stays within kQualityErrorFraction of the bound. Returns the accepted moves.
+    int improve_quality(int sweeps) {
+        int total = 0;
+        // Quality is not worth the error the repairs may spend: this pass keeps within a
+        // fraction of the bound.
+        limit_sq_ = kQualityErrorFraction * kQualityErrorFraction * max_error_sq_;
+        // After the first sweep only what changed around is tried again.
+        std::vector<char> active(m_.vertices_size(), 1), next(m_.vertices_size(), 0);
+        auto touch = [&](int v) {
+            next[v] = 1;
+            m_.for_each_outgoing(v, [&](int h) { next[m_.to_vertex(h)] = 1; });
+        };
+        for (int sweep = 0; sweep < sweeps; ++sweep) {
+            int moves = 0;
+            for (int e = 0; e < m_.edges_size(); ++e) {
+                if (m_.is_deleted_edge(e)) continue;
+                const int h = SurfaceMesh::halfedge_of_edge(e, 0);
+                const int a = m_.from_vertex(h), b = m_.to_vertex(h);
+                if (!active[a] && !active[b]) continue;
+                if (quality_flip(e)) ++moves, touch(a), touch(b);
+            }
+            // Which vertices may gain, judged on both cores before the moves (the moves re-check).
+            std::vector<char> may(m_.vertices_size(), 0);
+            parallel_for(m_.vertices_size(), [&](int v) { may[v] = active[v] && may_gain(v); });
+            for (int v = 0; v < m_.vertices_size(); ++v)
+                if (may[v] && quality_relocate(v)) ++moves, touch(v);
+            total += moves;
+            if (moves == 0) break;
+            active.swap(next);
+            std::fill(next.begin(), next.end(), 0);
+        }
+        return total;
+    }
+
     int collapses = 0, flips = 0, splits = 0, relocations = 0;
     long split_budget = 0;
 
@@ -145,8 +207,12 @@ private:
         return n == 0 ? Freedom::Free : n == 2 ? Freedom::Slide : Freedom::Fixed;
     }
     bool is_tabu(int v) const { return std::find(tabu_.begin(), tabu_.end(), v) != tabu_.end(); }
-    Vec3 project(const Vec3& q) const { return ref_.closest_point(q).point; }
-    bool near_reference(const Vec3& q) const { return ref_.closest_point(q).sq_distance <= max_error_sq_; }
+    //! \p hint_sq: a guess of the squared distance, for the search (0: none).
+    Vec3 project(const Vec3& q, double hint_sq = 0) const {
+        return (hint_sq > 0 ? ref_.closest_point(q, hint_sq) : ref_.closest_point(q)).point;
+    }
+    //! The bound prunes the search: only a point beyond it costs a full one.
+    bool near_reference(const Vec3& q) const { return ref_.closest_point(q, limit_sq_).sq_distance <= limit_sq_; }
 
     //! Smallest angle over faces; +inf for none.
     template <class Faces_>
@@ -177,21 +243,23 @@ private:
             if (!near_reference(p)) return false;
         for (const Tri& t : tris) {
             if (!sample_new) break;
-            if (!near_reference((t.a + t.b + t.c) / 3) || !near_reference(0.5 * (t.a + t.b)) ||
-                !near_reference(0.5 * (t.b + t.c)) || !near_reference(0.5 * (t.c + t.a)))
+            if (!near_reference((t.a + t.b + t.c) / 3) || !near_reference(0.5 * (t.a + t.b)))
+                return false;
+            if (!t.in_closed_ring && (!near_reference(0.5 * (t.b + t.c)) || !near_reference(0.5 * (t.c + t.a))))
                 return false;
         }
         std::vector<int> around;  // filled when first needed
         for (int f : old_faces)
-            for (const Vec3& q : samples_[f]) {
+            for (const Sample& s : samples_[f]) {
                 double best = std::numeric_limits<double>::infinity();
                 Vec3 bary;
                 for (const Tri& t : tris)
-                    best = std::min(best, (closest_point_on_triangle(q, t.a, t.b, t.c, bary) - q).squaredNorm());
-                if (best <= max_error_sq_) continue;
+                    best = std::min(best, (closest_point_on_triangle(s.q, t.a, t.b, t.c, bary) - s.q).squaredNorm());
+                const double allowed = std::max(limit_sq_, s.start_sq);
+                if (best <= allowed) continue;
                 // A sample near the patch's rim may be covered by a face just outside it.
                 if (around.empty()) around = surrounding(old_faces);
-                if (nearest_face(q, around).second > max_error_sq_) return false;
+                if (nearest_face(s.q, around).second > allowed) return false;
             }
         return true;
     }
@@ -222,26 +290,39 @@ private:
     }
     //! The samples taken off the faces an operation is about to replace, and the faces around them.
     struct Taken {
-        std::vector<Vec3> samples;
+        std::vector<Sample> samples;
         std::vector<int> around;
     };
+    //! \p moving_within: the operation only moves the faces (a relocation, a flip), so that the
+    //! samples stay among them.
     template <class Faces_>
-    Taken take_samples(const Faces_& old_faces) {
-        Taken taken{{}, surrounding(old_faces)};
+    Taken take_samples(const Faces_& old_faces, bool moving_within = false) {
+        Taken taken{{}, moving_within ? std::vector<int>() : surrounding(old_faces)};
         for (int f : old_faces) {
             taken.samples.insert(taken.samples.end(), samples_[f].begin(), samples_[f].end());
             samples_[f].clear();
         }
         return taken;
     }
-    //! Hands the samples to the nearest of the faces an operation created and those around them.
+    //! Hands the samples to the nearest of the faces an operation created and those around them
+    //! (after take_samples(..., moving_within): those around only for a sample the new faces
+    //! do not cover, i.e. one a face around covers).
     template <class Faces_>
     void give_samples(Taken& taken, const Faces_& new_faces) {
         if (samples_.size() < static_cast<size_t>(m_.faces_size())) samples_.resize(m_.faces_size());
+        const bool lazy = taken.around.empty();
         taken.around.insert(taken.around.end(), std::begin(new_faces), std::end(new_faces));
-        for (const Vec3& q : taken.samples) {
-            const int f = nearest_face(q, taken.around).first;
-            if (f != kInvalid) samples_[f].push_back(q);
+        std::vector<int> all;  // new faces and those around, when first needed
+        for (const Sample& s : taken.samples) {
+            std::pair<int, double> best = nearest_face(s.q, taken.around);
+            if (lazy && best.second > std::max(limit_sq_, s.start_sq)) {
+                if (all.empty()) {
+                    all = surrounding(new_faces);
+                    all.insert(all.end(), std::begin(new_faces), std::end(new_faces));
+                }
+                best = nearest_face(s.q, all);
+            }
+            if (best.first != kInvalid) samples_[best.first].push_back(s);
         }
     }
     std::vector<int> faces_of(int v) const {
@@ -384,7 +465,7 @@ private:
         if (candidate_angle(tris) < before + kMinGain) return false;
         const std::array<int, 2> faces = {f0, f1};
         if (!within_error(tris, {}, faces)) return false;
-        Taken taken = take_samples(faces);
+        Taken taken = take_samples(faces, true);
         m_.flip(e);
         give_samples(taken, faces);
         ++flips;
@@ -421,8 +502,107 @@ private:
     }
     double ring_angle_at(const std::vector<RingFace>& ring, const Vec3& p, std::vector<Tri>& tris) const {
         tris.clear();
-        for (const RingFace& r : ring) tris.push_back({p, m_.position(r.a), m_.position(r.b), m_.face_normal(r.f)});
+        // Closed: every face's second corner is another face's first (each spoke is some (a, b)).
+        bool closed = true;
+        for (const RingFace& r : ring)
+            closed &= std::any_of(ring.begin(), ring.end(), [&](const RingFace& o) { return o.a == r.b; });
+        for (const RingFace& r : ring)
+            tris.push_back({p, m_.position(r.a), m_.position(r.b), m_.face_normal(r.f), closed});
         return candidate_angle(tris);
+    }
+    //! Summed quality of candidate triangles, or -1 when one has an angle outside [theta, max_angle],
+    //! turns over or degenerates.
+    double good_quality(const std::vector<Tri>& tris) const {
+        if (candidate_angle(tris) < theta_) return -1;
+        double sum = 0;
+        for (const Tri& t : tris) sum += triangle_shape(t.a, t.b, t.c).q;
+        return sum;
+    }
+    template <class Faces_>
+    double face_quality(const Faces_& faces) const {
+        double sum = 0;
+        for (int f : faces) {
+            const auto t = m_.face_vertices(f);
+            sum += triangle_shape(m_.position(t[0]), m_.position(t[1]), m_.position(t[2])).q;
+        }
+        return sum;
+    }
+    //! Flips e when that raises the quality of its two faces (see improve_quality()).
+    bool quality_flip(int e) {
+        if (!flippable(e)) return false;
+        const int h = SurfaceMesh::halfedge_of_edge(e, 0), o = SurfaceMesh::opposite(h);
+        const std::array<int, 2> faces = {m_.face(h), m_.face(o)};
+        const Vec3& u = m_.position(m_.from_vertex(h));
+        const Vec3& w = m_.position(m_.to_vertex(h));
+        const Vec3& c = m_.position(m_.to_vertex(m_.next(h)));
+        const Vec3& d = m_.position(m_.to_vertex(m_.next(o)));
+        const Vec3 n = (m_.face_normal(faces[0]) + m_.face_normal(faces[1])).normalized();
+        const std::vector<Tri> tris = {{u, d, c, n}, {d, w, c, n}};
+        if (good_quality(tris) < face_quality(faces) + kMinQualityGain || !within_error(tris, {}, faces))
+            return false;
+        Taken taken = take_samples(faces, true);
+        m_.flip(e);
+        give_samples(taken, faces);
+        return true;
+    }
+    //! Moves a free v where that raises the quality of its faces (see improve_quality()).
+    //! Whether moving a free v to the centre of its ring in its tangent plane raises the quality
+    //! (where that gains nothing, the projected centre gains little: no search is worth it).
+    bool may_gain(int v) const {
+        if (m_.is_deleted_vertex(v) || m_.is_isolated(v) || freedom(v) != Freedom::Free) return false;
+        std::vector<RingFace> ring;
+        ring_of(v, ring);
+        std::vector<int> faces;
+        for (const RingFace& r : ring) faces.push_back(r.f);
+        std::vector<Tri> tris;
+        ring_angle_at(ring, tangent_centre(v), tris);
+        return good_quality(tris) >= face_quality(faces) + kMinQualityGain;
+    }
+    bool quality_relocate(int v) {
+        if (!may_gain(v)) return false;
+        std::vector<RingFace>& ring = ring_buffer_;
+        std::vector<int>& faces = face_buffer_;
+        std::vector<Tri>& tris = tri_buffer_;
+        ring_of(v, ring);
+        faces.clear();
+        for (const RingFace& r : ring) faces.push_back(r.f);
+        const double before = face_quality(faces);
+        const Vec3 p = m_.position(v), t = tangent_centre(v);
+        const Vec3 c = project(t, 1.01 * (t - p).squaredNorm() + limit_sq_);
+        for (int k = 0; k < 2; ++k) {
+            const Vec3 q = k == 0 ? c : project(0.5 * (p + c), 0.26 * (c - p).squaredNorm() + limit_sq_);
+            ring_angle_at(ring, q, tris);
+            if (good_quality(tris) < before + kMinQualityGain || !within_error(tris, {q}, faces)) continue;
+            Taken taken = take_samples(faces, true);
+            m_.set_position(v, q);
+            give_samples(taken, faces);
+            return true;
+        }
+        return false;
+    }
+    //! The mean of v's neighbours, moved into v's tangent plane and projected onto the reference;
+    //! the mean neighbour distance in \p length.
+    Vec3 laplacian_centre(int v, double* length = nullptr) const {
+        const Vec3 q = tangent_centre(v, length);
+        return project(q, 1.01 * (q - m_.position(v)).squaredNorm() + limit_sq_);  // v is on the reference, or near
+    }
+    //! The mean of v's neighbours moved into v's tangent plane.
+    Vec3 tangent_centre(int v, double* length = nullptr) const {
+        const Vec3& pv = m_.position(v);
+        Vec3 c = Vec3::Zero();
+        double sum = 0;
+        int n = 0;
+        m_.for_each_outgoing(v, [&](int h) {
+            const Vec3& w = m_.position(m_.to_vertex(h));
+            c += w;
+            sum += (w - pv).norm();
+            ++n;
+        });
+        if (length) *length = n > 0 ? sum / n : 0.0;
+        if (n == 0) return pv;
+        c /= n;
+        const Vec3 normal = m_.vertex_normal(v);
+        return c - normal.dot(c - pv) * normal;
     }
     //! Candidate positions for v: the paper's Laplacian-centre search for a free vertex, positions
     //! along its two constrained edges for a sliding one.
@@ -437,26 +617,17 @@ private:
             });
             return;
         }
-        Vec3 c = Vec3::Zero();
+        if (m_.is_isolated(v)) return;
         double length = 0;
-        int n = 0;
-        m_.for_each_outgoing(v, [&](int h) {
-            const Vec3& w = m_.position(m_.to_vertex(h));
-            c += w;
-            length += (w - pv).norm();
-            ++n;
-        });
-        if (n == 0) return;
-        c /= n;
-        length /= n;
+        const Vec3 c = laplacian_centre(v, &length);
+        out.push_back(c);
         const Vec3 normal = m_.vertex_normal(v);
-        c -= normal.dot(c - pv) * normal;  // into the tangent plane
-        out.push_back(project(c));
         const Vec3 t1 = normal.unitOrthogonal(), t2 = normal.cross(t1);
         for (double d : kRelocationSteps)
             for (int k = 0; k < kDirections; ++k) {
                 const double phi = 2 * M_PI * k / kDirections;
-                out.push_back(project(c + d * length * (std::cos(phi) * t1 + std::sin(phi) * t2)));
+                out.push_back(project(c + d * length * (std::cos(phi) * t1 + std::sin(phi) * t2),
+                                      1.01 * d * d * length * length + limit_sq_));  // c is on it
             }
     }
     //! Moves v to the candidate maximising its ring's smallest angle, if that rises.
@@ -483,7 +654,7 @@ private:
             const Vec3& p = candidates[ranked[k].second];
             ring_angle_at(ring, p, tris);
             if (!within_error(tris, {p}, faces)) continue;
-            Taken taken = take_samples(faces);
+            Taken taken = take_samples(faces, true);
             m_.set_position(v, p);
             give_samples(taken, faces);
             ++relocations;
@@ -578,11 +749,16 @@ private:
     SurfaceMesh& m_;
     const AabbTree& ref_;
     const double theta_, max_angle_, max_error_sq_;
+    double limit_sq_ = max_error_sq_;  // the squared bound of the current pass
+    // Reused by quality_relocate().
+    std::vector<RingFace> ring_buffer_;
+    std::vector<int> face_buffer_;
+    std::vector<Tri> tri_buffer_;
     using Entry = std::pair<double, int>;
     std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue_;
     std::vector<int> visits_;
     std::vector<int> tabu_;
-    std::vector<std::vector<Vec3>> samples_;  // per face
+    std::vector<std::vector<Sample>> samples_;  // per face
 };
 
 struct AngleCount {
@@ -620,6 +796,9 @@ SmallAngleReport remove_small_angles(SurfaceMesh& mesh, const AabbTree& referenc
     if (options.max_passes < 1)
         throw std::invalid_argument("remove_small_angles: max_passes must be >= 1, got " +
                                     std::to_string(options.max_passes));
+    if (options.quality_sweeps < 0 || options.quality_sweeps > 100)
+        throw std::invalid_argument("remove_small_angles: quality_sweeps must be in [0, 100], got " +
+                                    std::to_string(options.quality_sweeps));
     const auto start = std::chrono::steady_clock::now();
     double max_error = options.max_error;
     // The tree does not expose its box; the mesh approximates the reference, so its box serves.
@@ -633,7 +812,8 @@ SmallAngleReport remove_small_angles(SurfaceMesh& mesh, const AabbTree& referenc
     report.min_angle_before = before.min_angle;
 
     if (mesh.has_garbage()) mesh.garbage_collection();
-    SmallAngleRemover remover(mesh, reference, options.min_angle_deg, max_angle, max_error);
+    SmallAngleRemover remover(mesh, reference, options.min_angle_deg, max_angle, max_error,
+                              options.reference_points);
     remover.split_budget = 2L * mesh.n_faces() + 1000;
     long budget = 50L * mesh.n_faces() + 10000;  // accepted operations, over all passes
     const int bad_start = before.bad + before.wide;
@@ -647,6 +827,9 @@ SmallAngleReport remove_small_angles(SurfaceMesh& mesh, const AabbTree& referenc
         bad = now.bad + now.wide;
         if (!changed && (bad == 0 || !remover.loosen())) break;
     }
+    const auto quality_start = std::chrono::steady_clock::now();
+    report.quality_moves = remover.improve_quality(options.quality_sweeps);
+    report.quality_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - quality_start).count();
     mesh.garbage_collection();
     report_progress(options.progress, 1.0);
 

@@ -5,6 +5,8 @@
 // patch and accepted only when the patch's minimum angle rises (splits, the last resort, only need
 // valid, unfolded children) and the surface stays within max_error of the reference. Triangles
 // wider than max_angle are bad too and go through the same operations, after the narrow ones.
+// A quality pass follows: flips and relocations that raise the triangle quality while keeping
+// every angle in range and the error bound.
 #pragma once
 
 #include "mesh/progress.h"
@@ -27,6 +29,14 @@ struct SmallAngleOptions {
     double max_angle_deg = kDefaultMaxAngleDeg;
     double max_error = 0;       //!< bound on the distance to the reference; 0 -> 0.002 * the mesh's bbox diagonal
     int max_passes = 100;       //!< full sweeps over the remaining bad triangles
+    //! Points on the reference that must stay within max_error of the result too (or no farther
+    //! than they start), besides the start mesh's own vertices and face centroids (projected):
+    //! e.g. the reference's vertices, where the reference is finer than the mesh.
+    Points reference_points;
+    //! After the repairs: sweeps of flips and relocations that raise the triangle quality Q,
+    //! each kept only when its new faces have every angle in [min_angle_deg, max_angle_deg] and
+    //! the error bound holds (so it adds no bad triangle); 0 -> none.
+    int quality_sweeps = 1;
     Progress progress;          //!< fraction of the initially bad triangles repaired
 };
 
@@ -35,19 +45,22 @@ struct SmallAngleReport {
     int wide_before = 0, wide_after = 0;  //!< triangles with an angle above max_angle_deg
     double min_angle_before = 0, min_angle_after = 0;  //!< degrees
     int collapses = 0, flips = 0, splits = 0, relocations = 0, passes = 0;
+    int quality_moves = 0;  //!< flips and relocations of the quality pass
+    double quality_seconds = 0;  //!< of seconds, those of the quality pass
     double seconds = 0;
 };
 
 //! Removes angles below options.min_angle_deg from \p mesh, keeping every vertex, edge midpoint and
-//! face centroid that an operation creates or moves within max_error of \p reference (and the old
-//! surface within max_error of the new one locally).
+//! face centroid that an operation creates or moves within max_error of \p reference, and the
+//! samples of the reference (the start mesh's vertices and centroids projected onto it, and
+//! options.reference_points) within max_error of the mesh, or no farther than they started.
 //! Locked vertices never move and are never removed. Border vertices and vertices on exactly two
 //! constrained (is_feature) edges only slide along those edges; other vertices on constrained edges
 //! stay. Border and constrained edges are never flipped, nor edges between faces of different
 //! labels; labels follow the faces. The mesh is garbage-collected at the end and stays valid.
 //! What could not be repaired is in the report (bad_after), never hidden.
 //! \throw std::invalid_argument when min_angle_deg is outside (0, 60), max_angle_deg outside
-//!        (60, 180], max_error is negative or max_passes < 1
+//!        (60, 180], max_error is negative, max_passes < 1 or quality_sweeps outside [0, 100]
 //! \throw Cancelled when options.progress asks to stop (the mesh is then valid but partly processed)
 SmallAngleReport remove_small_angles(SurfaceMesh& mesh, const AabbTree& reference,
                                      const SmallAngleOptions& options = {});
