@@ -37,8 +37,9 @@ constexpr double kDefaultTolerance = 0.001, kDefaultMinLength = 0.002, kDefaultM
 // A flip's new faces must keep their normals within 60 degrees of the old ones' mean.
 constexpr double kFlipNormalCos = 0.5;
 // Uniform mode: a collapse or flip may move the surface by at most this fraction of the local
-// target length (adaptive mode uses the tolerance). Keeps thin tips and ridges (the lion's ears).
-constexpr double kShapeDeviation = 0.1;
+// target length (adaptive mode uses the tolerance). Keeps thin tips and ridges (the lion's ears);
+// 0.1 also kept the short edges at lion-head's mane fins, whose 20-24 degree angles CGAL cuts away.
+constexpr double kShapeDeviation = 0.2;
 // Error control: the sizing field shrinks where samples are farther from the input than this
 // fraction of max_error (the sampled Hausdorff distance also sees points between the samples),
 // down to this fraction of the base length, with this gradation (length change per distance).
@@ -52,6 +53,11 @@ constexpr double kCountYield = 1.5, kMaxCountStep = 2;
 // Smoothing slows down where face normals deviate from the vertex normal (cosines below
 // kSmoothCos), and leaves a vertex in place below kSharpCos (a tip or a ridge).
 constexpr double kSharpCos = 0.3, kSmoothCos = 0.8;
+// An edge is a ridge where its faces' normals differ by more than a symmetric ridge whose faces
+// start the damping (cosine 2 kSmoothCos^2 - 1, about 74 degrees).
+constexpr double kRidgeCos = 2 * kSmoothCos * kSmoothCos - 1;
+// A vertex slides along its ridge only where the ridge turns by less than 45 degrees.
+constexpr double kStraightRidgeCos = 0.7071;
 
 double point_triangle_distance(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
     Vec3 bary;
@@ -186,8 +192,10 @@ private:
     }
 
     //! How far a collapse or flip may move the surface near vertices with sizes s0, s1.
+    //! Never more than max_error: the error control cannot repair what the last iterations cut.
     double max_deviation(int v0, int v1) const {
-        return adaptive_ ? tolerance_ : kShapeDeviation * std::min(size_[v0], size_[v1]);
+        const double local = adaptive_ ? tolerance_ : kShapeDeviation * std::min(size_[v0], size_[v1]);
+        return std::min(local, max_error_);
     }
     //! \p V, \p F: the input's arrays (the field keeps them).
     void setup_sizing(Points V, Faces F, RemeshReport& report);
@@ -206,6 +214,8 @@ private:
     void flatten_rings(std::vector<Kind>& kind);
     void cache_faces();
     Vec3 smoothing_step(int v, Kind kind) const;
+    template <class OnLine>
+    Vec3 line_step(int v, OnLine on_line) const;
     void smooth_and_project();
     void progress(int iteration, int pass) const {
         report_progress(opt_.progress, (iteration + pass / 4.0) / opt_.iterations);
@@ -216,6 +226,7 @@ private:
     bool adaptive_ = false;
     double tolerance_ = 0;
     double vertex_goal_ = 0;  // the count steered at (uniform with target_vertices)
+    double max_error_ = 0;  // the report's, infinite without error control
     std::unique_ptr<AabbTree> surface_, lines_;  // the input surface and its constraint lines
     Faces line_F_;                               // (i, j, j) per constrained input edge
     // The field on the input, capped by the error; it holds the input's arrays.
@@ -275,6 +286,7 @@ void Remesher::setup_sizing(Points V, Faces F, RemeshReport& report) {
     }
     size_ = sizing_->sizes();  // the vertices of m_ are those of the input
     report.max_error = opt_.max_error > 0 ? opt_.max_error : kDefaultMaxErrorFraction * diag;
+    max_error_ = report.max_error;
 }
 
 double Remesher::uniform_length() const {
@@ -606,28 +618,35 @@ void Remesher::cache_faces() {
     });
 }
 
+// Displacement of v along the line through its two neighbours across the outgoing halfedges h
+// with on_line(h), towards their (size-weighted) mean.
+template <class OnLine>
+Vec3 Remesher::line_step(int v, OnLine on_line) const {
+    const Vec3& p = m_.position(v);
+    Vec3 mean = Vec3::Zero(), tangent = Vec3::Zero();
+    double weight = 0;
+    int count = 0;
+    m_.for_each_outgoing(v, [&](int h) {
+        if (!on_line(h)) return;
+        const int w = m_.to_vertex(h);
+        const Vec3 d = m_.position(w) - p;
+        const double wt = d.norm() / (0.5 * (size_[v] + size_[w]));
+        mean += wt * (p + 0.5 * d);
+        weight += wt;
+        const double len = d.norm();
+        if (len > 0) tangent += (count++ == 0 ? 1.0 : -1.0) * d / len;
+    });
+    if (weight <= 0 || tangent.norm() == 0) return Vec3::Zero();
+    tangent.normalize();
+    return tangent * tangent.dot(mean / weight - p);
+}
+
 // Tangential displacement of v towards the (size- and area-weighted) centroid of its faces;
 // on a constraint line, along the line towards the weighted mean of its two line neighbours.
 Vec3 Remesher::smoothing_step(int v, Kind kind) const {
+    if (kind == Kind::Line)
+        return line_step(v, [&](int h) { return m_.is_feature(SurfaceMesh::edge(h)); });
     const Vec3& p = m_.position(v);
-    if (kind == Kind::Line) {
-        Vec3 mean = Vec3::Zero(), tangent = Vec3::Zero();
-        double weight = 0;
-        int count = 0;
-        m_.for_each_outgoing(v, [&](int h) {
-            if (!m_.is_feature(SurfaceMesh::edge(h))) return;
-            const int w = m_.to_vertex(h);
-            const Vec3 d = m_.position(w) - p;
-            const double wt = d.norm() / (0.5 * (size_[v] + size_[w]));
-            mean += wt * (p + 0.5 * d);
-            weight += wt;
-            const double len = d.norm();
-            if (len > 0) tangent += (count++ == 0 ? 1.0 : -1.0) * d / len;
-        });
-        if (weight <= 0 || tangent.norm() == 0) return Vec3::Zero();
-        tangent.normalize();
-        return tangent * tangent.dot(mean / weight - p);
-    }
     // Angle-weighted vertex normal (as SurfaceMesh::vertex_normal) and weighted centroid.
     Vec3 n = Vec3::Zero(), centroid = Vec3::Zero();
     double weight = 0;
@@ -646,10 +665,25 @@ Vec3 Remesher::smoothing_step(int v, Kind kind) const {
         const FaceCache& f = faces_[ring_face_[k]];
         if (f.area2 > 0) min_cos = std::min(min_cos, f.normal.dot(n));
     }
-    // A vertex on a tip or ridge moves less: sliding off it would cut the ridge.
-    const double damping = std::clamp((min_cos - kSharpCos) / (kSmoothCos - kSharpCos), 0.0, 1.0);
     const Vec3 u = centroid / weight - p;
-    return damping * (u - n * n.dot(u));
+    const Vec3 tangential = u - n * n.dot(u);
+    if (min_cos >= kSmoothCos) return tangential;
+    // A vertex on a tip or ridge moves less: sliding off it would cut the ridge. On a ridge (two
+    // ridge edges) it slides along the ridge instead, which keeps the ridge and evens its edges.
+    const double damping = std::clamp((min_cos - kSharpCos) / (kSmoothCos - kSharpCos), 0.0, 1.0);
+    auto on_ridge = [&](int h) {
+        const FaceCache &a = faces_[m_.face(h)], &b = faces_[m_.face(SurfaceMesh::opposite(h))];
+        return a.area2 > 0 && b.area2 > 0 && a.normal.dot(b.normal) < kRidgeCos;
+    };
+    int ridges = 0;
+    Vec3 d[2];
+    m_.for_each_outgoing(v, [&](int h) {
+        if (on_ridge(h) && ridges++ < 2) d[ridges - 1] = (m_.position(m_.to_vertex(h)) - p).normalized();
+    });
+    // A ridge that turns sharply is a tip: it stays.
+    if (ridges == 2 && -d[0].dot(d[1]) > kStraightRidgeCos)
+        return damping * tangential + (1 - damping) * line_step(v, on_ridge);
+    return damping * tangential;
 }
 
 void Remesher::smooth_and_project() {
