@@ -37,9 +37,10 @@ constexpr double kDefaultTolerance = 0.001, kDefaultMinLength = 0.002, kDefaultM
 // A flip's new faces must keep their normals within 60 degrees of the old ones' mean.
 constexpr double kFlipNormalCos = 0.5;
 // Uniform mode: a collapse or flip may move the surface by at most this fraction of the local
-// target length (adaptive mode uses the tolerance). Keeps thin tips and ridges (the lion's ears);
-// 0.1 also kept the short edges at lion-head's mane fins, whose 20-24 degree angles CGAL cuts away.
-constexpr double kShapeDeviation = 0.2;
+// target length (adaptive mode uses the tolerance). Keeps thin tips and ridges (the lion's ears),
+// and lion-head's mane fins with their 24 degree angles, which CGAL cuts away. (0.2 raised plain
+// RAR's angles there, but with error control the cut fins made mannequin-devil's count explode.)
+constexpr double kShapeDeviation = 0.1;
 // Error control: the sizing field shrinks where samples are farther from the input than this
 // fraction of max_error (the sampled Hausdorff distance also sees points between the samples),
 // down to this fraction of the base length, with this gradation (length change per distance).
