@@ -84,3 +84,15 @@ def test_lion_head_vertex_count_and_quality():
     assert q["angle_min"] >= 21.61 and q["q_min"] >= 0.439 and q["q_avg"] >= 0.8667
     assert q["angle_max"] <= 119.87 and q["small_angle_percent"] <= 0.29 and q["ar_max"] <= 2.27
     assert core.hausdorff_percent(V, F, V2, F2) <= 0.5
+
+
+@pytest.mark.parametrize("name", ["camel", "elephant", "fandisk", "knot1", "lion-head",
+                                  "mannequin-devil"])
+def test_uniform_vertex_count_stays_bounded(name):
+    """With target_vertices and the error bound, the count may grow only as far as the reported
+    vertex goal, itself at most 4x the target (a regression: a feedback once split
+    mannequin-devil without end)."""
+    V, F = core.read_mesh(shared_mesh(name + ".off"))
+    V2, F2, _, report = core.remesh(V, F, target_vertices=len(V), return_report=True)
+    assert len(V) <= report["vertex_goal"] <= 4 * len(V)
+    assert len(V2) <= 1.1 * report["vertex_goal"]
