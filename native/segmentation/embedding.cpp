@@ -459,7 +459,9 @@ std::vector<int> Embedding::detour(const Polyline& curve, int c, int a, double s
     queue.push({0.0, a});
     int visits = 0;
     while (!queue.empty() && visits < kMaxDetourVisits) {
-        const auto [d, v] = queue.top();
+        // Named copies, not a structured binding: C++17 lambdas cannot capture one (clang).
+        const double d = queue.top().first;
+        const int v = queue.top().second;
         queue.pop();
         if (d > reached[v].first) continue;
         ++visits;
