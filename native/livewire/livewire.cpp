@@ -56,7 +56,9 @@ std::vector<int> spatial_order(const SurfaceMesh& mesh) {
         hi = hi.cwiseMax(mesh.position(v));
     }
     const double cells = double((1 << 21) - 1);
-    const Vec3 scale = (hi - lo).cwiseMax(std::numeric_limits<double>::min()).cwiseInverse() * cells;
+    // A flat axis (zero extent) gets scale 0: 1 / extent would be infinite, and 0 * inf is NaN.
+    Vec3 scale;
+    for (int k = 0; k < 3; ++k) scale[k] = hi[k] > lo[k] ? cells / (hi[k] - lo[k]) : 0.0;
     auto spread = [](uint64_t x) {  // bit i of x to bit 3 i
         x &= 0x1fffff;
         x = (x | x << 32) & 0x1f00000000ffffULL;
@@ -68,7 +70,8 @@ std::vector<int> spatial_order(const SurfaceMesh& mesh) {
     };
     std::vector<std::pair<uint64_t, int>> keyed(n);
     for (int v = 0; v < n; ++v) {
-        const Vec3 q = (mesh.position(v) - lo).cwiseProduct(scale);
+        // Clamped: the cast of a value outside [0, cells] (or NaN) would be undefined.
+        const Vec3 q = (mesh.position(v) - lo).cwiseProduct(scale).cwiseMax(0.0).cwiseMin(cells);
         keyed[v] = {spread(uint64_t(q.x())) | spread(uint64_t(q.y())) << 1 | spread(uint64_t(q.z())) << 2, v};
     }
     std::sort(keyed.begin(), keyed.end());

@@ -110,6 +110,17 @@ TEST(LiveWire, IsotropicFollowsGreatCircle) {
     }
 }
 
+// A flat mesh has a zero-extent axis (the vertex order's Morton scale once became 0 * inf there,
+// found by fuzz_segment under UBSan); the straight path across it stays straight.
+TEST(LiveWire, FlatGridTracesStraight) {
+    const MeshArrays g = grid(8, 8);
+    const LiveWire lw(g.V, g.F, isotropic());
+    const int a = 0, b = static_cast<int>(g.V.rows()) - 1;
+    const Curve c = lw.trace({a, b}, false);
+    expect_valid_curve(lw, c, {a, b});
+    EXPECT_NEAR(curve_length(c) / (g.V.row(a) - g.V.row(b)).norm(), 1.0, 0.02);
+}
+
 TEST(LiveWire, AnisotropicFollowsBoxCrease) {
     const MeshArrays b = box(8);
     const LiveWire lw(b.V, b.F);
