@@ -497,16 +497,6 @@ class LIVEWIRE_REMESH_OT_remesh(NativeJobOperator, bpy.types.Operator):
     tolerance: FloatProperty(name="Tolerance", min=0.0, description="0: core's choice")
     iterations: IntProperty(name="Iterations", min=1, default=C.DEFAULT_ITERATIONS)
     min_angle: FloatProperty(name="Min angle", min=0.0, max=60.0, default=C.DEFAULT_MIN_ANGLE)
-    max_angle: FloatProperty(name="Max angle", min=60.0, max=180.0, default=C.DEFAULT_MAX_ANGLE,
-                             description="Triangles with a wider angle are repaired too; 180 = off")
-    crease_angle: FloatProperty(name="Crease angle", min=0.0, max=179.0, default=C.DEFAULT_CREASE_ANGLE,
-                                description="Edges whose faces bend more are kept by the segment "
-                                            "remeshing; 0 = none")
-    error_bound: BoolProperty(name="Error bound", default=True,
-                              description="Keep the result close to the input (both phases)")
-    max_error: FloatProperty(name="Max error", min=0.0, default=0.0, subtype='DISTANCE',
-                             description="Largest distance from the input; 0 = %g%% of the "
-                                         "bounding-box diagonal" % C.DEFAULT_MAX_ERROR_PERCENT)
     segmentation: EnumProperty(name="Segmentation", items=_SEGMENT_ITEMS,
                                description="Used when the mesh has curves but no segment "
                                            "attribute yet")
@@ -523,7 +513,7 @@ class LIVEWIRE_REMESH_OT_remesh(NativeJobOperator, bpy.types.Operator):
                       tolerance=self.tolerance or None,
                       iterations=self.iterations, min_angle=self.min_angle,
                       max_angle=self.max_angle, feature_angle=self.crease_angle,
-                      max_error=pipeline.max_error(self.error_bound, self.max_error))
+                      max_error=pipeline.max_error_option(self.error_bound, self.max_error))
         method, name = self.segmentation, obj.name
         poly_mat = _poly_materials(obj)
 
@@ -578,6 +568,8 @@ class LIVEWIRE_REMESH_OT_remesh(NativeJobOperator, bpy.types.Operator):
                       method, sorted(params.items()))
         return Job(key, run, finish)
 
+
+LIVEWIRE_REMESH_OT_remesh.__annotations__.update(properties.remesh_bound_properties())
 
 classes = (LIVEWIRE_REMESH_OT_add_curve, LIVEWIRE_REMESH_OT_remove_curve,
            LIVEWIRE_REMESH_OT_select_curve, LIVEWIRE_REMESH_OT_measure,

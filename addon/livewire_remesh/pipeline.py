@@ -100,7 +100,7 @@ def segment(V, F, curves, method="refine"):
     return V2, F2, np.ascontiguousarray(labels, dtype=np.int32)
 
 
-def max_error(bounded, distance):
+def max_error_option(bounded, distance):
     """core.remesh's max_error for the UI's pair: off -> no bound, 0 -> the core's default."""
     if not bounded:
         return float("inf")

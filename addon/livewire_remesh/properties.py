@@ -54,6 +54,25 @@ def store_quality(qprop, q, source=""):
     qprop.valid = True
 
 
+def remesh_bound_properties():
+    """The remesh bounds that the scene settings and the remesh operator share, as annotations
+    (new property objects per call: each class registers its own)."""
+    return {
+        "max_angle": FloatProperty(name="Max angle", min=60.0, max=180.0, default=C.DEFAULT_MAX_ANGLE,
+                                   description="Triangles with a wider angle are repaired too; "
+                                               "180 = off"),
+        "crease_angle": FloatProperty(name="Crease angle", min=0.0, max=179.0,
+                                      default=C.DEFAULT_CREASE_ANGLE,
+                                      description="Edges whose faces bend more are kept by the "
+                                                  "segment remeshing; 0 = none"),
+        "error_bound": BoolProperty(name="Error bound", default=True,
+                                    description="Keep the result close to the input (both phases)"),
+        "max_error": FloatProperty(name="Max error", min=0.0, default=0.0, subtype='DISTANCE',
+                                   description="Largest distance from the input; 0 = %g%% of the "
+                                               "bounding-box diagonal" % C.DEFAULT_MAX_ERROR_PERCENT),
+    }
+
+
 class LWR_SceneSettings(bpy.types.PropertyGroup):
     closed: BoolProperty(name="Closed", description="New curves are closed loops")
     in_place: BoolProperty(name="Apply in place",
@@ -70,16 +89,6 @@ class LWR_SceneSettings(bpy.types.PropertyGroup):
                              description="Adaptive mode tolerance; 0 = chosen by the core")
     iterations: IntProperty(name="Iterations", min=1, default=C.DEFAULT_ITERATIONS)
     min_angle: FloatProperty(name="Min angle", min=0.0, max=60.0, default=C.DEFAULT_MIN_ANGLE)
-    max_angle: FloatProperty(name="Max angle", min=60.0, max=180.0, default=C.DEFAULT_MAX_ANGLE,
-                             description="Triangles with a wider angle are repaired too; 180 = off")
-    crease_angle: FloatProperty(name="Crease angle", min=0.0, max=179.0, default=C.DEFAULT_CREASE_ANGLE,
-                                description="Edges whose faces bend more are kept by the segment "
-                                            "remeshing; 0 = none")
-    error_bound: BoolProperty(name="Error bound", default=True,
-                              description="Keep the result close to the input (both phases)")
-    max_error: FloatProperty(name="Max error", min=0.0, default=0.0, subtype='DISTANCE',
-                             description="Largest distance from the input; 0 = %g%% of the "
-                                         "bounding-box diagonal" % C.DEFAULT_MAX_ERROR_PERCENT)
 
     quality_input: PointerProperty(type=LWR_Quality)
     quality_segmented: PointerProperty(type=LWR_Quality)
@@ -87,6 +96,8 @@ class LWR_SceneSettings(bpy.types.PropertyGroup):
     hausdorff_percent: FloatProperty(name="Hausdorff %", default=-1.0,
                                      description="-1 = not measured")
 
+
+LWR_SceneSettings.__annotations__.update(remesh_bound_properties())
 
 classes = (LWR_ControlVertex, LWR_PathPoint, LWR_Curve, LWR_ObjectSettings, LWR_Quality,
            LWR_SceneSettings)

@@ -1,6 +1,7 @@
 #include "measures/quality.h"
 
 #include "measures/triangle_quality.h"
+#include "mesh/surface_mesh.h"
 
 #include <algorithm>
 #include <limits>
@@ -84,6 +85,14 @@ QualityReport quality(const Points& V, const Faces& F) {
     for (int v = 0; v < nv; ++v) regular += valence[v] >= 5 && valence[v] <= 7;
     r.regular_percent = nv > 0 ? 100.0 * regular / nv : 0.0;
     return r;
+}
+
+double mean_edge_length(const SurfaceMesh& m) {
+    double sum = 0;
+    int count = 0;
+    for (int e = 0; e < m.edges_size(); ++e)
+        if (!m.is_deleted_edge(e)) sum += m.edge_length(e), ++count;
+    return count > 0 ? sum / count : 0.0;
 }
 
 }  // namespace lwr

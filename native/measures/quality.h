@@ -5,6 +5,8 @@
 
 namespace lwr {
 
+class SurfaceMesh;
+
 struct QualityReport {
     int vertices = 0;
     int faces = 0;
@@ -29,6 +31,9 @@ Eigen::VectorXi vertex_valences(int n_vertices, const Faces& F);
 
 //! Length of the bounding-box diagonal.
 double bounding_box_diagonal(const Points& V);
+
+//! Mean length of the mesh's (not deleted) edges; 0 without edges.
+double mean_edge_length(const SurfaceMesh& m);
 
 //! Throws std::invalid_argument if a face index is outside [0, n_vertices).
 void check_face_indices(int n_vertices, const Faces& F);

@@ -137,14 +137,6 @@ double sizing_from_curvature(double kappa, double eps, double lmin, double lmax)
     return std::clamp(length, lmin, lmax);
 }
 
-double mean_edge_length(const SurfaceMesh& m) {
-    double sum = 0;
-    int count = 0;
-    for (int e = 0; e < m.edges_size(); ++e)
-        if (!m.is_deleted_edge(e)) sum += m.edge_length(e), ++count;
-    return count > 0 ? sum / count : 0.0;
-}
-
 double surface_area(const SurfaceMesh& m) {
     double a = 0;
     for (int f = 0; f < m.faces_size(); ++f)
@@ -631,10 +623,9 @@ Vec3 Remesher::line_step(int v, OnLine on_line) const {
         if (!on_line(h)) return;
         const int w = m_.to_vertex(h);
         const Vec3 d = m_.position(w) - p;
-        const double wt = d.norm() / (0.5 * (size_[v] + size_[w]));
+        const double len = d.norm(), wt = len / (0.5 * (size_[v] + size_[w]));
         mean += wt * (p + 0.5 * d);
         weight += wt;
-        const double len = d.norm();
         if (len > 0) tangent += (count++ == 0 ? 1.0 : -1.0) * d / len;
     });
     if (weight <= 0 || tangent.norm() == 0) return Vec3::Zero();

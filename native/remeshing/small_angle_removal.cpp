@@ -166,7 +166,10 @@ public:
             }
             // Which vertices may gain, judged on both cores before the moves (the moves re-check).
             std::vector<char> may(m_.vertices_size(), 0);
-            parallel_for(m_.vertices_size(), [&](int v) { may[v] = active[v] && may_gain(v); });
+            parallel_for(m_.vertices_size(), [&](int v) {
+                GainCheck g;
+                may[v] = active[v] && may_gain(v, g);
+            });
             for (int v = 0; v < m_.vertices_size(); ++v)
                 if (may[v] && quality_relocate(v)) ++moves, touch(v);
             total += moves;
@@ -493,21 +496,23 @@ private:
     struct RingFace {
         int f, a, b;  // face (v, a, b), counter-clockwise
     };
-    void ring_of(int v, std::vector<RingFace>& ring) const {
-        ring.clear();
+    //! The faces around a vertex; closed unless the vertex is on the border.
+    struct Ring {
+        std::vector<RingFace> faces;
+        bool closed = false;
+    };
+    void ring_of(int v, Ring& ring) const {
+        ring.faces.clear();
+        ring.closed = !m_.is_border_vertex(v);
         m_.for_each_outgoing(v, [&](int h) {
             if (!m_.is_border_halfedge(h))
-                ring.push_back({m_.face(h), m_.to_vertex(h), m_.to_vertex(m_.next(h))});
+                ring.faces.push_back({m_.face(h), m_.to_vertex(h), m_.to_vertex(m_.next(h))});
         });
     }
-    double ring_angle_at(const std::vector<RingFace>& ring, const Vec3& p, std::vector<Tri>& tris) const {
+    double ring_angle_at(const Ring& ring, const Vec3& p, std::vector<Tri>& tris) const {
         tris.clear();
-        // Closed: every face's second corner is another face's first (each spoke is some (a, b)).
-        bool closed = true;
-        for (const RingFace& r : ring)
-            closed &= std::any_of(ring.begin(), ring.end(), [&](const RingFace& o) { return o.a == r.b; });
-        for (const RingFace& r : ring)
-            tris.push_back({p, m_.position(r.a), m_.position(r.b), m_.face_normal(r.f), closed});
+        for (const RingFace& r : ring.faces)
+            tris.push_back({p, m_.position(r.a), m_.position(r.b), m_.face_normal(r.f), ring.closed});
         return candidate_angle(tris);
     }
     //! Summed quality of candidate triangles, or -1 when one has an angle outside [theta, max_angle],
@@ -545,34 +550,37 @@ private:
         give_samples(taken, faces);
         return true;
     }
-    //! Moves a free v where that raises the quality of its faces (see improve_quality()).
+    //! What may_gain() found: v's ring and faces, their quality, and the tangent-plane centre.
+    struct GainCheck {
+        Ring ring;
+        std::vector<int> faces;
+        std::vector<Tri> tris;
+        double before = 0;
+        Vec3 centre;
+    };
     //! Whether moving a free v to the centre of its ring in its tangent plane raises the quality
     //! (where that gains nothing, the projected centre gains little: no search is worth it).
-    bool may_gain(int v) const {
+    bool may_gain(int v, GainCheck& g) const {
         if (m_.is_deleted_vertex(v) || m_.is_isolated(v) || freedom(v) != Freedom::Free) return false;
-        std::vector<RingFace> ring;
-        ring_of(v, ring);
-        std::vector<int> faces;
-        for (const RingFace& r : ring) faces.push_back(r.f);
-        std::vector<Tri> tris;
-        ring_angle_at(ring, tangent_centre(v), tris);
-        return good_quality(tris) >= face_quality(faces) + kMinQualityGain;
+        ring_of(v, g.ring);
+        g.faces.clear();
+        for (const RingFace& r : g.ring.faces) g.faces.push_back(r.f);
+        g.before = face_quality(g.faces);
+        g.centre = tangent_centre(v);
+        ring_angle_at(g.ring, g.centre, g.tris);
+        return good_quality(g.tris) >= g.before + kMinQualityGain;
     }
+    //! Moves a free v where that raises the quality of its faces (see improve_quality()).
     bool quality_relocate(int v) {
-        if (!may_gain(v)) return false;
-        std::vector<RingFace>& ring = ring_buffer_;
-        std::vector<int>& faces = face_buffer_;
-        std::vector<Tri>& tris = tri_buffer_;
-        ring_of(v, ring);
-        faces.clear();
-        for (const RingFace& r : ring) faces.push_back(r.f);
-        const double before = face_quality(faces);
-        const Vec3 p = m_.position(v), t = tangent_centre(v);
-        const Vec3 c = project(t, 1.01 * (t - p).squaredNorm() + limit_sq_);
+        GainCheck& g = gain_buffer_;
+        if (!may_gain(v, g)) return false;
+        const std::vector<int>& faces = g.faces;
+        std::vector<Tri>& tris = g.tris;
+        const Vec3 p = m_.position(v), c = projected_centre(v, g.centre);
         for (int k = 0; k < 2; ++k) {
             const Vec3 q = k == 0 ? c : project(0.5 * (p + c), 0.26 * (c - p).squaredNorm() + limit_sq_);
-            ring_angle_at(ring, q, tris);
-            if (good_quality(tris) < before + kMinQualityGain || !within_error(tris, {q}, faces)) continue;
+            ring_angle_at(g.ring, q, tris);
+            if (good_quality(tris) < g.before + kMinQualityGain || !within_error(tris, {q}, faces)) continue;
             Taken taken = take_samples(faces, true);
             m_.set_position(v, q);
             give_samples(taken, faces);
@@ -583,8 +591,11 @@ private:
     //! The mean of v's neighbours, moved into v's tangent plane and projected onto the reference;
     //! the mean neighbour distance in \p length.
     Vec3 laplacian_centre(int v, double* length = nullptr) const {
-        const Vec3 q = tangent_centre(v, length);
-        return project(q, 1.01 * (q - m_.position(v)).squaredNorm() + limit_sq_);  // v is on the reference, or near
+        return projected_centre(v, tangent_centre(v, length));
+    }
+    //! \p centre (near v) projected onto the reference.
+    Vec3 projected_centre(int v, const Vec3& centre) const {
+        return project(centre, 1.01 * (centre - m_.position(v)).squaredNorm() + limit_sq_);  // v is on the reference, or near
     }
     //! The mean of v's neighbours moved into v's tangent plane.
     Vec3 tangent_centre(int v, double* length = nullptr) const {
@@ -635,10 +646,10 @@ private:
         if (m_.is_deleted_vertex(v) || m_.is_isolated(v)) return false;
         const Freedom fr = freedom(v);
         if (fr == Freedom::Fixed) return false;
-        std::vector<RingFace> ring;
+        Ring ring;
         ring_of(v, ring);
         double before = std::numeric_limits<double>::infinity();
-        for (const RingFace& r : ring) before = std::min(before, face_angle(r.f));
+        for (const RingFace& r : ring.faces) before = std::min(before, face_angle(r.f));
         std::vector<Vec3> candidates;
         relocation_candidates(v, fr, candidates);
         std::vector<std::pair<double, int>> ranked;
@@ -649,7 +660,7 @@ private:
         }
         std::sort(ranked.begin(), ranked.end(), std::greater<>());
         std::vector<int> faces;
-        for (const RingFace& r : ring) faces.push_back(r.f);
+        for (const RingFace& r : ring.faces) faces.push_back(r.f);
         for (size_t k = 0; k < ranked.size(); ++k) {  // best first; the error check is the costly part
             const Vec3& p = candidates[ranked[k].second];
             ring_angle_at(ring, p, tris);
@@ -750,10 +761,7 @@ private:
     const AabbTree& ref_;
     const double theta_, max_angle_, max_error_sq_;
     double limit_sq_ = max_error_sq_;  // the squared bound of the current pass
-    // Reused by quality_relocate().
-    std::vector<RingFace> ring_buffer_;
-    std::vector<int> face_buffer_;
-    std::vector<Tri> tri_buffer_;
+    GainCheck gain_buffer_;  // reused by quality_relocate()
     using Entry = std::pair<double, int>;
     std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue_;
     std::vector<int> visits_;

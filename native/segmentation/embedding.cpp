@@ -1,5 +1,6 @@
 #include "segmentation/embedding.h"
 
+#include "measures/quality.h"
 #include "measures/triangle_quality.h"
 #include "mesh/creases.h"
 
@@ -191,9 +192,7 @@ Polyline::Nearest Polyline::nearest(const Vec3& q, double lo, double hi) const {
 
 Embedding::Embedding(SurfaceMesh& m, int n_curves, double min_angle_deg, bool quality, double snap)
     : mesh(m), min_angle(min_angle_deg), by_quality(quality), snap_fraction(snap), chains(n_curves) {
-    double sum = 0;
-    for (int e = 0; e < mesh.edges_size(); ++e) sum += mesh.edge_length(e);
-    detour_tolerance = mesh.edges_size() ? kDetourTolerance * sum / mesh.edges_size() : 0.0;
+    detour_tolerance = kDetourTolerance * mean_edge_length(mesh);
     grow();
 }
 
@@ -571,7 +570,7 @@ void Embedding::connect(const Polyline& curve, int c, int a, double sa, int b, d
     const int pick = choose(options);
     // Cutting through would make bad triangles (the curve runs through slivers): follow existing
     // edges near the curve instead, leaving the triangles as they are.
-    if (by_quality && (pick < 0 || options[pick].after.bad > options[pick].before.bad)) {
+    if (by_quality && adds_bad(options, pick)) {
         const std::vector<int> path = detour(curve, c, a, sa, b, sb);
         if (!path.empty()) {
             for (size_t i = 0; i + 1 < path.size(); ++i) {

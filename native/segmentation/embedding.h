@@ -51,6 +51,11 @@ struct Option {
     Tally before, after;
 };
 
+//! Whether the option choose() picked (-1: none) adds bad triangles: every choice would.
+inline bool adds_bad(const std::vector<Option>& options, int pick) {
+    return pick < 0 || options[pick].after.bad > options[pick].before.bad;
+}
+
 //! A mesh being cut along curves: the operations record which vertices lie on which curve and
 //! which faces changed, so that quality checks can tell new triangles from input ones.
 class Embedding {
@@ -77,8 +82,8 @@ public:
 
     void put_on_curve(int v, int curve, double s, bool pin);
     bool on_curve(int v) const { return curve_of[v] >= 0; }
-    //! A vertex that may be translated: not on a curve, not on the mesh border.
-    //! Off the curve, not on a border, not on a crease (moving it would cut the crease).
+    //! A vertex that may be translated: not on a curve, not on the mesh border, not on a crease
+    //! (moving it would cut the crease).
     bool movable(int v) const { return !on_curve(v) && !mesh.is_border_vertex(v) && !on_crease(v); }
     //! Whether v has a sharp edge that is not a chain edge: a crease it must not leave.
     bool on_crease(int v) const;

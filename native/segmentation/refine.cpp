@@ -97,7 +97,7 @@ int place_point(Embedding& emb, EdgePointInserter& inserter, const Curve& curve,
     const int pick = emb.choose(options);
     // Every choice would make bad triangles (the curve runs through slivers): an end of a crossed
     // edge near the curve joins the chain where it is, leaving the triangles as they are.
-    if (pick < 0 || options[pick].after.bad > options[pick].before.bad) {
+    if (adds_bad(options, pick)) {
         for (const auto& [i, e] : crossed) {
             for (int k = 0; k < 2; ++k) {
                 const int v = m.to_vertex(SurfaceMesh::halfedge_of_edge(e, k));
@@ -221,11 +221,12 @@ void remove_small_angles(Embedding& emb, const std::vector<Polyline>& lines, int
         for (int from : m.face_vertices(f)) {
             if (emb.pinned[from] || m.is_border_vertex(from)) continue;
             const Tally before = emb.tally_around(from);
+            const bool crease = emb.on_crease(from);
             m.for_each_outgoing(from, [&](int g) {
                 const int to = m.to_vertex(g);
                 const bool chain_edge = m.is_feature(SurfaceMesh::edge(g));
                 // A crease vertex only along its crease (else the crease is cut).
-                if (emb.on_crease(from) && !is_sharp_edge(m, SurfaceMesh::edge(g), kDefaultCreaseAngleDeg)) return;
+                if (crease && !is_sharp_edge(m, SurfaceMesh::edge(g), kDefaultCreaseAngleDeg)) return;
                 if (emb.on_curve(from) != chain_edge) return;
                 if (chain_edge && emb.curve_of[to] != emb.curve_of[from]) return;
                 const Tally after = emb.tally_after_collapse(g);

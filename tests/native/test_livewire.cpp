@@ -1,5 +1,6 @@
 #include "livewire/livewire.h"
 #include "livewire/metric.h"
+#include "measures/quality.h"
 #include "mesh/primitives.h"
 #include "shared_meshes.h"
 
@@ -68,12 +69,6 @@ int nearest_vertex(const Points& V, const Vec3& q) {
     for (int v = 1; v < V.rows(); ++v)
         if ((V.row(v).transpose() - q).squaredNorm() < (V.row(best).transpose() - q).squaredNorm()) best = v;
     return best;
-}
-
-double mean_edge_length(const SurfaceMesh& mesh) {
-    double sum = 0;
-    for (int e = 0; e < mesh.edges_size(); ++e) sum += mesh.edge_length(e);
-    return sum / mesh.edges_size();
 }
 
 double distance_to_segment(const Vec3& p, const Vec3& a, const Vec3& b) {

@@ -176,12 +176,6 @@ double distance_to_curve(const Curve& c, const Vec3& q) {
     return best;
 }
 
-double mean_edge_length(const SurfaceMesh& m) {
-    double sum = 0;
-    for (int e = 0; e < m.edges_size(); ++e) sum += m.edge_length(e);
-    return sum / m.edges_size();
-}
-
 //! Largest distance of the constrained edges (ends and midpoints) from the nearest curve.
 double boundary_deviation(const SurfaceMesh& m, const std::vector<Curve>& curves) {
     double worst = 0;
