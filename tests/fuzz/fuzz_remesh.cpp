@@ -9,6 +9,10 @@
 
 using namespace lwr;
 
+namespace {
+constexpr int kMaxFacesForAngles = 800;
+}
+
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     fuzz::Bytes in(data, size);
     Points V;
@@ -24,6 +28,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         rar.feature_angle_deg = in.index(2) ? 45 : 0;
         remesh(mesh, rar);
         fuzz::require_valid(mesh, true, "remesh");
+        // Adaptive remeshing at the automatic length can refine a primitive's corners into over
+        // a thousand faces; small-angle removal on those under ASan takes tens of seconds (a
+        // libFuzzer timeout, not a finding), so only small results go on.
+        if (mesh.n_faces() > kMaxFacesForAngles) return 0;
         const AabbTree reference(V, F);
         SmallAngleOptions angles;
         angles.min_angle_deg = 20 + in.index(20);

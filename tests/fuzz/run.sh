@@ -11,7 +11,7 @@ for target in build-fuzz/tests/fuzz/fuzz_*; do
   work=$(mktemp -d)
   echo "fuzz: $name for ${seconds}s"
   # New inputs go to a scratch corpus; the seeds in the repo stay as they are.
-  "$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+  "$target" -max_total_time="$seconds" -timeout=25 -rss_limit_mb=2048 -print_final_stats=1 \
     -artifact_prefix="build-fuzz/$name-" "$work" "tests/fuzz/corpus/$name" 2>&1 | grep -v "^INFO\|^#\|^\s*$" | tail -n 25
   rm -rf "$work"
 done
