@@ -39,7 +39,7 @@ void bind_remeshing(py::module_& m) {
            const py::object& min_edge_length, const py::object& max_edge_length, int iterations,
            const py::object& locked_vertices, const py::object& feature_angle,
            bool segment_phase, double min_angle, double max_angle, const py::object& max_error,
-           bool return_report, const py::object& progress) {
+           int quality_sweeps, bool return_report, const py::object& progress) {
             Points V = to_points(V_);
             const int n = static_cast<int>(V.rows());
             Faces F = to_faces(F_, n);
@@ -77,6 +77,7 @@ void bind_remeshing(py::module_& m) {
                 throw py::value_error("min_angle must be in (0, 60) degrees");
             angles.min_angle_deg = min_angle;
             angles.max_angle_deg = checked_max_angle(max_angle);
+            angles.quality_sweeps = checked_quality_sweeps(quality_sweeps);
             // One bound for both phases; infinity turns RAR's error control off.
             if (!max_error.is_none() && std::isinf(max_error.cast<double>()) && max_error.cast<double>() > 0)
                 opt.max_error = angles.max_error = std::numeric_limits<double>::infinity();
@@ -138,14 +139,16 @@ void bind_remeshing(py::module_& m) {
         py::arg("iterations") = 10, py::arg("locked_vertices") = py::none(),
         py::arg("feature_angle") = py::none(), py::arg("segment_phase") = false,
         py::arg("min_angle") = kSmallAngleDeg, py::arg("max_angle") = kDefaultMaxAngleDeg,
-        py::arg("max_error") = py::none(), py::arg("return_report") = false, py::arg("progress") = py::none(),
+        py::arg("max_error") = py::none(), py::arg("quality_sweeps") = SmallAngleOptions{}.quality_sweeps,
+        py::arg("return_report") = false, py::arg("progress") = py::none(),
         "Isotropic remeshing after Dunyach et al. 2013 (RAR), uniform or curvature-adaptive.\n"
         "feature_angle (degrees, 0 = none; default none, or 80 with segment_phase): edges whose\n"
         "faces' normals differ by more are creases, kept by RAR (phase 1).\n"
         "Locked vertices stay bit-identical; label boundaries, borders and (feature_angle) sharp\n"
         "edges are kept. segment_phase=True runs the paper's two phases: RAR with the segment\n"
         "boundaries locked, then the global removal of every angle below min_angle (degrees), and\n"
-        "after those of every angle above max_angle (180 turns that off).\n"
+        "after those of every angle above max_angle (180 turns that off), and quality_sweeps\n"
+        "sweeps of the quality pass (see remove_small_angles).\n"
         "max_error bounds the distance to the input (default 0.2% of its bbox diagonal) in both\n"
         "phases: RAR measures it every iteration (input vertices and edge midpoints against the\n"
         "remesh) and shortens the edges where it is exceeded, graded and, with target_vertices,\n"

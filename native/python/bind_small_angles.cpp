@@ -17,6 +17,11 @@ double checked_max_angle(double max_angle) {
     return max_angle;
 }
 
+int checked_quality_sweeps(int sweeps) {
+    if (sweeps < 0 || sweeps > 100) throw py::value_error("quality_sweeps must be in [0, 100]");
+    return sweeps;
+}
+
 py::dict to_dict(const SmallAngleReport& r) {
     py::dict d;
     d["bad_before"] = r.bad_before;
@@ -41,8 +46,8 @@ void bind_small_angles(py::module_& m) {
     m.def(
         "remove_small_angles",
         [](const py::handle& V_, const py::handle& F_, const py::object& labels_, const py::object& reference_,
-           double min_angle, double max_angle, const py::object& max_error_, const py::object& locked_,
-           const py::object& progress_) {
+           double min_angle, double max_angle, const py::object& max_error_, int quality_sweeps,
+           const py::object& locked_, const py::object& progress_) {
             const Points V = to_points(V_);
             const Faces F = to_faces(F_, static_cast<int>(V.rows()));
             std::optional<Labels> labels;
@@ -61,6 +66,7 @@ void bind_small_angles(py::module_& m) {
             SmallAngleOptions options;
             options.min_angle_deg = min_angle;
             options.max_angle_deg = checked_max_angle(max_angle);
+            options.quality_sweeps = checked_quality_sweeps(quality_sweeps);
             options.progress = wrap_progress(progress_);
             if (!max_error_.is_none()) {
                 options.max_error = max_error_.cast<double>();
@@ -87,13 +93,14 @@ void bind_small_angles(py::module_& m) {
         py::arg("V"), py::arg("F"), py::arg("labels") = py::none(), py::kw_only(),
         py::arg("reference") = py::none(), py::arg("min_angle") = kSmallAngleDeg,
         py::arg("max_angle") = kDefaultMaxAngleDeg, py::arg("max_error") = py::none(),
-        py::arg("locked_vertices") = py::none(), py::arg("progress") = py::none(),
+        py::arg("quality_sweeps") = SmallAngleOptions{}.quality_sweeps, py::arg("locked_vertices") = py::none(), py::arg("progress") = py::none(),
         "Phase 2 of the paper's remeshing: remove every angle below min_angle (degrees), then every\n"
         "one above max_angle (180 turns that off; report['wide_after'] counts those left), with local\n"
         "collapses, flips, relocations and splits, staying within max_error (default 0.2% of the\n"
         "reference's bounding-box diagonal) of reference = (V0, F0) (default: the input itself).\n"
-        "A quality pass follows (flips and relocations raising the triangle quality that keep every\n"
-        "angle in [min_angle, max_angle] and half the error bound; report['quality_moves']).\n"
+        "A quality pass follows: quality_sweeps sweeps of flips and relocations raising the summed\n"
+        "triangle quality, then the worst faces' (raising the smallest), each keeping every angle\n"
+        "in [min_angle, max_angle] and half the error bound; report['quality_moves']; 0 -> none.\n"
         "Locked vertices stay; borders keep their shape. Returns (V, F, labels, report); labels is\n"
         "None when none were given; report['bad_after'] says how many bad triangles remain.");
 }

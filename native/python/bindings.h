@@ -12,6 +12,8 @@ namespace lwr::python {
 pybind11::dict to_dict(const SmallAngleReport& report);
 //! max_angle checked for phase 2: in (60, 180] degrees, else ValueError.
 double checked_max_angle(double max_angle);
+//! quality_sweeps checked for phase 2: in [0, 100], else ValueError.
+int checked_quality_sweeps(int sweeps);
 
 void bind_mesh(pybind11::module_& m);
 void bind_measures(pybind11::module_& m);

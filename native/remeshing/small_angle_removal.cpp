@@ -26,6 +26,10 @@ namespace {
 constexpr double kMinGain = 1e-3;
 // Likewise for the summed quality Q of the faces a move of the quality pass replaces.
 constexpr double kMinQualityGain = 1e-2;
+// Likewise for the smallest quality Q of the faces a move of the worst-first pass replaces.
+constexpr double kMinWorstGain = 1e-3;
+// Rounds of the worst-first pass over the faces below its bar.
+constexpr int kWorstRounds = 3;
 // The quality pass keeps the surface within this fraction of max_error.
 constexpr double kQualityErrorFraction = 0.5;
 // A triangle an operation creates may turn at most acos(0.5) = 60 degrees from the one it replaces.
@@ -48,6 +52,10 @@ constexpr int kMaxLeppDepth = 32;
 
 //! How a vertex may move.
 enum class Freedom { Free, Slide, Fixed };
+
+//! What a relocation maximises over the vertex's ring: the smallest angle (the repairs), or the
+//! smallest quality Q with every angle in [theta, max_angle] (the worst-first pass).
+enum class Objective { Angle, Quality };
 
 //! A point of the reference that must stay within the bound of the mesh, or no farther than it starts.
 struct Sample {
@@ -177,13 +185,58 @@ public:
             active.swap(next);
             std::fill(next.begin(), next.end(), 0);
         }
-        return total;
+        return sweeps > 0 ? total + lift_worst() : total;
     }
 
     int collapses = 0, flips = 0, splits = 0, relocations = 0;
     long split_budget = 0;
 
 private:
+    // ---- worst-first quality ------------------------------------------------------------------
+    //! Summed quality favours the many; Q_min and AR_max are set by a few faces. This lifts the
+    //! faces below the quality of the isosceles triangle with apex theta (narrow as allowed, and
+    //! otherwise as good as that allows), worst first, by flips and relocations that raise the
+    //! smallest Q of the faces they replace. Returns the accepted moves.
+    int lift_worst() {
+        const double t = theta_ * M_PI / 180;
+        const double bar = triangle_shape(Vec3(0, 0, 0), Vec3(std::sin(t / 2), std::cos(t / 2), 0),
+                                          Vec3(-std::sin(t / 2), std::cos(t / 2), 0)).q;
+        int total = 0;
+        for (int round = 0; round < kWorstRounds; ++round) {
+            std::vector<std::pair<double, int>> worst;
+            for (int f = 0; f < m_.faces_size(); ++f)
+                if (!m_.is_deleted_face(f)) {
+                    const double q = face_min_quality(std::array<int, 1>{f});
+                    if (q < bar) worst.emplace_back(q, f);
+                }
+            std::sort(worst.begin(), worst.end());
+            int moves = 0;
+            for (const auto& [q, f] : worst) {
+                if (m_.is_deleted_face(f) || face_min_quality(std::array<int, 1>{f}) != q) continue;
+                moves += lift_face(f);
+            }
+            total += moves;
+            if (moves == 0) break;
+        }
+        return total;
+    }
+    //! One flip of an edge of f, else one relocation of a corner, that raises the smallest Q.
+    bool lift_face(int f) {
+        const auto corners = m_.face_vertices(f);
+        int h = m_.halfedge_of_face(f);
+        for (int k = 0; k < 3; ++k, h = m_.next(h))
+            if (worst_flip(SurfaceMesh::edge(h))) return true;
+        for (int v : corners)
+            if (relocate(v, Objective::Quality)) return true;
+        return false;
+    }
+    //! Flips e when that raises the smallest quality of its two faces (see lift_worst()).
+    bool worst_flip(int e) {
+        if (!flippable(e)) return false;
+        const FlipCandidate c = flip_candidate(e);
+        return min_quality(c.tris) >= face_min_quality(c.faces) + kMinWorstGain && flip_within_error(e, c);
+    }
+
     // ---- basic queries ----------------------------------------------------------------------
     //! What every decision ranks by: the smallest angle, lowered below theta by as much as the
     //! largest angle exceeds max_angle (so a wide triangle is bad, after the narrow ones).
@@ -453,9 +506,12 @@ private:
         const int h = SurfaceMesh::halfedge_of_edge(e, 0);
         return m_.label(m_.face(h)) == m_.label(m_.face(SurfaceMesh::opposite(h)));
     }
-    //! Flips e when that raises the smallest angle of its two faces.
-    bool try_flip(int e) {
-        if (!flippable(e)) return false;
+    //! The two faces of a flippable e and the two triangles flipping it would make.
+    struct FlipCandidate {
+        std::array<int, 2> faces;
+        std::vector<Tri> tris;
+    };
+    FlipCandidate flip_candidate(int e) const {
         const int h = SurfaceMesh::halfedge_of_edge(e, 0), o = SurfaceMesh::opposite(h);
         const int f0 = m_.face(h), f1 = m_.face(o);
         const Vec3& u = m_.position(m_.from_vertex(h));
@@ -463,17 +519,25 @@ private:
         const Vec3& c = m_.position(m_.to_vertex(m_.next(h)));
         const Vec3& d = m_.position(m_.to_vertex(m_.next(o)));
         const Vec3 n = (m_.face_normal(f0) + m_.face_normal(f1)).normalized();
-        const std::vector<Tri> tris = {{u, d, c, n}, {d, w, c, n}};
-        const double before = std::min(face_angle(f0), face_angle(f1));
-        if (candidate_angle(tris) < before + kMinGain) return false;
-        const std::array<int, 2> faces = {f0, f1};
-        if (!within_error(tris, {}, faces)) return false;
-        Taken taken = take_samples(faces, true);
+        return {{f0, f1}, {{u, d, c, n}, {d, w, c, n}}};
+    }
+    //! Flips e when the candidate keeps the error bound (the faces keep their indices).
+    bool flip_within_error(int e, const FlipCandidate& c) {
+        if (!within_error(c.tris, {}, c.faces)) return false;
+        Taken taken = take_samples(c.faces, true);
         m_.flip(e);
-        give_samples(taken, faces);
+        give_samples(taken, c.faces);
+        return true;
+    }
+    //! Flips e when that raises the smallest angle of its two faces.
+    bool try_flip(int e) {
+        if (!flippable(e)) return false;
+        const FlipCandidate c = flip_candidate(e);
+        if (candidate_angle(c.tris) < min_face_angle(c.faces) + kMinGain || !flip_within_error(e, c))
+            return false;
         ++flips;
-        push(f0);
-        push(f1);
+        push(c.faces[0]);
+        push(c.faces[1]);
         return true;
     }
     //! Flips one of the edges of f next to its smallest angle (longer first), else the third
@@ -526,29 +590,31 @@ private:
     template <class Faces_>
     double face_quality(const Faces_& faces) const {
         double sum = 0;
-        for (int f : faces) {
-            const auto t = m_.face_vertices(f);
-            sum += triangle_shape(m_.position(t[0]), m_.position(t[1]), m_.position(t[2])).q;
-        }
+        for (int f : faces) sum += quality_of(f);
         return sum;
+    }
+    //! Smallest quality of candidate triangles, or -1 as for good_quality().
+    double min_quality(const std::vector<Tri>& tris) const {
+        if (candidate_angle(tris) < theta_) return -1;
+        double q = std::numeric_limits<double>::infinity();
+        for (const Tri& t : tris) q = std::min(q, triangle_shape(t.a, t.b, t.c).q);
+        return q;
+    }
+    template <class Faces_>
+    double face_min_quality(const Faces_& faces) const {
+        double q = std::numeric_limits<double>::infinity();
+        for (int f : faces) q = std::min(q, quality_of(f));
+        return q;
+    }
+    double quality_of(int f) const {
+        const auto t = m_.face_vertices(f);
+        return triangle_shape(m_.position(t[0]), m_.position(t[1]), m_.position(t[2])).q;
     }
     //! Flips e when that raises the quality of its two faces (see improve_quality()).
     bool quality_flip(int e) {
         if (!flippable(e)) return false;
-        const int h = SurfaceMesh::halfedge_of_edge(e, 0), o = SurfaceMesh::opposite(h);
-        const std::array<int, 2> faces = {m_.face(h), m_.face(o)};
-        const Vec3& u = m_.position(m_.from_vertex(h));
-        const Vec3& w = m_.position(m_.to_vertex(h));
-        const Vec3& c = m_.position(m_.to_vertex(m_.next(h)));
-        const Vec3& d = m_.position(m_.to_vertex(m_.next(o)));
-        const Vec3 n = (m_.face_normal(faces[0]) + m_.face_normal(faces[1])).normalized();
-        const std::vector<Tri> tris = {{u, d, c, n}, {d, w, c, n}};
-        if (good_quality(tris) < face_quality(faces) + kMinQualityGain || !within_error(tris, {}, faces))
-            return false;
-        Taken taken = take_samples(faces, true);
-        m_.flip(e);
-        give_samples(taken, faces);
-        return true;
+        const FlipCandidate c = flip_candidate(e);
+        return good_quality(c.tris) >= face_quality(c.faces) + kMinQualityGain && flip_within_error(e, c);
     }
     //! What may_gain() found: v's ring and faces, their quality, and the tangent-plane centre.
     struct GainCheck {
@@ -641,26 +707,31 @@ private:
                                       1.01 * d * d * length * length + limit_sq_));  // c is on it
             }
     }
-    //! Moves v to the candidate maximising its ring's smallest angle, if that rises.
-    bool relocate(int v) {
+    //! Moves v to the candidate maximising the objective over its ring, if that rises.
+    bool relocate(int v, Objective objective = Objective::Angle) {
         if (m_.is_deleted_vertex(v) || m_.is_isolated(v)) return false;
         const Freedom fr = freedom(v);
         if (fr == Freedom::Fixed) return false;
         Ring ring;
         ring_of(v, ring);
-        double before = std::numeric_limits<double>::infinity();
-        for (const RingFace& r : ring.faces) before = std::min(before, face_angle(r.f));
+        std::vector<int> faces;
+        for (const RingFace& r : ring.faces) faces.push_back(r.f);
+        const bool angle = objective == Objective::Angle;
+        const double before = angle ? min_face_angle(faces) : face_min_quality(faces);
+        const double gain = angle ? kMinGain : kMinWorstGain;
         std::vector<Vec3> candidates;
         relocation_candidates(v, fr, candidates);
         std::vector<std::pair<double, int>> ranked;
         std::vector<Tri> tris;
+        auto value_at = [&](const Vec3& p) {
+            const double a = ring_angle_at(ring, p, tris);
+            return angle ? a : min_quality(tris);
+        };
         for (int i = 0; i < static_cast<int>(candidates.size()); ++i) {
-            const double a = ring_angle_at(ring, candidates[i], tris);
-            if (a >= before + kMinGain) ranked.emplace_back(a, i);
+            const double a = value_at(candidates[i]);
+            if (a >= before + gain) ranked.emplace_back(a, i);
         }
         std::sort(ranked.begin(), ranked.end(), std::greater<>());
-        std::vector<int> faces;
-        for (const RingFace& r : ring.faces) faces.push_back(r.f);
         for (size_t k = 0; k < ranked.size(); ++k) {  // best first; the error check is the costly part
             const Vec3& p = candidates[ranked[k].second];
             ring_angle_at(ring, p, tris);
@@ -668,8 +739,7 @@ private:
             Taken taken = take_samples(faces, true);
             m_.set_position(v, p);
             give_samples(taken, faces);
-            ++relocations;
-            push_around(v);
+            if (angle) ++relocations, push_around(v);
             return true;
         }
         return false;
@@ -822,8 +892,8 @@ SmallAngleReport remove_small_angles(SurfaceMesh& mesh, const AabbTree& referenc
     if (mesh.has_garbage()) mesh.garbage_collection();
     SmallAngleRemover remover(mesh, reference, options.min_angle_deg, max_angle, max_error,
                               options.reference_points);
-    remover.split_budget = 2L * mesh.n_faces() + 1000;
-    long budget = 50L * mesh.n_faces() + 10000;  // accepted operations, over all passes
+    remover.split_budget = 2L * mesh.n_faces() + 100;  // the constant lets a tiny mesh grow; no more
+    long budget = 50L * mesh.n_faces() + 1000;  // accepted operations, over all passes
     const int bad_start = before.bad + before.wide;
     int bad = bad_start;
     while (bad > 0 && report.passes < options.max_passes && budget > 0) {

@@ -72,3 +72,27 @@ def test_error_control_can_be_switched_off():
     V2, F2, _, bounded = core.remesh(V, F, target_vertices=len(V), return_report=True)
     assert plain["rar_measured_error"] == 0 and bounded["rar_measured_error"] > 0
     assert core.hausdorff_percent(V, F, V2, F2) <= 0.5
+
+
+def test_lion_head_reaches_the_papers_ours_row():
+    """Table 2, Lion head, "Ours": theta_min >= 30, nothing below 30, Q_min >= 0.52, Q_avg >= 0.870,
+    theta_max <= 112.5, AR_max <= 1.79 (the worst few faces are phase 2's worst-first pass's)."""
+    V, F, Vs, Fs, Ls = segmented("lion-head")
+    Vo, Fo, _ = core.remesh(Vs, Fs, Ls, target_vertices=len(V), segment_phase=True)
+    q = core.quality(Vo, Fo)
+    assert abs(len(Vo) - len(V)) <= 0.02 * len(V)
+    assert q["angle_min"] >= 30.0 and q["small_angle_percent"] == 0
+    assert q["q_min"] >= 0.52 and q["q_avg"] >= 0.870
+    assert q["angle_max"] <= 112.5 and q["ar_max"] <= 1.79
+    assert core.hausdorff_percent(V, F, Vo, Fo) <= 0.3
+
+
+@pytest.mark.parametrize("name", ["camel", "mannequin-devil"])
+def test_quality_pass_lifts_the_worst_faces(name):
+    """Without the quality pass (quality_sweeps=0: no summed-Q sweep, no worst-first pass) the
+    worst faces stay as the repairs leave them; with it Q_min rises and AR_max falls."""
+    V, F, Vs, Fs, Ls = segmented(name)
+    common = dict(target_vertices=len(V), segment_phase=True)
+    without = core.quality(*core.remesh(Vs, Fs, Ls, quality_sweeps=0, **common)[:2])
+    with_pass = core.quality(*core.remesh(Vs, Fs, Ls, **common)[:2])
+    assert with_pass["q_min"] > without["q_min"] and with_pass["ar_max"] < without["ar_max"]

@@ -76,6 +76,11 @@ def test_reference_and_bad_arguments():
             core.remove_small_angles(V, F, max_angle=bad)
         with pytest.raises(ValueError, match="max_angle must be in"):
             core.remesh(V, F, segment_phase=True, max_angle=bad)
+    for bad in (-1, 101):
+        with pytest.raises(ValueError, match="quality_sweeps must be in"):
+            core.remove_small_angles(V, F, quality_sweeps=bad)
+        with pytest.raises(ValueError, match="quality_sweeps must be in"):
+            core.remesh(V, F, segment_phase=True, quality_sweeps=bad)
     with pytest.raises(ValueError, match="reference"):
         core.remove_small_angles(V, F, reference=(V,))
     with pytest.raises(ValueError, match="locked_vertices"):
