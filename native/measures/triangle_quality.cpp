@@ -29,8 +29,13 @@ std::array<double, 3> triangle_angles(const Vec3& a, const Vec3& b, const Vec3& 
 }
 
 AngleRange triangle_angle_range(const Vec3& a, const Vec3& b, const Vec3& c) {
-    const auto t = triangle_angles(a, b, c);
-    return {std::min({t[0], t[1], t[2]}), std::max({t[0], t[1], t[2]})};
+    const Vec3 ab = b - a, bc = c - b, ca = a - c;
+    if (ab.squaredNorm() == 0 || bc.squaredNorm() == 0 || ca.squaredNorm() == 0) return {0.0, 180.0};
+    // At every corner |u x v| is twice the area, so the angles atan2(2 area, u.v) order as the
+    // corners' dot products do, reversed: two atan2 and one cross product give both ends.
+    const double twice_area = ab.cross(ca).norm();
+    const auto [lo, hi] = std::minmax({-ab.dot(ca), -bc.dot(ab), -ca.dot(bc)});
+    return {std::atan2(twice_area, hi) * (180.0 / M_PI), std::atan2(twice_area, lo) * (180.0 / M_PI)};
 }
 
 double triangle_min_angle(const Vec3& a, const Vec3& b, const Vec3& c) { return triangle_angle_range(a, b, c).min; }

@@ -37,10 +37,12 @@ constexpr double kDefaultTolerance = 0.001, kDefaultMinLength = 0.002, kDefaultM
 // A flip's new faces must keep their normals within 60 degrees of the old ones' mean.
 constexpr double kFlipNormalCos = 0.5;
 // Uniform mode: a collapse or flip may move the surface by at most this fraction of the local
-// target length (adaptive mode uses the tolerance). Keeps thin tips and ridges (the lion's ears),
-// and lion-head's mane fins with their 24 degree angles, which CGAL cuts away. (0.2 raised plain
-// RAR's angles there, but with error control the cut fins made mannequin-devil's count explode.)
-constexpr double kShapeDeviation = 0.1;
+// target length (adaptive mode uses the tolerance). Keeps thin tips and ridges (the lion's ears).
+// With error control 0.1: a looser limit makes the control fight the collapses (cut fins refined
+// and cut again: mannequin-devil's count grew without end, elephant's and knot1's results got
+// worse). Without it the limit alone guards the surface, and 0.2 lets the short edges beside
+// lion-head's mane fins go (0.1 left 24 degree angles there), still closer than CGAL.
+constexpr double kShapeDeviation = 0.1, kUncontrolledShapeDeviation = 0.2;
 // Error control: the sizing field shrinks where samples are farther from the input than this
 // fraction of max_error (the sampled Hausdorff distance also sees points between the samples),
 // down to this fraction of the base length, with this gradation (length change per distance).
@@ -187,7 +189,8 @@ private:
     //! How far a collapse or flip may move the surface near vertices with sizes s0, s1.
     //! Never more than max_error: the error control cannot repair what the last iterations cut.
     double max_deviation(int v0, int v1) const {
-        const double local = adaptive_ ? tolerance_ : kShapeDeviation * std::min(size_[v0], size_[v1]);
+        const double shape = std::isfinite(max_error_) ? kShapeDeviation : kUncontrolledShapeDeviation;
+        const double local = adaptive_ ? tolerance_ : shape * std::min(size_[v0], size_[v1]);
         return std::min(local, max_error_);
     }
     //! \p V, \p F: the input's arrays (the field keeps them).

@@ -277,8 +277,10 @@ private:
         for (int f : faces) a = std::min(a, face_angle(f));
         return a;
     }
-    //! Smallest angle of candidate triangles, or -1 when one turns over or degenerates.
-    double candidate_angle(const std::vector<Tri>& tris) const {
+    //! Smallest angle of candidate triangles, or -1 when one turns over or degenerates. Stops at
+    //! the first triangle below \p floor (most candidates fail: the rest need not be scored).
+    double candidate_angle(const std::vector<Tri>& tris,
+                           double floor = -std::numeric_limits<double>::infinity()) const {
         double a = std::numeric_limits<double>::infinity();
         for (const Tri& t : tris) {
             const Vec3 n = (t.b - t.a).cross(t.c - t.a);
@@ -286,6 +288,7 @@ private:
             if (!(len > 0)) return -1;
             if (t.normal_ref.squaredNorm() > 0 && n.dot(t.normal_ref) < kFoldCos * len) return -1;
             a = std::min(a, score(t.a, t.b, t.c));
+            if (a < floor) return a;
         }
         return a;
     }
@@ -559,6 +562,7 @@ private:
     // ---- relocation ---------------------------------------------------------------------------
     struct RingFace {
         int f, a, b;  // face (v, a, b), counter-clockwise
+        Vec3 normal;  // f's, which its replacements must not turn away from
     };
     //! The faces around a vertex; closed unless the vertex is on the border.
     struct Ring {
@@ -570,19 +574,24 @@ private:
         ring.closed = !m_.is_border_vertex(v);
         m_.for_each_outgoing(v, [&](int h) {
             if (!m_.is_border_halfedge(h))
-                ring.faces.push_back({m_.face(h), m_.to_vertex(h), m_.to_vertex(m_.next(h))});
+                ring.faces.push_back({m_.face(h), m_.to_vertex(h), m_.to_vertex(m_.next(h)),
+                                      m_.face_normal(m_.face(h))});
         });
     }
-    double ring_angle_at(const Ring& ring, const Vec3& p, std::vector<Tri>& tris) const {
+    //! candidate_angle() of the ring's faces with v at p (their triangles in \p tris).
+    double ring_angle_at(const Ring& ring, const Vec3& p, std::vector<Tri>& tris,
+                         double floor = -std::numeric_limits<double>::infinity()) const {
         tris.clear();
         for (const RingFace& r : ring.faces)
-            tris.push_back({p, m_.position(r.a), m_.position(r.b), m_.face_normal(r.f), ring.closed});
-        return candidate_angle(tris);
+            tris.push_back({p, m_.position(r.a), m_.position(r.b), r.normal, ring.closed});
+        return candidate_angle(tris, floor);
     }
     //! Summed quality of candidate triangles, or -1 when one has an angle outside [theta, max_angle],
     //! turns over or degenerates.
     double good_quality(const std::vector<Tri>& tris) const {
-        if (candidate_angle(tris) < theta_) return -1;
+        return candidate_angle(tris, theta_) < theta_ ? -1 : summed_quality(tris);
+    }
+    static double summed_quality(const std::vector<Tri>& tris) {
         double sum = 0;
         for (const Tri& t : tris) sum += triangle_shape(t.a, t.b, t.c).q;
         return sum;
@@ -595,7 +604,9 @@ private:
     }
     //! Smallest quality of candidate triangles, or -1 as for good_quality().
     double min_quality(const std::vector<Tri>& tris) const {
-        if (candidate_angle(tris) < theta_) return -1;
+        return candidate_angle(tris, theta_) < theta_ ? -1 : smallest_quality(tris);
+    }
+    static double smallest_quality(const std::vector<Tri>& tris) {
         double q = std::numeric_limits<double>::infinity();
         for (const Tri& t : tris) q = std::min(q, triangle_shape(t.a, t.b, t.c).q);
         return q;
@@ -724,8 +735,8 @@ private:
         std::vector<std::pair<double, int>> ranked;
         std::vector<Tri> tris;
         auto value_at = [&](const Vec3& p) {
-            const double a = ring_angle_at(ring, p, tris);
-            return angle ? a : min_quality(tris);
+            if (angle) return ring_angle_at(ring, p, tris, before + gain);
+            return ring_angle_at(ring, p, tris, theta_) < theta_ ? -1 : smallest_quality(tris);
         };
         for (int i = 0; i < static_cast<int>(candidates.size()); ++i) {
             const double a = value_at(candidates[i]);

@@ -26,6 +26,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         // Relative to the unit-sized primitives: at most a few hundred faces, so runs stay fast.
         rar.target_edge_length = in.index(3) == 0 ? 0.25 + in.unit() : 0;
         rar.feature_angle_deg = in.index(2) ? 45 : 0;
+        // Adaptive sizing refines a jittered fold down to its minimum length (by default 0.2% of
+        // the diagonal: a million faces from a dozen); a floor relative to the unit-sized
+        // primitives keeps the fuzzed meshes small.
+        rar.min_edge_length = 0.1;
         remesh(mesh, rar);
         fuzz::require_valid(mesh, true, "remesh");
         // Adaptive remeshing at the automatic length can refine a primitive's corners into over

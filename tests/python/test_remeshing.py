@@ -96,3 +96,17 @@ def test_uniform_vertex_count_stays_bounded(name):
     V2, F2, _, report = core.remesh(V, F, target_vertices=len(V), return_report=True)
     assert len(V) <= report["vertex_goal"] <= 4 * len(V)
     assert len(V2) <= 1.1 * report["vertex_goal"]
+
+
+def test_plain_rar_keeps_the_fins_angles():
+    """Without error control (CGAL's setting in bench/), lion-head at its mean edge length: the
+    short edges beside the mane's fins may collapse, so no angle is left below 28 degrees (CGAL
+    leaves 26.69 there), and the surface still stays within 0.75% (CGAL: 1.09%)."""
+    V, F = core.read_mesh(shared_mesh("lion-head.off"))
+    E = np.sort(np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1)
+    E = np.unique(E, axis=0)
+    length = np.linalg.norm(V[E[:, 0]] - V[E[:, 1]], axis=1).mean()
+    V2, F2, _ = core.remesh(V, F, target_edge_length=length, max_error=float("inf"))
+    core.check_mesh(V2, F2)
+    assert core.quality(V2, F2)["angle_min"] >= 28.0
+    assert core.hausdorff_percent(V, F, V2, F2) <= 0.75
