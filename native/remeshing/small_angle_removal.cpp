@@ -234,7 +234,8 @@ private:
     bool worst_flip(int e) {
         if (!flippable(e)) return false;
         const FlipCandidate c = flip_candidate(e);
-        return min_quality(c.tris) >= face_min_quality(c.faces) + kMinWorstGain && flip_within_error(e, c);
+        return min_quality(c.tris, face_quality(c.faces)) >= face_min_quality(c.faces) + kMinWorstGain &&
+               flip_within_error(e, c);
     }
 
     // ---- basic queries ----------------------------------------------------------------------
@@ -602,9 +603,10 @@ private:
         for (int f : faces) sum += quality_of(f);
         return sum;
     }
-    //! Smallest quality of candidate triangles, or -1 as for good_quality().
-    double min_quality(const std::vector<Tri>& tris) const {
-        return candidate_angle(tris, theta_) < theta_ ? -1 : smallest_quality(tris);
+    //! Smallest quality of candidate triangles, or -1 as for good_quality() and when their summed
+    //! quality is below \p sum_before (lifting the worst faces must not cost the mean).
+    double min_quality(const std::vector<Tri>& tris, double sum_before) const {
+        return good_quality(tris) < sum_before ? -1 : smallest_quality(tris);
     }
     static double smallest_quality(const std::vector<Tri>& tris) {
         double q = std::numeric_limits<double>::infinity();
@@ -730,13 +732,15 @@ private:
         const bool angle = objective == Objective::Angle;
         const double before = angle ? min_face_angle(faces) : face_min_quality(faces);
         const double gain = angle ? kMinGain : kMinWorstGain;
+        const double sum_before = angle ? 0 : face_quality(faces);
         std::vector<Vec3> candidates;
         relocation_candidates(v, fr, candidates);
         std::vector<std::pair<double, int>> ranked;
         std::vector<Tri> tris;
         auto value_at = [&](const Vec3& p) {
             if (angle) return ring_angle_at(ring, p, tris, before + gain);
-            return ring_angle_at(ring, p, tris, theta_) < theta_ ? -1 : smallest_quality(tris);
+            ring_angle_at(ring, p, tris);
+            return min_quality(tris, sum_before);
         };
         for (int i = 0; i < static_cast<int>(candidates.size()); ++i) {
             const double a = value_at(candidates[i]);
