@@ -206,13 +206,13 @@ private:
             std::vector<std::pair<double, int>> worst;
             for (int f = 0; f < m_.faces_size(); ++f)
                 if (!m_.is_deleted_face(f)) {
-                    const double q = face_min_quality(std::array<int, 1>{f});
+                    const double q = quality_of(f);
                     if (q < bar) worst.emplace_back(q, f);
                 }
             std::sort(worst.begin(), worst.end());
             int moves = 0;
             for (const auto& [q, f] : worst) {
-                if (m_.is_deleted_face(f) || face_min_quality(std::array<int, 1>{f}) != q) continue;
+                if (m_.is_deleted_face(f) || quality_of(f) != q) continue;
                 moves += lift_face(f);
             }
             total += moves;

@@ -33,9 +33,10 @@ struct SmallAngleOptions {
     //! than they start), besides the start mesh's own vertices and face centroids (projected):
     //! e.g. the reference's vertices, where the reference is finer than the mesh.
     Points reference_points;
-    //! After the repairs: sweeps of flips and relocations that raise the triangle quality Q,
-    //! each kept only when its new faces have every angle in [min_angle_deg, max_angle_deg] and
-    //! the error bound holds (so it adds no bad triangle); 0 -> none.
+    //! After the repairs: sweeps of flips and relocations that raise the summed triangle quality
+    //! Q, then a worst-first pass over the poorest faces (raising the smallest Q, not lowering
+    //! the sum), each move kept only when its new faces have every angle in [min_angle_deg,
+    //! max_angle_deg] and the error bound holds (so it adds no bad triangle); 0 -> none.
     int quality_sweeps = 1;
     Progress progress;          //!< fraction of the initially bad triangles repaired
 };
