@@ -40,13 +40,27 @@ AngleRange triangle_angle_range(const Vec3& a, const Vec3& b, const Vec3& c) {
 
 double triangle_min_angle(const Vec3& a, const Vec3& b, const Vec3& c) { return triangle_angle_range(a, b, c).min; }
 
+namespace {
+
+// q from the side lengths and the area.
+double quality_from(double la, double lb, double lc, double area) {
+    const double half_perimeter = 0.5 * (la + lb + lc);
+    const double longest = std::max({la, lb, lc});
+    return half_perimeter > 0 ? 6.0 / std::sqrt(3.0) * area / (half_perimeter * longest) : 0.0;
+}
+
+}  // namespace
+
+double triangle_quality(const Vec3& a, const Vec3& b, const Vec3& c) {
+    return quality_from((c - b).norm(), (a - c).norm(), (b - a).norm(), 0.5 * (b - a).cross(c - a).norm());
+}
+
 TriangleShape triangle_shape(const Vec3& a, const Vec3& b, const Vec3& c) {
     const double la = (c - b).norm(), lb = (a - c).norm(), lc = (b - a).norm();
     const double area = 0.5 * (b - a).cross(c - a).norm();
     const double half_perimeter = 0.5 * (la + lb + lc);
-    const double longest = std::max({la, lb, lc});
     TriangleShape s;
-    s.q = half_perimeter > 0 ? 6.0 / std::sqrt(3.0) * area / (half_perimeter * longest) : 0.0;
+    s.q = quality_from(la, lb, lc, area);
     const double denom = 8.0 * (half_perimeter - la) * (half_perimeter - lb) * (half_perimeter - lc);
     s.ar = denom > 0 ? la * lb * lc / denom : std::numeric_limits<double>::infinity();
     const AngleRange range = triangle_angle_range(a, b, c);

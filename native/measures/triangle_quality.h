@@ -17,6 +17,9 @@ struct TriangleShape {
 
 TriangleShape triangle_shape(const Vec3& a, const Vec3& b, const Vec3& c);
 
+//! TriangleShape::q alone (no angles: the quality pass needs only this).
+double triangle_quality(const Vec3& a, const Vec3& b, const Vec3& c);
+
 //! The three interior angles in degrees, at a, b and c.
 std::array<double, 3> triangle_angles(const Vec3& a, const Vec3& b, const Vec3& c);
 

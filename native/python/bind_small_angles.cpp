@@ -100,7 +100,7 @@ void bind_small_angles(py::module_& m) {
         "reference's bounding-box diagonal) of reference = (V0, F0) (default: the input itself).\n"
         "A quality pass follows: quality_sweeps sweeps of flips and relocations raising the summed\n"
         "triangle quality, then the worst faces' (raising the smallest), each keeping every angle\n"
-        "in [min_angle, max_angle] and half the error bound; report['quality_moves']; 0 -> none.\n"
+        "in [min_angle, max_angle] and 0.7 of the error bound; report['quality_moves']; 0 -> none.\n"
         "Locked vertices stay; borders keep their shape. Returns (V, F, labels, report); labels is\n"
         "None when none were given; report['bad_after'] says how many bad triangles remain.");
 }

@@ -24,14 +24,14 @@ namespace {
 // The least rise of a local minimum angle (degrees) that counts as an improvement, so that no
 // endless chain of negligible gains can run.
 constexpr double kMinGain = 1e-3;
-// Likewise for the summed quality Q of the faces a move of the quality pass replaces.
-constexpr double kMinQualityGain = 1e-2;
-// Likewise for the smallest quality Q of the faces a move of the worst-first pass replaces.
-constexpr double kMinWorstGain = 1e-3;
+// Likewise for the quality Q of the faces a move of the quality pass replaces: their summed Q, or
+// in the worst-first pass their smallest. (1e-2 left fandisk adaptive's mean below plain RAR's.)
+constexpr double kMinQualityGain = 1e-3;
 // Rounds of the worst-first pass over the faces below its bar.
 constexpr int kWorstRounds = 3;
-// The quality pass keeps the surface within this fraction of max_error.
-constexpr double kQualityErrorFraction = 0.5;
+// The quality pass keeps the surface within this fraction of max_error: the rest is margin for
+// what lies between the samples (the sampled Hausdorff distance sees more).
+constexpr double kQualityErrorFraction = 0.7;
 // A triangle an operation creates may turn at most acos(0.5) = 60 degrees from the one it replaces.
 constexpr double kFoldCos = 0.5;
 // Recently inserted vertices that collapses must not remove again (the tabu list of Hu et al.).
@@ -56,6 +56,14 @@ enum class Freedom { Free, Slide, Fixed };
 //! What a relocation maximises over the vertex's ring: the smallest angle (the repairs), or the
 //! smallest quality Q with every angle in [theta, max_angle] (the worst-first pass).
 enum class Objective { Angle, Quality };
+
+//! Quality Q of the isosceles triangle with apex \p theta_deg: as narrow as allowed, otherwise as
+//! good as that allows.
+double isosceles_quality(double theta_deg) {
+    const double t = theta_deg * M_PI / 180;
+    return triangle_quality(Vec3(0, 0, 0), Vec3(std::sin(t / 2), std::cos(t / 2), 0),
+                            Vec3(-std::sin(t / 2), std::cos(t / 2), 0));
+}
 
 //! A point of the reference that must stay within the bound of the mesh, or no farther than it starts.
 struct Sample {
@@ -194,20 +202,16 @@ public:
 private:
     // ---- worst-first quality ------------------------------------------------------------------
     //! Summed quality favours the many; Q_min and AR_max are set by a few faces. This lifts the
-    //! faces below the quality of the isosceles triangle with apex theta (narrow as allowed, and
-    //! otherwise as good as that allows), worst first, by flips and relocations that raise the
+    //! faces below isosceles_quality(theta), worst first, by flips and relocations that raise the
     //! smallest Q of the faces they replace. Returns the accepted moves.
     int lift_worst() {
-        const double t = theta_ * M_PI / 180;
-        const double bar = triangle_shape(Vec3(0, 0, 0), Vec3(std::sin(t / 2), std::cos(t / 2), 0),
-                                          Vec3(-std::sin(t / 2), std::cos(t / 2), 0)).q;
         int total = 0;
         for (int round = 0; round < kWorstRounds; ++round) {
             std::vector<std::pair<double, int>> worst;
             for (int f = 0; f < m_.faces_size(); ++f)
                 if (!m_.is_deleted_face(f)) {
                     const double q = quality_of(f);
-                    if (q < bar) worst.emplace_back(q, f);
+                    if (q < worst_bar_) worst.emplace_back(q, f);
                 }
             std::sort(worst.begin(), worst.end());
             int moves = 0;
@@ -234,7 +238,7 @@ private:
     bool worst_flip(int e) {
         if (!flippable(e)) return false;
         const FlipCandidate c = flip_candidate(e);
-        return min_quality(c.tris, face_quality(c.faces)) >= face_min_quality(c.faces) + kMinWorstGain &&
+        return min_quality(c.tris, face_quality(c.faces)) >= face_min_quality(c.faces) + kMinQualityGain &&
                flip_within_error(e, c);
     }
 
@@ -268,8 +272,8 @@ private:
     Vec3 project(const Vec3& q, double hint_sq = 0) const {
         return (hint_sq > 0 ? ref_.closest_point(q, hint_sq) : ref_.closest_point(q)).point;
     }
-    //! The bound prunes the search: only a point beyond it costs a full one.
-    bool near_reference(const Vec3& q) const { return ref_.closest_point(q, limit_sq_).sq_distance <= limit_sq_; }
+    //! Whether q lies within the current bound of the reference.
+    bool near_reference(const Vec3& q) const { return ref_.within(q, limit_sq_); }
 
     //! Smallest angle over faces; +inf for none.
     template <class Faces_>
@@ -594,7 +598,7 @@ private:
     }
     static double summed_quality(const std::vector<Tri>& tris) {
         double sum = 0;
-        for (const Tri& t : tris) sum += triangle_shape(t.a, t.b, t.c).q;
+        for (const Tri& t : tris) sum += triangle_quality(t.a, t.b, t.c);
         return sum;
     }
     template <class Faces_>
@@ -610,7 +614,7 @@ private:
     }
     static double smallest_quality(const std::vector<Tri>& tris) {
         double q = std::numeric_limits<double>::infinity();
-        for (const Tri& t : tris) q = std::min(q, triangle_shape(t.a, t.b, t.c).q);
+        for (const Tri& t : tris) q = std::min(q, triangle_quality(t.a, t.b, t.c));
         return q;
     }
     template <class Faces_>
@@ -621,20 +625,24 @@ private:
     }
     double quality_of(int f) const {
         const auto t = m_.face_vertices(f);
-        return triangle_shape(m_.position(t[0]), m_.position(t[1]), m_.position(t[2])).q;
+        return triangle_quality(m_.position(t[0]), m_.position(t[1]), m_.position(t[2]));
     }
     //! Flips e when that raises the quality of its two faces (see improve_quality()).
     bool quality_flip(int e) {
         if (!flippable(e)) return false;
         const FlipCandidate c = flip_candidate(e);
-        return good_quality(c.tris) >= face_quality(c.faces) + kMinQualityGain && flip_within_error(e, c);
+        return gains_quality(c.tris, face_quality(c.faces)) && flip_within_error(e, c);
+    }
+    //! Whether candidate triangles raise the summed quality \p before of the faces they replace.
+    bool gains_quality(const std::vector<Tri>& tris, double before) const {
+        return good_quality(tris) >= before + kMinQualityGain;
     }
     //! What may_gain() found: v's ring and faces, their quality, and the tangent-plane centre.
     struct GainCheck {
         Ring ring;
         std::vector<int> faces;
         std::vector<Tri> tris;
-        double before = 0;
+        double before = 0;  // summed quality
         Vec3 centre;
     };
     //! Whether moving a free v to the centre of its ring in its tangent plane raises the quality
@@ -647,7 +655,7 @@ private:
         g.before = face_quality(g.faces);
         g.centre = tangent_centre(v);
         ring_angle_at(g.ring, g.centre, g.tris);
-        return good_quality(g.tris) >= g.before + kMinQualityGain;
+        return gains_quality(g.tris, g.before);
     }
     //! Moves a free v where that raises the quality of its faces (see improve_quality()).
     bool quality_relocate(int v) {
@@ -659,7 +667,7 @@ private:
         for (int k = 0; k < 2; ++k) {
             const Vec3 q = k == 0 ? c : project(0.5 * (p + c), 0.26 * (c - p).squaredNorm() + limit_sq_);
             ring_angle_at(g.ring, q, tris);
-            if (good_quality(tris) < g.before + kMinQualityGain || !within_error(tris, {q}, faces)) continue;
+            if (!gains_quality(tris, g.before) || !within_error(tris, {q}, faces)) continue;
             Taken taken = take_samples(faces, true);
             m_.set_position(v, q);
             give_samples(taken, faces);
@@ -731,7 +739,7 @@ private:
         for (const RingFace& r : ring.faces) faces.push_back(r.f);
         const bool angle = objective == Objective::Angle;
         const double before = angle ? min_face_angle(faces) : face_min_quality(faces);
-        const double gain = angle ? kMinGain : kMinWorstGain;
+        const double gain = angle ? kMinGain : kMinQualityGain;
         const double sum_before = angle ? 0 : face_quality(faces);
         std::vector<Vec3> candidates;
         relocation_candidates(v, fr, candidates);
@@ -845,6 +853,7 @@ private:
     SurfaceMesh& m_;
     const AabbTree& ref_;
     const double theta_, max_angle_, max_error_sq_;
+    const double worst_bar_ = isosceles_quality(theta_);  // see lift_worst()
     double limit_sq_ = max_error_sq_;  // the squared bound of the current pass
     GainCheck gain_buffer_;  // reused by quality_relocate()
     using Entry = std::pair<double, int>;

@@ -36,8 +36,9 @@ struct SmallAngleOptions {
     //! After the repairs: sweeps of flips and relocations that raise the summed triangle quality
     //! Q, then a worst-first pass over the poorest faces (raising the smallest Q, not lowering
     //! the sum), each move kept only when its new faces have every angle in [min_angle_deg,
-    //! max_angle_deg] and the error bound holds (so it adds no bad triangle); 0 -> none.
-    int quality_sweeps = 1;
+    //! max_angle_deg] and the error bound holds (so it adds no bad triangle); 0 -> none. The
+    //! sweeps stop at the first one without a move.
+    int quality_sweeps = 10;
     Progress progress;          //!< fraction of the initially bad triangles repaired
 };
 

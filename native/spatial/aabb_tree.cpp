@@ -258,6 +258,34 @@ ClosestPoint AabbTree::search(const Vec3& q, ClosestPoint best) const {
   return best;
 }
 
+bool AabbTree::within(const Vec3& q, double sq_distance) const {
+  const Node* stack[kStackSize];
+  int top = 0;
+  if (box_sq_distance(q, root_.lo, root_.hi) > sq_distance) return false;
+  stack[top++] = &root_;
+  while (top > 0) {
+    const Node& n = *stack[--top];
+    if (n.count > 0) {
+      for (int s = n.first; s < n.first + n.count; ++s) {
+        const Vec3 &a = corners_[3 * s], &b = corners_[3 * s + 1], &c = corners_[3 * s + 2];
+        if (triangle_box_sq_distance(q, a, b, c) > sq_distance) continue;
+        Vec3 bary;
+        if ((closest_point_on_triangle(q, a, b, c, bary) - q).squaredNorm() <= sq_distance) return true;
+      }
+      continue;
+    }
+    const Node* c = children_[n.first].node;
+    const double d0 = box_sq_distance(q, c[0].lo, c[0].hi), d1 = box_sq_distance(q, c[1].lo, c[1].hi);
+    // The nearer child on top: a hit there ends the search soonest.
+    const bool swap = d1 < d0;
+    const Node* near = swap ? &c[1] : &c[0];
+    const Node* far = swap ? &c[0] : &c[1];
+    if ((swap ? d0 : d1) <= sq_distance) stack[top++] = far;
+    if ((swap ? d1 : d0) <= sq_distance) stack[top++] = near;
+  }
+  return false;
+}
+
 ClosestPoint AabbTree::closest_point(const Vec3& q) const {
   ClosestPoint none;
   none.sq_distance = std::numeric_limits<double>::infinity();

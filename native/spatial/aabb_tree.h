@@ -43,6 +43,10 @@ class AabbTree {
   //! A hint outside [0, face_count()) is ignored.
   ClosestPoint closest_point_near(const Vec3& q, int hint_face) const;
 
+  //! Whether some triangle lies within squared distance \p sq_distance of \p q: a bound check
+  //! that stops at the first such triangle and never searches beyond the bound.
+  bool within(const Vec3& q, double sq_distance) const;
+
   //! Number of triangles in the tree.
   int face_count() const { return static_cast<int>(face_.size()); }
 

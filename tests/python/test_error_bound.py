@@ -42,15 +42,19 @@ def test_pipeline_removes_small_angles_within_error_bound(name, mode, min_angle)
     assert core.hausdorff_percent(V, F, Vo, Fo) <= 0.3
 
 
-@pytest.mark.parametrize("name", ["knot1", "lion-head"])
-def test_pipeline_quality_at_least_plain_rar(name):
-    """Phase 2's quality pass: Q_avg of segment + both phases >= plain RAR's at about the same
-    vertex count (uniform, the input's count), with no angle outside [30, 112.5]."""
+@pytest.mark.parametrize("name, mode", [("knot1", "uniform"), ("lion-head", "uniform"),
+                                        ("fandisk", "adaptive")])
+def test_pipeline_quality_at_least_plain_rar(name, mode):
+    """Phase 2's quality pass: Q_avg of segment + both phases >= plain RAR's, with no angle
+    outside [30, 112.5]; uniform at about the same vertex count (the input's). fandisk adaptive
+    is the hard case: plain RAR refines its creases instead of keeping them (7x the vertices)."""
     V, F, Vs, Fs, Ls = segmented(name)
-    Vr, Fr, _ = core.remesh(V, F, target_vertices=len(V))
-    Vo, Fo, _, report = core.remesh(Vs, Fs, Ls, target_vertices=len(V), segment_phase=True,
-                                     return_report=True)
-    assert abs(len(Vo) - len(Vr)) <= 0.05 * len(Vr)
+    target = dict(target_vertices=len(V)) if mode == "uniform" else {}
+    Vr, Fr, _ = core.remesh(V, F, mode=mode, **target)
+    Vo, Fo, _, report = core.remesh(Vs, Fs, Ls, mode=mode, segment_phase=True, return_report=True,
+                                     **target)
+    if mode == "uniform":
+        assert abs(len(Vo) - len(Vr)) <= 0.05 * len(Vr)
     assert report["small_angles"]["quality_moves"] > 0
     assert report["small_angles"]["bad_after"] == 0 and report["small_angles"]["wide_after"] == 0
     assert core.quality(Vo, Fo)["q_avg"] >= core.quality(Vr, Fr)["q_avg"]
@@ -88,11 +92,13 @@ def test_lion_head_reaches_the_papers_ours_row():
 
 
 @pytest.mark.parametrize("name", ["camel", "mannequin-devil"])
-def test_quality_pass_lifts_the_worst_faces(name):
-    """Without the quality pass (quality_sweeps=0: no summed-Q sweep, no worst-first pass) the
-    worst faces stay as the repairs leave them; with it Q_min rises and AR_max falls."""
+def test_quality_pass_raises_the_mean_and_keeps_the_worst_in_bounds(name):
+    """Without the quality pass (quality_sweeps=0) against with it: Q_avg rises, and the worst
+    faces meet the paper's "Ours" bars for lion-head (Q_min >= 0.52, AR_max <= 1.79) here too
+    (the summed-Q sweeps may lower the smallest Q a little; the worst-first pass lifts it)."""
     V, F, Vs, Fs, Ls = segmented(name)
     common = dict(target_vertices=len(V), segment_phase=True)
     without = core.quality(*core.remesh(Vs, Fs, Ls, quality_sweeps=0, **common)[:2])
     with_pass = core.quality(*core.remesh(Vs, Fs, Ls, **common)[:2])
-    assert with_pass["q_min"] > without["q_min"] and with_pass["ar_max"] < without["ar_max"]
+    assert with_pass["q_avg"] > without["q_avg"] + 0.005
+    assert with_pass["q_min"] >= 0.52 and with_pass["ar_max"] <= 1.79
