@@ -583,12 +583,16 @@ private:
                                       m_.face_normal(m_.face(h))});
         });
     }
-    //! candidate_angle() of the ring's faces with v at p (their triangles in \p tris).
-    double ring_angle_at(const Ring& ring, const Vec3& p, std::vector<Tri>& tris,
-                         double floor = -std::numeric_limits<double>::infinity()) const {
+    //! The ring's faces with v at p, in \p tris.
+    void ring_tris(const Ring& ring, const Vec3& p, std::vector<Tri>& tris) const {
         tris.clear();
         for (const RingFace& r : ring.faces)
             tris.push_back({p, m_.position(r.a), m_.position(r.b), r.normal, ring.closed});
+    }
+    //! candidate_angle() of ring_tris().
+    double ring_angle_at(const Ring& ring, const Vec3& p, std::vector<Tri>& tris,
+                         double floor = -std::numeric_limits<double>::infinity()) const {
+        ring_tris(ring, p, tris);
         return candidate_angle(tris, floor);
     }
     //! Summed quality of candidate triangles, or -1 when one has an angle outside [theta, max_angle],
@@ -654,7 +658,7 @@ private:
         for (const RingFace& r : g.ring.faces) g.faces.push_back(r.f);
         g.before = face_quality(g.faces);
         g.centre = tangent_centre(v);
-        ring_angle_at(g.ring, g.centre, g.tris);
+        ring_tris(g.ring, g.centre, g.tris);
         return gains_quality(g.tris, g.before);
     }
     //! Moves a free v where that raises the quality of its faces (see improve_quality()).
@@ -666,7 +670,7 @@ private:
         const Vec3 p = m_.position(v), c = projected_centre(v, g.centre);
         for (int k = 0; k < 2; ++k) {
             const Vec3 q = k == 0 ? c : project(0.5 * (p + c), 0.26 * (c - p).squaredNorm() + limit_sq_);
-            ring_angle_at(g.ring, q, tris);
+            ring_tris(g.ring, q, tris);
             if (!gains_quality(tris, g.before) || !within_error(tris, {q}, faces)) continue;
             Taken taken = take_samples(faces, true);
             m_.set_position(v, q);
@@ -747,7 +751,7 @@ private:
         std::vector<Tri> tris;
         auto value_at = [&](const Vec3& p) {
             if (angle) return ring_angle_at(ring, p, tris, before + gain);
-            ring_angle_at(ring, p, tris);
+            ring_tris(ring, p, tris);
             return min_quality(tris, sum_before);
         };
         for (int i = 0; i < static_cast<int>(candidates.size()); ++i) {
@@ -757,7 +761,7 @@ private:
         std::sort(ranked.begin(), ranked.end(), std::greater<>());
         for (size_t k = 0; k < ranked.size(); ++k) {  // best first; the error check is the costly part
             const Vec3& p = candidates[ranked[k].second];
-            ring_angle_at(ring, p, tris);
+            ring_tris(ring, p, tris);
             if (!within_error(tris, {p}, faces)) continue;
             Taken taken = take_samples(faces, true);
             m_.set_position(v, p);

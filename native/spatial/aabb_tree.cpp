@@ -218,7 +218,8 @@ ClosestPoint AabbTree::on_slot(const Vec3& q, int slot) const {
   return r;
 }
 
-ClosestPoint AabbTree::search(const Vec3& q, ClosestPoint best) const {
+template <class Leaf>
+void AabbTree::visit(const Vec3& q, const double& bound, Leaf&& leaf) const {
   struct Entry {
     const Node* node;
     double sq_distance;
@@ -228,22 +229,13 @@ ClosestPoint AabbTree::search(const Vec3& q, ClosestPoint best) const {
   stack[top++] = {&root_, box_sq_distance(q, root_.lo, root_.hi)};
   while (top > 0) {
     const Entry e = stack[--top];
-    if (e.sq_distance > best.sq_distance) continue;
+    if (e.sq_distance > bound) continue;  // the bound may have shrunk since the push
     const Node& n = *e.node;
     if (n.count > 0) {
       for (int s = n.first; s < n.first + n.count; ++s) {
         const Vec3 &a = corners_[3 * s], &b = corners_[3 * s + 1], &c = corners_[3 * s + 2];
-        if (triangle_box_sq_distance(q, a, b, c) > best.sq_distance) continue;
-        Vec3 bary;
-        const Vec3 p = closest_point_on_triangle(q, a, b, c, bary);
-        const double d = (p - q).squaredNorm();
-        // `<=` only until the first hit, so that a hint equal to the distance still finds it.
-        if (d < best.sq_distance || (best.face < 0 && d <= best.sq_distance)) {
-          best.point = p;
-          best.face = face_[s];
-          best.sq_distance = d;
-          best.bary = bary;
-        }
+        if (triangle_box_sq_distance(q, a, b, c) > bound) continue;
+        if (leaf(s, a, b, c)) return;
       }
       continue;
     }
@@ -251,39 +243,37 @@ ClosestPoint AabbTree::search(const Vec3& q, ClosestPoint best) const {
     Entry near{&c[0], box_sq_distance(q, c[0].lo, c[0].hi)};
     Entry far{&c[1], box_sq_distance(q, c[1].lo, c[1].hi)};
     if (far.sq_distance < near.sq_distance) std::swap(near, far);
-    // The nearer child goes on top so it is searched first and tightens the bound.
-    if (far.sq_distance <= best.sq_distance) stack[top++] = far;
-    if (near.sq_distance <= best.sq_distance) stack[top++] = near;
+    // The nearer child goes on top so it is searched first (and tightens a shrinking bound).
+    if (far.sq_distance <= bound) stack[top++] = far;
+    if (near.sq_distance <= bound) stack[top++] = near;
   }
+}
+
+ClosestPoint AabbTree::search(const Vec3& q, ClosestPoint best) const {
+  visit(q, best.sq_distance, [&](int s, const Vec3& a, const Vec3& b, const Vec3& c) {
+    Vec3 bary;
+    const Vec3 p = closest_point_on_triangle(q, a, b, c, bary);
+    const double d = (p - q).squaredNorm();
+    // `<=` only until the first hit, so that a hint equal to the distance still finds it.
+    if (d < best.sq_distance || (best.face < 0 && d <= best.sq_distance)) {
+      best.point = p;
+      best.face = face_[s];
+      best.sq_distance = d;
+      best.bary = bary;
+    }
+    return false;
+  });
   return best;
 }
 
 bool AabbTree::within(const Vec3& q, double sq_distance) const {
-  const Node* stack[kStackSize];
-  int top = 0;
-  if (box_sq_distance(q, root_.lo, root_.hi) > sq_distance) return false;
-  stack[top++] = &root_;
-  while (top > 0) {
-    const Node& n = *stack[--top];
-    if (n.count > 0) {
-      for (int s = n.first; s < n.first + n.count; ++s) {
-        const Vec3 &a = corners_[3 * s], &b = corners_[3 * s + 1], &c = corners_[3 * s + 2];
-        if (triangle_box_sq_distance(q, a, b, c) > sq_distance) continue;
-        Vec3 bary;
-        if ((closest_point_on_triangle(q, a, b, c, bary) - q).squaredNorm() <= sq_distance) return true;
-      }
-      continue;
-    }
-    const Node* c = children_[n.first].node;
-    const double d0 = box_sq_distance(q, c[0].lo, c[0].hi), d1 = box_sq_distance(q, c[1].lo, c[1].hi);
-    // The nearer child on top: a hit there ends the search soonest.
-    const bool swap = d1 < d0;
-    const Node* near = swap ? &c[1] : &c[0];
-    const Node* far = swap ? &c[0] : &c[1];
-    if ((swap ? d0 : d1) <= sq_distance) stack[top++] = far;
-    if ((swap ? d1 : d0) <= sq_distance) stack[top++] = near;
-  }
-  return false;
+  bool hit = false;
+  visit(q, sq_distance, [&](int, const Vec3& a, const Vec3& b, const Vec3& c) {
+    Vec3 bary;
+    hit = (closest_point_on_triangle(q, a, b, c, bary) - q).squaredNorm() <= sq_distance;
+    return hit;
+  });
+  return hit;
 }
 
 ClosestPoint AabbTree::closest_point(const Vec3& q) const {

@@ -62,6 +62,11 @@ class AabbTree {
     Node node[2];
   };
 
+  // Depth first over the nodes and triangles whose boxes lie within `bound` of q (nearer child
+  // first), calling leaf(slot, a, b, c) for each such triangle until it returns true; `bound`
+  // may shrink meanwhile.
+  template <class Leaf>
+  void visit(const Vec3& q, const double& bound, Leaf&& leaf) const;
   // Searches for anything nearer than `best` (face == -1: nothing yet, then within its
   // sq_distance) and returns the better of the two.
   ClosestPoint search(const Vec3& q, ClosestPoint best) const;
