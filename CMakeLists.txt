@@ -24,7 +24,11 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 endif()
 
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# Eigen 3.3 or newer; Eigen 5's version file refuses a request for 3.x, so the floor is checked here.
+find_package(Eigen3 REQUIRED NO_MODULE)
+if(Eigen3_VERSION VERSION_LESS 3.3)
+  message(FATAL_ERROR "Eigen ${Eigen3_VERSION} found; 3.3 or newer is needed")
+endif()
 find_package(Threads REQUIRED)
 
 # The core: geometry only, no Python, no Blender.
@@ -54,10 +58,12 @@ target_link_libraries(_native PRIVATE lwr_core)
 set_target_properties(_native PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${LWR_MODULE_DIR})
 
 # The add-on as the zip that Blender's "Install from file" takes: the package folder with the
-# compiled module, no caches.
+# compiled module of this build and every other one placed beside it (tests/matrix.sh copies in
+# those built for the other Blenders' Pythons; the ABI tag in each name lets Python pick), no caches.
 file(GLOB LWR_ADDON_FILES CONFIGURE_DEPENDS RELATIVE ${CMAKE_SOURCE_DIR}/addon
      ${CMAKE_SOURCE_DIR}/addon/livewire_remesh/*.py ${CMAKE_SOURCE_DIR}/addon/livewire_remesh/*.toml
-     ${CMAKE_SOURCE_DIR}/addon/livewire_remesh/*.md)
+     ${CMAKE_SOURCE_DIR}/addon/livewire_remesh/*.md ${CMAKE_SOURCE_DIR}/addon/livewire_remesh/_native.*.so)
+list(REMOVE_ITEM LWR_ADDON_FILES livewire_remesh/_native.${Python3_SOABI}.so)
 add_custom_target(addon_zip ALL
   COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/dist
   COMMAND ${CMAKE_COMMAND} -E tar cf ${CMAKE_BINARY_DIR}/dist/livewire_remesh.zip --format=zip --

@@ -59,8 +59,8 @@ def parse_args(argv):
     p.add_argument("--crease-angle", type=float, default=C.DEFAULT_CREASE_ANGLE,
                    help="edges bending more are kept by the segment remeshing (0 = none)")
     p.add_argument("--max-error", type=float,
-                   help="largest distance from the input (default %g%% of the bounding-box "
-                        "diagonal; inf = no bound)" % C.DEFAULT_MAX_ERROR_PERCENT)
+                   help="largest distance from the input (default %s%%%% of the bounding-box "
+                        "diagonal; inf = no bound)" % format(C.DEFAULT_MAX_ERROR_PERCENT, "g"))
     p.add_argument("--segmentation", choices=C.SEGMENT_METHODS, default=C.SEGMENT_METHODS[0])
     p.add_argument("--output", help="result mesh: .obj, .ply (core.write_mesh) or .blend")
     p.add_argument("--report", help="JSON report path")

@@ -7,6 +7,7 @@ PANEL_CATEGORY = "Live-wire Remesh"
 SEGMENT_ATTRIBUTE = "segment"
 SMALL_ANGLE_ATTRIBUTE = "small_angle"
 FACE_MAP_PREFIX = "Segment "          # face maps "Segment 1" .. "Segment N"
+FACE_SET_ATTRIBUTE = ".sculpt_face_set"  # Sculpt Face Sets 1 .. N where face maps are gone (4.x)
 
 # Result object names.
 SEGMENTED_SUFFIX = "_segmented"

@@ -14,6 +14,13 @@ def has_face_maps():
     return 'face_maps' in bpy.types.Object.bl_rna.properties
 
 
+def selection_history(bm):
+    """The elements of ``bm.select_history`` in click order. 4.x's history is not iterable
+    (``BMEditSelIter``), but it has a length and an index on every Blender."""
+    history = bm.select_history
+    return [history[i] for i in range(len(history))]
+
+
 def mesh_to_arrays(obj_or_mesh):
     """(V float64 n x 3, F int32 m x 3, tri_to_poly int32 m) of the object's own mesh data.
 
@@ -96,14 +103,18 @@ def read_int_face_attribute(mesh, name):
 
 
 def write_segments(obj, labels):
-    """Write per-face segment labels: INT face attribute ``segment`` always, and face maps
-    "Segment 1..N" (one per distinct label, in increasing label order) where face maps exist.
+    """Write per-face segment labels: INT face attribute ``segment`` always, and, one per
+    distinct label in increasing label order, face maps "Segment 1..N" where face maps exist
+    (3.x), else Sculpt Face Sets 1..N (4.x and later), which the viewport shows and selects.
     Returns the number of segments."""
     mesh = obj.data
     labels = np.ascontiguousarray(labels, dtype=np.int32).ravel()
     write_int_face_attribute(mesh, C.SEGMENT_ATTRIBUTE, labels)
     distinct = np.unique(labels)
-    if has_face_maps():
+    if not has_face_maps():
+        write_int_face_attribute(mesh, C.FACE_SET_ATTRIBUTE,
+                                 (np.searchsorted(distinct, labels) + 1).astype(np.int32))
+    else:
         for fm in [fm for fm in obj.face_maps if fm.name.startswith(C.FACE_MAP_PREFIX)]:
             obj.face_maps.remove(fm)
         first = len(obj.face_maps)

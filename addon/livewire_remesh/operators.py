@@ -280,7 +280,8 @@ class LIVEWIRE_REMESH_OT_add_curve(bpy.types.Operator):
             return {'CANCELLED'}
         bm = bmesh.from_edit_mesh(obj.data)
         bm.verts.index_update()
-        verts = [e for e in bm.select_history if isinstance(e, bmesh.types.BMVert) and e.select]
+        verts = [e for e in convert.selection_history(bm)
+                 if isinstance(e, bmesh.types.BMVert) and e.select]
         closed = (self.closed if self.properties.is_property_set("closed")
                   else context.scene.livewire_remesh.closed)
         try:

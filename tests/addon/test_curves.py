@@ -107,7 +107,8 @@ def test_select_curve_restores_history():
     bpy.ops.mesh.select_all(action='DESELECT')
     assert bpy.ops.livewire_remesh.select_curve() == {'FINISHED'}
     bm = bmesh.from_edit_mesh(obj.data)
-    assert [v.index for v in bm.select_history] == [6, 2, 8]
+    history = bm.select_history
+    assert [history[i].index for i in range(len(history))] == [6, 2, 8]
 
 
 def test_add_curve_traces_when_available():

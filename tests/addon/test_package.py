@@ -68,6 +68,26 @@ def test_missing_build_plain_python(tmp_path):
     assert "ImportError: livewire_remesh: the compiled module '_native'" in out.stderr
 
 
+def test_module_for_another_python_names_the_supported_versions(tmp_path):
+    """A package whose only module is for another Python says which Pythons it supports."""
+    import glob
+    import sys
+    root = _package_without_build(tmp_path)
+    package = root / "addon" / "livewire_remesh"
+    module = glob.glob(os.path.join(ADDON_DIR, "livewire_remesh", "_native.cpython-%d%d-*.so"
+                                    % sys.version_info[:2]))[0]
+    shutil.copy(module, package / "_native.cpython-39-x86_64-linux-gnu.so")
+    shutil.copy(module, package / "_native.cpython-310-x86_64-linux-gnu.so")
+    code = ("import sys; sys.path.insert(0, 'addon')\n"
+            "from livewire_remesh import pipeline; print(pipeline.core_error())")
+    out = subprocess.run(["/usr/bin/python3", "-c", code], cwd=root, capture_output=True,
+                         text=True, timeout=60)
+    running = "%d.%d" % sys.version_info[:2]
+    assert out.stdout.strip() == (
+        "livewire_remesh: the compiled module '_native' was not built for this Blender's Python "
+        "%s; this package supports Python 3.9, 3.10" % running), out.stdout + out.stderr
+
+
 def test_missing_build_registers_panel_shows_error_operators_disabled(tmp_path):
     """Without the build the add-on still registers; the panel shows the one import error and
     every native operator's poll fails with it."""

@@ -4,6 +4,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 seconds="${FUZZ_SECONDS:-60}"
+bash .ci/ensure_packages.sh clang
+bash .ci/ensure_packages.sh "libclang-rt-$(clang -dumpversion | cut -d. -f1)-dev"
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -DLWR_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 cmake --build build-fuzz -j"$(nproc)"
 for target in build-fuzz/tests/fuzz/fuzz_*; do
