@@ -14,19 +14,19 @@ import sys
 
 def _missing_module_message(error):
     here = os.path.dirname(os.path.abspath(__file__))
-    tags = sorted({m.group(1) for f in glob.glob(os.path.join(here, "_native.*.so"))
-                   for m in [re.search(r"\.cpython-(\d)(\d+)-", os.path.basename(f))] if m},
-                  key=lambda t: (int(t[0]), int(t[1:])))
+    built = sorted({(int(m.group(1)), int(m.group(2)))
+                    for f in glob.glob(os.path.join(here, "_native.*.so"))
+                    for m in [re.search(r"\.cpython-(\d)(\d+)-", os.path.basename(f))] if m})
     running = "%d.%d" % sys.version_info[:2]
-    if "%d%d" % sys.version_info[:2] in tags:
+    if tuple(sys.version_info[:2]) in built:
         return "livewire_remesh: the compiled module for Python %s does not load: %s" % (
             running, error)
-    if not tags:
+    if not built:
         return ("livewire_remesh: the compiled module '_native' is missing; build it with "
                 "'cmake -S . -B build && cmake --build build' (see README.md)")
-    supported = ", ".join("%s.%s" % (t[0], t[1:]) for t in tags)
     return ("livewire_remesh: the compiled module '_native' was not built for this Blender's "
-            "Python %s; this package supports Python %s" % (running, supported))
+            "Python %s; this package supports Python %s"
+            % (running, ", ".join("%d.%d" % v for v in built)))
 
 
 try:

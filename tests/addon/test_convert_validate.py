@@ -59,7 +59,9 @@ def test_write_segments_attribute_and_face_maps():
         convert.write_segments(obj, np.zeros(n, np.int32))
         assert [fm.name for fm in obj.face_maps] == ["Segment 1"]
     else:
-        pytest.skip("no face maps in this Blender (4.x): the attribute is the segment store")
+        # distinct labels in increasing order: 3 -> Face Set 1, 7 -> 2, 11 -> 3
+        face_sets = convert.read_int_face_attribute(obj.data, C.FACE_SET_ATTRIBUTE)
+        assert np.array_equal(face_sets, np.searchsorted([3, 7, 11], labels) + 1)
 
 
 def test_write_segments_wrong_length_raises():
@@ -218,13 +220,15 @@ def test_trace_errors_without_curves():
 
 
 def test_write_segments_without_face_maps(monkeypatch):
-    """Blender 4.x has no face maps: the `segment` attribute alone carries the segments, and no
-    face-map call is made (the feature test, not the version, decides)."""
+    """Blender 4.x has no face maps: the `segment` attribute and Sculpt Face Sets carry the
+    segments, and no face-map call is made (the feature test, not the version, decides)."""
     monkeypatch.setattr(convert, "has_face_maps", lambda: False)
     obj = make_mesh_object(kind="grid")
     n = len(obj.data.polygons)
     labels = (np.arange(n) % 3).astype(np.int32)
     assert convert.write_segments(obj, labels) == 3
     assert np.array_equal(convert.read_int_face_attribute(obj.data, C.SEGMENT_ATTRIBUTE), labels)
+    assert np.array_equal(convert.read_int_face_attribute(obj.data, C.FACE_SET_ATTRIBUTE),
+                          labels + 1)
     if hasattr(obj, "face_maps"):
         assert len(obj.face_maps) == 0

@@ -40,7 +40,7 @@ def _face_centres_z(obj):
 
 def _check_segments(obj, count):
     """`segment` attribute with ``count`` segments, split at the equator; face maps
-    "Segment 1..N" where this Blender has face maps."""
+    "Segment 1..N" where this Blender has face maps, else Sculpt Face Sets 1..N."""
     labels = convert.read_int_face_attribute(obj.data, C.SEGMENT_ATTRIBUTE)
     assert labels is not None and len(np.unique(labels)) == count
     z = _face_centres_z(obj)
@@ -49,6 +49,9 @@ def _check_segments(obj, count):
     assert labels[far & (z > 0)][0] != labels[far & (z < 0)][0]
     if convert.has_face_maps():
         assert [fm.name for fm in obj.face_maps] == ["Segment %d" % (k + 1) for k in range(count)]
+    else:
+        face_sets = convert.read_int_face_attribute(obj.data, C.FACE_SET_ATTRIBUTE)
+        assert np.array_equal(face_sets, np.searchsorted(np.unique(labels), labels) + 1)
     return labels
 
 
