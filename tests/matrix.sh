@@ -64,6 +64,8 @@ make_root() {
   fi
   # A frozen mirror's unstable Release file may be past its Valid-Until date.
   echo 'Acquire::Check-Valid-Until "false";' >"$root.partial/etc/apt/apt.conf.d/99lwr-valid-until"
+  # Blender reads the mounted file systems from /etc/mtab, which minbase leaves out.
+  ln -sf /proc/self/mounts "$root.partial/etc/mtab"
   mv "$root.partial" "$root"
   touch "$root/.lwr-root-ready"
 }

@@ -82,8 +82,9 @@ def call_ok(fn, V, F):
 BAD_ARRAYS = [
     ("index too large", lambda: (V0, np.where(F0 == 7, len(V0), F0)), "out of range"),
     ("negative index", lambda: (V0, np.where(F0 == 7, -1, F0)), "vertex index -1 out of range"),
-    ("huge int64 index", lambda: (V0, np.where(F0 == 7, 2**62, F0).astype(np.int64)), "out of range"),
-    ("index 2**32 (wraps to 0)", lambda: (V0, np.where(F0 == 0, 2**32, F0).astype(np.int64)), "out of range"),
+    # int64 before the where: numpy 2 casts a Python int to the array's int32, wrapping it.
+    ("huge int64 index", lambda: (V0, np.where(F0 == 7, 2**62, F0.astype(np.int64))), "out of range"),
+    ("index 2**32 (wraps to 0)", lambda: (V0, np.where(F0 == 0, 2**32, F0.astype(np.int64))), "out of range"),
     ("faces (m, 2)", lambda: (V0, F0[:, :2]), "F must be an (n, 3) array, got shape"),
     ("faces 1-D", lambda: (V0, F0.ravel()), "F must be an (n, 3) array, got shape"),
     ("faces 3-D", lambda: (V0, F0.reshape(-1, 3, 1)), "F must be an (n, 3) array, got shape"),

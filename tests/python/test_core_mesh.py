@@ -15,7 +15,7 @@ def test_check_mesh_accepts_primitives():
     [
         (lambda V, F: (V, F[:, :2]), "must be an (n, 3) array"),
         (lambda V, F: (V, F.astype(np.float64)), "must be an integer array"),
-        (lambda V, F: (V, np.where(F == 0, 2**32, F)), "out of range"),
+        (lambda V, F: (V, np.where(F == 0, 2**32, F.astype(np.int64))), "out of range"),
         (lambda V, F: (V, np.where(F == 0, -1, F)), "out of range"),
         (lambda V, F: (np.where(V == V[3, 0], np.nan, V), F), "non-finite"),
         (lambda V, F: (V, np.vstack([F, F[:1]])), "duplicate face"),
