@@ -9,6 +9,11 @@ cd "$(dirname "$0")/.."
 bench="${LWR_BENCH:-ON}"
 bash .ci/ensure_packages.sh blender cmake g++ make pybind11-dev python3-pybind11 python3-dev \
   libeigen3-dev libgtest-dev python3-numpy python3-pytest $([ "$bench" = OFF ] || echo libcgal-dev)
+# Blender 5.x's extension system imports cattrs and requests (its HTTP downloader), which Debian's
+# blender package does not depend on: without them every add-on enable prints a traceback.
+if grep -qs "^import cattrs" /usr/share/blender/scripts/modules/_bpy_internal/http/downloader.py; then
+  bash .ci/ensure_packages.sh python3-cattr python3-requests
+fi
 [ "${1:-}" != --packages-only ] || exit 0
 
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DPython3_EXECUTABLE=/usr/bin/python3 \
