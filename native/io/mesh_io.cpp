@@ -1,5 +1,7 @@
 #include "io/mesh_io.h"
 
+#include "mesh/polygon.h"
+
 #include <Eigen/Geometry>
 
 #include <algorithm>
@@ -101,7 +103,7 @@ class LineReader {
   size_t number_ = 0;
 };
 
-// Collects vertices and polygons, checks them and fan-triangulates.
+// Collects vertices and polygons, checks them and triangulates the polygons.
 class MeshBuilder {
  public:
   explicit MeshBuilder(const std::string& path) : path_(path) {}
@@ -131,9 +133,16 @@ class MeshBuilder {
       if (i < 0 || i >= vertex_count())
         fail(path_, where, "vertex index " + std::to_string(i + shown_base) + " out of range (" +
                                std::to_string(vertex_count()) + " vertices)");
-    for (size_t k = 1; k + 1 < polygon.size(); ++k)
-      tri_.insert(tri_.end(), {static_cast<int>(polygon[0]), static_cast<int>(polygon[k]),
-                               static_cast<int>(polygon[k + 1])});
+    if (polygon.size() == 3) {
+      tri_.insert(tri_.end(), {static_cast<int>(polygon[0]), static_cast<int>(polygon[1]),
+                               static_cast<int>(polygon[2])});
+    } else {
+      corners_.clear();
+      for (long long i : polygon) corners_.emplace_back(xyz_[3 * i], xyz_[3 * i + 1], xyz_[3 * i + 2]);
+      for (const auto& t : triangulate_polygon(corners_))
+        tri_.insert(tri_.end(), {static_cast<int>(polygon[t[0]]), static_cast<int>(polygon[t[1]]),
+                                 static_cast<int>(polygon[t[2]])});
+    }
     if (tri_.size() / 3 > static_cast<size_t>(std::numeric_limits<int>::max()))
       fail(path_, where, "too many faces");
     ++faces_;
@@ -151,6 +160,7 @@ class MeshBuilder {
   const std::string& path_;
   std::vector<double> xyz_;
   std::vector<int> tri_;
+  std::vector<Vec3> corners_;
   size_t faces_ = 0;
 };
 

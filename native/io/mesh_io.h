@@ -11,7 +11,8 @@ namespace lwr {
 //! .off (also COFF/NOFF/... with extra per-vertex columns), .obj (v and f records),
 //! .ply (ascii, binary_little_endian, binary_big_endian) and .stl (ascii or binary; identical
 //! vertex positions are merged so that the result is indexed).
-//! Polygons with more than 3 vertices are fan-triangulated. Vertices are kept even when no
+//! Polygons with more than 3 vertices are triangulated by triangulate_polygon() (ear clipping:
+//! a non-convex polygon never folds). Vertices are kept even when no
 //! face uses them (except in STL, where vertices only exist through faces).
 //! \throw std::invalid_argument when the file cannot be opened, the extension is unknown, or
 //! the content is malformed (truncated data, bad numbers, non-finite coordinates, an index out

@@ -1,5 +1,6 @@
 #include "io/mesh_io.h"
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -342,4 +343,22 @@ TEST_F(MeshIo, BinaryPlyWithHostileListLengthIsTruncated) {
                   "property float z\nelement face 1\nproperty list int int vertex_indices\nend_header\n";
   s += std::string(36, '\0') + u32(0x7FFFFFFF) + u32(0) + u32(1) + u32(2);
   expect_bad(file("hostile_face.ply", s), "truncated");
+}
+
+TEST_F(MeshIo, NonConvexPolygonsAreTriangulatedWithoutFolds) {
+  // A chevron whose last corner is the notch: the fan from the first corner folds over it.
+  const std::string off = "OFF\n4 1 0\n2 0 0\n1 2 0\n0 0 0\n1 0.5 0\n4 0 1 2 3\n";
+  const std::string obj = "v 2 0 0\nv 1 2 0\nv 0 0 0\nv 1 0.5 0\nf 1 2 3 4\n";
+  for (const std::string& path : {file("arrow.off", off), file("arrow.obj", obj)}) {
+    const MeshArrays m = read_mesh(path);
+    ASSERT_EQ(m.F.rows(), 2) << path;
+    double area = 0;
+    for (int f = 0; f < 2; ++f) {
+      const Eigen::Vector3d a = m.V.row(m.F(f, 0)), b = m.V.row(m.F(f, 1)), c = m.V.row(m.F(f, 2));
+      const double z = (b - a).cross(c - a).z();
+      EXPECT_GT(z, 0) << path << ": face " << f << " folds";
+      area += 0.5 * z;
+    }
+    EXPECT_NEAR(area, 1.5, 1e-12) << path;
+  }
 }
