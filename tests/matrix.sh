@@ -40,6 +40,7 @@ unmount_all() {
   mounted=()
 }
 trap unmount_all EXIT
+trap 'unmount_all; exit 1' INT TERM
 
 # Runs a command inside a root, /dev and /proc mounted for just that long.
 in_root() {
