@@ -93,9 +93,11 @@ def trace(V, F, curves):
             for verts, closed in curve_args(curves)]
 
 
-def segment(V, F, curves, method="refine"):
+def segment(V, F, curves, method="refine", max_error=None):
+    """(V, F, labels) cut along the curves; ``max_error`` as in remesh() (refine keeps a tenth of
+    it: None = the core's default bound, inf = none)."""
     from . import core
-    V2, F2, labels = core.segment(V, F, curve_args(curves), method=method)
+    V2, F2, labels = core.segment(V, F, curve_args(curves), method=method, max_error=max_error)
     V2, F2 = as_arrays(V2, F2)
     return V2, F2, np.ascontiguousarray(labels, dtype=np.int32)
 

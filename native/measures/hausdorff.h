@@ -5,6 +5,9 @@
 
 namespace lwr {
 
+//! Default bound on the distance to the reference, as a fraction of its bounding-box diagonal.
+constexpr double kDefaultMaxErrorFraction = 0.002;
+
 //! Two-sided sampled Hausdorff distance: the larger of max over samples of mesh 1 of the distance
 //! to mesh 2 and the reverse. Each mesh is sampled at its (referenced) vertices, its edge midpoints
 //! and deterministic low-discrepancy points inside the faces, distributed by area. With

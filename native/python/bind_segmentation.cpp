@@ -35,7 +35,8 @@ bool closed_flag(const py::handle& x, const std::string& what) {
     throw py::value_error(what + ": closed must be True or False, got " + std::string(py::repr(x)));
 }
 
-//! A curve given as a dict of arrays: vertex (K,), edges (K, 2), t (K,), closed.
+//! A curve given as a dict of arrays: vertex (K,), edges (K, 2), t (K,), closed, and optionally
+//! control_points (indices into the K points: the vertices refine keeps where they are).
 Curve curve_from_dict(const py::dict& d, const std::string& what) {
     for (const char* key : {"vertex", "edges", "t"})
         if (!d.contains(key)) throw py::value_error(what + ": missing key '" + key + "'");
@@ -49,6 +50,18 @@ Curve curve_from_dict(const py::dict& d, const std::string& what) {
     if (!t || t.ndim() != 1 || t.shape(0) != k) throw py::value_error(what + "['t'] must be a (K,) array");
     Curve c;
     c.closed = d.contains("closed") && closed_flag(d["closed"], what);
+    if (d.contains("control_points")) {
+        const IntArray controls = IntArray::ensure(d["control_points"]);
+        if (!controls || controls.ndim() != 1)
+            throw py::value_error(what + "['control_points'] must be a 1-D integer array");
+        for (py::ssize_t i = 0; i < controls.shape(0); ++i) {
+            const long long j = controls.at(i);
+            if (j < 0 || j >= k)
+                throw py::value_error(what + "['control_points'][" + std::to_string(i) + "]: point " +
+                                      std::to_string(j) + " out of range (" + std::to_string(k) + " points)");
+            c.control_points.push_back(static_cast<int>(j));
+        }
+    }
     auto v = vertex.unchecked<1>();
     auto e = edges.unchecked<2>();
     auto tt = t.unchecked<1>();
@@ -70,15 +83,21 @@ Curve curve_from_dict(const py::dict& d, const std::string& what) {
 }  // namespace
 
 void bind_segmentation(py::module_& m) {
+    m.attr("REFINE_ERROR_SHARE") = kRefineErrorShare;
     m.def(
         "segment",
         [](const py::handle& V_, const py::handle& F_, const py::list& curves_, const std::string& method,
-           bool smooth, bool return_report) -> py::object {
+           bool smooth, const py::object& max_error, bool return_report) -> py::object {
             const Points V = to_points(V_);
             const Faces F = to_faces(F_, static_cast<int>(V.rows()));
             SegmentOptions options;
             options.method = parse_method(method);
             options.smooth = smooth;
+            if (!max_error.is_none()) {
+                options.max_error = max_error.cast<double>();
+                if (!(options.max_error > 0))
+                    throw py::value_error("max_error must be a positive number or inf");
+            }
 
             // Curve objects and dicts now; (control_vertices, closed) pairs are traced below.
             std::vector<Curve> curves(curves_.size());
@@ -127,13 +146,15 @@ void bind_segmentation(py::module_& m) {
             return py::make_tuple(out[0], out[1], out[2], report);
         },
         py::arg("V"), py::arg("F"), py::arg("curves"), py::kw_only(), py::arg("method") = "refine",
-        py::arg("smooth") = true, py::arg("return_report") = false,
+        py::arg("smooth") = true, py::arg("max_error") = py::none(), py::arg("return_report") = false,
         "Cuts the mesh along the curves and labels the faces by region: returns (V, F, labels) with "
         "int32 labels 0..k-1, plus a report dict {segments, added_vertices, moved_vertices, gaps, "
         "small_angle_faces, seconds} when return_report. Each curve is a core.Curve, a dict with "
-        "arrays vertex (K,), edges (K, 2), t (K,) and closed, or a (control_vertices, closed) pair "
+        "arrays vertex (K,), edges (K, 2), t (K,), closed and optionally control_points, or a (control_vertices, closed) pair "
         "traced with a default LiveWire. method 'refine' (the paper's, few new vertices) or 'cut' "
-        "(every curve point becomes a vertex). No curves: one segment. ValueError for bad curves.");
+        "(every curve point becomes a vertex). refine keeps the control vertices where they are and "
+        "every triangle it makes within REFINE_ERROR_SHARE of max_error of the input surface (default: 0.2% of "
+        "the bbox diagonal; inf: no such limit). No curves: one segment. ValueError for bad curves.");
 }
 
 }  // namespace lwr::python

@@ -9,14 +9,12 @@
 // every angle in range and the error bound.
 #pragma once
 
+#include "measures/hausdorff.h"
 #include "mesh/progress.h"
 #include "mesh/surface_mesh.h"
 #include "spatial/aabb_tree.h"
 
 namespace lwr {
-
-//! Default bound on the distance to the reference, as a fraction of its bounding-box diagonal.
-constexpr double kDefaultMaxErrorFraction = 0.002;
 
 //! Default largest angle: the paper's own result (its Table 2, "Ours") stays below it; with
 //! min_angle_deg >= 33.75 it holds by itself.

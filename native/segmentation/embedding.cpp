@@ -323,6 +323,13 @@ void Embedding::add_new(Tally& t, const Vec3& a, const Vec3& b, const Vec3& c, c
                         const Vec3& ref1) const {
     const double angle = std::min(score_triangle(a, b, c, ref0), score_triangle(a, b, c, ref1));
     if (angle <= 0) t.valid = false;
+    if (t.valid && input_surface) {
+        for (const Vec3& q : {Vec3((a + b + c) / 3), Vec3((a + b) / 2), Vec3((b + c) / 2), Vec3((c + a) / 2)})
+            if (!input_surface->within(q, surface_tolerance_sq)) {
+                t.valid = false;
+                break;
+            }
+    }
     t.bad += angle < min_angle;
     t.worst = std::min(t.worst, angle);
 }

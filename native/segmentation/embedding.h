@@ -6,6 +6,7 @@
 #include "livewire/curve.h"
 #include "mesh/surface_mesh.h"
 #include "segmentation/segmentation.h"
+#include "spatial/aabb_tree.h"
 
 #include <map>
 #include <vector>
@@ -79,6 +80,10 @@ public:
     int added = 0, removed = 0, moved_count = 0, gaps = 0;
     int connect_budget = 0;  //!< connect() calls left (set by connect_chains)
     double detour_tolerance = 0;  //!< how far from the curve a detour() may run
+    //! Refine: the input surface, and the squared distance from it that no new triangle's
+    //! centroid or edge midpoint may exceed (an operation that would is not valid).
+    const AabbTree* input_surface = nullptr;
+    double surface_tolerance_sq = 0;
 
     void put_on_curve(int v, int curve, double s, bool pin);
     bool on_curve(int v) const { return curve_of[v] >= 0; }

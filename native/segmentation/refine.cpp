@@ -318,14 +318,17 @@ void smooth_boundary(Embedding& emb, const std::vector<Polyline>& lines, int max
 
 void refine(Embedding& emb, const std::vector<Curve>& curves, const std::vector<Polyline>& lines,
             const SegmentOptions& options) {
-    // Curve points at input vertices stay on the curve but may slide along it, except the ends of
-    // an open curve (control vertices are points like any other: the result depends on the curve
-    // alone, however it was given).
+    // Curve points at input vertices stay on the curve but may slide along it, except the
+    // control vertices, which stay where the user picked them, and the ends of an open curve.
     for (int c = 0; c < static_cast<int>(curves.size()); ++c) {
         const int n = static_cast<int>(curves[c].points.size());
+        std::vector<uint8_t> control(n, 0);
+        for (int i : curves[c].control_points)
+            if (i >= 0 && i < n) control[i] = 1;
         for (int i = 0; i < n; ++i)
             if (curves[c].points[i].on_vertex())
-                emb.put_on_curve(curves[c].points[i].vertex, c, i, !curves[c].closed && (i == 0 || i == n - 1));
+                emb.put_on_curve(curves[c].points[i].vertex, c, i,
+                                 control[i] || (!curves[c].closed && (i == 0 || i == n - 1)));
     }
     translate_vertices(emb, curves, lines);
     seed_chains(emb, curves, lines);

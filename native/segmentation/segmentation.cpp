@@ -2,9 +2,12 @@
 #include "mesh/validate.h"
 
 #include "measures/triangle_quality.h"
+#include "measures/hausdorff.h"
+#include "measures/quality.h"
 #include "segmentation/embedding.h"
 
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -109,6 +112,8 @@ SegmentResult segment(const Points& V, const Faces& F, const std::vector<Curve>&
         throw std::invalid_argument("segment: snap_fraction must be in [0, 0.5)");
     if (!(options.min_angle_deg >= 0 && options.min_angle_deg < 60))
         throw std::invalid_argument("segment: min_angle_deg must be in [0, 60)");
+    if (!(options.max_error >= 0))
+        throw std::invalid_argument("segment: max_error must be 0 (the default), positive or infinite");
     SegmentResult result;
     result.mesh = validated_mesh(V, F, "segment");
     SurfaceMesh& mesh = result.mesh;
@@ -119,6 +124,14 @@ SegmentResult segment(const Points& V, const Faces& F, const std::vector<Curve>&
     const bool refine = options.method == SegmentOptions::Method::Refine;
     Embedding emb(mesh, static_cast<int>(curves.size()), options.min_angle_deg, refine,
                   options.snap_fraction);
+    const double max_error = options.max_error > 0 ? options.max_error
+                                                   : kDefaultMaxErrorFraction * bounding_box_diagonal(V);
+    std::optional<AabbTree> surface;
+    if (refine && std::isfinite(max_error) && !curves.empty()) {
+        surface.emplace(V, F);
+        emb.input_surface = &*surface;
+        emb.surface_tolerance_sq = std::pow(kRefineErrorShare * max_error, 2);
+    }
     if (refine)
         segmentation_detail::refine(emb, curves, lines, options);
     else

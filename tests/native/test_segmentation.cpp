@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <random>
 #include <set>
@@ -213,6 +214,14 @@ SegmentOptions with(SegmentOptions::Method method) {
     return o;
 }
 
+//! Without the error bound: on the coarse test spheres the curve can only be followed exactly
+//! (and without new small angles) by moving the surface more than the default bound allows.
+SegmentOptions unbounded(SegmentOptions::Method method) {
+    SegmentOptions o = with(method);
+    o.max_error = std::numeric_limits<double>::infinity();
+    return o;
+}
+
 int nearest_vertex(const Points& V, const Vec3& q) {
     int best = 0;
     for (int i = 1; i < V.rows(); ++i)
@@ -323,7 +332,7 @@ TEST(Segmentation, SphereEquatorGivesTwoHalves) {
     ASSERT_EQ(curves.size(), 1u);
     ASSERT_TRUE(curves[0].closed);
     for (auto method : kMethods) {
-        const SegmentResult r = segment(s.V, s.F, curves, with(method));
+        const SegmentResult r = segment(s.V, s.F, curves, unbounded(method));
         const SurfaceMesh& m = r.mesh;
         EXPECT_EQ(m.check_invariants(true), "");
         EXPECT_EQ(r.segments, 2);
@@ -516,12 +525,12 @@ TEST(Segmentation, TracedLoopsOnSphereCross) {
     const Curve a = lw.trace(controls_along(s.V, equator, 5), true);
     const Curve b = lw.trace(controls_along(s.V, meridian, 5), true);
     for (auto method : kMethods) {
-        const SegmentResult one = segment(s.V, s.F, {a}, with(method));
+        const SegmentResult one = segment(s.V, s.F, {a}, unbounded(method));
         EXPECT_EQ(one.mesh.check_invariants(true), "");
         EXPECT_EQ(one.segments, 2);
         EXPECT_EQ(one.gaps, 0);
         EXPECT_LT(boundary_deviation(one.mesh, {a}), 0.5 * mean_edge_length(one.mesh));
-        const SegmentResult two = segment(s.V, s.F, {a, b}, with(method));
+        const SegmentResult two = segment(s.V, s.F, {a, b}, unbounded(method));
         EXPECT_EQ(two.mesh.check_invariants(true), "");
         EXPECT_EQ(two.segments, 4);
         EXPECT_EQ(two.gaps, 0);
@@ -603,6 +612,40 @@ TEST(Segmentation, SectionLoopOnEverySharedMesh) {
     }
 }
 
+// Refine never takes the surface off the input by more than a small share of the error bound,
+// and the control vertices stay exactly where they were picked: on a coarse polyhedron (where any
+// translation is a visible dent), a finer sphere and shared meshes.
+TEST(Segmentation, RefineStaysOnTheInputSurfaceAndKeepsControlVertices) {
+    std::vector<std::pair<std::string, MeshArrays>> meshes = {{"icosphere(1)", icosphere(1)},
+                                                              {"sphere(4)", rotated_sphere(4)}};
+    for (const char* name : {"camel.off", "fandisk.off", "lion-head.off"}) {
+        MeshArrays mesh;
+        if (lwr::test::load_shared_mesh(name, mesh)) meshes.push_back({name, mesh});
+    }
+    for (const auto& [name, mesh] : meshes) {
+        SCOPED_TRACE(name);
+        const LiveWire lw(mesh.V, mesh.F);
+        const std::vector<int> controls = section_controls(mesh.V, mesh.F, 4, 0.6);
+        const Curve curve = lw.trace(controls, true);
+        const double bound = kDefaultMaxErrorFraction * bounding_box_diagonal(mesh.V);
+        const SegmentResult r = segment(mesh.V, mesh.F, {curve});
+        EXPECT_EQ(r.mesh.check_invariants(true), "");
+        EXPECT_EQ(r.segments, 2);
+        const Points V = r.mesh.points();
+        const double d = hausdorff_distance(mesh.V, mesh.F, V, r.mesh.faces());
+        printf("%s: refine moved %d vertices, surface %.3g of the bound\n", name.c_str(),
+               r.moved_vertices, d / bound);
+        // Each new triangle is held within kRefineErrorShare of the bound at its centroid and edge
+        // midpoints; between them, and from the input's side, the distance may be a little more.
+        EXPECT_LE(d, 1.5 * kRefineErrorShare * bound);
+        for (int c : controls) {
+            bool kept = false;
+            for (Eigen::Index i = 0; i < V.rows() && !kept; ++i) kept = V.row(i) == mesh.V.row(c);
+            EXPECT_TRUE(kept) << "control vertex " << c << " moved";
+        }
+    }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Many curves: properties that must hold for every one
 
@@ -617,7 +660,7 @@ TEST(Segmentation, RandomPlanesOnSphere) {
         const auto curves = plane_sections(s.V, s.F, n, d);
         ASSERT_EQ(curves.size(), 1u);
         for (auto method : kMethods) {
-            const SegmentResult r = segment(s.V, s.F, curves, with(method));
+            const SegmentResult r = segment(s.V, s.F, curves, unbounded(method));
             SCOPED_TRACE("trial " + std::to_string(trial) + (method == SegmentOptions::Method::Cut ? " cut" : " refine"));
             ASSERT_EQ(r.mesh.check_invariants(true), "");
             EXPECT_EQ(r.segments, 2);
@@ -626,6 +669,15 @@ TEST(Segmentation, RandomPlanesOnSphere) {
             EXPECT_LT(boundary_deviation(r.mesh, curves), 0.5 * mean_edge_length(r.mesh));
             if (method == SegmentOptions::Method::Refine) {
                 EXPECT_EQ(new_small_angle_faces(s, r.mesh, 20.0, true), 0);
+                // Within the default bound the surface stays put, and the boundary still runs
+                // along the curve (following existing edges where moving them would dent it).
+                const SegmentResult held = segment(s.V, s.F, curves, with(method));
+                ASSERT_EQ(held.mesh.check_invariants(true), "");
+                EXPECT_EQ(held.segments, 2);
+                EXPECT_EQ(held.gaps, 0);
+                EXPECT_LT(boundary_deviation(held.mesh, curves), 0.5 * mean_edge_length(held.mesh));
+                EXPECT_LE(hausdorff_distance(s.V, s.F, held.mesh.points(), held.mesh.faces()),
+                          2.5 * kRefineErrorShare * kDefaultMaxErrorFraction * bounding_box_diagonal(s.V));
             }
         }
     }

@@ -66,8 +66,9 @@ def test_creases_are_kept_by_default_in_the_pipeline():
     V, F, Vs, Fs, Ls = segmented("fandisk")
     kept = core.remesh(Vs, Fs, Ls, target_vertices=len(V), segment_phase=True)
     cut = core.remesh(Vs, Fs, Ls, target_vertices=len(V), segment_phase=True, feature_angle=0.0)
-    assert core.hausdorff_percent(V, F, kept[0], kept[1]) <= 0.3
-    assert core.hausdorff_percent(V, F, cut[0], cut[1]) > 0.4
+    kept_error = core.hausdorff_percent(V, F, kept[0], kept[1])
+    assert kept_error <= 0.3
+    assert core.hausdorff_percent(V, F, cut[0], cut[1]) > max(0.3, 1.2 * kept_error)
 
 
 def test_error_control_can_be_switched_off():

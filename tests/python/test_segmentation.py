@@ -43,14 +43,28 @@ def test_sphere_loop_gives_two_halves(method):
     # The anisotropic trace wanders from the equator by up to |z| ~ 0.25 on a sphere.
     check_labels_follow_plane(V2, F2, labels, margin=0.35)
     if method == "refine":
-        assert report["small_angle_faces"] == 0
+        # Within the default bound the surface stays put; without a bound the curve is followed
+        # closer and no new small angle is left at it.
+        bound = 100 * core.DEFAULT_MAX_ERROR_FRACTION
+        assert core.hausdorff_percent(V, F, V2, F2) <= 2.5 * core.REFINE_ERROR_SHARE * bound
+        *_, free = core.segment(V, F, [pair], method=method, max_error=float("inf"),
+                                return_report=True)
+        assert free["small_angle_faces"] == 0 and free["gaps"] == 0
+
+
+@pytest.mark.parametrize("bad", [0, -1.0, float("nan")])
+def test_segment_rejects_a_bad_error_bound(bad):
+    V, F = rotated_sphere()
+    with pytest.raises(ValueError, match="max_error must be a positive number or inf"):
+        core.segment(V, F, [(equator_controls(V), True)], max_error=bad)
 
 
 def test_curve_object_dict_and_pair_agree():
     V, F = rotated_sphere()
     controls = equator_controls(V)
     curve = core.LiveWire(V, F).trace(controls, closed=True)
-    as_dict = {"vertex": curve.vertex, "edges": curve.edges, "t": curve.t, "closed": True}
+    as_dict = {"vertex": curve.vertex, "edges": curve.edges, "t": curve.t, "closed": True,
+               "control_points": curve.control_points}
     results = [core.segment(V, F, [c]) for c in (curve, as_dict, (controls, True))]
     for V2, F2, labels in results[1:]:
         assert np.array_equal(V2, results[0][0])
