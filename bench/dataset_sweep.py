@@ -1,0 +1,287 @@
+"""Sweep of CGAL's mesh data set through the batch script, one Blender process per mesh.
+
+    /usr/bin/python3 bench/dataset_sweep.py [--timeout S] [--only NAME ...] [--out TABLE.md]
+        [--cache DIR] [--work DIR] [--blender PATH] [-- EXTRA remesh.py ARGUMENTS]
+
+The data set is Debian's ``libcgal-demo`` (``usr/share/doc/libcgal-dev/data.tar.gz``), fetched
+once with ``apt-get download`` and extracted to the cache (default
+/var/cache/livewire-remesh/cgal-data). Every mesh of ``data/meshes`` gets a plane-cut curve: the
+plane across the longest bounding-box axis, slightly off centre (no vertex lies on it), cuts the
+mesh's edges; the longest chain of cut edges, walked face to face, gives the control vertices
+(closed when the chain closes). .ply/.stl/.obj inputs are written as .off first so that the
+curve's vertex indices are those the batch script reads. Each mesh runs
+``blender -b --factory-startup --python blender_scripts/remesh.py -- MESH.off --curves C.json
+--report R.json`` (uniform, defaults) under --timeout seconds (the whole process group is killed
+past it).
+
+Writes a Markdown table (time, theta_min, share of angles below 30 degrees, Q_avg, Hausdorff
+distance and bound in % of the diagonal, bound met) and ends with one summary line, also printed.
+"""
+
+import argparse
+import glob
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import tarfile
+import tempfile
+import time
+
+import numpy as np
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.environ.get("LWR_ADDON_DIR", os.path.join(ROOT, "addon")))
+
+DEFAULT_CACHE = "/var/cache/livewire-remesh/cgal-data"
+PACKAGE = "libcgal-demo"
+DATA_MEMBER = "usr/share/doc/libcgal-dev/data.tar.gz"
+MESH_SUFFIXES = (".off", ".ply", ".stl", ".obj")
+# The plane's position along the longest axis, as a fraction of the extent: off centre by an
+# irrational-looking amount, so that symmetric meshes have no vertex on it.
+PLANE_FRACTION = 0.5131
+CONTROL_VERTICES = 8
+SLOW_SECONDS, SLOW_FACES = 30.0, 50000   # the issue's bar: nothing under 50k faces over 30 s
+
+
+# ---- the data set ------------------------------------------------------------------------------
+
+
+def fetch(cache):
+    """The folder of the data set's meshes, fetched and extracted into `cache` if missing."""
+    meshes = os.path.join(cache, "meshes")
+    if os.path.isdir(meshes) and os.listdir(meshes):
+        return meshes
+    os.makedirs(cache, exist_ok=True)
+    with tempfile.TemporaryDirectory(dir=cache) as tmp:
+        subprocess.run(["apt-get", "download", PACKAGE], cwd=tmp, check=True)
+        deb = glob.glob(os.path.join(tmp, PACKAGE + "_*.deb"))[0]
+        subprocess.run(["dpkg-deb", "-x", deb, os.path.join(tmp, "x")], check=True)
+        staging = os.path.join(tmp, "meshes")
+        os.makedirs(staging)
+        with tarfile.open(os.path.join(tmp, "x", DATA_MEMBER)) as tar:
+            for member in tar.getmembers():
+                parts = member.name.split("/")
+                if (member.isfile() and len(parts) >= 2 and parts[-2] == "meshes"
+                        and parts[-1].lower().endswith(MESH_SUFFIXES)):
+                    src = tar.extractfile(member)
+                    with open(os.path.join(staging, parts[-1]), "wb") as out:
+                        shutil.copyfileobj(src, out)
+        os.replace(staging, meshes)  # only a complete set becomes the cache
+    return meshes
+
+
+# ---- the curve ---------------------------------------------------------------------------------
+
+
+def plane_cut_curve(V, F, count=CONTROL_VERTICES):
+    """(control vertices, closed) of the longest chain of edges cut by the plane across the
+    longest axis, or None when the plane cuts fewer than 3 edges in one chain."""
+    axis = int(np.argmax(V.max(0) - V.min(0)))
+    c = V[:, axis].min() + PLANE_FRACTION * (V[:, axis].max() - V[:, axis].min())
+    side = V[:, axis] > c
+    # Cut edges by face: each cut face has two cut edges, which link into chains.
+    links = {}
+    for f in F:
+        cut = [tuple(sorted((int(f[k]), int(f[(k + 1) % 3])))) for k in range(3)
+               if side[f[k]] != side[f[(k + 1) % 3]]]
+        if len(cut) == 2:
+            a, b = cut
+            links.setdefault(a, []).append(b)
+            links.setdefault(b, []).append(a)
+    seen, best = set(), None
+    for start in links:
+        if start in seen:
+            continue
+        component, todo = [], [start]
+        seen.add(start)
+        while todo:
+            e = todo.pop()
+            component.append(e)
+            for n in links[e]:
+                if n not in seen:
+                    seen.add(n)
+                    todo.append(n)
+        if best is None or len(component) > len(best):
+            best = component
+    if best is None or len(best) < 3:
+        return None
+    inside = set(best)
+    ends = [e for e in best if len(links[e]) < 2]
+    closed = not ends and all(len(links[e]) == 2 for e in best)
+    order, prev, e = [], None, ends[0] if ends else best[0]
+    visited = set()
+    while e is not None and e not in visited:
+        visited.add(e)
+        order.append(e)
+        nxt = [n for n in links[e] if n in inside and n != prev and n not in visited]
+        prev, e = e, (nxt[0] if nxt else None)
+    ring = []
+    for a, b in order:   # the end nearer the plane
+        v = a if abs(V[a, axis] - c) <= abs(V[b, axis] - c) else b
+        if not ring or ring[-1] != v:
+            ring.append(v)
+    if closed and len(ring) > 1 and ring[0] == ring[-1]:
+        ring.pop()
+    step = max(1, len(ring) // count)
+    controls = ring[::step]
+    if not closed and controls[-1] != ring[-1]:
+        controls.append(ring[-1])
+    controls = [int(v) for i, v in enumerate(controls) if v not in controls[:i]]
+    if len(controls) < (3 if closed else 2):
+        return None
+    return controls, closed
+
+
+def prepare(path, work):
+    """(input for remesh.py, curves JSON path or None, input faces or None, note)."""
+    from livewire_remesh import core
+    stem = os.path.splitext(os.path.basename(path))[0]
+    try:
+        V, F = core.read_mesh(path)
+    except (ValueError, OSError, RuntimeError) as exc:
+        return path, None, None, "read_mesh: %s" % str(exc).splitlines()[0][:80]
+    V, F = np.asarray(V, dtype=np.float64), np.asarray(F, dtype=np.int64)
+    mesh = path
+    if not path.lower().endswith(".off"):
+        mesh = os.path.join(work, stem + "." + path.rsplit(".", 1)[1].lower() + ".off")
+        core.write_mesh(mesh, V, F)
+    curve = plane_cut_curve(V, F) if len(F) else None
+    if curve is None:
+        return mesh, None, len(F), "no plane cut"
+    curves = os.path.join(work, stem + "_curves.json")
+    with open(curves, "w") as f:
+        json.dump({"curves": [{"vertices": curve[0], "closed": curve[1]}]}, f)
+    return mesh, curves, len(F), "" if curve[1] else "open curve"
+
+
+# ---- one run -----------------------------------------------------------------------------------
+
+
+def run_one(blender, path, work, timeout, extra):
+    name = os.path.basename(path)
+    row = {"mesh": name, "faces": None, "status": "", "seconds": None, "note": ""}
+    mesh, curves, faces, row["note"] = prepare(path, work)
+    row["faces"] = faces
+    report = os.path.join(work, name + "_report.json")
+    output = os.path.join(work, name + "_remeshed.obj")
+    for p in (report, output):
+        if os.path.exists(p):
+            os.remove(p)
+    cmd = [blender, "-b", "--factory-startup", "--python-exit-code", "1", "--python",
+           os.path.join(ROOT, "blender_scripts", "remesh.py"), "--", mesh, "--report", report,
+           "--output", output] + (["--curves", curves] if curves else []) + extra
+    t0 = time.perf_counter()
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            start_new_session=True)
+    try:
+        out, err = proc.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)   # Blender and anything it started
+        proc.communicate()
+        row.update(status="timeout", seconds=time.perf_counter() - t0)
+        return row
+    row["seconds"] = time.perf_counter() - t0
+    errors = [l for l in err.splitlines() if l.startswith("remesh.py:")]
+    if proc.returncode != 0 or not os.path.exists(report):
+        row["status"] = "error"
+        row["note"] = (errors[-1][len("remesh.py: "):] if errors else
+                       "exit %d" % proc.returncode)[:120]
+        return row
+    with open(report) as f:
+        r = json.load(f)
+    q = r.get("remeshed") or {}
+    row["status"] = "ok"
+    row["theta_min"] = q.get("angle_min")
+    row["small_percent"] = q.get("small_angle_percent")
+    row["q_avg"] = q.get("q_avg")
+    row["hausdorff"] = r.get("hausdorff_percent")
+    bound = r.get("bound") or {}
+    row["bound"] = bound.get("max_error_percent")
+    row["bound_met"] = bound.get("met")
+    row["warnings"] = sum(l.startswith("WARNING") for l in out.splitlines())
+    return row
+
+
+# ---- the table ---------------------------------------------------------------------------------
+
+
+def fmt(v, spec):
+    return "-" if v is None else format(v, spec)
+
+
+def table(rows):
+    lines = ["| mesh | faces | status | s | θmin | % < 30° | Q_avg | Hausdorff % | bound % | "
+             "bound met | note |",
+             "|---|---:|---|---:|---:|---:|---:|---:|---:|---|---|"]
+    for r in rows:
+        met = r.get("bound_met")
+        lines.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+            r["mesh"], fmt(r["faces"], "d"), r["status"], fmt(r["seconds"], ".1f"),
+            fmt(r.get("theta_min"), ".1f"), fmt(r.get("small_percent"), ".2f"),
+            fmt(r.get("q_avg"), ".3f"), fmt(r.get("hausdorff"), ".3f"), fmt(r.get("bound"), ".3f"),
+            "-" if met is None else ("yes" if met else "**no**"), r["note"].replace("|", "/")))
+    return "\n".join(lines)
+
+
+def summary(rows):
+    ok = [r for r in rows if r["status"] == "ok"]
+    timeouts = [r["mesh"] for r in rows if r["status"] == "timeout"]
+    errors = [r for r in rows if r["status"] == "error"]
+    slow = [r["mesh"] for r in rows if r["seconds"] is not None and r["seconds"] > SLOW_SECONDS
+            and (r["faces"] or 0) < SLOW_FACES]
+    missed = [r["mesh"] for r in ok if r.get("bound_met") is False]
+    unwarned = [r["mesh"] for r in ok if r.get("bound_met") is False and not r.get("warnings")]
+    slowest = max((r for r in rows if r["seconds"] is not None), key=lambda r: r["seconds"],
+                  default=None)
+    theta = [r["theta_min"] for r in ok if r.get("theta_min") is not None]
+    return ("%d meshes: %d ok, %d errors, %d timeouts%s; %d under %d faces over %g s; "
+            "bound missed on %d (%d without a WARNING); theta_min median %s; slowest %s" % (
+                len(rows), len(ok), len(errors), len(timeouts),
+                " (%s)" % ", ".join(timeouts) if timeouts else "", len(slow), SLOW_FACES,
+                SLOW_SECONDS, len(missed), len(unwarned),
+                "%.1f" % float(np.median(theta)) if theta else "-",
+                "%s %.1f s" % (slowest["mesh"], slowest["seconds"]) if slowest else "-"))
+
+
+def main():
+    argv = sys.argv[1:]
+    extra = []
+    if "--" in argv:
+        extra = argv[argv.index("--") + 1:]
+        argv = argv[:argv.index("--")]
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--cache", default=DEFAULT_CACHE)
+    p.add_argument("--work", default=os.path.join(tempfile.gettempdir(), "lwr-dataset-sweep"))
+    p.add_argument("--timeout", type=float, default=180.0, help="seconds per mesh")
+    p.add_argument("--only", nargs="*", help="mesh names (with or without suffix)")
+    p.add_argument("--out", help="Markdown table (default: printed only)")
+    p.add_argument("--blender", default=shutil.which("blender") or "blender")
+    args = p.parse_args(argv)
+    meshes = sorted(f for f in glob.glob(os.path.join(fetch(args.cache), "*"))
+                    if f.lower().endswith(MESH_SUFFIXES))
+    if args.only:
+        want = set(args.only)
+        meshes = [m for m in meshes if os.path.basename(m) in want
+                  or os.path.splitext(os.path.basename(m))[0] in want]
+    os.makedirs(args.work, exist_ok=True)
+    rows = []
+    for path in meshes:
+        row = run_one(args.blender, path, args.work, args.timeout, extra)
+        rows.append(row)
+        print("%-36s %-8s %6s s  θmin %5s  H %6s%%  bound %6s%%  %s" % (
+            row["mesh"], row["status"], fmt(row["seconds"], ".1f"), fmt(row.get("theta_min"), ".1f"),
+            fmt(row.get("hausdorff"), ".3f"), fmt(row.get("bound"), ".3f"), row["note"]),
+            flush=True)
+    text = table(rows) + "\n\n" + summary(rows) + "\n"
+    if args.out:
+        with open(args.out, "w") as f:
+            f.write(text)
+    print(summary(rows))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
