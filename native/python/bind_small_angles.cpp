@@ -36,6 +36,7 @@ py::dict to_dict(const SmallAngleReport& r) {
     d["relocations"] = r.relocations;
     d["quality_moves"] = r.quality_moves;
     d["quality_seconds"] = r.quality_seconds;
+    d["attempts_exhausted"] = r.attempts_exhausted;
     d["passes"] = r.passes;
     d["seconds"] = r.seconds;
     return d;

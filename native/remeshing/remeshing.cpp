@@ -53,6 +53,13 @@ constexpr double kErrorTarget = 0.4, kMinSizeFactor = 1.0 / 8, kGradation = 0.25
 // by kMaxCountStep per measurement.
 constexpr int kCountGrowthMeasurements = 2;
 constexpr double kCountYield = 1.5, kMaxCountStep = 2;
+// The most vertices a pass may grow to: those of the field at its smallest (every factor at
+// kMinSizeFactor, the count goal grown as far as it can), twice over for the sizes' grading and
+// the splits of one pass running ahead of the collapses. Splits stop there: where projected
+// midpoints do not shorten the edges (a fold across a thin part), each sweep would quadruple them.
+constexpr double kVertexHeadroom = 2 * kMaxCountStep * kMaxCountStep / (kMinSizeFactor * kMinSizeFactor);
+// Loops over the mesh's elements report progress (and honour a cancel) this often.
+constexpr int kProgressEvery = 4096;
 // Smoothing slows down where face normals deviate from the vertex normal (cosines below
 // kSmoothCos), and leaves a vertex in place below kSharpCos (a tip or a ridge).
 constexpr double kSharpCos = 0.3, kSmoothCos = 0.8;
@@ -213,8 +220,13 @@ private:
     template <class OnLine>
     Vec3 line_step(int v, OnLine on_line) const;
     void smooth_and_project();
-    void progress(int iteration, int pass) const {
-        report_progress(opt_.progress, (iteration + pass / 4.0) / opt_.iterations);
+    void progress(int iteration, int pass) {
+        fraction_ = (iteration + pass / 4.0) / opt_.iterations;
+        report_progress(opt_.progress, fraction_);
+    }
+    //! Called per element of the passes' loops: reports the current fraction now and then.
+    void tick() {
+        if (++ticks_ % kProgressEvery == 0) report_progress(opt_.progress, fraction_);
     }
 
     SurfaceMesh& m_;
@@ -223,6 +235,10 @@ private:
     double tolerance_ = 0;
     double vertex_goal_ = 0;  // the count steered at (uniform with target_vertices)
     double max_error_ = 0;  // the report's, infinite without error control
+    double max_vertices_ = 0;  // splits stop at this many vertices (kVertexHeadroom)
+    double fraction_ = 0;      // the progress last reported
+    bool vertex_cap_reached_ = false;
+    long ticks_ = 0;
     std::unique_ptr<AabbTree> surface_, lines_;  // the input surface and its constraint lines
     Faces line_F_;                               // (i, j, j) per constrained input edge
     // The field on the input, capped by the error; it holds the input's arrays.
@@ -281,6 +297,7 @@ void Remesher::setup_sizing(Points V, Faces F, RemeshReport& report) {
         report.target_edge_length = length;
     }
     size_ = sizing_->sizes();  // the vertices of m_ are those of the input
+    max_vertices_ = m_.n_vertices() + kVertexHeadroom * sizing_->expected_vertices();
     report.max_error = opt_.max_error > 0 ? opt_.max_error : kDefaultMaxErrorFraction * diag;
     max_error_ = report.max_error;
 }
@@ -351,9 +368,14 @@ void Remesher::split_long_edges() {
         bool changed = false;
         const int n_edges = m_.edges_size();
         for (int e = 0; e < n_edges; ++e) {
+            tick();
             if (m_.is_deleted_edge(e)) continue;
             const int v0 = m_.to_vertex(2 * e), v1 = m_.to_vertex(2 * e + 1);
             if (!too_long(v0, v1)) continue;
+            if (m_.n_vertices() >= max_vertices_) {
+                vertex_cap_reached_ = true;
+                return;
+            }
             const bool constrained = m_.is_feature(e);
             const int v = m_.split(e, 0.5 * (m_.position(v0) + m_.position(v1)));
             size_.resize(m_.vertices_size());
@@ -427,6 +449,7 @@ void Remesher::collapse_short_edges() {
     for (int sweep = 0; sweep < kMaxSweeps; ++sweep) {
         const int collapses = clock;
         for (int e = 0; e < m_.edges_size(); ++e) {
+            tick();
             if (m_.is_deleted_edge(e)) continue;
             const int h01 = 2 * e, h10 = 2 * e + 1;
             const int v0 = m_.from_vertex(h01), v1 = m_.to_vertex(h01);
@@ -473,6 +496,7 @@ void Remesher::flip_edges() {
     for (int sweep = 0; sweep < kMaxSweeps; ++sweep) {
         const int flips = clock;
         for (int e = 0; e < m_.edges_size(); ++e) {
+            tick();
             if (m_.is_deleted_edge(e) || m_.is_feature(e) || m_.is_border_edge(e)) continue;
             // Faces (b, a, c) and (a, b, d) become (c, b, d) and (d, a, c).
             const int h0 = 2 * e, h1 = 2 * e + 1;
@@ -688,6 +712,7 @@ void Remesher::smooth_and_project() {
     std::vector<Vec3> update(n, Vec3::Zero()), start(n);
     for (int v = 0; v < n; ++v) start[v] = m_.position(v);
     for (int step = 0; step < kSmoothingSteps; ++step) {
+        report_progress(opt_.progress, fraction_);
         cache_faces();
         parallel_for(n, [&](int v) {
             if (kind[v] != Kind::Fixed) update[v] = smoothing_step(v, kind[v]);
@@ -758,6 +783,7 @@ RemeshReport Remesher::run() {
 
     report.target_edge_length = adaptive_ ? mean_edge_length(m_) : sizing_->base().front();
     report.output_vertices = m_.n_vertices();
+    report.vertex_cap_reached = vertex_cap_reached_;
     report.vertex_goal = static_cast<int>(std::lround(vertex_goal_));
     report.min_angle = 180;
     for (int f = 0; f < m_.faces_size(); ++f) {

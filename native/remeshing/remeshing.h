@@ -63,6 +63,9 @@ struct RemeshReport {
     //! (0 when none was made), and the samples then over the target 0.4 * max_error.
     double measured_error = 0;
     int samples_over_target = 0;
+    //! Splits stopped at the vertex budget (the field at its smallest, with headroom: about 500x
+    //! the vertices of the start length): a mesh whose splits did not shorten its edges.
+    bool vertex_cap_reached = false;
     double seconds = 0;
 };
 

@@ -49,6 +49,14 @@ constexpr std::array<double, 6> kSlideSteps = {1.0 / 2, 1.0 / 3, 1.0 / 4, 1.0 / 
 constexpr int kLoosenRings = 3;
 // Longest-edge propagation depth (Rivara).
 constexpr int kMaxLeppDepth = 32;
+// Repair attempts (a bad face tried, a vertex relocated by loosen()) over all passes: this many
+// per face of the start mesh, plus a constant for tiny meshes. The shared meshes need under 0.02
+// per face; a remesh that is mostly needles (a fold across a thin part) would otherwise be
+// revisited pass after pass for almost no gain.
+constexpr double kAttemptsPerFace = 1.0;
+constexpr long kAttemptsBase = 1000;
+// Loops report progress (and honour a cancel) every this many steps.
+constexpr int kProgressEvery = 64;
 
 //! How a vertex may move.
 enum class Freedom { Free, Slide, Fixed };
@@ -111,7 +119,8 @@ public:
     }
 
     //! Processes the bad faces once, smallest angle first; returns whether anything changed.
-    bool pass(const Progress& progress, double fraction, long& budget) {
+    bool pass(double fraction, long& budget) {
+        fraction_ = fraction;
         for (int f = 0; f < m_.faces_size(); ++f)
             if (!m_.is_deleted_face(f)) push(f);
         visits_.assign(m_.faces_size(), 0);
@@ -120,10 +129,11 @@ public:
         while (!queue_.empty() && budget > 0) {
             const auto [angle, f] = queue_.top();
             queue_.pop();
-            if ((++pops & 511) == 0) report_progress(progress, fraction);
+            if ((++pops & 511) == 0) report_progress(progress_, fraction_);
             if (f >= m_.faces_size() || m_.is_deleted_face(f) || face_angle(f) != angle) continue;
             if (visits_.size() < static_cast<size_t>(m_.faces_size())) visits_.resize(m_.faces_size(), 0);
             if (visits_[f]++ >= kMaxVisitsPerPass) continue;
+            if (!attempt()) break;
             if (improve(f)) {
                 changed = true;
                 --budget;
@@ -152,7 +162,10 @@ public:
         std::sort(region.begin(), region.end());
         region.erase(std::unique(region.begin(), region.end()), region.end());
         bool moved = false;
-        for (int v : region) moved |= relocate(v);
+        for (int v : region) {
+            if (!attempt()) break;
+            moved |= relocate(v);
+        }
         return moved;
     }
 
@@ -178,6 +191,7 @@ public:
                 const int h = SurfaceMesh::halfedge_of_edge(e, 0);
                 const int a = m_.from_vertex(h), b = m_.to_vertex(h);
                 if (!active[a] && !active[b]) continue;
+                tick();
                 if (quality_flip(e)) ++moves, touch(a), touch(b);
             }
             // Which vertices may gain, judged on both cores before the moves (the moves re-check).
@@ -186,8 +200,11 @@ public:
                 GainCheck g;
                 may[v] = active[v] && may_gain(v, g);
             });
-            for (int v = 0; v < m_.vertices_size(); ++v)
-                if (may[v] && quality_relocate(v)) ++moves, touch(v);
+            for (int v = 0; v < m_.vertices_size(); ++v) {
+                if (!may[v]) continue;
+                tick();
+                if (quality_relocate(v)) ++moves, touch(v);
+            }
             total += moves;
             if (moves == 0) break;
             active.swap(next);
@@ -198,8 +215,21 @@ public:
 
     int collapses = 0, flips = 0, splits = 0, relocations = 0;
     long split_budget = 0;
+    long attempts_left = 0;  //!< repair attempts still allowed (kAttemptsPerFace)
+    Progress progress_;
 
 private:
+    //! Counts one repair attempt (and reports progress now and then); false once none is left.
+    bool attempt() {
+        tick();
+        if (attempts_left <= 0) return false;
+        --attempts_left;
+        return true;
+    }
+    void tick() {
+        if (++ticks_ % kProgressEvery == 0) report_progress(progress_, fraction_);
+    }
+
     // ---- worst-first quality ------------------------------------------------------------------
     //! Summed quality favours the many; Q_min and AR_max are set by a few faces. This lifts the
     //! faces below isosceles_quality(theta), worst first, by flips and relocations that raise the
@@ -217,6 +247,7 @@ private:
             int moves = 0;
             for (const auto& [q, f] : worst) {
                 if (m_.is_deleted_face(f) || quality_of(f) != q) continue;
+                tick();
                 moves += lift_face(f);
             }
             total += moves;
@@ -854,6 +885,8 @@ private:
         return true;
     }
 
+    double fraction_ = 0;  // the progress last reported
+    long ticks_ = 0;
     SurfaceMesh& m_;
     const AabbTree& ref_;
     const double theta_, max_angle_, max_error_sq_;
@@ -922,18 +955,21 @@ SmallAngleReport remove_small_angles(SurfaceMesh& mesh, const AabbTree& referenc
                               options.reference_points);
     remover.split_budget = 2L * mesh.n_faces() + 100;  // the constant lets a tiny mesh grow; no more
     long budget = 50L * mesh.n_faces() + 1000;  // accepted operations, over all passes
+    remover.attempts_left = static_cast<long>(kAttemptsPerFace * mesh.n_faces()) + kAttemptsBase;
+    remover.progress_ = options.progress;
     const int bad_start = before.bad + before.wide;
     int bad = bad_start;
-    while (bad > 0 && report.passes < options.max_passes && budget > 0) {
+    while (bad > 0 && report.passes < options.max_passes && budget > 0 && remover.attempts_left > 0) {
         const double fraction = 1.0 - static_cast<double>(bad) / bad_start;
         report_progress(options.progress, fraction);
         ++report.passes;
-        const bool changed = remover.pass(options.progress, fraction, budget);
+        const bool changed = remover.pass(fraction, budget);
         const AngleCount now = count_bad(mesh, options.min_angle_deg, max_angle);
         bad = now.bad + now.wide;
         if (!changed && (bad == 0 || !remover.loosen())) break;
     }
     const auto quality_start = std::chrono::steady_clock::now();
+    report.attempts_exhausted = remover.attempts_left <= 0;
     report.quality_moves = remover.improve_quality(options.quality_sweeps);
     report.quality_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - quality_start).count();
     mesh.garbage_collection();
