@@ -13,7 +13,9 @@ Writes the remeshed result (default ``<output-dir>/<stem>_remeshed.blend``: inpu
 remeshed objects with their ``segment``/``small_angle`` attributes) and a JSON report (default
 ``<output-dir>/<stem>_report.json``), each through a temporary file renamed at the end.
 The report holds the quality of the input, segmented and remeshed meshes (core.quality), the
-Hausdorff distance, the segment count, the seconds per stage, core.remesh's own report and
+Hausdorff distance, ``bound`` (pipeline.bound_check: the error bound, the measured distance and
+whether it was met; ``bound_met`` repeats the last, and a WARNING line naming both figures says
+when it was missed), the segment count, the seconds per stage, core.remesh's own report and
 ``remeshed_bad_angles``: the triangles still below --min-angle (a WARNING line when non-zero).
 Exit codes: 0 = done; 1 = bad input, a failed stage or a missing native build (one line on
 stderr); 2 = bad arguments.
@@ -350,6 +352,9 @@ def print_table(report):
     print("%-22s%14s" % ("segments", report.get("segments")))
     print("seconds: " + ", ".join("%s %s" % (k, "-" if v is None else "%.3f" % v)
                                   for k, v in report["seconds"].items()))
+    missed = pipeline.bound_warning(report["bound"])
+    if missed:
+        print("WARNING: " + missed)
     if report["remeshed_bad_angles"]:
         print("WARNING: %d remeshed triangles still have an angle below %g degrees"
               % (report["remeshed_bad_angles"], report["parameters"]["min_angle"]))
@@ -413,6 +418,8 @@ def run(args):
         report["remesh_report"] = remesh_report
         report["segments"] = int(len(np.unique(l2)))
         report["hausdorff_percent"] = pipeline.hausdorff_percent(V, F, V2, F2)
+        report["bound"] = pipeline.bound_check(V, report["hausdorff_percent"], remesh_report)
+        report["bound_met"] = report["bound"]["met"]
     except ValueError as exc:
         raise UserError("%s: %s" % (name, exc))
     # A stage that did not run (no curves: no trace, no segmentation) has no time (null), not 0.
@@ -450,6 +457,8 @@ def store_blend(src, name, Vs, Fs, ls, V2, F2, l2, args, report, paths=None, clo
         if report.get(key):
             properties.store_quality(prop, report[key])
     settings.hausdorff_percent = report["hausdorff_percent"]
+    bound = report["bound"]["max_error_percent"]
+    settings.error_bound_percent = -1.0 if bound is None else bound
 
 
 def main(argv):

@@ -550,6 +550,12 @@ class LIVEWIRE_REMESH_OT_remesh(NativeJobOperator, bpy.types.Operator):
             if r["q_seg"] is not None:
                 properties.store_quality(settings.quality_segmented, r["q_seg"], name)
             settings.hausdorff_percent = r["hausdorff"]
+            check = pipeline.bound_check(V, r["hausdorff"], r["report"])
+            settings.error_bound_percent = (-1.0 if check["max_error_percent"] is None
+                                            else check["max_error_percent"])
+            missed = pipeline.bound_warning(check)
+            if missed:
+                self.report({'WARNING'}, "%s: %s" % (target.name, missed))
             bad = pipeline.bad_angles(r["report"])
             if bad:
                 self.report({'WARNING'}, "%s: %d triangles still have an angle below %g degrees "

@@ -154,6 +154,32 @@ def hausdorff_percent(V1, F1, V2, F2):
     return float(core.hausdorff_percent(V1, F1, V2, F2))
 
 
+def bound_check(V, hausdorff_pct, report):
+    """The remesh's error bound against the distance measured from the input (V, of which
+    ``hausdorff_pct`` is the Hausdorff distance in percent of the diagonal) to the result:
+    {"max_error", "max_error_percent", "hausdorff", "hausdorff_percent", "met"} (``met`` None
+    when there is no bound). The core steers at the bound but cannot always hold it (a coarse
+    polyhedron, a fold); this says when it did not."""
+    from . import core
+    diag = float(core.bounding_box_diagonal(V))
+    bound = float(report["max_error"])
+    hausdorff = hausdorff_pct * diag / 100.0
+    finite = np.isfinite(bound)
+    return {"max_error": bound if finite else None,
+            "max_error_percent": 100.0 * bound / diag if finite and diag > 0 else None,
+            "hausdorff": hausdorff, "hausdorff_percent": float(hausdorff_pct),
+            "met": bool(hausdorff <= bound) if finite else None}
+
+
+def bound_warning(check):
+    """One line naming both figures when the bound was missed, else None."""
+    if check.get("met") is not False:
+        return None
+    return ("Hausdorff distance %.4g (%.4f %% of the diagonal) exceeds the error bound %.4g "
+            "(%.4f %%)" % (check["hausdorff"], check["hausdorff_percent"], check["max_error"],
+                           check["max_error_percent"]))
+
+
 class Timer:
     """Collects wall-clock seconds per named stage."""
 

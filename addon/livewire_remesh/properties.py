@@ -95,6 +95,8 @@ class LWR_SceneSettings(bpy.types.PropertyGroup):
     quality_remeshed: PointerProperty(type=LWR_Quality)
     hausdorff_percent: FloatProperty(name="Hausdorff %", default=-1.0,
                                      description="-1 = not measured")
+    error_bound_percent: FloatProperty(name="Error bound %", default=-1.0,
+                                       description="The bound of the last remesh; -1 = none")
 
 
 LWR_SceneSettings.__annotations__.update(remesh_bound_properties())

@@ -111,6 +111,9 @@ class LIVEWIRE_REMESH_PT_quality(bpy.types.Panel):
         _quality_column(layout, "Remeshed", settings.quality_remeshed)
         if settings.hausdorff_percent >= 0:
             layout.label(text="Hausdorff: %.4f %% of bbox diagonal" % settings.hausdorff_percent)
+            if 0 <= settings.error_bound_percent < settings.hausdorff_percent:
+                layout.label(text="Above the error bound (%.4f %%)" % settings.error_bound_percent,
+                             icon='ERROR')
         else:
             layout.label(text="Hausdorff: not measured")
 

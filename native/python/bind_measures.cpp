@@ -52,6 +52,11 @@ void bind_measures(py::module_& m) {
         },
         py::arg("V1"), py::arg("F1"), py::arg("V2"), py::arg("F2"),
         "Two-sided sampled Hausdorff distance, in percent of the first mesh's bounding-box diagonal.");
+    m.def(
+        "bounding_box_diagonal",
+        [](const py::handle& V_) { return bounding_box_diagonal(to_points(V_)); },
+        py::arg("V"), "Length of the diagonal of the axis-aligned bounding box of the points V: "
+        "what hausdorff_percent and the default error bound are relative to.");
 }
 
 }  // namespace lwr::python

@@ -61,6 +61,18 @@ def check_report(report, proc, curves=True):
     bad = report["remeshed_bad_angles"]
     assert bad == report["remesh_report"]["small_angles"]["bad_after"]
     assert ("WARNING: %d remeshed triangles" % bad in proc.stdout) == (bad > 0)
+    bound = report["bound"]
+    assert report["bound_met"] is bound["met"]
+    assert bound["hausdorff_percent"] == report["hausdorff_percent"]
+    if bound["max_error"] is None:
+        assert bound["met"] is None
+    else:
+        assert bound["met"] == (bound["hausdorff"] <= bound["max_error"])
+    warnings = [l for l in proc.stdout.splitlines()
+                if l.startswith("WARNING") and "Hausdorff" in l]
+    assert len(warnings) == (bound["met"] is False)
+    if warnings:
+        assert "%.4g" % bound["hausdorff"] in warnings[0] and "%.4g" % bound["max_error"] in warnings[0]
 
 
 def test_default_demo(tmp_path):
@@ -200,6 +212,34 @@ def test_angle_and_error_arguments_reach_the_core(tmp_path, run_main):
     assert report["parameters"]["max_angle"] == 180 and report["parameters"]["crease_angle"] == 0
     assert report["remesh_report"]["max_error"] == float("inf")
     assert report["remesh_report"]["small_angles"]["wide_before"] == 0   # 180: none is wide
+
+
+def test_missed_error_bound_is_reported(tmp_path, run_main):
+    """A sphere remeshed at twice its edge length under a bound no chord can keep (1e-6 of the
+    radius): the report and one WARNING line naming both figures say that it was missed."""
+    from livewire_remesh import core
+    V, F = core.icosphere(2)
+    core.write_mesh(str(tmp_path / "sphere.off"), V, F)
+    out = tmp_path / "out"
+    proc = run_main(tmp_path / "sphere.off", "--output-dir", out, "--edge-length", "0.6",
+                    "--max-error", "1e-6")
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    report = json.loads((out / "sphere_report.json").read_text())
+    check_report(report, proc, curves=False)
+    bound = report["bound"]
+    assert bound["max_error"] == pytest.approx(1e-6)
+    assert bound["max_error_percent"] == pytest.approx(1e-4 / np.sqrt(12), rel=1e-3)
+    assert report["bound_met"] is False and bound["hausdorff"] > 1e-6
+
+
+def test_no_bound_nothing_to_miss(tmp_path, run_main):
+    (tmp_path / "triangle.off").write_text("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")
+    out = tmp_path / "out"
+    proc = run_main(tmp_path / "triangle.off", "--output-dir", out, "--max-error", "inf")
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    report = json.loads((out / "triangle_report.json").read_text())
+    check_report(report, proc, curves=False)
+    assert report["bound"]["max_error"] is None and report["bound_met"] is None
 
 
 def test_off_input_from_shared_meshes(tmp_path, run_main):
