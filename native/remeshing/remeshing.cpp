@@ -53,11 +53,12 @@ constexpr double kErrorTarget = 0.4, kMinSizeFactor = 1.0 / 8, kGradation = 0.25
 // by kMaxCountStep per measurement.
 constexpr int kCountGrowthMeasurements = 2;
 constexpr double kCountYield = 1.5, kMaxCountStep = 2;
-// The most vertices a pass may grow to: those of the field at its smallest (every factor at
-// kMinSizeFactor, the count goal grown as far as it can), twice over for the sizes' grading and
-// the splits of one pass running ahead of the collapses. Splits stop there: where projected
-// midpoints do not shorten the edges (a fold across a thin part), each sweep would quadruple them.
-constexpr double kVertexHeadroom = 2 * kMaxCountStep * kMaxCountStep / (kMinSizeFactor * kMinSizeFactor);
+// A split pass stops at this many times the vertices the sizing field asks for (a mesh following
+// the field has about that many; the error control shrinks the field by at most half a length per
+// iteration, and its smallest factor bounds it): where projected midpoints do not shorten the
+// edges (a fold across a thin part), each sweep would otherwise quadruple them (CGAL's pipe:
+// 4 GB in one pass; bones: 22k vertices to 690k).
+constexpr double kSplitHeadroom = 2;
 // Loops over the mesh's elements report progress (and honour a cancel) this often.
 constexpr int kProgressEvery = 4096;
 // Smoothing slows down where face normals deviate from the vertex normal (cosines below
@@ -235,9 +236,9 @@ private:
     double tolerance_ = 0;
     double vertex_goal_ = 0;  // the count steered at (uniform with target_vertices)
     double max_error_ = 0;  // the report's, infinite without error control
-    double max_vertices_ = 0;  // splits stop at this many vertices (kVertexHeadroom)
     double fraction_ = 0;      // the progress last reported
     bool vertex_cap_reached_ = false;
+    int input_vertices_ = 0;  // a fine input may still split its long edges
     long ticks_ = 0;
     std::unique_ptr<AabbTree> surface_, lines_;  // the input surface and its constraint lines
     Faces line_F_;                               // (i, j, j) per constrained input edge
@@ -297,7 +298,6 @@ void Remesher::setup_sizing(Points V, Faces F, RemeshReport& report) {
         report.target_edge_length = length;
     }
     size_ = sizing_->sizes();  // the vertices of m_ are those of the input
-    max_vertices_ = m_.n_vertices() + kVertexHeadroom * sizing_->expected_vertices();
     report.max_error = opt_.max_error > 0 ? opt_.max_error : kDefaultMaxErrorFraction * diag;
     max_error_ = report.max_error;
 }
@@ -364,6 +364,7 @@ void Remesher::update_sizing(int it, bool correct_count, RemeshReport& report) {
 }
 
 void Remesher::split_long_edges() {
+    const double max_vertices = kSplitHeadroom * sizing_->expected_vertices() + input_vertices_;
     for (int sweep = 0; sweep < kMaxSweeps; ++sweep) {
         bool changed = false;
         const int n_edges = m_.edges_size();
@@ -372,7 +373,7 @@ void Remesher::split_long_edges() {
             if (m_.is_deleted_edge(e)) continue;
             const int v0 = m_.to_vertex(2 * e), v1 = m_.to_vertex(2 * e + 1);
             if (!too_long(v0, v1)) continue;
-            if (m_.n_vertices() >= max_vertices_) {
+            if (m_.n_vertices() >= max_vertices) {
                 vertex_cap_reached_ = true;
                 return;
             }
@@ -739,6 +740,7 @@ RemeshReport Remesher::run() {
     if (m_.n_faces() == 0) throw std::invalid_argument("remesh: the mesh has no faces");
     adaptive_ = opt_.mode == RemeshOptions::Mode::Adaptive;
     report.input_vertices = m_.n_vertices();
+    input_vertices_ = report.input_vertices;
     report.constrained_edges = mark_constraints(m_, opt_.feature_angle_deg);
     for (int v = 0; v < m_.vertices_size(); ++v)
         if (vertex_kind(m_, v) == Kind::Fixed) fixed_inputs_.push_back({v, v});

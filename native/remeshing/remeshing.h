@@ -63,8 +63,8 @@ struct RemeshReport {
     //! (0 when none was made), and the samples then over the target 0.4 * max_error.
     double measured_error = 0;
     int samples_over_target = 0;
-    //! Splits stopped at the vertex budget (the field at its smallest, with headroom: about 500x
-    //! the vertices of the start length): a mesh whose splits did not shorten its edges.
+    //! A split pass stopped at its vertex budget (twice what the sizing field asks for): a mesh
+    //! whose splits did not shorten its edges.
     bool vertex_cap_reached = false;
     double seconds = 0;
 };
