@@ -53,7 +53,7 @@ constexpr int kMaxLeppDepth = 32;
 // per face of the start mesh, plus a constant for tiny meshes. The shared meshes need under 0.02
 // per face; a remesh that is mostly needles (a fold across a thin part) would otherwise be
 // revisited pass after pass for almost no gain.
-constexpr double kAttemptsPerFace = 1.0;
+constexpr double kAttemptsPerFace = 0.5;
 constexpr long kAttemptsBase = 1000;
 // Loops report progress (and honour a cancel) every this many steps.
 constexpr int kProgressEvery = 64;
