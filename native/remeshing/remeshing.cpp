@@ -53,6 +53,14 @@ constexpr double kErrorTarget = 0.4, kMinSizeFactor = 1.0 / 8, kGradation = 0.25
 // by kMaxCountStep per measurement.
 constexpr int kCountGrowthMeasurements = 2;
 constexpr double kCountYield = 1.5, kMaxCountStep = 2;
+// A split pass stops at this many times the vertices the sizing field asks for (a mesh following
+// the field has about that many; the error control shrinks the field by at most half a length per
+// iteration, and its smallest factor bounds it): where projected midpoints do not shorten the
+// edges (a fold across a thin part), each sweep would otherwise quadruple them (CGAL's pipe:
+// 4 GB in one pass; bones: 22k vertices to 690k).
+constexpr double kSplitHeadroom = 2;
+// Loops over the mesh's elements report progress (and honour a cancel) this often.
+constexpr int kProgressEvery = 4096;
 // Smoothing slows down where face normals deviate from the vertex normal (cosines below
 // kSmoothCos), and leaves a vertex in place below kSharpCos (a tip or a ridge).
 constexpr double kSharpCos = 0.3, kSmoothCos = 0.8;
@@ -213,8 +221,13 @@ private:
     template <class OnLine>
     Vec3 line_step(int v, OnLine on_line) const;
     void smooth_and_project();
-    void progress(int iteration, int pass) const {
-        report_progress(opt_.progress, (iteration + pass / 4.0) / opt_.iterations);
+    void progress(int iteration, int pass) {
+        fraction_ = (iteration + pass / 4.0) / opt_.iterations;
+        report_progress(opt_.progress, fraction_);
+    }
+    //! Called per element of the passes' loops: reports the current fraction now and then.
+    void tick() {
+        if (++ticks_ % kProgressEvery == 0) report_progress(opt_.progress, fraction_);
     }
 
     SurfaceMesh& m_;
@@ -223,6 +236,10 @@ private:
     double tolerance_ = 0;
     double vertex_goal_ = 0;  // the count steered at (uniform with target_vertices)
     double max_error_ = 0;  // the report's, infinite without error control
+    double fraction_ = 0;      // the progress last reported
+    bool vertex_cap_reached_ = false;
+    int input_vertices_ = 0;  // a fine input may still split its long edges
+    long ticks_ = 0;
     std::unique_ptr<AabbTree> surface_, lines_;  // the input surface and its constraint lines
     Faces line_F_;                               // (i, j, j) per constrained input edge
     // The field on the input, capped by the error; it holds the input's arrays.
@@ -347,13 +364,19 @@ void Remesher::update_sizing(int it, bool correct_count, RemeshReport& report) {
 }
 
 void Remesher::split_long_edges() {
+    const double max_vertices = kSplitHeadroom * sizing_->expected_vertices() + input_vertices_;
     for (int sweep = 0; sweep < kMaxSweeps; ++sweep) {
         bool changed = false;
         const int n_edges = m_.edges_size();
         for (int e = 0; e < n_edges; ++e) {
+            tick();
             if (m_.is_deleted_edge(e)) continue;
             const int v0 = m_.to_vertex(2 * e), v1 = m_.to_vertex(2 * e + 1);
             if (!too_long(v0, v1)) continue;
+            if (m_.n_vertices() >= max_vertices) {
+                vertex_cap_reached_ = true;
+                return;
+            }
             const bool constrained = m_.is_feature(e);
             const int v = m_.split(e, 0.5 * (m_.position(v0) + m_.position(v1)));
             size_.resize(m_.vertices_size());
@@ -427,6 +450,7 @@ void Remesher::collapse_short_edges() {
     for (int sweep = 0; sweep < kMaxSweeps; ++sweep) {
         const int collapses = clock;
         for (int e = 0; e < m_.edges_size(); ++e) {
+            tick();
             if (m_.is_deleted_edge(e)) continue;
             const int h01 = 2 * e, h10 = 2 * e + 1;
             const int v0 = m_.from_vertex(h01), v1 = m_.to_vertex(h01);
@@ -473,6 +497,7 @@ void Remesher::flip_edges() {
     for (int sweep = 0; sweep < kMaxSweeps; ++sweep) {
         const int flips = clock;
         for (int e = 0; e < m_.edges_size(); ++e) {
+            tick();
             if (m_.is_deleted_edge(e) || m_.is_feature(e) || m_.is_border_edge(e)) continue;
             // Faces (b, a, c) and (a, b, d) become (c, b, d) and (d, a, c).
             const int h0 = 2 * e, h1 = 2 * e + 1;
@@ -688,6 +713,7 @@ void Remesher::smooth_and_project() {
     std::vector<Vec3> update(n, Vec3::Zero()), start(n);
     for (int v = 0; v < n; ++v) start[v] = m_.position(v);
     for (int step = 0; step < kSmoothingSteps; ++step) {
+        report_progress(opt_.progress, fraction_);
         cache_faces();
         parallel_for(n, [&](int v) {
             if (kind[v] != Kind::Fixed) update[v] = smoothing_step(v, kind[v]);
@@ -714,6 +740,7 @@ RemeshReport Remesher::run() {
     if (m_.n_faces() == 0) throw std::invalid_argument("remesh: the mesh has no faces");
     adaptive_ = opt_.mode == RemeshOptions::Mode::Adaptive;
     report.input_vertices = m_.n_vertices();
+    input_vertices_ = report.input_vertices;
     report.constrained_edges = mark_constraints(m_, opt_.feature_angle_deg);
     for (int v = 0; v < m_.vertices_size(); ++v)
         if (vertex_kind(m_, v) == Kind::Fixed) fixed_inputs_.push_back({v, v});
@@ -758,6 +785,7 @@ RemeshReport Remesher::run() {
 
     report.target_edge_length = adaptive_ ? mean_edge_length(m_) : sizing_->base().front();
     report.output_vertices = m_.n_vertices();
+    report.vertex_cap_reached = vertex_cap_reached_;
     report.vertex_goal = static_cast<int>(std::lround(vertex_goal_));
     report.min_angle = 180;
     for (int f = 0; f < m_.faces_size(); ++f) {
