@@ -1,6 +1,6 @@
-// Small reproductions of real meshes that made the pipeline run without end (CGAL's data set,
-// issue #18): their work must be bounded by budgets that scale with the mesh, and progress must
-// be reported while a pass grows.
+// Small reproductions of real meshes (CGAL's data set) whose remeshing grows without end unless
+// the work is bounded by budgets that scale with the mesh; progress must be reported while a pass
+// grows.
 #include "mesh/orientation.h"
 #include "mesh/primitives.h"
 #include "remeshing/segment_remeshing.h"
@@ -65,8 +65,8 @@ SegmentRemeshReport run_defaults(const MeshArrays& in, SurfaceMesh& mesh) {
 
 }  // namespace
 
-// Split midpoints projected across the thin wall did not shorten the edges: every sweep of the
-// first pass quadrupled them (4.1 GB). Splits now stop at a vertex budget of the sizing field.
+// Split midpoints projected across the thin wall do not shorten the edges, so every sweep of a
+// pass would quadruple them: splits stop at a vertex budget of the sizing field.
 TEST(RealMeshes, SkinnyPipeFinishesWithBoundedGrowth) {
     const MeshArrays in = skinny_pipe();
     SurfaceMesh mesh;
@@ -79,20 +79,19 @@ TEST(RealMeshes, SkinnyPipeFinishesWithBoundedGrowth) {
     EXPECT_GT(mesh.n_faces(), 0);
 }
 
-// Phase 2 revisited thousands of needles pass after pass; its attempts are now bounded.
+// Phase 2 would revisit thousands of needles pass after pass: its attempts are bounded.
 TEST(RealMeshes, TetraIntersectedByTriangleFinishes) {
     const MeshArrays in = tetra_with_triangle();
     SurfaceMesh mesh;
     const SegmentRemeshReport r = run_defaults(in, mesh);
     EXPECT_EQ(r.remesh.iterations_done, 10);
     // The error control cannot meet the bound where the tetrahedron's vertices project onto the
-    // triangle inside it; the budget (the field at its smallest) stops the growth (was 6998).
+    // triangle inside it; the budget (the field at its smallest) stops the growth.
     EXPECT_LT(r.remesh.output_vertices, 2000);
     EXPECT_GT(mesh.n_faces(), 0);
 }
 
-// Progress was reported four times per iteration only: a cancel during a growing first pass was
-// seen a minute late. Now the split sweep itself reports.
+// The split sweep itself reports progress, so a cancel during a growing first pass is seen at once.
 TEST(RealMeshes, ProgressReportedWithinTheFirstSplitPass) {
     const MeshArrays in = icosphere(5);  // 30k edges, all split at half the length
     SurfaceMesh mesh = SurfaceMesh::from_arrays(in.V, in.F);
