@@ -405,7 +405,8 @@ def run(args):
             for entry, pts in zip(report["curves"], paths):
                 entry["traced_points"] = int(len(pts))
             with timer.stage("segment"):
-                Vs, Fs, ls = pipeline.segment(V, F, curves, method=args.segmentation)
+                Vs, Fs, ls = pipeline.segment(V, F, curves, method=args.segmentation,
+                                              max_error=args.max_error)
             report["segmented"] = pipeline.quality(Vs, Fs)
         with timer.stage("remesh"):
             V2, F2, l2, remesh_report = pipeline.remesh(

@@ -521,7 +521,8 @@ class LIVEWIRE_REMESH_OT_remesh(NativeJobOperator, bpy.types.Operator):
         def run(progress):
             Vs, Fs, ls = V, F, labels
             if curves:
-                Vs, Fs, ls = pipeline.segment(V, F, curves, method=method)
+                Vs, Fs, ls = pipeline.segment(V, F, curves, method=method,
+                                              max_error=params["max_error"])
             V2, F2, l2, report = pipeline.remesh(Vs, Fs, labels=ls, progress=progress, **params)
             return {"V": V2, "F": F2, "labels": l2, "report": report,
                     "materials": _carry_materials(poly_mat, V, F, tri_to_poly, V2, F2),
