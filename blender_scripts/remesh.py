@@ -284,6 +284,10 @@ def _atomic_target(path):
     root, ext = os.path.splitext(os.path.basename(path))
     fd, tmp = tempfile.mkstemp(prefix="." + root + ".", suffix=".tmp" + ext, dir=d)
     os.close(fd)
+    # mkstemp makes the file private (0600); the result gets the mode any new file would.
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(tmp, 0o666 & ~umask)
     return tmp
 
 

@@ -5,6 +5,7 @@ the file-descriptor level, so Blender's own messages count too)."""
 import json
 import os
 import runpy
+import stat
 import subprocess
 import types
 
@@ -88,6 +89,11 @@ def test_default_demo(tmp_path):
     assert files_under(out) == ["suzanne_remeshed.blend", "suzanne_report.json"]  # no temp files
     assert report["remeshed"]["angle_min"] >= 30.0 - 1e-6
     assert report["remeshed_bad_angles"] == 0
+    # Both outputs get the mode of any new file (the temporary file behind each is private).
+    umask = os.umask(0)
+    os.umask(umask)
+    for name in ("suzanne_remeshed.blend", "suzanne_report.json"):
+        assert stat.S_IMODE(os.stat(out / name).st_mode) == 0o666 & ~umask, name
 
 
 def test_default_demo_blend_contents(tmp_path, run_main):
