@@ -83,8 +83,7 @@ void bind_small_angles(py::module_& m) {
                 const bool own = V0.rows() == 0;
                 const AabbTree reference(own ? V : V0, own ? F : F0);
                 if (!own) options.reference_points = V0;  // as segment_remesh(): where V0 is finer than V
-                if (options.max_error == 0)
-                    options.max_error = kDefaultMaxErrorFraction * bounding_box_diagonal(own ? V : V0);
+                options.max_error = max_error_or_default(options.max_error, bounding_box_diagonal(own ? V : V0));
                 report = remove_small_angles(mesh, reference, options);
             }
             py::object labels_out = py::none();

@@ -298,7 +298,7 @@ void Remesher::setup_sizing(Points V, Faces F, RemeshReport& report) {
         report.target_edge_length = length;
     }
     size_ = sizing_->sizes();  // the vertices of m_ are those of the input
-    report.max_error = opt_.max_error > 0 ? opt_.max_error : kDefaultMaxErrorFraction * diag;
+    report.max_error = max_error_or_default(opt_.max_error, diag);
     max_error_ = report.max_error;
 }
 

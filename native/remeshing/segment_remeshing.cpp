@@ -30,7 +30,7 @@ SegmentRemeshReport segment_remesh(SurfaceMesh& mesh, const RemeshOptions& rar, 
     const Points V0 = mesh.points();
     const Faces F0 = mesh.faces();
     SmallAngleOptions phase2 = angles;
-    if (phase2.max_error == 0) phase2.max_error = kDefaultMaxErrorFraction * bounding_box_diagonal(V0);
+    phase2.max_error = max_error_or_default(phase2.max_error, bounding_box_diagonal(V0));
     // Phase 1's faces may be much coarser than the surface (adaptive mode): its own samples
     // would miss the surface's bends between them, which are at the surface's vertices.
     phase2.reference_points = V0;

@@ -941,7 +941,7 @@ SmallAngleReport remove_small_angles(SurfaceMesh& mesh, const AabbTree& referenc
     const auto start = std::chrono::steady_clock::now();
     double max_error = options.max_error;
     // The tree does not expose its box; the mesh approximates the reference, so its box serves.
-    if (max_error == 0) max_error = kDefaultMaxErrorFraction * bounding_box_diagonal(mesh.points());
+    if (max_error == 0) max_error = max_error_or_default(max_error, bounding_box_diagonal(mesh.points()));
 
     SmallAngleReport report;
     const double max_angle = options.max_angle_deg;

@@ -124,8 +124,7 @@ SegmentResult segment(const Points& V, const Faces& F, const std::vector<Curve>&
     const bool refine = options.method == SegmentOptions::Method::Refine;
     Embedding emb(mesh, static_cast<int>(curves.size()), options.min_angle_deg, refine,
                   options.snap_fraction);
-    const double max_error = options.max_error > 0 ? options.max_error
-                                                   : kDefaultMaxErrorFraction * bounding_box_diagonal(V);
+    const double max_error = max_error_or_default(options.max_error, bounding_box_diagonal(V));
     std::optional<AabbTree> surface;
     if (refine && std::isfinite(max_error) && !curves.empty()) {
         surface.emplace(V, F);
