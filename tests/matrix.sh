@@ -87,6 +87,8 @@ status=0
 for suite in "${suites[@]}"; do
   start=$SECONDS
   root="$roots/$suite"
+  # One user of a root at a time: each run copies its own source into the root's /src.
+  mkdir -p "$roots"; exec 9>"$roots/$suite.lock"; flock 9
   make_root "$suite"
   copy_source "$root"
   if [ $mode = prepare ]; then
@@ -101,5 +103,6 @@ for suite in "${suites[@]}"; do
     echo "matrix: $suite FAILED after $((SECONDS - start)) s"; status=1
   fi
   [ $mode = run ] || cp "$root"/src/main/addon/livewire_remesh/_native.cpython-*.so addon/livewire_remesh/ 2>/dev/null || true
+  flock -u 9
 done
 exit $status
