@@ -2,15 +2,37 @@
 
 #include "measures/triangle_quality.h"
 
+#include <Eigen/Geometry>
+
 #include <cmath>
 
 namespace lwr {
 
 namespace {
 
-bool reliable_normal(const SurfaceMesh& m, int f) {
+//! Whether the normal of the face of halfedge h means something: the face is not a needle, or
+//! a neighbour across one of its other edges is coplanar with it (a needle of a CAD part's flat
+//! side, not a fold of a scan's noise).
+bool reliable_normal(const SurfaceMesh& m, int h) {
+    const int f = m.face(h);
     const auto c = m.face_vertices(f);
-    return triangle_min_angle(m.position(c[0]), m.position(c[1]), m.position(c[2])) >= kReliableNormalAngleDeg;
+    if (triangle_min_angle(m.position(c[0]), m.position(c[1]), m.position(c[2])) >= kReliableNormalAngleDeg)
+        return true;
+    const double coplanar = std::cos(kCoplanarNeighbourDeg * M_PI / 180.0);
+    for (int k : {m.next(h), m.prev(h)}) {
+        const int g = m.face(SurfaceMesh::opposite(k));
+        if (g >= 0 && m.face_normal(f).dot(m.face_normal(g)) > coplanar) return true;
+    }
+    return false;
+}
+
+bool is_feature_line(const SurfaceMesh& m, int e, double crease_angle_deg) {
+    return m.is_border_edge(e) || m.is_feature(e) ||
+           (crease_angle_deg > 0 && is_sharp_edge(m, e, crease_angle_deg));
+}
+
+double angle_between(const Vec3& a, const Vec3& b) {
+    return std::atan2(a.cross(b).norm(), a.dot(b)) * 180.0 / M_PI;
 }
 
 }  // namespace
@@ -19,7 +41,32 @@ bool is_sharp_edge(const SurfaceMesh& m, int e, double angle_deg) {
     const int f0 = m.face(2 * e), f1 = m.face(2 * e + 1);
     if (f0 < 0 || f1 < 0) return false;
     return m.face_normal(f0).dot(m.face_normal(f1)) < std::cos(angle_deg * M_PI / 180.0) &&
-           reliable_normal(m, f0) && reliable_normal(m, f1);
+           reliable_normal(m, 2 * e) && reliable_normal(m, 2 * e + 1);
+}
+
+std::vector<int> corner_vertices(const SurfaceMesh& m, double crease_angle_deg) {
+    std::vector<int> corners;
+    for (int v = 0; v < m.vertices_size(); ++v) {
+        if (m.is_deleted_vertex(v) || m.is_isolated(v)) continue;
+        int lines = 0, ends[2] = {-1, -1};
+        double angle_sum = 0;
+        m.for_each_outgoing(v, [&](int h) {
+            if (is_feature_line(m, SurfaceMesh::edge(h), crease_angle_deg)) {
+                if (lines < 2) ends[lines] = m.to_vertex(h);
+                ++lines;
+            }
+            if (!m.is_border_halfedge(h))
+                angle_sum += angle_between(m.position(m.to_vertex(h)) - m.position(v),
+                                           m.position(m.to_vertex(m.next(h))) - m.position(v));
+        });
+        const Vec3& p = m.position(v);
+        const bool corner =
+            lines == 0 ? std::abs(360.0 - angle_sum) > kConeDefectDeg
+            : lines == 2 ? angle_between(p - m.position(ends[0]), m.position(ends[1]) - p) > kCornerTurnDeg
+                         : true;
+        if (corner) corners.push_back(v);
+    }
+    return corners;
 }
 
 }  // namespace lwr

@@ -1,7 +1,10 @@
-// Sharp edges: where the surface has a crease that remeshing keeps and segmentation must not cut.
+// Sharp edges and corners: where the surface has a crease or a point that remeshing keeps and
+// segmentation must not cut.
 #pragma once
 
 #include "mesh/surface_mesh.h"
+
+#include <vector>
 
 namespace lwr {
 
@@ -11,11 +14,27 @@ namespace lwr {
 //! Lower angles catch false creases at needle triangles (mannequin-devil).
 constexpr double kDefaultCreaseAngleDeg = 80;
 
-//! Faces with a smaller angle (degrees) are needles whose normals do not define sharp edges.
+//! Faces with a smaller angle (degrees) are needles, whose normals define sharp edges only when
+//! a neighbour is coplanar with them within kCoplanarNeighbourDeg.
 constexpr double kReliableNormalAngleDeg = 5.0;
+constexpr double kCoplanarNeighbourDeg = 5.0;
 
 //! Whether interior edge e is sharp: the normals of its two faces differ by more than angle_deg
-//! and both faces are well enough shaped for their normals to mean something. False on borders.
+//! and both normals mean something (see kReliableNormalAngleDeg). False on borders.
 bool is_sharp_edge(const SurfaceMesh& m, int e, double angle_deg);
+
+//! A border or crease line turning by more than this (degrees) at a vertex makes it a corner:
+//! sliding along the line would cut the turn off.
+constexpr double kCornerTurnDeg = 30;
+
+//! An interior vertex off every crease whose angle defect |2 pi - sum of its angles| exceeds
+//! this (degrees) is a cone point (an icosahedron's vertex: 60): a corner too.
+constexpr double kConeDefectDeg = 30;
+
+//! The corners of \p m, in increasing order: vertices where other than two feature lines meet
+//! (feature: border edges, edges flagged is_feature, and sharp edges at crease_angle_deg when it
+//! is > 0), vertices where such a line turns by more than kCornerTurnDeg, and cone points.
+//! Remeshing keeps them where they are, so the surface keeps its shape there.
+std::vector<int> corner_vertices(const SurfaceMesh& m, double crease_angle_deg);
 
 }  // namespace lwr

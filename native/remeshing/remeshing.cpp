@@ -43,6 +43,8 @@ constexpr double kFlipNormalCos = 0.5;
 // worse). Without it the limit alone guards the surface, and 0.2 lets the short edges beside
 // lion-head's mane fins go (0.1 left 24 degree angles there), still closer than CGAL.
 constexpr double kShapeDeviation = 0.1, kUncontrolledShapeDeviation = 0.2;
+//! Edges shorter than this share of the allowed deviation collapse across constraint lines.
+constexpr double kTinyEdgeRatio = 0.5;
 // Error control: the sizing field shrinks where samples are farther from the input than this
 // fraction of max_error (the sampled Hausdorff distance also sees points between the samples),
 // down to this fraction of the base length, with this gradation (length change per distance).
@@ -246,6 +248,7 @@ private:
     std::unique_ptr<SizingField> sizing_;
     struct FixedInput {
         int vertex, input;  // in m_ (changes with collect_garbage()) and in the input
+        bool corner;        // locked by the run itself (a corner), unlocked after it
     };
     std::vector<FixedInput> fixed_inputs_;       // vertices that never move (nor get projected)
     std::vector<double> size_;                   // sizing per vertex of m_
@@ -401,17 +404,23 @@ double Remesher::collapse_min_angle(int h) const {
     const int v0 = m_.from_vertex(h), v1 = m_.to_vertex(h);
     const Kind kind = vertex_kind(m_, v0);
     if (kind == Kind::Fixed) return -1;
-    if (kind == Kind::Line) {
+    // A line vertex next to another line's (a strip narrower than the bound) may join it: the
+    // needles between two lines could not go otherwise.
+    const bool tiny = m_.edge_length(SurfaceMesh::edge(h)) < kTinyEdgeRatio * max_deviation(v0, v1);
+    if (kind == Kind::Line && !tiny) {
         // Only along the line, and the edges merged away with the faces must be free.
         if (!m_.is_feature(SurfaceMesh::edge(h))) return -1;
         const int o = SurfaceMesh::opposite(h);
         if (!m_.is_border_halfedge(h) && m_.is_feature(SurfaceMesh::edge(m_.prev(h)))) return -1;
         if (!m_.is_border_halfedge(o) && m_.is_feature(SurfaceMesh::edge(m_.next(o)))) return -1;
     }
+    // No edge may become too long; one that already was may stay (a needle's long sides).
     bool long_edge = false;
     m_.for_each_outgoing(v0, [&](int g) {
         const int a = m_.to_vertex(g);
-        if (a != v1 && too_long(v1, a)) long_edge = true;
+        if (a != v1 && too_long(v1, a) &&
+            (m_.position(v1) - m_.position(a)).norm() > (m_.position(v0) - m_.position(a)).norm())
+            long_edge = true;
     });
     if (long_edge || !m_.is_collapse_ok(h) || m_.collapse_folds_over(h)) return -1;
     const Vec3 &p0 = m_.position(v0), &p1 = m_.position(v1);
@@ -742,8 +751,15 @@ RemeshReport Remesher::run() {
     report.input_vertices = m_.n_vertices();
     input_vertices_ = report.input_vertices;
     report.constrained_edges = mark_constraints(m_, opt_.feature_angle_deg);
+    std::vector<bool> corner(m_.vertices_size(), false);
+    for (int v : corner_vertices(m_, 0))  // the sharp edges are marked now
+        if (!m_.is_locked(v)) {
+            corner[v] = true;
+            m_.set_locked(v, true);
+            ++report.corners;
+        }
     for (int v = 0; v < m_.vertices_size(); ++v)
-        if (vertex_kind(m_, v) == Kind::Fixed) fixed_inputs_.push_back({v, v});
+        if (vertex_kind(m_, v) == Kind::Fixed) fixed_inputs_.push_back({v, v, corner[v]});
     for (const FixedInput& x : fixed_inputs_) report.fixed_vertices += !m_.is_isolated(x.vertex);
 
     Points V = m_.points();
@@ -781,6 +797,8 @@ RemeshReport Remesher::run() {
         if (it + 2 < opt_.iterations) update_sizing(it, correct_count, report);
     }
     progress(opt_.iterations, 0);
+    for (const FixedInput& x : fixed_inputs_)
+        if (x.corner) m_.set_locked(x.vertex, false);
     m_.garbage_collection();
 
     report.target_edge_length = adaptive_ ? mean_edge_length(m_) : sizing_->base().front();

@@ -56,7 +56,8 @@ struct RemeshReport {
     //! where the error bound needed more vertices (0 otherwise).
     int vertex_goal = 0;
     int constrained_edges = 0;  //!< constrained edges of the input (features, label boundaries, borders)
-    int fixed_vertices = 0;     //!< locked vertices and constraint corners of the input
+    int fixed_vertices = 0;     //!< locked vertices and corners of the input
+    int corners = 0;            //!< of those, the corners (corner_vertices()) not locked by the caller
     double min_angle = 0;       //!< degrees, smallest angle of the result
     double max_error = 0;       //!< the bound used (infinity: no error control)
     //! The largest distance from an input sample to the remesh at the last error measurement
@@ -77,7 +78,8 @@ struct RemeshReport {
 //! (feature_angle_deg > 0); all of them are flagged as features in the result. They are never
 //! flipped, may be split (the halves stay constrained) and collapse only along their line.
 //! Vertices with two constrained edges slide along their line (projected onto the input's
-//! polyline); corners (any other number) are fixed like locked vertices. Face labels survive.
+//! polyline); corners (corner_vertices(): any other number, a line turning by more than
+//! kCornerTurnDeg, cone points) are fixed like locked vertices. Face labels survive.
 //!
 //! \throw std::invalid_argument for a mesh without faces or invalid options (naming the option),
 //!        or when the target length would give an unreasonable number of vertices (> 2e7).
