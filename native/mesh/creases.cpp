@@ -49,22 +49,15 @@ std::vector<int> corner_vertices(const SurfaceMesh& m, double crease_angle_deg) 
     for (int v = 0; v < m.vertices_size(); ++v) {
         if (m.is_deleted_vertex(v) || m.is_isolated(v)) continue;
         int lines = 0, ends[2] = {-1, -1};
-        double angle_sum = 0;
         m.for_each_outgoing(v, [&](int h) {
-            if (is_feature_line(m, SurfaceMesh::edge(h), crease_angle_deg)) {
-                if (lines < 2) ends[lines] = m.to_vertex(h);
-                ++lines;
-            }
-            if (!m.is_border_halfedge(h))
-                angle_sum += angle_between(m.position(m.to_vertex(h)) - m.position(v),
-                                           m.position(m.to_vertex(m.next(h))) - m.position(v));
+            if (!is_feature_line(m, SurfaceMesh::edge(h), crease_angle_deg)) return;
+            if (lines < 2) ends[lines] = m.to_vertex(h);
+            ++lines;
         });
         const Vec3& p = m.position(v);
-        const bool corner =
-            lines == 0 ? std::abs(360.0 - angle_sum) > kConeDefectDeg
-            : lines == 2 ? angle_between(p - m.position(ends[0]), m.position(ends[1]) - p) > kCornerTurnDeg
-                         : true;
-        if (corner) corners.push_back(v);
+        if (lines == 1 || lines > 2 ||
+            (lines == 2 && angle_between(p - m.position(ends[0]), m.position(ends[1]) - p) > kCornerTurnDeg))
+            corners.push_back(v);
     }
     return corners;
 }

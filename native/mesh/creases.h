@@ -27,14 +27,11 @@ bool is_sharp_edge(const SurfaceMesh& m, int e, double angle_deg);
 //! sliding along the line would cut the turn off.
 constexpr double kCornerTurnDeg = 30;
 
-//! An interior vertex off every crease whose angle defect |2 pi - sum of its angles| exceeds
-//! this (degrees) is a cone point (an icosahedron's vertex: 60): a corner too.
-constexpr double kConeDefectDeg = 30;
-
-//! The corners of \p m, in increasing order: vertices where other than two feature lines meet
+//! The corners of \p m, in increasing order: vertices where one or more than two feature lines meet
 //! (feature: border edges, edges flagged is_feature, and sharp edges at crease_angle_deg when it
-//! is > 0), vertices where such a line turns by more than kCornerTurnDeg, and cone points.
-//! Remeshing keeps them where they are, so the surface keeps its shape there.
+//! is > 0) and vertices where such a line turns by more than kCornerTurnDeg. Remeshing keeps them
+//! where they are, so the surface keeps its shape there. Cone points off every line are not
+//! corners: on scans most are noise, and keeping them costs the angles around them.
 std::vector<int> corner_vertices(const SurfaceMesh& m, double crease_angle_deg);
 
 }  // namespace lwr

@@ -43,8 +43,6 @@ constexpr double kFlipNormalCos = 0.5;
 // worse). Without it the limit alone guards the surface, and 0.2 lets the short edges beside
 // lion-head's mane fins go (0.1 left 24 degree angles there), still closer than CGAL.
 constexpr double kShapeDeviation = 0.1, kUncontrolledShapeDeviation = 0.2;
-//! Edges shorter than this share of the allowed deviation collapse across constraint lines.
-constexpr double kTinyEdgeRatio = 0.5;
 // Error control: the sizing field shrinks where samples are farther from the input than this
 // fraction of max_error (the sampled Hausdorff distance also sees points between the samples),
 // down to this fraction of the base length, with this gradation (length change per distance).
@@ -404,10 +402,7 @@ double Remesher::collapse_min_angle(int h) const {
     const int v0 = m_.from_vertex(h), v1 = m_.to_vertex(h);
     const Kind kind = vertex_kind(m_, v0);
     if (kind == Kind::Fixed) return -1;
-    // A line vertex next to another line's (a strip narrower than the bound) may join it: the
-    // needles between two lines could not go otherwise.
-    const bool tiny = m_.edge_length(SurfaceMesh::edge(h)) < kTinyEdgeRatio * max_deviation(v0, v1);
-    if (kind == Kind::Line && !tiny) {
+    if (kind == Kind::Line) {
         // Only along the line, and the edges merged away with the faces must be free.
         if (!m_.is_feature(SurfaceMesh::edge(h))) return -1;
         const int o = SurfaceMesh::opposite(h);

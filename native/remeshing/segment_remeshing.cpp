@@ -35,13 +35,11 @@ SegmentRemeshReport segment_remesh(SurfaceMesh& mesh, const RemeshOptions& rar, 
     // would miss the surface's bends between them, which are at the surface's vertices.
     phase2.reference_points = V0;
 
-    // Locked vertices never move, so the caller's ones and the corners, which stay in both
-    // phases, are recognised by position after phase 1 (indices change when RAR collects
-    // garbage).
-    std::set<Key> kept_locked;
-    for (int v : corner_vertices(mesh, rar.feature_angle_deg)) mesh.set_locked(v, true);
+    // Locked vertices never move, so the caller's ones are recognised by position after phase 1
+    // (indices change when RAR collects garbage).
+    std::set<Key> caller_locked;
     for (int v = 0; v < mesh.vertices_size(); ++v)
-        if (mesh.is_locked(v)) kept_locked.insert(key_of(mesh.position(v)));
+        if (mesh.is_locked(v)) caller_locked.insert(key_of(mesh.position(v)));
 
     SegmentRemeshReport report;
     for (int e = 0; e < mesh.edges_size(); ++e) {
@@ -59,13 +57,12 @@ SegmentRemeshReport segment_remesh(SurfaceMesh& mesh, const RemeshOptions& rar, 
     report.remesh = remesh_in_place(mesh, rar);  // the mesh is no longer the input on a throw anyway
 
     for (int v = 0; v < mesh.vertices_size(); ++v)
-        if (!mesh.is_deleted_vertex(v) && mesh.is_locked(v) && !kept_locked.count(key_of(mesh.position(v))))
+        if (!mesh.is_deleted_vertex(v) && mesh.is_locked(v) && !caller_locked.count(key_of(mesh.position(v))))
             mesh.set_locked(v, false);
-    // Phase 2 may move every label boundary; creases stay constrained (their vertices slide
-    // along them), so that the small-angle repairs do not round them off.
+    // Phase 2 may move every boundary and crease: fixed ones would keep the needles next to them
+    // (sharp edges found at needle triangles are not creases); the error bound keeps true ones.
     for (int e = 0; e < mesh.edges_size(); ++e)
-        if (!mesh.is_deleted_edge(e) && mesh.is_feature(e))
-            mesh.set_feature(e, rar.feature_angle_deg > 0 && is_sharp_edge(mesh, e, rar.feature_angle_deg));
+        if (!mesh.is_deleted_edge(e)) mesh.set_feature(e, false);
     const AabbTree reference(V0, F0);  // built after phase 1, which has a tree of its own
     report.angles = remove_small_angles(mesh, reference, phase2);
     report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

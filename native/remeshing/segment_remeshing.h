@@ -18,11 +18,10 @@ struct SegmentRemeshReport {
 };
 
 //! Remeshes \p mesh in place in the two phases of the paper. Phase 1: every vertex on a label
-//! boundary is locked and every label-boundary edge constrained, then remesh(mesh, rar). The
-//! corners of the input (corner_vertices() at rar.feature_angle_deg) are locked in both phases.
-//! Phase 2: the boundary locks are cleared (the caller's own locked vertices stay locked) and only
-//! the creases of rar.feature_angle_deg stay constrained (label boundaries and the caller's other
-//! features may move, within the error bound; borders stay borders); then remove_small_angles() against
+//! boundary is locked and every label-boundary edge constrained, then remesh(mesh, rar). Phase 2:
+//! those locks are cleared (the caller's own locked vertices stay locked) and no edge stays
+//! constrained (label boundaries, creases of rar.feature_angle_deg and the caller's features may
+//! all move, within the error bound; borders stay borders); then remove_small_angles() against
 //! the surface \p mesh had on entry (with its vertices as reference_points). angles.max_error == 0 means 0.002 * that surface's bbox diagonal.
 //! Labels stay on the faces throughout.
 //! \throw std::invalid_argument for a mesh without faces and for invalid options (see remesh()

@@ -1,6 +1,7 @@
 #include "io/mesh_io.h"
 #include "measures/hausdorff.h"
 #include "measures/quality.h"
+#include "mesh/creases.h"
 #include "mesh/primitives.h"
 #include "remeshing/remeshing.h"
 #include "spatial/aabb_tree.h"
@@ -203,6 +204,46 @@ TEST(Remeshing, BorderKeepsItsShape) {
                 EXPECT_LT(border.closest_point(m.position(v)).sq_distance, 1e-18) << "vertex " << v;
             }
             EXPECT_GT(on_border, 0);
+        }
+    }
+}
+
+TEST(Remeshing, CornerVerticesAreWhereLinesMeetOrTurn) {
+    // A square's border turns at its 4 corners; a box's creases meet at its 8; a sphere has none
+    // (cone points off every line are not corners).
+    const MeshArrays square = grid(10, 10), cube = box(4), sphere = icosphere(2);
+    EXPECT_EQ(corner_vertices(SurfaceMesh::from_arrays(square.V, square.F), 0).size(), 4u);
+    EXPECT_EQ(corner_vertices(SurfaceMesh::from_arrays(cube.V, cube.F), 60).size(), 8u);
+    EXPECT_EQ(corner_vertices(SurfaceMesh::from_arrays(cube.V, cube.F), 0).size(), 0u);
+    EXPECT_EQ(corner_vertices(SurfaceMesh::from_arrays(sphere.V, sphere.F), 60).size(), 0u);
+}
+
+TEST(Remeshing, CornersStayWhereTheyAre) {
+    // Sliding a corner along its line would cut the turn off: the square's and the box's corners
+    // are vertices of the result, coarser or finer, and no lock is left behind.
+    struct Case {
+        MeshArrays mesh;
+        double feature_angle;
+    };
+    for (const Case& c : {Case{grid(30, 30), 0.0}, Case{box(6), 60.0}}) {
+        const SurfaceMesh input = SurfaceMesh::from_arrays(c.mesh.V, c.mesh.F);
+        std::vector<Vec3> corners;
+        for (int v : corner_vertices(input, c.feature_angle)) corners.push_back(input.position(v));
+        for (double length : {0.05, 0.4}) {
+            SurfaceMesh m = input;
+            RemeshOptions opt;
+            opt.target_edge_length = length;
+            opt.feature_angle_deg = c.feature_angle;
+            const RemeshReport r = remesh(m, opt);
+            ASSERT_EQ(m.check_invariants(), "");
+            EXPECT_EQ(r.corners, static_cast<int>(corners.size()));
+            for (const Vec3& p : corners) {
+                bool found = false;
+                for (int v = 0; v < m.vertices_size() && !found; ++v)
+                    found = !m.is_deleted_vertex(v) && m.position(v) == p;
+                EXPECT_TRUE(found) << "corner (" << p.transpose() << ") lost at length " << length;
+            }
+            for (int v = 0; v < m.vertices_size(); ++v) EXPECT_FALSE(m.is_locked(v)) << "vertex " << v;
         }
     }
 }
