@@ -26,11 +26,6 @@ bool reliable_normal(const SurfaceMesh& m, int h) {
     return false;
 }
 
-bool is_feature_line(const SurfaceMesh& m, int e, double crease_angle_deg) {
-    return m.is_border_edge(e) || m.is_feature(e) ||
-           (crease_angle_deg > 0 && is_sharp_edge(m, e, crease_angle_deg));
-}
-
 double angle_between(const Vec3& a, const Vec3& b) {
     return std::atan2(a.cross(b).norm(), a.dot(b)) * 180.0 / M_PI;
 }
@@ -44,18 +39,22 @@ bool is_sharp_edge(const SurfaceMesh& m, int e, double angle_deg) {
            reliable_normal(m, 2 * e) && reliable_normal(m, 2 * e + 1);
 }
 
-std::vector<int> corner_vertices(const SurfaceMesh& m, double crease_angle_deg) {
+std::vector<int> corner_vertices(const SurfaceMesh& m) {
+    const auto is_line = [&](int e) {
+        return m.is_border_edge(e) || m.is_feature(e) ||
+               m.label(m.face(2 * e)) != m.label(m.face(2 * e + 1));
+    };
     std::vector<int> corners;
     for (int v = 0; v < m.vertices_size(); ++v) {
         if (m.is_deleted_vertex(v) || m.is_isolated(v)) continue;
         int lines = 0, ends[2] = {-1, -1};
         m.for_each_outgoing(v, [&](int h) {
-            if (!is_feature_line(m, SurfaceMesh::edge(h), crease_angle_deg)) return;
+            if (!is_line(SurfaceMesh::edge(h))) return;
             if (lines < 2) ends[lines] = m.to_vertex(h);
             ++lines;
         });
         const Vec3& p = m.position(v);
-        if (lines == 1 || lines > 2 ||
+        if (lines > 2 ||
             (lines == 2 && angle_between(p - m.position(ends[0]), m.position(ends[1]) - p) > kCornerTurnDeg))
             corners.push_back(v);
     }

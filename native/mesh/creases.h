@@ -23,15 +23,17 @@ constexpr double kCoplanarNeighbourDeg = 5.0;
 //! and both normals mean something (see kReliableNormalAngleDeg). False on borders.
 bool is_sharp_edge(const SurfaceMesh& m, int e, double angle_deg);
 
-//! A border or crease line turning by more than this (degrees) at a vertex makes it a corner:
+//! A border or a user's line turning by more than this (degrees) at a vertex makes it a corner:
 //! sliding along the line would cut the turn off.
 constexpr double kCornerTurnDeg = 30;
 
-//! The corners of \p m, in increasing order: vertices where one or more than two feature lines meet
-//! (feature: border edges, edges flagged is_feature, and sharp edges at crease_angle_deg when it
-//! is > 0) and vertices where such a line turns by more than kCornerTurnDeg. Remeshing keeps them
-//! where they are, so the surface keeps its shape there. Cone points off every line are not
-//! corners: on scans most are noise, and keeping them costs the angles around them.
-std::vector<int> corner_vertices(const SurfaceMesh& m, double crease_angle_deg);
+//! The corners of \p m, in increasing order: vertices where more than two lines meet, or where
+//! two meet and turn by more than kCornerTurnDeg. Lines: border edges, edges flagged is_feature
+//! and edges between faces of different labels. Sharp edges are not (unless flagged): on scans
+//! they come in short zigzag runs whose turns are no corners (fixing them costs elephant a
+//! Hausdorff distance of 0.32 % against 0.24 %), and cone points off every line are no corners
+//! either (on scans most are noise, and fixing them costs the angles around them).
+//! Remeshing keeps corners where they are.
+std::vector<int> corner_vertices(const SurfaceMesh& m);
 
 }  // namespace lwr

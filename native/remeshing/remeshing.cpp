@@ -745,14 +745,14 @@ RemeshReport Remesher::run() {
     adaptive_ = opt_.mode == RemeshOptions::Mode::Adaptive;
     report.input_vertices = m_.n_vertices();
     input_vertices_ = report.input_vertices;
-    report.constrained_edges = mark_constraints(m_, opt_.feature_angle_deg);
     std::vector<bool> corner(m_.vertices_size(), false);
-    for (int v : corner_vertices(m_, 0))  // the sharp edges are marked now
+    for (int v : corner_vertices(m_))  // before mark_constraints flags the sharp edges
         if (!m_.is_locked(v)) {
             corner[v] = true;
             m_.set_locked(v, true);
             ++report.corners;
         }
+    report.constrained_edges = mark_constraints(m_, opt_.feature_angle_deg);
     for (int v = 0; v < m_.vertices_size(); ++v)
         if (vertex_kind(m_, v) == Kind::Fixed) fixed_inputs_.push_back({v, v, corner[v]});
     for (const FixedInput& x : fixed_inputs_) report.fixed_vertices += !m_.is_isolated(x.vertex);

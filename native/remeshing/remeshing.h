@@ -78,8 +78,9 @@ struct RemeshReport {
 //! (feature_angle_deg > 0); all of them are flagged as features in the result. They are never
 //! flipped, may be split (the halves stay constrained) and collapse only along their line.
 //! Vertices with two constrained edges slide along their line (projected onto the input's
-//! polyline); corners (corner_vertices(): one line or more than two, a line turning by more
-//! than kCornerTurnDeg) are fixed like locked vertices. Face labels survive.
+//! polyline); other vertices on constrained edges and corners (corner_vertices(): a border or a
+//! flagged line turning by more than kCornerTurnDeg) are fixed like locked vertices. Face
+//! labels survive.
 //!
 //! \throw std::invalid_argument for a mesh without faces or invalid options (naming the option),
 //!        or when the target length would give an unreasonable number of vertices (> 2e7).

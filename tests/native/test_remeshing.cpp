@@ -209,35 +209,47 @@ TEST(Remeshing, BorderKeepsItsShape) {
 }
 
 TEST(Remeshing, CornerVerticesAreWhereLinesMeetOrTurn) {
-    // A square's border turns at its 4 corners; a box's creases meet at its 8; a sphere has none
-    // (cone points off every line are not corners).
+    // A square's border turns at its 4 corners; a box's creases are sharp edges, no lines of
+    // their own; a sphere has no corners (cone points off every line are none).
     const MeshArrays square = grid(10, 10), cube = box(4), sphere = icosphere(2);
-    EXPECT_EQ(corner_vertices(SurfaceMesh::from_arrays(square.V, square.F), 0).size(), 4u);
-    EXPECT_EQ(corner_vertices(SurfaceMesh::from_arrays(cube.V, cube.F), 60).size(), 8u);
-    EXPECT_EQ(corner_vertices(SurfaceMesh::from_arrays(cube.V, cube.F), 0).size(), 0u);
-    EXPECT_EQ(corner_vertices(SurfaceMesh::from_arrays(sphere.V, sphere.F), 60).size(), 0u);
+    EXPECT_EQ(corner_vertices(SurfaceMesh::from_arrays(square.V, square.F)).size(), 4u);
+    EXPECT_EQ(corner_vertices(SurfaceMesh::from_arrays(cube.V, cube.F)).size(), 0u);
+    EXPECT_EQ(corner_vertices(SurfaceMesh::from_arrays(sphere.V, sphere.F)).size(), 0u);
+    // A label boundary is a line: a square patch of the grid labelled 1 has 4 corners.
+    SurfaceMesh labelled = SurfaceMesh::from_arrays(square.V, square.F);
+    for (int f = 0; f < labelled.faces_size(); ++f) {
+        Vec3 c = Vec3::Zero();
+        for (int v : labelled.face_vertices(f)) c += labelled.position(v) / 3;
+        labelled.set_label(f, c.x() > 0.3 && c.x() < 0.7 && c.y() > 0.3 && c.y() < 0.7);
+    }
+    EXPECT_EQ(corner_vertices(labelled).size(), 8u);
 }
 
 TEST(Remeshing, CornersStayWhereTheyAre) {
-    // Sliding a corner along its line would cut the turn off: the square's and the box's corners
-    // are vertices of the result, coarser or finer, and no lock is left behind.
+    // Sliding a corner along its line would cut the turn off: the square's corners and the box's
+    // (where three creases meet) are vertices of the result, coarser or finer, and no lock is
+    // left behind.
     struct Case {
         MeshArrays mesh;
         double feature_angle;
-    };
-    for (const Case& c : {Case{grid(30, 30), 0.0}, Case{box(6), 60.0}}) {
-        const SurfaceMesh input = SurfaceMesh::from_arrays(c.mesh.V, c.mesh.F);
         std::vector<Vec3> corners;
-        for (int v : corner_vertices(input, c.feature_angle)) corners.push_back(input.position(v));
+    };
+    std::vector<Vec3> square, cube;
+    for (double x : {0.0, 1.0})
+        for (double y : {0.0, 1.0}) square.emplace_back(x, y, 0.0);
+    for (double x : {-1.0, 1.0})
+        for (double y : {-1.0, 1.0})
+            for (double z : {-1.0, 1.0}) cube.emplace_back(x, y, z);
+    for (const Case& c : {Case{grid(30, 30), 0.0, square}, Case{box(6), 60.0, cube}}) {
+        const SurfaceMesh input = SurfaceMesh::from_arrays(c.mesh.V, c.mesh.F);
         for (double length : {0.05, 0.4}) {
             SurfaceMesh m = input;
             RemeshOptions opt;
             opt.target_edge_length = length;
             opt.feature_angle_deg = c.feature_angle;
-            const RemeshReport r = remesh(m, opt);
+            remesh(m, opt);
             ASSERT_EQ(m.check_invariants(), "");
-            EXPECT_EQ(r.corners, static_cast<int>(corners.size()));
-            for (const Vec3& p : corners) {
+            for (const Vec3& p : c.corners) {
                 bool found = false;
                 for (int v = 0; v < m.vertices_size() && !found; ++v)
                     found = !m.is_deleted_vertex(v) && m.position(v) == p;
