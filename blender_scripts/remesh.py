@@ -384,11 +384,10 @@ def run(args):
 
     from livewire_remesh import validate
     try:
-        F, flipped = validate.mesh_arrays(V, F, name)
+        V, F, notes = validate.mesh_arrays(V, F, name)
     except validate.ValidationError as exc:
         raise UserError(str(exc))
-    note = validate.orientation_note(name, flipped)
-    if note:
+    for note in notes:
         print("remesh.py: warning: " + note)
 
     timer = pipeline.Timer()

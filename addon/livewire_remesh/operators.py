@@ -169,12 +169,11 @@ def failure_report(stage, exc):
 
 
 def _checked_arrays(obj, op):
-    """(V, F, tri_to_poly) of mesh object ``obj``, consistently oriented (``op`` warns when
-    faces had to be turned) and checked by the core."""
+    """(V, F, tri_to_poly) of mesh object ``obj``, repaired (validate.mesh_arrays; ``op`` warns
+    of each repair) and checked by the core."""
     V, F, tri_to_poly = convert.mesh_to_arrays(obj)
-    F, flipped = validate.mesh_arrays(V, F, obj.name)
-    note = validate.orientation_note(obj.name, flipped)
-    if note:
+    V, F, notes = validate.mesh_arrays(V, F, obj.name)
+    for note in notes:
         op.report({'WARNING'}, note)
     return V, F, tri_to_poly
 

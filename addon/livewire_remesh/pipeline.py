@@ -39,6 +39,13 @@ def orient(V, F):
     return (as_arrays(V, F2)[1], int(flipped)) if flipped else (F, 0)
 
 
+def split_nonmanifold_vertices(V, F):
+    """(V2, F2, copies): core.split_nonmanifold_vertices, F2 in the add-on's index type."""
+    from . import core
+    V2, F2, copies = core.split_nonmanifold_vertices(V, F)
+    return as_arrays(V2, F2) + (int(copies),) if copies else (V, F, 0)
+
+
 def check(V, F):
     """Raise ValueError when (V, F) is not acceptable for the core (its own message)."""
     if len(V) == 0 or len(F) == 0:

@@ -19,18 +19,13 @@ def mesh_object(obj):
     return obj
 
 
-def orientation_note(name, flipped):
-    """What the user is told when the pipeline turned faces of ``name`` (None when none were)."""
-    if not flipped:
-        return None
-    return ("'%s': %d faces pointed the other way than their neighbours; the result has them "
-            "turned (Mesh > Normals > Recalculate Outside fixes the source)" % (name, flipped))
-
-
 def mesh_arrays(V, F, name):
-    """(F, flipped): the faces consistently oriented (pipeline.orient, ``flipped`` of them
-    turned) and passed by the core's own check (non-manifold, bad index, degenerate face, ...);
-    ValidationError naming the problem otherwise."""
+    """(V, F, notes): the mesh repaired where the repair has one meaning and passed by the
+    core's own check (non-manifold edge, bad index, degenerate face, ...); ``notes`` tell the user
+    what was repaired. ValidationError naming the problem otherwise. The repairs:
+    - parts touching at a vertex get a copy of it per fan (core.split_nonmanifold_vertices; the
+      copies are appended, so vertex indices stay valid);
+    - faces pointing the other way than their neighbours are turned (pipeline.orient)."""
     if len(V) == 0 or len(F) == 0:
         raise ValidationError("'%s' is empty (%d vertices, %d faces)" % (name, len(V), len(F)))
     if F.min() >= 0 and F.max() < len(V):
@@ -40,15 +35,24 @@ def mesh_arrays(V, F, name):
                                   "(Mesh > Clean Up > Delete Loose)" % (name, loose))
     try:
         pipeline.check(V, F)
-        return F, 0
+        return V, F, []
     except ValueError:
-        pass    # a mesh with mixed normals can be repaired; anything else is named below
+        pass    # the repairs below may help; anything else is named after them
+    notes = []
     try:
+        V, F, copies = pipeline.split_nonmanifold_vertices(V, F)
+        if copies:
+            notes.append("'%s': %d vertices where parts touch were split (one copy per fan of "
+                         "faces); the result has them apart" % (name, copies))
         F, flipped = pipeline.orient(V, F)
+        if flipped:
+            notes.append("'%s': %d faces pointed the other way than their neighbours; the result "
+                         "has them turned (Mesh > Normals > Recalculate Outside fixes the source)"
+                         % (name, flipped))
         pipeline.check(V, F)
     except ValueError as exc:
         raise ValidationError("'%s' cannot be processed: %s" % (name, exc)) from exc
-    return F, flipped
+    return V, F, notes
 
 
 def curve(crv, V, name):

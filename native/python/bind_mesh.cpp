@@ -1,4 +1,5 @@
 #include "mesh/orientation.h"
+#include "mesh/repair.h"
 #include "mesh/primitives.h"
 #include "mesh/surface_mesh.h"
 #include "mesh/validate.h"
@@ -47,6 +48,23 @@ void bind_mesh(py::module_& m) {
         "The documented repair for inconsistent orientation: (F2, flipped), F2 a copy of F with "
         "faces reversed so that neighbours agree; each connected part keeps the orientation of "
         "most of its faces. Raises ValueError for a non-manifold edge or a non-orientable part.");
+
+    m.def(
+        "split_nonmanifold_vertices",
+        [](const py::handle& V_, const py::handle& F_) {
+            Points V = to_points(V_);
+            Faces F = to_faces(F_, static_cast<int>(V.rows()));
+            int copies;
+            {
+                py::gil_scoped_release release;
+                copies = split_nonmanifold_vertices(V, F);
+            }
+            return py::make_tuple(py::cast(std::move(V)), py::cast(std::move(F)), copies);
+        },
+        py::arg("V"), py::arg("F"),
+        "The repair for parts that touch at a vertex (a non-manifold vertex): (V2, F2, copies), "
+        "each further fan of faces around such a vertex given a copy of it appended to V2, so "
+        "the indices of V stay valid. Edges with more than two faces are left as they are.");
 
     m.def("icosphere", [](int level) { return to_python(icosphere(level)); }, py::arg("level"),
           "Unit sphere: icosahedron subdivided `level` times. Returns (V, F).");

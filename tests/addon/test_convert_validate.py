@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from addon_helpers import make_mesh_object, select_in_order
-from livewire_remesh import constants as C, convert, validate
+from livewire_remesh import constants as C, convert, core, validate
 from livewire_remesh.validate import ValidationError
 
 
@@ -232,3 +232,33 @@ def test_write_segments_without_face_maps(monkeypatch):
                           labels + 1)
     if hasattr(obj, "face_maps"):
         assert len(obj.face_maps) == 0
+
+
+def _touching_spheres():
+    """Two ico spheres meeting at one vertex (the second mirrored through the first's vertex 0)."""
+    V, F = core.icosphere(2)
+    G = np.where(F == 0, 0, F + len(V) - 1)    # the mirror's vertex 0 is the first's
+    return np.vstack([V, (2 * V[0] - V)[1:]]), np.vstack([F, G]).astype(np.int32)
+
+
+def test_validate_splits_parts_touching_at_a_vertex():
+    V, F = _touching_spheres()
+    V2, F2, notes = validate.mesh_arrays(V, F, "pair")
+    assert len(V2) == len(V) + 1 and np.array_equal(V2[:len(V)], V)
+    assert len(notes) == 1 and "'pair': 1 vertices where parts touch were split" in notes[0]
+    core.check_mesh(V2, F2)
+    # A mesh that needs no repair comes back as it was, with no note.
+    W, G = core.icosphere(1)
+    W2, G2, none = validate.mesh_arrays(W, G, "ball")
+    assert W2 is W and G2 is G and none == []
+
+
+def test_remesh_operator_on_parts_touching_at_a_vertex(capfd):
+    """The operator repairs the input, warns which repair it made, and leaves the source as it is."""
+    V, F = _touching_spheres()
+    obj = convert.new_object_from_arrays("Pair", V, F)
+    bpy.context.view_layer.objects.active = obj
+    assert bpy.ops.livewire_remesh.remesh() == {'FINISHED'}
+    assert "Warning: 'Pair': 1 vertices where parts touch were split" in capfd.readouterr().out
+    assert len(obj.data.vertices) == len(V)
+    assert "Pair" + C.REMESHED_SUFFIX in bpy.data.objects

@@ -64,3 +64,30 @@ def test_orient_faces_names_what_cannot_be_oriented(F, message):
     V = np.random.default_rng(0).random((5, 3))
     with pytest.raises(ValueError, match=message):
         core.orient_faces(V, np.array(F))
+
+
+def _spheres_touching_at_vertex_0():
+    """Two icospheres, the second point-mirrored through the first's vertex 0 and joined there."""
+    V, F = core.icosphere(2)
+    n = len(V)
+    G = np.where(F == 0, 0, F + n - 1)    # the mirror's vertex 0 is the first's
+    return np.vstack([V, (2 * V[0] - V)[1:]]), np.vstack([F, G]).astype(np.int32)
+
+
+def test_split_nonmanifold_vertices_gives_each_fan_its_vertex():
+    V, F = _spheres_touching_at_vertex_0()
+    with pytest.raises(ValueError, match="non-manifold vertex 0"):
+        core.check_mesh(V, F)
+    V2, F2, copies = core.split_nonmanifold_vertices(V, F)
+    assert copies == 1 and len(V2) == len(V) + 1
+    assert np.array_equal(V2[:len(V)], V) and np.array_equal(V2[-1], V[0])
+    changed = F2 != F
+    assert np.all(F[changed] == 0) and np.all(F2[changed] == len(V))
+    assert changed.sum() == 5    # the second sphere's fan around its tip (valence 5)
+    core.check_mesh(V2, F2)
+    # A manifold mesh comes back as it was; a bad index is named.
+    W, G = core.icosphere(1)
+    W2, G2, none = core.split_nonmanifold_vertices(W, G)
+    assert none == 0 and np.array_equal(W2, W) and np.array_equal(G2, G)
+    with pytest.raises(ValueError, match="out of range"):
+        core.split_nonmanifold_vertices(W, np.where(G == 3, len(W), G))
