@@ -19,8 +19,8 @@ _modules = []
 
 
 def register():
-    from . import properties, operators, ui
-    _modules[:] = [properties, operators, ui]
+    from . import properties, operators, draw_tool, ui
+    _modules[:] = [properties, operators, draw_tool, ui]
     for module in _modules:
         module.register()
 

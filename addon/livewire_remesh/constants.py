@@ -46,3 +46,7 @@ QUALITY_INT_KEYS = ("vertices", "faces")
 
 # How often the UI timer polls a running native job (seconds).
 JOB_POLL_INTERVAL = 0.1
+
+# The live-wire tool snaps to a control vertex within this many pixels (times the UI scale), as
+# the knife tool snaps.
+DRAW_SNAP_PIXELS = 10

@@ -64,6 +64,12 @@ class LIVEWIRE_REMESH_PT_main(bpy.types.Panel):
         col.operator("livewire_remesh.add_curve", text="", icon='ADD')
         col.operator("livewire_remesh.remove_curve", text="", icon='REMOVE')
         col.operator("livewire_remesh.select_curve", text="", icon='RESTRICT_SELECT_OFF')
+        row = layout.row(align=True)
+        row.operator("livewire_remesh.draw_curve", text="Draw", icon='GREASEPENCIL')
+        sub = row.row(align=True)
+        sub.enabled = len(ob_settings.curves) > 0
+        sub.operator("livewire_remesh.draw_curve", text="Edit Active",
+                     icon='EDITMODE_HLT').curve = ob_settings.active_curve_index
         layout.prop(settings, "closed", text="New curves closed")
         if obj.mode == 'EDIT':
             layout.label(text="Click control vertices in order, then +")

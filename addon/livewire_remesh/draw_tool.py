@@ -1,0 +1,648 @@
+"""The live-wire drawing tool: ``livewire_remesh.draw_curve`` (a modal operator in the 3D view)
+and the "Live-wire" tool of Edit Mode's toolbar that starts it.
+
+The mesh's LiveWire is built once per tool start (in a worker thread; the last one is kept for
+the next start on the same mesh), each click seeds it in another thread (session.SeedWorker), and
+the paths drawn and stored are the native LiveWire's. Picking (a ray cast on a BVH of the same
+triangles the core gets, so indices agree) and drawing are the only work done here.
+"""
+
+import time
+import traceback
+
+import bpy
+import gpu
+import numpy as np
+from bpy.props import IntProperty
+from bpy_extras import view3d_utils
+from gpu_extras.batch import batch_for_shader
+from mathutils import Matrix, Vector
+from mathutils.bvhtree import BVHTree
+
+from . import constants as C
+from . import jobs, live_session, operators, pipeline, validate
+from .validate import ValidationError
+
+STATUS_KEYS = ("LMB: add point  |  LMB on a point: drag it (first point: close)  |  "
+               "Ctrl LMB: insert point  |  Shift LMB: new curve  |  C: close/open  |  "
+               "Backspace: remove last  |  Enter/Space: confirm  |  Esc/RMB: cancel  |  "
+               "MMB/wheel/numpad: navigate")
+
+# Events the 3D view keeps while the tool runs (looking around, not editing).
+NAVIGATION = {'MIDDLEMOUSE', 'WHEELUPMOUSE', 'WHEELDOWNMOUSE', 'WHEELINMOUSE',
+              'WHEELOUTMOUSE', 'TRACKPADPAN', 'TRACKPADZOOM', 'MOUSEROTATE', 'MOUSESMARTZOOM'}
+CONFIRM = {'RET', 'NUMPAD_ENTER', 'SPACE'}
+CANCEL = {'ESC', 'RIGHTMOUSE'}
+
+# The tool runs at most once at a time; its state lives here (not on the operator) so that a
+# file load, an unregister or a failure can always take its draw handler and texts away.
+_active = []
+# The last LiveWire and BVH built, keyed by object name and mesh digest.
+_built = {"key": None, "lw": None, "bvh": None}
+# Per-event handler times of the last run (seconds), for bench/ and the UI tests.
+last_stats = {}
+
+
+def _is_navigation(event):
+    return (event.type in NAVIGATION or event.type.startswith('NDOF')
+            or event.type.startswith('NUMPAD_') and event.type != 'NUMPAD_ENTER')
+
+
+def _shader(*names):
+    """The first built-in shader of ``names`` this Blender has (names differ between 3.x and
+    4.x+; test what exists, not the version)."""
+    for name in names:
+        try:
+            return gpu.shader.from_builtin(name)
+        except (ValueError, KeyError, SystemError):
+            continue
+    raise RuntimeError("no built-in shader among %s" % (names,))
+
+
+def _line_shader():
+    return _shader('POLYLINE_UNIFORM_COLOR', '3D_POLYLINE_UNIFORM_COLOR')
+
+
+def _point_shader():
+    return _shader('POINT_UNIFORM_COLOR', 'UNIFORM_COLOR', '3D_UNIFORM_COLOR')
+
+
+def _depth_biased(projection, view_distance):
+    """The projection pulled slightly toward the viewer, so a line lying on the surface wins the
+    depth test against it (Blender's own polygon offset for edit-mode wires does the same)."""
+    m = projection.copy()
+    if m[3][3] > 0.5:   # orthographic
+        m[2][3] -= 1e-5 * view_distance
+    else:
+        m[2][3] *= 1.0 + 0.0025
+    return m
+
+
+def _segments(polylines):
+    """Line-list vertices (2k x 3 float32) of polylines (each n x 3)."""
+    parts = [np.stack([p[:-1], p[1:]], axis=1).reshape(-1, 3) for p in polylines if len(p) >= 2]
+    if not parts:
+        return None
+    return np.ascontiguousarray(np.concatenate(parts), dtype=np.float32)
+
+
+# Colours: the live path, the pieces of the curve being drawn, curves finished in this run.
+COLOR_LIVE = (1.0, 1.0, 0.0, 1.0)
+COLOR_CURVE = (1.0, 0.45, 0.0, 1.0)
+COLOR_FINISHED = (0.2, 0.75, 1.0, 1.0)
+COLOR_POINT = (1.0, 1.0, 1.0, 1.0)
+COLOR_FIRST = (0.2, 1.0, 0.3, 1.0)
+HIDDEN_ALPHA = 0.3
+LINE_WIDTH = 3.0
+POINT_SIZE = 8.0
+
+
+class _Tool:
+    """Everything one run of the tool holds. Plain Python: the draw callback and the clean-up
+    never touch the operator, which Blender may have freed."""
+
+    def __init__(self, context, obj, V, F, region, edit_index):
+        self.obj_name = obj.name
+        self.V, self.F = V, F
+        self.window, self.area, self.region = context.window, context.area, region
+        self.workspace = context.workspace
+        self.edit_index = edit_index
+        self.session = None
+        self.bvh = None
+        self.build = None
+        self.hover = None
+        self.pressed = None          # control vertex index under a left press
+        self.dragged = False
+        self.confirming = False
+        self.pending_click = None
+        self.handle = None
+        self.timer = None
+        self.ended = False
+        self.draw_data = {}
+        self.batches = None
+        self.length = 0.0
+        self.stats = {}
+        self.draw_error = None
+
+    # -- set-up and clean-up --------------------------------------------------------------------
+
+    def start(self, context):
+        wm = context.window_manager
+        self.handle = bpy.types.SpaceView3D.draw_handler_add(_draw, (self,), 'WINDOW',
+                                                             'POST_VIEW')
+        self.timer = wm.event_timer_add(0.02, window=self.window)
+        self.window.cursor_modal_set('CROSSHAIR')
+        _active.append(self)
+
+    def end(self):
+        """Idempotent; safe after a file load freed the window (every step guarded)."""
+        if self.ended:
+            return
+        self.ended = True
+        if self in _active:
+            _active.remove(self)
+        if self.handle is not None:
+            bpy.types.SpaceView3D.draw_handler_remove(self.handle, 'WINDOW')
+            self.handle = None
+        if self.session is not None:
+            self.session.stop()
+        for step in (lambda: bpy.context.window_manager.event_timer_remove(self.timer),
+                     lambda: self.window.cursor_modal_restore(),
+                     lambda: self.workspace.status_text_set(None),
+                     lambda: self.area.header_text_set(None),
+                     lambda: self.area.tag_redraw()):
+            try:
+                step()
+            except (ReferenceError, AttributeError, RuntimeError, TypeError, ValueError):
+                pass     # the window or area is gone (file load): nothing left to reset
+        self.timer = None
+        last_stats.clear()
+        last_stats.update({k: list(v) for k, v in self.stats.items()})
+
+    def record(self, kind, seconds):
+        self.stats.setdefault(kind, []).append(seconds)
+
+    # -- picking ------------------------------------------------------------------------------
+
+    def matrix(self):
+        return bpy.data.objects[self.obj_name].matrix_world
+
+    def region_coord(self, event):
+        """The cursor in the tool's region, or None outside it."""
+        x, y = event.mouse_x - self.region.x, event.mouse_y - self.region.y
+        if 0 <= x < self.region.width and 0 <= y < self.region.height:
+            return (x, y)
+        return None
+
+    def to_screen(self, indices, M):
+        rv3d = self.region.data
+        return [view3d_utils.location_3d_to_region_2d(self.region, rv3d,
+                                                      M @ Vector(self.V[i])) for i in indices]
+
+    def pick(self, coord):
+        """The mesh vertex under the cursor: the ray's first hit, then that triangle's corner
+        nearest to the cursor on screen."""
+        rv3d = self.region.data
+        M = self.matrix()
+        origin = view3d_utils.region_2d_to_origin_3d(self.region, rv3d, coord)
+        direction = view3d_utils.region_2d_to_vector_3d(self.region, rv3d, coord)
+        inv = M.inverted_safe()
+        _, _, face, _ = self.bvh.ray_cast(inv @ origin, (inv.to_3x3() @ direction).normalized())
+        if face is None:
+            return None
+        corners = [int(v) for v in self.F[face]]
+        k = live_session.nearest_within(self.to_screen(corners, M), coord, float("inf"))
+        return None if k is None else corners[k]
+
+    def control_at(self, coord):
+        """Index (into the controls) of the control vertex within the snap radius, or None."""
+        controls = self.session.curve.controls
+        radius = C.DRAW_SNAP_PIXELS * bpy.context.preferences.view.ui_scale
+        return live_session.nearest_within(self.to_screen(controls, self.matrix()), coord,
+                                           radius)
+
+    def hover_at(self, coord):
+        """What a click at coord would take: a control vertex within the snap radius (so the
+        first one is easy to hit to close a loop), else the picked vertex."""
+        i = self.control_at(coord)
+        return self.session.curve.controls[i] if i is not None else self.pick(coord)
+
+    # -- what is drawn ------------------------------------------------------------------------
+
+    def refresh(self):
+        """Recompute the drawn polylines (object space -> world) and the header."""
+        s = self.session
+        M = np.array(self.matrix(), dtype=np.float64)
+
+        def world(p):
+            return np.asarray(p, dtype=np.float64) @ M[:3, :3].T + M[:3, 3]
+
+        solid, dashed, finished = [], [], []
+        for crv in s.finished:
+            finished += [world(s.pieces[p].points) for p in crv.pairs() if p in s.pieces]
+        for a, b in s.curve.pairs():
+            if (a, b) in s.pieces:
+                solid.append(world(s.pieces[(a, b)].points))
+            else:
+                dashed.append(world(live_session.dashes(self.V[a], self.V[b], 12)))
+        live = []
+        last = s.last_control()
+        if self.hover is not None and last is not None and not s.curve.closed \
+                and self.pressed is None:
+            piece = s.live_piece(self.hover)
+            if piece is not None:
+                live.append(world(piece.points))
+            elif self.hover != last:
+                dashed.append(world(live_session.dashes(self.V[last], self.V[self.hover], 12)))
+        points = [world(self.V[s.curve.controls])] if s.curve.controls else []
+        if self.hover is not None:
+            points.append(world(self.V[[self.hover]]))
+        self.length = float(sum(np.linalg.norm(np.diff(p, axis=0), axis=1).sum()
+                                for p in solid + live))
+        self.draw_data = {
+            "finished": _segments(finished), "solid": _segments(solid), "live": _segments(live),
+            "dashed": (np.ascontiguousarray(np.concatenate(dashed), dtype=np.float32)
+                       if dashed else None),
+            "points": (np.ascontiguousarray(np.concatenate(points), dtype=np.float32)
+                       if points else None),
+            "first": (np.ascontiguousarray(world(self.V[s.curve.controls[:1]]), np.float32)
+                      if s.curve.controls else None),
+        }
+        self.batches = None
+        self.header()
+        self.area.tag_redraw()
+
+    def header(self, text=None):
+        if text is None:
+            c = self.session.curve
+            unit = bpy.context.scene.unit_settings
+            length = bpy.utils.units.to_string(unit.system, 'LENGTH',
+                                               self.length * unit.scale_length)
+            text = "Live-wire: %d point%s%s, length %s" % (
+                len(c.controls), "" if len(c.controls) == 1 else "s",
+                ", closed" if c.closed else "", length)
+            if self.session.finished:
+                text += "  (%d more curve%s finished)" % (
+                    len(self.session.finished), "" if len(self.session.finished) == 1 else "s")
+            if not self.session.worker.idle:
+                text += "  (tracing...)"
+        self.area.header_text_set(text)
+
+    def draw(self):
+        data = self.draw_data
+        if not data:
+            return
+        if self.batches is None:
+            line, point = _line_shader(), _point_shader()
+            self.batches = []
+            for key, primitive, color, shader in (
+                    ("finished", 'LINES', COLOR_FINISHED, line),
+                    ("solid", 'LINES', COLOR_CURVE, line),
+                    ("dashed", 'LINES', COLOR_LIVE, line),
+                    ("live", 'LINES', COLOR_LIVE, line),
+                    ("points", 'POINTS', COLOR_POINT, point),
+                    ("first", 'POINTS', COLOR_FIRST, point)):
+                if data.get(key) is not None:
+                    self.batches.append((batch_for_shader(shader, primitive, {"pos": data[key]}),
+                                         shader, color, primitive))
+        rv3d = self.region.data
+        viewport = gpu.state.viewport_get()
+        scale = bpy.context.preferences.view.ui_scale
+        with gpu.matrix.push_pop_projection():
+            gpu.matrix.load_projection_matrix(
+                _depth_biased(gpu.matrix.get_projection_matrix(), rv3d.view_distance))
+            gpu.state.blend_set('ALPHA')
+            gpu.state.depth_mask_set(False)
+            gpu.state.point_size_set(POINT_SIZE * scale)
+            # Hidden parts first, faint; then what the surface does not hide.
+            for depth, alpha in (('GREATER', HIDDEN_ALPHA), ('LESS_EQUAL', 1.0)):
+                gpu.state.depth_test_set(depth)
+                for batch, shader, color, primitive in self.batches:
+                    shader.bind()
+                    if primitive == 'LINES':
+                        shader.uniform_float("viewportSize", (viewport[2], viewport[3]))
+                        shader.uniform_float("lineWidth", LINE_WIDTH * scale)
+                    shader.uniform_float("color", color[:3] + (color[3] * alpha,))
+                    batch.draw(shader)
+            gpu.state.depth_test_set('NONE')
+            gpu.state.blend_set('NONE')
+            gpu.state.point_size_set(1.0)
+
+
+def _draw(tool):
+    """POST_VIEW callback: never raises into Blender's draw loop."""
+    if tool.ended or bpy.context.area != tool.area:
+        return
+    try:
+        tool.draw()
+    except Exception as exc:
+        if tool.draw_error is None:
+            tool.draw_error = str(exc)
+            traceback.print_exc()
+
+
+def end_all(*_args):
+    """Take every running tool's handler, timer, cursor and texts away (file load, unregister)."""
+    for tool in list(_active):
+        tool.end()
+
+
+def _build(V, F):
+    """The LiveWire (GIL released while it builds) and a BVH of the same triangles."""
+    from . import core
+    lw = core.LiveWire(V, F)
+    bvh = BVHTree.FromPolygons(V.tolist(), F.tolist(), all_triangles=True)
+    return lw, bvh
+
+
+class LIVEWIRE_REMESH_OT_draw_curve(bpy.types.Operator):
+    """Draw a live-wire curve on the active mesh: click control vertices, the curve follows
+    the cursor along ridges and valleys"""
+    bl_idname = "livewire_remesh.draw_curve"
+    bl_label = "Draw Live-wire Curve"
+    bl_options = {'UNDO'}
+
+    curve: IntProperty(name="Curve", default=-1, min=-1,
+                       description="Stored curve to reopen for editing; -1: draw a new one")
+
+    @classmethod
+    def poll(cls, context):
+        reason = pipeline.core_error()
+        if reason is None and (context.area is None or context.area.type != 'VIEW_3D'):
+            reason = "Needs a 3D viewport"
+        if reason:
+            cls.poll_message_set(reason)
+            return False
+        return True
+
+    def invoke(self, context, event):
+        if _active:
+            self.report({'ERROR'}, "The live-wire tool is already running")
+            return {'CANCELLED'}
+        region = _window_region(context.area, event)
+        if region is None:
+            self.report({'ERROR'}, "The 3D viewport has no main region")
+            return {'CANCELLED'}
+        try:
+            obj = validate.mesh_object(context.active_object)
+            V, F, _ = operators._checked_arrays(obj, self)
+            edit = None
+            if self.curve >= 0:
+                curves = obj.livewire_remesh.curves
+                if self.curve >= len(curves):
+                    raise ValidationError("'%s' has no curve %d (it has %d)"
+                                          % (obj.name, self.curve, len(curves)))
+                validate.curve(curves[self.curve], V, obj.name)
+                edit = (curves[self.curve].indices(), curves[self.curve].closed)
+        except ValueError as exc:
+            self.report({'ERROR'}, str(exc))
+            return {'CANCELLED'}
+        tool = self._tool = _Tool(context, obj, V, F, region, self.curve)
+        tool.edit = edit
+        tool.start(context)
+        key = (obj.name, operators._digest(V, F))
+        if _built["key"] == key:
+            self._ready(_built["lw"], _built["bvh"])
+        else:
+            _built.update(key=None, lw=None, bvh=None)
+            tool.key = key
+            tool.build = jobs.BackgroundJob(lambda progress: _build(V, F),
+                                            name="livewire_remesh build").start()
+            tool.header("Live-wire: preparing %s (%d faces)..." % (obj.name, len(F)))
+            context.workspace.status_text_set("Live-wire: building the live-wire graph of "
+                                              "%d faces...  Esc: cancel" % len(F))
+        if event.type == 'LEFTMOUSE' and event.value == 'PRESS':
+            # The click that started the tool (its keymap) is its first point.
+            tool.pending_click = _Click(event)
+            if tool.session is not None:
+                self._press(tool.pending_click)
+        context.window_manager.modal_handler_add(self)
+        return {'RUNNING_MODAL'}
+
+    def _ready(self, lw, bvh):
+        tool = self._tool
+        tool.bvh = bvh
+        tool.session = live_session.Session(lw, tool.V)
+        if tool.edit is not None:
+            tool.session.open(*tool.edit)
+        tool.workspace.status_text_set(STATUS_KEYS)
+        tool.refresh()
+
+    # -- events -------------------------------------------------------------------------------
+
+    def modal(self, context, event):
+        tool = self._tool
+        start = time.perf_counter()
+        result = {'CANCELLED'}
+        try:
+            result = self._modal(context, event)
+        except Exception as exc:  # never leave the tool half-running
+            traceback.print_exc()
+            self.report({'ERROR'}, "Live-wire tool stopped: %s" % exc)
+            result = {'CANCELLED'}
+        finally:
+            tool.record(event.type, time.perf_counter() - start)
+            if result & {'FINISHED', 'CANCELLED'}:
+                tool.end()
+        return result
+
+    def cancel(self, context):
+        # Blender calls this when it frees the handler (file load, window closed).
+        self._tool.end()
+
+    def _modal(self, context, event):
+        tool = self._tool
+        if tool.ended:
+            return {'CANCELLED'}
+        if event.type == 'TIMER':
+            return self._timer()
+        if _is_navigation(event):
+            return {'PASS_THROUGH'}
+        if event.type in CANCEL and event.value == 'PRESS':
+            self.report({'INFO'}, "Live-wire drawing cancelled: the curves are as before")
+            return {'CANCELLED'}
+        if tool.session is None:
+            if event.type == 'LEFTMOUSE' and event.value == 'PRESS':
+                tool.pending_click = _Click(event)
+            return {'RUNNING_MODAL'}
+        s = tool.session
+        if event.type == 'MOUSEMOVE':
+            coord = tool.region_coord(event)
+            if coord is None:
+                return {'PASS_THROUGH'}
+            hover = tool.hover_at(coord) if tool.pressed is None else tool.pick(coord)
+            if hover != tool.hover:
+                tool.hover = hover
+                if tool.pressed is not None and hover is not None:
+                    tool.dragged = s.move(tool.pressed, hover) or tool.dragged
+                tool.refresh()
+            return {'PASS_THROUGH'}
+        if event.type == 'INBETWEEN_MOUSEMOVE':
+            return {'PASS_THROUGH'}
+        if event.type == 'LEFTMOUSE':
+            if event.value == 'PRESS':
+                self._press(event)
+            elif event.value == 'RELEASE':
+                self._release()
+            return {'RUNNING_MODAL'}
+        if event.value != 'PRESS':
+            return {'RUNNING_MODAL'}
+        if event.type == 'BACK_SPACE':
+            s.backspace()
+            tool.refresh()
+        elif event.type == 'C':
+            s.toggle_closed()
+            tool.refresh()
+        elif event.type in CONFIRM:
+            tool.confirming = True
+            return self._confirm()
+        return {'RUNNING_MODAL'}
+
+    def _timer(self):
+        tool = self._tool
+        if tool.session is None:
+            fraction, done = tool.build.poll()
+            if not done:
+                return {'PASS_THROUGH'}
+            if tool.build.error is not None:
+                self.report({'ERROR'}, "Live-wire tool: %s" % tool.build.error)
+                return {'CANCELLED'}
+            lw, bvh = tool.build.result
+            _built.update(key=tool.key, lw=lw, bvh=bvh)
+            self._ready(lw, bvh)
+            if tool.pending_click is not None:
+                self._press(tool.pending_click)
+                tool.pressed = None
+            return {'PASS_THROUGH'}
+        s = tool.session
+        if s.poll():
+            tool.refresh()
+        for message in s.errors:
+            self.report({'WARNING'}, "Live-wire: %s" % message)
+        s.errors.clear()
+        if tool.confirming:
+            return self._confirm()
+        return {'PASS_THROUGH'}
+
+    def _press(self, event):
+        tool = self._tool
+        s = tool.session
+        tool.pending_click = None
+        coord = tool.region_coord(event)
+        if coord is None:
+            return
+        i = tool.control_at(coord)
+        if event.shift:
+            v = tool.pick(coord)
+            if v is not None:
+                s.new_curve(v)
+        elif event.ctrl:
+            v = tool.pick(coord)
+            if v is not None and s.insert(v) is None:
+                self.report({'INFO'}, "Live-wire: cannot insert there")
+        elif i is not None:
+            tool.pressed, tool.dragged = i, False
+        else:
+            v = tool.pick(coord)
+            if v is not None:
+                try:
+                    s.add(v)
+                except ValueError as exc:
+                    self.report({'WARNING'}, "Live-wire: %s" % exc)
+        tool.hover = tool.hover_at(coord)
+        tool.refresh()
+
+    def _release(self):
+        tool = self._tool
+        if tool.pressed is None:
+            return
+        i, dragged = tool.pressed, tool.dragged
+        tool.pressed, tool.dragged = None, False
+        if not dragged and i == 0:
+            tool.session.add(tool.session.curve.controls[0])   # closes the loop
+        tool.refresh()
+
+    def _confirm(self):
+        """Store when every piece is traced; until then the timer calls again (never blocks)."""
+        tool = self._tool
+        s = tool.session
+        curves = s.all_curves()
+        if not curves:
+            self.report({'WARNING'}, "Live-wire: no curve to store (click at least two vertices)")
+            tool.confirming = False
+            return {'RUNNING_MODAL'}
+        paths = [s.curve_points(c) for c in curves]
+        if any(p is None for p in paths):
+            tool.header("Live-wire: tracing the last pieces...")
+            return {'RUNNING_MODAL'}
+        obj = bpy.data.objects.get(tool.obj_name)
+        if obj is None:
+            self.report({'ERROR'}, "Live-wire: the object '%s' is gone" % tool.obj_name)
+            return {'CANCELLED'}
+        store_curves(obj, tool.V, curves, paths, tool.edit_index)
+        self.report({'INFO'}, "Live-wire: stored %d curve%s on %s" % (
+            len(curves), "" if len(curves) == 1 else "s", obj.name))
+        return {'FINISHED'}
+
+
+def store_curves(obj, V, curves, paths, edit_index=-1):
+    """Write drawn curves into ``obj.livewire_remesh.curves`` (the first replaces curve
+    ``edit_index`` when >= 0), with their traced paths, and show them."""
+    settings = obj.livewire_remesh
+    stored = settings.curves
+    index = edit_index
+    for k, (crv, pts) in enumerate(zip(curves, paths)):
+        if k == 0 and 0 <= edit_index < len(stored):
+            target = stored[edit_index]
+            target.control_vertices.clear()
+        else:
+            target = stored.add()
+            target.name = "Curve %d" % len(stored)
+            index = len(stored) - 1
+        target.closed = crv.closed
+        for v in crv.controls:
+            cv = target.control_vertices.add()
+            cv.index = v
+            cv.co = V[v]
+        target.path.clear()
+        for p in pts:
+            target.path.add().co = p
+    settings.active_curve_index = index
+    shown = [np.array([p.co for p in c.path], dtype=np.float64).reshape(-1, 3) for c in stored]
+    operators._show_paths(obj, shown)
+
+
+class _Click:
+    """What a left press needs, kept past the event (Blender frees events after the call)."""
+
+    def __init__(self, event):
+        self.mouse_x, self.mouse_y = event.mouse_x, event.mouse_y
+        self.shift, self.ctrl = event.shift, event.ctrl
+
+
+def _window_region(area, event):
+    """The area's main region under the cursor (quad view has several), else the largest."""
+    regions = [r for r in area.regions if r.type == 'WINDOW']
+    for r in regions:
+        if r.x <= event.mouse_x < r.x + r.width and r.y <= event.mouse_y < r.y + r.height:
+            return r
+    return max(regions, key=lambda r: r.width * r.height) if regions else None
+
+
+class LIVEWIRE_REMESH_TL_draw(bpy.types.WorkSpaceTool):
+    bl_space_type = 'VIEW_3D'
+    bl_context_mode = 'EDIT_MESH'
+    bl_idname = "livewire_remesh.draw_tool"
+    bl_label = "Live-wire"
+    bl_description = ("Draw live-wire curves: click control vertices, the curve follows the "
+                      "cursor along ridges and valleys")
+    bl_icon = "ops.mesh.knife_tool"
+    bl_keymap = (
+        ("livewire_remesh.draw_curve", {"type": 'LEFTMOUSE', "value": 'PRESS'}, None),
+    )
+
+    def draw_settings(context, layout, tool):
+        obj = context.active_object
+        if obj is not None and obj.type == 'MESH' and len(obj.livewire_remesh.curves):
+            op = layout.operator("livewire_remesh.draw_curve", text="Edit Active Curve")
+            op.curve = obj.livewire_remesh.active_curve_index
+
+
+classes = (LIVEWIRE_REMESH_OT_draw_curve,)
+
+
+def register():
+    for cls in classes:
+        bpy.utils.register_class(cls)
+    bpy.utils.register_tool(LIVEWIRE_REMESH_TL_draw, after={"builtin.knife"}, separator=True)
+    bpy.app.handlers.load_pre.append(end_all)
+
+
+def unregister():
+    end_all()
+    if end_all in bpy.app.handlers.load_pre:
+        bpy.app.handlers.load_pre.remove(end_all)
+    bpy.utils.unregister_tool(LIVEWIRE_REMESH_TL_draw)
+    _built.update(key=None, lw=None, bvh=None)
+    for cls in reversed(classes):
+        bpy.utils.unregister_class(cls)
