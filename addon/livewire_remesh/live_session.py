@@ -145,6 +145,7 @@ class Session:
 
     def _request(self):
         """Ask for every missing piece of every curve, and the seed at the last control."""
+        queued = False
         for crv in [self.curve] + self.finished:
             for pair in crv.pairs():
                 if pair in self.pieces or pair in self._asked:
@@ -155,8 +156,10 @@ class Session:
                 else:
                     self._asked.add(pair)
                     self.worker.piece(*pair)
+                    queued = True
         last = self.last_control()
-        if last is not None and last != self._seed_asked:
+        # A queued piece moves the seed to its own start: the live path needs it back.
+        if last is not None and (queued or last != self._seed_asked):
             self._seed_asked = last
             self.worker.seed(last)
 
