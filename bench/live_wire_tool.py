@@ -65,7 +65,7 @@ def run(faces, moves, clicks):
 
     # Rays from outside the torus toward points on it, as the cursor's rays hit the surface.
     targets = rng.choice(len(V), moves)
-    move = []
+    move, drawn = [], 0
     for w in targets:
         p = Vector(V[w])
         origin = p + Vector((0.0, 0.0, 3.0))
@@ -77,9 +77,12 @@ def run(faces, moves, clicks):
             piece = s.live_piece(hover)
             if piece is not None:
                 draw_tool._segments([piece.points])
+                drawn += 1
         move.append(time.perf_counter() - t)
     s.stop()
     move = np.array(move)
+    if drawn < len(targets) // 2:
+        raise RuntimeError("only %d of %d moves had a live path" % (drawn, len(targets)))
     return {"faces": len(F), "vertices": len(V), "build_lw": build_lw, "build_bvh": build_bvh,
             "move_median": float(np.median(move)), "move_p95": float(np.percentile(move, 95)),
             "move_max": float(move.max()), "click_main": float(np.median(click_main)),
