@@ -75,6 +75,19 @@ make_root() {
 copy_source() {
   local root="$1"
   mkdir -p "$root/src/main" "$root/src/shared"
+  # Each work tree keeps its own build/ in the root: after another tree's copy, objects built
+  # from that tree's sources look newer than this tree's (tar keeps mtimes) and are not rebuilt.
+  local origin prev
+  origin=$(printf %s "$PWD" | tr / _)
+  prev=$(cat "$root/src/origin" 2>/dev/null || true)
+  if [ "$prev" != "$origin" ]; then
+    if [ -n "$prev" ] && [ -d "$root/src/main/build" ]; then
+      rm -rf "$root/src/build$prev"; mv "$root/src/main/build" "$root/src/build$prev"
+    fi
+    rm -rf "$root/src/main/build"
+    [ ! -d "$root/src/build$origin" ] || mv "$root/src/build$origin" "$root/src/main/build"
+    echo "$origin" >"$root/src/origin"
+  fi
   find "$root/src/main" -mindepth 1 -maxdepth 1 ! -name build -exec rm -rf {} +
   git ls-files -co --exclude-standard -z | tar --null --ignore-failed-read -T - -cf - 2>/dev/null \
     | tar -xf - -C "$root/src/main"
