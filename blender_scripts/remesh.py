@@ -433,7 +433,7 @@ def run(args):
 
     def build_blend():
         store_blend(src, name, Vs, Fs, ls if curves else None, V2, F2, l2, args, report,
-                    paths, [c for _, c in curves])
+                    paths, curves, V)
     write_mesh_atomic(output, V2, F2, build_blend)
     report["output"] = os.path.abspath(output)
     write_json_atomic(report_path, report)
@@ -443,19 +443,26 @@ def run(args):
     return EXIT_OK
 
 
-def store_blend(src, name, Vs, Fs, ls, V2, F2, l2, args, report, paths=None, closed=()):
-    """Objects of the .blend output: the input as loaded, the segmented and remeshed results with
-    segment / small_angle attributes, and the quality box filled."""
+def store_blend(src, name, Vs, Fs, ls, V2, F2, l2, args, report, paths=None, curves=(), V=None):
+    """Objects of the .blend output: the input as loaded with its curves and traced paths, the
+    segmented and remeshed results with segment / small_angle / wide_angle attributes and segment
+    colours (bad faces red), and the quality box filled."""
     from livewire_remesh import convert, properties
     if paths:
-        convert.paths_to_curve_object(name + C.TRACE_SUFFIX, paths, closed, src)
+        # On the source, drawn by the curves overlay when the .blend is opened.
+        if [(c.indices(), c.closed) for c in src.livewire_remesh.curves] != \
+                [(list(map(int, v)), bool(c)) for v, c in curves]:
+            convert.store_curves(src, curves, V)
+        convert.store_paths(src, paths)
     if ls is not None:
         seg = convert.new_object_from_arrays(name + C.SEGMENTED_SUFFIX, Vs, Fs, like=src)
         convert.write_segments(seg, ls)
     rem = convert.new_object_from_arrays(name + C.REMESHED_SUFFIX, V2, F2, like=src)
-    convert.write_segments(rem, l2)
-    convert.write_int_face_attribute(rem.data, C.SMALL_ANGLE_ATTRIBUTE,
-                                     pipeline.small_angle_flags(V2, F2, args.min_angle))
+    small = pipeline.small_angle_flags(V2, F2, args.min_angle)
+    wide = pipeline.wide_angle_flags(V2, F2, args.max_angle)
+    convert.write_segments(rem, l2, bad=(small != 0) | (wide != 0))
+    convert.write_int_face_attribute(rem.data, C.SMALL_ANGLE_ATTRIBUTE, small)
+    convert.write_int_face_attribute(rem.data, C.WIDE_ANGLE_ATTRIBUTE, wide)
     settings = bpy.context.scene.livewire_remesh
     for key, prop in (("input", settings.quality_input), ("segmented", settings.quality_segmented),
                       ("remeshed", settings.quality_remeshed)):

@@ -19,8 +19,8 @@ _modules = []
 
 
 def register():
-    from . import properties, operators, ui
-    _modules[:] = [properties, operators, ui]
+    from . import properties, operators, ui, overlay
+    _modules[:] = [properties, operators, ui, overlay]
     for module in _modules:
         module.register()
 

@@ -5,14 +5,16 @@ PANEL_CATEGORY = "Live-wire Remesh"
 
 # Attribute / face-map names written on result meshes.
 SEGMENT_ATTRIBUTE = "segment"
-SMALL_ANGLE_ATTRIBUTE = "small_angle"
+SMALL_ANGLE_ATTRIBUTE = "small_angle"  # 1 on faces with an angle below the minimum
+WIDE_ANGLE_ATTRIBUTE = "wide_angle"    # 1 on faces with an angle above the maximum
+COLOR_ATTRIBUTE = "segment_color"      # face-corner colours: one per segment, bad faces red
+BAD_FACE_COLOR = (1.0, 0.0, 0.0)
 FACE_MAP_PREFIX = "Segment "          # face maps "Segment 1" .. "Segment N"
 FACE_SET_ATTRIBUTE = ".sculpt_face_set"  # Sculpt Face Sets 1 .. N where face maps are gone (4.x)
 
 # Result object names.
 SEGMENTED_SUFFIX = "_segmented"
 REMESHED_SUFFIX = "_remeshed"
-TRACE_SUFFIX = "_livewire"            # poly-curve object showing the traced curves
 
 # Defaults of the remesh parameters: the core's own (core.DEFAULT_*; a test keeps them equal).
 # Spelled out because the add-on must register, and say what is missing, without a build.
@@ -43,6 +45,13 @@ QUALITY_KEYS = (
     ("regular_percent", "Regular vertices %"),
 )
 QUALITY_INT_KEYS = ("vertices", "faces")
+
+# Curves overlay (overlay.py): widths in pixels (times the UI scale), colours RGBA.
+CURVE_LINE_WIDTH = 3.0
+CURVE_POINT_SIZE = 8.0
+CURVE_COLOR = (0.0, 0.85, 1.0, 1.0)          # cyan
+ACTIVE_CURVE_COLOR = (1.0, 0.55, 0.0, 1.0)   # orange: the active object's active curve
+HIDDEN_CURVE_ALPHA = 0.3                     # parts behind the surface, drawn faintly
 
 # How often the UI timer polls a running native job (seconds).
 JOB_POLL_INTERVAL = 0.1

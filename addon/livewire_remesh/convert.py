@@ -102,15 +102,28 @@ def read_int_face_attribute(mesh, name):
     return out
 
 
-def write_segments(obj, labels):
+def write_segments(obj, labels, bad=None):
     """Write per-face segment labels: INT face attribute ``segment`` always, and, one per
     distinct label in increasing label order, face maps "Segment 1..N" where face maps exist
-    (3.x), else Sculpt Face Sets 1..N (4.x and later), which the viewport shows and selects.
+    (3.x), else Sculpt Face Sets 1..N (4.x and later); the colour attribute ``segment_color``
+    (``bad`` faces red) and the object's segment list (label, colour, face count) for the panel.
     Returns the number of segments."""
     mesh = obj.data
     labels = np.ascontiguousarray(labels, dtype=np.int32).ravel()
     write_int_face_attribute(mesh, C.SEGMENT_ATTRIBUTE, labels)
-    distinct = np.unique(labels)
+    distinct, counts = np.unique(labels, return_counts=True)
+    colors = segment_palette(len(distinct))
+    write_segment_colors(mesh, labels, colors, bad)
+    items = obj.livewire_remesh.segments
+    items.clear()
+    for label, color, count in zip(distinct.tolist(), colors, counts.tolist()):
+        item = items.add()
+        item.name = "Segment %d" % (len(items))
+        item.label = label
+        with _repaint_suppressed():   # the attribute has these colours already
+            item.color = color
+        item.faces = count
+    obj.livewire_remesh.active_segment_index = 0
     if not has_face_maps():
         write_int_face_attribute(mesh, C.FACE_SET_ATTRIBUTE,
                                  (np.searchsorted(distinct, labels) + 1).astype(np.int32))
@@ -145,28 +158,158 @@ def write_material_indices(mesh, values):
     mesh.update()
 
 
-def paths_to_curve_object(name, paths, closed, like):
-    """Show traced polylines as a poly-curve object ``name`` (replaced if it exists), with
-    ``like``'s transform. Returns the object."""
-    old = bpy.data.objects.get(name)
-    if old is not None:
-        data = old.data
-        bpy.data.objects.remove(old)
-        if data is not None and data.users == 0:
-            bpy.data.curves.remove(data)
-    cu = bpy.data.curves.new(name, 'CURVE')
-    cu.dimensions = '3D'
-    for pts, is_closed in zip(paths, closed):
-        pts = np.asarray(pts, dtype=np.float64).reshape(-1, 3)
-        if len(pts) < 2:
-            continue
-        spline = cu.splines.new('POLY')
-        spline.points.add(len(pts) - 1)
-        co = np.hstack([pts, np.ones((len(pts), 1))]).astype(np.float32)
-        spline.points.foreach_set("co", co.ravel())
-        spline.use_cyclic_u = bool(is_closed)
-    obj = bpy.data.objects.new(name, cu)
-    collections = like.users_collection or (bpy.context.scene.collection,)
-    collections[0].objects.link(obj)
-    obj.matrix_world = like.matrix_world.copy()
-    return obj
+def store_curves(obj, curves, V):
+    """Replace the object's curves by ``curves`` [(vertex indices, closed)], with the positions
+    of those vertices in ``V`` (what validate.curve checks them against later)."""
+    items = obj.livewire_remesh.curves
+    items.clear()
+    for k, (indices, closed) in enumerate(curves):
+        crv = items.add()
+        crv.name = "Curve %d" % (k + 1)
+        crv.closed = bool(closed)
+        for i in indices:
+            cv = crv.control_vertices.add()
+            cv.index = int(i)
+            cv.co = V[int(i)]
+
+
+def store_paths(obj, paths):
+    """Store traced polylines (object coordinates) on the object's curves, in order: the curves
+    overlay draws them."""
+    for crv, pts in zip(obj.livewire_remesh.curves, paths):
+        crv.path.clear()
+        for p in np.asarray(pts, dtype=np.float64).reshape(-1, 3):
+            crv.path.add().co = p
+
+
+def segment_palette(n):
+    """``n`` distinct colours (linear RGB) for segments: hues spread by the golden angle,
+    leaving out red, which marks bad faces."""
+    import colorsys
+    out = []
+    for k in range(n):
+        hue = 0.08 + 0.8 * ((0.5 + k * 0.618033988749895) % 1.0)
+        out.append(colorsys.hsv_to_rgb(hue, 0.6 if k % 2 else 0.45, 0.95))
+    return out
+
+
+def _corner_polygons(mesh):
+    """Polygon index of every face corner (loop)."""
+    n = len(mesh.polygons)
+    totals = np.empty(n, dtype=np.int32)
+    mesh.polygons.foreach_get("loop_total", totals)
+    return np.repeat(np.arange(n, dtype=np.int32), totals)
+
+
+def _color_attribute(mesh):
+    attr = mesh.color_attributes.get(C.COLOR_ATTRIBUTE)
+    if attr is not None and (attr.domain != 'CORNER' or attr.data_type != 'BYTE_COLOR'):
+        mesh.color_attributes.remove(attr)
+        attr = None
+    if attr is None:
+        attr = mesh.color_attributes.new(C.COLOR_ATTRIBUTE, 'BYTE_COLOR', 'CORNER')
+    return attr
+
+
+def make_active_color(mesh, name):
+    """Make colour attribute ``name`` the one Solid shading > Attribute shows and renders use.
+    3.4 sets it by object (``active_color``); 4.x also by name (``active_color_name``,
+    ``default_color_name``)."""
+    colors = mesh.color_attributes
+    index = [a.name for a in colors].index(name)
+    if hasattr(colors, "active_color_name"):
+        colors.active_color_name = name
+    else:
+        colors.active_color = colors[index]
+    if hasattr(colors, "default_color_name"):
+        colors.default_color_name = name
+    if hasattr(colors, "render_color_index"):
+        colors.render_color_index = index
+
+
+def write_segment_colors(mesh, labels, colors, bad=None):
+    """Face-corner colour attribute ``segment_color``: each face the colour of its segment
+    (``colors[k]`` for the k-th distinct label, in increasing order), faces where ``bad`` is
+    true red; made the active colour."""
+    labels = np.ascontiguousarray(labels, dtype=np.int32).ravel()
+    if len(labels) != len(mesh.polygons):
+        raise ValueError("%s: %d labels for %d faces" % (C.COLOR_ATTRIBUTE, len(labels),
+                                                         len(mesh.polygons)))
+    distinct = np.unique(labels)
+    table = np.ones((len(distinct), 4), dtype=np.float32)
+    table[:, :3] = np.asarray(colors, dtype=np.float32).reshape(-1, 3)[:len(distinct)]
+    face_rgba = table[np.searchsorted(distinct, labels)]
+    if bad is not None:
+        face_rgba[np.asarray(bad, dtype=bool).ravel()] = C.BAD_FACE_COLOR + (1.0,)
+    attr = _color_attribute(mesh)
+    attr.data.foreach_set("color", face_rgba[_corner_polygons(mesh)].ravel())
+    make_active_color(mesh, attr.name)
+    return attr
+
+
+_repaint = {"suppressed": 0}
+
+
+class _repaint_suppressed:
+    def __enter__(self):
+        _repaint["suppressed"] += 1
+
+    def __exit__(self, *exc):
+        _repaint["suppressed"] -= 1
+
+
+def paint_segment(mesh, label, color):
+    """Recolour the faces of segment ``label`` in ``segment_color`` (bad faces stay red): the
+    panel's colour swatch of a segment calls this when the user changes it."""
+    if _repaint["suppressed"] or mesh.is_editmode:
+        return      # in Edit Mode the attribute's values are not reachable through the mesh
+    labels = read_int_face_attribute(mesh, C.SEGMENT_ATTRIBUTE)
+    attr = mesh.color_attributes.get(C.COLOR_ATTRIBUTE)
+    if labels is None or attr is None or attr.domain != 'CORNER':
+        return
+    rgba = np.empty(len(mesh.loops) * 4, dtype=np.float32)
+    attr.data.foreach_get("color", rgba)
+    rgba = rgba.reshape(-1, 4)
+    bad = bad_face_flags(mesh)
+    faces = labels == label
+    if bad is not None:
+        faces &= ~bad
+    rgba[faces[_corner_polygons(mesh)], :3] = color
+    attr.data.foreach_set("color", rgba.ravel())
+    mesh.update()
+
+
+def bad_face_flags(mesh):
+    """bool per polygon from the ``small_angle`` / ``wide_angle`` attributes, or None."""
+    flags = [read_int_face_attribute(mesh, name)
+             for name in (C.SMALL_ANGLE_ATTRIBUTE, C.WIDE_ANGLE_ATTRIBUTE)]
+    flags = [f != 0 for f in flags if f is not None]
+    if not flags:
+        return None
+    return np.logical_or.reduce(flags)
+
+
+def select_faces(obj, mask):
+    """In Edit Mode (entered if needed), face select mode: select exactly the polygons where
+    ``mask`` is true. Returns how many."""
+    import bmesh
+    mask = np.asarray(mask, dtype=bool).ravel()
+    if obj.mode != 'EDIT':
+        bpy.ops.object.mode_set(mode='EDIT')
+    bm = bmesh.from_edit_mesh(obj.data)
+    if len(bm.faces) != len(mask):
+        raise ValueError("'%s': %d faces in Edit Mode, %d expected" % (obj.name, len(bm.faces),
+                                                                        len(mask)))
+    bpy.context.tool_settings.mesh_select_mode = (False, False, True)
+    bm.select_mode = {'FACE'}
+    for v in bm.verts:
+        v.select_set(False)
+    for e in bm.edges:
+        e.select_set(False)
+    bm.faces.ensure_lookup_table()
+    for f, on in zip(bm.faces, mask.tolist()):
+        f.select_set(on)
+    bm.select_history.clear()
+    bm.select_flush_mode()
+    bmesh.update_edit_mesh(obj.data)
+    return int(mask.sum())

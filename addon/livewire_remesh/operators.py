@@ -2,6 +2,8 @@
 only (possibly in a worker thread from the UI), then written back to Blender on the main thread."""
 
 import hashlib
+import math
+import uuid
 
 import bmesh
 import bpy
@@ -37,6 +39,15 @@ class Job:
         self.key, self.run, self.finish = key, run, finish
 
 
+def _core_poll(cls):
+    """Only whether the native core is there: a wrong object is reported by execute()."""
+    reason = pipeline.core_error()
+    if reason:
+        cls.poll_message_set(reason)
+        return False
+    return True
+
+
 class NativeJobOperator:
     """Mixin: execute() runs the job synchronously; invoke() runs it in a worker thread with a
     timer, progress and ESC to cancel (in background mode invoke() is execute())."""
@@ -46,12 +57,7 @@ class NativeJobOperator:
 
     @classmethod
     def poll(cls, context):
-        # Only whether the native core is there: a wrong object is reported by execute().
-        reason = pipeline.core_error()
-        if reason:
-            cls.poll_message_set(reason)
-            return False
-        return True
+        return _core_poll(cls)
 
     # subclasses: prepare(context) -> Job (raise ValidationError / ValueError)
 
@@ -137,8 +143,10 @@ class NativeJobOperator:
             fraction, done = self._bg.poll()
             if fraction is not None:
                 context.window_manager.progress_update(fraction)
+                step = self._bg.text
                 context.workspace.status_text_set(
-                    "Live-wire Remesh: %s %d%% (Esc to cancel)" % (self.stage, 100 * fraction))
+                    "Live-wire Remesh: %s%s %d%% (Esc to cancel)"
+                    % (self.stage, ", " + step if step else "", 100 * fraction))
             if done:
                 self._end_modal(context)
                 if self._bg.error is not None:
@@ -246,27 +254,37 @@ def ordered_control_vertices(indices, closed):
     return indices, bool(closed)
 
 
-def _show_paths(obj, paths):
-    """Store traced polylines on the object's curves and show them as a curve object."""
-    curves = obj.livewire_remesh.curves
-    for crv, pts in zip(curves, paths):
-        crv.path.clear()
-        for p in pts:
-            crv.path.add().co = p
-    convert.paths_to_curve_object(obj.name + C.TRACE_SUFFIX, paths, [c.closed for c in curves],
-                                  obj)
+def _redraw_views(context):
+    for window in context.window_manager.windows:
+        for area in window.screen.areas:
+            if area.type in {'VIEW_3D', 'PROPERTIES'}:
+                area.tag_redraw()
+
+
+def _show_paths(context, obj, paths):
+    """Store traced polylines on the object's curves; the curves overlay draws them."""
+    convert.store_paths(obj, paths)
+    _redraw_views(context)
 
 
 class LIVEWIRE_REMESH_OT_add_curve(bpy.types.Operator):
     """Add a live-wire curve through the vertices clicked in Edit Mode, in click order"""
     bl_idname = "livewire_remesh.add_curve"
-    bl_label = "Add Curve"
+    bl_label = "Add Live-wire Curve"
     bl_options = {'REGISTER', 'UNDO'}
 
-    name: StringProperty(name="Name", description="Empty: Curve N")
-    closed: BoolProperty(name="Closed", description="Close the curve (default: the panel toggle)")
+    # SKIP_SAVE: a name given in the redo panel is this curve's only, not the next one's.
+    name: StringProperty(name="Name", options={'SKIP_SAVE'},
+                         description="Name of the new curve; empty: Curve N")
+    closed: BoolProperty(name="Closed", options={'SKIP_SAVE'},
+                         description="Close the curve into a loop; unset: the panel's New Curves "
+                                     "Closed")
     trace: BoolProperty(name="Trace", default=True,
-                        description="Trace the object's curves right away to show them")
+                        description="Trace the curve right away to show it; off: only its "
+                                    "control vertices are stored")
+    # The curve this operator made: its redo (undo, then execute again with the same properties)
+    # edits that curve, since Edit Mode undo does not take back object data such as curves.
+    uid: StringProperty(options={'HIDDEN', 'SKIP_SAVE'})
 
     def execute(self, context):
         obj = context.active_object
@@ -282,33 +300,45 @@ class LIVEWIRE_REMESH_OT_add_curve(bpy.types.Operator):
         bm.verts.index_update()
         verts = [e for e in convert.selection_history(bm)
                  if isinstance(e, bmesh.types.BMVert) and e.select]
-        closed = (self.closed if self.properties.is_property_set("closed")
-                  else context.scene.livewire_remesh.closed)
+        if not self.properties.is_property_set("closed"):
+            # Fixed on the first run, so that a redo keeps it whatever the scene says then.
+            self.closed = context.scene.livewire_remesh.closed
         try:
-            indices, closed = ordered_control_vertices([v.index for v in verts], closed)
+            indices, closed = ordered_control_vertices([v.index for v in verts], self.closed)
         except ValidationError as exc:
             self.report({'ERROR'}, str(exc))
             return {'CANCELLED'}
         bm.verts.ensure_lookup_table()
         verts = [bm.verts[i] for i in indices]
         curves = obj.livewire_remesh.curves
-        crv = curves.add()
-        crv.name = self.name or "Curve %d" % len(curves)
+        if not self.uid:
+            self.uid = uuid.uuid4().hex
+        index = next((k for k, c in enumerate(curves) if c.uid == self.uid), None)
+        if index is None:
+            crv = curves.add()
+            crv.uid = self.uid
+            index = len(curves) - 1
+        else:
+            crv = curves[index]
+            crv.control_vertices.clear()
+            crv.path.clear()
+        crv.name = self.name or "Curve %d" % (index + 1)
         crv.closed = closed
         for v in verts:
             cv = crv.control_vertices.add()
             cv.index = v.index
             cv.co = v.co
-        obj.livewire_remesh.active_curve_index = len(curves) - 1
+        obj.livewire_remesh.active_curve_index = index
         self.report({'INFO'}, "%s: %d control vertices%s" % (crv.name, len(verts),
                                                               ", closed" if closed else ""))
         if self.trace and pipeline.core_error() is None:
             # Display only: a mesh or curve the core refuses keeps the curve, with a warning.
             try:
                 V, F, _ = _checked_arrays(obj, self)
-                _show_paths(obj, pipeline.trace(V, F, validate.curves(obj, V)))
+                _show_paths(context, obj, pipeline.trace(V, F, validate.curves(obj, V)))
             except ValueError as exc:
                 self.report({'WARNING'}, "Curve added but not traced: %s" % exc)
+        _redraw_views(context)
         return {'FINISHED'}
 
 
@@ -318,7 +348,8 @@ class LIVEWIRE_REMESH_OT_remove_curve(bpy.types.Operator):
     bl_label = "Remove Curve"
     bl_options = {'REGISTER', 'UNDO'}
 
-    index: IntProperty(name="Index", default=-1, description="-1: the active curve")
+    index: IntProperty(name="Index", default=-1, options={'SKIP_SAVE'},
+                       description="Curve to remove, counted from 0; -1: the active curve")
 
     def execute(self, context):
         obj = context.active_object
@@ -333,6 +364,7 @@ class LIVEWIRE_REMESH_OT_remove_curve(bpy.types.Operator):
             return {'CANCELLED'}
         settings.curves.remove(index)
         settings.active_curve_index = min(index, len(settings.curves) - 1) if settings.curves else 0
+        _redraw_views(context)
         return {'FINISHED'}
 
 
@@ -382,17 +414,19 @@ class LIVEWIRE_REMESH_OT_measure(NativeJobOperator, bpy.types.Operator):
 
     def prepare(self, context):
         obj, V, F, _ = _source(context, self)
+        name, polygons = obj.name, len(obj.data.polygons)
 
         def finish(context, q):
-            properties.store_quality(context.scene.livewire_remesh.quality_input, q, obj.name)
+            properties.store_quality(context.scene.livewire_remesh.quality_input, q, name,
+                                     polygons)
         return Job(None, lambda progress: pipeline.quality(V, F), finish)
 
 
 class LIVEWIRE_REMESH_OT_trace(NativeJobOperator, bpy.types.Operator):
     """Trace the live-wire (anisotropic geodesic) path of every curve of the active mesh"""
     bl_idname = "livewire_remesh.trace"
-    bl_label = "Trace Curves"
-    bl_options = {'REGISTER', 'UNDO'}
+    bl_label = "Trace Live-wire Curves"
+    bl_options = {'UNDO'}       # no redo panel: nothing to adjust, and a redo would block
     stage = "trace"
 
     def prepare(self, context):
@@ -401,27 +435,67 @@ class LIVEWIRE_REMESH_OT_trace(NativeJobOperator, bpy.types.Operator):
         name = obj.name
 
         def finish(context, paths):
-            _show_paths(bpy.data.objects[name], paths)
+            _show_paths(context, bpy.data.objects[name], paths)
             self.report({'INFO'}, "Traced %d curve(s)" % len(paths))
         return Job(None, lambda progress: pipeline.trace(V, F, curves), finish)
 
 
-_SEGMENT_ITEMS = [(m, m.capitalize(), "") for m in C.SEGMENT_METHODS]
-_MODE_ITEMS = [(m, m.capitalize(), "") for m in C.REMESH_MODES]
+def _place_result(context, src, target, kind, keep_source_visible, keep_earlier):
+    """The result beside its source, not in it: earlier results of the same kind made from
+    ``src`` are removed (unless ``keep_earlier``) and the new one takes their name, ``src`` is
+    hidden (unless ``keep_source_visible``), ``target`` is selected and active. All inside one
+    operator, so one undo step."""
+    base = target.name
+    target.livewire_remesh.source = src
+    target.livewire_remesh.result = kind
+    if not keep_earlier:
+        base = src.name + (C.SEGMENTED_SUFFIX if kind == 'SEGMENTED' else C.REMESHED_SUFFIX)
+        for old in [o for o in bpy.data.objects if o is not target
+                    and o.livewire_remesh.source == src and o.livewire_remesh.result == kind]:
+            _remove_object(old)
+        target.name = base
+        target.data.name = base
+    if context.view_layer.objects.get(src.name) is not None:
+        if src.mode == 'EDIT':
+            bpy.ops.object.mode_set(mode='OBJECT')
+        if not keep_source_visible:
+            src.hide_set(True)
+    for o in context.view_layer.objects:
+        if o.select_get():
+            o.select_set(False)
+    if context.view_layer.objects.get(target.name) is not None:
+        target.select_set(True)
+        context.view_layer.objects.active = target
+
+
+def _bad_flags(V, F, min_angle, max_angle):
+    """(small, wide): int32 per triangle, 1 below ``min_angle`` / above ``max_angle`` (degrees)."""
+    return (pipeline.small_angle_flags(V, F, min_angle),
+            pipeline.wide_angle_flags(V, F, max_angle))
 
 
 class LIVEWIRE_REMESH_OT_segment(NativeJobOperator, bpy.types.Operator):
-    """Segment the active mesh along its live-wire curves (writes a new object by default)"""
+    """Split the active mesh along its live-wire curves into segments, written to a new object
+    beside it (or in place)"""
     bl_idname = "livewire_remesh.segment"
-    bl_label = "Segment"
-    bl_options = {'REGISTER', 'UNDO'}
+    bl_label = "Segment Along Curves"
+    # No 'REGISTER': a redo panel would rerun the whole job on the main thread, blocking
+    # Blender; the parameters live in the sidebar panel instead.
+    bl_options = {'UNDO'}
     stage = "segment"
-    scene_props = ("segmentation", "in_place")
+    scene_props = ("segmentation", "in_place", "keep_source_visible", "keep_earlier")
 
-    segmentation: EnumProperty(name="Segmentation", items=_SEGMENT_ITEMS)
-    in_place: BoolProperty(name="Apply in place",
-                           description="Replace the active object's mesh instead of writing "
-                                       "<name>_segmented")
+    segmentation: EnumProperty(name="Method", items=properties.SEGMENT_ITEMS,
+                               description="Refine: the mesh changes only along the curves; "
+                                           "cut: the baseline that cuts faces straight")
+    in_place: BoolProperty(name="In Place",
+                           description="Replace the active object's mesh; off: write "
+                                       "<name>%s beside it" % C.SEGMENTED_SUFFIX)
+    keep_source_visible: BoolProperty(name="Keep Source Visible",
+                                      description="Leave the source visible; off: hide it")
+    keep_earlier: BoolProperty(name="Keep Earlier Results",
+                               description="Keep this object's earlier segmented result; off: "
+                                           "replace it")
 
     def prepare(self, context):
         obj, V, F, tri_to_poly = _source(context, self)
@@ -429,14 +503,21 @@ class LIVEWIRE_REMESH_OT_segment(NativeJobOperator, bpy.types.Operator):
             raise ValidationError("Leave Edit Mode to segment '%s' in place" % obj.name)
         curves = _source_curves(obj, V)
         method = self.segmentation
-        name, in_place = obj.name, self.in_place
+        name, in_place, polygons = obj.name, self.in_place, len(obj.data.polygons)
         poly_mat = _poly_materials(obj)
+        from . import core
 
         def run(progress):
+            stages = jobs.Stages(progress, lambda: core.Cancelled("segment cancelled"))
+            stages.step("segmenting", 0.7)
             V2, F2, labels = pipeline.segment(V, F, curves, method=method)
-            return {"V": V2, "F": F2, "labels": labels,
-                    "materials": _carry_materials(poly_mat, V, F, tri_to_poly, V2, F2),
-                    "q_in": pipeline.quality(V, F), "q_out": pipeline.quality(V2, F2)}
+            stages.step("carrying materials", 0.75)
+            materials = _carry_materials(poly_mat, V, F, tri_to_poly, V2, F2)
+            stages.step("measuring", 0.95)
+            r = {"V": V2, "F": F2, "labels": labels, "materials": materials,
+                 "q_in": pipeline.quality(V, F), "q_out": pipeline.quality(V2, F2)}
+            stages.step("writing the result", 1.0)
+            return r
 
         def finish(context, r):
             _check_result(r)
@@ -462,45 +543,42 @@ class LIVEWIRE_REMESH_OT_segment(NativeJobOperator, bpy.types.Operator):
                 if not in_place:
                     _remove_object(target)
                 raise
+            if not in_place:
+                _place_result(context, src, target, 'SEGMENTED', self.keep_source_visible,
+                              self.keep_earlier)
             settings = context.scene.livewire_remesh
-            properties.store_quality(settings.quality_input, r["q_in"], name)
-            properties.store_quality(settings.quality_segmented, r["q_out"], target.name)
-            _select_only(context, target)
+            properties.store_quality(settings.quality_input, r["q_in"],
+                                     "" if in_place else name, polygons)
+            properties.store_quality(settings.quality_segmented, r["q_out"], target.name,
+                                     len(target.data.polygons))
+            properties.clear_quality(settings.quality_remeshed)
+            settings.hausdorff_percent = -1.0
+            _redraw_views(context)
             self.report({'INFO'}, "%s: %d segments" % (target.name, n))
 
         key = _digest("segment", name, V, F, curves, method)
         return Job(None if in_place else key, run, finish)
 
 
-def _select_only(context, obj):
-    if context.mode != 'OBJECT':
-        return
-    for o in context.selected_objects:
-        o.select_set(False)
-    obj.select_set(True)
-    context.view_layer.objects.active = obj
-
-
 class LIVEWIRE_REMESH_OT_remesh(NativeJobOperator, bpy.types.Operator):
-    """Remesh the active mesh segment by segment, then remove every angle below the minimum
-    angle. Writes <name>_remeshed; the active object is not modified"""
+    """Remesh the active mesh segment by segment, then repair every angle below the minimum
+    (and above the maximum) angle. Writes <name>_remeshed beside it; the active object is not
+    modified"""
     bl_idname = "livewire_remesh.remesh"
-    bl_label = "Remesh"
-    bl_options = {'REGISTER', 'UNDO'}
+    bl_label = "Live-wire Remesh"
+    # No 'REGISTER': a redo panel would rerun the remesh on the main thread (tens of seconds on
+    # a big mesh, no progress, no Esc); the parameters live in the sidebar panel instead.
+    bl_options = {'UNDO'}
     stage = "remesh"
     scene_props = ("mode", "target_edge_length", "target_vertices", "tolerance", "iterations",
                    "min_angle", "max_angle", "crease_angle", "error_bound", "max_error",
-                   "segmentation")
+                   "segmentation", "keep_source_visible", "keep_earlier")
 
-    mode: EnumProperty(name="Mode", items=_MODE_ITEMS)
-    target_edge_length: FloatProperty(name="Edge length", min=0.0, description="0: core's choice")
-    target_vertices: IntProperty(name="Target vertices", min=0, description="0: core's choice")
-    tolerance: FloatProperty(name="Tolerance", min=0.0, description="0: core's choice")
-    iterations: IntProperty(name="Iterations", min=1, default=C.DEFAULT_ITERATIONS)
-    min_angle: FloatProperty(name="Min angle", min=0.0, max=60.0, default=C.DEFAULT_MIN_ANGLE)
-    segmentation: EnumProperty(name="Segmentation", items=_SEGMENT_ITEMS,
-                               description="Used when the mesh has curves but no segment "
-                                           "attribute yet")
+    keep_source_visible: BoolProperty(name="Keep Source Visible",
+                                      description="Leave the source visible; off: hide it")
+    keep_earlier: BoolProperty(name="Keep Earlier Results",
+                               description="Keep this object's earlier remeshed result; off: "
+                                           "replace it")
 
     def prepare(self, context):
         obj, V, F, tri_to_poly = _source(context, self)
@@ -508,67 +586,85 @@ class LIVEWIRE_REMESH_OT_remesh(NativeJobOperator, bpy.types.Operator):
         curves = []
         if labels is None and len(obj.livewire_remesh.curves):
             curves = validate.curves(obj, V)
+        min_angle, max_angle = math.degrees(self.min_angle), math.degrees(self.max_angle)
         params = dict(mode=self.mode,
                       target_edge_length=self.target_edge_length or None,
                       target_vertices=self.target_vertices or None,
                       tolerance=self.tolerance or None,
-                      iterations=self.iterations, min_angle=self.min_angle,
-                      max_angle=self.max_angle, feature_angle=self.crease_angle,
+                      iterations=self.iterations, min_angle=min_angle, max_angle=max_angle,
+                      feature_angle=math.degrees(self.crease_angle),
                       max_error=pipeline.max_error_option(self.error_bound, self.max_error))
-        method, name = self.segmentation, obj.name
+        method, name, polygons = self.segmentation, obj.name, len(obj.data.polygons)
+        made_from = obj.livewire_remesh.source
+        made_from = made_from.name if made_from is not None else None
         poly_mat = _poly_materials(obj)
+        from . import core
 
         def run(progress):
+            stages = jobs.Stages(progress, lambda: core.Cancelled("remesh cancelled"))
             Vs, Fs, ls = V, F, labels
             if curves:
+                stages.step("segmenting", 0.1)
                 Vs, Fs, ls = pipeline.segment(V, F, curves, method=method,
                                               max_error=params["max_error"])
-            V2, F2, l2, report = pipeline.remesh(Vs, Fs, labels=ls, progress=progress, **params)
-            return {"V": V2, "F": F2, "labels": l2, "report": report,
-                    "materials": _carry_materials(poly_mat, V, F, tri_to_poly, V2, F2),
-                    "small_angle": pipeline.small_angle_flags(V2, F2, params["min_angle"]),
-                    "q_in": pipeline.quality(V, F),
-                    "q_seg": pipeline.quality(Vs, Fs) if curves else None,
-                    "q_out": pipeline.quality(V2, F2),
-                    "hausdorff": pipeline.hausdorff_percent(V, F, V2, F2)}
+            V2, F2, l2, report = pipeline.remesh(
+                Vs, Fs, labels=ls, progress=stages.step("remeshing", 0.85), **params)
+            stages.step("carrying materials", 0.87)
+            materials = _carry_materials(poly_mat, V, F, tri_to_poly, V2, F2)
+            stages.step("measuring angles", 0.9)
+            small, wide = _bad_flags(V2, F2, min_angle, max_angle)
+            q = {"q_in": pipeline.quality(V, F),
+                 "q_seg": pipeline.quality(Vs, Fs) if curves else None,
+                 "q_out": pipeline.quality(V2, F2)}
+            stages.step("measuring the Hausdorff distance", 0.99)
+            hausdorff = pipeline.hausdorff_percent(V, F, V2, F2)
+            stages.step("writing the result", 1.0)
+            return dict(q, V=V2, F=F2, labels=l2, report=report, materials=materials,
+                        small_angle=small, wide_angle=wide, hausdorff=hausdorff)
 
         def finish(context, r):
             _check_result(r)
             src = bpy.data.objects[name]
             target = convert.new_object_from_arrays(name + C.REMESHED_SUFFIX, r["V"], r["F"],
                                                     like=src)
+            bad = (r["small_angle"] != 0) | (r["wide_angle"] != 0)
             try:
-                n = convert.write_segments(target, r["labels"])
+                n = convert.write_segments(target, r["labels"], bad=bad)
                 if r["materials"] is not None:
                     convert.write_material_indices(target.data, r["materials"])
                 convert.write_int_face_attribute(target.data, C.SMALL_ANGLE_ATTRIBUTE,
                                                  r["small_angle"])
+                convert.write_int_face_attribute(target.data, C.WIDE_ANGLE_ATTRIBUTE,
+                                                 r["wide_angle"])
             except Exception:
                 _remove_object(target)
                 raise
+            target.livewire_remesh.bad_faces = int(bad.sum())
+            _place_result(context, src, target, 'REMESHED', self.keep_source_visible,
+                          self.keep_earlier)
             settings = context.scene.livewire_remesh
-            properties.store_quality(settings.quality_input, r["q_in"], name)
-            properties.store_quality(settings.quality_remeshed, r["q_out"], target.name)
-            if r["q_seg"] is not None:
-                properties.store_quality(settings.quality_segmented, r["q_seg"], name)
+            _store_remesh_quality(settings, r, name, polygons, made_from, labels is not None)
+            properties.store_quality(settings.quality_remeshed, r["q_out"], target.name,
+                                     len(target.data.polygons))
             settings.hausdorff_percent = r["hausdorff"]
+            settings.hausdorff_from = name
             check = pipeline.bound_check(V, r["hausdorff"], r["report"])
             settings.error_bound_percent = (-1.0 if check["max_error_percent"] is None
                                             else check["max_error_percent"])
             missed = pipeline.bound_warning(check)
             if missed:
                 self.report({'WARNING'}, "%s: %s" % (target.name, missed))
-            bad = pipeline.bad_angles(r["report"])
-            if bad:
+            bad_small = pipeline.bad_angles(r["report"])
+            if bad_small:
                 self.report({'WARNING'}, "%s: %d triangles still have an angle below %g degrees "
-                            "(marked by the '%s' attribute)" % (target.name, bad,
-                                                                 params["min_angle"],
-                                                                 C.SMALL_ANGLE_ATTRIBUTE))
+                            "(red; Select Bad Faces in the panel)"
+                            % (target.name, bad_small, params["min_angle"]))
             wide = pipeline.wide_angles(r["report"])
             if wide:
-                self.report({'WARNING'}, "%s: %d triangles still have an angle above %g degrees"
+                self.report({'WARNING'}, "%s: %d triangles still have an angle above %g degrees "
+                            "(red; Select Bad Faces in the panel)"
                             % (target.name, wide, params["max_angle"]))
-            _select_only(context, target)
+            _redraw_views(context)
             self.report({'INFO'}, "%s: %d vertices, %d faces, %d segments"
                         % (target.name, len(r["V"]), len(r["F"]), n))
 
@@ -577,11 +673,131 @@ class LIVEWIRE_REMESH_OT_remesh(NativeJobOperator, bpy.types.Operator):
         return Job(key, run, finish)
 
 
-LIVEWIRE_REMESH_OT_remesh.__annotations__.update(properties.remesh_bound_properties())
+def _store_remesh_quality(settings, r, name, polygons, made_from, input_segmented):
+    """The quality box's Input and Segmented columns after a remesh of ``name``, each naming the
+    object it measured: a segmented input is the Segmented column (Input stays when it is the
+    object that one was made from); curves segmented inside the remesh make a Segmented column
+    of a mesh that was not kept."""
+    if input_segmented:
+        properties.store_quality(settings.quality_segmented, r["q_in"], name, polygons)
+        if not (settings.quality_input.valid and settings.quality_input.source == made_from):
+            properties.clear_quality(settings.quality_input)
+        return
+    properties.store_quality(settings.quality_input, r["q_in"], name, polygons)
+    if r["q_seg"] is not None:
+        properties.store_quality(settings.quality_segmented, r["q_seg"], "",
+                                 r["q_seg"]["faces"])
+    else:
+        properties.clear_quality(settings.quality_segmented)
+
+
+LIVEWIRE_REMESH_OT_remesh.__annotations__.update(properties.remesh_properties())
+
+# ---------------------------------------------------------------------------------------------
+# Seeing segments and bad faces
+
+
+def _segment_view_areas(context):
+    if context.area is not None and context.area.type == 'VIEW_3D':
+        return [context.area]
+    return [a for a in context.screen.areas if a.type == 'VIEW_3D'] if context.screen else []
+
+
+class LIVEWIRE_REMESH_OT_show_segments(bpy.types.Operator):
+    """Show the segment colours: Solid shading coloured by the active colour attribute"""
+    bl_idname = "livewire_remesh.show_segments"
+    bl_label = "Show Segment Colours"
+    bl_options = {'REGISTER'}
+
+    def execute(self, context):
+        obj = context.active_object
+        if obj is None or obj.type != 'MESH' or \
+                obj.data.color_attributes.get(C.COLOR_ATTRIBUTE) is None:
+            self.report({'ERROR'}, "The active object has no segment colours: Segment or "
+                        "Remesh it first")
+            return {'CANCELLED'}
+        convert.make_active_color(obj.data, C.COLOR_ATTRIBUTE)
+        areas = _segment_view_areas(context)
+        if not areas:
+            self.report({'ERROR'}, "No 3D view to shade")
+            return {'CANCELLED'}
+        for area in areas:
+            shading = area.spaces.active.shading
+            shading.type = 'SOLID'
+            shading.color_type = 'VERTEX'    # the UI's "Attribute"
+            area.tag_redraw()
+        return {'FINISHED'}
+
+
+class LIVEWIRE_REMESH_OT_select_segment(bpy.types.Operator):
+    """Select the faces of this segment in Edit Mode"""
+    bl_idname = "livewire_remesh.select_segment"
+    bl_label = "Select Segment"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    index: IntProperty(name="Segment", default=-1, options={'SKIP_SAVE'},
+                       description="Segment of the list, counted from 0; -1: the active one")
+
+    def execute(self, context):
+        obj = context.active_object
+        if obj is None or obj.type != 'MESH':
+            self.report({'ERROR'}, "The active object must be a mesh")
+            return {'CANCELLED'}
+        settings = obj.livewire_remesh
+        index = settings.active_segment_index if self.index < 0 else self.index
+        if not 0 <= index < len(settings.segments):
+            self.report({'ERROR'}, "'%s' has no segment %d" % (obj.name, index + 1))
+            return {'CANCELLED'}
+        if obj.mode == 'EDIT':
+            # In Edit Mode attribute values are not readable through the mesh.
+            bpy.ops.object.mode_set(mode='OBJECT')
+        labels = convert.read_int_face_attribute(obj.data, C.SEGMENT_ATTRIBUTE)
+        if labels is None:
+            self.report({'ERROR'}, "'%s' has no '%s' attribute" % (obj.name, C.SEGMENT_ATTRIBUTE))
+            return {'CANCELLED'}
+        settings.active_segment_index = index
+        item = settings.segments[index]
+        n = convert.select_faces(obj, labels == item.label)
+        self.report({'INFO'}, "%s: %d faces selected" % (item.name, n))
+        return {'FINISHED'}
+
+
+class LIVEWIRE_REMESH_OT_select_bad_faces(bpy.types.Operator):
+    """Select the faces with an angle below Min Angle or above Max Angle in Edit Mode"""
+    bl_idname = "livewire_remesh.select_bad_faces"
+    bl_label = "Select Bad Faces"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    @classmethod
+    def poll(cls, context):
+        return _core_poll(cls)
+
+    def execute(self, context):
+        obj = context.active_object
+        try:
+            validate.mesh_object(obj)
+            V, F, tri_to_poly = convert.mesh_to_arrays(obj)
+            if len(F) == 0:
+                raise ValidationError("'%s' has no faces" % obj.name)
+            settings = context.scene.livewire_remesh
+            small, wide = _bad_flags(V, F, math.degrees(settings.min_angle),
+                                     math.degrees(settings.max_angle))
+        except ValueError as exc:
+            self.report({'ERROR'}, str(exc))
+            return {'CANCELLED'}
+        bad = np.zeros(len(obj.data.polygons), dtype=bool)
+        bad[tri_to_poly[(small != 0) | (wide != 0)]] = True
+        n = convert.select_faces(obj, bad)
+        self.report({'INFO'}, "%d faces with an angle below %.4g or above %.4g degrees"
+                    % (n, math.degrees(settings.min_angle), math.degrees(settings.max_angle)))
+        return {'FINISHED'}
+
 
 classes = (LIVEWIRE_REMESH_OT_add_curve, LIVEWIRE_REMESH_OT_remove_curve,
            LIVEWIRE_REMESH_OT_select_curve, LIVEWIRE_REMESH_OT_measure,
-           LIVEWIRE_REMESH_OT_trace, LIVEWIRE_REMESH_OT_segment, LIVEWIRE_REMESH_OT_remesh)
+           LIVEWIRE_REMESH_OT_trace, LIVEWIRE_REMESH_OT_segment, LIVEWIRE_REMESH_OT_remesh,
+           LIVEWIRE_REMESH_OT_show_segments, LIVEWIRE_REMESH_OT_select_segment,
+           LIVEWIRE_REMESH_OT_select_bad_faces)
 
 
 def register():

@@ -145,6 +145,16 @@ def small_angle_flags(V, F, min_angle):
     return (angles < min_angle).astype(np.int32)
 
 
+def wide_angle_flags(V, F, max_angle):
+    """int32 per face: 1 where the native per-face maximum angle is above ``max_angle``; all 0
+    when ``max_angle`` is 180 (no bound)."""
+    if max_angle >= 180.0:
+        return np.zeros(len(F), dtype=np.int32)
+    from . import core
+    angles = np.asarray(core.face_max_angles(V, F), dtype=np.float64).ravel()
+    return (angles > max_angle).astype(np.int32)
+
+
 def closest_faces(V, F, points):
     from . import core
     return np.asarray(core.closest_faces(V, F, np.ascontiguousarray(points, np.float64)),

@@ -1,4 +1,5 @@
-"""View3D > Sidebar > "Live-wire Remesh"."""
+"""View3D > Sidebar > "Live-wire Remesh", and the add-on's entries in the Object and Edit Mode
+Mesh menus (where F3 search finds them)."""
 
 import bpy
 
@@ -17,42 +18,50 @@ class LIVEWIRE_REMESH_UL_curves(bpy.types.UIList):
         op.index = index
 
 
-def _core_button(layout, idname, text):
+class LIVEWIRE_REMESH_UL_segments(bpy.types.UIList):
+    def draw_item(self, context, layout, data, item, icon, active_data, active_propname, index):
+        row = layout.row(align=True)
+        swatch = row.row()
+        swatch.ui_units_x = 1.5
+        swatch.enabled = context.mode != 'EDIT_MESH'    # repainted in Object Mode only
+        swatch.prop(item, "color", text="")
+        row.label(text=item.name)
+        row.label(text="%d faces" % item.faces)
+        op = row.operator("livewire_remesh.select_segment", text="", icon='RESTRICT_SELECT_OFF',
+                          emboss=False)
+        op.index = index
+
+
+def _core_button(layout, idname, text, icon='NONE'):
     """An operator button, greyed out when the native core is missing (see the panel's error)."""
     col = layout.column()
     col.enabled = pipeline.core_error() is None
-    col.operator(idname, text=text)
+    col.operator(idname, text=text, icon=icon)
 
 
-def _quality_column(layout, title, q):
-    box = layout.box()
-    box.label(text="%s%s" % (title, (": " + q.source) if q.valid and q.source else ""))
-    if not q.valid:
-        box.label(text="not measured")
-        return
-    col = box.column(align=True)
-    for key, label in C.QUALITY_KEYS:
-        value = getattr(q, key)
-        row = col.row()
-        row.label(text=label)
-        row.label(text=str(value) if key in C.QUALITY_INT_KEYS else "%.3f" % value)
-
-
-class LIVEWIRE_REMESH_PT_main(bpy.types.Panel):
-    bl_label = "Live-wire Remesh"
-    bl_idname = "LIVEWIRE_REMESH_PT_main"
+class _Sidebar:
     bl_space_type = 'VIEW_3D'
     bl_region_type = 'UI'
     bl_category = C.PANEL_CATEGORY
 
+
+def _mesh(context):
+    obj = context.active_object
+    return obj if obj is not None and obj.type == 'MESH' else None
+
+
+class LIVEWIRE_REMESH_PT_main(_Sidebar, bpy.types.Panel):
+    bl_label = "Live-wire Remesh"
+    bl_idname = "LIVEWIRE_REMESH_PT_main"
+
     def draw(self, context):
         layout = self.layout
         settings = context.scene.livewire_remesh
-        obj = context.active_object
+        obj = _mesh(context)
         error = pipeline.core_error()
         if error:
             layout.label(text=error, icon='ERROR')
-        if obj is None or obj.type != 'MESH':
+        if obj is None:
             layout.label(text="Select a mesh object")
             return
         layout.label(text="Curves of %s" % obj.name)
@@ -64,41 +73,125 @@ class LIVEWIRE_REMESH_PT_main(bpy.types.Panel):
         col.operator("livewire_remesh.add_curve", text="", icon='ADD')
         col.operator("livewire_remesh.remove_curve", text="", icon='REMOVE')
         col.operator("livewire_remesh.select_curve", text="", icon='RESTRICT_SELECT_OFF')
-        layout.prop(settings, "closed", text="New curves closed")
         if obj.mode == 'EDIT':
-            layout.label(text="Click control vertices in order, then +")
+            layout.label(text="Click vertices in order, then +", icon='INFO')
+        else:
+            layout.label(text="Tab: Edit Mode to draw curves", icon='INFO')
+        row = layout.row()
+        row.prop(settings, "closed", text="Closed")
+        row.prop(settings, "show_curves", text="Show", icon='HIDE_OFF')
         _core_button(layout, "livewire_remesh.trace", "Trace")
 
-        box = layout.box()
-        box.label(text="Segmentation")
-        box.prop(settings, "segmentation")
-        box.prop(settings, "in_place")
-        _core_button(box, "livewire_remesh.segment", "Segment")
 
-        box = layout.box()
-        box.label(text="Remesh")
-        box.prop(settings, "mode")
-        box.prop(settings, "target_edge_length")
-        box.prop(settings, "target_vertices")
+class LIVEWIRE_REMESH_PT_segment(_Sidebar, bpy.types.Panel):
+    bl_label = "Segment"
+    bl_parent_id = "LIVEWIRE_REMESH_PT_main"
+
+    @classmethod
+    def poll(cls, context):
+        return _mesh(context) is not None
+
+    def draw(self, context):
+        layout = self.layout
+        settings = context.scene.livewire_remesh
+        layout.prop(settings, "segmentation")
+        layout.prop(settings, "in_place")
+        _core_button(layout, "livewire_remesh.segment", "Segment Along Curves")
+
+
+class LIVEWIRE_REMESH_PT_remesh(_Sidebar, bpy.types.Panel):
+    bl_label = "Remesh"
+    bl_parent_id = "LIVEWIRE_REMESH_PT_main"
+
+    @classmethod
+    def poll(cls, context):
+        return _mesh(context) is not None
+
+    def draw(self, context):
+        layout = self.layout
+        settings = context.scene.livewire_remesh
+        col = layout.column(align=True)
+        col.prop(settings, "mode", text="")
+        col.prop(settings, "target_edge_length")
+        col.prop(settings, "target_vertices")
         if settings.mode == "adaptive":
-            box.prop(settings, "tolerance")
-        box.prop(settings, "iterations")
-        box.prop(settings, "min_angle")
-        box.prop(settings, "max_angle")
-        box.prop(settings, "crease_angle")
-        row = box.row()
-        row.prop(settings, "error_bound")
-        sub = row.row()
+            col.prop(settings, "tolerance")
+        col.prop(settings, "iterations")
+        col = layout.column(align=True)
+        col.prop(settings, "min_angle")
+        col.prop(settings, "max_angle")
+        col.prop(settings, "crease_angle")
+        row = layout.row(align=True)
+        row.prop(settings, "error_bound", text="")
+        sub = row.row(align=True)
         sub.enabled = settings.error_bound
         sub.prop(settings, "max_error")
-        _core_button(box, "livewire_remesh.remesh", "Remesh")
+        _core_button(layout, "livewire_remesh.remesh", "Live-wire Remesh", icon='MOD_REMESH')
 
 
-class LIVEWIRE_REMESH_PT_quality(bpy.types.Panel):
+class LIVEWIRE_REMESH_PT_results(_Sidebar, bpy.types.Panel):
+    bl_label = "Results"
+    bl_parent_id = "LIVEWIRE_REMESH_PT_main"
+
+    @classmethod
+    def poll(cls, context):
+        return _mesh(context) is not None
+
+    def draw(self, context):
+        layout = self.layout
+        settings = context.scene.livewire_remesh
+        obj = _mesh(context)
+        col = layout.column(align=True)
+        col.prop(settings, "keep_source_visible")
+        col.prop(settings, "keep_earlier")
+        ob_settings = obj.livewire_remesh
+        if ob_settings.source is not None:
+            layout.label(text="Made from %s" % ob_settings.source.name)
+        if not len(ob_settings.segments):
+            layout.label(text="No segments: Segment or Remesh")
+            return
+        layout.template_list("LIVEWIRE_REMESH_UL_segments", "", ob_settings, "segments",
+                             ob_settings, "active_segment_index", rows=3)
+        row = layout.row(align=True)
+        row.operator("livewire_remesh.show_segments", text="Show Colours", icon='COLOR')
+        sub = row.row(align=True)
+        sub.enabled = pipeline.core_error() is None
+        sub.operator("livewire_remesh.select_bad_faces", text="Bad Faces",
+                     icon='RESTRICT_SELECT_OFF')
+        if ob_settings.bad_faces > 0:
+            layout.label(text="%d bad faces (red)" % ob_settings.bad_faces, icon='ERROR')
+        elif ob_settings.bad_faces == 0:
+            layout.label(text="No bad faces", icon='CHECKMARK')
+
+
+def quality_title(title, q):
+    """The heading of a quality column: what it measured, truthfully."""
+    if not q.valid:
+        return title
+    return "%s: %s" % (title, q.source) if q.source else "%s (not kept)" % title
+
+
+def _quality_column(layout, title, q):
+    box = layout.box()
+    box.label(text=quality_title(title, q))
+    if not q.valid:
+        box.label(text="not measured")
+        return
+    col = box.column(align=True)
+    for key, label in C.QUALITY_KEYS:
+        value = getattr(q, key)
+        row = col.row()
+        row.label(text=label)
+        if key == "faces":
+            # Faces as Blender counts them; the core measures their triangles.
+            faces = q.polygons if q.polygons >= 0 else value
+            row.label(text="%d (%d tris)" % (faces, value) if faces != value else str(value))
+        else:
+            row.label(text=str(value) if key in C.QUALITY_INT_KEYS else "%.3f" % value)
+
+
+class LIVEWIRE_REMESH_PT_quality(_Sidebar, bpy.types.Panel):
     bl_label = "Quality"
-    bl_space_type = 'VIEW_3D'
-    bl_region_type = 'UI'
-    bl_category = C.PANEL_CATEGORY
     bl_parent_id = "LIVEWIRE_REMESH_PT_main"
     bl_options = {'DEFAULT_CLOSED'}
 
@@ -109,23 +202,61 @@ class LIVEWIRE_REMESH_PT_quality(bpy.types.Panel):
         _quality_column(layout, "Input", settings.quality_input)
         _quality_column(layout, "Segmented", settings.quality_segmented)
         _quality_column(layout, "Remeshed", settings.quality_remeshed)
-        if settings.hausdorff_percent >= 0:
-            layout.label(text="Hausdorff: %.4f %% of bbox diagonal" % settings.hausdorff_percent)
-            if 0 <= settings.error_bound_percent < settings.hausdorff_percent:
-                layout.label(text="Above the error bound (%.4f %%)" % settings.error_bound_percent,
-                             icon='ERROR')
-        else:
+        if settings.hausdorff_percent < 0:
             layout.label(text="Hausdorff: not measured")
+            return
+        col = layout.column(align=True)
+        col.label(text="Hausdorff from %s:" % settings.hausdorff_from)
+        col.label(text="%.4f %% of the diagonal" % settings.hausdorff_percent)
+        bound = settings.error_bound_percent
+        if bound < 0:
+            col.label(text="No error bound")
+        elif settings.hausdorff_percent <= bound:
+            col.label(text="Within the bound (%.4f %%)" % bound, icon='CHECKMARK')
+        else:
+            col.label(text="Above the bound (%.4f %%)" % bound, icon='ERROR')
 
 
-classes = (LIVEWIRE_REMESH_UL_curves, LIVEWIRE_REMESH_PT_main, LIVEWIRE_REMESH_PT_quality)
+class LIVEWIRE_REMESH_MT_menu(bpy.types.Menu):
+    bl_label = "Live-wire Remesh"
+    bl_idname = "LIVEWIRE_REMESH_MT_menu"
+
+    def draw(self, context):
+        layout = self.layout
+        obj = context.active_object
+        if obj is not None and obj.mode == 'EDIT':
+            layout.operator("livewire_remesh.add_curve", icon='ADD')
+        layout.operator("livewire_remesh.trace")
+        layout.operator("livewire_remesh.segment")
+        layout.operator("livewire_remesh.remesh", icon='MOD_REMESH')
+        layout.separator()
+        layout.operator("livewire_remesh.show_segments")
+        layout.operator("livewire_remesh.select_bad_faces")
+        layout.operator("livewire_remesh.measure")
+
+
+def _menu_entry(self, context):
+    self.layout.separator()
+    self.layout.menu(LIVEWIRE_REMESH_MT_menu.bl_idname)
+
+
+# The Object menu (Object Mode) and the Mesh menu (Edit Mode).
+MENUS = ("VIEW3D_MT_object", "VIEW3D_MT_edit_mesh")
+
+classes = (LIVEWIRE_REMESH_UL_curves, LIVEWIRE_REMESH_UL_segments, LIVEWIRE_REMESH_PT_main,
+           LIVEWIRE_REMESH_PT_segment, LIVEWIRE_REMESH_PT_remesh, LIVEWIRE_REMESH_PT_results,
+           LIVEWIRE_REMESH_PT_quality, LIVEWIRE_REMESH_MT_menu)
 
 
 def register():
     for cls in classes:
         bpy.utils.register_class(cls)
+    for menu in MENUS:
+        getattr(bpy.types, menu).append(_menu_entry)
 
 
 def unregister():
+    for menu in MENUS:
+        getattr(bpy.types, menu).remove(_menu_entry)
     for cls in reversed(classes):
         bpy.utils.unregister_class(cls)

@@ -51,6 +51,14 @@ Eigen::VectorXd face_min_angles(const Points& V, const Faces& F) {
     return angles;
 }
 
+Eigen::VectorXd face_max_angles(const Points& V, const Faces& F) {
+    check_face_indices(static_cast<int>(V.rows()), F);
+    Eigen::VectorXd angles(F.rows());
+    for (Eigen::Index f = 0; f < F.rows(); ++f)
+        angles[f] = triangle_shape(V.row(F(f, 0)), V.row(F(f, 1)), V.row(F(f, 2))).max_angle;
+    return angles;
+}
+
 QualityReport quality(const Points& V, const Faces& F) {
     const int nv = static_cast<int>(V.rows());
     check_face_indices(nv, F);

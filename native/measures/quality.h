@@ -26,6 +26,9 @@ QualityReport quality(const Points& V, const Faces& F);
 //! Smallest angle of every face, degrees.
 Eigen::VectorXd face_min_angles(const Points& V, const Faces& F);
 
+//! Largest angle of every face, degrees.
+Eigen::VectorXd face_max_angles(const Points& V, const Faces& F);
+
 //! Vertex valence (number of distinct neighbours) from the face array.
 Eigen::VectorXi vertex_valences(int n_vertices, const Faces& F);
 

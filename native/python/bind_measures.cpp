@@ -42,6 +42,15 @@ void bind_measures(py::module_& m) {
         },
         py::arg("V"), py::arg("F"), "Smallest angle of every triangle, in degrees.");
     m.def(
+        "face_max_angles",
+        [](const py::handle& V_, const py::handle& F_) {
+            const Points V = to_points(V_);
+            const Faces F = to_faces(F_, static_cast<int>(V.rows()));
+            py::gil_scoped_release release;
+            return face_max_angles(V, F);
+        },
+        py::arg("V"), py::arg("F"), "Largest angle of every triangle, in degrees.");
+    m.def(
         "hausdorff_percent",
         [](const py::handle& V1_, const py::handle& F1_, const py::handle& V2_, const py::handle& F2_) {
             const Points V1 = to_points(V1_, "V1"), V2 = to_points(V2_, "V2");

@@ -113,7 +113,10 @@ def test_default_demo_blend_contents(tmp_path, run_main):
     assert np.array_equal(small, (np.asarray(core.face_min_angles(V, F)) < 35.0).astype(np.int32))
     assert small.sum() == report["remeshed_bad_angles"]
     assert "Suzanne" + C.SEGMENTED_SUFFIX in bpy.data.objects
-    assert bpy.data.objects["Suzanne" + C.TRACE_SUFFIX].type == 'CURVE'
+    src = bpy.data.objects["Suzanne"]       # the curve and its path, for the overlay
+    assert [c.indices() for c in src.livewire_remesh.curves] == [report["curves"][0]["vertices"]]
+    assert len(src.livewire_remesh.curves[0].path) == report["curves"][0]["traced_points"]
+    assert rem.data.color_attributes.get(C.COLOR_ATTRIBUTE) is not None
     settings = bpy.context.scene.livewire_remesh
     assert settings.quality_remeshed.valid and settings.quality_remeshed.faces == len(F)
     assert settings.hausdorff_percent == pytest.approx(report["hausdorff_percent"])

@@ -190,14 +190,23 @@ def test_measure_operator_rejects_bad_mesh_untouched():
     assert not bpy.context.scene.livewire_remesh.quality_input.valid
 
 
-def test_paths_to_curve_object_replaces():
+def test_store_paths_on_curves():
     obj = make_mesh_object()
-    paths = [np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0]], float), np.zeros((1, 3))]
-    cobj = convert.paths_to_curve_object("Test_livewire", paths, [True, False], obj)
-    assert len(cobj.data.splines) == 1 and cobj.data.splines[0].use_cyclic_u
-    assert tuple(cobj.data.splines[0].points[2].co) == (1, 1, 0, 1)
-    convert.paths_to_curve_object("Test_livewire", paths[:1], [False], obj)
-    assert len([o for o in bpy.data.objects if o.name.startswith("Test_livewire")]) == 1
+    select_in_order(obj, [0, 1])
+    bpy.ops.livewire_remesh.add_curve(trace=False)
+    select_in_order(obj, [2, 3])
+    bpy.ops.livewire_remesh.add_curve(trace=False)
+    paths = [np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0]], float), np.zeros((0, 3))]
+    convert.store_paths(obj, paths)
+    curves = obj.livewire_remesh.curves
+    assert [tuple(p.co) for p in curves[0].path] == [(0, 0, 0), (1, 0, 0), (1, 1, 0)]
+    assert len(curves[1].path) == 0
+
+
+def test_write_segment_colors_checks_length():
+    obj = make_mesh_object(kind="grid")
+    with pytest.raises(ValueError, match="labels for"):
+        convert.write_segment_colors(obj.data, [0, 1], [(1, 1, 1)] * 2)
 
 
 @pytest.mark.parametrize("op", ["measure", "trace", "segment", "remesh"])

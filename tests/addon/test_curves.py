@@ -112,14 +112,13 @@ def test_select_curve_restores_history():
 
 
 def test_add_curve_traces_when_available():
-    from livewire_remesh import constants as C
+    """The traced path is stored on the curve (the overlay draws it); no object is added."""
     obj = make_mesh_object("Traced", subdivisions=3)
     select_in_order(obj, [0, 7, 30])
     assert bpy.ops.livewire_remesh.add_curve(closed=True) == {'FINISHED'}
     crv = obj.livewire_remesh.curves[0]
     assert len(crv.path) >= 3
-    shown = bpy.data.objects["Traced" + C.TRACE_SUFFIX]
-    assert shown.data.splines[0].use_cyclic_u
+    assert list(bpy.data.objects.keys()) == ["Traced"]
     assert obj.mode == 'EDIT'
 
 

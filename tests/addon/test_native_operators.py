@@ -1,6 +1,8 @@
 """trace / segment / remesh operators with the real core on a small ico sphere whose equator
 curve comes from the Edit Mode selection history."""
 
+import math
+
 import bmesh
 import bpy
 import numpy as np
@@ -64,8 +66,7 @@ def test_trace_stores_paths_and_curve_object():
     path = np.array([tuple(p.co) for p in crv.path])
     assert np.allclose(np.linalg.norm(path, axis=1), 1.0, atol=0.05)   # on the sphere
     assert np.abs(path[:, 2]).max() < 0.3                                # near the equator
-    shown = bpy.data.objects["Ball" + C.TRACE_SUFFIX]
-    assert shown.type == 'CURVE' and shown.data.splines[0].use_cyclic_u
+    assert list(bpy.data.objects.keys()) == ["Ball"]       # drawn by the overlay, no object
     assert _same(before, mesh_snapshot(obj))
 
 
@@ -125,7 +126,7 @@ def test_remesh_result_attributes_materials_quality_source_untouched():
         obj.data.materials.append(bpy.data.materials.new(n))
     convert.write_material_indices(obj.data, (_face_centres_z(obj) > 0.5).astype(np.int32))
     before = mesh_snapshot(obj)
-    assert bpy.ops.livewire_remesh.remesh(min_angle=30.0) == {'FINISHED'}
+    assert bpy.ops.livewire_remesh.remesh(min_angle=math.radians(30.0)) == {'FINISHED'}
     assert _same(before, mesh_snapshot(obj))
     rem = bpy.data.objects["Ball" + C.REMESHED_SUFFIX]
     assert bpy.context.active_object == rem
@@ -173,7 +174,7 @@ def test_remesh_reports_bad_angles_as_warning(capfd):
     edges it keeps) is reported as a WARNING and marked, not hidden."""
     bpy.ops.mesh.primitive_cube_add()
     bpy.context.active_object.name = "Hard"
-    assert bpy.ops.livewire_remesh.remesh(min_angle=50.0) == {'FINISHED'}
+    assert bpy.ops.livewire_remesh.remesh(min_angle=math.radians(50.0)) == {'FINISHED'}
     bad = operators._result_cache["result"]["report"]["small_angles"]["bad_after"]
     rem = bpy.data.objects["Hard" + C.REMESHED_SUFFIX]
     small = convert.read_int_face_attribute(rem.data, C.SMALL_ANGLE_ATTRIBUTE)
@@ -189,11 +190,12 @@ def test_remesh_passes_angle_and_error_options():
     box = bpy.context.active_object
     box.name = "Box"
     assert bpy.ops.livewire_remesh.remesh(crease_angle=0.0, error_bound=False,
-                                          max_angle=180.0) == {'FINISHED'}
+                                          max_angle=math.pi) == {'FINISHED'}
     report = operators._result_cache["result"]["report"]
     assert report["constrained_edges"] == 0 and np.isinf(report["max_error"])
     bpy.context.view_layer.objects.active = box
-    assert bpy.ops.livewire_remesh.remesh(max_error=0.01, max_angle=100.0) == {'FINISHED'}
+    assert bpy.ops.livewire_remesh.remesh(max_error=0.01,
+                                          max_angle=math.radians(100.0)) == {'FINISHED'}
     result = operators._result_cache["result"]
     report = result["report"]
     assert report["constrained_edges"] > 0          # the cube's 90 degree edges, kept

@@ -61,17 +61,24 @@ def _edit_mode_add_then_undo(trace):
 
 
 @pytest.mark.xfail(strict=True, reason="known limitation: in Edit Mode Blender's undo steps hold "
-                   "the edit mesh only, so Ctrl+Z there does not remove an untraced curve stored "
-                   "on the object; remove it with the list's X button")
-def test_edit_mode_undo_removes_untraced_curve():
-    assert len(_edit_mode_add_then_undo(trace=False).livewire_remesh.curves) == 0
+                   "the edit mesh only, so Ctrl+Z there does not remove a curve stored on the "
+                   "object; remove it with the list's X button")
+@pytest.mark.parametrize("trace", [False, True])
+def test_edit_mode_undo_removes_curve(trace):
+    assert len(_edit_mode_add_then_undo(trace=trace).livewire_remesh.curves) == 0
 
 
-def test_edit_mode_undo_removes_traced_curve():
-    """Observed on Blender 3.4: the traced display object (a new ID) makes the step a global
-    one, so Ctrl+Z in Edit Mode takes back both the curve and its display."""
-    from livewire_remesh import constants as C
-    obj = _edit_mode_add_then_undo(trace=True)
-    assert len(obj.livewire_remesh.curves) == 0
-    assert "EditUndo" + C.TRACE_SUFFIX not in bpy.data.objects
-    assert obj.mode == 'EDIT'
+def test_edit_mode_undo_leaves_scene_settings():
+    """Add Curve in Edit Mode adds no ID, so its undo step is the edit mesh's alone: undoing it
+    (as its redo panel does before running again) never puts back older scene settings."""
+    obj = make_mesh_object("EditUndo", subdivisions=3)
+    bpy.ops.ed.undo_push(message="object mode")
+    bpy.ops.object.mode_set(mode='EDIT')
+    bpy.ops.ed.undo_push(message="edit before")
+    bpy.context.scene.livewire_remesh.closed = True
+    select_in_order(obj, [0, 7, 30])
+    bpy.ops.livewire_remesh.add_curve()
+    bpy.ops.ed.undo_push(message="edit after")
+    bpy.ops.ed.undo()
+    assert bpy.context.scene.livewire_remesh.closed
+    assert obj.mode == 'EDIT' and list(bpy.data.objects.keys()) == ["EditUndo"]

@@ -14,6 +14,7 @@ class RecordingLayout:
         self.log = log
         self.enabled = True
         self.active = True
+        self.ui_units_x = 0
 
     def _child(self, *a, **k):
         return RecordingLayout(self.log)
@@ -31,6 +32,9 @@ class RecordingLayout:
         assert hasattr(bpy.types, "%s_OT_%s" % (module.upper(), name)), idname
         self.log.append(("operator", idname))
         return types.SimpleNamespace()
+
+    def separator(self):
+        pass
 
     def template_list(self, listtype, list_id, data, prop, active_data, active_prop, **k):
         assert hasattr(bpy.types, listtype)
@@ -51,10 +55,14 @@ def test_panels_draw(mode):
     select_in_order(obj, [0, 1, 2])
     bpy.ops.livewire_remesh.add_curve()
     bpy.context.scene.livewire_remesh.mode = mode
-    log = draw(ui.LIVEWIRE_REMESH_PT_main, bpy.context)
+    log = []
+    for panel in (ui.LIVEWIRE_REMESH_PT_main, ui.LIVEWIRE_REMESH_PT_segment,
+                  ui.LIVEWIRE_REMESH_PT_remesh, ui.LIVEWIRE_REMESH_PT_results):
+        log += draw(panel, bpy.context)
     ops = {x[1] for x in log if x[0] == "operator"}
     assert {"livewire_remesh.add_curve", "livewire_remesh.remove_curve",
             "livewire_remesh.trace", "livewire_remesh.segment", "livewire_remesh.remesh"} <= ops
+    assert ("label", "Click vertices in order, then +") in log
     assert ("prop", "tolerance") in log if mode == "adaptive" else ("prop", "tolerance") not in log
     log = draw(ui.LIVEWIRE_REMESH_PT_quality, bpy.context)
     assert ("label", "Hausdorff: not measured") in log
@@ -71,6 +79,27 @@ def test_panel_without_mesh():
     assert ("label", "Select a mesh object") in log
 
 
+def test_object_mode_hint_and_segment_list():
+    """In Object Mode the panel says how to start; a segmented result lists its segments."""
+    from livewire_remesh import constants as C, convert, ui
+    import numpy as np
+    obj = make_mesh_object("Seg", kind="grid")
+    log = draw(ui.LIVEWIRE_REMESH_PT_main, bpy.context)
+    assert ("label", "Tab: Edit Mode to draw curves") in log
+    assert ("label", "No segments: Segment or Remesh") in draw(ui.LIVEWIRE_REMESH_PT_results,
+                                                               bpy.context)
+    convert.write_segments(obj, (np.arange(len(obj.data.polygons)) % 2).astype(np.int32))
+    log = draw(ui.LIVEWIRE_REMESH_PT_results, bpy.context)
+    assert ("list", "segments") in log and ("operator", "livewire_remesh.show_segments") in log
+    item = obj.livewire_remesh.segments[0]
+    log = []
+    ui.LIVEWIRE_REMESH_UL_segments.draw_item(None, bpy.context, RecordingLayout(log), obj, item,
+                                             0, obj.livewire_remesh, "active_segment_index", 0)
+    assert ("prop", "color") in log and ("label", "%d faces" % item.faces) in log
+    assert ("operator", "livewire_remesh.select_segment") in log
+    assert C.COLOR_ATTRIBUTE in obj.data.color_attributes
+
+
 def test_quality_box_shows_measures():
     from livewire_remesh import ui
     obj = make_mesh_object("Q")
@@ -78,4 +107,4 @@ def test_quality_box_shows_measures():
     log = draw(ui.LIVEWIRE_REMESH_PT_quality, bpy.context)
     labels = [x[1] for x in log if x[0] == "label"]
     assert "Input: Q" in labels and "Angle min" in labels
-    assert str(len(obj.data.polygons)) in labels
+    assert str(len(obj.data.polygons)) in labels        # all triangles: one count

@@ -53,6 +53,7 @@ def _write(V, F, tmp=[None]):
 ARRAY_LEVEL = {
     "quality": lambda V, F: core.quality(V, F),
     "face_min_angles": lambda V, F: core.face_min_angles(V, F),
+    "face_max_angles": lambda V, F: core.face_max_angles(V, F),
     "hausdorff_percent": lambda V, F: core.hausdorff_percent(V, F, V0, F0),
     "hausdorff_percent_2nd": lambda V, F: core.hausdorff_percent(V0, F0, V, F),
     "closest_faces": lambda V, F: core.closest_faces(V, F, V0[:5]),
@@ -201,7 +202,8 @@ def test_array_level_entries_take_any_index_valid_soup(entry, case):
     call_ok(ARRAY_LEVEL[entry], V, F)
 
 
-@pytest.mark.parametrize("entry", ["quality", "face_min_angles", "subdivide", "write_mesh"])
+@pytest.mark.parametrize("entry", ["quality", "face_min_angles", "face_max_angles", "subdivide",
+                                   "write_mesh"])
 def test_array_level_entries_take_empty_meshes(entry):
     V, F = empty()
     call_ok(ARRAY_LEVEL[entry], V, F)
@@ -222,6 +224,7 @@ def test_quality_of_degenerate_triangles_is_finite():
     assert not any(np.isnan(v) for v in q.values())
     assert q["angle_min"] == 0 and q["ar_max"] == np.inf  # a degenerate triangle has no aspect ratio
     assert np.all(np.isfinite(core.face_min_angles(V, F)))
+    assert np.all(np.isfinite(core.face_max_angles(V, F)))
 
 
 def test_flat_and_coincident_meshes_do_not_crash_the_pipeline():

@@ -39,6 +39,16 @@ def test_quality_of_icosphere():
     assert q["faces"] == 1280 and q["small_angle_percent"] == 0.0 and q["regular_percent"] == 100.0
     angles = core.face_min_angles(V, F)
     assert angles.shape == (1280,) and abs(angles.min() - q["angle_min"]) < 1e-12
+    wide = core.face_max_angles(V, F)
+    assert wide.shape == (1280,) and abs(wide.max() - q["angle_max"]) < 1e-12
+    assert (wide >= 60.0 - 1e-9).all() and (wide >= angles).all()
+
+
+def test_face_max_angles_of_a_right_triangle():
+    V = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0]], dtype=np.float64)
+    F = np.array([[0, 1, 2]], dtype=np.int32)
+    assert core.face_max_angles(V, F)[0] == pytest.approx(90.0)
+    assert core.face_min_angles(V, F)[0] == pytest.approx(45.0)
 
 
 def test_orient_faces_repairs_mixed_normals():
