@@ -468,6 +468,12 @@ def _place_result(context, src, target, kind, keep_source_visible, keep_earlier)
         context.view_layer.objects.active = target
 
 
+def _degrees(radians):
+    """Degrees of an angle property: rounded to 1e-4, the float32 storage's precision, so that
+    180 degrees stored as float32 radians is 180 again, not just above the core's bound."""
+    return round(math.degrees(radians), 4)
+
+
 def _bad_flags(V, F, min_angle, max_angle):
     """(small, wide): int32 per triangle, 1 below ``min_angle`` / above ``max_angle`` (degrees)."""
     return (pipeline.small_angle_flags(V, F, min_angle),
@@ -586,13 +592,13 @@ class LIVEWIRE_REMESH_OT_remesh(NativeJobOperator, bpy.types.Operator):
         curves = []
         if labels is None and len(obj.livewire_remesh.curves):
             curves = validate.curves(obj, V)
-        min_angle, max_angle = math.degrees(self.min_angle), math.degrees(self.max_angle)
+        min_angle, max_angle = _degrees(self.min_angle), _degrees(self.max_angle)
         params = dict(mode=self.mode,
                       target_edge_length=self.target_edge_length or None,
                       target_vertices=self.target_vertices or None,
                       tolerance=self.tolerance or None,
                       iterations=self.iterations, min_angle=min_angle, max_angle=max_angle,
-                      feature_angle=math.degrees(self.crease_angle),
+                      feature_angle=_degrees(self.crease_angle),
                       max_error=pipeline.max_error_option(self.error_bound, self.max_error))
         method, name, polygons = self.segmentation, obj.name, len(obj.data.polygons)
         made_from = obj.livewire_remesh.source
@@ -780,8 +786,8 @@ class LIVEWIRE_REMESH_OT_select_bad_faces(bpy.types.Operator):
             if len(F) == 0:
                 raise ValidationError("'%s' has no faces" % obj.name)
             settings = context.scene.livewire_remesh
-            small, wide = _bad_flags(V, F, math.degrees(settings.min_angle),
-                                     math.degrees(settings.max_angle))
+            small, wide = _bad_flags(V, F, _degrees(settings.min_angle),
+                                     _degrees(settings.max_angle))
         except ValueError as exc:
             self.report({'ERROR'}, str(exc))
             return {'CANCELLED'}
@@ -789,7 +795,7 @@ class LIVEWIRE_REMESH_OT_select_bad_faces(bpy.types.Operator):
         bad[tri_to_poly[(small != 0) | (wide != 0)]] = True
         n = convert.select_faces(obj, bad)
         self.report({'INFO'}, "%d faces with an angle below %.4g or above %.4g degrees"
-                    % (n, math.degrees(settings.min_angle), math.degrees(settings.max_angle)))
+                    % (n, _degrees(settings.min_angle), _degrees(settings.max_angle)))
         return {'FINISHED'}
 
 
