@@ -7,8 +7,10 @@ cd "$(dirname "$0")/.."
 
 # LWR_BENCH=OFF (the matrix's roots) leaves out the benchmarks and so their CGAL peer.
 bench="${LWR_BENCH:-ON}"
+# xvfb, xauth and Mesa's software GL: the UI tests (tests/ui) run Blender in a real window.
 bash .ci/ensure_packages.sh blender cmake g++ make pybind11-dev python3-pybind11 python3-dev \
-  libeigen3-dev libgtest-dev python3-numpy python3-pytest $([ "$bench" = OFF ] || echo libcgal-dev)
+  libeigen3-dev libgtest-dev python3-numpy python3-pytest xvfb xauth libgl1-mesa-dri \
+  $([ "$bench" = OFF ] || echo libcgal-dev)
 # Blender 5.x's extension system imports cattrs and requests (its HTTP downloader), which Debian's
 # blender package does not depend on: without them every add-on enable prints a traceback.
 if grep -qs "^import cattrs" /usr/share/blender/scripts/modules/_bpy_internal/http/downloader.py; then

@@ -11,3 +11,6 @@ ctest --test-dir build --output-on-failure -j"$(nproc)"
 # ("no tests ran") is a failure here: the suite must never be empty.
 blender -b --factory-startup --python-exit-code 1 --python tests/blender_pytest.py -- \
   tests/python tests/addon -q -p no:cacheprovider
+
+# The UI tests: Blender in a real window on a virtual X server, driven by simulated events.
+bash tests/ui/run.sh

@@ -1,0 +1,232 @@
+"""Drives Blender in a real window (``--enable-event-simulate``, under Xvfb): a test is a
+generator stepped from a timer; ``yield`` lets Blender handle events and redraw. The test passes
+only when the generator ran to its end: then this prints the pass line tests/ui/run.sh looks for
+and exits 0; any exception exits 1 (so does a test that never ends: run.sh has a timeout)."""
+
+import argparse
+import math
+import os
+import sys
+import time
+import traceback
+
+import bpy
+import bmesh
+import numpy as np
+from bpy_extras import view3d_utils
+from mathutils import Euler, Vector
+
+REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(REPO, "addon"))
+
+import livewire_remesh  # noqa: E402
+
+PASS_LINE = "ui-test passed:"
+
+
+def args():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--out", default=os.path.join(REPO, "build", "ui"))
+    argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
+    return parser.parse_args(argv)
+
+
+def run(name, test):
+    """Register the add-on and step ``test()`` (a generator) from a timer."""
+    livewire_remesh.register()
+    steps = iter(test())
+
+    def step():
+        try:
+            wait = next(steps)
+        except StopIteration:
+            print(PASS_LINE, name, flush=True)
+            os._exit(0)
+        except BaseException:
+            traceback.print_exc()
+            sys.stdout.flush()
+            sys.stderr.flush()
+            os._exit(1)
+        return 0.05 if wait is None else float(wait)
+
+    bpy.app.timers.register(step, first_interval=0.5)
+
+
+def frames(n=4):
+    """Yield n timer steps (events get handled, the view redraws)."""
+    for _ in range(n):
+        yield 0.05
+
+
+def until(condition, timeout=60.0, what="condition"):
+    end = time.monotonic() + timeout
+    while not condition():
+        if time.monotonic() > end:
+            raise AssertionError("timed out waiting for " + what)
+        yield 0.05
+
+
+class View:
+    """The 3D viewport of the first window, and events at region coordinates."""
+
+    def __init__(self):
+        self.window = bpy.context.window_manager.windows[0]
+        self.area = max((a for a in self.window.screen.areas if a.type == 'VIEW_3D'),
+                        key=lambda a: a.width * a.height)
+        self.region = next(r for r in self.area.regions if r.type == 'WINDOW')
+        self.space = self.area.spaces.active
+        self.rv3d = self.space.region_3d
+
+    def override(self, region=None):
+        return bpy.context.temp_override(window=self.window, area=self.area,
+                                         region=region or self.region,
+                                         screen=self.window.screen)
+
+    def front(self, distance=3.2):
+        """Front view (looking along +Y), perspective, at the origin."""
+        self.rv3d.view_perspective = 'PERSP'
+        self.rv3d.view_rotation = Euler((math.pi / 2, 0.0, 0.0)).to_quaternion()
+        self.rv3d.view_location = (0.0, 0.0, 0.0)
+        self.rv3d.view_distance = distance
+        self.area.tag_redraw()
+
+    def project(self, points, matrix):
+        """Region coordinates of object-space points (None behind the view)."""
+        out = []
+        for p in points:
+            q = view3d_utils.location_3d_to_region_2d(self.region, self.rv3d,
+                                                      matrix @ Vector(p))
+            out.append(None if q is None else (q.x, q.y))
+        return out
+
+    def _event(self, type, value, x, y, **mods):
+        self.window.event_simulate(type=type, value=value, x=int(self.region.x + x),
+                                   y=int(self.region.y + y), **mods)
+
+    def move(self, xy):
+        self._event('MOUSEMOVE', 'NOTHING', *xy)
+
+    # Press and release in separate steps: both in one loop iteration, a keymap item on PRESS
+    # (a tool's) is never run.
+    def click(self, xy, button='LEFTMOUSE', **mods):
+        self._event(button, 'PRESS', *xy, **mods)
+        yield from frames(2)
+        self._event(button, 'RELEASE', *xy, **mods)
+        yield from frames(2)
+
+    def key(self, type, xy=(10, 10), **mods):
+        yield from self.click(xy, button=type, **mods)
+
+    def drag(self, start, end, **mods):
+        self.move(start)
+        yield from frames(2)
+        self._event('LEFTMOUSE', 'PRESS', *start, **mods)
+        yield from frames(2)
+        self.move(end)
+        yield from frames(3)
+        self._event('LEFTMOUSE', 'RELEASE', *end, **mods)
+        yield from frames(2)
+
+    def screenshot(self, path):
+        """The window as the user sees it: float RGBA (height, width, 4), bottom row first
+        (window coordinates)."""
+        with self.override():
+            bpy.ops.screen.screenshot(filepath=path)
+        img = bpy.data.images.load(path, check_existing=False)
+        w, h = img.size
+        px = np.empty(w * h * 4, dtype=np.float32)
+        img.pixels.foreach_get(px)
+        bpy.data.images.remove(img)
+        return px.reshape(h, w, 4)
+
+    def region_pixels(self, shot):
+        r = self.region
+        return shot[r.y:r.y + r.height, r.x:r.x + r.width]
+
+
+def subdivided_suzanne(name="Suzanne"):
+    """Suzanne with one level of subdivision, alone in the scene, active, in Object Mode."""
+    for obj in list(bpy.data.objects):
+        bpy.data.objects.remove(obj)
+    mesh = bpy.data.meshes.new(name)
+    bm = bmesh.new()
+    bmesh.ops.create_monkey(bm)
+    bmesh.ops.subdivide_edges(bm, edges=bm.edges[:], cuts=1, use_grid_fill=True)
+    bm.to_mesh(mesh)
+    bm.free()
+    obj = bpy.data.objects.new(name, mesh)
+    bpy.context.scene.collection.objects.link(obj)
+    bpy.context.view_layer.objects.active = obj
+    obj.select_set(True)
+    return obj
+
+
+def mesh_arrays(obj):
+    from livewire_remesh import convert
+    V, F, _ = convert.mesh_to_arrays(obj)
+    return V, F
+
+
+def pickable_vertices(view, obj, V, F, min_gap=6.0):
+    """Vertices the tool will pick when the cursor sits on their projection: the first ray hit
+    there is a triangle of theirs, and no other vertex projects within min_gap pixels."""
+    from mathutils.bvhtree import BVHTree
+    bvh = BVHTree.FromPolygons(V.tolist(), F.tolist(), all_triangles=True)
+    M = obj.matrix_world
+    inv = M.inverted()
+    screen = view.project(V, M)
+    xy = np.array([s if s is not None else (np.nan, np.nan) for s in screen])
+    ok = []
+    for v, p in enumerate(screen):
+        if p is None or not (20 < p[0] < view.region.width - 20 and
+                             20 < p[1] < view.region.height - 20):
+            continue
+        q = (round(p[0]), round(p[1]))
+        o = view3d_utils.region_2d_to_origin_3d(view.region, view.rv3d, q)
+        d = view3d_utils.region_2d_to_vector_3d(view.region, view.rv3d, q)
+        _, _, face, _ = bvh.ray_cast(inv @ o, (inv.to_3x3() @ d).normalized())
+        if face is None or v not in F[face]:
+            continue
+        gap = np.hypot(*(xy - p).T)
+        gap[v] = np.inf
+        if np.nanmin(gap) >= min_gap:
+            ok.append(v)
+    return ok, xy
+
+
+def choose(targets, candidates, xy, region):
+    """For each target (fractions of the region), the candidate vertex projecting nearest."""
+    out = []
+    for fx, fy in targets:
+        t = np.array([fx * region.width, fy * region.height])
+        d = [np.hypot(*(xy[v] - t)) if v not in out else np.inf for v in candidates]
+        out.append(candidates[int(np.argmin(d))])
+    return out
+
+
+def color_mask(pixels, rgb, tolerance=0.15):
+    """Pixels within ``tolerance`` (per channel) of the colour ``rgb``."""
+    return np.all(np.abs(pixels[..., :3] - np.asarray(rgb, dtype=np.float32)) <= tolerance,
+                  axis=-1)
+
+
+def polyline_distance(points_2d, pixels_xy):
+    """Distance of each pixel centre to the nearest segment of a 2D polyline."""
+    P = np.asarray(points_2d, dtype=np.float64)
+    X = np.asarray(pixels_xy, dtype=np.float64)
+    best = np.full(len(X), np.inf)
+    for a, b in zip(P[:-1], P[1:]):
+        ab = b - a
+        t = np.clip(((X - a) @ ab) / max(ab @ ab, 1e-12), 0.0, 1.0)
+        best = np.minimum(best, np.hypot(*(X - (a + t[:, None] * ab)).T))
+    return best
+
+
+def sample_polyline(points_2d, step=2.0):
+    P = np.asarray(points_2d, dtype=np.float64)
+    out = []
+    for a, b in zip(P[:-1], P[1:]):
+        n = max(int(np.hypot(*(b - a)) / step), 1)
+        out += [a + (b - a) * k / n for k in range(n)]
+    out.append(P[-1])
+    return np.array(out)
