@@ -158,6 +158,73 @@ def write_material_indices(mesh, values):
     mesh.update()
 
 
+def read_corner_layers(mesh):
+    """The face-corner data Segment and Remesh carry over: every UV map and every colour
+    attribute but the segment colours (written anew), as (layers, values). ``layers``:
+    [(kind 'UV' or 'COLOR', name, data type, columns)]; ``active``: the active and render UV
+    maps' names; ``values``: float64, one row per corner of the loop triangles in
+    mesh_to_arrays' order (call it first), the layers' columns side by side. Returns a dict of
+    those three, or None when there is no such data."""
+    tris = len(mesh.loop_triangles)
+    if tris == 0:
+        return None
+    loops = np.empty(tris * 3, dtype=np.int32)
+    mesh.loop_triangles.foreach_get("loops", loops)
+    layers, blocks = [], []
+    for uv in mesh.uv_layers:
+        data = np.empty(len(mesh.loops) * 2, dtype=np.float32)
+        uv.data.foreach_get("uv", data)
+        layers.append(('UV', uv.name, 'FLOAT2', 2))
+        blocks.append(data.reshape(-1, 2)[loops])
+    corner_vertex = None
+    for attr in mesh.color_attributes:
+        if attr.name == C.COLOR_ATTRIBUTE or attr.domain not in {'CORNER', 'POINT'}:
+            continue
+        data = np.empty(len(attr.data) * 4, dtype=np.float32)
+        attr.data.foreach_get("color", data)
+        data = data.reshape(-1, 4)
+        if attr.domain == 'POINT':
+            if corner_vertex is None:
+                corner_vertex = np.empty(len(mesh.loops), dtype=np.int32)
+                mesh.loops.foreach_get("vertex_index", corner_vertex)
+            data = data[corner_vertex]
+        layers.append(('COLOR', attr.name, attr.data_type, 4))
+        blocks.append(data[loops])
+    if not layers:
+        return None
+    active = {"uv": mesh.uv_layers.active.name if mesh.uv_layers.active else None,
+              "uv_render": next((u.name for u in mesh.uv_layers if u.active_render), None)}
+    return {"layers": layers, "active": active,
+            "values": np.ascontiguousarray(np.hstack(blocks), dtype=np.float64)}
+
+
+def write_corner_layers(mesh, data, values):
+    """Write what read_corner_layers read (its ``data``) onto ``mesh``, a mesh of triangles
+    whose corner 3 f + j is row 3 f + j of ``values``; colours go to the face-corner domain."""
+    values = np.asarray(values, dtype=np.float64)
+    if values.shape != (len(mesh.loops), sum(w for *_, w in data["layers"])):
+        raise ValueError("corner data: %s values for %d corners" % (values.shape, len(mesh.loops)))
+    col = 0
+    for kind, name, data_type, width in data["layers"]:
+        block = np.ascontiguousarray(values[:, col:col + width], dtype=np.float32)
+        col += width
+        if kind == 'UV':
+            layer = mesh.uv_layers.get(name) or mesh.uv_layers.new(name=name)
+            layer.data.foreach_set("uv", block.ravel())
+        else:
+            old = mesh.color_attributes.get(name)
+            if old is not None:
+                mesh.color_attributes.remove(old)
+            attr = mesh.color_attributes.new(name, data_type, 'CORNER')
+            attr.data.foreach_set("color", block.ravel())
+    active = data["active"]
+    if active["uv"] in mesh.uv_layers:
+        mesh.uv_layers.active = mesh.uv_layers[active["uv"]]
+    if active["uv_render"] in mesh.uv_layers:
+        mesh.uv_layers[active["uv_render"]].active_render = True
+    mesh.update()
+
+
 def store_curves(obj, curves, V):
     """Replace the object's curves by ``curves`` [(vertex indices, closed)], with the positions
     of those vertices in ``V`` (what validate.curve checks them against later)."""
@@ -213,18 +280,16 @@ def _color_attribute(mesh):
 
 def make_active_color(mesh, name):
     """Make colour attribute ``name`` the one Solid shading > Attribute shows and renders use.
-    3.4 sets it by object (``active_color``); 4.x also by name (``active_color_name``,
-    ``default_color_name``)."""
+    Every Blender here has ``active_color`` (an attribute) and ``render_color_index``; 4.x also
+    writable names (``active_color_name``, ``default_color_name``: read-only on 3.4)."""
     colors = mesh.color_attributes
     index = [a.name for a in colors].index(name)
-    if hasattr(colors, "active_color_name"):
-        colors.active_color_name = name
-    else:
+    rna = colors.bl_rna.properties
+    if "active_color" in rna:
         colors.active_color = colors[index]
-    if hasattr(colors, "default_color_name"):
-        colors.default_color_name = name
-    if hasattr(colors, "render_color_index"):
-        colors.render_color_index = index
+    for prop in ("active_color_name", "default_color_name", "render_color_index"):
+        if prop in rna and not rna[prop].is_readonly:
+            setattr(colors, prop, index if prop == "render_color_index" else name)
 
 
 def write_segment_colors(mesh, labels, colors, bad=None):

@@ -217,6 +217,14 @@ def _carry_materials(poly_mat, V_src, F_src, tri_to_poly, V_new, F_new):
     return poly_mat[tri_to_poly[nearest]]
 
 
+def _carry_corners(corner, V_src, F_src, V_new, F_new):
+    """The source's UV maps and colours (read_corner_layers) on the new corners, or None.
+    Arrays only: safe in the worker thread."""
+    if corner is None:
+        return None
+    return pipeline.transfer_corner_values(V_src, F_src, corner["values"], V_new, F_new)
+
+
 def _check_result(r):
     """Refuse a native result whose per-face arrays do not match its faces, before any change."""
     m = len(r["F"])
@@ -489,7 +497,8 @@ class LIVEWIRE_REMESH_OT_segment(NativeJobOperator, bpy.types.Operator):
     # Blender; the parameters live in the sidebar panel instead.
     bl_options = {'UNDO'}
     stage = "segment"
-    scene_props = ("segmentation", "in_place", "keep_source_visible", "keep_earlier")
+    scene_props = ("segmentation", "in_place", "keep_source_visible", "keep_earlier",
+                   "carry_data")
 
     segmentation: EnumProperty(name="Method", items=properties.SEGMENT_ITEMS,
                                description="Refine: the mesh changes only along the curves; "
@@ -502,6 +511,10 @@ class LIVEWIRE_REMESH_OT_segment(NativeJobOperator, bpy.types.Operator):
     keep_earlier: BoolProperty(name="Keep Earlier Results",
                                description="Keep this object's earlier segmented result; off: "
                                            "replace it")
+    carry_data: BoolProperty(name="Carry UVs and Colours", default=True,
+                             description="Carry the UV maps and colour attributes onto the "
+                                         "result by projection onto the source; off: the result "
+                                         "has none")
 
     def prepare(self, context):
         obj, V, F, tri_to_poly = _source(context, self)
@@ -511,16 +524,20 @@ class LIVEWIRE_REMESH_OT_segment(NativeJobOperator, bpy.types.Operator):
         method = self.segmentation
         name, in_place, polygons = obj.name, self.in_place, len(obj.data.polygons)
         poly_mat = _poly_materials(obj)
+        corner = convert.read_corner_layers(obj.data) if self.carry_data else None
         from . import core
 
         def run(progress):
             stages = jobs.Stages(progress, lambda: core.Cancelled("segment cancelled"))
-            stages.step("segmenting", 0.7)
+            stages.step("segmenting", 0.6)
             V2, F2, labels = pipeline.segment(V, F, curves, method=method)
-            stages.step("carrying materials", 0.75)
+            stages.step("carrying materials", 0.65)
             materials = _carry_materials(poly_mat, V, F, tri_to_poly, V2, F2)
+            stages.step("carrying UVs and colours", 0.8)
+            corner_values = _carry_corners(corner, V, F, V2, F2)
             stages.step("measuring", 0.95)
             r = {"V": V2, "F": F2, "labels": labels, "materials": materials,
+                 "corner_values": corner_values,
                  "q_in": pipeline.quality(V, F), "q_out": pipeline.quality(V2, F2)}
             stages.step("writing the result", 1.0)
             return r
@@ -545,6 +562,8 @@ class LIVEWIRE_REMESH_OT_segment(NativeJobOperator, bpy.types.Operator):
                 n = convert.write_segments(target, r["labels"])
                 if r["materials"] is not None:
                     convert.write_material_indices(target.data, r["materials"])
+                if r["corner_values"] is not None:
+                    convert.write_corner_layers(target.data, corner, r["corner_values"])
             except Exception:
                 if not in_place:
                     _remove_object(target)
@@ -562,7 +581,8 @@ class LIVEWIRE_REMESH_OT_segment(NativeJobOperator, bpy.types.Operator):
             _redraw_views(context)
             self.report({'INFO'}, "%s: %d segments" % (target.name, n))
 
-        key = _digest("segment", name, V, F, curves, method)
+        key = _digest("segment", name, V, F, curves, method,
+                      corner["values"] if corner else 0, repr(corner and corner["layers"]))
         return Job(None if in_place else key, run, finish)
 
 
@@ -578,13 +598,17 @@ class LIVEWIRE_REMESH_OT_remesh(NativeJobOperator, bpy.types.Operator):
     stage = "remesh"
     scene_props = ("mode", "target_edge_length", "target_vertices", "tolerance", "iterations",
                    "min_angle", "max_angle", "crease_angle", "error_bound", "max_error",
-                   "segmentation", "keep_source_visible", "keep_earlier")
+                   "segmentation", "keep_source_visible", "keep_earlier", "carry_data")
 
     keep_source_visible: BoolProperty(name="Keep Source Visible",
                                       description="Leave the source visible; off: hide it")
     keep_earlier: BoolProperty(name="Keep Earlier Results",
                                description="Keep this object's earlier remeshed result; off: "
                                            "replace it")
+    carry_data: BoolProperty(name="Carry UVs and Colours", default=True,
+                             description="Carry the UV maps and colour attributes onto the "
+                                         "result by projection onto the source; off: the result "
+                                         "has none")
 
     def prepare(self, context):
         obj, V, F, tri_to_poly = _source(context, self)
@@ -604,6 +628,7 @@ class LIVEWIRE_REMESH_OT_remesh(NativeJobOperator, bpy.types.Operator):
         made_from = obj.livewire_remesh.source
         made_from = made_from.name if made_from is not None else None
         poly_mat = _poly_materials(obj)
+        corner = convert.read_corner_layers(obj.data) if self.carry_data else None
         from . import core
 
         def run(progress):
@@ -615,8 +640,10 @@ class LIVEWIRE_REMESH_OT_remesh(NativeJobOperator, bpy.types.Operator):
                                               max_error=params["max_error"])
             V2, F2, l2, report = pipeline.remesh(
                 Vs, Fs, labels=ls, progress=stages.step("remeshing", 0.85), **params)
-            stages.step("carrying materials", 0.87)
+            stages.step("carrying materials", 0.86)
             materials = _carry_materials(poly_mat, V, F, tri_to_poly, V2, F2)
+            stages.step("carrying UVs and colours", 0.88)
+            corner_values = _carry_corners(corner, V, F, V2, F2)
             stages.step("measuring angles", 0.9)
             small, wide = _bad_flags(V2, F2, min_angle, max_angle)
             q = {"q_in": pipeline.quality(V, F),
@@ -626,6 +653,7 @@ class LIVEWIRE_REMESH_OT_remesh(NativeJobOperator, bpy.types.Operator):
             hausdorff = pipeline.hausdorff_percent(V, F, V2, F2)
             stages.step("writing the result", 1.0)
             return dict(q, V=V2, F=F2, labels=l2, report=report, materials=materials,
+                        corner_values=corner_values,
                         small_angle=small, wide_angle=wide, hausdorff=hausdorff)
 
         def finish(context, r):
@@ -642,6 +670,9 @@ class LIVEWIRE_REMESH_OT_remesh(NativeJobOperator, bpy.types.Operator):
                                                  r["small_angle"])
                 convert.write_int_face_attribute(target.data, C.WIDE_ANGLE_ATTRIBUTE,
                                                  r["wide_angle"])
+                if r["corner_values"] is not None:
+                    convert.write_corner_layers(target.data, corner, r["corner_values"])
+                    convert.make_active_color(target.data, C.COLOR_ATTRIBUTE)
             except Exception:
                 _remove_object(target)
                 raise
@@ -675,7 +706,8 @@ class LIVEWIRE_REMESH_OT_remesh(NativeJobOperator, bpy.types.Operator):
                         % (target.name, len(r["V"]), len(r["F"]), n))
 
         key = _digest("remesh", name, V, F, labels if labels is not None else 0, curves,
-                      method, sorted(params.items()))
+                      method, sorted(params.items()), corner["values"] if corner else 0,
+                      repr(corner and corner["layers"]))
         return Job(key, run, finish)
 
 

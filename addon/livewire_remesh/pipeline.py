@@ -155,6 +155,13 @@ def wide_angle_flags(V, F, max_angle):
     return (angles > max_angle).astype(np.int32)
 
 
+def transfer_corner_values(Vs, Fs, values, V, F):
+    """Face-corner values of the source (Vs, Fs) (row 3 t + j: corner j of triangle t) carried
+    onto the corners of (V, F) by projection onto the source (UV maps, colours)."""
+    from . import core
+    return np.asarray(core.transfer_corner_values(Vs, Fs, values, V, F), dtype=np.float64)
+
+
 def closest_faces(V, F, points):
     from . import core
     return np.asarray(core.closest_faces(V, F, np.ascontiguousarray(points, np.float64)),

@@ -169,6 +169,10 @@ class LWR_SceneSettings(bpy.types.PropertyGroup):
         name="Keep Earlier Results",
         description="Segment or Remesh again keeps the object's earlier result; off: the new "
                     "result replaces it")
+    carry_data: BoolProperty(
+        name="Carry UVs and Colours", default=True,
+        description="Segment and Remesh carry the UV maps and colour attributes onto the result "
+                    "by projection onto the source; off: the result has none")
     show_curves: BoolProperty(name="Show Curves", default=True,
                               description="Draw the live-wire curves over the surface in the 3D "
                                           "view; off: not drawn")

@@ -144,6 +144,7 @@ class LIVEWIRE_REMESH_PT_results(_Sidebar, bpy.types.Panel):
         col = layout.column(align=True)
         col.prop(settings, "keep_source_visible")
         col.prop(settings, "keep_earlier")
+        col.prop(settings, "carry_data")
         ob_settings = obj.livewire_remesh
         if ob_settings.source is not None:
             layout.label(text="Made from %s" % ob_settings.source.name)

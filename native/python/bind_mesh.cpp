@@ -1,6 +1,7 @@
 #include "mesh/orientation.h"
 #include "mesh/primitives.h"
 #include "mesh/surface_mesh.h"
+#include "mesh/transfer.h"
 #include "mesh/validate.h"
 #include "spatial/aabb_tree.h"
 #include "python/arrays.h"
@@ -84,6 +85,31 @@ void bind_mesh(py::module_& m) {
         },
         py::arg("V"), py::arg("F"), py::arg("points"),
         "Index of the face of (V, F) closest to each point (to carry face attributes over).");
+    m.def(
+        "transfer_corner_values",
+        [](const py::handle& Vs_, const py::handle& Fs_, const py::handle& values_, const py::handle& V_,
+           const py::handle& F_) {
+            const Points Vs = to_points(Vs_, "Vs");
+            const Faces Fs = to_faces(Fs_, static_cast<int>(Vs.rows()), "Fs");
+            const Points V = to_points(V_);
+            const Faces F = to_faces(F_, static_cast<int>(V.rows()));
+            const auto arr = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(values_);
+            if (!arr || arr.ndim() != 2)
+                throw py::value_error("transfer_corner_values: values must be a 2-D array (one row per "
+                                      "source face corner)");
+            const CornerValues values =
+                Eigen::Map<const CornerValues>(arr.data(), arr.shape(0), arr.shape(1));
+            CornerValues out;
+            {
+                py::gil_scoped_release release;
+                out = transfer_corner_values(Vs, Fs, values, V, F);
+            }
+            return out;
+        },
+        py::arg("Vs"), py::arg("Fs"), py::arg("values"), py::arg("V"), py::arg("F"),
+        "Values per face corner (row 3 f + j: corner j of triangle f) of the source (Vs, Fs) "
+        "carried onto the corners of (V, F) by projection onto the source, interpolated "
+        "barycentrically (UV maps and colours through a remesh). Returns (3 len(F), k).");
 }
 
 }  // namespace lwr::python

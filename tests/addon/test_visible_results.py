@@ -381,3 +381,86 @@ def test_remesh_job_reports_each_stage(monkeypatch):
     assert texts[0] == "segmenting" and texts[-1] == "writing the result"
     assert {"remeshing", "measuring angles", "measuring the Hausdorff distance"} <= set(texts)
     assert len([t for t in texts if t == "remeshing"]) > 3     # the native call's own steps
+
+
+# --- 7. Data kept: UV maps and colours -------------------------------------------------------
+
+def _corner_table(mesh, layer):
+    """{positions of a face's corners (float32, in order): that face's corner UVs} for a mesh of
+    triangles (the result), and the UVs per corner."""
+    uv = np.empty(len(mesh.loops) * 2, dtype=np.float32)
+    mesh.uv_layers[layer].data.foreach_get("uv", uv)
+    co = np.empty(len(mesh.vertices) * 3, dtype=np.float32)
+    mesh.vertices.foreach_get("co", co)
+    corner_vertex = np.empty(len(mesh.loops), dtype=np.int32)
+    mesh.loops.foreach_get("vertex_index", corner_vertex)
+    return uv.reshape(-1, 2), co.reshape(-1, 3), corner_vertex
+
+
+def _random_uvs(mesh, seed=5):
+    """A UV map with a value of its own on every face corner: every edge is a seam."""
+    layer = mesh.uv_layers.new(name="Rand")
+    uv = np.random.default_rng(seed).random((len(mesh.loops), 2)).astype(np.float32)
+    layer.data.foreach_set("uv", uv.ravel())
+    return uv
+
+
+def test_segment_keeps_the_uvs_of_untouched_faces_and_interpolates_split_ones():
+    obj = _ball_with_curve("Uv")
+    uv_src = _random_uvs(obj.data)
+    V, F, _ = convert.mesh_to_arrays(obj)
+    loops = np.empty(len(F) * 3, dtype=np.int32)
+    obj.data.loop_triangles.foreach_get("loops", loops)
+    src = {tuple(V[F[t]].astype(np.float32).ravel()): uv_src[loops[3 * t:3 * t + 3]]
+           for t in range(len(F))}
+    # cut: the curve's points become vertices, so the faces it crosses are split
+    assert bpy.ops.livewire_remesh.segment(segmentation='cut') == {'FINISHED'}
+    seg = bpy.data.objects["Uv" + C.SEGMENTED_SUFFIX]
+    uv, co, corner_vertex = _corner_table(seg.data, "Rand")
+    kept = 0
+    for f in range(len(seg.data.polygons)):
+        corners = slice(3 * f, 3 * f + 3)
+        key = tuple(co[corner_vertex[corners]].ravel())
+        if key in src:
+            assert np.array_equal(uv[corners], src[key]), f     # untouched: identical
+            kept += 1
+    assert 0.5 * len(F) < kept < len(seg.data.polygons)     # most untouched, some changed
+    # split faces take values interpolated from their source face: inside the range of values
+    assert uv.min() >= uv_src.min() and uv.max() <= uv_src.max()
+
+
+def test_remesh_carries_uvs_and_colours_by_projection():
+    bpy.ops.mesh.primitive_grid_add(x_subdivisions=12, y_subdivisions=12, size=2.0)
+    grid = bpy.context.active_object
+    grid.name = "Sheet"
+    col = grid.data.color_attributes.new("Col", 'FLOAT_COLOR', 'POINT')
+    co = np.empty(len(grid.data.vertices) * 3, dtype=np.float32)
+    grid.data.vertices.foreach_get("co", co)
+    co = co.reshape(-1, 3)
+    rgba = np.column_stack([(co[:, 0] + 1) / 2, (co[:, 1] + 1) / 2, np.zeros(len(co)),
+                            np.ones(len(co))]).astype(np.float32)
+    col.data.foreach_set("color", rgba.ravel())
+    assert bpy.ops.livewire_remesh.remesh(target_edge_length=0.13) == {'FINISHED'}
+    rem = bpy.data.objects["Sheet" + C.REMESHED_SUFFIX]
+    assert [u.name for u in rem.data.uv_layers] == ["UVMap"]
+    assert rem.data.uv_layers.active.name == "UVMap"
+    uv, co2, corner_vertex = _corner_table(rem.data, "UVMap")
+    p = co2[corner_vertex]
+    # the grid's UVs are linear in position, (x + 1) / 2, (y + 1) / 2: so are the carried ones
+    assert np.allclose(uv, (p[:, :2] + 1) / 2, atol=1e-4)
+    attr = rem.data.color_attributes["Col"]
+    assert attr.domain == 'CORNER' and attr.data_type == 'FLOAT_COLOR'
+    got = np.empty(len(rem.data.loops) * 4, dtype=np.float32)
+    attr.data.foreach_get("color", got)
+    assert np.allclose(got.reshape(-1, 4)[:, :2], (p[:, :2] + 1) / 2, atol=1e-4)
+    assert _active_color_name(rem.data) == C.COLOR_ATTRIBUTE     # the segments still shown
+    assert len(rem.data.polygons) != len(grid.data.polygons)
+
+
+def test_carry_data_off_writes_no_uvs():
+    bpy.ops.mesh.primitive_grid_add(x_subdivisions=6, y_subdivisions=6, size=2.0)
+    bpy.context.active_object.name = "Bare"
+    assert bpy.ops.livewire_remesh.remesh(carry_data=False) == {'FINISHED'}
+    rem = bpy.data.objects["Bare" + C.REMESHED_SUFFIX]
+    assert len(rem.data.uv_layers) == 0
+    assert [a.name for a in rem.data.color_attributes] == [C.COLOR_ATTRIBUTE]
