@@ -1,0 +1,116 @@
+"""In a real window: Add Curve's redo (what its redo panel runs: undo, then the operator again
+with the changed properties) keeps the curve closed and the scene's settings, and edits that
+curve; Remesh started from the UI runs in the worker, so the main thread keeps handling events
+and redrawing (no gap of more than a few frames) and no redo panel can rerun it."""
+
+import os
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+import bmesh  # noqa: E402
+import bpy  # noqa: E402
+
+import ui_harness as H  # noqa: E402
+
+OUT = H.args().out
+# Longest pause of the main loop allowed while the worker runs: a few frames under Xvfb with
+# software GL on a busy 2-core machine (the worker's two threads take both cores). A remesh on
+# the main thread would pause it for the whole job: tens of seconds here.
+MAX_GAP = 1.0
+
+
+def select_in_order(obj, indices):
+    bm = bmesh.from_edit_mesh(obj.data)
+    bm.verts.ensure_lookup_table()
+    for v in bm.verts:
+        v.select = False
+    bm.select_history.clear()
+    for i in indices:
+        bm.verts[i].select = True
+        bm.select_history.add(bm.verts[i])
+    bmesh.update_edit_mesh(obj.data)
+
+
+def test():
+    view = H.View()
+    obj = H.subdivided_suzanne()
+    view.front()
+    settings = bpy.context.scene.livewire_remesh
+    settings.closed = True
+    with view.override():
+        bpy.ops.object.mode_set(mode='EDIT')
+    yield from H.frames(2)
+    select_in_order(obj, [0, 10, 20, 30])
+    with view.override():
+        bpy.ops.ed.undo_push(message="vertices picked")
+        # undo=True: an undo step of its own, as when run from the panel
+        assert bpy.ops.livewire_remesh.add_curve('EXEC_DEFAULT', True) == {'FINISHED'}
+    yield from H.frames(2)
+    curves = obj.livewire_remesh.curves
+    assert [(c.name, c.closed) for c in curves] == [("Curve 1", True)], \
+        [(c.name, c.closed) for c in curves]
+    uid = curves[0].uid
+    # What the redo panel runs (ED_undo_operator_repeat): a real Edit Mode undo, then the
+    # operator again with its stored properties (uid and closed fixed by the first run) and the
+    # one the user changed. Operators run from Python are not kept for the panel itself.
+    settings.closed = False           # the scene's toggle is not what the redo reads
+    with view.override():
+        bpy.ops.ed.undo()
+        assert bpy.ops.livewire_remesh.add_curve('EXEC_DEFAULT', True, uid=uid, closed=True,
+                                                 name="Ear") == {'FINISHED'}
+    yield from H.frames(2)
+    curves = obj.livewire_remesh.curves
+    assert [(c.name, c.closed, c.uid) for c in curves] == [("Ear", True, uid)], \
+        [(c.name, c.closed, c.uid) for c in curves]
+    assert settings.closed is False
+    assert len(curves[0].path) > 4            # traced again
+    with view.override():
+        bpy.ops.object.mode_set(mode='OBJECT')
+
+    # A mesh that takes the core seconds to remesh.
+    with view.override():
+        bpy.ops.object.modifier_add(type='SUBSURF')
+        obj.modifiers[-1].levels = 1
+        bpy.ops.object.modifier_apply(modifier=obj.modifiers[-1].name)
+    obj.livewire_remesh.curves.clear()
+    yield from H.frames(2)
+    faces = len(obj.data.polygons)
+    yield from H.frames(10)           # the new mesh's first draws build its GPU batches
+    idle, last_step = [], time.monotonic()
+    for _ in range(20):
+        yield 0.02
+        now = time.monotonic()
+        idle.append(now - last_step)
+        last_step = now
+    print("idle main-loop steps: longest gap %.3f s, mean %.3f s" % (max(idle), sum(idle) / 20))
+    with view.override():
+        assert bpy.ops.livewire_remesh.remesh('INVOKE_DEFAULT', iterations=5) == \
+            {'RUNNING_MODAL'}
+    start = last_step = time.monotonic()
+    gaps = []
+    name = obj.name + "_remeshed"
+    while name not in bpy.data.objects:
+        yield 0.02
+        now = time.monotonic()
+        gaps.append(now - last_step)
+        last_step = now
+        assert now - start < 120, "the remesh did not finish"
+    took = time.monotonic() - start
+    print("remesh of %d faces: %.2f s in the worker, %d main-loop steps, longest gap %.3f s"
+          % (faces, took, len(gaps), max(gaps)))
+    # The last step includes writing the result into Blender (main-thread work by nature).
+    running = max(gaps[:-1])
+    bound = max(MAX_GAP, 3 * max(idle))
+    print("while the worker ran: longest gap %.3f s (bound %.3f s); write-back step %.3f s"
+          % (running, bound, gaps[-1]))
+    assert took > 4 * bound, "too quick to tell: %.2f s" % took
+    assert running < bound, "the main thread was blocked for %.3f s" % running
+    # No redo panel offers it: it is not among the operators Blender keeps for redo.
+    assert "LIVEWIRE_REMESH_OT_remesh" not in [o.bl_idname for o in
+                                              bpy.context.window_manager.operators]
+    assert bpy.context.view_layer.objects.active.name == name and obj.hide_get()
+
+
+H.run("test_redo_and_jobs", test)
