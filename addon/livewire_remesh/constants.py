@@ -50,7 +50,8 @@ QUALITY_INT_KEYS = ("vertices", "faces")
 CURVE_LINE_WIDTH = 3.0
 CURVE_POINT_SIZE = 8.0
 CURVE_COLOR = (0.0, 0.85, 1.0, 1.0)          # cyan
-ACTIVE_CURVE_COLOR = (1.0, 0.55, 0.0, 1.0)   # orange: the active object's active curve
+# Magenta: the active object's active curve (orange is the selection outline's colour).
+ACTIVE_CURVE_COLOR = (1.0, 0.1, 0.9, 1.0)
 HIDDEN_CURVE_ALPHA = 0.3                     # parts behind the surface, drawn faintly
 
 # How often the UI timer polls a running native job (seconds).
