@@ -1,5 +1,5 @@
-"""The harness itself in a real window: simulated moves, clicks and keys (with modifiers) reach
-a modal operator at the window positions of the region coordinates given, and the screenshot
+"""The harness itself in a real window: the first simulated click reaches the 3D view's keymap
+(it selects), simulated moves, clicks and keys (with modifiers) reach a modal operator at the window positions of the region coordinates given, and the screenshot
 shows Suzanne where her vertices project."""
 
 import os
@@ -41,10 +41,18 @@ def test():
     candidates, xy = H.pickable_vertices(view, obj, V, F)
     assert len(candidates) > 50, "too few pickable vertices: %d" % len(candidates)
 
-    with view.override():
-        bpy.ops.uitest.record_events('INVOKE_DEFAULT')
+    # The region's keymaps get the first click: a click on Suzanne selects her, one beside her
+    # deselects.
     (v,) = H.choose([(0.5, 0.5)], candidates, xy, view.region)
     at = (round(xy[v][0]), round(xy[v][1]))
+    obj.select_set(False)
+    yield from view.click(at)
+    assert obj.select_get(), "a click on Suzanne did not select her"
+    yield from view.click((15, 15))
+    assert not obj.select_get(), "a click beside Suzanne did not deselect her"
+
+    with view.override():
+        bpy.ops.uitest.record_events('INVOKE_DEFAULT')
     wx, wy = view.region.x + at[0], view.region.y + at[1]
     view.move(at)
     yield from H.frames(2)
@@ -64,7 +72,8 @@ def test():
     background = shot[5, 5, :3]
     inside = [shot[int(xy[c][1]), int(xy[c][0]), :3] for c in candidates[::10]]
     differs = [np.abs(p - background).max() > 0.05 for p in inside]
-    assert np.mean(differs) > 0.9, "Suzanne is not where she projects in the screenshot"
+    # Silhouette and crease vertices may show a pixel as dark as the background.
+    assert np.mean(differs) > 0.75, "Suzanne is not where she projects in the screenshot"
     mask = H.color_mask(shot, background, 0.02)
     assert 0.3 < mask.mean() < 0.99, "the screenshot is uniform (%.2f background)" % mask.mean()
 

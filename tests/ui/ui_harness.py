@@ -34,7 +34,18 @@ def args():
 def run(name, test):
     """Register the add-on and step ``test()`` (a generator) from a timer."""
     livewire_remesh.register()
-    steps = iter(test())
+
+    def steps_of_test():
+        # The window takes the first press it gets as its activation (seen under Xvfb): one click
+        # on the status bar, where it does nothing, before the test's own.
+        window = bpy.context.window_manager.windows[0]
+        for value in ('NOTHING', 'PRESS', 'RELEASE'):
+            window.event_simulate(type='MOUSEMOVE' if value == 'NOTHING' else 'LEFTMOUSE',
+                                  value=value, x=window.width // 2, y=3)
+        yield from frames(3)
+        yield from test()
+
+    steps = iter(steps_of_test())
 
     def step():
         try:
@@ -106,11 +117,11 @@ class View:
     def move(self, xy):
         self._event('MOUSEMOVE', 'NOTHING', *xy)
 
-    # Press and release in separate steps: both in one loop iteration, a keymap item on PRESS
-    # (a tool's) is never run.
+    # A move, the press and the release in one step: otherwise the press may never reach the
+    # region's keymaps (seen under Xvfb, where modal operators still get every event).
     def click(self, xy, button='LEFTMOUSE', **mods):
+        self.move(xy)
         self._event(button, 'PRESS', *xy, **mods)
-        yield from frames(2)
         self._event(button, 'RELEASE', *xy, **mods)
         yield from frames(2)
 
@@ -119,11 +130,11 @@ class View:
 
     def drag(self, start, end, **mods):
         self.move(start)
-        yield from frames(2)
         self._event('LEFTMOUSE', 'PRESS', *start, **mods)
         yield from frames(2)
         self.move(end)
         yield from frames(3)
+        self.move(end)
         self._event('LEFTMOUSE', 'RELEASE', *end, **mods)
         yield from frames(2)
 
