@@ -140,19 +140,61 @@ class View:
 
     def screenshot(self, path):
         """The window as the user sees it: float RGBA (height, width, 4), bottom row first
-        (window coordinates)."""
+        (window coordinates), also saved as a PNG at ``path``."""
         with self.override():
             bpy.ops.screen.screenshot(filepath=path)
-        img = bpy.data.images.load(path, check_existing=False)
-        w, h = img.size
-        px = np.empty(w * h * 4, dtype=np.float32)
-        img.pixels.foreach_get(px)
-        bpy.data.images.remove(img)
-        return px.reshape(h, w, 4)
+        px = _load_png(path)
+        if not px[..., :3].any():
+            # Blender 4.x reads back a black front buffer under Xvfb's software GL: the X
+            # server's own copy of the screen is what the user sees.
+            px = _x_screen(self.window.width, self.window.height)
+            _save_png(path, px)
+        return px
 
     def region_pixels(self, shot):
         r = self.region
         return shot[r.y:r.y + r.height, r.x:r.x + r.width]
+
+
+def _load_png(path):
+    img = bpy.data.images.load(path, check_existing=False)
+    w, h = img.size
+    px = np.empty(w * h * 4, dtype=np.float32)
+    img.pixels.foreach_get(px)
+    bpy.data.images.remove(img)
+    return px.reshape(h, w, 4)
+
+
+def _save_png(path, px):
+    h, w = px.shape[:2]
+    img = bpy.data.images.new("ui-test screenshot", w, h, alpha=True)
+    img.pixels.foreach_set(np.ascontiguousarray(px, dtype=np.float32).ravel())
+    img.filepath_raw = path
+    img.file_format = 'PNG'
+    img.save()
+    bpy.data.images.remove(img)
+
+
+def _x_screen(width, height):
+    """The X display's root window (xwd), as float RGBA bottom row first, cropped to the
+    window (placed at the screen's top left by --window-geometry 0 0)."""
+    import subprocess
+    data = subprocess.run(["xwd", "-root", "-silent"], check=True, capture_output=True).stdout
+    head = np.frombuffer(data[:100], dtype=">u4")
+    header_size, bpp, bytes_per_line, ncolors = head[0], head[11], head[12], head[19]
+    sw, sh, byte_order = int(head[4]), int(head[5]), int(head[7])
+    masks = head[14:17]
+    if bpp != 32:
+        raise RuntimeError("xwd: %d bits per pixel, expected 32" % bpp)
+    start = int(header_size) + 12 * int(ncolors)
+    rows = np.frombuffer(data[start:start + sh * int(bytes_per_line)], dtype=np.uint8)
+    words = rows.reshape(sh, int(bytes_per_line))[:, :4 * sw].copy().view(
+        "<u4" if byte_order == 0 else ">u4")
+    out = np.ones((sh, sw, 4), dtype=np.float32)
+    for c, mask in enumerate(masks):
+        shift = (int(mask) & -int(mask)).bit_length() - 1
+        out[..., c] = ((words & mask) >> shift) / float(int(mask) >> shift)
+    return out[:height, :width][::-1]
 
 
 def subdivided_suzanne(name="Suzanne"):
