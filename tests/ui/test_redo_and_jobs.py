@@ -1,5 +1,5 @@
 """In a real window: Add Curve's redo (what its redo panel runs: undo, then the operator again
-with the changed properties) keeps the curve closed and the scene's settings, and edits that
+with the changed property) keeps the curve closed and the scene's settings, and edits that
 curve; Remesh started from the UI runs in the worker, so the main thread keeps handling events
 and redrawing (no gap of more than a few frames) and no redo panel can rerun it."""
 
@@ -43,23 +43,31 @@ def test():
         bpy.ops.object.mode_set(mode='EDIT')
     yield from H.frames(2)
     select_in_order(obj, [0, 10, 20, 30])
+    # Run from an event, as from the panel's button: operators run from Python are not kept for
+    # the redo panel. A key of this test's own in the Window keymap.
+    keyconfigs = bpy.context.window_manager.keyconfigs
+    km = keyconfigs.addon.keymaps.new("Window", space_type='EMPTY', region_type='WINDOW')
+    km.keymap_items.new("livewire_remesh.add_curve", 'F13', 'PRESS')
+    keyconfigs.update()
     with view.override():
-        bpy.ops.ed.undo_push(message="vertices picked")
-        # undo=True: an undo step of its own, as when run from the panel
-        assert bpy.ops.livewire_remesh.add_curve('EXEC_DEFAULT', True) == {'FINISHED'}
+        bpy.ops.ed.undo_push(message="vertices picked")   # what the redo's undo returns to
+    yield from H.frames(2)
+    at = (view.region.width // 2, view.region.height // 2)
+    yield from view.key('F13', at)
     yield from H.frames(2)
     curves = obj.livewire_remesh.curves
     assert [(c.name, c.closed) for c in curves] == [("Curve 1", True)], \
         [(c.name, c.closed) for c in curves]
     uid = curves[0].uid
-    # What the redo panel runs (ED_undo_operator_repeat): a real Edit Mode undo, then the
-    # operator again with its stored properties (uid and closed fixed by the first run) and the
-    # one the user changed. Operators run from Python are not kept for the panel itself.
+    wm = bpy.context.window_manager
+    last = wm.operators[-1]
+    assert last.bl_idname == "LIVEWIRE_REMESH_OT_add_curve", [o.bl_idname for o in wm.operators]
+    # What the redo panel does: a property of the last operator changed, then undo and the
+    # operator again with its stored properties (ED_undo_operator_repeat).
     settings.closed = False           # the scene's toggle is not what the redo reads
+    last.properties.name = "Ear"
     with view.override():
-        bpy.ops.ed.undo()
-        assert bpy.ops.livewire_remesh.add_curve('EXEC_DEFAULT', True, uid=uid, closed=True,
-                                                 name="Ear") == {'FINISHED'}
+        assert bpy.ops.ed.undo_redo() == {'FINISHED'}
     yield from H.frames(2)
     curves = obj.livewire_remesh.curves
     assert [(c.name, c.closed, c.uid) for c in curves] == [("Ear", True, uid)], \
@@ -107,9 +115,11 @@ def test():
           % (running, bound, gaps[-1]))
     assert took > 4 * bound, "too quick to tell: %.2f s" % took
     assert running < bound, "the main thread was blocked for %.3f s" % running
-    # No redo panel offers it: it is not among the operators Blender keeps for redo.
-    assert "LIVEWIRE_REMESH_OT_remesh" not in [o.bl_idname for o in
-                                              bpy.context.window_manager.operators]
+    # No redo panel offers it: Blender keeps it for the undo history, but redo (the panel,
+    # Repeat Last) takes only operators that also have 'REGISTER'.
+    last = bpy.context.window_manager.operators[-1]
+    assert last.bl_idname == "LIVEWIRE_REMESH_OT_remesh", last.bl_idname
+    assert 'REGISTER' not in last.bl_options and 'UNDO' in last.bl_options, last.bl_options
     assert bpy.context.view_layer.objects.active.name == name and obj.hide_get()
 
 
