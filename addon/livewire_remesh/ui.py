@@ -25,8 +25,8 @@ class LIVEWIRE_REMESH_UL_segments(bpy.types.UIList):
         swatch.ui_units_x = 1.5
         swatch.enabled = context.mode != 'EDIT_MESH'    # repainted in Object Mode only
         swatch.prop(item, "color", text="")
-        row.label(text=item.name)
-        row.label(text="%d faces" % item.faces)
+        # "#k" and the count: "Segment k  N faces" does not fit the default sidebar width.
+        row.label(text="#%d: %d faces" % (index + 1, item.faces))
         op = row.operator("livewire_remesh.select_segment", text="", icon='RESTRICT_SELECT_OFF',
                           emboss=False)
         op.index = index
@@ -74,9 +74,9 @@ class LIVEWIRE_REMESH_PT_main(_Sidebar, bpy.types.Panel):
         col.operator("livewire_remesh.remove_curve", text="", icon='REMOVE')
         col.operator("livewire_remesh.select_curve", text="", icon='RESTRICT_SELECT_OFF')
         if obj.mode == 'EDIT':
-            layout.label(text="Click vertices in order, then +", icon='INFO')
+            layout.label(text="Click vertices, then +", icon='INFO')
         else:
-            layout.label(text="Tab: Edit Mode to draw curves", icon='INFO')
+            layout.label(text="Tab: draw in Edit Mode", icon='INFO')
         row = layout.row()
         row.prop(settings, "closed", text="Closed")
         row.prop(settings, "show_curves", text="Show", icon='HIDE_OFF')
@@ -94,7 +94,7 @@ class LIVEWIRE_REMESH_PT_segment(_Sidebar, bpy.types.Panel):
     def draw(self, context):
         layout = self.layout
         settings = context.scene.livewire_remesh
-        layout.prop(settings, "segmentation")
+        layout.row().prop(settings, "segmentation", expand=True)
         layout.prop(settings, "in_place")
         _core_button(layout, "livewire_remesh.segment", "Segment Along Curves")
 
@@ -153,11 +153,11 @@ class LIVEWIRE_REMESH_PT_results(_Sidebar, bpy.types.Panel):
             return
         layout.template_list("LIVEWIRE_REMESH_UL_segments", "", ob_settings, "segments",
                              ob_settings, "active_segment_index", rows=3)
-        row = layout.row(align=True)
-        row.operator("livewire_remesh.show_segments", text="Show Colours", icon='COLOR')
-        sub = row.row(align=True)
+        col = layout.column(align=True)
+        col.operator("livewire_remesh.show_segments", text="Show Colours", icon='COLOR')
+        sub = col.column(align=True)
         sub.enabled = pipeline.core_error() is None
-        sub.operator("livewire_remesh.select_bad_faces", text="Bad Faces",
+        sub.operator("livewire_remesh.select_bad_faces", text="Select Bad Faces",
                      icon='RESTRICT_SELECT_OFF')
         if ob_settings.bad_faces > 0:
             layout.label(text="%d bad faces (red)" % ob_settings.bad_faces, icon='ERROR')

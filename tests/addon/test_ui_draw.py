@@ -62,7 +62,7 @@ def test_panels_draw(mode):
     ops = {x[1] for x in log if x[0] == "operator"}
     assert {"livewire_remesh.add_curve", "livewire_remesh.remove_curve",
             "livewire_remesh.trace", "livewire_remesh.segment", "livewire_remesh.remesh"} <= ops
-    assert ("label", "Click vertices in order, then +") in log
+    assert ("label", "Click vertices, then +") in log
     assert ("prop", "tolerance") in log if mode == "adaptive" else ("prop", "tolerance") not in log
     log = draw(ui.LIVEWIRE_REMESH_PT_quality, bpy.context)
     assert ("label", "Hausdorff: not measured") in log
@@ -85,7 +85,7 @@ def test_object_mode_hint_and_segment_list():
     import numpy as np
     obj = make_mesh_object("Seg", kind="grid")
     log = draw(ui.LIVEWIRE_REMESH_PT_main, bpy.context)
-    assert ("label", "Tab: Edit Mode to draw curves") in log
+    assert ("label", "Tab: draw in Edit Mode") in log
     assert ("label", "No segments: Segment or Remesh") in draw(ui.LIVEWIRE_REMESH_PT_results,
                                                                bpy.context)
     convert.write_segments(obj, (np.arange(len(obj.data.polygons)) % 2).astype(np.int32))
@@ -95,7 +95,7 @@ def test_object_mode_hint_and_segment_list():
     log = []
     ui.LIVEWIRE_REMESH_UL_segments.draw_item(None, bpy.context, RecordingLayout(log), obj, item,
                                              0, obj.livewire_remesh, "active_segment_index", 0)
-    assert ("prop", "color") in log and ("label", "%d faces" % item.faces) in log
+    assert ("prop", "color") in log and ("label", "#1: %d faces" % item.faces) in log
     assert ("operator", "livewire_remesh.select_segment") in log
     assert C.COLOR_ATTRIBUTE in obj.data.color_attributes
 
