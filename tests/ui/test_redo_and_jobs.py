@@ -80,7 +80,7 @@ def test():
     # A mesh that takes the core seconds to remesh.
     with view.override():
         bpy.ops.object.modifier_add(type='SUBSURF')
-        obj.modifiers[-1].levels = 1
+        obj.modifiers[-1].levels = 2
         bpy.ops.object.modifier_apply(modifier=obj.modifiers[-1].name)
     obj.livewire_remesh.curves.clear()
     yield from H.frames(2)
@@ -113,7 +113,8 @@ def test():
     bound = max(MAX_GAP, 3 * max(idle))
     print("while the worker ran: longest gap %.3f s (bound %.3f s); write-back step %.3f s"
           % (running, bound, gaps[-1]))
-    assert took > 4 * bound, "too quick to tell: %.2f s" % took
+    # Run on the main thread, the job would have paused it for all that time: over the bound.
+    assert took > 2 * bound, "too quick to tell: %.2f s" % took
     assert running < bound, "the main thread was blocked for %.3f s" % running
     # No redo panel offers it: Blender keeps it for the undo history, but redo (the panel,
     # Repeat Last) takes only operators that also have 'REGISTER'.
