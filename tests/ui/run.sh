@@ -14,8 +14,9 @@ for t in "${tests[@]}"; do
   name=$(basename "$t" .py)
   start=$SECONDS
   rc=0
-  # A hung test (an event never handled) ends by the timeout, as a failure.
-  timeout -k 10 "${UI_TEST_TIMEOUT:-240}" xvfb-run -a -s "-screen 0 1600x1000x24" \
+  # A hung test (an event never handled) ends by the timeout, as a failure; a shared, busy
+  # machine may take 4 minutes for a test that takes 1 alone.
+  timeout -k 10 "${UI_TEST_TIMEOUT:-600}" xvfb-run -a -s "-screen 0 1600x1000x24" \
     blender --factory-startup --enable-event-simulate --window-geometry 0 0 1600 1000 \
     --python-exit-code 1 --python "$t" -- --out "$out" >"$out/$name.log" 2>&1 || rc=$?
   if [ $rc -eq 0 ] && grep -q "^ui-test passed: $name\$" "$out/$name.log"; then
