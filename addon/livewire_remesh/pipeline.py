@@ -152,6 +152,23 @@ def small_angle_flags(V, F, min_angle):
     return (angles < min_angle).astype(np.int32)
 
 
+def wide_angle_flags(V, F, max_angle):
+    """int32 per face: 1 where the native per-face maximum angle is above ``max_angle``; all 0
+    when ``max_angle`` is 180 (no bound)."""
+    if max_angle >= 180.0:
+        return np.zeros(len(F), dtype=np.int32)
+    from . import core
+    angles = np.asarray(core.face_max_angles(V, F), dtype=np.float64).ravel()
+    return (angles > max_angle).astype(np.int32)
+
+
+def transfer_corner_values(Vs, Fs, values, V, F):
+    """Face-corner values of the source (Vs, Fs) (row 3 t + j: corner j of triangle t) carried
+    onto the corners of (V, F) by projection onto the source (UV maps, colours)."""
+    from . import core
+    return np.asarray(core.transfer_corner_values(Vs, Fs, values, V, F), dtype=np.float64)
+
+
 def closest_faces(V, F, points):
     from . import core
     return np.asarray(core.closest_faces(V, F, np.ascontiguousarray(points, np.float64)),
