@@ -588,8 +588,7 @@ def store_curves(obj, V, curves, paths, edit_index=-1):
         for p in pts:
             target.path.add().co = p
     settings.active_curve_index = index
-    shown = [np.array([p.co for p in c.path], dtype=np.float64).reshape(-1, 3) for c in stored]
-    operators._show_paths(obj, shown)
+    operators._redraw_views(bpy.context)  # the curves overlay draws the stored paths
 
 
 class _Click:
