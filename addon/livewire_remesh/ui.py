@@ -80,7 +80,7 @@ class LIVEWIRE_REMESH_PT_main(_Sidebar, bpy.types.Panel):
         sub.operator("livewire_remesh.draw_curve", text="Edit Active",
                      icon='EDITMODE_HLT').curve = ob_settings.active_curve_index
         if obj.mode == 'EDIT':
-            layout.label(text="Draw, or pick vertices and +", icon='INFO')
+            layout.label(text="Click vertices, then +", icon='INFO')
         else:
             layout.label(text="Tab: draw in Edit Mode", icon='INFO')
         row = layout.row()
