@@ -44,10 +44,16 @@ def wait_tool_ended(timeout=30.0):
 
 
 def assert_nothing_left(tool, view, name):
-    """The run's handler, timer and texts are gone, and none of its colours is on screen."""
+    """The run's handler, timer and texts are gone, and none of its colours is on screen (with
+    the curves overlay, which draws the stored curves, hidden for the look)."""
     assert not draw_tool._active and tool.ended
     assert tool.handle is None and tool.timer is None, (tool.handle, tool.timer)
+    settings = bpy.context.scene.livewire_remesh
+    settings.show_curves = False
+    view.area.tag_redraw()
+    yield from H.frames(4)
     shot = view.screenshot(os.path.join(OUT, name))
+    settings.show_curves = True
     for color in (draw_tool.COLOR_LIVE, draw_tool.COLOR_CURVE, draw_tool.COLOR_FINISHED):
         n = H.color_mask(view.region_pixels(shot), color[:3], 0.12).sum()
         assert n < 5, "%d pixels of %s left on screen" % (n, color)
@@ -140,7 +146,7 @@ def test():
     crv = obj.livewire_remesh.curves[0]
     assert np.allclose([tuple(cv.co) for cv in crv.control_vertices], V[[v0, v1, v2, v4]],
                        atol=1e-6)
-    assert_nothing_left(tool, view, "draw_tool_after_enter.png")
+    yield from assert_nothing_left(tool, view, "draw_tool_after_enter.png")
 
     # One undo step takes the whole drawing back; redo brings it again.
     yield from view.key('Z', at[v0], ctrl=True)
@@ -179,7 +185,7 @@ def test():
     yield from H.frames(4)
     yield from view.key('ESC', at[v2])
     yield from wait_tool_ended()
-    assert_nothing_left(tool, view, "draw_tool_after_esc.png")
+    yield from assert_nothing_left(tool, view, "draw_tool_after_esc.png")
     assert len(stored(obj)) == len(before) and all(
         a[:2] == b[:2] and np.array_equal(a[2], b[2]) for a, b in zip(stored(obj), before))
 
@@ -189,7 +195,7 @@ def test():
     yield from click_at(view, at[v4])
     yield from view.click(at[v4], button='RIGHTMOUSE')
     yield from wait_tool_ended()
-    assert_nothing_left(tool, view, "draw_tool_after_rmb.png")
+    yield from assert_nothing_left(tool, view, "draw_tool_after_rmb.png")
     assert [c[:2] for c in stored(obj)] == [c[:2] for c in before]
 
     # C closes, Shift+click starts a second curve, Space stores both.
@@ -213,7 +219,7 @@ def test():
                                                                  ([v3, v4], False)]
     assert np.allclose(curves[-2][2], lw.trace([v0, v1, v2], closed=True).points, atol=1e-5)
     assert np.allclose(curves[-1][2], lw.trace([v3, v4]).points, atol=1e-5)
-    assert_nothing_left(tool, view, "draw_tool_after_space.png")
+    yield from assert_nothing_left(tool, view, "draw_tool_after_space.png")
 
 
 H.run("test_draw_tool", test)
