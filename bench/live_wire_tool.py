@@ -1,7 +1,7 @@
 """The live-wire tool's work per event on big meshes, as the tool does it (draw_tool.py,
-live_session.py): a mouse move is a ray cast on the BVH of the mesh's triangles, the hit
+live_drawing.py): a mouse move is a ray cast on the BVH of the mesh's triangles, the hit
 triangle's nearest corner, path_to() from the seed and the polyline's line-list array; a click is
-Session.add() on the main thread, then seed() in the worker thread (the GIL released).
+Drawing.add() on the main thread, then seed() in the worker thread (the GIL released).
 
     blender -b --factory-startup --python bench/live_wire_tool.py -- [--faces 10000 100000 1000000]
 
@@ -20,7 +20,7 @@ from mathutils.bvhtree import BVHTree
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(REPO, "addon"))
 
-from livewire_remesh import core, draw_tool, live_session  # noqa: E402
+from livewire_remesh import core, draw_tool, live_drawing  # noqa: E402
 
 
 def bumpy_torus(faces):
@@ -53,7 +53,7 @@ def run(faces, moves, clicks):
     build_bvh = time.perf_counter() - t
 
     rng = np.random.default_rng(1)
-    s = live_session.Session(lw, V)
+    s = live_drawing.Drawing(lw, V)
     click_main, click_seed = [], []
     for v in rng.choice(len(V), clicks, replace=False):
         t = time.perf_counter()

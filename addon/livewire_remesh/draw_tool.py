@@ -2,7 +2,7 @@
 and the "Live-wire" tool of Edit Mode's toolbar that starts it.
 
 The mesh's LiveWire is built once per tool start (in a worker thread; the last one is kept for
-the next start on the same mesh), each click seeds it in another thread (session.SeedWorker), and
+the next start on the same mesh), each click seeds it in another thread (live_drawing.SeedWorker), and
 the paths drawn and stored are the native LiveWire's. Picking (a ray cast on a BVH of the same
 triangles the core gets, so indices agree) and drawing are the only work done here.
 """
@@ -20,7 +20,7 @@ from mathutils import Matrix, Vector
 from mathutils.bvhtree import BVHTree
 
 from . import constants as C
-from . import jobs, live_session, operators, pipeline, validate
+from . import jobs, live_drawing, operators, pipeline, validate
 from .validate import ValidationError
 
 STATUS_KEYS = ("LMB: add point  |  LMB on a point: drag it (first point: close)  |  "
@@ -107,7 +107,7 @@ class _Tool:
         self.window, self.area, self.region = context.window, context.area, region
         self.workspace = context.workspace
         self.edit_index = edit_index
-        self.session = None
+        self.drawing = None
         self.bvh = None
         self.build = None
         self.hover = None
@@ -144,8 +144,8 @@ class _Tool:
         if self.handle is not None:
             bpy.types.SpaceView3D.draw_handler_remove(self.handle, 'WINDOW')
             self.handle = None
-        if self.session is not None:
-            self.session.stop()
+        if self.drawing is not None:
+            self.drawing.stop()
         for step in (lambda: bpy.context.window_manager.event_timer_remove(self.timer),
                      lambda: self.window.cursor_modal_restore(),
                      lambda: self.workspace.status_text_set(None),
@@ -191,27 +191,27 @@ class _Tool:
         if face is None:
             return None
         corners = [int(v) for v in self.F[face]]
-        k = live_session.nearest_within(self.to_screen(corners, M), coord, float("inf"))
+        k = live_drawing.nearest_within(self.to_screen(corners, M), coord, float("inf"))
         return None if k is None else corners[k]
 
     def control_at(self, coord):
         """Index (into the controls) of the control vertex within the snap radius, or None."""
-        controls = self.session.curve.controls
+        controls = self.drawing.curve.controls
         radius = C.DRAW_SNAP_PIXELS * bpy.context.preferences.view.ui_scale
-        return live_session.nearest_within(self.to_screen(controls, self.matrix()), coord,
+        return live_drawing.nearest_within(self.to_screen(controls, self.matrix()), coord,
                                            radius)
 
     def hover_at(self, coord):
         """What a click at coord would take: a control vertex within the snap radius (so the
         first one is easy to hit to close a loop), else the picked vertex."""
         i = self.control_at(coord)
-        return self.session.curve.controls[i] if i is not None else self.pick(coord)
+        return self.drawing.curve.controls[i] if i is not None else self.pick(coord)
 
     # -- what is drawn ------------------------------------------------------------------------
 
     def refresh(self):
         """Recompute the drawn polylines (object space -> world) and the header."""
-        s = self.session
+        s = self.drawing
         M = np.array(self.matrix(), dtype=np.float64)
 
         def world(p):
@@ -224,7 +224,7 @@ class _Tool:
             if (a, b) in s.pieces:
                 solid.append(world(s.pieces[(a, b)].points))
             else:
-                dashed.append(world(live_session.dashes(self.V[a], self.V[b], 12)))
+                dashed.append(world(live_drawing.dashes(self.V[a], self.V[b], 12)))
         live = []
         last = s.last_control()
         if self.hover is not None and last is not None and not s.curve.closed \
@@ -233,7 +233,7 @@ class _Tool:
             if piece is not None:
                 live.append(world(piece.points))
             elif self.hover != last:
-                dashed.append(world(live_session.dashes(self.V[last], self.V[self.hover], 12)))
+                dashed.append(world(live_drawing.dashes(self.V[last], self.V[self.hover], 12)))
         points = [world(self.V[s.curve.controls])] if s.curve.controls else []
         if self.hover is not None:
             points.append(world(self.V[[self.hover]]))
@@ -254,17 +254,17 @@ class _Tool:
 
     def header(self, text=None):
         if text is None:
-            c = self.session.curve
+            c = self.drawing.curve
             unit = bpy.context.scene.unit_settings
             length = bpy.utils.units.to_string(unit.system, 'LENGTH',
                                                self.length * unit.scale_length)
             text = "Live-wire: %d point%s%s, length %s" % (
                 len(c.controls), "" if len(c.controls) == 1 else "s",
                 ", closed" if c.closed else "", length)
-            if self.session.finished:
+            if self.drawing.finished:
                 text += "  (%d more curve%s finished)" % (
-                    len(self.session.finished), "" if len(self.session.finished) == 1 else "s")
-            if not self.session.worker.idle:
+                    len(self.drawing.finished), "" if len(self.drawing.finished) == 1 else "s")
+            if not self.drawing.worker.idle:
                 text += "  (tracing...)"
         self.area.header_text_set(text)
 
@@ -394,7 +394,7 @@ class LIVEWIRE_REMESH_OT_draw_curve(bpy.types.Operator):
         if event.type == 'LEFTMOUSE' and event.value == 'PRESS':
             # The click that started the tool (its keymap) is its first point.
             tool.pending_click = _Click(event)
-            if tool.session is not None:
+            if tool.drawing is not None:
                 self._press(tool.pending_click)
         context.window_manager.modal_handler_add(self)
         return {'RUNNING_MODAL'}
@@ -402,9 +402,9 @@ class LIVEWIRE_REMESH_OT_draw_curve(bpy.types.Operator):
     def _ready(self, lw, bvh):
         tool = self._tool
         tool.bvh = bvh
-        tool.session = live_session.Session(lw, tool.V)
+        tool.drawing = live_drawing.Drawing(lw, tool.V)
         if tool.edit is not None:
-            tool.session.open(*tool.edit)
+            tool.drawing.open(*tool.edit)
         tool.workspace.status_text_set(STATUS_KEYS)
         tool.refresh()
 
@@ -441,11 +441,11 @@ class LIVEWIRE_REMESH_OT_draw_curve(bpy.types.Operator):
         if event.type in CANCEL and event.value == 'PRESS':
             self.report({'INFO'}, "Live-wire drawing cancelled: the curves are as before")
             return {'CANCELLED'}
-        if tool.session is None:
+        if tool.drawing is None:
             if event.type == 'LEFTMOUSE' and event.value == 'PRESS':
                 tool.pending_click = _Click(event)
             return {'RUNNING_MODAL'}
-        s = tool.session
+        s = tool.drawing
         if event.type == 'MOUSEMOVE':
             coord = tool.region_coord(event)
             if coord is None:
@@ -480,7 +480,7 @@ class LIVEWIRE_REMESH_OT_draw_curve(bpy.types.Operator):
 
     def _timer(self):
         tool = self._tool
-        if tool.session is None:
+        if tool.drawing is None:
             fraction, done = tool.build.poll()
             if not done:
                 return {'PASS_THROUGH'}
@@ -494,7 +494,7 @@ class LIVEWIRE_REMESH_OT_draw_curve(bpy.types.Operator):
                 self._press(tool.pending_click)
                 tool.pressed = None
             return {'PASS_THROUGH'}
-        s = tool.session
+        s = tool.drawing
         if s.poll():
             tool.refresh()
         for message in s.errors:
@@ -506,7 +506,7 @@ class LIVEWIRE_REMESH_OT_draw_curve(bpy.types.Operator):
 
     def _press(self, event):
         tool = self._tool
-        s = tool.session
+        s = tool.drawing
         tool.pending_click = None
         coord = tool.region_coord(event)
         if coord is None:
@@ -539,13 +539,13 @@ class LIVEWIRE_REMESH_OT_draw_curve(bpy.types.Operator):
         i, dragged = tool.pressed, tool.dragged
         tool.pressed, tool.dragged = None, False
         if not dragged and i == 0:
-            tool.session.add(tool.session.curve.controls[0])   # closes the loop
+            tool.drawing.add(tool.drawing.curve.controls[0])   # closes the loop
         tool.refresh()
 
     def _confirm(self):
         """Store when every piece is traced; until then the timer calls again (never blocks)."""
         tool = self._tool
-        s = tool.session
+        s = tool.drawing
         curves = s.all_curves()
         if not curves:
             self.report({'WARNING'}, "Live-wire: no curve to store (click at least two vertices)")

@@ -186,6 +186,15 @@ def _checked_arrays(obj, op):
     return V, F, tri_to_poly
 
 
+def _active_mesh(context, op):
+    """The active object when it is a mesh; None after ``op`` reported the error."""
+    obj = context.active_object
+    if obj is None or obj.type != 'MESH':
+        op.report({'ERROR'}, "The active object must be a mesh")
+        return None
+    return obj
+
+
 def _source(context, op):
     """(obj, V, F, tri_to_poly) of the active object, checked by the core."""
     obj = validate.mesh_object(context.active_object)
@@ -359,9 +368,8 @@ class LIVEWIRE_REMESH_OT_remove_curve(bpy.types.Operator):
                        description="Curve to remove, counted from 0; -1: the active curve")
 
     def execute(self, context):
-        obj = context.active_object
-        if obj is None or obj.type != 'MESH':
-            self.report({'ERROR'}, "The active object must be a mesh")
+        obj = _active_mesh(context, self)
+        if obj is None:
             return {'CANCELLED'}
         settings = obj.livewire_remesh
         index = settings.active_curve_index if self.index < 0 else self.index
@@ -776,9 +784,8 @@ class LIVEWIRE_REMESH_OT_select_segment(bpy.types.Operator):
                        description="Segment of the list, counted from 0; -1: the active one")
 
     def execute(self, context):
-        obj = context.active_object
-        if obj is None or obj.type != 'MESH':
-            self.report({'ERROR'}, "The active object must be a mesh")
+        obj = _active_mesh(context, self)
+        if obj is None:
             return {'CANCELLED'}
         settings = obj.livewire_remesh
         index = settings.active_segment_index if self.index < 0 else self.index

@@ -50,6 +50,15 @@ def _mesh(context):
     return obj if obj is not None and obj.type == 'MESH' else None
 
 
+class _MeshSubPanel(_Sidebar):
+    """A sub-panel of the main one, shown for a mesh object."""
+    bl_parent_id = "LIVEWIRE_REMESH_PT_main"
+
+    @classmethod
+    def poll(cls, context):
+        return _mesh(context) is not None
+
+
 class LIVEWIRE_REMESH_PT_main(_Sidebar, bpy.types.Panel):
     bl_label = "Live-wire Remesh"
     bl_idname = "LIVEWIRE_REMESH_PT_main"
@@ -89,13 +98,8 @@ class LIVEWIRE_REMESH_PT_main(_Sidebar, bpy.types.Panel):
         _core_button(layout, "livewire_remesh.trace", "Trace")
 
 
-class LIVEWIRE_REMESH_PT_segment(_Sidebar, bpy.types.Panel):
+class LIVEWIRE_REMESH_PT_segment(_MeshSubPanel, bpy.types.Panel):
     bl_label = "Segment"
-    bl_parent_id = "LIVEWIRE_REMESH_PT_main"
-
-    @classmethod
-    def poll(cls, context):
-        return _mesh(context) is not None
 
     def draw(self, context):
         layout = self.layout
@@ -105,13 +109,8 @@ class LIVEWIRE_REMESH_PT_segment(_Sidebar, bpy.types.Panel):
         _core_button(layout, "livewire_remesh.segment", "Segment Along Curves")
 
 
-class LIVEWIRE_REMESH_PT_remesh(_Sidebar, bpy.types.Panel):
+class LIVEWIRE_REMESH_PT_remesh(_MeshSubPanel, bpy.types.Panel):
     bl_label = "Remesh"
-    bl_parent_id = "LIVEWIRE_REMESH_PT_main"
-
-    @classmethod
-    def poll(cls, context):
-        return _mesh(context) is not None
 
     def draw(self, context):
         layout = self.layout
@@ -135,13 +134,8 @@ class LIVEWIRE_REMESH_PT_remesh(_Sidebar, bpy.types.Panel):
         _core_button(layout, "livewire_remesh.remesh", "Live-wire Remesh", icon='MOD_REMESH')
 
 
-class LIVEWIRE_REMESH_PT_results(_Sidebar, bpy.types.Panel):
+class LIVEWIRE_REMESH_PT_results(_MeshSubPanel, bpy.types.Panel):
     bl_label = "Results"
-    bl_parent_id = "LIVEWIRE_REMESH_PT_main"
-
-    @classmethod
-    def poll(cls, context):
-        return _mesh(context) is not None
 
     def draw(self, context):
         layout = self.layout

@@ -59,3 +59,18 @@ def mesh_snapshot(obj):
     loops = np.empty(len(me.loops), dtype=np.int32)
     me.loops.foreach_get("vertex_index", loops)
     return co, loops
+
+
+def ball_with_curve(name="Ball"):
+    """An ico sphere with one closed curve through six vertices around its equator, in angular
+    order; back in Object Mode."""
+    from livewire_remesh import convert
+    import numpy as np
+    obj = make_mesh_object(name, subdivisions=3)
+    V, _, _ = convert.mesh_to_arrays(obj)
+    ring = np.where(np.abs(V[:, 2]) < 0.2)[0]
+    ring = ring[np.argsort(np.arctan2(V[ring, 1], V[ring, 0]))]
+    select_in_order(obj, [int(i) for i in ring[::max(1, len(ring) // 6)]])
+    assert bpy.ops.livewire_remesh.add_curve(closed=True) == {'FINISHED'}
+    bpy.ops.object.mode_set(mode='OBJECT')
+    return obj

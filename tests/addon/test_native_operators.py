@@ -8,7 +8,7 @@ import bpy
 import numpy as np
 import pytest
 
-from addon_helpers import make_mesh_object, mesh_snapshot, select_in_order
+from addon_helpers import ball_with_curve, make_mesh_object, mesh_snapshot
 from livewire_remesh import constants as C, convert, core, operators
 
 
@@ -17,19 +17,6 @@ def empty_result_cache():
     operators._result_cache.update(key=None, result=None)
     yield
     operators._result_cache.update(key=None, result=None)
-
-
-def _ball_with_curve(name="Ball"):
-    obj = make_mesh_object(name, subdivisions=3)
-    # a closed loop of vertices around the equator, in angular order
-    V, _, _ = convert.mesh_to_arrays(obj)
-    ring = np.where(np.abs(V[:, 2]) < 0.2)[0]
-    ring = ring[np.argsort(np.arctan2(V[ring, 1], V[ring, 0]))]
-    ring = [int(i) for i in ring[::max(1, len(ring) // 6)]]
-    select_in_order(obj, ring)
-    assert bpy.ops.livewire_remesh.add_curve(closed=True) == {'FINISHED'}
-    bpy.ops.object.mode_set(mode='OBJECT')
-    return obj
 
 
 def _same(a, b):
@@ -58,7 +45,7 @@ def _check_segments(obj, count):
 
 
 def test_trace_stores_paths_and_curve_object():
-    obj = _ball_with_curve()
+    obj = ball_with_curve()
     before = mesh_snapshot(obj)
     assert bpy.ops.livewire_remesh.trace() == {'FINISHED'}
     crv = obj.livewire_remesh.curves[0]
@@ -71,7 +58,7 @@ def test_trace_stores_paths_and_curve_object():
 
 
 def test_segment_new_object_source_untouched():
-    obj = _ball_with_curve()
+    obj = ball_with_curve()
     before = mesh_snapshot(obj)
     assert bpy.ops.livewire_remesh.segment() == {'FINISHED'}
     assert _same(before, mesh_snapshot(obj))
@@ -85,7 +72,7 @@ def test_segment_new_object_source_untouched():
 
 
 def test_segment_in_place_and_undo():
-    obj = _ball_with_curve()
+    obj = ball_with_curve()
     before = mesh_snapshot(obj)
     bpy.ops.ed.undo_push(message="before")
     assert bpy.ops.livewire_remesh.segment(in_place=True) == {'FINISHED'}
@@ -109,7 +96,7 @@ def test_segment_without_curves_errors():
 
 
 def test_segment_renumbered_curve_errors():
-    _ball_with_curve()
+    ball_with_curve()
     bpy.ops.object.mode_set(mode='EDIT')
     bpy.ops.mesh.select_all(action='SELECT')
     bpy.ops.mesh.sort_elements(type='REVERSE', elements={'VERT'})
@@ -121,7 +108,7 @@ def test_segment_renumbered_curve_errors():
 
 
 def test_remesh_result_attributes_materials_quality_source_untouched():
-    obj = _ball_with_curve()
+    obj = ball_with_curve()
     for n in ("red", "blue"):
         obj.data.materials.append(bpy.data.materials.new(n))
     convert.write_material_indices(obj.data, (_face_centres_z(obj) > 0.5).astype(np.int32))
@@ -153,7 +140,7 @@ def test_remesh_result_attributes_materials_quality_source_untouched():
 def test_remesh_uses_segment_attribute_and_redo_cache():
     """A segmented object (no curves of its own) is remeshed by its `segment` attribute; the redo
     panel's execute() with unchanged input and parameters reuses the result."""
-    _ball_with_curve()
+    ball_with_curve()
     assert bpy.ops.livewire_remesh.segment() == {'FINISHED'}
     seg = bpy.data.objects["Ball" + C.SEGMENTED_SUFFIX]
     assert len(seg.livewire_remesh.curves) == 0

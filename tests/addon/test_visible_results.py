@@ -8,7 +8,7 @@ import bpy
 import numpy as np
 import pytest
 
-from addon_helpers import make_mesh_object, mesh_snapshot, select_in_order
+from addon_helpers import ball_with_curve, make_mesh_object, mesh_snapshot, select_in_order
 from livewire_remesh import constants as C, convert, core, jobs, operators, properties, ui
 
 
@@ -17,17 +17,6 @@ def empty_result_cache():
     operators._result_cache.update(key=None, result=None)
     yield
     operators._result_cache.update(key=None, result=None)
-
-
-def _ball_with_curve(name="Ball"):
-    obj = make_mesh_object(name, subdivisions=3)
-    V, _, _ = convert.mesh_to_arrays(obj)
-    ring = np.where(np.abs(V[:, 2]) < 0.2)[0]
-    ring = ring[np.argsort(np.arctan2(V[ring, 1], V[ring, 0]))]
-    select_in_order(obj, [int(i) for i in ring[::max(1, len(ring) // 6)]])
-    assert bpy.ops.livewire_remesh.add_curve(closed=True) == {'FINISHED'}
-    bpy.ops.object.mode_set(mode='OBJECT')
-    return obj
 
 
 def _corner_colors(mesh):
@@ -100,7 +89,7 @@ def test_add_curve_redo_keeps_closed_and_edits_the_same_curve():
 # --- 2. The result beside the source -------------------------------------------------------
 
 def test_segment_hides_source_and_activates_result():
-    obj = _ball_with_curve()
+    obj = ball_with_curve()
     before = mesh_snapshot(obj)
     assert bpy.ops.livewire_remesh.segment() == {'FINISHED'}
     seg = bpy.data.objects["Ball" + C.SEGMENTED_SUFFIX]
@@ -112,14 +101,14 @@ def test_segment_hides_source_and_activates_result():
 
 
 def test_keep_source_visible():
-    obj = _ball_with_curve()
+    obj = ball_with_curve()
     assert bpy.ops.livewire_remesh.remesh(keep_source_visible=True) == {'FINISHED'}
     assert not obj.hide_get()
     assert bpy.context.view_layer.objects.active.name == "Ball" + C.REMESHED_SUFFIX
 
 
 def test_segment_from_edit_mode_leaves_it_for_the_result():
-    obj = _ball_with_curve()
+    obj = ball_with_curve()
     bpy.ops.object.mode_set(mode='EDIT')
     assert bpy.ops.livewire_remesh.segment() == {'FINISHED'}
     assert obj.mode == 'OBJECT' and obj.hide_get()
@@ -167,7 +156,7 @@ def test_remesh_of_another_object_does_not_replace():
 # --- 3. Segments and bad faces you can see -------------------------------------------------
 
 def test_segment_colors_one_per_segment_and_active():
-    _ball_with_curve()
+    ball_with_curve()
     assert bpy.ops.livewire_remesh.segment() == {'FINISHED'}
     seg = bpy.data.objects["Ball" + C.SEGMENTED_SUFFIX]
     mesh = seg.data
@@ -223,7 +212,7 @@ def test_remesh_bad_faces_are_red_and_selectable():
 
 
 def test_select_segment_selects_its_faces_in_edit_mode():
-    _ball_with_curve()
+    ball_with_curve()
     assert bpy.ops.livewire_remesh.segment() == {'FINISHED'}
     seg = bpy.data.objects["Ball" + C.SEGMENTED_SUFFIX]
     labels = convert.read_int_face_attribute(seg.data, C.SEGMENT_ATTRIBUTE)
@@ -239,7 +228,7 @@ def test_select_segment_selects_its_faces_in_edit_mode():
 
 
 def test_changing_a_swatch_repaints_its_segment():
-    _ball_with_curve()
+    ball_with_curve()
     assert bpy.ops.livewire_remesh.segment() == {'FINISHED'}
     seg = bpy.data.objects["Ball" + C.SEGMENTED_SUFFIX]
     item = seg.livewire_remesh.segments[1]
@@ -260,7 +249,7 @@ def test_show_segments_needs_colours():
 # --- 5. Quality box and conventions --------------------------------------------------------
 
 def test_quality_titles_name_each_object_truthfully():
-    _ball_with_curve()
+    ball_with_curve()
     assert bpy.ops.livewire_remesh.segment() == {'FINISHED'}
     seg = bpy.context.view_layer.objects.active
     assert bpy.ops.livewire_remesh.remesh() == {'FINISHED'}
@@ -362,7 +351,7 @@ def test_stages_report_every_step_in_order_and_cancel_between_steps():
 def test_remesh_job_reports_each_stage(monkeypatch):
     """The operator's own job, given a progress as the UI's worker gives it: every step reports
     with its name, in order, and the native remesh reports inside its share."""
-    obj = _ball_with_curve("Steps")
+    obj = ball_with_curve("Steps")
     seen = []
 
     def progress(fraction, text=None):
@@ -406,7 +395,7 @@ def _random_uvs(mesh, seed=5):
 
 
 def test_segment_keeps_the_uvs_of_untouched_faces_and_interpolates_split_ones():
-    obj = _ball_with_curve("Uv")
+    obj = ball_with_curve("Uv")
     uv_src = _random_uvs(obj.data)
     V, F, _ = convert.mesh_to_arrays(obj)
     loops = np.empty(len(F) * 3, dtype=np.int32)

@@ -33,7 +33,7 @@ def wait_tool_idle(timeout=60.0):
     """Until the running tool is built and its seed worker has nothing left to do."""
     def idle():
         t = tool_state()
-        return t is not None and t.session is not None and t.session.worker.idle
+        return t is not None and t.drawing is not None and t.drawing.worker.idle
     yield from H.until(idle, timeout, "the live-wire tool to be ready")
     yield from H.frames(3)
 
@@ -114,13 +114,13 @@ def test():
     # -- Edit Mode: the toolbar's tool; its keymap starts the operator on the first click.
     yield from click_at(view, at[v0])
     tool = tool_state()
-    assert tool.session.curve.controls == [v0], tool.session.curve.controls
+    assert tool.drawing.curve.controls == [v0], tool.drawing.curve.controls
     for v in (v1, v2, v3):
         yield from click_at(view, at[v])
-    assert tool.session.curve.controls == [v0, v1, v2, v3], tool.session.curve.controls
+    assert tool.drawing.curve.controls == [v0, v1, v2, v3], tool.drawing.curve.controls
     yield from view.key('BACK_SPACE', at[v3])
     yield from H.frames(2)
-    assert tool.session.curve.controls == [v0, v1, v2]
+    assert tool.drawing.curve.controls == [v0, v1, v2]
 
     # Hovering v4: the live path v2 -> v4 is drawn where it projects.
     view.move(at[v4])
@@ -133,7 +133,7 @@ def test():
 
     yield from click_at(view, at[v4])
     yield from click_at(view, at[v0])      # the first vertex again: closes the loop
-    assert tool.session.curve.closed and tool.session.curve.controls == [v0, v1, v2, v4]
+    assert tool.drawing.curve.closed and tool.drawing.curve.controls == [v0, v1, v2, v4]
     yield from view.key('RET', at[v0])
     yield from wait_tool_ended()
 
@@ -180,7 +180,7 @@ def test():
     view._event('WHEELDOWNMOUSE', 'PRESS', *at[v2])     # navigation passes through
     yield from H.frames(4)
     assert view.rv3d.view_distance > distance * 1.01, (distance, view.rv3d.view_distance)
-    assert tool_state() is tool and tool.session.curve.controls == [v0, v1, v2]
+    assert tool_state() is tool and tool.drawing.curve.controls == [v0, v1, v2]
     view.front()
     yield from H.frames(4)
     yield from view.key('ESC', at[v2])
@@ -204,13 +204,13 @@ def test():
         yield from click_at(view, at[v])
     yield from view.key('C', at[v2])
     yield from H.frames(2)
-    assert tool.session.curve.closed
+    assert tool.drawing.curve.closed
     view.move(at[v3])
     yield from H.frames(2)
     yield from view.click(at[v3], shift=True)
     yield from wait_tool_idle()
-    assert [c.controls for c in tool.session.finished] == [[v0, v1, v2]]
-    assert tool.session.curve.controls == [v3]
+    assert [c.controls for c in tool.drawing.finished] == [[v0, v1, v2]]
+    assert tool.drawing.curve.controls == [v3]
     yield from click_at(view, at[v4])
     yield from view.key('SPACE', at[v4])
     yield from wait_tool_ended()

@@ -9,7 +9,6 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-import bmesh  # noqa: E402
 import bpy  # noqa: E402
 
 import ui_harness as H  # noqa: E402
@@ -21,18 +20,6 @@ OUT = H.args().out
 MAX_GAP = 1.0
 
 
-def select_in_order(obj, indices):
-    bm = bmesh.from_edit_mesh(obj.data)
-    bm.verts.ensure_lookup_table()
-    for v in bm.verts:
-        v.select = False
-    bm.select_history.clear()
-    for i in indices:
-        bm.verts[i].select = True
-        bm.select_history.add(bm.verts[i])
-    bmesh.update_edit_mesh(obj.data)
-
-
 def test():
     view = H.View()
     obj = H.subdivided_suzanne()
@@ -42,7 +29,7 @@ def test():
     with view.override():
         bpy.ops.object.mode_set(mode='EDIT')
     yield from H.frames(2)
-    select_in_order(obj, [0, 10, 20, 30])
+    H.select_in_order(obj, [0, 10, 20, 30])
     # Run from an event, as from the panel's button: operators run from Python are not kept for
     # the redo panel. A key of this test's own in the Window keymap.
     keyconfigs = bpy.context.window_manager.keyconfigs

@@ -9,7 +9,6 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-import bmesh  # noqa: E402
 import bpy  # noqa: E402
 import numpy as np  # noqa: E402
 
@@ -23,18 +22,6 @@ def srgb(linear):
     """Display value of a linear colour under the Standard view transform."""
     c = np.asarray(linear, dtype=np.float64)
     return np.where(c <= 0.0031308, 12.92 * c, 1.055 * np.power(c, 1 / 2.4) - 0.055)
-
-
-def select_in_order(obj, indices):
-    bm = bmesh.from_edit_mesh(obj.data)
-    bm.verts.ensure_lookup_table()
-    for v in bm.verts:
-        v.select = False
-    bm.select_history.clear()
-    for i in indices:
-        bm.verts[i].select = True
-        bm.select_history.add(bm.verts[i])
-    bmesh.update_edit_mesh(obj.data)
 
 
 def curve_pixels(view, obj, shot, rgb, tolerance=0.15):
@@ -70,7 +57,7 @@ def test():
                     view.region)
     with view.override():
         bpy.ops.object.mode_set(mode='EDIT')
-    select_in_order(obj, loop)
+    H.select_in_order(obj, loop)
     with view.override():
         assert bpy.ops.livewire_remesh.add_curve(closed=True) == {'FINISHED'}
         bpy.ops.mesh.select_all(action='DESELECT')

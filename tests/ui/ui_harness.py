@@ -24,6 +24,19 @@ import livewire_remesh  # noqa: E402
 PASS_LINE = "ui-test passed:"
 
 
+def select_in_order(obj, indices):
+    """In Edit Mode: select these vertices only, in this order (the selection history)."""
+    bm = bmesh.from_edit_mesh(obj.data)
+    bm.verts.ensure_lookup_table()
+    for v in bm.verts:
+        v.select = False
+    bm.select_history.clear()
+    for i in indices:
+        bm.verts[i].select = True
+        bm.select_history.add(bm.verts[i])
+    bmesh.update_edit_mesh(obj.data)
+
+
 def args():
     parser = argparse.ArgumentParser()
     parser.add_argument("--out", default=os.path.join(REPO, "build", "ui"))

@@ -113,7 +113,7 @@ class LiveCurve:
         return distinct >= (3 if self.closed else 2)
 
 
-class Session:
+class Drawing:
     """The tool's state: the curve being drawn, curves finished with Shift+click, and the pieces
     traced so far (by their end vertices, so an edit only traces what changed)."""
 

@@ -1,10 +1,10 @@
-"""The live-wire tool's state without a window (live_session: no bpy): pieces, seeds in the
+"""The live-wire tool's state without a window (live_drawing: no bpy): pieces, seeds in the
 worker thread, closing, Backspace, moving and inserting control vertices, unreachable clicks."""
 
 import numpy as np
 import pytest
 
-from livewire_remesh import core, live_session
+from livewire_remesh import core, live_drawing
 
 
 @pytest.fixture(scope="module")
@@ -19,14 +19,14 @@ def far_apart(V, k):
     return [int(np.argmax(V @ d)) for d in dirs[:k]]
 
 
-def session(mesh):
+def drawing(mesh):
     V, F, lw = mesh
-    return live_session.Session(lw, V)
+    return live_drawing.Drawing(lw, V)
 
 
 def test_joined_pieces_are_the_traced_curve(mesh):
     V, F, lw = mesh
-    s = session(mesh)
+    s = drawing(mesh)
     a, b, c, d = far_apart(V, 4)
     for v in (a, b, c):
         assert s.add(v) == 'added'
@@ -41,7 +41,7 @@ def test_joined_pieces_are_the_traced_curve(mesh):
 
 def test_seed_runs_in_the_worker_and_follows_the_last_click(mesh):
     V, F, lw = mesh
-    s = session(mesh)
+    s = drawing(mesh)
     a, b, c = far_apart(V, 3)
     s.add(a)
     s.add(b)
@@ -59,7 +59,7 @@ def test_seed_runs_in_the_worker_and_follows_the_last_click(mesh):
 
 def test_a_piece_asked_before_its_seed_is_ready_arrives_later(mesh):
     V, F, lw = mesh
-    s = session(mesh)
+    s = drawing(mesh)
     a, b, c = far_apart(V, 3)
     s.add(a)
     # Straight after the click the worker is still seeding a: the piece a-b is not known yet
@@ -74,7 +74,7 @@ def test_a_piece_asked_before_its_seed_is_ready_arrives_later(mesh):
 
 def test_close_backspace_toggle(mesh):
     V, F, lw = mesh
-    s = session(mesh)
+    s = drawing(mesh)
     a, b, c = far_apart(V, 3)
     s.add(a)
     s.add(b)
@@ -94,7 +94,7 @@ def test_close_backspace_toggle(mesh):
 
 def test_move_and_insert(mesh):
     V, F, lw = mesh
-    s = session(mesh)
+    s = drawing(mesh)
     a, b, c, d = far_apart(V, 4)
     s.add(a)
     s.add(b)
@@ -115,7 +115,7 @@ def test_move_and_insert(mesh):
 
 def test_shift_click_finishes_the_curve_and_starts_another(mesh):
     V, F, lw = mesh
-    s = session(mesh)
+    s = drawing(mesh)
     a, b, c, d = far_apart(V, 4)
     s.add(a)
     s.add(b)
@@ -132,7 +132,7 @@ def test_shift_click_finishes_the_curve_and_starts_another(mesh):
 
 def test_reopen_a_stored_curve(mesh):
     V, F, lw = mesh
-    s = session(mesh)
+    s = drawing(mesh)
     a, b, c = far_apart(V, 3)
     s.open([a, b, c], True)
     assert s.wait()
@@ -144,7 +144,7 @@ def test_a_vertex_on_another_part_is_refused():
     V1, F1 = core.icosphere(2)
     V = np.vstack([V1, V1 + [5.0, 0, 0]])
     F = np.vstack([F1, F1 + len(V1)]).astype(np.int32)
-    s = live_session.Session(core.LiveWire(V, F), V)
+    s = live_drawing.Drawing(core.LiveWire(V, F), V)
     s.add(0)
     s.add(1)
     # Clicked before the seed is ready: accepted, then dropped with a message.
@@ -159,10 +159,10 @@ def test_a_vertex_on_another_part_is_refused():
 
 
 def test_live_piece_never_starts_elsewhere_while_seeds_swap(mesh):
-    """path_to() on the main thread while the worker seeds: each live piece the session hands
+    """path_to() on the main thread while the worker seeds: each live piece the drawing hands
     out starts at the vertex it claims (the native side swaps in a finished seed)."""
     V, F, lw = mesh
-    s = session(mesh)
+    s = drawing(mesh)
     a, b, c = far_apart(V, 3)
     s.add(a)
     targets = far_apart(V, 6)
@@ -179,9 +179,9 @@ def test_live_piece_never_starts_elsewhere_while_seeds_swap(mesh):
 
 
 def test_dashes_and_nearest():
-    d = live_session.dashes([0, 0, 0], [1, 0, 0], 4)
+    d = live_drawing.dashes([0, 0, 0], [1, 0, 0], 4)
     assert d.shape == (8, 3) and np.allclose(d[0], 0) and np.allclose(d[-1], [1, 0, 0])
     pts = [(0.0, 0.0), None, (10.0, 0.0), (3.0, 4.0)]
-    assert live_session.nearest_within(pts, (2.0, 3.0), 10) == 3
-    assert live_session.nearest_within(pts, (50.0, 50.0), 10) is None
-    assert live_session.nearest_within([None], (0.0, 0.0), 10) is None
+    assert live_drawing.nearest_within(pts, (2.0, 3.0), 10) == 3
+    assert live_drawing.nearest_within(pts, (50.0, 50.0), 10) is None
+    assert live_drawing.nearest_within([None], (0.0, 0.0), 10) is None
