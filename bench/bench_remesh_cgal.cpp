@@ -1,13 +1,24 @@
 // Our uniform remesher against CGAL's Polygon_mesh_processing::isotropic_remeshing on the shared
-// meshes: same target edge length (the mean input edge length), 10 iterations, borders kept as
-// constraints on both sides. Prints a markdown table; usage:
-//   bench_remesh_cgal [--runs N] [mesh.off ...]
-// Each mesh is remeshed N times (default 5) by both, alternating, so that both see the same load;
-// the table gives the median seconds of each and the median of the N per-run time ratios.
+// meshes: 10 iterations, borders kept as constraints on both sides. Prints a markdown table; usage:
+//   bench_remesh_cgal [--runs N] [--threads T] [--pipeline] [mesh.off ...]
+// Plain (the default): our RAR without error control, at the mean input edge length, against
+// CGAL at the same length. --pipeline: the whole of ours with default options, the paper's
+// pipeline at as many vertices as the input (segment along the section loop of
+// tests/native/section_curve.h, then RAR with the boundary locked, small-angle removal and the
+// quality pass), against CGAL at the edge length our RAR chose. --threads T: ours on T threads
+// (default: every core); CGAL's remesher uses one. Each mesh is remeshed N times (default 5) by
+// both, alternating, so that both see the same load; the table gives the median seconds of each
+// and the median of the N per-run time ratios.
 #include "io/mesh_io.h"
+#include "livewire/livewire.h"
 #include "measures/hausdorff.h"
 #include "measures/quality.h"
+#include "mesh/creases.h"
+#include "mesh/parallel.h"
 #include "remeshing/remeshing.h"
+#include "remeshing/segment_remeshing.h"
+#include "segmentation/segmentation.h"
+#include "section_curve.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/remesh.h>
@@ -33,6 +44,17 @@ struct Run {
     double seconds = 0;
 };
 
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+double mean_edge_length(const lwr::MeshArrays& m) {
+    double sum = 0;
+    for (int f = 0; f < m.F.rows(); ++f)
+        for (int k = 0; k < 3; ++k) sum += (m.V.row(m.F(f, k)) - m.V.row(m.F(f, (k + 1) % 3))).norm();
+    return sum / (3.0 * m.F.rows());  // interior edges counted twice, border edges once: close enough
+}
+
 Run run_ours(const lwr::MeshArrays& in, double length) {
     lwr::SurfaceMesh mesh = lwr::SurfaceMesh::from_arrays(in.V, in.F);
     lwr::RemeshOptions opt;
@@ -43,8 +65,29 @@ Run run_ours(const lwr::MeshArrays& in, double length) {
     opt.max_error = std::numeric_limits<double>::infinity();
     const auto t0 = std::chrono::steady_clock::now();
     lwr::remesh(mesh, opt);
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return {mesh.points(), mesh.faces(), s};
+    return {mesh.points(), mesh.faces(), seconds_since(t0)};
+}
+
+// The curve is the user's drawing, so it is traced before the clock starts.
+std::vector<lwr::Curve> section_curve(const lwr::MeshArrays& in) {
+    const lwr::LiveWire lw(in.V, in.F);
+    return {lw.trace(lwr::test::section_controls(in.V, in.F), true)};
+}
+
+// The add-on's pipeline with its defaults (pipeline.py: core.segment, then core.remesh with
+// segment_phase); sets `length` to the mean edge length of the result, for CGAL's run.
+Run run_pipeline(const lwr::MeshArrays& in, const std::vector<lwr::Curve>& curves, double& length) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const lwr::SegmentResult seg = lwr::segment(in.V, in.F, curves, lwr::SegmentOptions{});
+    lwr::SurfaceMesh mesh = lwr::SurfaceMesh::from_arrays(seg.mesh.points(), seg.mesh.faces());
+    mesh.set_labels(seg.mesh.labels());
+    lwr::RemeshOptions rar;
+    rar.target_vertices = static_cast<int>(in.V.rows());
+    rar.feature_angle_deg = lwr::kDefaultCreaseAngleDeg;
+    lwr::segment_remesh(mesh, rar, lwr::SmallAngleOptions{});
+    const double seconds = seconds_since(t0);
+    length = mean_edge_length({mesh.points(), mesh.faces()});
+    return {mesh.points(), mesh.faces(), seconds};
 }
 
 Run run_cgal(const lwr::MeshArrays& in, double length) {
@@ -61,7 +104,7 @@ Run run_cgal(const lwr::MeshArrays& in, double length) {
                              CGAL::parameters::number_of_iterations(10)
                                  .edge_is_constrained_map(constrained)
                                  .protect_constraints(false));
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double s = seconds_since(t0);
     mesh.collect_garbage();
     Run r;
     r.seconds = s;
@@ -78,13 +121,6 @@ Run run_cgal(const lwr::MeshArrays& in, double length) {
         ++row;
     }
     return r;
-}
-
-double mean_edge_length(const lwr::MeshArrays& m) {
-    double sum = 0;
-    for (int f = 0; f < m.F.rows(); ++f)
-        for (int k = 0; k < 3; ++k) sum += (m.V.row(m.F(f, k)) - m.V.row(m.F(f, (k + 1) % 3))).norm();
-    return sum / (3.0 * m.F.rows());  // interior edges counted twice, border edges once: close enough
 }
 
 double median(std::vector<double> x) {
@@ -106,11 +142,15 @@ void print_row(const std::string& name, const char* who, const Run& r, const lwr
 int main(int argc, char** argv) {
     std::vector<std::string> paths;
     int runs = 5;
+    bool pipeline = false;
     for (int i = 1; i < argc; ++i) {
         const std::string arg = argv[i];
         if (arg == "--runs" && i + 1 < argc) runs = std::max(1, std::stoi(argv[++i]));
+        else if (arg == "--threads" && i + 1 < argc) lwr::set_max_threads(std::max(0, std::stoi(argv[++i])));
+        else if (arg == "--pipeline") pipeline = true;
         else paths.push_back(arg);
     }
+    std::printf("ours: %s on %d threads\n\n", pipeline ? "the whole pipeline" : "RAR", lwr::max_threads());
     if (paths.empty())
         for (const auto& entry : std::filesystem::directory_iterator(LWR_MESH_DIR))
             if (entry.path().extension() == ".off") paths.push_back(entry.path().string());
@@ -121,11 +161,12 @@ int main(int argc, char** argv) {
     for (const auto& path : paths) {
         const lwr::MeshArrays in = lwr::read_mesh(path);
         const std::string name = std::filesystem::path(path).stem().string();
-        const double length = mean_edge_length(in);
+        const std::vector<lwr::Curve> curves = pipeline ? section_curve(in) : std::vector<lwr::Curve>();
+        double length = mean_edge_length(in);
         Run ours, cgal;
         std::vector<double> t_ours, t_cgal, ratio;
         for (int r = 0; r < runs; ++r) {
-            ours = run_ours(in, length);
+            ours = pipeline ? run_pipeline(in, curves, length) : run_ours(in, length);
             cgal = run_cgal(in, length);
             t_ours.push_back(ours.seconds);
             t_cgal.push_back(cgal.seconds);

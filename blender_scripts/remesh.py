@@ -67,6 +67,9 @@ def parse_args(argv):
     p.add_argument("--output", help="result mesh: .obj, .ply (core.write_mesh) or .blend")
     p.add_argument("--report", help="JSON report path")
     p.add_argument("--output-dir", default="out")
+    p.add_argument("--threads", type=int, default=0,
+                   help="threads the native core uses (default 0: every core); the result is "
+                        "the same for every count")
     args = p.parse_args(argv)
     if args.target_vertices is not None and args.target_vertices <= 0:
         p.error("--target-vertices must be positive")
@@ -80,6 +83,8 @@ def parse_args(argv):
         p.error("--crease-angle must be at least 0 and below 180 degrees")
     if args.max_error is not None and not args.max_error > 0:
         p.error("--max-error must be positive")
+    if args.threads < 0:
+        p.error("--threads must be 0 (every core) or more")
     return args
 
 
@@ -373,6 +378,7 @@ def run(args):
         raise UserError(error)
     if not hasattr(bpy.types.Scene, "livewire_remesh"):
         livewire_remesh.register()
+    threads = pipeline.set_threads(args.threads)
     out_dir = args.output_dir
     name, V, F, curves, labels, src = load_input(args)
     stem = name.lower() if args.input is None else os.path.splitext(os.path.basename(args.input))[0]
@@ -397,7 +403,8 @@ def run(args):
               "parameters": {"mode": args.mode, "target_vertices": args.target_vertices,
                              "edge_length": args.edge_length, "min_angle": args.min_angle,
                              "max_angle": args.max_angle, "crease_angle": args.crease_angle,
-                             "max_error": args.max_error, "segmentation": args.segmentation}}
+                             "max_error": args.max_error, "segmentation": args.segmentation,
+                             "threads": threads}}
     try:
         report["input"] = pipeline.quality(V, F)
         Vs, Fs, ls = V, F, labels

@@ -62,6 +62,7 @@ class NativeJobOperator:
     # subclasses: prepare(context) -> Job (raise ValidationError / ValueError)
 
     def _prepare(self, context):
+        pipeline.set_threads(context.scene.livewire_remesh.threads)
         try:
             return self.prepare(context)
         except ValueError as exc:      # ValidationError is one

@@ -23,6 +23,14 @@ def core_error():
     return None
 
 
+def set_threads(threads):
+    """How many threads the core uses from now on, for the whole process (0: every core);
+    returns the number it uses."""
+    from . import core
+    core.set_threads(int(threads))
+    return core.threads()
+
+
 def as_arrays(V, F):
     """The contract's dtypes: V float64 (n, 3), F int32 (m, 3), contiguous."""
     V = np.ascontiguousarray(V, dtype=np.float64).reshape(-1, 3)

@@ -173,6 +173,9 @@ class LWR_SceneSettings(bpy.types.PropertyGroup):
         name="Carry UVs and Colours", default=True,
         description="Segment and Remesh carry the UV maps and colour attributes onto the result "
                     "by projection onto the source; off: the result has none")
+    threads: IntProperty(name="Threads", min=0, default=0,
+                         description="Threads the native core uses; 0: every core of this "
+                                     "machine. Only the speed changes, never the result")
     show_curves: BoolProperty(name="Show Curves", default=True,
                               description="Draw the live-wire curves over the surface in the 3D "
                                           "view; off: not drawn")

@@ -145,6 +145,7 @@ class LIVEWIRE_REMESH_PT_results(_MeshSubPanel, bpy.types.Panel):
         col.prop(settings, "keep_source_visible")
         col.prop(settings, "keep_earlier")
         col.prop(settings, "carry_data")
+        layout.prop(settings, "threads")
         ob_settings = obj.livewire_remesh
         if ob_settings.source is not None:
             layout.label(text="Made from %s" % ob_settings.source.name)

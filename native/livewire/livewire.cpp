@@ -1,17 +1,17 @@
 #include "livewire/livewire.h"
+
+#include "mesh/parallel.h"
 #include "mesh/validate.h"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <exception>
 #include <limits>
 #include <mutex>
 #include <numeric>
 #include <stdexcept>
 #include <string>
-#include <thread>
 #include <utility>
 
 namespace lwr {
@@ -20,28 +20,6 @@ namespace {
 
 constexpr int kMaxSteinerPoints = 16;
 constexpr float kUnreached = std::numeric_limits<float>::infinity();
-
-// Runs a on another thread and b on this one (the machine budget is two cores); an exception
-// on the other thread is rethrown here instead of terminating the process.
-template <class A, class B>
-void run_both(A&& a, B&& b) {
-    std::exception_ptr error;
-    std::thread other([&] {
-        try {
-            a();
-        } catch (...) {
-            error = std::current_exception();
-        }
-    });
-    try {
-        b();
-    } catch (...) {
-        other.join();
-        throw;
-    }
-    other.join();
-    if (error) std::rethrow_exception(error);
-}
 
 // A cache-friendly vertex order: by the Morton code of the position (21 bits per axis in the
 // bounding box), so that vertices close on the surface are close in memory and the search's
@@ -450,12 +428,8 @@ void propagate(const SteinerGraph& g, const SearchField& field, int source, int 
 void propagate_all(const SteinerGraph& g, const std::vector<SearchField>& fields, int source, int stop_at,
                    std::vector<Search>& searches) {
     searches.resize(fields.size());
-    if (fields.size() == 1) {
-        propagate(g, fields[0], source, stop_at, searches[0]);
-        return;
-    }
-    run_both([&] { propagate(g, fields[1], source, stop_at, searches[1]); },
-             [&] { propagate(g, fields[0], source, stop_at, searches[0]); });
+    parallel_for(static_cast<int>(fields.size()),
+                 [&](int i) { propagate(g, fields[i], source, stop_at, searches[i]); }, 1);
 }
 
 // The cheapest search's node path source -> w (w reachable in at least one of them).
@@ -532,20 +506,18 @@ LiveWire::LiveWire(const Points& V, const Faces& F, const LiveWireOptions& optio
                                     " Steiner points each are too many graph nodes; use fewer points");
     // The graph does not depend on the metric: build both at once.
     std::vector<MetricField> metrics;
-    run_both(
-        [&] {
+    parallel_for(2, [&](int part) {
+        if (part == 0) {
             m.component = connected_components(m.mesh);
             m.graph = SteinerGraph(m.mesh, options.steiner_points);
-        },
-        [&] {
-            if (options.metric == LiveWireOptions::Metric::Anisotropic) {
-                m.curvature = principal_curvatures(m.mesh, options.curvature_smoothing);
-                for (PrincipalDirection d : {PrincipalDirection::Max, PrincipalDirection::Min})
-                    metrics.push_back(anisotropic_metric(m.curvature, d, options.alpha));
-            } else {
-                metrics.emplace_back();
-            }
-        });
+        } else if (options.metric == LiveWireOptions::Metric::Anisotropic) {
+            m.curvature = principal_curvatures(m.mesh, options.curvature_smoothing);
+            for (PrincipalDirection d : {PrincipalDirection::Max, PrincipalDirection::Min})
+                metrics.push_back(anisotropic_metric(m.curvature, d, options.alpha));
+        } else {
+            metrics.emplace_back();
+        }
+    }, 1);
     for (const MetricField& f : metrics) m.fields.push_back(search_field(m.graph, f));
 }
 

@@ -1,16 +1,14 @@
 #include "measures/hausdorff.h"
 
+#include "mesh/parallel.h"
 #include "spatial/aabb_tree.h"
 
 #include <Eigen/Geometry>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <functional>
 #include <stdexcept>
-#include <system_error>
-#include <thread>
 #include <utility>
 #include <vector>
 
@@ -18,8 +16,8 @@ namespace lwr {
 namespace {
 
 constexpr double kMaxFaceSamples = 1e7;
-constexpr size_t kParallelThreshold = 20000;  // below this, starting threads costs more than it saves
-constexpr size_t kBlock = 256;                // sample items handed to a thread at a time
+constexpr size_t kBlock = 256;       // consecutive samples that share one pruning chain
+constexpr int kParallelBlocks = 78;  // blocks (about 20000 samples) worth a further thread
 
 // What to sample on one mesh. Samples are generated on the fly, so memory stays O(faces).
 struct Sampling {
@@ -87,58 +85,44 @@ Vec3 face_sample(const Vec3& a, const Vec3& b, const Vec3& c, int i) {
 // Largest distance from the samples of (V, F) to the mesh of `tree`.
 double one_sided(const Points& V, const Faces& F, const Sampling& s, const AabbTree& tree) {
   const size_t items = s.item_count(), nv = s.vertices.size(), ne = s.edges.size();
-  std::atomic<size_t> next{0};
-
-  const auto worker = [&](double& result) {
+  const int blocks = static_cast<int>((items + kBlock - 1) / kBlock);
+  std::vector<double> block_max_sq(blocks, 0.0);
+  parallel_for(blocks, [&](int block) {
     double max_sq = 0;
-    for (;;) {
-      const size_t begin = next.fetch_add(kBlock);
-      if (begin >= items) break;
-      const size_t end = std::min(items, begin + kBlock);
-      // Consecutive samples are close, so d(prev) + |q - prev| bounds d(q) and prunes the search.
-      bool have_prev = false;
-      Vec3 prev = Vec3::Zero();
-      double prev_d = 0;
-      const auto visit = [&](const Vec3& q) {
-        ClosestPoint hit;
-        if (have_prev) {
-          const double bound = prev_d + (q - prev).norm();
-          hit = tree.closest_point(q, bound * bound * (1 + 1e-9));
-        } else {
-          hit = tree.closest_point(q);
-        }
-        have_prev = true;
-        prev = q;
-        prev_d = std::sqrt(hit.sq_distance);
-        max_sq = std::max(max_sq, hit.sq_distance);
-      };
-      for (size_t item = begin; item < end; ++item) {
-        if (item < nv) {
-          visit(V.row(s.vertices[item]));
-        } else if (item < nv + ne) {
-          const auto [a, b] = s.edges[item - nv];
-          visit(0.5 * (V.row(a) + V.row(b)).transpose());
-        } else {
-          const Eigen::Index t = static_cast<Eigen::Index>(item - nv - ne);
-          const Vec3 a = V.row(F(t, 0)), b = V.row(F(t, 1)), c = V.row(F(t, 2));
-          for (int i = 0; i < s.face_samples[t]; ++i) visit(face_sample(a, b, c, i));
-        }
+    const size_t begin = static_cast<size_t>(block) * kBlock;
+    const size_t end = std::min(items, begin + kBlock);
+    // Consecutive samples are close, so d(prev) + |q - prev| bounds d(q) and prunes the search.
+    bool have_prev = false;
+    Vec3 prev = Vec3::Zero();
+    double prev_d = 0;
+    const auto visit = [&](const Vec3& q) {
+      ClosestPoint hit;
+      if (have_prev) {
+        const double bound = prev_d + (q - prev).norm();
+        hit = tree.closest_point(q, bound * bound * (1 + 1e-9));
+      } else {
+        hit = tree.closest_point(q);
+      }
+      have_prev = true;
+      prev = q;
+      prev_d = std::sqrt(hit.sq_distance);
+      max_sq = std::max(max_sq, hit.sq_distance);
+    };
+    for (size_t item = begin; item < end; ++item) {
+      if (item < nv) {
+        visit(V.row(s.vertices[item]));
+      } else if (item < nv + ne) {
+        const auto [a, b] = s.edges[item - nv];
+        visit(0.5 * (V.row(a) + V.row(b)).transpose());
+      } else {
+        const Eigen::Index t = static_cast<Eigen::Index>(item - nv - ne);
+        const Vec3 a = V.row(F(t, 0)), b = V.row(F(t, 1)), c = V.row(F(t, 2));
+        for (int i = 0; i < s.face_samples[t]; ++i) visit(face_sample(a, b, c, i));
       }
     }
-    result = max_sq;
-  };
-
-  const unsigned wanted = s.sample_count >= kParallelThreshold ? std::max(1u, std::thread::hardware_concurrency()) : 1;
-  std::vector<double> results(wanted, 0.0);
-  std::vector<std::thread> pool;
-  try {
-    for (unsigned i = 1; i < wanted; ++i) pool.emplace_back(worker, std::ref(results[i]));
-  } catch (const std::system_error&) {
-    // Fewer threads only means the blocks are shared among fewer workers.
-  }
-  worker(results[0]);
-  for (std::thread& t : pool) t.join();
-  return std::sqrt(*std::max_element(results.begin(), results.end()));
+    block_max_sq[block] = max_sq;
+  }, kParallelBlocks);
+  return blocks ? std::sqrt(*std::max_element(block_max_sq.begin(), block_max_sq.end())) : 0.0;
 }
 
 }  // namespace

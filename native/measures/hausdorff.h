@@ -19,7 +19,7 @@ inline double max_error_or_default(double max_error, double diagonal) {
 //! and deterministic low-discrepancy points inside the faces, distributed by area. With
 //! \p samples_per_unit_area_hint == 0 the face samples bring the total to about 10 per face;
 //! with a positive hint each face gets about hint * area samples (at most 1e7 per mesh).
-//! The result is symmetric in the two meshes. The queries run on all hardware threads.
+//! The result is symmetric in the two meshes. The queries run on max_threads() threads.
 //! \throw std::invalid_argument when a mesh has no faces, an index is out of range, a used vertex
 //! is not finite, or the hint is negative.
 double hausdorff_distance(const Points& V1, const Faces& F1, const Points& V2, const Faces& F2,

@@ -194,7 +194,7 @@ public:
                 tick();
                 if (quality_flip(e)) ++moves, touch(a), touch(b);
             }
-            // Which vertices may gain, judged on both cores before the moves (the moves re-check).
+            // Which vertices may gain, judged in parallel before the moves (the moves re-check).
             std::vector<char> may(m_.vertices_size(), 0);
             parallel_for(m_.vertices_size(), [&](int v) {
                 GainCheck g;

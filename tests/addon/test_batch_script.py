@@ -204,6 +204,7 @@ def test_bad_arguments_exit_2(tmp_path, run_main):
     (("--crease-angle", "180"), "--crease-angle must be at least 0 and below 180"),
     (("--max-error", "0"), "--max-error must be positive"),
     (("--max-error", "nan"), "--max-error must be positive"),
+    (("--threads", "-1"), "--threads must be 0 (every core) or more"),
 ])
 def test_bad_angle_and_error_arguments_exit_2(tmp_path, run_main, args, message):
     proc = run_main(*args, "--output-dir", tmp_path / "out")
@@ -221,6 +222,18 @@ def test_angle_and_error_arguments_reach_the_core(tmp_path, run_main):
     assert report["parameters"]["max_angle"] == 180 and report["parameters"]["crease_angle"] == 0
     assert report["remesh_report"]["max_error"] == float("inf")
     assert report["remesh_report"]["small_angles"]["wide_before"] == 0   # 180: none is wide
+    assert report["parameters"]["threads"] == (os.cpu_count() or 1)     # default: every core
+
+
+def test_threads_argument_reaches_the_core(tmp_path, run_main):
+    from livewire_remesh import core
+    try:
+        proc = run_main("--output-dir", tmp_path / "out", "--threads", "1")
+        assert proc.returncode == 0, proc.stdout + proc.stderr
+        report = json.loads((tmp_path / "out" / "suzanne_report.json").read_text())
+        assert report["parameters"]["threads"] == 1
+    finally:
+        core.set_threads(0)
 
 
 def test_missed_error_bound_is_reported(tmp_path, run_main):

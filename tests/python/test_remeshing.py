@@ -1,3 +1,5 @@
+import os
+
 import numpy as np
 import pytest
 
@@ -110,3 +112,31 @@ def test_plain_rar_keeps_the_fins_angles():
     core.check_mesh(V2, F2)
     assert core.quality(V2, F2)["angle_min"] >= 28.0
     assert core.hausdorff_percent(V, F, V2, F2) <= 0.75
+
+
+@pytest.fixture
+def thread_setting():
+    yield core.set_threads
+    core.set_threads(0)
+
+
+def test_thread_count_changes_speed_only(thread_setting):
+    V, F = _sphere(4)
+    labels = (V[F].mean(axis=1)[:, 2] > 0.3).astype(np.int32)
+    runs = []
+    for threads in (1, 3):
+        thread_setting(threads)
+        assert core.threads() == threads
+        V2, F2, L2, report = core.remesh(V, F, labels, target_edge_length=0.08,
+                                         segment_phase=True, return_report=True)
+        runs.append((V2, F2, L2, core.hausdorff_percent(V, F, V2, F2)))
+    (Va, Fa, La, ha), (Vb, Fb, Lb, hb) = runs
+    assert np.array_equal(Va, Vb) and np.array_equal(Fa, Fb) and np.array_equal(La, Lb)
+    assert ha == hb
+
+
+def test_thread_setting_rejects_negative_and_zero_means_every_core(thread_setting):
+    with pytest.raises(ValueError, match="threads must be >= 0"):
+        thread_setting(-1)
+    thread_setting(0)
+    assert core.threads() == (os.cpu_count() or 1)
