@@ -5,7 +5,7 @@
 // CGAL at the same length. --pipeline: the whole of ours with default options, the paper's
 // pipeline at as many vertices as the input (segment along the section loop of
 // tests/native/section_curve.h, then RAR with the boundary locked, small-angle removal and the
-// quality pass), against CGAL at the edge length our RAR chose. --threads T: ours on T threads
+// quality pass), against CGAL at the edge length that gives as many vertices. --threads T: ours on T threads
 // (default: every core); CGAL's remesher uses one. Each mesh is remeshed N times (default 5) by
 // both, alternating, so that both see the same load; the table gives the median seconds of each
 // and the median of the N per-run time ratios.
@@ -26,6 +26,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <limits>
 #include <cstdio>
 #include <filesystem>
@@ -75,8 +76,8 @@ std::vector<lwr::Curve> section_curve(const lwr::MeshArrays& in) {
 }
 
 // The add-on's pipeline with its defaults (pipeline.py: core.segment, then core.remesh with
-// segment_phase); sets `length` to the mean edge length of the result, for CGAL's run.
-Run run_pipeline(const lwr::MeshArrays& in, const std::vector<lwr::Curve>& curves, double& length) {
+// segment_phase).
+Run run_pipeline(const lwr::MeshArrays& in, const std::vector<lwr::Curve>& curves) {
     const auto t0 = std::chrono::steady_clock::now();
     const lwr::SegmentResult seg = lwr::segment(in.V, in.F, curves, lwr::SegmentOptions{});
     lwr::SurfaceMesh mesh = lwr::SurfaceMesh::from_arrays(seg.mesh.points(), seg.mesh.faces());
@@ -85,9 +86,7 @@ Run run_pipeline(const lwr::MeshArrays& in, const std::vector<lwr::Curve>& curve
     rar.target_vertices = static_cast<int>(in.V.rows());
     rar.feature_angle_deg = lwr::kDefaultCreaseAngleDeg;
     lwr::segment_remesh(mesh, rar, lwr::SmallAngleOptions{});
-    const double seconds = seconds_since(t0);
-    length = mean_edge_length({mesh.points(), mesh.faces()});
-    return {mesh.points(), mesh.faces(), seconds};
+    return {mesh.points(), mesh.faces(), seconds_since(t0)};
 }
 
 Run run_cgal(const lwr::MeshArrays& in, double length) {
@@ -163,10 +162,17 @@ int main(int argc, char** argv) {
         const std::string name = std::filesystem::path(path).stem().string();
         const std::vector<lwr::Curve> curves = pipeline ? section_curve(in) : std::vector<lwr::Curve>();
         double length = mean_edge_length(in);
+        if (pipeline) {
+            // CGAL's edges come out shorter than the length asked for: two untimed runs scale it
+            // so that CGAL makes as many vertices as ours.
+            const Run calibration = run_pipeline(in, curves);
+            for (int i = 0; i < 2; ++i)
+                length *= std::sqrt(static_cast<double>(run_cgal(in, length).V.rows()) / calibration.V.rows());
+        }
         Run ours, cgal;
         std::vector<double> t_ours, t_cgal, ratio;
         for (int r = 0; r < runs; ++r) {
-            ours = pipeline ? run_pipeline(in, curves, length) : run_ours(in, length);
+            ours = pipeline ? run_pipeline(in, curves) : run_ours(in, length);
             cgal = run_cgal(in, length);
             t_ours.push_back(ours.seconds);
             t_cgal.push_back(cgal.seconds);
