@@ -149,7 +149,7 @@ int main(int argc, char** argv) {
         else if (arg == "--pipeline") pipeline = true;
         else paths.push_back(arg);
     }
-    std::printf("ours: %s on %d threads\n\n", pipeline ? "the whole pipeline" : "RAR", lwr::max_threads());
+    std::printf("ours: %s, threads: %d\n\n", pipeline ? "the whole pipeline" : "RAR", lwr::max_threads());
     if (paths.empty())
         for (const auto& entry : std::filesystem::directory_iterator(LWR_MESH_DIR))
             if (entry.path().extension() == ".off") paths.push_back(entry.path().string());
