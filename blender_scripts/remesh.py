@@ -16,7 +16,8 @@ The report holds the quality of the input, segmented and remeshed meshes (core.q
 Hausdorff distance, ``bound`` (pipeline.bound_check: the error bound, the measured distance and
 whether it was met; ``bound_met`` repeats the last, and a WARNING line naming both figures says
 when it was missed), the segment count, the seconds per stage, core.remesh's own report and
-``remeshed_bad_angles``: the triangles still below --min-angle (a WARNING line when non-zero).
+``remeshed_bad_angles``: the triangles still below --min-angle, and ``remeshed_degenerate_faces``:
+the triangles without area (core.check_mesh; each a WARNING line when non-zero).
 Exit codes: 0 = done; 1 = bad input, a failed stage or a missing native build (one line on
 stderr); 2 = bad arguments.
 """
@@ -367,6 +368,9 @@ def print_table(report):
     if report["remeshed_bad_angles"]:
         print("WARNING: %d remeshed triangles still have an angle below %g degrees"
               % (report["remeshed_bad_angles"], report["parameters"]["min_angle"]))
+    if report["remeshed_degenerate_faces"]:
+        print("WARNING: %d remeshed triangles are degenerate (no area: corners collinear or "
+              "coincident)" % report["remeshed_degenerate_faces"])
 
 
 # ---- main -------------------------------------------------------------------------------------
@@ -426,6 +430,7 @@ def run(args):
                 max_error=args.max_error, progress=ProgressPrinter("remesh"))
         report["remeshed"] = pipeline.quality(V2, F2)
         report["remeshed_bad_angles"] = pipeline.bad_angles(remesh_report)
+        report["remeshed_degenerate_faces"] = int(len(pipeline.check(V2, F2)))
         report["remesh_report"] = remesh_report
         report["segments"] = int(len(np.unique(l2)))
         report["hausdorff_percent"] = pipeline.hausdorff_percent(V, F, V2, F2)

@@ -55,11 +55,12 @@ def split_nonmanifold_vertices(V, F):
 
 
 def check(V, F):
-    """Raise ValueError when (V, F) is not acceptable for the core (its own message)."""
+    """Raise ValueError when (V, F) is not acceptable for the core (its own message); else the
+    indices of its degenerate triangles (no area to speak of: valid input, never an output)."""
     if len(V) == 0 or len(F) == 0:
         raise ValueError("the mesh is empty (%d vertices, %d triangles)" % (len(V), len(F)))
     from . import core
-    core.check_mesh(V, F)
+    return core.check_mesh(V, F)
 
 
 def quality(V, F):

@@ -26,6 +26,15 @@ std::array<double, 3> triangle_angles(const Vec3& a, const Vec3& b, const Vec3& 
 //! Smallest interior angle in degrees (0 for a degenerate triangle).
 double triangle_min_angle(const Vec3& a, const Vec3& b, const Vec3& c);
 
+//! Below this smallest angle (degrees) a triangle has no area to speak of: its corners are
+//! collinear, or two coincide, up to rounding. No output of the pipeline may keep one.
+constexpr double kDegenerateAngleDeg = 1e-3;
+
+//! Whether triangle (a, b, c) is degenerate (smallest angle below kDegenerateAngleDeg).
+inline bool is_degenerate_triangle(const Vec3& a, const Vec3& b, const Vec3& c) {
+    return !(triangle_min_angle(a, b, c) >= kDegenerateAngleDeg);
+}
+
 //! Smallest and largest interior angle in degrees (0 and 180 for a degenerate triangle).
 struct AngleRange {
     double min, max;

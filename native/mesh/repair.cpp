@@ -1,5 +1,7 @@
 #include "mesh/repair.h"
 
+#include "measures/triangle_quality.h"
+
 #include <algorithm>
 #include <array>
 #include <numeric>
@@ -71,6 +73,72 @@ int split_nonmanifold_vertices(Points& V, Faces& F) {
         for (size_t i = 0; i < copied.size(); ++i) V.row(nv + static_cast<long>(i)) = V.row(copied[i]);
     }
     return static_cast<int>(copied.size());
+}
+
+namespace {
+
+// A face's shortest edge at most this fraction of its longest: its ends (nearly) coincide.
+constexpr double kCoincidentRatio = 1e-3;
+// Repairs may make a neighbour degenerate in turn; rounds until none is left or nothing changes.
+constexpr int kDegenerateRounds = 8;
+
+bool is_degenerate_face(const SurfaceMesh& m, int f) {
+    const auto t = m.face_vertices(f);
+    return is_degenerate_triangle(m.position(t[0]), m.position(t[1]), m.position(t[2]));
+}
+
+bool collapse_coincident(SurfaceMesh& m, int h) {
+    for (int c : {h, SurfaceMesh::opposite(h)}) {
+        if (m.is_locked(m.from_vertex(c)) || !m.is_collapse_ok(c) || m.collapse_folds_over(c)) continue;
+        m.collapse(c);
+        return true;
+    }
+    return false;
+}
+
+bool flip_cap(SurfaceMesh& m, int h) {
+    const int e = SurfaceMesh::edge(h);
+    if (m.is_feature(e) || !m.is_flip_ok(e) ||
+        m.label(m.face(h)) != m.label(m.face(SurfaceMesh::opposite(h))))
+        return false;
+    m.flip(e);
+    return true;
+}
+
+bool remove_degenerate_face(SurfaceMesh& m, int f) {
+    int shortest = m.halfedge_of_face(f), longest = shortest;
+    for (int i = 0, h = shortest; i < 3; ++i, h = m.next(h)) {
+        if (m.edge_length(SurfaceMesh::edge(h)) < m.edge_length(SurfaceMesh::edge(shortest))) shortest = h;
+        if (m.edge_length(SurfaceMesh::edge(h)) > m.edge_length(SurfaceMesh::edge(longest))) longest = h;
+    }
+    const double s = m.edge_length(SurfaceMesh::edge(shortest)), l = m.edge_length(SurfaceMesh::edge(longest));
+    if (s <= kCoincidentRatio * l && collapse_coincident(m, shortest)) return true;
+    return flip_cap(m, longest) || collapse_coincident(m, shortest);
+}
+
+}  // namespace
+
+std::vector<int> degenerate_faces(const Points& V, const Faces& F) {
+    std::vector<int> out;
+    for (Eigen::Index f = 0; f < F.rows(); ++f)
+        if (is_degenerate_triangle(V.row(F(f, 0)), V.row(F(f, 1)), V.row(F(f, 2)))) out.push_back(static_cast<int>(f));
+    return out;
+}
+
+DegenerateReport remove_degenerate_faces(SurfaceMesh& m) {
+    DegenerateReport report;
+    for (int round = 0; round < kDegenerateRounds; ++round) {
+        bool changed = false;
+        for (int f = 0; f < m.faces_size(); ++f)
+            if (!m.is_deleted_face(f) && is_degenerate_face(m, f) && remove_degenerate_face(m, f)) {
+                ++report.removed;
+                changed = true;
+            }
+        if (!changed) break;
+    }
+    for (int f = 0; f < m.faces_size(); ++f) report.left += !m.is_deleted_face(f) && is_degenerate_face(m, f);
+    if (m.has_garbage()) m.garbage_collection();
+    return report;
 }
 
 }  // namespace lwr

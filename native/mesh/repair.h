@@ -1,7 +1,10 @@
 // Repairs for inputs that SurfaceMesh::from_arrays refuses but that have one obvious meaning.
 #pragma once
 
+#include "mesh/surface_mesh.h"
 #include "mesh/types.h"
+
+#include <vector>
 
 namespace lwr {
 
@@ -13,5 +16,20 @@ namespace lwr {
 //! Edges with more than two faces are left as they are, with their vertices.
 //! \throw std::invalid_argument for a face index out of range
 int split_nonmanifold_vertices(Points& V, Faces& F);
+
+//! The faces of (V, F) that are degenerate (is_degenerate_triangle), in increasing order.
+//! \pre every index of F is in range
+std::vector<int> degenerate_faces(const Points& V, const Faces& F);
+
+struct DegenerateReport {
+    int removed = 0;  //!< degenerate faces removed
+    int left = 0;     //!< degenerate faces no operation could remove
+};
+
+//! Removes the degenerate faces of \p m, each by the operation that leaves the surface as it is:
+//! where two corners (nearly) coincide, the short edge collapses (never removing a locked
+//! vertex); where a corner lies on the opposite edge, that edge flips (not a border, feature or
+//! label-boundary edge), which splits the neighbour at that corner. Garbage is collected.
+DegenerateReport remove_degenerate_faces(SurfaceMesh& m);
 
 }  // namespace lwr

@@ -1,3 +1,4 @@
+#include "measures/triangle_quality.h"
 #include "mesh/orientation.h"
 #include "mesh/repair.h"
 #include "mesh/primitives.h"
@@ -24,14 +25,22 @@ void bind_mesh(py::module_& m) {
         [](const py::handle& V_, const py::handle& F_) {
             const Points V = to_points(V_);
             const Faces F = to_faces(F_, static_cast<int>(V.rows()));
-            py::gil_scoped_release release;
-            const SurfaceMesh mesh = validated_mesh(V, F, "check_mesh");
-            const std::string err = mesh.check_invariants();
-            if (!err.empty()) throw std::invalid_argument(err);
+            std::vector<int> degenerate;
+            {
+                py::gil_scoped_release release;
+                const SurfaceMesh mesh = validated_mesh(V, F, "check_mesh");
+                const std::string err = mesh.check_invariants();
+                if (!err.empty()) throw std::invalid_argument(err);
+                degenerate = degenerate_faces(V, F);
+            }
+            return py::array_t<int32_t>(degenerate.size(), degenerate.data());
         },
         py::arg("V"), py::arg("F"),
         "Raise ValueError naming what is wrong if (V, F) is not a valid oriented manifold "
-        "triangle mesh.");
+        "triangle mesh. Returns the indices of its degenerate faces (smallest angle below\n"
+        "DEGENERATE_ANGLE degrees: no area to speak of), empty when there are none; they are\n"
+        "valid input, and no output of remesh(segment_phase=True) has one.");
+    m.attr("DEGENERATE_ANGLE") = kDegenerateAngleDeg;
 
     m.def(
         "orient_faces",

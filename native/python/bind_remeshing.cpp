@@ -130,6 +130,8 @@ void bind_remeshing(py::module_& m) {
             d["rar_samples_over_target"] = r.samples_over_target;
             d["rar_vertex_cap_reached"] = r.vertex_cap_reached;
             d["small_angles"] = segment_phase ? py::object(to_dict(report.angles)) : py::object(py::none());
+            d["degenerate_removed"] = report.degenerate.removed;
+            d["degenerate_left"] = report.degenerate.left;
             d["seconds"] = segment_phase ? report.seconds : report.remesh.seconds;
             return py::object(py::make_tuple(result[0], result[1], result[2], d));
         },

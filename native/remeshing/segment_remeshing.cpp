@@ -65,6 +65,7 @@ SegmentRemeshReport segment_remesh(SurfaceMesh& mesh, const RemeshOptions& rar, 
         if (!mesh.is_deleted_edge(e)) mesh.set_feature(e, false);
     const AabbTree reference(V0, F0);  // built after phase 1, which has a tree of its own
     report.angles = remove_small_angles(mesh, reference, phase2);
+    report.degenerate = remove_degenerate_faces(mesh);
     report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return report;
 }

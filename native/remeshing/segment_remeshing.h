@@ -4,6 +4,7 @@
 #pragma once
 
 #include "mesh/creases.h"
+#include "mesh/repair.h"
 #include "remeshing/remeshing.h"
 #include "remeshing/small_angle_removal.h"
 
@@ -14,6 +15,7 @@ struct SegmentRemeshReport {
     SmallAngleReport angles;    //!< phase 2
     int boundary_vertices = 0;  //!< vertices on label boundaries locked during phase 1
     int boundary_edges = 0;     //!< label-boundary edges constrained during phase 1
+    DegenerateReport degenerate;  //!< the degenerate faces phase 2 left, removed at the end
     double seconds = 0;
 };
 
@@ -23,7 +25,8 @@ struct SegmentRemeshReport {
 //! constrained (label boundaries, creases of rar.feature_angle_deg and the caller's features may
 //! all move, within the error bound; borders stay borders); then remove_small_angles() against
 //! the surface \p mesh had on entry (with its vertices as reference_points). angles.max_error == 0 means 0.002 * that surface's bbox diagonal.
-//! Labels stay on the faces throughout.
+//! Labels stay on the faces throughout. Last, the degenerate faces phase 2 could not repair are
+//! removed (remove_degenerate_faces), so that none leaves the pipeline.
 //! \throw std::invalid_argument for a mesh without faces and for invalid options (see remesh()
 //!        and remove_small_angles())
 //! \throw Cancelled when a progress callback asks to stop

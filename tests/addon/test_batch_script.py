@@ -18,7 +18,7 @@ from addon_helpers import REPO, make_mesh_object, select_in_order
 SCRIPT = os.path.join(REPO, "blender_scripts", "remesh.py")
 TET = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 2 3 4\nf 3 1 4\n"
 REPORT_KEYS = {"input", "segmented", "remeshed", "hausdorff_percent", "segments", "seconds",
-               "remesh_report", "remeshed_bad_angles"}
+               "remesh_report", "remeshed_bad_angles", "remeshed_degenerate_faces"}
 
 
 def run_script(*args, timeout=300):
@@ -61,7 +61,10 @@ def check_report(report, proc, curves=True):
     assert (report["segmented"] is not None) == curves
     bad = report["remeshed_bad_angles"]
     assert bad == report["remesh_report"]["small_angles"]["bad_after"]
-    assert ("WARNING: %d remeshed triangles" % bad in proc.stdout) == (bad > 0)
+    assert ("WARNING: %d remeshed triangles still" % bad in proc.stdout) == (bad > 0)
+    degenerate = report["remeshed_degenerate_faces"]
+    assert degenerate == report["remesh_report"]["degenerate_left"]
+    assert ("triangles are degenerate" in proc.stdout) == (degenerate > 0)
     bound = report["bound"]
     assert report["bound_met"] is bound["met"]
     assert bound["hausdorff_percent"] == report["hausdorff_percent"]
@@ -88,7 +91,7 @@ def test_default_demo(tmp_path):
     assert report["segments"] == 2     # a closed curve around the ear: the ear and the rest
     assert files_under(out) == ["suzanne_remeshed.blend", "suzanne_report.json"]  # no temp files
     assert report["remeshed"]["angle_min"] >= 30.0 - 1e-6
-    assert report["remeshed_bad_angles"] == 0
+    assert report["remeshed_bad_angles"] == 0 and report["remeshed_degenerate_faces"] == 0
     # Both outputs get the mode of any new file (the temporary file behind each is private).
     umask = os.umask(0)
     os.umask(umask)

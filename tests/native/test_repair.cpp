@@ -1,5 +1,8 @@
 // split_nonmanifold_vertices: each fan around a vertex gets its own vertex, so that what
 // from_arrays refused as a non-manifold vertex becomes a valid mesh with the same faces.
+// remove_degenerate_faces: caps flipped and needles collapsed, the surface and locked vertices
+// as they were.
+#include "measures/hausdorff.h"
 #include "mesh/primitives.h"
 #include "mesh/repair.h"
 #include "mesh/surface_mesh.h"
@@ -81,6 +84,45 @@ TEST(Repair, RejectsIndicesOutOfRange) {
     EXPECT_THROW(split_nonmanifold_vertices(a.V, a.F), std::invalid_argument);
     a.F(1, 2) = -1;
     EXPECT_THROW(split_nonmanifold_vertices(a.V, a.F), std::invalid_argument);
+}
+
+// A flat grid with one vertex moved onto the middle of the opposite edge of one of its faces (a
+// cap) and another moved next to a neighbour (a needle: two corners coincide).
+MeshArrays grid_with_degenerate_faces() {
+    MeshArrays m = grid(6, 6);
+    const SurfaceMesh s = SurfaceMesh::from_arrays(m.V, m.F);
+    const int cap = 2 * 7 + 2, needle = 4 * 7 + 4;
+    const int h = s.halfedge_of_vertex(cap);
+    const int a = s.to_vertex(h), b = s.to_vertex(s.next(h));
+    m.V.row(cap) = 0.5 * (m.V.row(a) + m.V.row(b));
+    m.V.row(needle) = m.V.row(s.to_vertex(s.halfedge_of_vertex(needle))) + Eigen::RowVector3d(1e-9, 0, 0);
+    return m;
+}
+
+TEST(Repair, DegenerateFacesRemovedSurfaceKept) {
+    const MeshArrays in = grid_with_degenerate_faces();
+    const std::vector<int> before = degenerate_faces(in.V, in.F);
+    ASSERT_GE(before.size(), 2u);
+    SurfaceMesh m = SurfaceMesh::from_arrays(in.V, in.F);
+    m.set_locked(0, true);
+    const Vec3 locked = m.position(0);
+    const DegenerateReport r = remove_degenerate_faces(m);
+    EXPECT_EQ(r.left, 0);
+    EXPECT_GE(r.removed, 2);
+    EXPECT_EQ(m.check_invariants(), "");
+    EXPECT_TRUE(degenerate_faces(m.points(), m.faces()).empty());
+    EXPECT_TRUE(m.position(0) == locked);
+    EXPECT_LT(hausdorff_distance(in.V, in.F, m.points(), m.faces()), 1e-8);
+}
+
+TEST(Repair, MeshWithoutDegenerateFacesUnchanged) {
+    const MeshArrays in = icosphere(2);
+    EXPECT_TRUE(degenerate_faces(in.V, in.F).empty());
+    SurfaceMesh m = SurfaceMesh::from_arrays(in.V, in.F);
+    const DegenerateReport r = remove_degenerate_faces(m);
+    EXPECT_EQ(r.removed, 0);
+    EXPECT_TRUE(m.points() == in.V);
+    EXPECT_TRUE(m.faces() == in.F);
 }
 
 }  // namespace

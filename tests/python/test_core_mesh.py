@@ -6,8 +6,34 @@ from livewire_remesh import core
 
 def test_check_mesh_accepts_primitives():
     for V, F in (core.icosphere(2), core.torus(2.0, 0.5, 16, 8), core.cylinder(1, 2, 12, 3), core.box(2)):
-        core.check_mesh(V, F)
+        degenerate = core.check_mesh(V, F)
+        assert degenerate.dtype == np.int32 and len(degenerate) == 0
         assert V.dtype == np.float64 and F.dtype == np.int32
+
+
+def _grid_with_a_cap():
+    """A flat 4 x 4 grid whose vertex 6 is moved onto the middle of the opposite edge of one of
+    its faces: that face has no area."""
+    n = 5
+    V = np.array([[i, j, 0.0] for j in range(n) for i in range(n)])
+    F = np.array([[j * n + i, j * n + i + 1, (j + 1) * n + i + 1] for j in range(n - 1) for i in range(n - 1)]
+                 + [[j * n + i, (j + 1) * n + i + 1, (j + 1) * n + i] for j in range(n - 1) for i in range(n - 1)],
+                 dtype=np.int32)
+    face = int(np.nonzero((F == 6).any(axis=1))[0][0])
+    a, b = [v for v in F[face] if v != 6]
+    V[6] = 0.5 * (V[a] + V[b])
+    return V, F, face
+
+
+def test_check_mesh_names_degenerate_faces_and_the_pipeline_leaves_none():
+    V, F, face = _grid_with_a_cap()
+    degenerate = core.check_mesh(V, F)
+    assert face in degenerate.tolist()
+    assert core.DEGENERATE_ANGLE > 0
+    V2, F2, _, report = core.remesh(V, F, segment_phase=True, max_error=float("inf"),
+                                    return_report=True)
+    assert len(core.check_mesh(V2, F2)) == 0
+    assert report["degenerate_left"] == 0
 
 
 @pytest.mark.parametrize(

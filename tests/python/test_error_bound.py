@@ -33,7 +33,8 @@ def test_pipeline_removes_small_angles_within_error_bound(name, mode, min_angle)
     target = dict(target_vertices=len(V)) if mode == "uniform" else {}
     Vo, Fo, Lo, report = core.remesh(Vs, Fs, Ls, mode=mode, segment_phase=True, min_angle=min_angle,
                                       return_report=True, **target)
-    core.check_mesh(Vo, Fo)
+    assert len(core.check_mesh(Vo, Fo)) == 0   # no degenerate face
+    assert report["degenerate_left"] == 0
     assert report["small_angles"]["bad_after"] == 0
     assert report["small_angles"]["wide_after"] == 0
     q = core.quality(Vo, Fo)
