@@ -11,6 +11,8 @@ endif()
 
 option(LWR_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(LWR_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+option(LWR_BUILD_PYTHON "Build the Python module _native and the add-on zip (needs pybind11)" ON)
+option(LWR_BUILD_TESTS "Build the C++ tests (needs GoogleTest)" ON)
 option(LWR_BENCH "Build the benchmark programs (the CGAL peer when CGAL is found)" ON)
 
 if(LWR_SANITIZE OR LWR_FUZZ)
@@ -44,43 +46,47 @@ if(LWR_FUZZ)
   return()
 endif()
 
-# The Python module, placed inside the add-on package (or LWR_MODULE_DIR, for a sanitizer build
-# that must not replace the Release module). Blender 3.4 on Debian runs /usr/bin/python3.
-set(LWR_MODULE_DIR ${CMAKE_SOURCE_DIR}/addon/livewire_remesh CACHE PATH "Where the _native module goes")
-if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
-  set(Python3_EXECUTABLE /usr/bin/python3)
+if(LWR_BUILD_PYTHON)
+  # The Python module, placed inside the add-on package (or LWR_MODULE_DIR, for a sanitizer build
+  # that must not replace the Release module). Blender 3.4 on Debian runs /usr/bin/python3.
+  set(LWR_MODULE_DIR ${CMAKE_SOURCE_DIR}/addon/livewire_remesh CACHE PATH "Where the _native module goes")
+  if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG REQUIRED)
+  file(GLOB LWR_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/native/python/*.cpp)
+  pybind11_add_module(_native ${LWR_PY_SOURCES})
+  target_link_libraries(_native PRIVATE lwr_core)
+  set_target_properties(_native PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${LWR_MODULE_DIR})
+
+  # The add-on as the zip that Blender's "Install from file" takes: the package folder with the
+  # compiled module of this build and every other one placed beside it (tests/matrix.sh copies in
+  # those built for the other Blenders' Pythons; the ABI tag in each name lets Python pick), no caches.
+  file(GLOB LWR_ADDON_FILES CONFIGURE_DEPENDS RELATIVE ${CMAKE_SOURCE_DIR}/addon
+       ${CMAKE_SOURCE_DIR}/addon/livewire_remesh/*.py ${CMAKE_SOURCE_DIR}/addon/livewire_remesh/*.toml
+       ${CMAKE_SOURCE_DIR}/addon/livewire_remesh/*.md ${CMAKE_SOURCE_DIR}/addon/livewire_remesh/_native.*.so)
+  list(REMOVE_ITEM LWR_ADDON_FILES livewire_remesh/_native.${Python3_SOABI}.so)
+  add_custom_target(addon_zip ALL
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/dist
+    COMMAND ${CMAKE_COMMAND} -E tar cf ${CMAKE_BINARY_DIR}/dist/livewire_remesh.zip --format=zip --
+            ${LWR_ADDON_FILES} livewire_remesh/$<TARGET_FILE_NAME:_native>
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}/addon
+    DEPENDS _native
+    COMMENT "Packaging the add-on into ${CMAKE_BINARY_DIR}/dist/livewire_remesh.zip")
 endif()
-find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
-find_package(pybind11 CONFIG REQUIRED)
-file(GLOB LWR_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/native/python/*.cpp)
-pybind11_add_module(_native ${LWR_PY_SOURCES})
-target_link_libraries(_native PRIVATE lwr_core)
-set_target_properties(_native PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${LWR_MODULE_DIR})
 
-# The add-on as the zip that Blender's "Install from file" takes: the package folder with the
-# compiled module of this build and every other one placed beside it (tests/matrix.sh copies in
-# those built for the other Blenders' Pythons; the ABI tag in each name lets Python pick), no caches.
-file(GLOB LWR_ADDON_FILES CONFIGURE_DEPENDS RELATIVE ${CMAKE_SOURCE_DIR}/addon
-     ${CMAKE_SOURCE_DIR}/addon/livewire_remesh/*.py ${CMAKE_SOURCE_DIR}/addon/livewire_remesh/*.toml
-     ${CMAKE_SOURCE_DIR}/addon/livewire_remesh/*.md ${CMAKE_SOURCE_DIR}/addon/livewire_remesh/_native.*.so)
-list(REMOVE_ITEM LWR_ADDON_FILES livewire_remesh/_native.${Python3_SOABI}.so)
-add_custom_target(addon_zip ALL
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/dist
-  COMMAND ${CMAKE_COMMAND} -E tar cf ${CMAKE_BINARY_DIR}/dist/livewire_remesh.zip --format=zip --
-          ${LWR_ADDON_FILES} livewire_remesh/$<TARGET_FILE_NAME:_native>
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}/addon
-  DEPENDS _native
-  COMMENT "Packaging the add-on into ${CMAKE_BINARY_DIR}/dist/livewire_remesh.zip")
-
-# C++ tests.
-enable_testing()
-find_package(GTest REQUIRED)
-include(GoogleTest)
-file(GLOB LWR_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/native/*.cpp)
-add_executable(native_tests ${LWR_TEST_SOURCES})
-target_link_libraries(native_tests PRIVATE lwr_core GTest::gtest GTest::gtest_main)
-target_compile_definitions(native_tests PRIVATE LWR_MESH_DIR="${CMAKE_SOURCE_DIR}/../shared/data/meshes")
-gtest_discover_tests(native_tests DISCOVERY_TIMEOUT 60)
+if(LWR_BUILD_TESTS)
+  # C++ tests.
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  file(GLOB LWR_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/native/*.cpp)
+  add_executable(native_tests ${LWR_TEST_SOURCES})
+  target_link_libraries(native_tests PRIVATE lwr_core GTest::gtest GTest::gtest_main)
+  target_compile_definitions(native_tests PRIVATE LWR_MESH_DIR="${CMAKE_SOURCE_DIR}/../shared/data/meshes")
+  gtest_discover_tests(native_tests DISCOVERY_TIMEOUT 60)
+endif()
 
 if(LWR_BENCH AND EXISTS ${CMAKE_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
