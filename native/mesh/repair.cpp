@@ -87,7 +87,8 @@ bool is_degenerate_face(const SurfaceMesh& m, int f) {
     return is_degenerate_triangle(m.position(t[0]), m.position(t[1]), m.position(t[2]));
 }
 
-bool collapse_coincident(SurfaceMesh& m, int h) {
+// Collapses the edge of h in the direction that keeps a locked vertex and folds nothing.
+bool collapse_edge(SurfaceMesh& m, int h) {
     for (int c : {h, SurfaceMesh::opposite(h)}) {
         if (m.is_locked(m.from_vertex(c)) || !m.is_collapse_ok(c) || m.collapse_folds_over(c)) continue;
         m.collapse(c);
@@ -106,14 +107,19 @@ bool flip_cap(SurfaceMesh& m, int h) {
 }
 
 bool remove_degenerate_face(SurfaceMesh& m, int f) {
-    int shortest = m.halfedge_of_face(f), longest = shortest;
-    for (int i = 0, h = shortest; i < 3; ++i, h = m.next(h)) {
-        if (m.edge_length(SurfaceMesh::edge(h)) < m.edge_length(SurfaceMesh::edge(shortest))) shortest = h;
-        if (m.edge_length(SurfaceMesh::edge(h)) > m.edge_length(SurfaceMesh::edge(longest))) longest = h;
-    }
-    const double s = m.edge_length(SurfaceMesh::edge(shortest)), l = m.edge_length(SurfaceMesh::edge(longest));
-    if (s <= kCoincidentRatio * l && collapse_coincident(m, shortest)) return true;
-    return flip_cap(m, longest) || collapse_coincident(m, shortest);
+    std::array<int, 3> by_length = {m.halfedge_of_face(f), 0, 0};
+    by_length[1] = m.next(by_length[0]);
+    by_length[2] = m.next(by_length[1]);
+    std::sort(by_length.begin(), by_length.end(), [&](int a, int b) {
+        return m.edge_length(SurfaceMesh::edge(a)) < m.edge_length(SurfaceMesh::edge(b));
+    });
+    const double s = m.edge_length(SurfaceMesh::edge(by_length[0]));
+    const double l = m.edge_length(SurfaceMesh::edge(by_length[2]));
+    if (s <= kCoincidentRatio * l && collapse_edge(m, by_length[0])) return true;
+    // A cap whose flip would duplicate an edge sits in a fold of slivers (a valence-3 vertex on
+    // top of it): a collapse along one of its short edges, which add up to the long one, removes it.
+    return flip_cap(m, by_length[2]) || collapse_edge(m, by_length[0]) ||
+           collapse_edge(m, by_length[1]);
 }
 
 }  // namespace
