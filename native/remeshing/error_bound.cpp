@@ -1,0 +1,119 @@
+#include "remeshing/error_bound.h"
+
+#include "mesh/parallel.h"
+
+#include <algorithm>
+#include <limits>
+
+namespace lwr {
+
+ErrorBound::ErrorBound(const SurfaceMesh& mesh, const AabbTree& reference, double max_error,
+                       const Points& reference_points)
+    : m_(mesh), ref_(reference), max_error_sq_(max_error * max_error) {
+    // Points of the reference that must stay within max_error of the mesh (or no farther than
+    // they start): the start mesh's vertices and face centroids projected onto it, and the
+    // caller's points of it (between the start mesh's samples of a coarse face the reference
+    // may bend). Each rides on the face nearest to it, so that an operation needs to check
+    // only those of the faces it replaces.
+    const int nf = m_.faces_size(), nv = m_.vertices_size();
+    const int n = nf + nv + static_cast<int>(reference_points.rows());
+    const AabbTree start(m_.points(), m_.faces());
+    std::vector<Sample> all(n);
+    std::vector<int> face(n, kInvalid);
+    auto centroid = [&](int f) {
+        const auto t = m_.face_vertices(f);
+        return Vec3((m_.position(t[0]) + m_.position(t[1]) + m_.position(t[2])) / 3);
+    };
+    parallel_for(n, [&](int i) {
+        if (i >= nf && i < nf + nv && m_.is_isolated(i - nf)) return;
+        const Vec3 q = i < nf ? project(centroid(i))
+                       : i < nf + nv ? project(m_.position(i - nf))
+                                     : Vec3(reference_points.row(i - nf - nv).transpose());
+        const ClosestPoint cp = start.closest_point(q);
+        all[i] = {q, cp.sq_distance};
+        face[i] = cp.face;
+    });
+    samples_.resize(nf);
+    for (int i = 0; i < n; ++i)
+        if (face[i] != kInvalid) samples_[face[i]].push_back(all[i]);
+}
+
+bool ErrorBound::within_error(const std::vector<Tri>& tris, const std::vector<Vec3>& moved,
+                              FaceList old_faces, bool sample_new) const {
+    for (const Vec3& p : moved)
+        if (!near_reference(p)) return false;
+    for (const Tri& t : tris) {
+        if (!sample_new) break;
+        if (!near_reference((t.a + t.b + t.c) / 3) || !near_reference(0.5 * (t.a + t.b)))
+            return false;
+        if (!t.in_closed_ring && (!near_reference(0.5 * (t.b + t.c)) || !near_reference(0.5 * (t.c + t.a))))
+            return false;
+    }
+    std::vector<int> around;  // filled when first needed
+    for (int f : old_faces)
+        for (const Sample& s : samples_[f]) {
+            double best = std::numeric_limits<double>::infinity();
+            Vec3 bary;
+            for (const Tri& t : tris)
+                best = std::min(best, (closest_point_on_triangle(s.q, t.a, t.b, t.c, bary) - s.q).squaredNorm());
+            const double allowed = std::max(limit_sq_, s.start_sq);
+            if (best <= allowed) continue;
+            // A sample near the patch's rim may be covered by a face just outside it.
+            if (around.empty()) around = surrounding(old_faces);
+            if (nearest_face(s.q, around).second > allowed) return false;
+        }
+    return true;
+}
+
+std::vector<int> ErrorBound::surrounding(FaceList old_faces) const {
+    std::vector<int> out;
+    for (int f : old_faces)
+        for (int v : m_.face_vertices(f))
+            m_.for_each_face_of_vertex(v, [&](int g) {
+                if (std::find(old_faces.begin(), old_faces.end(), g) == old_faces.end()) out.push_back(g);
+            });
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
+}
+
+std::pair<int, double> ErrorBound::nearest_face(const Vec3& q, const std::vector<int>& faces) const {
+    std::pair<int, double> best = {kInvalid, std::numeric_limits<double>::infinity()};
+    Vec3 bary;
+    for (int f : faces) {
+        const auto t = m_.face_vertices(f);
+        const double d = (closest_point_on_triangle(q, m_.position(t[0]), m_.position(t[1]),
+                                                    m_.position(t[2]), bary) - q).squaredNorm();
+        if (d < best.second) best = {f, d};
+    }
+    return best;
+}
+
+ErrorBound::Taken ErrorBound::take_samples(FaceList old_faces, bool moving_within) {
+    Taken taken{{}, moving_within ? std::vector<int>() : surrounding(old_faces)};
+    for (int f : old_faces) {
+        taken.samples.insert(taken.samples.end(), samples_[f].begin(), samples_[f].end());
+        samples_[f].clear();
+    }
+    return taken;
+}
+
+void ErrorBound::give_samples(Taken& taken, FaceList new_faces) {
+    if (samples_.size() < static_cast<size_t>(m_.faces_size())) samples_.resize(m_.faces_size());
+    const bool lazy = taken.around.empty();
+    taken.around.insert(taken.around.end(), new_faces.begin(), new_faces.end());
+    std::vector<int> all;  // new faces and those around, when first needed
+    for (const Sample& s : taken.samples) {
+        std::pair<int, double> best = nearest_face(s.q, taken.around);
+        if (lazy && best.second > std::max(limit_sq_, s.start_sq)) {
+            if (all.empty()) {
+                all = surrounding(new_faces);
+                all.insert(all.end(), new_faces.begin(), new_faces.end());
+            }
+            best = nearest_face(s.q, all);
+        }
+        if (best.first != kInvalid) samples_[best.first].push_back(s);
+    }
+}
+
+}  // namespace lwr

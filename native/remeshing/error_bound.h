@@ -1,0 +1,94 @@
+// Phase 2's error bound (internal, not part of the public API): samples of the reference that ride
+// on the mesh's faces, and the test that a local operation keeps the surface within max_error of
+// the reference both ways.
+#pragma once
+
+#include "mesh/surface_mesh.h"
+#include "spatial/aabb_tree.h"
+
+#include <array>
+#include <utility>
+#include <vector>
+
+namespace lwr {
+
+//! A point of the reference that must stay within the bound of the mesh, or no farther than it starts.
+struct Sample {
+    Vec3 q;
+    double start_sq;  //!< its squared distance to the start mesh
+};
+
+//! A triangle an operation would create, with the unit normal it must not turn away from.
+struct Tri {
+    Vec3 a, b, c;
+    Vec3 normal_ref;
+    //! One of a closed ring around a: edge (b, c) stays as it is and (c, a) is the next
+    //! triangle's (a, b), so their midpoints need no check of their own.
+    bool in_closed_ring = false;
+};
+
+//! A read-only view of face indices (a vector or an array), as the operations hold them.
+class FaceList {
+public:
+    FaceList(const std::vector<int>& faces) : first_(faces.data()), last_(faces.data() + faces.size()) {}
+    template <size_t N>
+    FaceList(const std::array<int, N>& faces) : first_(faces.data()), last_(faces.data() + N) {}
+    const int* begin() const { return first_; }
+    const int* end() const { return last_; }
+
+private:
+    const int* first_;
+    const int* last_;
+};
+
+class ErrorBound {
+public:
+    //! Samples the reference: the start mesh's vertices and face centroids projected onto it, and
+    //! \p reference_points. \pre mesh has no garbage
+    ErrorBound(const SurfaceMesh& mesh, const AabbTree& reference, double max_error,
+               const Points& reference_points);
+
+    //! \p hint_sq: a guess of the squared distance, for the search (0: none).
+    Vec3 project(const Vec3& q, double hint_sq = 0) const {
+        return (hint_sq > 0 ? ref_.closest_point(q, hint_sq) : ref_.closest_point(q)).point;
+    }
+    //! Whether q lies within the current bound of the reference.
+    bool near_reference(const Vec3& q) const { return ref_.within(q, limit_sq_); }
+
+    //! The squared bound operations are held to: max_error's, or a fraction of it (set_fraction).
+    double limit_sq() const { return limit_sq_; }
+    void set_fraction(double fraction) { limit_sq_ = fraction * fraction * max_error_sq_; }
+
+    //! Forward: centroids and edge midpoints of the new triangles (unless !sample_new) and the
+    //! moved points lie within the bound of the reference. Backward: the reference samples riding
+    //! on the replaced faces lie within the bound of the new triangles.
+    bool within_error(const std::vector<Tri>& tris, const std::vector<Vec3>& moved, FaceList old_faces,
+                      bool sample_new = true) const;
+
+    //! The samples taken off the faces an operation is about to replace, and the faces around them.
+    struct Taken {
+        std::vector<Sample> samples;
+        std::vector<int> around;
+    };
+    //! \p moving_within: the operation only moves the faces (a relocation, a flip), so that the
+    //! samples stay among them.
+    Taken take_samples(FaceList old_faces, bool moving_within = false);
+    //! Hands the samples to the nearest of the faces an operation created and those around them
+    //! (after take_samples(..., moving_within): those around only for a sample the new faces
+    //! do not cover, i.e. one a face around covers).
+    void give_samples(Taken& taken, FaceList new_faces);
+
+private:
+    //! The faces sharing a vertex with old_faces but not among them; operations leave them as they are.
+    std::vector<int> surrounding(FaceList old_faces) const;
+    //! The face of `faces` nearest to q and the squared distance (-1, inf for none).
+    std::pair<int, double> nearest_face(const Vec3& q, const std::vector<int>& faces) const;
+
+    const SurfaceMesh& m_;
+    const AabbTree& ref_;
+    const double max_error_sq_;
+    double limit_sq_ = max_error_sq_;  // the squared bound of the current pass
+    std::vector<std::vector<Sample>> samples_;  // per face
+};
+
+}  // namespace lwr

@@ -1,0 +1,186 @@
+#include "remeshing/quality_optimization.h"
+
+#include "measures/triangle_quality.h"
+#include "mesh/parallel.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <utility>
+#include <vector>
+
+namespace lwr {
+
+namespace {
+
+// Rounds of the worst-first pass over the faces below its bar.
+constexpr int kWorstRounds = 3;
+
+//! Quality Q of the isosceles triangle with apex \p theta_deg: as narrow as allowed, otherwise as
+//! good as that allows.
+double isosceles_quality(double theta_deg) {
+    const double t = theta_deg * M_PI / 180;
+    return triangle_quality(Vec3(0, 0, 0), Vec3(std::sin(t / 2), std::cos(t / 2), 0),
+                            Vec3(-std::sin(t / 2), std::cos(t / 2), 0));
+}
+
+class QualityOptimizer {
+public:
+    explicit QualityOptimizer(LocalEditor& editor) : ed_(editor), m_(editor.mesh()) {}
+
+    //! Up to \p sweeps sweeps of flips and relocations (to the projected Laplacian centre, else
+    //! halfway there) that raise the summed quality Q of the faces they replace. Returns the
+    //! accepted moves.
+    int sweep(int sweeps) {
+        int total = 0;
+        // After the first sweep only what changed around is tried again.
+        std::vector<char> active(m_.vertices_size(), 1), next(m_.vertices_size(), 0);
+        auto touch = [&](int v) {
+            next[v] = 1;
+            m_.for_each_outgoing(v, [&](int h) { next[m_.to_vertex(h)] = 1; });
+        };
+        for (int s = 0; s < sweeps; ++s) {
+            int moves = 0;
+            for (int e = 0; e < m_.edges_size(); ++e) {
+                if (m_.is_deleted_edge(e)) continue;
+                const int h = SurfaceMesh::halfedge_of_edge(e, 0);
+                const int a = m_.from_vertex(h), b = m_.to_vertex(h);
+                if (!active[a] && !active[b]) continue;
+                ed_.tick();
+                if (summed_flip(e)) ++moves, touch(a), touch(b);
+            }
+            // Which vertices may gain, judged in parallel before the moves (the moves re-check).
+            std::vector<char> may(m_.vertices_size(), 0);
+            parallel_for(m_.vertices_size(), [&](int v) {
+                GainCheck g;
+                may[v] = active[v] && may_gain(v, g);
+            });
+            for (int v = 0; v < m_.vertices_size(); ++v) {
+                if (!may[v]) continue;
+                ed_.tick();
+                if (summed_relocate(v)) ++moves, touch(v);
+            }
+            total += moves;
+            if (moves == 0) break;
+            active.swap(next);
+            std::fill(next.begin(), next.end(), 0);
+        }
+        return total;
+    }
+
+    //! Summed quality favours the many; Q_min and AR_max are set by a few faces. This lifts the
+    //! faces below isosceles_quality(theta), worst first, by flips and relocations that raise the
+    //! smallest Q of the faces they replace. Returns the accepted moves.
+    int lift_worst() {
+        int total = 0;
+        for (int round = 0; round < kWorstRounds; ++round) {
+            std::vector<std::pair<double, int>> worst;
+            for (int f = 0; f < m_.faces_size(); ++f)
+                if (!m_.is_deleted_face(f)) {
+                    const double q = ed_.face_quality(f);
+                    if (q < worst_bar_) worst.emplace_back(q, f);
+                }
+            std::sort(worst.begin(), worst.end());
+            int moves = 0;
+            for (const auto& [q, f] : worst) {
+                if (m_.is_deleted_face(f) || ed_.face_quality(f) != q) continue;
+                ed_.tick();
+                moves += lift_face(f);
+            }
+            total += moves;
+            if (moves == 0) break;
+        }
+        return total;
+    }
+
+private:
+    // ---- summed quality ---------------------------------------------------------------------------
+    //! Whether candidate triangles raise the summed quality \p before of the faces they replace.
+    bool gains_quality(const std::vector<Tri>& tris, double before) const {
+        return ed_.summed_quality_in_range(tris) >= before + kMinQualityGain;
+    }
+    //! Flips e when that raises the summed quality of its two faces.
+    bool summed_flip(int e) {
+        if (!ed_.flippable(e)) return false;
+        const LocalEditor::FlipCandidate c = ed_.flip_candidate(e);
+        return gains_quality(c.tris, ed_.summed_face_quality(c.faces)) && ed_.flip_within_error(e, c);
+    }
+    //! What may_gain() found: v's ring and faces, their quality, and the tangent-plane centre.
+    struct GainCheck {
+        LocalEditor::Ring ring;
+        std::vector<int> faces;
+        std::vector<Tri> tris;
+        double before = 0;  // summed quality
+        Vec3 centre;
+    };
+    //! Whether moving a free v to the centre of its ring in its tangent plane raises the quality
+    //! (where that gains nothing, the projected centre gains little: no search is worth it).
+    bool may_gain(int v, GainCheck& g) const {
+        if (m_.is_deleted_vertex(v) || m_.is_isolated(v) || ed_.freedom(v) != Freedom::Free) return false;
+        ed_.ring_of(v, g.ring);
+        g.faces.clear();
+        for (const LocalEditor::RingFace& r : g.ring.faces) g.faces.push_back(r.f);
+        g.before = ed_.summed_face_quality(g.faces);
+        g.centre = ed_.tangent_centre(v);
+        ed_.ring_tris(g.ring, g.centre, g.tris);
+        return gains_quality(g.tris, g.before);
+    }
+    //! Moves a free v where that raises the summed quality of its faces.
+    bool summed_relocate(int v) {
+        GainCheck& g = gain_buffer_;
+        if (!may_gain(v, g)) return false;
+        const std::vector<int>& faces = g.faces;
+        std::vector<Tri>& tris = g.tris;
+        const Vec3 p = m_.position(v), c = ed_.projected_centre(v, g.centre);
+        for (int k = 0; k < 2; ++k) {
+            const Vec3 q = k == 0 ? c : ed_.bound().project(0.5 * (p + c), 0.26 * (c - p).squaredNorm() + ed_.bound().limit_sq());
+            ed_.ring_tris(g.ring, q, tris);
+            if (!gains_quality(tris, g.before) || !ed_.bound().within_error(tris, {q}, faces)) continue;
+            ed_.move(v, q, faces);
+            return true;
+        }
+        return false;
+    }
+
+    // ---- worst first ------------------------------------------------------------------------------
+    //! One flip of an edge of f, else one relocation of a corner, that raises the smallest Q.
+    bool lift_face(int f) {
+        const auto corners = m_.face_vertices(f);
+        int h = m_.halfedge_of_face(f);
+        for (int k = 0; k < 3; ++k, h = m_.next(h))
+            if (worst_flip(SurfaceMesh::edge(h))) return true;
+        for (int v : corners)
+            if (ed_.relocate(v, Objective::Quality)) return true;
+        return false;
+    }
+    //! Flips e when that raises the smallest quality of its two faces (see lift_worst()).
+    bool worst_flip(int e) {
+        if (!ed_.flippable(e)) return false;
+        const LocalEditor::FlipCandidate c = ed_.flip_candidate(e);
+        return ed_.min_quality_in_range(c.tris, ed_.summed_face_quality(c.faces)) >=
+                   ed_.min_face_quality(c.faces) + kMinQualityGain &&
+               ed_.flip_within_error(e, c);
+    }
+
+    LocalEditor& ed_;
+    SurfaceMesh& m_;
+    const double worst_bar_ = isosceles_quality(ed_.theta());  // see lift_worst()
+    GainCheck gain_buffer_;  // reused by summed_relocate()
+};
+
+}  // namespace
+
+QualityOptimizationReport optimize_quality(LocalEditor& editor, const QualityOptimizationOptions& options) {
+    const auto start = std::chrono::steady_clock::now();
+    QualityOptimizationReport report;
+    // Quality is not worth the error the repairs may spend: this pass keeps within a fraction of
+    // the bound.
+    editor.bound().set_fraction(options.error_fraction);
+    QualityOptimizer optimizer(editor);
+    report.sweep_moves = optimizer.sweep(options.sweeps);
+    if (options.sweeps > 0) report.worst_moves = optimizer.lift_worst();
+    report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return report;
+}
+
+}  // namespace lwr
