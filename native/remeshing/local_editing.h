@@ -21,7 +21,8 @@ namespace lwr {
 // no endless chain of negligible gains can run.
 constexpr double kMinGain = 1e-3;
 // Likewise for the quality Q of the faces a move of the quality optimisation replaces: their
-// summed Q, or in the worst-first pass their smallest.
+// summed Q, or in the worst-first pass their smallest. A larger step (1e-2) stops too early: the
+// mean Q of an adaptive remesh can then end below plain RAR's.
 constexpr double kMinQualityGain = 1e-3;
 
 //! How a vertex may move.

@@ -37,7 +37,7 @@ class SmallAngleRepair {
 public:
     explicit SmallAngleRepair(LocalEditor& editor) : ed_(editor), m_(editor.mesh()), theta_(editor.theta()) {}
 
-    //! Processes the bad faces once, smallest angle first; returns whether anything changed.
+    //! Processes the bad faces once, lowest face_score() first; returns whether anything changed.
     bool pass(double fraction, long& budget) {
         ed_.set_fraction(fraction);
         for (int f = 0; f < m_.faces_size(); ++f)

@@ -1,0 +1,137 @@
+// Phase 2's internal pieces on their own: the error bound, the local editor's constraints and
+// moves, and the quality optimisation.
+#include "measures/hausdorff.h"
+#include "measures/quality.h"
+#include "mesh/primitives.h"
+#include "remeshing/quality_optimization.h"
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+using namespace lwr;
+
+namespace {
+
+//! An icosphere with its vertices jittered along the sphere: uneven triangles, some bad.
+MeshArrays jittered_sphere(int level, double amount) {
+    MeshArrays s = icosphere(level);
+    for (Eigen::Index i = 0; i < s.V.rows(); ++i) {
+        const Vec3 p = s.V.row(i).transpose();
+        const Vec3 t1 = p.unitOrthogonal(), t2 = p.cross(t1).normalized();
+        const double a = amount * std::sin(12.9898 * i), b = amount * std::cos(78.233 * i);
+        s.V.row(i) = (p + a * t1 + b * t2).normalized().transpose();
+    }
+    return s;
+}
+
+int faces_out_of_range(const SurfaceMesh& mesh, double theta, double max_angle) {
+    int n = 0;
+    for (int f = 0; f < mesh.faces_size(); ++f) {
+        if (mesh.is_deleted_face(f)) continue;
+        const auto t = mesh.face_vertices(f);
+        const AngleRange r = triangle_angle_range(mesh.position(t[0]), mesh.position(t[1]), mesh.position(t[2]));
+        n += r.min < theta || r.max > max_angle;
+    }
+    return n;
+}
+
+}  // namespace
+
+TEST(ErrorBound, AcceptsTheMeshAsItIsAndRejectsAVertexPulledOff) {
+    const MeshArrays s = icosphere(2);
+    SurfaceMesh mesh = SurfaceMesh::from_arrays(s.V, s.F);
+    const AabbTree reference(s.V, s.F);
+    const double max_error = 0.01;
+    ErrorBound bound(mesh, reference, max_error, Points());
+    const int v = 0;
+    std::vector<int> faces;
+    mesh.for_each_face_of_vertex(v, [&](int f) { faces.push_back(f); });
+    auto ring_at = [&](const Vec3& p) {
+        std::vector<Tri> tris;
+        for (int f : faces) {
+            auto t = mesh.face_vertices(f);
+            std::array<Vec3, 3> q;
+            for (int k = 0; k < 3; ++k) q[k] = t[k] == v ? p : mesh.position(t[k]);
+            tris.push_back({q[0], q[1], q[2], mesh.face_normal(f)});
+        }
+        return tris;
+    };
+    const Vec3 p = mesh.position(v);
+    EXPECT_TRUE(bound.within_error(ring_at(p), {p}, faces));
+    const Vec3 out = 1.1 * p;  // 0.1 off the unit sphere: ten times the bound
+    EXPECT_FALSE(bound.within_error(ring_at(out), {out}, faces));
+    // A point off by 0.6 of the bound passes the full bound and fails at half of it.
+    const Vec3 near = (1 + 0.6 * max_error) * p;
+    EXPECT_TRUE(bound.near_reference(near));
+    bound.set_fraction(0.5);
+    EXPECT_FALSE(bound.near_reference(near));
+    EXPECT_DOUBLE_EQ(bound.limit_sq(), 0.25 * max_error * max_error);
+}
+
+TEST(LocalEditor, LocksFeaturesAndLabelsConstrainTheMoves) {
+    const MeshArrays s = icosphere(2);
+    SurfaceMesh mesh = SurfaceMesh::from_arrays(s.V, s.F);
+    const AabbTree reference(s.V, s.F);
+    // A feature loop would need a path; two feature edges meeting at one vertex are enough.
+    const int v = 0;
+    std::vector<int> out;
+    mesh.for_each_outgoing(v, [&](int h) { out.push_back(h); });
+    ASSERT_GE(out.size(), 4u);
+    mesh.set_feature(SurfaceMesh::edge(out[0]), true);
+    mesh.set_feature(SurfaceMesh::edge(out[2]), true);
+    const int locked = mesh.to_vertex(out[1]);
+    mesh.set_locked(locked, true);
+    // Faces on either side of the third outgoing edge get different labels.
+    const int h = out[3];
+    mesh.set_label(mesh.face(h), 7);
+    LocalEditor editor(mesh, reference, 30, 120, 0.01, Points(), Progress());
+    EXPECT_EQ(editor.freedom(v), Freedom::Slide);
+    EXPECT_EQ(editor.freedom(locked), Freedom::Fixed);
+    EXPECT_EQ(editor.freedom(mesh.to_vertex(out[3])), Freedom::Free);
+    EXPECT_FALSE(editor.flippable(SurfaceMesh::edge(out[0])));  // a feature
+    EXPECT_FALSE(editor.flippable(SurfaceMesh::edge(h)));  // between labels
+    EXPECT_FALSE(editor.relocate(locked, Objective::Angle));
+    EXPECT_EQ(mesh.position(locked), Vec3(s.V.row(locked).transpose()));
+    // A face's score is its smallest angle when no angle is too wide.
+    const int f = mesh.face(out[4 % out.size()]);
+    const auto t = mesh.face_vertices(f);
+    EXPECT_DOUBLE_EQ(editor.face_score(f),
+                     triangle_min_angle(mesh.position(t[0]), mesh.position(t[1]), mesh.position(t[2])));
+}
+
+TEST(QualityOptimization, RaisesSummedQualityAddingNoBadFaceWithinTheBound) {
+    const MeshArrays s = jittered_sphere(3, 0.03);
+    const AabbTree reference(s.V, s.F);
+    const double theta = 30, max_angle = 112.5, max_error = 0.002 * bounding_box_diagonal(s.V);
+    double q_sum[2] = {0, 0};
+    for (int sweeps : {0, 3}) {
+        SurfaceMesh mesh = SurfaceMesh::from_arrays(s.V, s.F);
+        const int bad_before = faces_out_of_range(mesh, theta, max_angle);
+        LocalEditor editor(mesh, reference, theta, max_angle, max_error, Points(), Progress());
+        double before = 0;
+        for (int f = 0; f < mesh.faces_size(); ++f) before += editor.face_quality(f);
+        QualityOptimizationOptions options;
+        options.sweeps = sweeps;
+        const QualityOptimizationReport r = optimize_quality(editor, options);
+        EXPECT_EQ(mesh.check_invariants(), "");
+        EXPECT_EQ(r.sweep_moves > 0, sweeps > 0);
+        if (sweeps == 0) {
+            EXPECT_EQ(r.worst_moves, 0);
+        }
+        // No move makes a face with an angle out of range (the ones there were may be lifted).
+        EXPECT_LE(faces_out_of_range(mesh, theta, max_angle), bad_before);
+        double after = 0;
+        for (int f = 0; f < mesh.faces_size(); ++f) after += editor.face_quality(f);
+        if (sweeps == 0) {
+            EXPECT_EQ(after, before);
+        }
+        q_sum[sweeps > 0] = after;
+        EXPECT_LE(hausdorff_distance(s.V, s.F, mesh.points(), mesh.faces()), 1.5 * max_error);
+        std::printf("[jittered icosphere] %d sweeps: %d + %d moves, summed Q %.3f -> %.3f\n", sweeps,
+                    r.sweep_moves, r.worst_moves, before, after);
+    }
+    EXPECT_GT(q_sum[1], q_sum[0]);
+}
