@@ -102,7 +102,7 @@ public:
     void ring_tris(const Ring& ring, const Vec3& p, std::vector<Tri>& tris) const;
 
     // ---- flips --------------------------------------------------------------------------------------
-    //! Not border, not constrained, flippable, and between faces of the same label.
+    //! Not constrained (border or feature), a valid flip for the mesh, and between faces of one label.
     bool flippable(int e) const;
     //! The two faces of a flippable e and the two triangles flipping it would make.
     struct FlipCandidate {
