@@ -1,10 +1,11 @@
 """The live-wire drawing tool: ``livewire_remesh.draw_curve`` (a modal operator in the 3D view)
 and the "Live-wire" tool of Edit Mode's toolbar that starts it.
 
-The mesh's LiveWire is built once per tool start (in a worker thread; the last one is kept for
-the next start on the same mesh), each click seeds it in another thread (live_drawing.SeedWorker), and
-the paths drawn and stored are the native LiveWire's. Picking (a ray cast on a BVH of the same
-triangles the core gets, so indices agree) and drawing are the only work done here.
+At tool start the main thread only reads the mesh into arrays; a worker thread checks them and
+builds the mesh's LiveWire and its RayCaster (the last ones are kept for the next start on the
+same mesh). Each click seeds the LiveWire in another thread (live_drawing.SeedWorker), and the
+paths drawn and stored are the native LiveWire's. Picking (the native ray cast on the same
+triangles the LiveWire has, so indices agree) and drawing are the only work done here.
 """
 
 import time
@@ -16,11 +17,10 @@ import numpy as np
 from bpy.props import IntProperty
 from bpy_extras import view3d_utils
 from gpu_extras.batch import batch_for_shader
-from mathutils import Matrix, Vector
-from mathutils.bvhtree import BVHTree
+from mathutils import Vector
 
 from . import constants as C
-from . import jobs, live_drawing, operators, pipeline, validate
+from . import convert, jobs, live_drawing, operators, pipeline, validate
 from .validate import ValidationError
 
 STATUS_KEYS = ("LMB: add point  |  LMB on a point: drag it (first point: close)  |  "
@@ -37,8 +37,9 @@ CANCEL = {'ESC', 'RIGHTMOUSE'}
 # The tool runs at most once at a time; its state lives here (not on the operator) so that a
 # file load, an unregister or a failure can always take its draw handler and texts away.
 _active = []
-# The last LiveWire and BVH built, keyed by object name and mesh digest.
-_built = {"key": None, "lw": None, "bvh": None}
+# The last mesh prepared: (key, Prepared), the key being the object's name and the digest of its
+# arrays as read. One tuple, so a worker reading it never sees half of an update.
+_built = {"last": None}
 # Per-event handler times of the last run (seconds), for bench/ and the UI tests.
 last_stats = {}
 
@@ -108,7 +109,7 @@ class _Tool:
         self.workspace = context.workspace
         self.edit_index = edit_index
         self.drawing = None
-        self.bvh = None
+        self.caster = None
         self.build = None
         self.hover = None
         self.pressed = None          # control vertex index under a left press
@@ -146,6 +147,8 @@ class _Tool:
             self.handle = None
         if self.drawing is not None:
             self.drawing.stop()
+        if self.build is not None:
+            self.build.cancel()    # stops at its next stage; its result is dropped
         for step in (lambda: bpy.context.window_manager.event_timer_remove(self.timer),
                      lambda: self.window.cursor_modal_restore(),
                      lambda: self.workspace.status_text_set(None),
@@ -187,10 +190,10 @@ class _Tool:
         origin = view3d_utils.region_2d_to_origin_3d(self.region, rv3d, coord)
         direction = view3d_utils.region_2d_to_vector_3d(self.region, rv3d, coord)
         inv = M.inverted_safe()
-        _, _, face, _ = self.bvh.ray_cast(inv @ origin, (inv.to_3x3() @ direction).normalized())
-        if face is None:
+        hit = self.caster.cast(inv @ origin, inv.to_3x3() @ direction)
+        if hit is None:
             return None
-        corners = [int(v) for v in self.F[face]]
+        corners = [int(v) for v in self.F[hit[0]]]
         k = live_drawing.nearest_within(self.to_screen(corners, M), coord, float("inf"))
         return None if k is None else corners[k]
 
@@ -327,12 +330,26 @@ def end_all(*_args):
         tool.end()
 
 
-def _build(V, F):
-    """The LiveWire (GIL released while it builds) and a BVH of the same triangles."""
+class Prepared:
+    """What the tool needs of a mesh, made off the main thread: the arrays as checked (and
+    repaired) for the core, their LiveWire and RayCaster, and notes on the repairs."""
+
+    def __init__(self, V, F, lw, caster, notes):
+        self.V, self.F, self.lw, self.caster, self.notes = V, F, lw, caster, notes
+
+
+def prepare(V, F, name, progress=None):
+    """The worker's part of a tool start (no bpy; the native builds release the GIL), in stages
+    named for the progress text. ``progress`` as jobs.BackgroundJob gives it; a cancel stops at
+    the next stage (core.Cancelled)."""
     from . import core
+    stages = jobs.Stages(progress, core.Cancelled)
+    stages.step("checking the mesh", 0.05)
+    V, F, notes = validate.mesh_arrays(V, F, name)
+    stages.step("building the live-wire graph", 0.9)
     lw = core.LiveWire(V, F)
-    bvh = BVHTree.FromPolygons(V.tolist(), F.tolist(), all_triangles=True)
-    return lw, bvh
+    stages.step("building the ray-cast tree", 1.0)
+    return Prepared(V, F, lw, core.RayCaster(V, F), notes)
 
 
 class LIVEWIRE_REMESH_OT_draw_curve(bpy.types.Operator):
@@ -365,7 +382,9 @@ class LIVEWIRE_REMESH_OT_draw_curve(bpy.types.Operator):
             return {'CANCELLED'}
         try:
             obj = validate.mesh_object(context.active_object)
-            V, F, _ = operators._checked_arrays(obj, self)
+            # Only reading the mesh is done here (bpy is main-thread only); checking it and
+            # every build run in the worker.
+            V, F, _ = convert.mesh_to_arrays(obj)
             edit = None
             if self.curve >= 0:
                 curves = obj.livewire_remesh.curves
@@ -380,29 +399,24 @@ class LIVEWIRE_REMESH_OT_draw_curve(bpy.types.Operator):
         tool = self._tool = _Tool(context, obj, V, F, region, self.curve)
         tool.edit = edit
         tool.start(context)
-        key = (obj.name, operators._digest(V, F))
-        if _built["key"] == key:
-            self._ready(_built["lw"], _built["bvh"])
-        else:
-            _built.update(key=None, lw=None, bvh=None)
-            tool.key = key
-            tool.build = jobs.BackgroundJob(lambda progress: _build(V, F),
-                                            name="livewire_remesh build").start()
-            tool.header("Live-wire: preparing %s (%d faces)..." % (obj.name, len(F)))
-            context.workspace.status_text_set("Live-wire: building the live-wire graph of "
-                                              "%d faces...  Esc: cancel" % len(F))
+        tool.build = jobs.BackgroundJob(lambda progress: _prepare_or_reuse(V, F, obj.name,
+                                                                           progress),
+                                        name="livewire_remesh build").start()
+        tool.header("Live-wire: preparing %s (%d faces)..." % (obj.name, len(F)))
+        context.workspace.status_text_set("Live-wire: preparing %d faces...  Esc: cancel"
+                                          % len(F))
         if event.type == 'LEFTMOUSE' and event.value == 'PRESS':
             # The click that started the tool (its keymap) is its first point.
             tool.pending_click = _Click(event)
-            if tool.drawing is not None:
-                self._press(tool.pending_click)
         context.window_manager.modal_handler_add(self)
         return {'RUNNING_MODAL'}
 
-    def _ready(self, lw, bvh):
+    def _ready(self, prepared):
         tool = self._tool
-        tool.bvh = bvh
-        tool.drawing = live_drawing.Drawing(lw, tool.V)
+        tool.V, tool.F, tool.caster = prepared.V, prepared.F, prepared.caster
+        for note in prepared.notes:
+            self.report({'WARNING'}, note)
+        tool.drawing = live_drawing.Drawing(prepared.lw, tool.V)
         if tool.edit is not None:
             tool.drawing.open(*tool.edit)
         tool.workspace.status_text_set(STATUS_KEYS)
@@ -481,15 +495,18 @@ class LIVEWIRE_REMESH_OT_draw_curve(bpy.types.Operator):
     def _timer(self):
         tool = self._tool
         if tool.drawing is None:
-            fraction, done = tool.build.poll()
+            text = tool.build.text
+            _, done = tool.build.poll()
             if not done:
+                if tool.build.text != text:
+                    tool.header("Live-wire: %s (%d faces)..." % (tool.build.text, len(tool.F)))
                 return {'PASS_THROUGH'}
             if tool.build.error is not None:
                 self.report({'ERROR'}, "Live-wire tool: %s" % tool.build.error)
                 return {'CANCELLED'}
-            lw, bvh = tool.build.result
-            _built.update(key=tool.key, lw=lw, bvh=bvh)
-            self._ready(lw, bvh)
+            _built["last"] = tool.build.result
+            tool.build = None
+            self._ready(_built["last"][1])
             if tool.pending_click is not None:
                 self._press(tool.pending_click)
                 tool.pressed = None
@@ -591,6 +608,15 @@ def store_curves(obj, V, curves, paths, edit_index=-1):
     operators._redraw_views(bpy.context)  # the curves overlay draws the stored paths
 
 
+def _prepare_or_reuse(V, F, name, progress):
+    """(key, Prepared) for the worker: the kept one when the mesh is the one prepared last."""
+    key = (name, operators._digest(V, F))
+    last = _built["last"]
+    if last is not None and last[0] == key:
+        return last
+    return key, prepare(V, F, name, progress)
+
+
 class _Click:
     """What a left press needs, kept past the event (Blender frees events after the call)."""
 
@@ -642,6 +668,6 @@ def unregister():
     if end_all in bpy.app.handlers.load_pre:
         bpy.app.handlers.load_pre.remove(end_all)
     bpy.utils.unregister_tool(LIVEWIRE_REMESH_TL_draw)
-    _built.update(key=None, lw=None, bvh=None)
+    _built["last"] = None
     for cls in reversed(classes):
         bpy.utils.unregister_class(cls)

@@ -103,6 +103,20 @@ Labels to_labels(const py::handle& obj, int n_faces, const char* what) {
     return L;
 }
 
+Vec3 to_vec3(const py::handle& obj, const char* what) {
+    const py::array a = as_array(obj, what);
+    if (a.ndim() != 1 || a.shape(0) != 3)
+        throw py::value_error(std::string(what) + " must be 3 numbers, got shape " + shape_of(a));
+    const char kind = a.dtype().kind();
+    if (kind != 'f' && kind != 'i' && kind != 'u')
+        throw py::value_error(std::string(what) + " must be real numbers, got dtype " +
+                              std::string(py::str(a.dtype())));
+    const auto d = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a);
+    const Vec3 v(d.data()[0], d.data()[1], d.data()[2]);
+    if (!v.allFinite()) throw py::value_error(std::string(what) + " is not finite");
+    return v;
+}
+
 std::vector<int> to_indices(const py::handle& obj, int n_vertices, const char* what) {
     const py::array a = as_array(obj, what);
     require_shape(a, 1, 0, what);

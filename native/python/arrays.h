@@ -18,6 +18,8 @@ Points to_points(const py::handle& obj, const char* what = "V");
 Faces to_faces(const py::handle& obj, int n_vertices, const char* what = "F");
 //! (m,) integer array -> Labels. \throw py::value_error
 Labels to_labels(const py::handle& obj, int n_faces, const char* what = "labels");
+//! Three finite real numbers (a sequence or array of shape (3,)) -> Vec3. \throw py::value_error
+Vec3 to_vec3(const py::handle& obj, const char* what);
 //! 1-D integer array of vertex indices in [0, n_vertices).
 std::vector<int> to_indices(const py::handle& obj, int n_vertices, const char* what);
 

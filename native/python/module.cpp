@@ -22,6 +22,7 @@ PYBIND11_MODULE(_native, m) {
     lwr::python::bind_measures(m);
     lwr::python::bind_io(m);
     lwr::python::bind_livewire(m);
+    lwr::python::bind_spatial(m);
     lwr::python::bind_segmentation(m);
     lwr::python::bind_small_angles(m);
     lwr::python::bind_remeshing(m);

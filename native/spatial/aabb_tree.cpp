@@ -1,5 +1,7 @@
 #include "spatial/aabb_tree.h"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -73,7 +75,47 @@ Vec3 closest_on_degenerate(const Vec3& p, const Vec3& a, const Vec3& b, const Ve
   return result;
 }
 
+// Where the ray o + t d enters box [lo, hi] within t in [0, t_max], or +inf when it misses it.
+// inv holds 1 / d per axis, 0 where d is 0 (the ray is parallel to that pair of slabs).
+double ray_box_entry(const Vec3& o, const Vec3& d, const Vec3& inv, const float* lo, const float* hi, double t_max) {
+  // The far end is widened by a few roundings, so a ray grazing a face of the box still enters.
+  constexpr double kWiden = 1 + 4 * std::numeric_limits<double>::epsilon();
+  double t0 = 0, t1 = t_max;
+  for (int k = 0; k < 3; ++k) {
+    if (d[k] == 0) {
+      if (o[k] < lo[k] || o[k] > hi[k]) return std::numeric_limits<double>::infinity();
+      continue;
+    }
+    double a = (lo[k] - o[k]) * inv[k], b = (hi[k] - o[k]) * inv[k];
+    if (a > b) std::swap(a, b);
+    t0 = std::max(t0, a);
+    t1 = std::min(t1, b * kWiden);
+    if (t0 > t1) return std::numeric_limits<double>::infinity();
+  }
+  return t0;
+}
+
 }  // namespace
+
+bool ray_triangle(const Vec3& origin, const Vec3& direction, const Vec3& a, const Vec3& b, const Vec3& c,
+                  double& t, Vec3& bary) {
+  const Vec3 e1 = b - a, e2 = c - a;
+  const Vec3 p = direction.cross(e2);
+  const double det = e1.dot(p);
+  if (!(std::abs(det) > 0)) return false;  // no area, or the ray lies in the triangle's plane
+  const double inv = 1 / det;
+  const Vec3 s = origin - a;
+  const double u = s.dot(p) * inv;
+  if (!(u >= 0 && u <= 1)) return false;
+  const Vec3 q = s.cross(e1);
+  const double v = direction.dot(q) * inv;
+  if (!(v >= 0 && u + v <= 1)) return false;
+  const double hit = e2.dot(q) * inv;
+  if (!(hit >= 0) || !std::isfinite(hit)) return false;
+  t = hit;
+  bary = Vec3(1 - u - v, u, v);
+  return true;
+}
 
 Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, Vec3& bary) {
   const Vec3 ab = b - a, ac = c - a, ap = p - a;
@@ -274,6 +316,52 @@ bool AabbTree::within(const Vec3& q, double sq_distance) const {
     return hit;
   });
   return hit;
+}
+
+RayHit AabbTree::ray_cast(const Vec3& origin, const Vec3& direction, double t_max) const {
+  if (!origin.allFinite()) throw std::invalid_argument("ray_cast: the origin is not finite");
+  if (!direction.allFinite()) throw std::invalid_argument("ray_cast: the direction is not finite");
+  if (direction.isZero(0)) throw std::invalid_argument("ray_cast: the direction is zero");
+  if (!(t_max >= 0)) throw std::invalid_argument("ray_cast: t_max must be 0 or more");
+  Vec3 inv;
+  for (int k = 0; k < 3; ++k) inv[k] = direction[k] != 0 ? 1 / direction[k] : 0;
+  RayHit best;
+  best.t = t_max;
+  struct Entry {
+    const Node* node;
+    double t;
+  };
+  Entry stack[kStackSize];
+  int top = 0;
+  const double t_root = ray_box_entry(origin, direction, inv, root_.lo, root_.hi, t_max);
+  if (t_root <= t_max) stack[top++] = {&root_, t_root};
+  while (top > 0) {
+    const Entry e = stack[--top];
+    if (e.t > best.t) continue;  // a nearer hit was found since the push
+    const Node& n = *e.node;
+    if (n.count > 0) {
+      for (int s = n.first; s < n.first + n.count; ++s) {
+        double t;
+        Vec3 bary;
+        if (ray_triangle(origin, direction, corners_[3 * s], corners_[3 * s + 1], corners_[3 * s + 2], t, bary) &&
+            (t < best.t || (best.face < 0 && t <= best.t))) {
+          best.face = face_[s];
+          best.t = t;
+          best.bary = bary;
+        }
+      }
+      continue;
+    }
+    const Node* c = children_[n.first].node;
+    Entry near{&c[0], ray_box_entry(origin, direction, inv, c[0].lo, c[0].hi, best.t)};
+    Entry far{&c[1], ray_box_entry(origin, direction, inv, c[1].lo, c[1].hi, best.t)};
+    if (far.t < near.t) std::swap(near, far);
+    // The nearer child goes on top so it is searched first (its hits prune the other).
+    if (far.t <= best.t) stack[top++] = far;
+    if (near.t <= best.t) stack[top++] = near;
+  }
+  if (best.face < 0) best.t = std::numeric_limits<double>::infinity();
+  return best;
 }
 
 ClosestPoint AabbTree::closest_point(const Vec3& q) const {

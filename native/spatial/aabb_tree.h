@@ -1,8 +1,9 @@
-// Bounding-volume hierarchy over the triangles of a mesh, for closest-point queries.
+// Bounding-volume hierarchy over the triangles of a mesh, for closest-point and ray queries.
 #pragma once
 
 #include "mesh/types.h"
 
+#include <limits>
 #include <vector>
 
 namespace lwr {
@@ -18,6 +19,19 @@ struct ClosestPoint {
   int face = -1;              //!< its triangle, a row index of the F the tree was built from
   double sq_distance = 0;     //!< squared distance from the query point
   Vec3 bary = Vec3::Zero();   //!< barycentric coordinates of point in triangle `face`
+};
+
+//! Where the ray origin + t * direction, t >= 0, meets triangle (a, b, c), from either side
+//! (Moeller and Trumbore 1997): true with \p t and the hit's barycentric coordinates \p bary,
+//! false when it misses, lies in the triangle's plane or the triangle has no area.
+bool ray_triangle(const Vec3& origin, const Vec3& direction, const Vec3& a, const Vec3& b, const Vec3& c,
+                  double& t, Vec3& bary);
+
+//! Result of a ray query.
+struct RayHit {
+  int face = -1;  //!< the first triangle hit, a row index of the F the tree was built from; -1: none
+  double t = std::numeric_limits<double>::infinity();  //!< the hit is origin + t * direction
+  Vec3 bary = Vec3::Zero();                            //!< its barycentric coordinates in `face`
 };
 
 //! Median-split AABB hierarchy over triangles. The tree copies the triangle corners, so it stays
@@ -46,6 +60,13 @@ class AabbTree {
   //! Whether some triangle lies within squared distance \p sq_distance of \p q: a bound check
   //! that stops at the first such triangle and never searches beyond the bound.
   bool within(const Vec3& q, double sq_distance) const;
+
+  //! The first triangle met by the ray origin + t * direction, 0 <= t <= \p t_max, from either
+  //! side (ties go to the first triangle found); face -1 when the ray meets none. t is in units of
+  //! \p direction, which need not be of unit length.
+  //! \throw std::invalid_argument when origin or direction is not finite or direction is zero.
+  RayHit ray_cast(const Vec3& origin, const Vec3& direction,
+                  double t_max = std::numeric_limits<double>::infinity()) const;
 
   //! Number of triangles in the tree.
   int face_count() const { return static_cast<int>(face_.size()); }

@@ -236,8 +236,8 @@ def mesh_arrays(obj):
 def pickable_vertices(view, obj, V, F, min_gap=6.0):
     """Vertices the tool will pick when the cursor sits on their projection: the first ray hit
     there is a triangle of theirs, and no other vertex projects within min_gap pixels."""
-    from mathutils.bvhtree import BVHTree
-    bvh = BVHTree.FromPolygons(V.tolist(), F.tolist(), all_triangles=True)
+    from livewire_remesh import core
+    caster = core.RayCaster(V, F)
     M = obj.matrix_world
     inv = M.inverted()
     screen = view.project(V, M)
@@ -250,8 +250,8 @@ def pickable_vertices(view, obj, V, F, min_gap=6.0):
         q = (round(p[0]), round(p[1]))
         o = view3d_utils.region_2d_to_origin_3d(view.region, view.rv3d, q)
         d = view3d_utils.region_2d_to_vector_3d(view.region, view.rv3d, q)
-        _, _, face, _ = bvh.ray_cast(inv @ o, (inv.to_3x3() @ d).normalized())
-        if face is None or v not in F[face]:
+        hit = caster.cast(inv @ o, inv.to_3x3() @ d)
+        if hit is None or v not in F[hit[0]]:
             continue
         gap = np.hypot(*(xy - p).T)
         gap[v] = np.inf

@@ -1,0 +1,95 @@
+"""The live-wire tool's start on a ~100k-triangle mesh does not block Blender: the invoke handler
+returns well within a frame budget (it only reads the mesh; the check, the LiveWire and the
+RayCaster are made in a worker thread while the header shows what is being built), and once
+ready, no event handler of the tool takes long either.
+
+    xvfb-run -a -s "-screen 0 1600x1000x24" blender --factory-startup --enable-event-simulate \
+        --python tests/ui/test_draw_tool_start.py -- --out build/ui
+"""
+
+import os
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+import bmesh  # noqa: E402
+import bpy  # noqa: E402
+
+import ui_harness as H  # noqa: E402
+from livewire_remesh import draw_tool  # noqa: E402
+
+OUT = H.args().out
+# Generous bounds, so a busy machine does not fail the test; the figures are printed (and kept in
+# bench/README.md).
+INVOKE_BOUND = 0.100
+HANDLER_BOUND = 0.100
+
+
+def uv_sphere(name, u, v):
+    """A UV sphere of u x v segments (quads and two fans: 2u(v - 1) triangles), alone, active."""
+    for obj in list(bpy.data.objects):
+        bpy.data.objects.remove(obj)
+    mesh = bpy.data.meshes.new(name)
+    bm = bmesh.new()
+    size = {"radius": 1.0} if "radius" in bmesh.ops.create_uvsphere.__doc__ else {"diameter": 1.0}
+    bmesh.ops.create_uvsphere(bm, u_segments=u, v_segments=v, **size)
+    bm.to_mesh(mesh)
+    bm.free()
+    obj = bpy.data.objects.new(name, mesh)
+    bpy.context.scene.collection.objects.link(obj)
+    bpy.context.view_layer.objects.active = obj
+    obj.select_set(True)
+    return obj
+
+
+def timed_start(view):
+    """(seconds the invoke took, the tool) for the operator as the panel's Draw button starts it."""
+    with view.override():
+        start = time.perf_counter()
+        result = bpy.ops.livewire_remesh.draw_curve('INVOKE_DEFAULT')
+        seconds = time.perf_counter() - start
+    assert result == {'RUNNING_MODAL'}, result
+    return seconds, draw_tool._active[0]
+
+
+def test():
+    view = H.View()
+    obj = uv_sphere("Sphere", 320, 157)
+    view.front(distance=3.0)
+    yield from view.key('ESC', (5, 5))       # the splash screen
+    yield from H.frames(4)
+    triangles = 2 * 320 * 156
+    assert sum(len(p.vertices) - 2 for p in obj.data.polygons) == triangles
+
+    for run in ("first start", "second start (prepared mesh kept)"):
+        seconds, tool = timed_start(view)
+        # The invoke returned before the mesh was prepared: the worker builds meanwhile.
+        prepared_at_return = tool.drawing is not None
+        yield from H.until(lambda: tool.drawing is not None, 120, "the tool to be ready")
+        assert tool.caster.face_count == triangles and len(tool.F) == triangles
+        # Once ready, it picks: the vertex under the middle of the view is on the sphere.
+        mid = (view.region.width // 2, view.region.height // 2)
+        view.move(mid)
+        yield from H.frames(3)
+        assert tool.hover is not None
+        yield from view.click(mid)
+        yield from H.until(lambda: tool.drawing.worker.idle, 120, "the first seed")
+        view.move((mid[0] + 40, mid[1] + 30))
+        yield from H.frames(3)
+        yield from view.key('ESC', mid)
+        yield from H.until(lambda: not draw_tool._active, 30, "the tool to end")
+        stats = draw_tool.last_stats
+        handlers = {k: 1000 * max(v) for k, v in stats.items()}
+        print("live-wire tool %s on %d triangles: invoke %.1f ms (prepared at return: %s); "
+              "longest handler per event type, ms: %s" % (
+                  run, triangles, 1000 * seconds, prepared_at_return,
+                  ", ".join("%s %.1f" % kv for kv in sorted(handlers.items()))), flush=True)
+        assert seconds < INVOKE_BOUND, "invoke took %.0f ms" % (1000 * seconds)
+        assert not prepared_at_return
+        assert 'MOUSEMOVE' in stats and 'TIMER' in stats, sorted(stats)
+        slow = {k: v for k, v in handlers.items() if v > 1000 * HANDLER_BOUND}
+        assert not slow, "handlers over %.0f ms: %s" % (1000 * HANDLER_BOUND, slow)
+
+
+H.run("test_draw_tool_start", test)
