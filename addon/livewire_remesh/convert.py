@@ -21,11 +21,11 @@ def selection_history(bm):
     return [history[i] for i in range(len(history))]
 
 
-def mesh_to_arrays(obj_or_mesh):
-    """(V float64 n x 3, F int32 m x 3, tri_to_poly int32 m) of the object's own mesh data.
+def mesh_triangles(obj_or_mesh):
+    """(V float64 n x 3, F int32 m x 3) of the object's own mesh data.
 
     Works in Edit Mode (syncs the edit mesh first). Polygons are split by Blender's loop
-    triangulation; ``tri_to_poly[t]`` is the polygon triangle ``t`` came from.
+    triangulation (left up to date on the mesh).
     """
     if isinstance(obj_or_mesh, bpy.types.Object):
         if obj_or_mesh.mode == 'EDIT':
@@ -34,15 +34,25 @@ def mesh_to_arrays(obj_or_mesh):
     else:
         mesh = obj_or_mesh
     n = len(mesh.vertices)
-    V = np.empty(n * 3, dtype=np.float64)
+    # Read in Blender's own float32 (a plain copy, far faster than a converting read), then
+    # widened: the same values.
+    V = np.empty(n * 3, dtype=np.float32)
     mesh.vertices.foreach_get("co", V)
     mesh.calc_loop_triangles()
     m = len(mesh.loop_triangles)
     F = np.empty(m * 3, dtype=np.int32)
     mesh.loop_triangles.foreach_get("vertices", F)
-    tri_to_poly = np.empty(m, dtype=np.int32)
+    return V.astype(np.float64).reshape(n, 3), F.reshape(m, 3)
+
+
+def mesh_to_arrays(obj_or_mesh):
+    """(V, F, tri_to_poly int32 m): mesh_triangles, and the polygon ``tri_to_poly[t]`` that
+    triangle ``t`` came from."""
+    V, F = mesh_triangles(obj_or_mesh)
+    mesh = obj_or_mesh.data if isinstance(obj_or_mesh, bpy.types.Object) else obj_or_mesh
+    tri_to_poly = np.empty(len(F), dtype=np.int32)
     mesh.loop_triangles.foreach_get("polygon_index", tri_to_poly)
-    return V.reshape(n, 3), F.reshape(m, 3), tri_to_poly
+    return V, F, tri_to_poly
 
 
 def fill_mesh(mesh, V, F):

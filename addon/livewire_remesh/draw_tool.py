@@ -384,7 +384,7 @@ class LIVEWIRE_REMESH_OT_draw_curve(bpy.types.Operator):
             obj = validate.mesh_object(context.active_object)
             # Only reading the mesh is done here (bpy is main-thread only); checking it and
             # every build run in the worker.
-            V, F, _ = convert.mesh_to_arrays(obj)
+            V, F = convert.mesh_triangles(obj)
             edit = None
             if self.curve >= 0:
                 curves = obj.livewire_remesh.curves
