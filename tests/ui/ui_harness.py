@@ -260,6 +260,19 @@ def pickable_vertices(view, obj, V, F, min_gap=6.0):
     return ok, xy
 
 
+def reachable(lw, candidates, start):
+    """The candidates a live-wire path from ``start`` reaches (its part of the mesh)."""
+    lw.seed(start)
+    out = []
+    for v in candidates:
+        try:
+            lw.path_to(v)
+        except ValueError:
+            continue
+        out.append(v)
+    return out
+
+
 def choose(targets, candidates, xy, region):
     """For each target (fractions of the region), the candidate vertex projecting nearest."""
     out = []

@@ -1,0 +1,128 @@
+"""Editing a stored curve with the live-wire tool, in a real window: Edit Active reopens the
+active curve, a control vertex is dragged to another vertex, Ctrl+click inserts one, Enter stores
+the edited curve in place of the old one (control vertices, closed, the path traced through the
+new vertex), and one undo brings the old curve back.
+
+    xvfb-run -a -s "-screen 0 1600x1000x24" blender --factory-startup --enable-event-simulate \
+        --python tests/ui/test_draw_tool_edit.py -- --out build/ui
+"""
+
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+import bpy  # noqa: E402
+import numpy as np  # noqa: E402
+
+import ui_harness as H  # noqa: E402
+from livewire_remesh import core, draw_tool, live_drawing  # noqa: E402
+
+OUT = H.args().out
+
+
+def stored(obj):
+    return [(c.indices(), c.closed, np.array([p.co[:] for p in c.path]))
+            for c in obj.livewire_remesh.curves]
+
+
+def tool_state():
+    return draw_tool._active[0] if draw_tool._active else None
+
+
+def wait_idle():
+    def idle():
+        t = tool_state()
+        return t is not None and t.drawing is not None and t.drawing.worker.idle
+    yield from H.until(idle, 60, "the live-wire tool to be ready")
+    yield from H.frames(3)
+
+
+def vertex_on_piece(lw, a, b, candidates, away):
+    """A pickable vertex the traced piece a -> b passes through, at least ``away`` path points
+    from both ends."""
+    lw.seed(a)
+    on = [int(v) for v in lw.path_to(b).vertex if v >= 0]
+    inner = on[away:-away]
+    picks = [v for v in inner if v in set(candidates)]
+    assert picks, "no pickable vertex inside the piece %d -> %d" % (a, b)
+    return picks[len(picks) // 2]
+
+
+def test():
+    os.makedirs(OUT, exist_ok=True)
+    view = H.View()
+    obj = H.subdivided_suzanne()
+    view.front()
+    yield from view.key('ESC', (5, 5))       # the splash screen
+    yield from H.frames(4)
+    V, F = H.mesh_arrays(obj)
+    candidates, xy = H.pickable_vertices(view, obj, V, F)
+    lw = core.LiveWire(V, F)
+    forehead = H.choose([(0.5, 0.7)], candidates, xy, view.region)[0]
+    candidates = H.reachable(lw, candidates, forehead)    # the head, not the eyes
+    # A loop over the forehead and chin, and a vertex on the right cheek to drag one to.
+    v0, v1, v2, w = H.choose([(0.45, 0.68), (0.55, 0.68), (0.5, 0.3), (0.6, 0.45)],
+                             candidates, xy, view.region)
+    at = {v: (round(xy[v][0]), round(xy[v][1])) for v in candidates}
+
+    # The stored curve, as the tool stores it, in its own undo step.
+    old = live_drawing.LiveCurve([v0, v1, v2], closed=True)
+    old_path = lw.trace(old.controls, closed=True).points
+    draw_tool.store_curves(obj, V, [old], [old_path])
+    with view.override():
+        bpy.ops.ed.undo_push(message="stored curve")
+    yield from H.frames(3)
+    before = stored(obj)
+    assert [c[:2] for c in before] == [([v0, v1, v2], True)]
+
+    # Edit Active: the panel's button runs the tool on the active curve.
+    settings = obj.livewire_remesh
+    assert settings.active_curve_index == 0
+    with view.override():
+        assert bpy.ops.livewire_remesh.draw_curve(
+            'INVOKE_DEFAULT', curve=settings.active_curve_index) == {'RUNNING_MODAL'}
+    yield from wait_idle()
+    tool = tool_state()
+    assert tool.edit_index == 0
+    assert tool.drawing.curve.controls == [v0, v1, v2] and tool.drawing.curve.closed
+
+    # Drag the second control vertex onto w.
+    yield from view.drag(at[v1], at[w])
+    yield from wait_idle()
+    assert tool.drawing.curve.controls == [v0, w, v2], (tool.drawing.curve.controls, v0, v1, v2, w)
+    shot = view.screenshot(os.path.join(OUT, "draw_tool_edit_dragged.png"))
+    assert H.color_mask(view.region_pixels(shot), draw_tool.COLOR_CURVE[:3], 0.12).sum() > 50
+
+    # Ctrl+click a vertex the piece w -> v2 passes through: it becomes a control vertex there.
+    u = vertex_on_piece(lw, w, v2, candidates, 2)
+    view.move(at[u])
+    yield from H.frames(2)
+    yield from view.click(at[u], ctrl=True)
+    yield from wait_idle()
+    assert tool.drawing.curve.controls == [v0, w, u, v2], tool.drawing.curve.controls
+
+    yield from view.key('RET', at[u])
+    yield from H.until(lambda: not draw_tool._active, 30, "the tool to end")
+    yield from H.frames(3)
+    after = stored(obj)
+    assert len(after) == 1, "the edit replaced the curve: %d curves" % len(after)
+    indices, closed, path = after[0]
+    assert indices == [v0, w, u, v2] and closed, (indices, closed)
+    traced = lw.trace([v0, w, u, v2], closed=True)
+    assert path.shape == traced.points.shape and np.allclose(path, traced.points, atol=1e-5)
+    # The path runs through the inserted vertex.
+    assert np.min(np.linalg.norm(path - V[u], axis=1)) < 1e-6
+    assert np.allclose([cv.co[:] for cv in obj.livewire_remesh.curves[0].control_vertices],
+                       V[[v0, w, u, v2]], atol=1e-6)
+
+    # One undo step: the curve as it was.
+    yield from view.key('Z', at[u], ctrl=True)
+    yield from H.frames(6)
+    obj = bpy.data.objects["Suzanne"]
+    restored = stored(obj)
+    assert [c[:2] for c in restored] == [([v0, v1, v2], True)], [c[:2] for c in restored]
+    assert np.array_equal(restored[0][2], before[0][2])
+
+
+H.run("test_draw_tool_edit", test)
