@@ -150,7 +150,7 @@ class LIVEWIRE_REMESH_PT_results(_MeshSubPanel, bpy.types.Panel):
         if ob_settings.source is not None:
             layout.label(text="Made from %s" % ob_settings.source.name)
         if not len(ob_settings.segments):
-            layout.label(text="No segments: Segment or Remesh")
+            layout.label(text="No segments yet")
             return
         layout.template_list("LIVEWIRE_REMESH_UL_segments", "", ob_settings, "segments",
                              ob_settings, "active_segment_index", rows=3)

@@ -86,8 +86,7 @@ def test_object_mode_hint_and_segment_list():
     obj = make_mesh_object("Seg", kind="grid")
     log = draw(ui.LIVEWIRE_REMESH_PT_main, bpy.context)
     assert ("label", "Tab: draw in Edit Mode") in log
-    assert ("label", "No segments: Segment or Remesh") in draw(ui.LIVEWIRE_REMESH_PT_results,
-                                                               bpy.context)
+    assert ("label", "No segments yet") in draw(ui.LIVEWIRE_REMESH_PT_results, bpy.context)
     convert.write_segments(obj, (np.arange(len(obj.data.polygons)) % 2).astype(np.int32))
     log = draw(ui.LIVEWIRE_REMESH_PT_results, bpy.context)
     assert ("list", "segments") in log and ("operator", "livewire_remesh.show_segments") in log
