@@ -6,7 +6,7 @@ checks that can fail:
   when the toggle is turned off;
 - no text is cut: every label and button text of the panels, measured with blf in the UI font,
   fits the width Blender's row layout gives it at the measured panel width.
-Copies of the Object Mode screenshot's sidebar go to docs/panel.png when --docs is given.
+The Object Mode sidebar is saved as panel.png in the output folder (docs/panel.png is a copy).
 
     xvfb-run -a -s "-screen 0 1600x1000x24" blender --factory-startup --enable-event-simulate \
         --python tests/ui/test_panel_layout.py -- --out build/ui
