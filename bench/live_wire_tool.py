@@ -1,7 +1,12 @@
-"""The live-wire tool's work per event on big meshes, as the tool does it (draw_tool.py,
-live_drawing.py): a mouse move is a ray cast on the BVH of the mesh's triangles, the hit
-triangle's nearest corner, path_to() from the seed and the polyline's line-list array; a click is
-Drawing.add() on the main thread, then seed() in the worker thread (the GIL released).
+"""The live-wire tool's main-thread work per event on big meshes, as the tool does it
+(draw_tool.py, live_drawing.py):
+- tool start: what the invoke handler does, reading the mesh object's triangles
+  (convert.mesh_triangles) and starting the worker; the worker then checks the arrays and builds
+  the LiveWire and the RayCaster (draw_tool.prepare), timed apart;
+- a mouse move: the native ray cast (core.RayCaster), the hit triangle's nearest corner,
+  path_to() from the seed and the polyline's line-list array;
+- a click: Drawing.add() on the main thread, then seed() in the worker thread (the GIL
+  released).
 
     blender -b --factory-startup --python bench/live_wire_tool.py -- [--faces 10000 100000 1000000]
 
@@ -13,14 +18,13 @@ import os
 import sys
 import time
 
+import bpy
 import numpy as np
-from mathutils import Vector
-from mathutils.bvhtree import BVHTree
 
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(REPO, "addon"))
 
-from livewire_remesh import core, draw_tool, live_drawing  # noqa: E402
+from livewire_remesh import convert, draw_tool, jobs, live_drawing  # noqa: E402
 
 
 def bumpy_torus(faces):
@@ -44,13 +48,28 @@ def ms(seconds):
 
 
 def run(faces, moves, clicks):
-    V, F = bumpy_torus(faces)
+    V0, F0 = bumpy_torus(faces)
+    obj = convert.new_object_from_arrays("bench torus", V0, F0)
+
+    # Tool start on the main thread: read the object's triangles, start the worker (three
+    # starts; the medians).
+    start_main, prepare_worker = [], []
+    for _ in range(3):
+        t = time.perf_counter()
+        V, F = convert.mesh_triangles(obj)
+        job = jobs.BackgroundJob(lambda progress: draw_tool.prepare(V, F, obj.name, progress),
+                                 name="bench prepare").start()
+        start_main.append(time.perf_counter() - t)
+        job.wait()
+        prepare_worker.append(time.perf_counter() - t)
+        if job.error is not None:
+            raise job.error
+    start_main, prepare_worker = np.median(start_main), np.median(prepare_worker)
+    prepared = job.result
     t = time.perf_counter()
-    lw = core.LiveWire(V, F)
-    build_lw = time.perf_counter() - t
-    t = time.perf_counter()
-    bvh = BVHTree.FromPolygons(V.tolist(), F.tolist(), all_triangles=True)
-    build_bvh = time.perf_counter() - t
+    type(prepared.caster)(V, F)      # the RayCaster's share of the preparation, alone
+    build_caster = time.perf_counter() - t
+    lw, caster = prepared.lw, prepared.caster
 
     rng = np.random.default_rng(1)
     s = live_drawing.Drawing(lw, V)
@@ -66,24 +85,29 @@ def run(faces, moves, clicks):
     # Rays from outside the torus toward points on it, as the cursor's rays hit the surface.
     targets = rng.choice(len(V), moves)
     move, drawn = [], 0
+    down = np.array([0.0, 0.0, -1.0])
     for w in targets:
-        p = Vector(V[w])
-        origin = p + Vector((0.0, 0.0, 3.0))
+        p = V[w]
+        origin = p + np.array([0.0, 0.0, 3.0])
         t = time.perf_counter()
-        _, _, face, _ = bvh.ray_cast(origin, Vector((0.0, 0.0, -1.0)))
-        if face is not None:
-            corners = F[face]
-            hover = int(corners[np.argmin(np.linalg.norm(V[corners] - np.array(p), axis=1))])
+        hit = caster.cast(origin, down)
+        if hit is not None:
+            corners = F[hit[0]]
+            hover = int(corners[np.argmin(np.linalg.norm(V[corners] - p, axis=1))])
             piece = s.live_piece(hover)
             if piece is not None:
                 draw_tool._segments([piece.points])
                 drawn += 1
         move.append(time.perf_counter() - t)
     s.stop()
+    mesh = obj.data
+    bpy.data.objects.remove(obj)
+    bpy.data.meshes.remove(mesh)
     move = np.array(move)
     if drawn < len(targets) // 2:
         raise RuntimeError("only %d of %d moves had a live path" % (drawn, len(targets)))
-    return {"faces": len(F), "vertices": len(V), "build_lw": build_lw, "build_bvh": build_bvh,
+    return {"faces": len(F), "start_main": start_main, "prepare": prepare_worker,
+            "build_caster": build_caster,
             "move_median": float(np.median(move)), "move_p95": float(np.percentile(move, 95)),
             "move_max": float(move.max()), "click_main": float(np.median(click_main)),
             "click_seed": float(np.median(click_seed)), "seed_max": float(max(click_seed))}
@@ -96,15 +120,16 @@ def main():
     parser.add_argument("--clicks", type=int, default=5)
     argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
     a = parser.parse_args(argv)
-    print("| faces | LiveWire build s | BVH build s | move median ms | move p95 ms | move max ms "
-          "| click (main thread) ms | seed (worker) median ms | seed max ms |")
-    print("|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    print("| faces | start, main thread ms | prepare, worker s | RayCaster build s "
+          "| move median ms | move p95 ms | move max ms | click, main thread ms "
+          "| seed, worker median ms | seed max ms |")
+    print("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     for faces in a.faces:
         r = run(faces, a.moves, a.clicks)
-        print("| %d | %.2f | %.2f | %.3f | %.3f | %.3f | %.3f | %.1f | %.1f |" % (
-            r["faces"], r["build_lw"], r["build_bvh"], ms(r["move_median"]), ms(r["move_p95"]),
-            ms(r["move_max"]), ms(r["click_main"]), ms(r["click_seed"]), ms(r["seed_max"])),
-            flush=True)
+        print("| %d | %.1f | %.2f | %.2f | %.3f | %.3f | %.3f | %.3f | %.1f | %.1f |" % (
+            r["faces"], ms(r["start_main"]), r["prepare"], r["build_caster"],
+            ms(r["move_median"]), ms(r["move_p95"]), ms(r["move_max"]), ms(r["click_main"]),
+            ms(r["click_seed"]), ms(r["seed_max"])), flush=True)
 
 
 main()
