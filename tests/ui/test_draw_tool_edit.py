@@ -38,15 +38,17 @@ def wait_idle():
     yield from H.frames(3)
 
 
-def vertex_on_piece(lw, a, b, candidates, away):
-    """A pickable vertex the traced piece a -> b passes through, at least ``away`` path points
-    from both ends."""
-    lw.seed(a)
-    on = [int(v) for v in lw.path_to(b).vertex if v >= 0]
-    inner = on[away:-away]
-    picks = [v for v in inner if v in set(candidates)]
-    assert picks, "no pickable vertex inside the piece %d -> %d" % (a, b)
-    return picks[len(picks) // 2]
+def vertex_on_piece(lw, controls, candidates):
+    """(k, v): a pickable vertex v that the traced piece from controls[k] to the next control
+    (closed: the last piece returns to the first) passes through, away from both ends."""
+    pairs = list(zip(controls, controls[1:] + controls[:1]))
+    for k, (a, b) in enumerate(pairs):
+        lw.seed(a)
+        on = [int(v) for v in lw.path_to(b).vertex if v >= 0]
+        picks = [v for v in on[2:-2] if v in set(candidates) and v not in controls]
+        if picks:
+            return k, picks[len(picks) // 2]
+    raise AssertionError("no pickable vertex inside any piece of %s" % controls)
 
 
 def test():
@@ -94,13 +96,15 @@ def test():
     shot = view.screenshot(os.path.join(OUT, "draw_tool_edit_dragged.png"))
     assert H.color_mask(view.region_pixels(shot), draw_tool.COLOR_CURVE[:3], 0.12).sum() > 50
 
-    # Ctrl+click a vertex the piece w -> v2 passes through: it becomes a control vertex there.
-    u = vertex_on_piece(lw, w, v2, candidates, 2)
+    # Ctrl+click a vertex a piece passes through: it becomes a control vertex in that piece.
+    k, u = vertex_on_piece(lw, [v0, w, v2], candidates)
+    expected = [v0, w, v2]
+    expected.insert(k + 1, u)
     view.move(at[u])
     yield from H.frames(2)
     yield from view.click(at[u], ctrl=True)
     yield from wait_idle()
-    assert tool.drawing.curve.controls == [v0, w, u, v2], tool.drawing.curve.controls
+    assert tool.drawing.curve.controls == expected, (tool.drawing.curve.controls, expected)
 
     yield from view.key('RET', at[u])
     yield from H.until(lambda: not draw_tool._active, 30, "the tool to end")
@@ -108,13 +112,13 @@ def test():
     after = stored(obj)
     assert len(after) == 1, "the edit replaced the curve: %d curves" % len(after)
     indices, closed, path = after[0]
-    assert indices == [v0, w, u, v2] and closed, (indices, closed)
-    traced = lw.trace([v0, w, u, v2], closed=True)
+    assert indices == expected and closed, (indices, closed)
+    traced = lw.trace(expected, closed=True)
     assert path.shape == traced.points.shape and np.allclose(path, traced.points, atol=1e-5)
     # The path runs through the inserted vertex.
     assert np.min(np.linalg.norm(path - V[u], axis=1)) < 1e-6
     assert np.allclose([cv.co[:] for cv in obj.livewire_remesh.curves[0].control_vertices],
-                       V[[v0, w, u, v2]], atol=1e-6)
+                       V[expected], atol=1e-6)
 
     # One undo step: the curve as it was.
     yield from view.key('Z', at[u], ctrl=True)
