@@ -17,7 +17,7 @@ import bmesh  # noqa: E402
 import bpy  # noqa: E402
 
 import ui_harness as H  # noqa: E402
-from livewire_remesh import draw_tool  # noqa: E402
+from livewire_remesh import convert, draw_tool  # noqa: E402
 
 OUT = H.args().out
 # Generous bounds, so a busy machine does not fail the test; the figures are printed (and kept in
@@ -80,10 +80,13 @@ def test():
         yield from view.key('ESC', mid)
         yield from H.until(lambda: not draw_tool._active, 30, "the tool to end")
         stats = draw_tool.last_stats
+        read = time.perf_counter()
+        convert.mesh_triangles(obj)         # what the invoke spends most of its time on
+        read = time.perf_counter() - read
         handlers = {k: 1000 * max(v) for k, v in stats.items()}
-        print("live-wire tool %s on %d triangles: invoke %.1f ms (prepared at return: %s); "
-              "longest handler per event type, ms: %s" % (
-                  run, triangles, 1000 * seconds, prepared_at_return,
+        print("live-wire tool %s on %d triangles: invoke %.1f ms (reading the triangles: "
+              "%.1f ms; prepared at return: %s); longest handler per event type, ms: %s" % (
+                  run, triangles, 1000 * seconds, 1000 * read, prepared_at_return,
                   ", ".join("%s %.1f" % kv for kv in sorted(handlers.items()))), flush=True)
         assert seconds < INVOKE_BOUND, "invoke took %.0f ms" % (1000 * seconds)
         assert not prepared_at_return
