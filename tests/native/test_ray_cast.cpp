@@ -63,7 +63,9 @@ void expect_matches_brute_force(const MeshArrays& m, int rays, unsigned seed) {
                 1e-9 * (1 + (hi - lo).norm()));
     EXPECT_NEAR(got.bary.sum(), 1, 1e-12);
     // Stopping just before the hit finds nothing nearer; just after, the same hit.
-    if (ref.t > 0) EXPECT_EQ(tree.ray_cast(o, d, 0.999 * ref.t).face, -1);
+    if (ref.t > 0) {
+      EXPECT_EQ(tree.ray_cast(o, d, 0.999 * ref.t).face, -1);
+    }
     EXPECT_NEAR(tree.ray_cast(o, d, 1.001 * ref.t).t, ref.t, 1e-12 * ref.t);
   }
   EXPECT_GT(hits, rays / 3);
