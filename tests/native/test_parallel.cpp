@@ -41,18 +41,29 @@ TEST(ParallelFor, UsesTheSettingAndOneThreadPerGrain) {
     EXPECT_EQ(max_threads(), static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
     const ThreadSetting setting(6);
     EXPECT_EQ(max_threads(), 6);
-    const auto ids_for = [](int n, int grain) {
+    // The threads that run n items; with `meet`, each item waits (up to 5 s) until two threads
+    // have arrived, so that a helper started late on a busy machine still gets its item.
+    const auto ids_for = [](int n, int grain, bool meet = false) {
         std::mutex mutex;
         std::set<std::thread::id> ids;
         parallel_for(n, [&](int) {
-            std::this_thread::sleep_for(std::chrono::milliseconds(2));  // every thread gets a turn
-            const std::lock_guard<std::mutex> lock(mutex);
-            ids.insert(std::this_thread::get_id());
+            {
+                const std::lock_guard<std::mutex> lock(mutex);
+                ids.insert(std::this_thread::get_id());
+            }
+            const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+            while (meet && std::chrono::steady_clock::now() < until) {
+                {
+                    const std::lock_guard<std::mutex> lock(mutex);
+                    if (ids.size() >= 2) break;
+                }
+                std::this_thread::sleep_for(std::chrono::milliseconds(1));
+            }
         }, grain);
         return ids.size();
     };
     EXPECT_EQ(ids_for(3, kMinParallelItems), 1u);  // too few cheap items for a second thread
-    EXPECT_GT(ids_for(2, 1), 1u);                  // two costly items: one thread each
+    EXPECT_EQ(ids_for(2, 1, true), 2u);            // two costly items: one thread each
     EXPECT_LE(ids_for(200, 1), 6u);
     set_max_threads(1);
     EXPECT_EQ(ids_for(200, 1), 1u);
