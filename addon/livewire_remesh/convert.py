@@ -45,27 +45,42 @@ def mesh_to_arrays(obj_or_mesh):
     return V.reshape(n, 3), F.reshape(m, 3), tri_to_poly
 
 
-def fill_mesh(mesh, V, F):
-    """Replace ``mesh``'s geometry by the triangles (V, F)."""
+def polygon_loops(mesh):
+    """{"totals": loops per polygon, "vertices": vertex per loop} (int32) of ``mesh``."""
+    totals = np.empty(len(mesh.polygons), dtype=np.int32)
+    mesh.polygons.foreach_get("loop_total", totals)
+    vertices = np.empty(len(mesh.loops), dtype=np.int32)
+    mesh.loops.foreach_get("vertex_index", vertices)
+    return {"totals": totals, "vertices": vertices}
+
+
+def fill_mesh(mesh, V, F, totals=None):
+    """Replace ``mesh``'s geometry by the triangles (V, F), or, with ``totals`` (loops per
+    polygon), by the polygons whose vertices follow one another in the flat array F."""
     V = np.ascontiguousarray(V, dtype=np.float64).reshape(-1, 3)
-    F = np.ascontiguousarray(F, dtype=np.int32).reshape(-1, 3)
+    F = np.ascontiguousarray(F, dtype=np.int32).ravel()
+    if totals is None:
+        totals = np.full(len(F) // 3, 3, dtype=np.int32)
+    totals = np.ascontiguousarray(totals, dtype=np.int32)
+    if int(totals.sum()) != len(F):
+        raise ValueError("%d polygon loops for %d vertex indices" % (int(totals.sum()), len(F)))
     mesh.clear_geometry()
     mesh.vertices.add(len(V))
     mesh.vertices.foreach_set("co", V.astype(np.float32).ravel())
-    mesh.loops.add(F.size)
-    mesh.loops.foreach_set("vertex_index", F.ravel())
-    mesh.polygons.add(len(F))
-    mesh.polygons.foreach_set("loop_start", np.arange(0, F.size, 3, dtype=np.int32))
-    mesh.polygons.foreach_set("loop_total", np.full(len(F), 3, dtype=np.int32))
+    mesh.loops.add(len(F))
+    mesh.loops.foreach_set("vertex_index", F)
+    mesh.polygons.add(len(totals))
+    mesh.polygons.foreach_set("loop_start", (np.cumsum(totals) - totals).astype(np.int32))
+    mesh.polygons.foreach_set("loop_total", totals)
     mesh.update(calc_edges=True)
     mesh.validate()
     return mesh
 
 
-def new_object_from_arrays(name, V, F, like=None):
-    """A new mesh object (V, F) named ``name``, linked next to ``like`` with its transform and
-    material slots."""
-    mesh = fill_mesh(bpy.data.meshes.new(name), V, F)
+def new_object_from_arrays(name, V, F, like=None, totals=None):
+    """A new mesh object (V, F) named ``name`` (``totals``: as in fill_mesh), linked next to
+    ``like`` with its transform and material slots."""
+    mesh = fill_mesh(bpy.data.meshes.new(name), V, F, totals)
     obj = bpy.data.objects.new(name, mesh)
     if like is not None:
         collections = like.users_collection or (bpy.context.scene.collection,)
@@ -163,8 +178,9 @@ def read_corner_layers(mesh):
     attribute but the segment colours (written anew), as (layers, values). ``layers``:
     [(kind 'UV' or 'COLOR', name, data type, columns)]; ``active``: the active and render UV
     maps' names; ``values``: float64, one row per corner of the loop triangles in
-    mesh_to_arrays' order (call it first), the layers' columns side by side. Returns a dict of
-    those three, or None when there is no such data."""
+    mesh_to_arrays' order (call it first), the layers' columns side by side; ``loops``: the loop
+    of each of those corners. Returns a dict of those four, or None when there is no such
+    data."""
     tris = len(mesh.loop_triangles)
     if tris == 0:
         return None
@@ -194,13 +210,14 @@ def read_corner_layers(mesh):
         return None
     active = {"uv": mesh.uv_layers.active.name if mesh.uv_layers.active else None,
               "uv_render": next((u.name for u in mesh.uv_layers if u.active_render), None)}
-    return {"layers": layers, "active": active,
+    return {"layers": layers, "active": active, "loops": loops,
             "values": np.ascontiguousarray(np.hstack(blocks), dtype=np.float64)}
 
 
 def write_corner_layers(mesh, data, values):
-    """Write what read_corner_layers read (its ``data``) onto ``mesh``, a mesh of triangles
-    whose corner 3 f + j is row 3 f + j of ``values``; colours go to the face-corner domain."""
+    """Write what read_corner_layers read (its ``data``) onto ``mesh``, one row of ``values``
+    per loop (for a mesh of triangles, row 3 f + j is corner j of face f); colours go to the
+    face-corner domain."""
     values = np.asarray(values, dtype=np.float64)
     if values.shape != (len(mesh.loops), sum(w for *_, w in data["layers"])):
         raise ValueError("corner data: %s values for %d corners" % (values.shape, len(mesh.loops)))

@@ -177,14 +177,15 @@ def failure_report(stage, exc):
 # Shared preparation
 
 
-def _checked_arrays(obj, op):
+def _checked_arrays(obj, op, blender_triangles=False):
     """(V, F, tri_to_poly) of mesh object ``obj``, repaired (validate.mesh_arrays; ``op`` warns
-    of each repair) and checked by the core."""
-    V, F, tri_to_poly = convert.mesh_to_arrays(obj)
-    V, F, notes = validate.mesh_arrays(V, F, obj.name)
+    of each repair) and checked by the core; with ``blender_triangles``, also the loop
+    triangles as Blender made them, before any repair."""
+    V, F0, tri_to_poly = convert.mesh_to_arrays(obj)
+    V, F, notes = validate.mesh_arrays(V, F0, obj.name)
     for note in notes:
         op.report({'WARNING'}, note)
-    return V, F, tri_to_poly
+    return (V, F, tri_to_poly, F0) if blender_triangles else (V, F, tri_to_poly)
 
 
 def _active_mesh(context, op):
@@ -241,9 +242,10 @@ def _check_result(r):
         raise ValueError("the native stage returned an empty mesh")
     if r["F"].min() < 0 or r["F"].max() >= len(r["V"]):
         raise ValueError("the native stage returned a face index out of range")
-    for key in ("labels", "materials", "small_angle"):
-        if r.get(key) is not None and len(r[key]) != m:
-            raise ValueError("the native stage returned %d %s for %d faces" % (len(r[key]), key, m))
+    polygons = len(r["polygons"]["totals"]) if r.get("polygons") is not None else m
+    for key, n in (("labels", m), ("small_angle", m), ("materials", polygons)):
+        if r.get(key) is not None and len(r[key]) != n:
+            raise ValueError("the native stage returned %d %s for %d faces" % (len(r[key]), key, n))
 
 
 def _remove_object(obj):
@@ -525,27 +527,46 @@ class LIVEWIRE_REMESH_OT_segment(NativeJobOperator, bpy.types.Operator):
                                          "has none")
 
     def prepare(self, context):
-        obj, V, F, tri_to_poly = _source(context, self)
+        obj = validate.mesh_object(context.active_object)
+        V, F, tri_to_poly, F_blender = _checked_arrays(obj, self, blender_triangles=True)
         if self.in_place and obj.mode == 'EDIT':
             raise ValidationError("Leave Edit Mode to segment '%s' in place" % obj.name)
         curves = _source_curves(obj, V)
         method = self.segmentation
         name, in_place, polygons = obj.name, self.in_place, len(obj.data.polygons)
+        source_polygons = dict(convert.polygon_loops(obj.data), tri_to_poly=tri_to_poly)
         poly_mat = _poly_materials(obj)
         corner = convert.read_corner_layers(obj.data) if self.carry_data else None
         from . import core
 
         def run(progress):
             stages = jobs.Stages(progress, lambda: core.Cancelled("segment cancelled"))
-            stages.step("segmenting", 0.6)
-            V2, F2, labels = pipeline.segment(V, F, curves, method=method)
+            V2, F2, labels, face_source, vertex_source = pipeline.segment(
+                V, F, curves, method=method, progress=stages.step("segmenting", 0.6),
+                sources=True)
+            stages.step("keeping the faces the curves do not touch", 0.62)
+            polys = pipeline.keep_polygons(source_polygons, F_blender, F, F2, labels,
+                                           face_source, vertex_source)
+            triangles = polys["source_polygon"] < 0
             stages.step("carrying materials", 0.65)
-            materials = _carry_materials(poly_mat, V, F, tri_to_poly, V2, F2)
+            materials = None
+            if poly_mat is not None:
+                per_tri = _carry_materials(poly_mat, V, F, tri_to_poly, V2, F2[polys["triangle"]])
+                materials = np.where(triangles, per_tri,
+                                     poly_mat[np.maximum(polys["source_polygon"], 0)])
             stages.step("carrying UVs and colours", 0.8)
-            corner_values = _carry_corners(corner, V, F, V2, F2)
+            corner_values = None
+            if corner is not None:
+                # Kept polygons keep their own values; triangles take them by projection.
+                per_loop = np.empty((len(source_polygons["vertices"]), corner["values"].shape[1]))
+                per_loop[corner["loops"]] = corner["values"]
+                corner_values = per_loop[np.maximum(polys["source_loop"], 0)]
+                if triangles.any():
+                    corner_values[polys["corner"] >= 0] = _carry_corners(
+                        corner, V, F, V2, F2[polys["triangle"][triangles]])
             stages.step("measuring", 0.95)
             r = {"V": V2, "F": F2, "labels": labels, "materials": materials,
-                 "corner_values": corner_values,
+                 "corner_values": corner_values, "polygons": polys,
                  "q_in": pipeline.quality(V, F), "q_out": pipeline.quality(V2, F2)}
             stages.step("writing the result", 1.0)
             return r
@@ -553,8 +574,10 @@ class LIVEWIRE_REMESH_OT_segment(NativeJobOperator, bpy.types.Operator):
         def finish(context, r):
             _check_result(r)
             src = bpy.data.objects[name]
+            polys = r["polygons"]
             if in_place:
-                new_mesh = convert.fill_mesh(bpy.data.meshes.new(src.data.name), r["V"], r["F"])
+                new_mesh = convert.fill_mesh(bpy.data.meshes.new(src.data.name), r["V"],
+                                             polys["vertices"], polys["totals"])
                 for mat in src.data.materials:
                     new_mesh.materials.append(mat)
                 old = src.data
@@ -565,9 +588,10 @@ class LIVEWIRE_REMESH_OT_segment(NativeJobOperator, bpy.types.Operator):
                 target = src
             else:
                 target = convert.new_object_from_arrays(name + C.SEGMENTED_SUFFIX, r["V"],
-                                                        r["F"], like=src)
+                                                        polys["vertices"], like=src,
+                                                        totals=polys["totals"])
             try:
-                n = convert.write_segments(target, r["labels"])
+                n = convert.write_segments(target, r["labels"][polys["triangle"]])
                 if r["materials"] is not None:
                     convert.write_material_indices(target.data, r["materials"])
                 if r["corner_values"] is not None:
@@ -589,8 +613,9 @@ class LIVEWIRE_REMESH_OT_segment(NativeJobOperator, bpy.types.Operator):
             _redraw_views(context)
             self.report({'INFO'}, "%s: %d segments" % (target.name, n))
 
-        key = _digest("segment", name, V, F, curves, method,
-                      corner["values"] if corner else 0, repr(corner and corner["layers"]))
+        key = _digest("segment", name, V, F, F_blender, source_polygons["totals"], curves,
+                      method, corner["values"] if corner else 0,
+                      repr(corner and corner["layers"]))
         return Job(None if in_place else key, run, finish)
 
 
@@ -643,9 +668,9 @@ class LIVEWIRE_REMESH_OT_remesh(NativeJobOperator, bpy.types.Operator):
             stages = jobs.Stages(progress, lambda: core.Cancelled("remesh cancelled"))
             Vs, Fs, ls = V, F, labels
             if curves:
-                stages.step("segmenting", 0.1)
                 Vs, Fs, ls = pipeline.segment(V, F, curves, method=method,
-                                              max_error=params["max_error"])
+                                              max_error=params["max_error"],
+                                              progress=stages.step("segmenting", 0.1))
             V2, F2, l2, report = pipeline.remesh(
                 Vs, Fs, labels=ls, progress=stages.step("remeshing", 0.85), **params)
             stages.step("carrying materials", 0.86)

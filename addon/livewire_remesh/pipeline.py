@@ -109,13 +109,84 @@ def trace(V, F, curves):
             for verts, closed in curve_args(curves)]
 
 
-def segment(V, F, curves, method="refine", max_error=None):
-    """(V, F, labels) cut along the curves; ``max_error`` as in remesh() (refine keeps a tenth of
-    it: None = the core's default bound, inf = none)."""
+def segment(V, F, curves, method="refine", max_error=None, progress=None, sources=False):
+    """(V, F, labels) cut along the curves; ``max_error`` as in remesh() (refine keeps a share of
+    it: None = the core's default bound, inf = none). The curves are traced with the cached
+    LiveWire (the one Add Curve and Trace built). ``progress`` returning False raises
+    core.Cancelled. ``sources``: also (face_source, vertex_source), see core.segment."""
     from . import core
-    V2, F2, labels = core.segment(V, F, curve_args(curves), method=method, max_error=max_error)
-    V2, F2 = as_arrays(V2, F2)
-    return V2, F2, np.ascontiguousarray(labels, dtype=np.int32)
+    lw = live_wire(V, F)
+    traced = [lw.trace(verts, closed=closed) for verts, closed in curve_args(curves)]
+    out = core.segment(V, F, traced, method=method, max_error=max_error, return_sources=True,
+                       progress=progress)
+    V2, F2 = as_arrays(out[0], out[1])
+    result = (V2, F2, np.ascontiguousarray(out[2], dtype=np.int32))
+    if sources:
+        result += tuple(np.ascontiguousarray(a, dtype=np.int32) for a in out[3:5])
+    return result
+
+
+def keep_polygons(polygons, F_blender, F, F2, labels, face_source, vertex_source):
+    """Polygons of a segmented mesh: each source polygon whose triangles all came through the
+    segmentation unchanged (``face_source``) and in one segment is put back as it was (same
+    vertices in the same order); the other triangles stay triangles. Index bookkeeping only.
+
+    ``polygons``: the source's {"totals": loops per polygon, "vertices": vertex per loop,
+    "tri_to_poly": polygon per loop triangle}; ``F_blender`` its loop triangles as Blender
+    made them and ``F`` the ones the core got (after validate's repairs: a repaired triangle is
+    not kept); ``F2``, ``labels``, ``face_source``, ``vertex_source``: core.segment's result.
+    Returns {"totals", "vertices" (per loop, into the result's vertices), "triangle" (per
+    polygon: one of its triangles in F2, for per-face values), "source_polygon" (per polygon,
+    -1 for a triangle), "source_loop" (per loop: the source loop it is, -1 for a triangle's
+    corner), "corner" (per loop: row 3 t + j of F2's corners, -1 for a kept polygon's loop)}."""
+    totals = np.asarray(polygons["totals"], dtype=np.int64)
+    tri_to_poly = np.asarray(polygons["tri_to_poly"], dtype=np.int64)
+    n_poly, n_tri = len(totals), len(F2)
+    out_of_tri = np.full(len(F), -1, dtype=np.int64)
+    source = np.asarray(face_source, dtype=np.int64)
+    out_of_tri[source[source >= 0]] = np.nonzero(source >= 0)[0]
+    same = np.all(np.asarray(F_blender) == np.asarray(F), axis=1)
+    good = (out_of_tri >= 0) & same
+    label = np.where(good, np.asarray(labels)[np.maximum(out_of_tri, 0)], -1)
+    kept = np.bincount(tri_to_poly, weights=~good, minlength=n_poly) == 0
+    lo = np.full(n_poly, np.iinfo(np.int64).max)
+    hi = np.full(n_poly, np.iinfo(np.int64).min)
+    np.minimum.at(lo, tri_to_poly, label)
+    np.maximum.at(hi, tri_to_poly, label)
+    kept &= (lo == hi)
+    # Each output triangle: the kept polygon it belongs to, or -1; a kept polygon takes the
+    # place of its first triangle in F2's order.
+    poly_of = np.where(source >= 0, tri_to_poly[np.maximum(source, 0)], -1)
+    poly_of = np.where((poly_of >= 0) & kept[np.maximum(poly_of, 0)], poly_of, -1)
+    first = np.zeros(n_tri, dtype=bool)
+    _, first_index = np.unique(poly_of, return_index=True)
+    first[first_index] = True
+    emit = (poly_of < 0) | first
+    triangle = np.nonzero(emit)[0]
+    source_polygon = poly_of[triangle]
+    out_totals = np.where(source_polygon >= 0, totals[np.maximum(source_polygon, 0)], 3)
+    starts = np.concatenate(([0], np.cumsum(totals)[:-1]))
+    # Per output loop: its polygon and its place in it.
+    owner = np.repeat(np.arange(len(triangle)), out_totals)
+    place = np.arange(int(out_totals.sum())) - np.repeat(np.cumsum(out_totals) - out_totals,
+                                                         out_totals)
+    poly = source_polygon[owner]
+    is_kept = poly >= 0
+    source_loop = np.where(is_kept, starts[np.maximum(poly, 0)] + place, -1)
+    corner = np.where(is_kept, -1, 3 * triangle[owner] + place)
+    vs = np.asarray(vertex_source, dtype=np.int64)
+    loop_vertices = np.asarray(polygons["vertices"], dtype=np.int64)
+    out_vertex = np.full(max(vs.max(initial=-1), loop_vertices.max(initial=-1)) + 1, -1,
+                         dtype=np.int64)
+    out_vertex[vs[vs >= 0]] = np.nonzero(vs >= 0)[0]
+    vertices = np.where(is_kept, out_vertex[loop_vertices[np.maximum(source_loop, 0)]],
+                        np.asarray(F2, dtype=np.int64).ravel()[np.maximum(corner, 0)])
+    if np.any(vertices < 0):
+        raise ValueError("segment: a kept polygon refers to a vertex the result does not have")
+    i32 = lambda a: np.ascontiguousarray(a, dtype=np.int32)  # noqa: E731
+    return {"totals": i32(out_totals), "vertices": i32(vertices), "triangle": i32(triangle),
+            "source_polygon": i32(source_polygon), "source_loop": i32(source_loop),
+            "corner": i32(corner)}
 
 
 def max_error_option(bounded, distance):

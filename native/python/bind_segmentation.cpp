@@ -1,6 +1,7 @@
 #include "livewire/livewire.h"
 #include "python/arrays.h"
 #include "python/bindings.h"
+#include "python/progress.h"
 #include "segmentation/segmentation.h"
 
 #include <chrono>
@@ -87,11 +88,13 @@ void bind_segmentation(py::module_& m) {
     m.def(
         "segment",
         [](const py::handle& V_, const py::handle& F_, const py::list& curves_, const std::string& method,
-           bool smooth, const py::object& max_error, bool return_report) -> py::object {
+           bool smooth, const py::object& max_error, bool return_report, bool return_sources,
+           const py::object& progress) -> py::object {
             const Points V = to_points(V_);
             const Faces F = to_faces(F_, static_cast<int>(V.rows()));
             SegmentOptions options;
             options.method = parse_method(method);
+            options.progress = wrap_progress(progress);
             options.smooth = smooth;
             if (!max_error.is_none()) {
                 options.max_error = max_error.cast<double>();
@@ -135,6 +138,12 @@ void bind_segmentation(py::module_& m) {
                 seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             }
             py::tuple out = py::make_tuple(r.mesh.points(), r.mesh.faces(), Labels(r.mesh.labels()));
+            if (return_sources) {
+                auto as_array = [](const std::vector<int>& x) {
+                    return Eigen::VectorXi(Eigen::Map<const Eigen::VectorXi>(x.data(), static_cast<Eigen::Index>(x.size())));
+                };
+                out = py::make_tuple(out[0], out[1], out[2], as_array(r.face_source), as_array(r.vertex_source));
+            }
             if (!return_report) return out;
             py::dict report;
             report["segments"] = r.segments;
@@ -143,10 +152,13 @@ void bind_segmentation(py::module_& m) {
             report["gaps"] = r.gaps;
             report["small_angle_faces"] = r.small_angle_faces;
             report["seconds"] = seconds;
-            return py::make_tuple(out[0], out[1], out[2], report);
+            py::list items(out);
+            items.append(report);
+            return py::tuple(items);
         },
         py::arg("V"), py::arg("F"), py::arg("curves"), py::kw_only(), py::arg("method") = "refine",
         py::arg("smooth") = true, py::arg("max_error") = py::none(), py::arg("return_report") = false,
+        py::arg("return_sources") = false, py::arg("progress") = py::none(),
         "Cuts the mesh along the curves and labels the faces by region: returns (V, F, labels) with "
         "int32 labels 0..k-1, plus a report dict {segments, added_vertices, moved_vertices, gaps, "
         "small_angle_faces, seconds} when return_report. Each curve is a core.Curve, a dict with "
@@ -154,7 +166,11 @@ void bind_segmentation(py::module_& m) {
         "traced with a default LiveWire. method 'refine' (the paper's, few new vertices) or 'cut' "
         "(every curve point becomes a vertex). refine keeps the control vertices where they are and "
         "every triangle it makes within REFINE_ERROR_SHARE of max_error of the input surface (default: 0.2% of "
-        "the bbox diagonal; inf: no such limit). No curves: one segment. ValueError for bad curves.");
+        "the bbox diagonal; inf: no such limit). No curves: one segment. ValueError for bad curves. "
+        "return_sources: (V, F, labels, face_source, vertex_source), int32 arrays: per face the input "
+        "triangle it is, unchanged, or -1 where the curves changed the mesh; per vertex the input "
+        "vertex it is, or -1 for a new one (before the report). progress(fraction) returning False "
+        "raises Cancelled.");
 }
 
 }  // namespace lwr::python

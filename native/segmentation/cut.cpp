@@ -20,9 +20,10 @@ void cut(Embedding& emb, const std::vector<Curve>& curves, const std::vector<Pol
             }
             if (v >= 0) emb.put_on_curve(v, c, i, false);
         }
+        emb.report(0.5 * (c + 1) / curves.size());
     }
     // Consecutive insertions are mostly joined by the splits already; connect does the rest.
-    emb.connect_chains(lines);
+    emb.connect_chains(lines, 0.5, 1.0);
 }
 
 }  // namespace lwr::segmentation_detail

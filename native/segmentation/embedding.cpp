@@ -216,9 +216,12 @@ void Embedding::put_on_curve(int v, int curve, double s, bool pin) {
     chains[curve].push_back({s, v});
 }
 
-void Embedding::connect_chains(const std::vector<Polyline>& curves) {
+void Embedding::connect_chains(const std::vector<Polyline>& curves, double from, double to) {
     size_t points = 0;
     for (const Polyline& line : curves) points += line.p.size();
+    size_t links_done = 0, links = 0;
+    for (const auto& chain : chains) links += chain.size();
+    auto done_one = [&] { report(from + (to - from) * static_cast<double>(++links_done) / std::max<size_t>(links, 1)); };
     connect_budget = static_cast<int>(std::min<size_t>(kConnectCallsPerPoint * (points + 16), 1 << 30));
     for (int c = 0; c < static_cast<int>(chains.size()); ++c) {
         std::vector<std::pair<double, int>> chain = chains[c];
@@ -227,12 +230,15 @@ void Embedding::connect_chains(const std::vector<Polyline>& curves) {
                                 [](const auto& x, const auto& y) { return x.second == y.second; }),
                     chain.end());
         const int n = static_cast<int>(chain.size());
-        for (int i = 0; i + 1 < n; ++i)
+        for (int i = 0; i + 1 < n; ++i) {
             connect(curves[c], c, chain[i].second, chain[i].first, chain[i + 1].second, chain[i + 1].first);
+            done_one();
+        }
         if (curves[c].closed && n >= 2 && chain[n - 1].second != chain[0].second)
             connect(curves[c], c, chain[n - 1].second, chain[n - 1].first, chain[0].second,
                     chain[0].first + curves[c].segments());
     }
+    report(to);
 }
 
 int common_face(const SurfaceMesh& mesh, const CurvePoint& a, const CurvePoint& b) {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "livewire/curve.h"
+#include "mesh/progress.h"
 #include "mesh/surface_mesh.h"
 #include "segmentation/segmentation.h"
 #include "spatial/aabb_tree.h"
@@ -84,6 +85,11 @@ public:
     //! centroid or edge midpoint may exceed (an operation that would is not valid).
     const AabbTree* input_surface = nullptr;
     double surface_tolerance_sq = 0;
+    //! The caller's progress, and the share [progress_from, progress_to] of it that the
+    //! embedding's steps cover: report(t) reports t in [0, 1] of that share.
+    Progress progress;
+    double progress_from = 0, progress_to = 1;
+    void report(double t) const { report_progress(progress, progress_from + t * (progress_to - progress_from)); }
 
     void put_on_curve(int v, int curve, double s, bool pin);
     bool on_curve(int v) const { return curve_of[v] >= 0; }
@@ -125,8 +131,9 @@ public:
     //! curves; empty if the bounded search finds none.
     std::vector<int> detour(const Polyline& curve, int c, int a, double sa, int b, double sb) const;
 
-    //! Joins the vertices of every chain in order of s (the last to the first if closed).
-    void connect_chains(const std::vector<Polyline>& curves);
+    //! Joins the vertices of every chain in order of s (the last to the first if closed),
+    //! reporting report(from) .. report(to) along the way.
+    void connect_chains(const std::vector<Polyline>& curves, double from = 0, double to = 1);
 
 private:
     void grow();

@@ -196,7 +196,8 @@ bool relax_off_curve(Embedding& emb, int v) {
 
 //! (5) Small angles that the embedding made next to the curve: slide its curve vertices along
 //! the curve, flip or collapse them away.
-void remove_small_angles(Embedding& emb, const std::vector<Polyline>& lines, int max_rounds) {
+void remove_small_angles(Embedding& emb, const std::vector<Polyline>& lines, int max_rounds,
+                         double from, double to) {
     SurfaceMesh& m = emb.mesh;
     auto improve = [&](int f) {
         for (int v : m.face_vertices(f))
@@ -250,9 +251,12 @@ void remove_small_angles(Embedding& emb, const std::vector<Polyline>& lines, int
             const auto t = m.face_vertices(f);
             if (!emb.on_curve(t[0]) && !emb.on_curve(t[1]) && !emb.on_curve(t[2])) continue;
             if (face_min_angle(m, f) < emb.min_angle) changed += improve(f);
+            if ((i & 1023) == 1023) emb.report(from + (to - from) * (round + double(i) / n) / max_rounds);
         }
+        emb.report(from + (to - from) * (round + 1.0) / max_rounds);
         if (!changed) break;
     }
+    emb.report(to);
 }
 
 //! Slides curve vertex v along its curve, between its two chain neighbours, to the tried place
@@ -330,15 +334,21 @@ void refine(Embedding& emb, const std::vector<Curve>& curves, const std::vector<
                 emb.put_on_curve(curves[c].points[i].vertex, c, i,
                                  control[i] || (!curves[c].closed && (i == 0 || i == n - 1)));
     }
+    // Shares of the progress: guesses from timings, the connection and clean-up take most.
+    emb.report(0);
     translate_vertices(emb, curves, lines);
+    emb.report(0.1);
     seed_chains(emb, curves, lines);
-    emb.connect_chains(lines);
-    remove_small_angles(emb, lines, options.max_rounds);
+    emb.report(0.2);
+    emb.connect_chains(lines, 0.2, 0.6);
+    remove_small_angles(emb, lines, options.max_rounds, 0.6, 0.8);
     if (options.smooth) {
         smooth_boundary(emb, lines, options.max_rounds);
+        emb.report(0.9);
         // A slide may raise a small angle without clearing it; the clean-up finishes it.
-        remove_small_angles(emb, lines, options.max_rounds);
+        remove_small_angles(emb, lines, options.max_rounds, 0.9, 1.0);
     }
+    emb.report(1);
 }
 
 }  // namespace lwr::segmentation_detail

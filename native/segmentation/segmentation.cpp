@@ -114,6 +114,7 @@ SegmentResult segment(const Points& V, const Faces& F, const std::vector<Curve>&
         throw std::invalid_argument("segment: min_angle_deg must be in [0, 60)");
     if (!(options.max_error >= 0))
         throw std::invalid_argument("segment: max_error must be 0 (the default), positive or infinite");
+    report_progress(options.progress, 0);
     SegmentResult result;
     result.mesh = validated_mesh(V, F, "segment");
     SurfaceMesh& mesh = result.mesh;
@@ -131,6 +132,10 @@ SegmentResult segment(const Points& V, const Faces& F, const std::vector<Curve>&
         emb.input_surface = &*surface;
         emb.surface_tolerance_sq = std::pow(kRefineErrorShare * max_error, 2);
     }
+    // Building the mesh and the tree take about a tenth of the time; labelling the rest.
+    emb.progress = options.progress;
+    emb.progress_from = 0.1;
+    emb.progress_to = 0.9;
     if (refine)
         segmentation_detail::refine(emb, curves, lines, options);
     else
@@ -140,10 +145,19 @@ SegmentResult segment(const Points& V, const Faces& F, const std::vector<Curve>&
     result.gaps = emb.gaps;
     result.moved_vertices = emb.moved_count;
     result.small_angle_faces = count_small_angle_faces(emb);
+    report_progress(options.progress, 0.95);
+    // Live elements keep their order through garbage_collection(): the sources line up.
+    const int n_input_faces = static_cast<int>(F.rows()), n_input_vertices = static_cast<int>(V.rows());
+    for (int f = 0; f < mesh.faces_size(); ++f)
+        if (!mesh.is_deleted_face(f))
+            result.face_source.push_back(f < n_input_faces && !emb.face_changed[f] ? f : -1);
+    for (int v = 0; v < mesh.vertices_size(); ++v)
+        if (!mesh.is_deleted_vertex(v)) result.vertex_source.push_back(v < n_input_vertices ? v : -1);
     mesh.garbage_collection();
     result.added_vertices = mesh.n_vertices() - static_cast<int>(V.rows());
     result.unlabeled_left = 0;
     for (int f = 0; f < mesh.faces_size(); ++f) result.unlabeled_left += mesh.label(f) < 0;
+    report_progress(options.progress, 1);
     return result;
 }
 

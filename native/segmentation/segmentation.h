@@ -14,6 +14,7 @@
 #pragma once
 
 #include "livewire/curve.h"
+#include "mesh/progress.h"
 #include "mesh/surface_mesh.h"
 #include "mesh/types.h"
 
@@ -33,6 +34,7 @@ struct SegmentOptions {
     //! diagonal; infinity: none). No triangle refine makes strays farther than
     //! kRefineErrorShare of it from the input surface.
     double max_error = 0;
+    Progress progress;  //!< called at every step (a few per curve point); false -> Cancelled
 };
 
 //! Share of the error bound that refine may use: the remeshing after it needs the rest.
@@ -50,6 +52,13 @@ struct SegmentResult {
     //! Triangles touching a curve with an angle below min_angle_deg that were not in the input
     //! (Refine keeps this at 0 when it can; Cut does not try).
     int small_angle_faces = 0;
+    //! Per face of `mesh`: the input triangle (row of F) it is, with the same three vertices at
+    //! the same positions, or -1 for a face the segmentation made or changed. What lets a caller
+    //! keep the data of the faces the curves do not touch (polygons, UVs) exactly.
+    std::vector<int> face_source;
+    //! Per vertex of `mesh`: the input vertex (row of V) it is (moved onto a curve, perhaps), or
+    //! -1 for a vertex the segmentation inserted.
+    std::vector<int> vertex_source;
 };
 
 //! Embeds `curves` (traced on the mesh V, F: their vertex and edge indices refer to these arrays)
@@ -60,6 +69,7 @@ struct SegmentResult {
 //! \throw std::invalid_argument for a bad mesh (see SurfaceMesh::from_arrays), a curve point whose
 //!        vertex or edge does not exist, t outside (0, 1), consecutive points on no common face,
 //!        a closed curve with fewer than 3 points or an open one with fewer than 2
+//! \throw Cancelled when options.progress returned false (the inputs are not changed)
 SegmentResult segment(const Points& V, const Faces& F, const std::vector<Curve>& curves,
                       const SegmentOptions& options = {});
 
