@@ -682,8 +682,8 @@ class LIVEWIRE_REMESH_OT_remesh(NativeJobOperator, bpy.types.Operator):
             q = {"q_in": pipeline.quality(V, F),
                  "q_seg": pipeline.quality(Vs, Fs) if curves else None,
                  "q_out": pipeline.quality(V2, F2)}
-            stages.step("measuring the Hausdorff distance", 0.99)
-            hausdorff = pipeline.hausdorff_percent(V, F, V2, F2)
+            hausdorff = pipeline.hausdorff_percent(
+                V, F, V2, F2, progress=stages.step("measuring the Hausdorff distance", 0.99))
             stages.step("writing the result", 1.0)
             return dict(q, V=V2, F=F2, labels=l2, report=report, materials=materials,
                         corner_values=corner_values,

@@ -255,9 +255,9 @@ def closest_faces(V, F, points):
                       dtype=np.int32).ravel()
 
 
-def hausdorff_percent(V1, F1, V2, F2):
+def hausdorff_percent(V1, F1, V2, F2, progress=None):
     from . import core
-    return float(core.hausdorff_percent(V1, F1, V2, F2))
+    return float(core.hausdorff_percent(V1, F1, V2, F2, progress=progress))
 
 
 def bound_check(V, hausdorff_pct, report):

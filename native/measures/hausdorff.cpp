@@ -18,6 +18,7 @@ namespace {
 constexpr double kMaxFaceSamples = 1e7;
 constexpr size_t kBlock = 256;       // consecutive samples that share one pruning chain
 constexpr int kParallelBlocks = 78;  // blocks (about 20000 samples) worth a further thread
+constexpr int kProgressSlices = 20;  // progress reports per direction
 
 // What to sample on one mesh. Samples are generated on the fly, so memory stays O(faces).
 struct Sampling {
@@ -82,12 +83,14 @@ Vec3 face_sample(const Vec3& a, const Vec3& b, const Vec3& c, int i) {
   return a + u * (b - a) + v * (c - a);
 }
 
-// Largest distance from the samples of (V, F) to the mesh of `tree`.
-double one_sided(const Points& V, const Faces& F, const Sampling& s, const AabbTree& tree) {
+// Largest distance from the samples of (V, F) to the mesh of `tree`; `report(share done)` after
+// each of kProgressSlices slices of the blocks.
+double one_sided(const Points& V, const Faces& F, const Sampling& s, const AabbTree& tree,
+                 const std::function<void(double)>& report) {
   const size_t items = s.item_count(), nv = s.vertices.size(), ne = s.edges.size();
   const int blocks = static_cast<int>((items + kBlock - 1) / kBlock);
   std::vector<double> block_max_sq(blocks, 0.0);
-  parallel_for(blocks, [&](int block) {
+  const auto run_block = [&](int block) {
     double max_sq = 0;
     const size_t begin = static_cast<size_t>(block) * kBlock;
     const size_t end = std::min(items, begin + kBlock);
@@ -121,26 +124,39 @@ double one_sided(const Points& V, const Faces& F, const Sampling& s, const AabbT
       }
     }
     block_max_sq[block] = max_sq;
-  }, kParallelBlocks);
+  };
+  const int slices = std::min(blocks, kProgressSlices);
+  for (int slice = 0; slice < slices; ++slice) {
+    const int first = static_cast<int>(static_cast<long long>(blocks) * slice / slices);
+    const int last = static_cast<int>(static_cast<long long>(blocks) * (slice + 1) / slices);
+    parallel_for(last - first, [&](int k) { run_block(first + k); }, kParallelBlocks);
+    report(static_cast<double>(last) / blocks);
+  }
   return blocks ? std::sqrt(*std::max_element(block_max_sq.begin(), block_max_sq.end())) : 0.0;
 }
 
 }  // namespace
 
 double hausdorff_distance(const Points& V1, const Faces& F1, const Points& V2, const Faces& F2,
-                          int samples_per_unit_area_hint) {
+                          int samples_per_unit_area_hint, const Progress& progress) {
   if (samples_per_unit_area_hint < 0)
     throw std::invalid_argument("hausdorff_distance: samples_per_unit_area_hint must not be negative");
+  report_progress(progress, 0);
   // The trees check both meshes before anything is sampled.
   const AabbTree tree1(V1, F1), tree2(V2, F2);
-  const double d12 = one_sided(V1, F1, make_sampling(V1, F1, samples_per_unit_area_hint), tree2);
-  const double d21 = one_sided(V2, F2, make_sampling(V2, F2, samples_per_unit_area_hint), tree1);
+  // The trees take about a tenth of the time, each direction about half the rest.
+  report_progress(progress, 0.1);
+  const double d12 = one_sided(V1, F1, make_sampling(V1, F1, samples_per_unit_area_hint), tree2,
+                               [&](double t) { report_progress(progress, 0.1 + 0.45 * t); });
+  const double d21 = one_sided(V2, F2, make_sampling(V2, F2, samples_per_unit_area_hint), tree1,
+                               [&](double t) { report_progress(progress, 0.55 + 0.45 * t); });
+  report_progress(progress, 1);
   return std::max(d12, d21);
 }
 
 double hausdorff_percent(const Points& V1, const Faces& F1, const Points& V2, const Faces& F2,
-                         int samples_per_unit_area_hint) {
-  const double d = hausdorff_distance(V1, F1, V2, F2, samples_per_unit_area_hint);
+                         int samples_per_unit_area_hint, const Progress& progress) {
+  const double d = hausdorff_distance(V1, F1, V2, F2, samples_per_unit_area_hint, progress);
   const double diagonal = (V1.colwise().maxCoeff() - V1.colwise().minCoeff()).norm();
   if (!(diagonal > 0)) throw std::invalid_argument("hausdorff_percent: the first mesh's bounding box has zero diagonal");
   return 100.0 * d / diagonal;

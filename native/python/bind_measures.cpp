@@ -2,6 +2,7 @@
 #include "measures/quality.h"
 #include "python/arrays.h"
 #include "python/bindings.h"
+#include "python/progress.h"
 
 namespace lwr::python {
 
@@ -52,15 +53,19 @@ void bind_measures(py::module_& m) {
         py::arg("V"), py::arg("F"), "Largest angle of every triangle, in degrees.");
     m.def(
         "hausdorff_percent",
-        [](const py::handle& V1_, const py::handle& F1_, const py::handle& V2_, const py::handle& F2_) {
+        [](const py::handle& V1_, const py::handle& F1_, const py::handle& V2_, const py::handle& F2_,
+           const py::object& progress) {
             const Points V1 = to_points(V1_, "V1"), V2 = to_points(V2_, "V2");
             const Faces F1 = to_faces(F1_, static_cast<int>(V1.rows()), "F1");
             const Faces F2 = to_faces(F2_, static_cast<int>(V2.rows()), "F2");
+            const Progress report = wrap_progress(progress);
             py::gil_scoped_release release;
-            return hausdorff_percent(V1, F1, V2, F2);
+            return hausdorff_percent(V1, F1, V2, F2, 0, report);
         },
-        py::arg("V1"), py::arg("F1"), py::arg("V2"), py::arg("F2"),
-        "Two-sided sampled Hausdorff distance, in percent of the first mesh's bounding-box diagonal.");
+        py::arg("V1"), py::arg("F1"), py::arg("V2"), py::arg("F2"), py::kw_only(),
+        py::arg("progress") = py::none(),
+        "Two-sided sampled Hausdorff distance, in percent of the first mesh's bounding-box diagonal. "
+        "progress(fraction) returning False raises Cancelled.");
     m.def(
         "bounding_box_diagonal",
         [](const py::handle& V_) { return bounding_box_diagonal(to_points(V_)); },

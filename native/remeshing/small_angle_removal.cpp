@@ -57,6 +57,9 @@ constexpr double kAttemptsPerFace = 0.5;
 constexpr long kAttemptsBase = 1000;
 // Loops report progress (and honour a cancel) every this many steps.
 constexpr int kProgressEvery = 64;
+// Share of the progress for the repair passes (advancing with each face repaired); the quality
+// sweeps, which take as long on a big mesh, report the rest sweep by sweep.
+constexpr double kRepairShare = 0.5;
 
 //! How a vertex may move.
 enum class Freedom { Free, Slide, Fixed };
@@ -137,6 +140,7 @@ public:
             if (improve(f)) {
                 changed = true;
                 --budget;
+                fraction_ = std::min(fraction_ + repair_step, kRepairShare);
             }
         }
         queue_ = {};
@@ -185,6 +189,8 @@ public:
             m_.for_each_outgoing(v, [&](int h) { next[m_.to_vertex(h)] = 1; });
         };
         for (int sweep = 0; sweep < sweeps; ++sweep) {
+            fraction_ = kRepairShare + (1 - kRepairShare) * sweep / sweeps;
+            report_progress(progress_, fraction_);
             int moves = 0;
             for (int e = 0; e < m_.edges_size(); ++e) {
                 if (m_.is_deleted_edge(e)) continue;
@@ -217,6 +223,7 @@ public:
     long split_budget = 0;
     long attempts_left = 0;  //!< repair attempts still allowed (kAttemptsPerFace)
     Progress progress_;
+    double repair_step = 0;  //!< progress of one repaired face
 
 private:
     //! Counts one repair attempt (and reports progress now and then); false once none is left.
@@ -958,9 +965,10 @@ SmallAngleReport remove_small_angles(SurfaceMesh& mesh, const AabbTree& referenc
     remover.attempts_left = static_cast<long>(kAttemptsPerFace * mesh.n_faces()) + kAttemptsBase;
     remover.progress_ = options.progress;
     const int bad_start = before.bad + before.wide;
+    remover.repair_step = kRepairShare / std::max(bad_start, 1);
     int bad = bad_start;
     while (bad > 0 && report.passes < options.max_passes && budget > 0 && remover.attempts_left > 0) {
-        const double fraction = 1.0 - static_cast<double>(bad) / bad_start;
+        const double fraction = kRepairShare * (1.0 - static_cast<double>(bad) / bad_start);
         report_progress(options.progress, fraction);
         ++report.passes;
         const bool changed = remover.pass(fraction, budget);

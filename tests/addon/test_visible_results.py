@@ -348,10 +348,9 @@ def test_stages_report_every_step_in_order_and_cancel_between_steps():
     assert jobs.Stages(None, None).step("a", 1.0) is None
 
 
-def test_remesh_job_reports_each_stage(monkeypatch):
-    """The operator's own job, given a progress as the UI's worker gives it: every step reports
-    with its name, in order, and the native remesh reports inside its share."""
-    obj = ball_with_curve("Steps")
+def _recorded_stages(monkeypatch):
+    """The progress reports (fraction, stage) the operators' jobs make, given a progress as the
+    UI's worker gives them."""
     seen = []
 
     def progress(fraction, text=None):
@@ -362,14 +361,42 @@ def test_remesh_job_reports_each_stage(monkeypatch):
         def __init__(self, _progress, cancelled):
             super().__init__(progress, cancelled)
     monkeypatch.setattr(jobs, "Stages", Recording)
+    return seen
+
+
+def _reports_per_stage(seen):
+    fractions = [f for f, _ in seen]
+    assert fractions == sorted(fractions) and fractions[0] == 0.0 and fractions[-1] >= 0.95
+    counts = {}
+    for _, text in seen:
+        counts[text] = counts.get(text, 0) + 1
+    return counts
+
+
+def test_remesh_job_reports_each_stage(monkeypatch):
+    """The operator's own job: every step reports with its name, in order, and each native call
+    (segmenting, remeshing, the Hausdorff distance) reports inside its share, not only at its
+    start: a stage that never reports fails here."""
+    obj = ball_with_curve("Steps")
+    seen = _recorded_stages(monkeypatch)
     assert bpy.context.view_layer.objects.active == obj
     assert bpy.ops.livewire_remesh.remesh(iterations=2) == {'FINISHED'}
-    fractions = [f for f, _ in seen]
-    assert fractions == sorted(fractions) and fractions[0] == 0.0 and fractions[-1] >= 0.99
-    texts = [t for _, t in seen]
-    assert texts[0] == "segmenting" and texts[-1] == "writing the result"
-    assert {"remeshing", "measuring angles", "measuring the Hausdorff distance"} <= set(texts)
-    assert len([t for t in texts if t == "remeshing"]) > 3     # the native call's own steps
+    counts = _reports_per_stage(seen)
+    assert seen[0][1] == "segmenting" and seen[-1][1] == "writing the result"
+    assert {"measuring angles", "carrying UVs and colours"} <= set(counts)
+    for stage in ("segmenting", "remeshing", "measuring the Hausdorff distance"):
+        assert counts.get(stage, 0) > 3, (stage, counts)
+
+
+def test_segment_job_reports_each_stage(monkeypatch):
+    ball_with_curve("Steps")
+    seen = _recorded_stages(monkeypatch)
+    assert bpy.ops.livewire_remesh.segment() == {'FINISHED'}
+    counts = _reports_per_stage(seen)
+    assert seen[0][1] == "segmenting" and seen[-1][1] == "writing the result"
+    assert {"keeping the faces the curves do not touch", "carrying UVs and colours",
+            "measuring"} <= set(counts)
+    assert counts["segmenting"] > 3, counts
 
 
 # --- 7. Data kept: UV maps and colours -------------------------------------------------------

@@ -50,3 +50,15 @@ def test_read_mesh_errors_name_the_file(tmp_path):
         core.read_mesh(str(bad))
     with pytest.raises(ValueError, match="missing.obj"):
         core.read_mesh(str(tmp_path / "missing.obj"))
+
+
+def test_hausdorff_reports_progress_and_cancels():
+    V, F = core.icosphere(5)
+    seen = []
+    d = core.hausdorff_percent(V, F, 1.01 * V, F, progress=lambda f: seen.append(f) or True)
+    assert d == pytest.approx(core.hausdorff_percent(V, F, 1.01 * V, F))
+    assert seen == sorted(seen) and seen[0] == 0.0 and seen[-1] == 1.0 and len(seen) > 10
+    calls = []
+    with pytest.raises(core.Cancelled):
+        core.hausdorff_percent(V, F, 1.01 * V, F,
+                               progress=lambda f: calls.append(f) or len(calls) < 5)

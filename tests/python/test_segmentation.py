@@ -128,3 +128,36 @@ def test_lion_head_ear():
     assert abs(q["regular_percent"] - q_in["regular_percent"]) < 0.5
     # The ear is the small segment.
     assert min(np.bincount(labels)) < 0.2 * len(F2)
+
+
+@pytest.mark.parametrize("method", ["refine", "cut"])
+def test_segment_reports_progress_and_cancels(method):
+    V, F = rotated_sphere(4)
+    pair = (equator_controls(V, 8), True)
+    seen = []
+    core.segment(V, F, [pair], method=method, progress=lambda f: seen.append(f) or True)
+    assert seen == sorted(seen) and seen[0] == 0.0 and seen[-1] == 1.0
+    assert len(set(seen)) > 5     # the embedding's own steps, not only start and end
+    for stop_at in (1, len(seen) // 2):
+        calls = []
+        with pytest.raises(core.Cancelled):
+            core.segment(V, F, [pair], method=method,
+                         progress=lambda f: calls.append(f) or len(calls) < stop_at)
+
+
+@pytest.mark.parametrize("method", ["refine", "cut"])
+def test_segment_sources_name_the_unchanged_input(method):
+    V, F = rotated_sphere()
+    V2, F2, labels, face_source, vertex_source = core.segment(
+        V, F, [(equator_controls(V), True)], method=method, return_sources=True)
+    assert face_source.shape == (len(F2),) and vertex_source.shape == (len(V2),)
+    kept = face_source >= 0
+    assert 0.5 * len(F) < kept.sum() < len(F2)
+    # an unchanged face is its input triangle: the same vertices at the same places
+    corners = vertex_source[F2[kept]]
+    assert (corners >= 0).all()
+    assert np.array_equal(np.sort(corners, axis=1), np.sort(F[face_source[kept]], axis=1))
+    assert np.array_equal(V2[F2[kept]], V[corners])
+    assert len(np.unique(face_source[kept])) == kept.sum()
+    old = vertex_source[vertex_source >= 0]
+    assert len(np.unique(old)) == len(old) and (vertex_source < 0).any()
