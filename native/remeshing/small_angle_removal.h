@@ -37,7 +37,7 @@ struct SmallAngleOptions {
     //! max_angle_deg] and the error bound holds (so it adds no bad triangle); 0 -> none. The
     //! sweeps stop at the first one without a move.
     int quality_sweeps = 10;
-    Progress progress;          //!< fraction of the initially bad triangles repaired
+    Progress progress;          //!< the repairs (by faces repaired), then the quality sweeps
 };
 
 struct SmallAngleReport {
