@@ -84,7 +84,7 @@ Vec3 face_sample(const Vec3& a, const Vec3& b, const Vec3& c, int i) {
 }
 
 // Largest distance from the samples of (V, F) to the mesh of `tree`; `report(share done)` after
-// each of kProgressSlices slices of the blocks.
+// each slice of the blocks (at most kProgressSlices).
 double one_sided(const Points& V, const Faces& F, const Sampling& s, const AabbTree& tree,
                  const std::function<void(double)>& report) {
   const size_t items = s.item_count(), nv = s.vertices.size(), ne = s.edges.size();
@@ -125,7 +125,8 @@ double one_sided(const Points& V, const Faces& F, const Sampling& s, const AabbT
     }
     block_max_sq[block] = max_sq;
   };
-  const int slices = std::min(blocks, kProgressSlices);
+  // Each slice keeps enough blocks for every thread.
+  const int slices = std::clamp(blocks / (kParallelBlocks * max_threads()), 1, kProgressSlices);
   for (int slice = 0; slice < slices; ++slice) {
     const int first = static_cast<int>(static_cast<long long>(blocks) * slice / slices);
     const int last = static_cast<int>(static_cast<long long>(blocks) * (slice + 1) / slices);

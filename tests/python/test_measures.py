@@ -53,9 +53,13 @@ def test_read_mesh_errors_name_the_file(tmp_path):
 
 
 def test_hausdorff_reports_progress_and_cancels():
-    V, F = core.icosphere(5)
+    V, F = core.icosphere(6)
     seen = []
-    d = core.hausdorff_percent(V, F, 1.01 * V, F, progress=lambda f: seen.append(f) or True)
+    core.set_threads(1)      # the slices between reports keep enough work for every thread
+    try:
+        d = core.hausdorff_percent(V, F, 1.01 * V, F, progress=lambda f: seen.append(f) or True)
+    finally:
+        core.set_threads(0)
     assert d == pytest.approx(core.hausdorff_percent(V, F, 1.01 * V, F))
     assert seen == sorted(seen) and seen[0] == 0.0 and seen[-1] == 1.0 and len(seen) > 10
     calls = []
