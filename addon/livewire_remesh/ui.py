@@ -73,7 +73,9 @@ class LIVEWIRE_REMESH_PT_main(_Sidebar, bpy.types.Panel):
         if obj is None:
             layout.label(text="Select a mesh object")
             return
-        layout.label(text="Curves of %s" % obj.name)
+        # The object's name on a line of its own: the panel's words fit the sidebar, a long name
+        # is cut as everywhere in Blender.
+        layout.label(text=obj.name, icon='OUTLINER_OB_MESH')
         ob_settings = obj.livewire_remesh
         row = layout.row()
         row.template_list("LIVEWIRE_REMESH_UL_curves", "", ob_settings, "curves", ob_settings,
@@ -167,15 +169,18 @@ class LIVEWIRE_REMESH_PT_results(_MeshSubPanel, bpy.types.Panel):
 
 
 def quality_title(title, q):
-    """The heading of a quality column: what it measured, truthfully."""
+    """(heading, object name or None) of a quality column: what it measured, truthfully."""
     if not q.valid:
-        return title
-    return "%s: %s" % (title, q.source) if q.source else "%s (not kept)" % title
+        return title, None
+    return (title, q.source) if q.source else ("%s (not kept)" % title, None)
 
 
 def _quality_column(layout, title, q):
     box = layout.box()
-    box.label(text=quality_title(title, q))
+    heading, name = quality_title(title, q)
+    box.label(text=heading)
+    if name:
+        box.label(text=name, icon='OBJECT_DATA')
     if not q.valid:
         box.label(text="not measured")
         return
@@ -208,15 +213,16 @@ class LIVEWIRE_REMESH_PT_quality(_Sidebar, bpy.types.Panel):
             layout.label(text="Hausdorff: not measured")
             return
         col = layout.column(align=True)
-        col.label(text="Hausdorff from %s:" % settings.hausdorff_from)
+        col.label(text="Hausdorff distance from")
+        col.label(text=settings.hausdorff_from, icon='OBJECT_DATA')
         col.label(text="%.4f %% of the diagonal" % settings.hausdorff_percent)
         bound = settings.error_bound_percent
         if bound < 0:
             col.label(text="No error bound")
         elif settings.hausdorff_percent <= bound:
-            col.label(text="Within the bound (%.4f %%)" % bound, icon='CHECKMARK')
+            col.label(text="Within the bound (%.3f %%)" % bound, icon='CHECKMARK')
         else:
-            col.label(text="Above the bound (%.4f %%)" % bound, icon='ERROR')
+            col.label(text="Above the bound (%.3f %%)" % bound, icon='ERROR')
 
 
 class LIVEWIRE_REMESH_MT_menu(bpy.types.Menu):

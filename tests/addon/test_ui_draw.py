@@ -106,5 +106,5 @@ def test_quality_box_shows_measures():
     bpy.ops.livewire_remesh.measure()
     log = draw(ui.LIVEWIRE_REMESH_PT_quality, bpy.context)
     labels = [x[1] for x in log if x[0] == "label"]
-    assert "Input: Q" in labels and "Angle min" in labels
+    assert "Input" in labels and "Q" in labels and "Angle min" in labels
     assert str(len(obj.data.polygons)) in labels        # all triangles: one count

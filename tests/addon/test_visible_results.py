@@ -257,15 +257,16 @@ def test_quality_titles_name_each_object_truthfully():
     titles = [ui.quality_title(t, q) for t, q in (("Input", settings.quality_input),
                                                    ("Segmented", settings.quality_segmented),
                                                    ("Remeshed", settings.quality_remeshed))]
-    assert titles == ["Input: Ball", "Segmented: " + seg.name,
-                      "Remeshed: " + seg.name + C.REMESHED_SUFFIX]
+    assert titles == [("Input", "Ball"), ("Segmented", seg.name),
+                      ("Remeshed", seg.name + C.REMESHED_SUFFIX)]
     assert settings.quality_input.polygons == len(bpy.data.objects["Ball"].data.polygons)
     assert settings.hausdorff_from == seg.name
     # curves segmented inside the remesh: that mesh was not kept, and the title says so
     bpy.context.view_layer.objects.active = bpy.data.objects["Ball"]
     assert bpy.ops.livewire_remesh.remesh() == {'FINISHED'}
-    assert ui.quality_title("Segmented", settings.quality_segmented) == "Segmented (not kept)"
-    assert ui.quality_title("Input", settings.quality_input) == "Input: Ball"
+    assert ui.quality_title("Segmented", settings.quality_segmented) == \
+        ("Segmented (not kept)", None)
+    assert ui.quality_title("Input", settings.quality_input) == ("Input", "Ball")
 
 
 def test_quality_faces_as_blender_counts_them():
