@@ -54,6 +54,10 @@ CURVE_COLOR = (0.0, 0.85, 1.0, 1.0)          # cyan
 ACTIVE_CURVE_COLOR = (1.0, 0.1, 0.9, 1.0)
 HIDDEN_CURVE_ALPHA = 0.3                     # parts behind the surface, drawn faintly
 
+# Share of pipeline.segment's progress for tracing the curves (building the live-wire, when none
+# is cached, takes about as long as the segmentation after it).
+SEGMENT_TRACE_SHARE = 0.3
+
 # How often the UI timer polls a running native job (seconds).
 JOB_POLL_INTERVAL = 0.1
 

@@ -117,8 +117,15 @@ def segment(V, F, curves, method="refine", max_error=None, progress=None, source
     from . import core
     lw = live_wire(V, F)
     traced = [lw.trace(verts, closed=closed) for verts, closed in curve_args(curves)]
+    native = None
+    if progress is not None:
+        if progress(C.SEGMENT_TRACE_SHARE) is False:
+            raise core.Cancelled("segment cancelled")
+
+        def native(fraction):
+            return progress(C.SEGMENT_TRACE_SHARE + (1 - C.SEGMENT_TRACE_SHARE) * fraction)
     out = core.segment(V, F, traced, method=method, max_error=max_error, return_sources=True,
-                       progress=progress)
+                       progress=native)
     V2, F2 = as_arrays(out[0], out[1])
     result = (V2, F2, np.ascontiguousarray(out[2], dtype=np.int32))
     if sources:

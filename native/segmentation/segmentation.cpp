@@ -117,6 +117,7 @@ SegmentResult segment(const Points& V, const Faces& F, const std::vector<Curve>&
     report_progress(options.progress, 0);
     SegmentResult result;
     result.mesh = validated_mesh(V, F, "segment");
+    report_progress(options.progress, 0.05);
     SurfaceMesh& mesh = result.mesh;
     std::vector<Polyline> lines;
     for (int c = 0; c < static_cast<int>(curves.size()); ++c)
@@ -133,6 +134,7 @@ SegmentResult segment(const Points& V, const Faces& F, const std::vector<Curve>&
         emb.surface_tolerance_sq = std::pow(kRefineErrorShare * max_error, 2);
     }
     // Building the mesh and the tree take about a tenth of the time; labelling the rest.
+    report_progress(options.progress, 0.1);
     emb.progress = options.progress;
     emb.progress_from = 0.1;
     emb.progress_to = 0.9;
