@@ -150,7 +150,9 @@ class LIVEWIRE_REMESH_PT_results(_MeshSubPanel, bpy.types.Panel):
         layout.prop(settings, "threads")
         ob_settings = obj.livewire_remesh
         if ob_settings.source is not None:
-            layout.label(text="Made from %s" % ob_settings.source.name)
+            row = layout.row()
+            row.label(text="Made from")
+            row.label(text=ob_settings.source.name, icon='OBJECT_DATA')
         if not len(ob_settings.segments):
             layout.label(text="No segments: Segment or Remesh")
             return
@@ -194,7 +196,9 @@ def _quality_column(layout, title, q):
             faces = q.polygons if q.polygons >= 0 else value
             row.label(text="%d (%d tris)" % (faces, value) if faces != value else str(value))
         else:
-            row.label(text=str(value) if key in C.QUALITY_INT_KEYS else "%.3f" % value)
+            # Three decimals below 10 (qualities, ratios), one above (angles, percentages).
+            row.label(text=str(value) if key in C.QUALITY_INT_KEYS else
+                      "%.3f" % value if abs(value) < 10 else "%.1f" % value)
 
 
 class LIVEWIRE_REMESH_PT_quality(_Sidebar, bpy.types.Panel):
@@ -220,9 +224,9 @@ class LIVEWIRE_REMESH_PT_quality(_Sidebar, bpy.types.Panel):
         if bound < 0:
             col.label(text="No error bound")
         elif settings.hausdorff_percent <= bound:
-            col.label(text="Within the bound (%.3f %%)" % bound, icon='CHECKMARK')
+            col.label(text="Within bound (%.3f %%)" % bound, icon='CHECKMARK')
         else:
-            col.label(text="Above the bound (%.3f %%)" % bound, icon='ERROR')
+            col.label(text="Above bound (%.3f %%)" % bound, icon='ERROR')
 
 
 class LIVEWIRE_REMESH_MT_menu(bpy.types.Menu):
