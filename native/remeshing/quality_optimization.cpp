@@ -39,7 +39,10 @@ public:
             next[v] = 1;
             m_.for_each_outgoing(v, [&](int h) { next[m_.to_vertex(h)] = 1; });
         };
+        const double from = ed_.fraction();  // the sweeps report the rest of the progress
         for (int s = 0; s < sweeps; ++s) {
+            ed_.set_fraction(from + (1 - from) * s / sweeps);
+            report_progress(ed_.progress(), ed_.fraction());
             int moves = 0;
             for (int e = 0; e < m_.edges_size(); ++e) {
                 if (m_.is_deleted_edge(e)) continue;

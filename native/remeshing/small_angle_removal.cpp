@@ -31,6 +31,9 @@ constexpr int kMaxLeppDepth = 32;
 // revisited pass after pass for almost no gain.
 constexpr double kAttemptsPerFace = 0.5;
 constexpr long kAttemptsBase = 1000;
+// Share of the progress for the repair passes (advancing with each face repaired); the quality
+// sweeps, which take as long on a big mesh, report the rest sweep by sweep.
+constexpr double kRepairShare = 0.5;
 
 //! The repair: bad faces, worst angle score first, each by collapse, flip, relocation or split.
 class SmallAngleRepair {
@@ -56,6 +59,7 @@ public:
             if (improve(f)) {
                 changed = true;
                 --budget;
+                ed_.set_fraction(std::min(ed_.fraction() + repair_step, kRepairShare));
             }
         }
         queue_ = {};
@@ -91,6 +95,7 @@ public:
     int collapses = 0, flips = 0, splits = 0, relocations = 0;
     long split_budget = 0;
     long attempts_left = 0;  //!< repair attempts still allowed (kAttemptsPerFace)
+    double repair_step = 0;  //!< progress of one repaired face
 
 private:
     //! Counts one repair attempt (and reports progress now and then); false once none is left.
@@ -405,9 +410,10 @@ SmallAngleReport remove_small_angles(SurfaceMesh& mesh, const AabbTree& referenc
     long budget = 50L * mesh.n_faces() + 1000;  // accepted operations, over all passes
     repair.attempts_left = static_cast<long>(kAttemptsPerFace * mesh.n_faces()) + kAttemptsBase;
     const int bad_start = before.bad + before.wide;
+    repair.repair_step = kRepairShare / std::max(bad_start, 1);
     int bad = bad_start;
     while (bad > 0 && report.passes < options.max_passes && budget > 0 && repair.attempts_left > 0) {
-        const double fraction = 1.0 - static_cast<double>(bad) / bad_start;
+        const double fraction = kRepairShare * (1.0 - static_cast<double>(bad) / bad_start);
         report_progress(options.progress, fraction);
         ++report.passes;
         const bool changed = repair.pass(fraction, budget);
@@ -418,6 +424,7 @@ SmallAngleReport remove_small_angles(SurfaceMesh& mesh, const AabbTree& referenc
     report.attempts_exhausted = repair.attempts_left <= 0;
     QualityOptimizationOptions quality;
     quality.sweeps = options.quality_sweeps;
+    editor.set_fraction(kRepairShare);
     const QualityOptimizationReport optimized = optimize_quality(editor, quality);
     report.quality_moves = optimized.sweep_moves + optimized.worst_moves;
     report.quality_seconds = optimized.seconds;
