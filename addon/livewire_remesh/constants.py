@@ -64,3 +64,7 @@ JOB_POLL_INTERVAL = 0.1
 # The live-wire tool snaps to a control vertex within this many pixels (times the UI scale), as
 # the knife tool snaps.
 DRAW_SNAP_PIXELS = 10
+
+# Share of a curve list row for the curve's name ("Curve 12" fits at the default sidebar width);
+# the point count and the closed toggle share the rest.
+CURVE_NAME_SHARE = 0.6

@@ -9,13 +9,14 @@ from . import pipeline
 
 class LIVEWIRE_REMESH_UL_curves(bpy.types.UIList):
     def draw_item(self, context, layout, data, item, icon, active_data, active_propname, index):
-        row = layout.row(align=True)
-        row.prop(item, "name", text="", emboss=False, icon='CURVE_BEZCURVE')
+        # The name gets its share of the row (an even share among the row's items cuts it); the
+        # list's "-" button removes the active curve.
+        split = layout.split(factor=C.CURVE_NAME_SHARE, align=True)
+        split.prop(item, "name", text="", emboss=False, icon='CURVE_BEZCURVE')
+        row = split.row(align=True)
         row.label(text="%d pts" % len(item.control_vertices))
         row.prop(item, "closed", text="", icon='MESH_CIRCLE' if item.closed else 'CURVE_PATH',
                  toggle=True)
-        op = row.operator("livewire_remesh.remove_curve", text="", icon='X', emboss=False)
-        op.index = index
 
 
 class LIVEWIRE_REMESH_UL_segments(bpy.types.UIList):
