@@ -347,7 +347,7 @@ def prepare(V, F, name, progress=None):
     stages.step("checking the mesh", 0.05)
     V, F, notes = validate.mesh_arrays(V, F, name)
     stages.step("building the live-wire graph", 0.9)
-    lw = core.LiveWire(V, F)
+    lw = pipeline.live_wire(V, F)
     stages.step("building the ray-cast tree", 1.0)
     return Prepared(V, F, lw, core.RayCaster(V, F), notes)
 
@@ -610,7 +610,7 @@ def store_curves(obj, V, curves, paths, edit_index=-1):
 
 def _prepare_or_reuse(V, F, name, progress):
     """(key, Prepared) for the worker: the kept one when the mesh is the one prepared last."""
-    key = (name, operators._digest(V, F))
+    key = (name, pipeline.digest(V, F))
     last = _built["last"]
     if last is not None and last[0] == key:
         return last

@@ -1,7 +1,6 @@
 """Operators. Each native stage is prepared (validation + arrays) on the main thread, run on arrays
 only (possibly in a worker thread from the UI), then written back to Blender on the main thread."""
 
-import hashlib
 import math
 import uuid
 
@@ -13,17 +12,6 @@ from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty, St
 from . import constants as C
 from . import convert, jobs, pipeline, properties, validate
 from .validate import ValidationError
-
-
-def _digest(*parts):
-    h = hashlib.blake2b(digest_size=16)
-    for p in parts:
-        if isinstance(p, np.ndarray):
-            h.update(str(p.dtype).encode() + str(p.shape).encode())
-            h.update(np.ascontiguousarray(p).tobytes())
-        else:
-            h.update(repr(p).encode())
-    return h.hexdigest()
 
 
 # Last result of a native job, keyed by operator, input arrays and parameters: the redo panel
@@ -613,7 +601,7 @@ class LIVEWIRE_REMESH_OT_segment(NativeJobOperator, bpy.types.Operator):
             _redraw_views(context)
             self.report({'INFO'}, "%s: %d segments" % (target.name, n))
 
-        key = _digest("segment", name, V, F, F_blender, source_polygons["totals"], curves,
+        key = pipeline.digest("segment", name, V, F, F_blender, source_polygons["totals"], curves,
                       method, corner["values"] if corner else 0,
                       repr(corner and corner["layers"]))
         return Job(None if in_place else key, run, finish)
@@ -738,7 +726,7 @@ class LIVEWIRE_REMESH_OT_remesh(NativeJobOperator, bpy.types.Operator):
             self.report({'INFO'}, "%s: %d vertices, %d faces, %d segments"
                         % (target.name, len(r["V"]), len(r["F"]), n))
 
-        key = _digest("remesh", name, V, F, labels if labels is not None else 0, curves,
+        key = pipeline.digest("remesh", name, V, F, labels if labels is not None else 0, curves,
                       method, sorted(params.items()), corner["values"] if corner else 0,
                       repr(corner and corner["layers"]))
         return Job(key, run, finish)

@@ -82,12 +82,24 @@ _live_wire_cache = {"key": None, "lw": None}
 _live_wire_lock = threading.Lock()
 
 
-def live_wire(V, F):
-    from . import core
+def digest(*parts):
+    """A short hash of arrays (their dtype, shape and bytes) and other values (their repr): the
+    key of every cache of results for given inputs."""
     h = hashlib.blake2b(digest_size=16)
-    h.update(np.ascontiguousarray(V).tobytes())
-    h.update(np.ascontiguousarray(F).tobytes())
-    key = (V.shape, F.shape, h.digest())
+    for p in parts:
+        if isinstance(p, np.ndarray):
+            h.update(str(p.dtype).encode() + str(p.shape).encode())
+            h.update(np.ascontiguousarray(p).tobytes())
+        else:
+            h.update(repr(p).encode())
+    return h.hexdigest()
+
+
+def live_wire(V, F):
+    """The LiveWire of (V, F), built once and kept for the next call on the same arrays (Add
+    Curve, Trace, Segment and the live-wire tool share it)."""
+    from . import core
+    key = digest(V, F)
     with _live_wire_lock:
         if _live_wire_cache["key"] != key:
             _live_wire_cache.update(key=None, lw=None)

@@ -260,35 +260,41 @@ ClosestPoint AabbTree::on_slot(const Vec3& q, int slot) const {
   return r;
 }
 
-template <class Leaf>
-void AabbTree::visit(const Vec3& q, const double& bound, Leaf&& leaf) const {
+template <class BoxKey, class Leaf>
+void AabbTree::traverse(const double& bound, BoxKey&& box_key, Leaf&& leaf) const {
   struct Entry {
     const Node* node;
-    double sq_distance;
+    double key;
   };
   Entry stack[kStackSize];
   int top = 0;
-  stack[top++] = {&root_, box_sq_distance(q, root_.lo, root_.hi)};
+  stack[top++] = {&root_, box_key(root_.lo, root_.hi)};
   while (top > 0) {
     const Entry e = stack[--top];
-    if (e.sq_distance > bound) continue;  // the bound may have shrunk since the push
+    if (e.key > bound) continue;  // the bound may have shrunk since the push
     const Node& n = *e.node;
     if (n.count > 0) {
-      for (int s = n.first; s < n.first + n.count; ++s) {
-        const Vec3 &a = corners_[3 * s], &b = corners_[3 * s + 1], &c = corners_[3 * s + 2];
-        if (triangle_box_sq_distance(q, a, b, c) > bound) continue;
-        if (leaf(s, a, b, c)) return;
-      }
+      for (int s = n.first; s < n.first + n.count; ++s)
+        if (leaf(s, corners_[3 * s], corners_[3 * s + 1], corners_[3 * s + 2])) return;
       continue;
     }
     const Node* c = children_[n.first].node;
-    Entry near{&c[0], box_sq_distance(q, c[0].lo, c[0].hi)};
-    Entry far{&c[1], box_sq_distance(q, c[1].lo, c[1].hi)};
-    if (far.sq_distance < near.sq_distance) std::swap(near, far);
+    Entry near{&c[0], box_key(c[0].lo, c[0].hi)};
+    Entry far{&c[1], box_key(c[1].lo, c[1].hi)};
+    if (far.key < near.key) std::swap(near, far);
     // The nearer child goes on top so it is searched first (and tightens a shrinking bound).
-    if (far.sq_distance <= bound) stack[top++] = far;
-    if (near.sq_distance <= bound) stack[top++] = near;
+    if (far.key <= bound) stack[top++] = far;
+    if (near.key <= bound) stack[top++] = near;
   }
+}
+
+template <class Leaf>
+void AabbTree::visit(const Vec3& q, const double& bound, Leaf&& leaf) const {
+  traverse(
+      bound, [&](const float* lo, const float* hi) { return box_sq_distance(q, lo, hi); },
+      [&](int s, const Vec3& a, const Vec3& b, const Vec3& c) {
+        return triangle_box_sq_distance(q, a, b, c) <= bound && leaf(s, a, b, c);
+      });
 }
 
 ClosestPoint AabbTree::search(const Vec3& q, ClosestPoint best) const {
@@ -327,39 +333,19 @@ RayHit AabbTree::ray_cast(const Vec3& origin, const Vec3& direction, double t_ma
   for (int k = 0; k < 3; ++k) inv[k] = direction[k] != 0 ? 1 / direction[k] : 0;
   RayHit best;
   best.t = t_max;
-  struct Entry {
-    const Node* node;
-    double t;
-  };
-  Entry stack[kStackSize];
-  int top = 0;
-  const double t_root = ray_box_entry(origin, direction, inv, root_.lo, root_.hi, t_max);
-  if (t_root <= t_max) stack[top++] = {&root_, t_root};
-  while (top > 0) {
-    const Entry e = stack[--top];
-    if (e.t > best.t) continue;  // a nearer hit was found since the push
-    const Node& n = *e.node;
-    if (n.count > 0) {
-      for (int s = n.first; s < n.first + n.count; ++s) {
+  traverse(
+      best.t,
+      [&](const float* lo, const float* hi) { return ray_box_entry(origin, direction, inv, lo, hi, best.t); },
+      [&](int s, const Vec3& a, const Vec3& b, const Vec3& c) {
         double t;
         Vec3 bary;
-        if (ray_triangle(origin, direction, corners_[3 * s], corners_[3 * s + 1], corners_[3 * s + 2], t, bary) &&
-            (t < best.t || (best.face < 0 && t <= best.t))) {
+        if (ray_triangle(origin, direction, a, b, c, t, bary) && (t < best.t || (best.face < 0 && t <= best.t))) {
           best.face = face_[s];
           best.t = t;
           best.bary = bary;
         }
-      }
-      continue;
-    }
-    const Node* c = children_[n.first].node;
-    Entry near{&c[0], ray_box_entry(origin, direction, inv, c[0].lo, c[0].hi, best.t)};
-    Entry far{&c[1], ray_box_entry(origin, direction, inv, c[1].lo, c[1].hi, best.t)};
-    if (far.t < near.t) std::swap(near, far);
-    // The nearer child goes on top so it is searched first (its hits prune the other).
-    if (far.t <= best.t) stack[top++] = far;
-    if (near.t <= best.t) stack[top++] = near;
-  }
+        return false;
+      });
   if (best.face < 0) best.t = std::numeric_limits<double>::infinity();
   return best;
 }

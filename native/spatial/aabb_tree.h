@@ -83,9 +83,14 @@ class AabbTree {
     Node node[2];
   };
 
-  // Depth first over the nodes and triangles whose boxes lie within `bound` of q (nearer child
-  // first), calling leaf(slot, a, b, c) for each such triangle until it returns true; `bound`
-  // may shrink meanwhile.
+  // Depth first over the nodes whose box_key(lo, hi) (a lower bound of what the box's triangles
+  // can give; +inf: nothing) is at most `bound`, the smaller key first, calling
+  // leaf(slot, a, b, c) for each triangle of those leaves until it returns true; `bound` may
+  // shrink meanwhile. The closest-point and ray queries differ only in their keys and leaves.
+  template <class BoxKey, class Leaf>
+  void traverse(const double& bound, BoxKey&& box_key, Leaf&& leaf) const;
+  // traverse() keyed by the squared distance to q, triangles whose own boxes lie beyond `bound`
+  // skipped.
   template <class Leaf>
   void visit(const Vec3& q, const double& bound, Leaf&& leaf) const;
   // Searches for anything nearer than `best` (face == -1: nothing yet, then within its

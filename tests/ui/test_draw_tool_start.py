@@ -28,19 +28,8 @@ HANDLER_BOUND = 0.100
 
 def uv_sphere(name, u, v):
     """A UV sphere of u x v segments (quads and two fans: 2u(v - 1) triangles), alone, active."""
-    for obj in list(bpy.data.objects):
-        bpy.data.objects.remove(obj)
-    mesh = bpy.data.meshes.new(name)
-    bm = bmesh.new()
     size = {"radius": 1.0} if "radius" in bmesh.ops.create_uvsphere.__doc__ else {"diameter": 1.0}
-    bmesh.ops.create_uvsphere(bm, u_segments=u, v_segments=v, **size)
-    bm.to_mesh(mesh)
-    bm.free()
-    obj = bpy.data.objects.new(name, mesh)
-    bpy.context.scene.collection.objects.link(obj)
-    bpy.context.view_layer.objects.active = obj
-    obj.select_set(True)
-    return obj
+    return H.bmesh_object(name, lambda bm: bmesh.ops.create_uvsphere(bm, u_segments=u, v_segments=v, **size))
 
 
 def timed_start(view):

@@ -17,11 +17,13 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-import blf  # noqa: E402
 import bpy  # noqa: E402
 import numpy as np  # noqa: E402
 
 import ui_harness as H  # noqa: E402
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "addon"))
+import panel_text  # noqa: E402
 from livewire_remesh import ui  # noqa: E402
 
 OUT = H.args().out
@@ -70,75 +72,7 @@ def open_tab(view):
     raise AssertionError("the sidebar never showed the Live-wire Remesh tab")
 
 
-# -- text widths ------------------------------------------------------------------------------
-
-class Recorder:
-    """A stand-in layout: records rows of items (text, icon) as the panels' draw() lays them out.
-    Columns and boxes stack their children; rows share their width."""
-
-    def __init__(self, kind="column"):
-        self.kind = kind
-        self.items = []          # ("text", str, has_icon) or ("icon",) or ("layout", Recorder)
-        self.enabled = self.active = True
-        self.ui_units_x = 0
-        self.alignment = 'EXPAND'
-
-    def _child(self, kind):
-        child = Recorder(kind)
-        self.items.append(("layout", child))
-        return child
-
-    def row(self, *a, **k):
-        return self._child("row")
-
-    def column(self, *a, **k):
-        return self._child("column")
-
-    def box(self, *a, **k):
-        return self._child("box")
-
-    def split(self, *a, **k):
-        return self._child("row")
-
-    def _text(self, text, icon):
-        has_icon = icon not in (None, 'NONE', 0)
-        self.items.append(("text", text, has_icon) if text else ("icon",))
-
-    def label(self, text="", icon='NONE', **k):
-        self._text(text, icon)
-
-    def operator(self, idname, text=None, icon='NONE', **k):
-        if text is None:
-            module, name = idname.split(".")
-            text = getattr(bpy.types, "%s_OT_%s" % (module.upper(), name)).bl_label
-        self._text(text, icon)
-        return _Anything()
-
-    def prop(self, data, prop, text=None, icon='NONE', expand=False, **k):
-        rna = data.bl_rna.properties[prop]
-        if rna.type == 'ENUM' and expand:
-            row = self._child("row")
-            for item in rna.enum_items:
-                row._text(item.name, 'NONE')
-            return
-        if rna.type not in {'BOOLEAN', 'ENUM'}:
-            self.items.append(("field",))     # numbers and names: Blender elides their labels
-            return
-        text = rna.name if text is None else text
-        # A checkbox counts as an icon.
-        self._text(text, icon if icon != 'NONE' or rna.type != 'BOOLEAN' else 'CHECKBOX')
-
-    def template_list(self, *a, **k):
-        self.items.append(("field",))
-
-    def separator(self, *a, **k):
-        pass
-
-
-class _Anything:
-    def __setattr__(self, name, value):
-        pass
-
+# -- text widths: tests/addon/panel_text.py's row-layout model, at the width measured here -----
 
 def scale():
     """Blender's interface scale: UI scale, pixel size and the display's DPI together (4.x names
@@ -149,60 +83,8 @@ def scale():
     return system.pixel_size * system.dpi / 72.0
 
 
-def text_width(text):
-    """Width of text in the interface's widget font, in pixels."""
-    blf.size(0, bpy.context.preferences.ui_styles[0].widget.points * scale())
-    return blf.dimensions(0, text)[0]
-
-
 def unit():
     return 20 * scale()       # UI_UNIT_X
-
-
-def estimate(item):
-    """Blender's estimated width of an item (ui_text_icon_width: text plus 1.5 units, plus a
-    quarter unit with an icon; icon-only buttons one unit)."""
-    kind = item[0]
-    if kind == "text":
-        return text_width(item[1]) + unit() * (1.5 + (0.25 if item[2] else 0.0))
-    if kind == "layout":
-        layout = item[1]
-        parts = [estimate(i) for i in layout.items]
-        if not parts:
-            return 0.0
-        return sum(parts) if layout.kind == "row" else max(parts)
-    if kind == "field":
-        return 5 * unit()
-    return unit()
-
-
-def cut_texts(layout, width, where):
-    """Texts that do not fit the width the row layout gives them: each row item gets its share
-    of the row by estimate (scaled down when the row is too narrow); a text needs its own width,
-    its icon's and a margin."""
-    out = []
-    items = layout.items
-    if layout.kind == "row":
-        est = [estimate(i) for i in items]
-        scale = min(1.0, width / sum(est)) if sum(est) > 0 else 1.0
-        widths = [e * scale for e in est]
-    else:
-        inner = width - (unit() if layout.kind == "box" else 0.0)
-        widths = [inner] * len(items)
-    for item, w in zip(items, widths):
-        if item[0] == "text":
-            need = text_width(item[1]) + (unit() if item[2] else 0.0) + 0.5 * unit()
-            if need > w:
-                out.append("%s: '%s' needs %.0f px, has %.0f" % (where, item[1], need, w))
-        elif item[0] == "layout":
-            out += cut_texts(item[1], w, where)
-    return out
-
-
-def layout_of(cls, context):
-    rec = Recorder()
-    cls.draw(type("Drawn", (), {"layout": rec})(), context)
-    return rec
 
 
 # -- pixels -----------------------------------------------------------------------------------
@@ -263,7 +145,7 @@ def check_panel(view, name):
     cut = []
     for cls in PANELS:
         if getattr(cls, "poll", None) is None or cls.poll(context):
-            cut += cut_texts(layout_of(cls, context), content, cls.bl_label)
+            cut += panel_text.too_wide(panel_text.layout_of(cls, context), content, cls.bl_label)
     assert not cut, "texts cut at the default sidebar width (%.0f px): %s" % (content, cut)
     print("panel %s: sidebar %d px, panels %.0f px; texts checked" % (name, region.width,
                                                                        panel_width), flush=True)

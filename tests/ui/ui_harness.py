@@ -210,14 +210,13 @@ def _x_screen(width, height):
     return out[:height, :width][::-1]
 
 
-def subdivided_suzanne(name="Suzanne"):
-    """Suzanne with one level of subdivision, alone in the scene, active, in Object Mode."""
+def bmesh_object(name, fill):
+    """A mesh object made by ``fill(bm)``, alone in the scene, active, in Object Mode."""
     for obj in list(bpy.data.objects):
         bpy.data.objects.remove(obj)
     mesh = bpy.data.meshes.new(name)
     bm = bmesh.new()
-    bmesh.ops.create_monkey(bm)
-    bmesh.ops.subdivide_edges(bm, edges=bm.edges[:], cuts=1, use_grid_fill=True)
+    fill(bm)
     bm.to_mesh(mesh)
     bm.free()
     obj = bpy.data.objects.new(name, mesh)
@@ -225,6 +224,14 @@ def subdivided_suzanne(name="Suzanne"):
     bpy.context.view_layer.objects.active = obj
     obj.select_set(True)
     return obj
+
+
+def subdivided_suzanne(name="Suzanne"):
+    """Suzanne with one level of subdivision, alone in the scene, active, in Object Mode."""
+    def fill(bm):
+        bmesh.ops.create_monkey(bm)
+        bmesh.ops.subdivide_edges(bm, edges=bm.edges[:], cuts=1, use_grid_fill=True)
+    return bmesh_object(name, fill)
 
 
 def mesh_arrays(obj):
