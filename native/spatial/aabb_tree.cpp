@@ -9,6 +9,17 @@
 #include <stdexcept>
 #include <string>
 
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+
+// The box tests are the queries' inner loop: the compiler would otherwise call them.
+#if defined(__GNUC__) || defined(__clang__)
+#define LWR_ALWAYS_INLINE inline __attribute__((always_inline))
+#else
+#define LWR_ALWAYS_INLINE inline
+#endif
+
 namespace lwr {
 namespace {
 
@@ -27,7 +38,7 @@ float float_above(double x) {
   return f < x ? std::nextafter(f, std::numeric_limits<float>::infinity()) : f;
 }
 
-double box_sq_distance(const Vec3& q, const float* lo, const float* hi) {
+LWR_ALWAYS_INLINE double box_sq_distance(const Vec3& q, const float* lo, const float* hi) {
   double d = 0;
   for (int k = 0; k < 3; ++k) {
     const double e = q[k] < lo[k] ? lo[k] - q[k] : q[k] > hi[k] ? q[k] - hi[k] : 0.0;
@@ -36,12 +47,32 @@ double box_sq_distance(const Vec3& q, const float* lo, const float* hi) {
   return d;
 }
 
+// box_sq_distance() of two boxes at once, branch free, with the same roundings (max(lo - q, q - hi,
+// 0) is the scalar's per-axis gap, as lo <= hi): the two sibling boxes of a node.
+template <class Node>
+LWR_ALWAYS_INLINE void sibling_sq_distances(const Vec3& q, const Node* c, double& d0, double& d1) {
+#ifdef __SSE2__
+  __m128d s = _mm_setzero_pd();
+  for (int k = 0; k < 3; ++k) {
+    const __m128d lo = _mm_set_pd(c[1].lo[k], c[0].lo[k]), hi = _mm_set_pd(c[1].hi[k], c[0].hi[k]);
+    const __m128d qk = _mm_set1_pd(q[k]);
+    const __m128d e = _mm_max_pd(_mm_max_pd(_mm_sub_pd(lo, qk), _mm_sub_pd(qk, hi)), _mm_setzero_pd());
+    s = _mm_add_pd(s, _mm_mul_pd(e, e));
+  }
+  d0 = _mm_cvtsd_f64(s);
+  d1 = _mm_cvtsd_f64(_mm_unpackhi_pd(s, s));
+#else
+  d0 = box_sq_distance(q, c[0].lo, c[0].hi);
+  d1 = box_sq_distance(q, c[1].lo, c[1].hi);
+#endif
+}
+
 // Squared distance from q to the bounding box of triangle (a, b, c): a cheap lower bound.
-double triangle_box_sq_distance(const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c) {
+LWR_ALWAYS_INLINE double triangle_box_sq_distance(const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c) {
   double d = 0;
   for (int k = 0; k < 3; ++k) {
     const double lo = std::min(std::min(a[k], b[k]), c[k]), hi = std::max(std::max(a[k], b[k]), c[k]);
-    const double e = q[k] < lo ? lo - q[k] : q[k] > hi ? q[k] - hi : 0.0;
+    const double e = std::max(std::max(lo - q[k], q[k] - hi), 0.0);
     d += e * e;
   }
   return d;
@@ -261,14 +292,14 @@ ClosestPoint AabbTree::on_slot(const Vec3& q, int slot) const {
 }
 
 template <class BoxKey, class Leaf>
-void AabbTree::traverse(const double& bound, BoxKey&& box_key, Leaf&& leaf) const {
+void AabbTree::traverse(const double& bound, double root_key, BoxKey&& box_key, Leaf&& leaf) const {
   struct Entry {
     const Node* node;
     double key;
   };
   Entry stack[kStackSize];
   int top = 0;
-  stack[top++] = {&root_, box_key(root_.lo, root_.hi)};
+  stack[top++] = {&root_, root_key};
   while (top > 0) {
     const Entry e = stack[--top];
     if (e.key > bound) continue;  // the bound may have shrunk since the push
@@ -279,8 +310,10 @@ void AabbTree::traverse(const double& bound, BoxKey&& box_key, Leaf&& leaf) cons
       continue;
     }
     const Node* c = children_[n.first].node;
-    Entry near{&c[0], box_key(c[0].lo, c[0].hi)};
-    Entry far{&c[1], box_key(c[1].lo, c[1].hi)};
+    double k0, k1;
+    box_key(c, k0, k1);
+    Entry near{&c[0], k0};
+    Entry far{&c[1], k1};
     if (far.key < near.key) std::swap(near, far);
     // The nearer child goes on top so it is searched first (and tightens a shrinking bound).
     if (far.key <= bound) stack[top++] = far;
@@ -291,7 +324,8 @@ void AabbTree::traverse(const double& bound, BoxKey&& box_key, Leaf&& leaf) cons
 template <class Leaf>
 void AabbTree::visit(const Vec3& q, const double& bound, Leaf&& leaf) const {
   traverse(
-      bound, [&](const float* lo, const float* hi) { return box_sq_distance(q, lo, hi); },
+      bound, box_sq_distance(q, root_.lo, root_.hi),
+      [&](const Node* c, double& k0, double& k1) { sibling_sq_distances(q, c, k0, k1); },
       [&](int s, const Vec3& a, const Vec3& b, const Vec3& c) {
         return triangle_box_sq_distance(q, a, b, c) <= bound && leaf(s, a, b, c);
       });
@@ -334,8 +368,11 @@ RayHit AabbTree::ray_cast(const Vec3& origin, const Vec3& direction, double t_ma
   RayHit best;
   best.t = t_max;
   traverse(
-      best.t,
-      [&](const float* lo, const float* hi) { return ray_box_entry(origin, direction, inv, lo, hi, best.t); },
+      best.t, ray_box_entry(origin, direction, inv, root_.lo, root_.hi, best.t),
+      [&](const Node* c, double& k0, double& k1) {
+        k0 = ray_box_entry(origin, direction, inv, c[0].lo, c[0].hi, best.t);
+        k1 = ray_box_entry(origin, direction, inv, c[1].lo, c[1].hi, best.t);
+      },
       [&](int s, const Vec3& a, const Vec3& b, const Vec3& c) {
         double t;
         Vec3 bary;

@@ -83,12 +83,13 @@ class AabbTree {
     Node node[2];
   };
 
-  // Depth first over the nodes whose box_key(lo, hi) (a lower bound of what the box's triangles
-  // can give; +inf: nothing) is at most `bound`, the smaller key first, calling
+  // Depth first over the nodes whose key (a lower bound of what the box's triangles can give;
+  // +inf: nothing; root_key for the root, box_key(children, key0, key1) for a node's pair of
+  // children) is at most `bound`, the smaller key first, calling
   // leaf(slot, a, b, c) for each triangle of those leaves until it returns true; `bound` may
   // shrink meanwhile. The closest-point and ray queries differ only in their keys and leaves.
   template <class BoxKey, class Leaf>
-  void traverse(const double& bound, BoxKey&& box_key, Leaf&& leaf) const;
+  void traverse(const double& bound, double root_key, BoxKey&& box_key, Leaf&& leaf) const;
   // traverse() keyed by the squared distance to q, triangles whose own boxes lie beyond `bound`
   // skipped.
   template <class Leaf>
