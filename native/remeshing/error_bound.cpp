@@ -3,6 +3,7 @@
 #include "mesh/parallel.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace lwr {
@@ -24,12 +25,31 @@ ErrorBound::ErrorBound(const SurfaceMesh& mesh, const AabbTree& reference, doubl
         const auto t = m_.face_vertices(f);
         return Vec3((m_.position(t[0]) + m_.position(t[1]) + m_.position(t[2])) / 3);
     };
+    // A start sample lies next to its own face (a centroid) or ring (a vertex): the distance to
+    // those bounds the search from the start. Any bound at least the nearest distance gives the
+    // unbounded search's answer (AabbTree::closest_point); the tree's rows are m_'s faces only
+    // when nothing is deleted.
+    const bool compact = m_.n_faces() == nf && m_.n_vertices() == nv;
+    auto sq_distance_to = [&](const Vec3& q, int f) {
+        const auto t = m_.face_vertices(f);
+        Vec3 bary;
+        return (closest_point_on_triangle(q, m_.position(t[0]), m_.position(t[1]), m_.position(t[2]), bary) - q)
+            .squaredNorm();
+    };
     parallel_for(n, [&](int i) {
         if (i >= nf && i < nf + nv && m_.is_isolated(i - nf)) return;
         const Vec3 q = i < nf ? project(centroid(i))
                        : i < nf + nv ? project(m_.position(i - nf))
                                      : Vec3(reference_points.row(i - nf - nv).transpose());
-        const ClosestPoint cp = start.closest_point(q);
+        double hint = -1;  // none
+        if (compact && i < nf) hint = sq_distance_to(q, i);
+        else if (compact && i < nf + nv) {
+            hint = std::numeric_limits<double>::infinity();
+            m_.for_each_face_of_vertex(i - nf, [&](int f) { hint = std::min(hint, sq_distance_to(q, f)); });
+        }
+        // The margin covers the rounding of the tree's own distance to the same face.
+        const ClosestPoint cp = hint >= 0 && std::isfinite(hint) ? start.closest_point(q, hint * (1 + 1e-9))
+                                                                 : start.closest_point(q);
         all[i] = {q, cp.sq_distance};
         face[i] = cp.face;
     });
