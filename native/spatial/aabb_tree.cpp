@@ -228,20 +228,22 @@ AabbTree::AabbTree(const Points& V, const Faces& F) {
     todo.pop_back();
     const int first = build[ni].first, count = build[ni].count;
     Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    if (count <= kLeafSize) {  // a leaf; the boxes of inner nodes are their children's union (below)
+      for (int s = first; s < first + count; ++s)
+        for (int k = 0; k < 3; ++k) {
+          const Vec3 p = V.row(F(order[s], k));
+          lo = lo.cwiseMin(p);
+          hi = hi.cwiseMax(p);
+        }
+      build[ni].lo = lo;
+      build[ni].hi = hi;
+      continue;
+    }
     Vec3 clo = lo, chi = hi;
     for (int s = first; s < first + count; ++s) {
-      const int t = order[s];
-      for (int k = 0; k < 3; ++k) {
-        const Vec3 p = V.row(F(t, k));
-        lo = lo.cwiseMin(p);
-        hi = hi.cwiseMax(p);
-      }
-      clo = clo.cwiseMin(centroid[t]);
-      chi = chi.cwiseMax(centroid[t]);
+      clo = clo.cwiseMin(centroid[order[s]]);
+      chi = chi.cwiseMax(centroid[order[s]]);
     }
-    build[ni].lo = lo;
-    build[ni].hi = hi;
-    if (count <= kLeafSize) continue;
     // The longest axis of the centroids' box separates them best.
     int axis = 0;
     (chi - clo).maxCoeff(&axis);
@@ -256,6 +258,14 @@ AabbTree::AabbTree(const Points& V, const Faces& F) {
     todo.push_back(left);
     todo.push_back(left + 1);
   }
+  // Children come after their parent, so a backward pass has them ready (min and max are exact:
+  // the same boxes as from the triangles).
+  for (size_t i = build.size(); i-- > 0;)
+    if (build[i].count == 0) {
+      const BuildNode &l = build[build[i].first], &r = build[build[i].first + 1];
+      build[i].lo = l.lo.cwiseMin(r.lo);
+      build[i].hi = l.hi.cwiseMax(r.hi);
+    }
   auto to_node = [](const BuildNode& b) {
     Node n;
     for (int k = 0; k < 3; ++k) {
