@@ -47,9 +47,10 @@ class AabbTree {
   //! The point of the mesh nearest to \p q, which must be finite (ties go to the first triangle found).
   ClosestPoint closest_point(const Vec3& q) const;
 
-  //! Same result as closest_point(q); \p hint_sq_distance is a guessed upper bound on the squared
-  //! distance (e.g. from a nearby earlier query) used to prune from the start. When no triangle
-  //! lies within it the search runs again unbounded, so a bad hint costs time, never correctness.
+  //! Same result as closest_point(q), ties included; \p hint_sq_distance is a guessed upper bound
+  //! on the squared distance (e.g. from a nearby earlier query) used to prune from the start. When
+  //! no triangle lies within it the search runs again unbounded, so a bad hint costs time, never
+  //! correctness.
   ClosestPoint closest_point(const Vec3& q, double hint_sq_distance) const;
 
   //! Same result as closest_point(q) (up to ties between equally near triangles); the distance

@@ -44,6 +44,14 @@ void expect_matches_brute_force(const Points& V, const Faces& F, const std::vect
     EXPECT_EQ(tree.closest_point(q, got.sq_distance).sq_distance, got.sq_distance);
     EXPECT_EQ(tree.closest_point(q, 0.5 * got.sq_distance).sq_distance, got.sq_distance);
     EXPECT_EQ(tree.closest_point(q, 4 * got.sq_distance + 1).sq_distance, got.sq_distance);
+    // A bound at least the distance gives the unbounded answer itself, ties included (ErrorBound
+    // relies on it).
+    for (const double bound : {got.sq_distance, got.sq_distance * (1 + 1e-9), 4 * got.sq_distance + 1}) {
+      const ClosestPoint b = tree.closest_point(q, bound);
+      EXPECT_EQ(b.face, got.face);
+      EXPECT_EQ(b.point, got.point);
+      EXPECT_EQ(b.bary, got.bary);
+    }
     // So does a starting face: the nearest, any other, or none (out of range).
     const int m = static_cast<int>(F.rows());
     for (const int hint : {got.face, (got.face * 7919 + 13) % m, m / 2, -1, m}) {
