@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <string>
 
-#ifdef __SSE2__
+#if defined(__SSE2__) || defined(_M_X64)
 #include <emmintrin.h>
 #endif
 
@@ -51,7 +51,7 @@ LWR_ALWAYS_INLINE double box_sq_distance(const Vec3& q, const float* lo, const f
 // 0) is the scalar's per-axis gap, as lo <= hi): the two sibling boxes of a node.
 template <class Node>
 LWR_ALWAYS_INLINE void sibling_sq_distances(const Vec3& q, const Node* c, double& d0, double& d1) {
-#ifdef __SSE2__
+#if defined(__SSE2__) || defined(_M_X64)
   __m128d s = _mm_setzero_pd();
   for (int k = 0; k < 3; ++k) {
     const __m128d lo = _mm_set_pd(c[1].lo[k], c[0].lo[k]), hi = _mm_set_pd(c[1].hi[k], c[0].hi[k]);
