@@ -509,6 +509,17 @@ void SurfaceMesh::remove_loop_helper(int h) {
 // ---------------------------------------------------------------------------------------------
 // Garbage collection
 
+int SurfaceMesh::delete_isolated_vertices() {
+    int n = 0;
+    for (int v = 0; v < vertices_size(); ++v)
+        if (!vdeleted_[v] && is_isolated(v)) {
+            vdeleted_[v] = true;
+            ++n;
+        }
+    deleted_vertices_ += n;
+    return n;
+}
+
 void SurfaceMesh::garbage_collection() {
     if (!has_garbage()) return;
     std::vector<int> vmap(vertices_size(), kInvalid), hmap(halfedges_size(), kInvalid),

@@ -132,6 +132,8 @@ public:
     //! True if moving from_vertex(h) onto to_vertex(h) would flip or degenerate one of the
     //! surviving faces around from_vertex(h) (normal turning by more than max_angle_deg).
     bool collapse_folds_over(int h, double max_normal_angle_deg = 60.0) const;
+    //! Marks every vertex that no face uses (a loose vertex) deleted; returns how many.
+    int delete_isolated_vertices();
     //! Removes deleted elements and compacts the index ranges.
     void garbage_collection();
 

@@ -740,7 +740,8 @@ void Remesher::smooth_and_project() {
 RemeshReport Remesher::run() {
     const auto start = std::chrono::steady_clock::now();
     RemeshReport report;
-    m_.garbage_collection();  // vertex indices of m_ are now those of the reference arrays
+    m_.delete_isolated_vertices();  // a remesh of the surface has no loose vertices
+    m_.garbage_collection();        // vertex indices of m_ are now those of the reference arrays
     if (m_.n_faces() == 0) throw std::invalid_argument("remesh: the mesh has no faces");
     adaptive_ = opt_.mode == RemeshOptions::Mode::Adaptive;
     report.input_vertices = m_.n_vertices();

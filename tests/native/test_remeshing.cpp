@@ -150,6 +150,22 @@ TEST(Remeshing, LockedVerticesBitIdentical) {
     }
 }
 
+TEST(Remeshing, DropsLooseVertices) {
+    MeshArrays in = icosphere(2);
+    const int n = static_cast<int>(in.V.rows());
+    in.V.conservativeResize(n + 2, 3);
+    in.V.row(n) << 5, 5, 5;  // far away: a kept loose vertex would also skew the diagonal
+    in.V.row(n + 1) << 0, 0, 0;
+    SurfaceMesh mesh = SurfaceMesh::from_arrays(in.V, in.F);
+    const RemeshReport report = remesh(mesh, RemeshOptions{});
+    ASSERT_EQ(mesh.check_invariants(), "");
+    EXPECT_EQ(report.input_vertices, n);
+    for (int v = 0; v < mesh.vertices_size(); ++v) {
+        EXPECT_FALSE(mesh.is_isolated(v)) << v;
+        EXPECT_LT(mesh.position(v).norm(), 1.01) << v;
+    }
+}
+
 TEST(Remeshing, LabelBoundaryStaysOnItsPlane) {
     // Torus whose faces above z = 0 carry label 1: the label boundary is the two rings at z = 0.
     const MeshArrays in = torus(1.0, 0.4, 48, 24);

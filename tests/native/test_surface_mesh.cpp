@@ -136,6 +136,21 @@ TEST(SurfaceMesh, GarbageCollectionKeepsTheOrderOfLiveElements) {
     EXPECT_EQ(m.faces(), faces);
 }
 
+TEST(SurfaceMesh, DeletesIsolatedVerticesOnly) {
+    MeshArrays in = grid(3, 3);
+    const int n = static_cast<int>(in.V.rows());
+    in.V.conservativeResize(n + 1, 3);
+    in.V.row(n) << 9, 9, 9;
+    SurfaceMesh m = SurfaceMesh::from_arrays(in.V, in.F);
+    EXPECT_TRUE(m.is_isolated(n));
+    EXPECT_EQ(m.delete_isolated_vertices(), 1);
+    EXPECT_EQ(m.delete_isolated_vertices(), 0);
+    m.garbage_collection();
+    ASSERT_EQ(m.check_invariants(), "");
+    EXPECT_EQ(m.n_vertices(), n);
+    EXPECT_EQ(m.faces(), in.F);
+}
+
 TEST(SurfaceMesh, SplitKeepsLabelsAndBorder) {
     MeshArrays g = grid(1, 1);
     SurfaceMesh m = SurfaceMesh::from_arrays(g.V, g.F);
