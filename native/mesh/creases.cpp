@@ -61,4 +61,19 @@ std::vector<int> corner_vertices(const SurfaceMesh& m) {
     return corners;
 }
 
+std::vector<int> cone_vertices(const SurfaceMesh& m) {
+    std::vector<int> cones;
+    for (int v = 0; v < m.vertices_size(); ++v) {
+        if (m.is_deleted_vertex(v) || m.is_isolated(v) || m.is_border_vertex(v)) continue;
+        double angles = 0;
+        const Vec3& p = m.position(v);
+        m.for_each_outgoing(v, [&](int h) {
+            angles += angle_between(m.position(m.to_vertex(h)) - p, m.position(m.to_vertex(m.next(h))) - p);
+        });
+        if (std::abs(360.0 - angles) > kConeDefectDeg)
+            cones.push_back(v);
+    }
+    return cones;
+}
+
 }  // namespace lwr

@@ -36,4 +36,13 @@ constexpr double kCornerTurnDeg = 30;
 //! Remeshing keeps corners where they are.
 std::vector<int> corner_vertices(const SurfaceMesh& m);
 
+//! An interior vertex whose angles sum to 360 degrees minus more than this (or plus) is a cone
+//! point: the tip of a coarse polyhedron's corner, which any remesh vertex moving on the faces
+//! around it cuts off. (A scan has cone points too, at spikes of noise or small tips the remesh
+//! follows: the remesher pins a cone only where it measures the cut, see remesh().)
+constexpr double kConeDefectDeg = 40;
+
+//! The interior vertices of \p m, in increasing order, whose angle defect exceeds kConeDefectDeg.
+std::vector<int> cone_vertices(const SurfaceMesh& m);
+
 }  // namespace lwr

@@ -46,6 +46,9 @@ constexpr double kShapeDeviation = 0.1, kUncontrolledShapeDeviation = 0.2;
 // Error control: the sizing field shrinks where samples are farther from the input than this
 // fraction of max_error (the sampled Hausdorff distance also sees points between the samples),
 // down to this fraction of the base length, with this gradation (length change per distance).
+// A cut cone point is pinned when a measurement finds it over the error target and no nearer than
+// this fraction of the measurement before: shorter edges did not bring the remesh closer to it.
+constexpr double kConeStall = 0.8;
 constexpr double kErrorTarget = 0.4, kMinSizeFactor = 1.0 / 8, kGradation = 0.25;
 // Uniform mode with target_vertices: where one of the last kCountGrowthMeasurements error
 // measurements exceeds kCountYield * max_error (the count misses the bound by far, not by the
@@ -248,6 +251,10 @@ private:
         int vertex, input;  // in m_ (changes with collect_garbage()) and in the input
         bool corner;        // locked by the run itself (a corner), unlocked after it
     };
+    //! Cone points of the input (cone_vertices()) not fixed yet: pinned once the remesh cuts them.
+    std::vector<int> cones_;
+    std::vector<double> cone_distance_;  // per cone, its distance at the last measurement
+    void pin_cut_cones(double target, RemeshReport& report);
     std::vector<FixedInput> fixed_inputs_;       // vertices that never move (nor get projected)
     std::vector<double> size_;                   // sizing per vertex of m_
     // Per vertex of m_: the input face resp. constraint line its last projection hit (-1: none
@@ -332,6 +339,50 @@ void Remesher::project(int v, Kind kind, double hint_sq_distance) {
     size_[v] = cp.bary[0] * s[F(cp.face, 0)] + cp.bary[1] * s[F(cp.face, 1)] + cp.bary[2] * s[F(cp.face, 2)];
 }
 
+// A cone point the remesh cuts by more than the target is no chord error that shorter edges
+// reduce (no vertex lands on the tip): the nearest free vertex moves onto the tip and stays there
+// (a corner: unlocked after the run), unless that would turn one of its faces over.
+void Remesher::pin_cut_cones(double target, RemeshReport& report) {
+    std::vector<int> left;
+    std::vector<double> last;
+    for (size_t i = 0; i < cones_.size(); ++i) {
+        const int c = cones_[i];
+        const double d = sizing_->distance(c), before = cone_distance_.empty() ? -1 : cone_distance_[i];
+        if (!(d > target) || !(before > 0) || d < kConeStall * before) {
+            left.push_back(c);
+            last.push_back(d);
+            continue;
+        }
+        const Vec3 tip = sizing_->vertices().row(c).transpose();
+        int best = -1;
+        double best_sq = std::numeric_limits<double>::infinity();
+        for (int v = 0; v < m_.vertices_size(); ++v) {
+            if (m_.is_deleted_vertex(v) || m_.is_isolated(v) || vertex_kind(m_, v) == Kind::Fixed) continue;
+            const double sq = (m_.position(v) - tip).squaredNorm();
+            if (sq < best_sq) best_sq = sq, best = v;
+        }
+        bool folds = best < 0;
+        if (!folds) m_.for_each_outgoing(best, [&](int h) {
+            if (m_.is_border_halfedge(h)) return;
+            const Vec3& a = m_.position(m_.to_vertex(h));
+            const Vec3& b = m_.position(m_.to_vertex(m_.next(h)));
+            if ((a - m_.position(best)).cross(b - m_.position(best)).dot((a - tip).cross(b - tip)) <= 0) folds = true;
+        });
+        if (folds) {
+            left.push_back(c);
+            last.push_back(d);
+            continue;
+        }
+        m_.set_position(best, tip);
+        m_.set_locked(best, true);
+        size_[best] = sizing_->sizes()[c];
+        fixed_inputs_.push_back({best, c, true});
+        ++report.corners;
+    }
+    cones_ = std::move(left);
+    cone_distance_ = std::move(last);
+}
+
 void Remesher::update_sizing(int it, bool correct_count, RemeshReport& report) {
     // The mesh's vertices per vertex the field predicts, before the field changes.
     const double expected = sizing_->expected_vertices();
@@ -340,6 +391,7 @@ void Remesher::update_sizing(int it, bool correct_count, RemeshReport& report) {
     // last steering sees a mesh that has followed the field.
     if (std::isfinite(report.max_error) && it + 3 < opt_.iterations) {
         const ErrorSample e = sizing_->cap_by_error(m_, kErrorTarget * report.max_error, correct_count);
+        pin_cut_cones(kErrorTarget * report.max_error, report);
         report.measured_error = e.max_distance;
         report.samples_over_target = e.over_target;
         resized = e.over_target > 0;
@@ -756,6 +808,22 @@ RemeshReport Remesher::run() {
     for (int v = 0; v < m_.vertices_size(); ++v)
         if (vertex_kind(m_, v) == Kind::Fixed) fixed_inputs_.push_back({v, v, corner[v]});
     for (const FixedInput& x : fixed_inputs_) report.fixed_vertices += !m_.is_isolated(x.vertex);
+    // Candidates to pin where the remesh cuts them: cone points, and the turns of constraint
+    // lines that corner_vertices() leaves to slide (sharp edges' turns: on scans most are the
+    // zigzag of short crease runs, kept well enough).
+    std::vector<bool> candidate(m_.vertices_size(), false);
+    for (int v : cone_vertices(m_)) candidate[v] = true;
+    for (int v = 0; v < m_.vertices_size(); ++v) {
+        if (vertex_kind(m_, v) != Kind::Line || m_.is_border_vertex(v)) continue;
+        int ends[2] = {-1, -1}, lines = 0;
+        m_.for_each_outgoing(v, [&](int h) {
+            if (m_.is_feature(SurfaceMesh::edge(h)) && lines < 2) ends[lines++] = m_.to_vertex(h);
+        });
+        const Vec3 a = m_.position(v) - m_.position(ends[0]), b = m_.position(ends[1]) - m_.position(v);
+        if (lines == 2 && std::atan2(a.cross(b).norm(), a.dot(b)) * 180 / M_PI > kCornerTurnDeg) candidate[v] = true;
+    }
+    for (int v = 0; v < m_.vertices_size(); ++v)
+        if (candidate[v] && vertex_kind(m_, v) != Kind::Fixed) cones_.push_back(v);
 
     Points V = m_.points();
     Faces F = m_.faces();

@@ -51,6 +51,10 @@ public:
     //! back up.
     ErrorSample cap_by_error(const SurfaceMesh& mesh, double target, bool fixed_count);
 
+    //! The distance from reference vertex \p i to the mesh at the last cap_by_error() (-1 before).
+    double distance(int i) const { return distance_.empty() ? -1.0 : distance_[i]; }
+    //! The reference's vertices (the V given to the constructor).
+    const Points& vertices() const { return V_; }
     //! The base length per reference vertex.
     const std::vector<double>& base() const { return base_; }
     //! The graded size per reference vertex.
