@@ -329,3 +329,54 @@ TEST(Remeshing, VertexCountYieldsToTheErrorBoundOnlyWhereItMustBe) {
     EXPECT_NEAR(rg.output_vertices, rg.vertex_goal, 0.1 * rg.vertex_goal);
     EXPECT_LE(hausdorff_percent(in.V, in.F, grown.points(), grown.faces()), 0.3);
 }
+
+namespace {
+
+// A regular octahedron: six cone points (angle defect 120 degrees) joined by edges bent by 70.5
+// degrees, below the default crease angle: a coarse polyhedron no crease rule keeps.
+MeshArrays octahedron() {
+    MeshArrays m;
+    m.V.resize(6, 3);
+    m.V << 1, 0, 0, -1, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 1, 0, 0, -1;
+    m.F.resize(8, 3);
+    m.F << 0, 2, 4, 2, 1, 4, 1, 3, 4, 3, 0, 4, 2, 0, 5, 1, 2, 5, 3, 1, 5, 0, 3, 5;
+    return m;
+}
+
+}  // namespace
+
+TEST(Remeshing, ConeVerticesAreLargeAngleDefects) {
+    const MeshArrays oct = octahedron(), cube = box(4), sphere = icosphere(2), square = grid(10, 10);
+    EXPECT_EQ(cone_vertices(SurfaceMesh::from_arrays(oct.V, oct.F)).size(), 6u);
+    EXPECT_EQ(cone_vertices(SurfaceMesh::from_arrays(cube.V, cube.F)).size(), 8u);
+    EXPECT_EQ(cone_vertices(SurfaceMesh::from_arrays(sphere.V, sphere.F)).size(), 0u);
+    EXPECT_EQ(cone_vertices(SurfaceMesh::from_arrays(square.V, square.F)).size(), 0u);  // borders are no cones
+}
+
+TEST(Remeshing, CutConePointsArePinned) {
+    // Shorter edges than the octahedron's do not bring the remesh onto its tips (no vertex lands
+    // there by chance): where the error control finds a tip cut by more than its target, it pins
+    // it, so at lengths that cut deeply each tip is a vertex of the result; at a length that
+    // follows the bends the distance to the input stays within the bound (at the longer ones
+    // the chords across the bent edges are what is left). No lock is left behind.
+    const MeshArrays in = octahedron();
+    for (double length : {0.1, 0.25, 0.4}) {
+        SurfaceMesh m = SurfaceMesh::from_arrays(in.V, in.F);
+        RemeshOptions opt;
+        opt.target_edge_length = length;
+        const RemeshReport r = remesh(m, opt);
+        ASSERT_EQ(m.check_invariants(), "");
+        if (length > 0.2) {
+            EXPECT_EQ(r.corners, 6) << "length " << length;
+            for (int i = 0; i < 6; ++i) {
+                double nearest = 1e9;
+                for (int v = 0; v < m.vertices_size(); ++v)
+                    if (!m.is_deleted_vertex(v))
+                        nearest = std::min(nearest, (m.position(v) - in.V.row(i).transpose()).norm());
+                EXPECT_LT(nearest, 1e-12) << "tip " << i << " cut at length " << length;
+            }
+        }
+        if (length < 0.2) EXPECT_LE(hausdorff_percent(in.V, in.F, m.points(), m.faces()), 0.2);
+        for (int v = 0; v < m.vertices_size(); ++v) EXPECT_FALSE(m.is_locked(v)) << "vertex " << v;
+    }
+}
