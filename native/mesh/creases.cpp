@@ -61,16 +61,22 @@ std::vector<int> corner_vertices(const SurfaceMesh& m) {
     return corners;
 }
 
-std::vector<int> cone_vertices(const SurfaceMesh& m) {
+std::vector<int> cone_vertices(const SurfaceMesh& m, double min_height) {
     std::vector<int> cones;
     for (int v = 0; v < m.vertices_size(); ++v) {
         if (m.is_deleted_vertex(v) || m.is_isolated(v) || m.is_border_vertex(v)) continue;
         double angles = 0;
+        int ring = 0;
+        Vec3 normal = Vec3::Zero(), mean = Vec3::Zero();
         const Vec3& p = m.position(v);
         m.for_each_outgoing(v, [&](int h) {
-            angles += angle_between(m.position(m.to_vertex(h)) - p, m.position(m.to_vertex(m.next(h))) - p);
+            const Vec3 a = m.position(m.to_vertex(h)) - p, b = m.position(m.to_vertex(m.next(h))) - p;
+            angles += angle_between(a, b);
+            normal += a.cross(b);
+            mean += a;
+            ++ring;
         });
-        if (std::abs(360.0 - angles) > kConeDefectDeg)
+        if (std::abs(360.0 - angles) > kConeDefectDeg && std::abs(normal.normalized().dot(mean / ring)) > min_height)
             cones.push_back(v);
     }
     return cones;

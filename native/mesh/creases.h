@@ -42,7 +42,9 @@ std::vector<int> corner_vertices(const SurfaceMesh& m);
 //! follows: the remesher pins a cone only where it measures the cut, see remesh().)
 constexpr double kConeDefectDeg = 40;
 
-//! The interior vertices of \p m, in increasing order, whose angle defect exceeds kConeDefectDeg.
-std::vector<int> cone_vertices(const SurfaceMesh& m);
+//! The interior vertices of \p m, in increasing order, whose angle defect exceeds kConeDefectDeg
+//! and which stand more than \p min_height off the mean of their neighbours along the normal of
+//! their faces (the tip's height: a noise spike of a scan is low, a polyhedron's corner is not).
+std::vector<int> cone_vertices(const SurfaceMesh& m, double min_height = 0);
 
 }  // namespace lwr

@@ -49,6 +49,10 @@ constexpr double kShapeDeviation = 0.1, kUncontrolledShapeDeviation = 0.2;
 // A cut cone point is pinned when a measurement finds it over the error target and no nearer than
 // this fraction of the measurement before: shorter edges did not bring the remesh closer to it.
 constexpr double kConeStall = 0.8;
+// Cones lower than this many times max_error over their neighbours are left to the error
+// control: on scans they are spikes of noise or small tips, and pinning them cost elephant
+// 0.24 % -> 0.29 % Hausdorff and 12 % of its vertices.
+constexpr double kConeHeight = 5;
 constexpr double kErrorTarget = 0.4, kMinSizeFactor = 1.0 / 8, kGradation = 0.25;
 // Uniform mode with target_vertices: where one of the last kCountGrowthMeasurements error
 // measurements exceeds kCountYield * max_error (the count misses the bound by far, not by the
@@ -812,7 +816,8 @@ RemeshReport Remesher::run() {
     // lines that corner_vertices() leaves to slide (sharp edges' turns: on scans most are the
     // zigzag of short crease runs, kept well enough).
     std::vector<bool> candidate(m_.vertices_size(), false);
-    for (int v : cone_vertices(m_)) candidate[v] = true;
+    const double max_error = max_error_or_default(opt_.max_error, bounding_box_diagonal(m_.points()));
+    for (int v : cone_vertices(m_, kConeHeight * max_error)) candidate[v] = true;
     for (int v = 0; v < m_.vertices_size(); ++v) {
         if (vertex_kind(m_, v) != Kind::Line || m_.is_border_vertex(v)) continue;
         int ends[2] = {-1, -1}, lines = 0;
