@@ -361,7 +361,7 @@ void Remesher::pin_cut_cones(double target, RemeshReport& report) {
         int best = -1;
         double best_sq = std::numeric_limits<double>::infinity();
         for (int v = 0; v < m_.vertices_size(); ++v) {
-            if (m_.is_deleted_vertex(v) || m_.is_isolated(v) || vertex_kind(m_, v) == Kind::Fixed) continue;
+            if (m_.is_deleted_vertex(v) || m_.is_isolated(v) || vertex_kind(m_, v) != Kind::Free) continue;
             const double sq = (m_.position(v) - tip).squaredNorm();
             if (sq < best_sq) best_sq = sq, best = v;
         }
@@ -812,23 +812,11 @@ RemeshReport Remesher::run() {
     for (int v = 0; v < m_.vertices_size(); ++v)
         if (vertex_kind(m_, v) == Kind::Fixed) fixed_inputs_.push_back({v, v, corner[v]});
     for (const FixedInput& x : fixed_inputs_) report.fixed_vertices += !m_.is_isolated(x.vertex);
-    // Candidates to pin where the remesh cuts them: cone points, and the turns of constraint
-    // lines that corner_vertices() leaves to slide (sharp edges' turns: on scans most are the
-    // zigzag of short crease runs, kept well enough).
-    std::vector<bool> candidate(m_.vertices_size(), false);
+    // Tall cone points, pinned where the remesh cuts them (turns of sharp lines are not: pinning
+    // them cost elephant 0.18 % -> 0.25 % Hausdorff, adaptive).
     const double max_error = max_error_or_default(opt_.max_error, bounding_box_diagonal(m_.points()));
-    for (int v : cone_vertices(m_, kConeHeight * max_error)) candidate[v] = true;
-    for (int v = 0; v < m_.vertices_size(); ++v) {
-        if (vertex_kind(m_, v) != Kind::Line || m_.is_border_vertex(v)) continue;
-        int ends[2] = {-1, -1}, lines = 0;
-        m_.for_each_outgoing(v, [&](int h) {
-            if (m_.is_feature(SurfaceMesh::edge(h)) && lines < 2) ends[lines++] = m_.to_vertex(h);
-        });
-        const Vec3 a = m_.position(v) - m_.position(ends[0]), b = m_.position(ends[1]) - m_.position(v);
-        if (lines == 2 && std::atan2(a.cross(b).norm(), a.dot(b)) * 180 / M_PI > kCornerTurnDeg) candidate[v] = true;
-    }
-    for (int v = 0; v < m_.vertices_size(); ++v)
-        if (candidate[v] && vertex_kind(m_, v) != Kind::Fixed) cones_.push_back(v);
+    for (int v : cone_vertices(m_, kConeHeight * max_error))
+        if (vertex_kind(m_, v) != Kind::Fixed) cones_.push_back(v);
 
     Points V = m_.points();
     Faces F = m_.faces();
