@@ -57,7 +57,9 @@ struct RemeshReport {
     int vertex_goal = 0;
     int constrained_edges = 0;  //!< constrained edges of the input (features, label boundaries, borders)
     int fixed_vertices = 0;     //!< locked vertices and corners of the input
-    int corners = 0;            //!< of those, the corners (corner_vertices()) not locked by the caller
+    //! Of those, the corners (corner_vertices()) not locked by the caller, plus the cone points
+    //! pinned during the run (see remesh()).
+    int corners = 0;
     double min_angle = 0;       //!< degrees, smallest angle of the result
     double max_error = 0;       //!< the bound used (infinity: no error control)
     //! The largest distance from an input sample to the remesh at the last error measurement
@@ -79,7 +81,11 @@ struct RemeshReport {
 //! flipped, may be split (the halves stay constrained) and collapse only along their line.
 //! Vertices with two constrained edges slide along their line (projected onto the input's
 //! polyline); other vertices on constrained edges and corners (corner_vertices(): a border or a
-//! flagged line turning by more than kCornerTurnDeg) are fixed like locked vertices. Face
+//! flagged line turning by more than kCornerTurnDeg) are fixed like locked vertices. With error
+//! control, a tall cone point of the input (cone_vertices() higher than 5 * max_error over its
+//! neighbours) that a measurement finds cut by more than the error target, and no nearer than
+//! at the measurement before, gets the nearest free vertex moved onto it and fixed there:
+//! shorter edges do not reduce that distance. Corners are unlocked in the result. Face
 //! labels survive.
 //!
 //! \throw std::invalid_argument for a mesh without faces or invalid options (naming the option),
