@@ -57,8 +57,8 @@ double LocalEditor::candidate_score(const std::vector<Tri>& tris, double floor) 
     for (const Tri& t : tris) {
         const Vec3 n = (t.b - t.a).cross(t.c - t.a);
         const double len = n.norm();
-        if (!(len > 0)) return -1;
-        if (t.normal_ref.squaredNorm() > 0 && n.dot(t.normal_ref) < kFoldCos * len) return -1;
+        if (!(len > 0)) return kInvalidScore;
+        if (t.normal_ref.squaredNorm() > 0 && n.dot(t.normal_ref) < kFoldCos * len) return kInvalidScore;
         a = std::min(a, angle_score(t.a, t.b, t.c));
         if (a < floor) return a;
     }

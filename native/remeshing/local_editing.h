@@ -66,10 +66,14 @@ public:
     }
     //! Smallest face_score() over faces; +inf for none.
     double min_face_score(FaceList faces) const;
-    //! Smallest angle_score() of candidate triangles, or -1 when one turns over or degenerates.
-    //! Stops at the first triangle below \p floor (most candidates fail: the rest need not be scored).
+    //! Smallest angle_score() of candidate triangles, or kInvalidScore when one turns over or
+    //! degenerates. Stops at the first triangle below \p floor (most candidates fail: the rest need
+    //! not be scored).
     double candidate_score(const std::vector<Tri>& tris,
                            double floor = -std::numeric_limits<double>::infinity()) const;
+    //! Below every valid score: a wide triangle's score is negative (down to theta - (180 -
+    //! max_angle)), so a finite sentinel could rank a folded candidate above a wide face.
+    static constexpr double kInvalidScore = -std::numeric_limits<double>::infinity();
 
     // ---- quality Q --------------------------------------------------------------------------------
     double face_quality(int f) const;

@@ -324,7 +324,11 @@ private:
         // The children lie between the old faces and p, which is on the reference; sampling them
         // would test points of the old faces that were never sampled, and block the very split
         // that brings a coarse patch closer to the reference.
-        if (ed_.candidate_score(tris) < 0 || !ed_.bound().within_error(tris, {p}, old_faces, false)) return false;
+        // Only validity counts here: a child wider than max_angle has a negative score yet is
+        // what the next split of its long edge repairs.
+        if (ed_.candidate_score(tris) == LocalEditor::kInvalidScore ||
+            !ed_.bound().within_error(tris, {p}, old_faces, false))
+            return false;
         ErrorBound::Taken taken = ed_.bound().take_samples(old_faces);
         const int x = m_.split(e, p);
         ed_.bound().give_samples(taken, ed_.faces_of(x));
