@@ -135,3 +135,20 @@ TEST(QualityOptimization, RaisesSummedQualityAddingNoBadFaceWithinTheBound) {
     }
     EXPECT_GT(q_sum[1], q_sum[0]);
 }
+
+TEST(LocalEditor, AFoldedCandidateScoresBelowEveryWideTriangle) {
+    const MeshArrays s = icosphere(1);
+    SurfaceMesh mesh = SurfaceMesh::from_arrays(s.V, s.F);
+    const AabbTree reference(s.V, s.F);
+    LocalEditor editor(mesh, reference, 30, 112.5, 0.01, Points(), Progress());
+    // A valid sliver 178 degrees wide scores 30 - (178 - 112.5) = -35.5.
+    const Vec3 a(0, 0, 0), b(1, 0, 0), c(0.5, 0.5 * std::tan(1.0 * M_PI / 180), 0);
+    const double wide = editor.angle_score(a, b, c);
+    EXPECT_LT(wide, -30);
+    const Vec3 n(0, 0, 1);
+    EXPECT_DOUBLE_EQ(editor.candidate_score({{a, b, c, n}}), wide);
+    // The same triangle turned over, and a degenerate one, must rank below it: a repair move
+    // that makes either from a wide face would otherwise count as a gain.
+    EXPECT_LT(editor.candidate_score({{a, c, b, n}}), wide);
+    EXPECT_LT(editor.candidate_score({{a, b, 0.5 * (a + b), n}}), wide);
+}

@@ -248,3 +248,21 @@ TEST(SmallAngles, QualityPassRaisesQualityKeepingAnglesAndBound) {
     EXPECT_GT(q_avg[1], q_avg[0] + 0.005) << "the quality pass must raise Q_avg";
     std::printf("[jittered icosphere] Q_avg %.4f without the quality pass, %.4f with\n", q_avg[0], q_avg[1]);
 }
+
+TEST(SmallAngles, SplitsLongThinFacesOfABoxWhoseChildrenAreWide) {
+    // A 0.4 x 0.4 x 4 beam of 12 triangles: its long sides are 5.7-degree slivers. Only splits
+    // repair them, and the first split's child across the long side is wider than max_angle.
+    MeshArrays s = box(1);
+    for (Eigen::Index i = 0; i < s.V.rows(); ++i) s.V.row(i).array() *= Eigen::Array3d(0.4, 0.4, 4.0).transpose();
+    SurfaceMesh mesh = SurfaceMesh::from_arrays(s.V, s.F);
+    const AabbTree reference(s.V, s.F);
+    const SmallAngleReport r = remove_small_angles(mesh, reference);
+    EXPECT_GT(r.bad_before, 0);
+    EXPECT_GT(r.splits, 0);
+    EXPECT_EQ(r.bad_after, 0);
+    EXPECT_GE(r.min_angle_after, 30.0);
+    EXPECT_EQ(mesh.check_invariants(), "");
+    // The bound is held at sampled points (vertices, centroids, midpoints): between them, at the
+    // beam's creases, the surface may stray a little farther.
+    EXPECT_LE(hausdorff_percent(s.V, s.F, mesh.points(), mesh.faces()), 0.4);
+}
