@@ -60,14 +60,21 @@ ErrorBound::ErrorBound(const SurfaceMesh& mesh, const AabbTree& reference, doubl
 
 bool ErrorBound::within_error(const std::vector<Tri>& tris, const std::vector<Vec3>& moved,
                               FaceList old_faces, bool sample_new) const {
+    // Where the start mesh is already farther than the bound (phase 1 may leave it so), a move
+    // may go no farther than the patch it replaces: else every move there is refused, and its
+    // slivers stay.
+    double patch_sq = -1;  // computed when first needed
+    auto near = [&](const Vec3& q) {
+        if (near_reference(q)) return true;
+        if (patch_sq < 0) patch_sq = patch_distance_sq(old_faces);
+        return patch_sq > limit_sq_ && ref_.within(q, patch_sq);
+    };
     for (const Vec3& p : moved)
-        if (!near_reference(p)) return false;
+        if (!near(p)) return false;
     for (const Tri& t : tris) {
         if (!sample_new) break;
-        if (!near_reference((t.a + t.b + t.c) / 3) || !near_reference(0.5 * (t.a + t.b)))
-            return false;
-        if (!t.in_closed_ring && (!near_reference(0.5 * (t.b + t.c)) || !near_reference(0.5 * (t.c + t.a))))
-            return false;
+        if (!near((t.a + t.b + t.c) / 3) || !near(0.5 * (t.a + t.b))) return false;
+        if (!t.in_closed_ring && (!near(0.5 * (t.b + t.c)) || !near(0.5 * (t.c + t.a)))) return false;
     }
     std::vector<int> around;  // filled when first needed
     for (int f : old_faces)
@@ -83,6 +90,17 @@ bool ErrorBound::within_error(const std::vector<Tri>& tris, const std::vector<Ve
             if (nearest_face(s.q, around).second > allowed) return false;
         }
     return true;
+}
+
+double ErrorBound::patch_distance_sq(FaceList faces) const {
+    double d = 0;
+    for (int f : faces) {
+        const auto t = m_.face_vertices(f);
+        const Vec3 &a = m_.position(t[0]), &b = m_.position(t[1]), &c = m_.position(t[2]);
+        for (const Vec3& q : {Vec3((a + b + c) / 3), Vec3(0.5 * (a + b)), Vec3(0.5 * (b + c)), Vec3(0.5 * (c + a))})
+            d = std::max(d, ref_.closest_point(q).sq_distance);
+    }
+    return d;
 }
 
 std::vector<int> ErrorBound::surrounding(FaceList old_faces) const {

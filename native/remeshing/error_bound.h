@@ -60,7 +60,8 @@ public:
     void set_fraction(double fraction) { limit_sq_ = fraction * fraction * max_error_sq_; }
 
     //! Forward: centroids and edge midpoints of the new triangles (unless !sample_new) and the
-    //! moved points lie within the bound of the reference. Backward: the reference samples riding
+    //! moved points lie within the bound of the reference, or, where the replaced faces'
+    //! centroids and midpoints are farther, no farther than the farthest of those. Backward: the reference samples riding
     //! on the replaced faces lie within the bound of the new triangles.
     bool within_error(const std::vector<Tri>& tris, const std::vector<Vec3>& moved, FaceList old_faces,
                       bool sample_new = true) const;
@@ -79,6 +80,8 @@ public:
     void give_samples(Taken& taken, FaceList new_faces);
 
 private:
+    //! The largest squared distance from the faces' centroids and edge midpoints to the reference.
+    double patch_distance_sq(FaceList faces) const;
     //! The faces sharing a vertex with old_faces but not among them; operations leave them as they are.
     std::vector<int> surrounding(FaceList old_faces) const;
     //! The face of `faces` nearest to q and the squared distance (-1, inf for none).
