@@ -152,3 +152,39 @@ TEST(LocalEditor, AFoldedCandidateScoresBelowEveryWideTriangle) {
     EXPECT_LT(editor.candidate_score({{a, c, b, n}}), wide);
     EXPECT_LT(editor.candidate_score({{a, b, 0.5 * (a + b), n}}), wide);
 }
+
+TEST(ErrorBound, BeyondTheBoundAMoveMayGoNoFartherThanThePatchItReplaces) {
+    // The reference is the unit square at z = 0; the mesh floats 3 bounds above it, as phase 1
+    // may leave a patch. Moves within that plane keep the error as it is and are allowed; a move
+    // farther away is not, nor (on a mesh within the bound) one that leaves the bound.
+    const MeshArrays s = grid(6, 6);
+    const double max_error = 0.01, lift = 3 * max_error;
+    const AabbTree reference(s.V, s.F);
+    SurfaceMesh mesh = SurfaceMesh::from_arrays(s.V, s.F);
+    SurfaceMesh flat = SurfaceMesh::from_arrays(s.V, s.F);
+    for (int v = 0; v < mesh.vertices_size(); ++v) mesh.set_position(v, mesh.position(v) + Vec3(0, 0, lift));
+    int v = 0;
+    while (mesh.is_border_vertex(v)) ++v;
+    std::vector<int> faces;  // v's, the same in both meshes
+    mesh.for_each_face_of_vertex(v, [&](int f) { faces.push_back(f); });
+    auto ring_at = [&](const SurfaceMesh& m, const Vec3& p) {
+        std::vector<Tri> tris;
+        for (int f : faces) {
+            auto t = m.face_vertices(f);
+            std::array<Vec3, 3> q;
+            for (int k = 0; k < 3; ++k) q[k] = t[k] == v ? p : m.position(t[k]);
+            tris.push_back({q[0], q[1], q[2], m.face_normal(f)});
+        }
+        return tris;
+    };
+    const ErrorBound lifted(mesh, reference, max_error, Points());
+    const Vec3 sideways = mesh.position(v) + Vec3(0.02, 0.01, 0);
+    EXPECT_TRUE(lifted.within_error(ring_at(mesh, sideways), {sideways}, faces));
+    const Vec3 higher = mesh.position(v) + Vec3(0, 0, max_error);
+    EXPECT_FALSE(lifted.within_error(ring_at(mesh, higher), {higher}, faces));
+    const ErrorBound within(flat, reference, max_error, Points());
+    const Vec3 off = flat.position(v) + Vec3(0, 0, 2 * max_error);
+    EXPECT_FALSE(within.within_error(ring_at(flat, off), {off}, faces));
+    const Vec3 along = flat.position(v) + Vec3(0.02, 0.01, 0);
+    EXPECT_TRUE(within.within_error(ring_at(flat, along), {along}, faces));
+}
