@@ -93,6 +93,10 @@ bool ErrorBound::within_error(const std::vector<Tri>& tris, const std::vector<Ve
 }
 
 double ErrorBound::patch_distance_sq(FaceList faces) const {
+    // A relocation tries many positions against one patch: its distance is found once.
+    if (patch_generation_ == generation_ && std::equal(faces.begin(), faces.end(), patch_faces_.begin(),
+                                                       patch_faces_.end()))
+        return patch_sq_;
     double d = 0;
     for (int f : faces) {
         const auto t = m_.face_vertices(f);
@@ -100,7 +104,9 @@ double ErrorBound::patch_distance_sq(FaceList faces) const {
         for (const Vec3& q : {Vec3((a + b + c) / 3), Vec3(0.5 * (a + b)), Vec3(0.5 * (b + c)), Vec3(0.5 * (c + a))})
             d = std::max(d, ref_.closest_point(q).sq_distance);
     }
-    return d;
+    patch_faces_.assign(faces.begin(), faces.end());
+    patch_generation_ = generation_;
+    return patch_sq_ = d;
 }
 
 std::vector<int> ErrorBound::surrounding(FaceList old_faces) const {
@@ -128,6 +134,7 @@ std::pair<int, double> ErrorBound::nearest_face(const Vec3& q, const std::vector
 }
 
 ErrorBound::Taken ErrorBound::take_samples(FaceList old_faces, bool moving_within) {
+    ++generation_;  // every change of the mesh starts here
     Taken taken{{}, moving_within ? std::vector<int>() : surrounding(old_faces)};
     for (int f : old_faces) {
         taken.samples.insert(taken.samples.end(), samples_[f].begin(), samples_[f].end());

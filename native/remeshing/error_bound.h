@@ -92,6 +92,10 @@ private:
     const double max_error_sq_;
     double limit_sq_ = max_error_sq_;  // the squared bound of the current pass
     std::vector<std::vector<Sample>> samples_;  // per face
+    long generation_ = 0;  // changes of the mesh (take_samples), for the cache below
+    mutable std::vector<int> patch_faces_;  // the last patch_distance_sq() query and result
+    mutable double patch_sq_ = 0;
+    mutable long patch_generation_ = -1;
 };
 
 }  // namespace lwr
