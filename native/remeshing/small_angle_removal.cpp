@@ -25,7 +25,7 @@ constexpr int kMaxVisitsPerPass = 12;
 constexpr int kLoosenRings = 3;
 // Longest-edge propagation depth (Rivara).
 constexpr int kMaxLeppDepth = 32;
-// Repair attempts (a bad face tried, a vertex relocated by loosen()) over all passes: this many
+// Repair attempts (a bad face tried, a vertex relocation tried) over all passes: this many
 // per face of the start mesh, plus a constant for tiny meshes. The shared meshes need under 0.02
 // per face; a remesh that is mostly needles (a fold across a thin part) would otherwise be
 // revisited pass after pass for almost no gain.
@@ -86,7 +86,7 @@ public:
         region.erase(std::unique(region.begin(), region.end()), region.end());
         bool moved = false;
         for (int v : region) {
-            if (!attempt()) break;
+            if (attempts_left <= 0) break;
             moved |= relocate(v);
         }
         return moved;
@@ -255,7 +255,9 @@ private:
     // ---- relocation ---------------------------------------------------------------------------
     //! Moves v where that raises the smallest angle score of its ring.
     bool relocate(int v) {
-        if (!ed_.relocate(v, Objective::Angle)) return false;
+        // Each relocation is an attempt: a face's repair may relocate its corners' whole ring,
+        // each trying dozens of positions.
+        if (!attempt() || !ed_.relocate(v, Objective::Angle)) return false;
         ++relocations;
         push_around(v);
         return true;
