@@ -30,7 +30,7 @@ constexpr int kMaxLeppDepth = 32;
 // per face; a remesh that is mostly needles (a fold across a thin part) would otherwise be
 // revisited pass after pass for almost no gain.
 constexpr double kAttemptsPerFace = 0.5;
-constexpr long kAttemptsBase = 1000;
+constexpr long kAttemptsBase = 20000;
 // Share of the progress for the repair passes (advancing with each face repaired); the quality
 // sweeps, which take as long on a big mesh, report the rest sweep by sweep.
 constexpr double kRepairShare = 0.5;
