@@ -26,9 +26,9 @@ constexpr int kLoosenRings = 3;
 // Longest-edge propagation depth (Rivara).
 constexpr int kMaxLeppDepth = 32;
 // Repair attempts (a bad face tried, a vertex relocation tried) over all passes: this many
-// per face of the start mesh, plus a constant for tiny meshes. The shared meshes need under 0.02
-// per face; a remesh that is mostly needles (a fold across a thin part) would otherwise be
-// revisited pass after pass for almost no gain.
+// per face of the start mesh, plus a constant that lets a small mesh split its way out of long
+// thin faces. The shared meshes do not reach it; a remesh that is mostly needles (a fold across
+// a thin part) would otherwise be revisited pass after pass for almost no gain.
 constexpr double kAttemptsPerFace = 0.5;
 constexpr long kAttemptsBase = 20000;
 // Share of the progress for the repair passes (advancing with each face repaired); the quality

@@ -45,7 +45,8 @@ struct SmallAngleReport {
     int wide_before = 0, wide_after = 0;  //!< triangles with an angle above max_angle_deg
     double min_angle_before = 0, min_angle_after = 0;  //!< degrees
     int collapses = 0, flips = 0, splits = 0, relocations = 0, passes = 0;
-    //! The repairs stopped at their budget of attempts (about one per face of the start mesh):
+    //! The repairs stopped at their budget of attempts (faces tried and vertex relocations tried,
+    //! half a one per face of the start mesh plus a constant):
     //! bad_after may then be high for a mesh that is mostly needles.
     bool attempts_exhausted = false;
     int quality_moves = 0;  //!< flips and relocations of the quality pass
