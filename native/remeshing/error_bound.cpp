@@ -66,6 +66,7 @@ bool ErrorBound::within_error(const std::vector<Tri>& tris, const std::vector<Ve
     double patch_sq = -1;  // computed when first needed
     auto near = [&](const Vec3& q) {
         if (near_reference(q)) return true;
+        if (!patch_allowance_) return false;
         if (patch_sq < 0) patch_sq = patch_distance_sq(old_faces);
         return patch_sq > limit_sq_ && ref_.within(q, patch_sq);
     };

@@ -58,6 +58,9 @@ public:
     //! The squared bound operations are held to: max_error's, or a fraction of it (set_fraction).
     double limit_sq() const { return limit_sq_; }
     void set_fraction(double fraction) { limit_sq_ = fraction * fraction * max_error_sq_; }
+    //! Whether a move may go as far as the patch it replaces where that is beyond the bound (on
+    //! by default; see within_error()).
+    void set_patch_allowance(bool on) { patch_allowance_ = on; }
 
     //! Forward: centroids and edge midpoints of the new triangles (unless !sample_new) and the
     //! moved points lie within the bound of the reference, or, where the replaced faces'
@@ -92,6 +95,7 @@ private:
     const double max_error_sq_;
     double limit_sq_ = max_error_sq_;  // the squared bound of the current pass
     std::vector<std::vector<Sample>> samples_;  // per face
+    bool patch_allowance_ = true;
     long generation_ = 0;  // changes of the mesh (take_samples), for the cache below
     mutable std::vector<int> patch_faces_;  // the last patch_distance_sq() query and result
     mutable double patch_sq_ = 0;

@@ -431,6 +431,9 @@ SmallAngleReport remove_small_angles(SurfaceMesh& mesh, const AabbTree& referenc
     QualityOptimizationOptions quality;
     quality.sweeps = options.quality_sweeps;
     editor.set_fraction(kRepairShare);
+    // The quality pass only polishes: beyond the bound it would move as freely as the repair and
+    // run every sweep on a big mesh, for faces that already have every angle in range.
+    editor.bound().set_patch_allowance(false);
     const QualityOptimizationReport optimized = optimize_quality(editor, quality);
     report.quality_moves = optimized.sweep_moves + optimized.worst_moves;
     report.quality_seconds = optimized.seconds;
