@@ -58,9 +58,13 @@ public:
     //! The squared bound operations are held to: max_error's, or a fraction of it (set_fraction).
     double limit_sq() const { return limit_sq_; }
     void set_fraction(double fraction) { limit_sq_ = fraction * fraction * max_error_sq_; }
+    //! Whether a move may go as far as the patch it replaces where that is beyond the bound (on
+    //! by default; see within_error()).
+    void set_patch_allowance(bool on) { patch_allowance_ = on; }
 
     //! Forward: centroids and edge midpoints of the new triangles (unless !sample_new) and the
-    //! moved points lie within the bound of the reference. Backward: the reference samples riding
+    //! moved points lie within the bound of the reference, or, where the replaced faces'
+    //! centroids and midpoints are farther, no farther than the farthest of those. Backward: the reference samples riding
     //! on the replaced faces lie within the bound of the new triangles.
     bool within_error(const std::vector<Tri>& tris, const std::vector<Vec3>& moved, FaceList old_faces,
                       bool sample_new = true) const;
@@ -79,6 +83,8 @@ public:
     void give_samples(Taken& taken, FaceList new_faces);
 
 private:
+    //! The largest squared distance from the faces' centroids and edge midpoints to the reference.
+    double patch_distance_sq(FaceList faces) const;
     //! The faces sharing a vertex with old_faces but not among them; operations leave them as they are.
     std::vector<int> surrounding(FaceList old_faces) const;
     //! The face of `faces` nearest to q and the squared distance (-1, inf for none).
@@ -89,6 +95,11 @@ private:
     const double max_error_sq_;
     double limit_sq_ = max_error_sq_;  // the squared bound of the current pass
     std::vector<std::vector<Sample>> samples_;  // per face
+    bool patch_allowance_ = true;
+    long generation_ = 0;  // changes of the mesh (take_samples), for the cache below
+    mutable std::vector<int> patch_faces_;  // the last patch_distance_sq() query and result
+    mutable double patch_sq_ = 0;
+    mutable long patch_generation_ = -1;
 };
 
 }  // namespace lwr

@@ -25,12 +25,12 @@ constexpr int kMaxVisitsPerPass = 12;
 constexpr int kLoosenRings = 3;
 // Longest-edge propagation depth (Rivara).
 constexpr int kMaxLeppDepth = 32;
-// Repair attempts (a bad face tried, a vertex relocated by loosen()) over all passes: this many
-// per face of the start mesh, plus a constant for tiny meshes. The shared meshes need under 0.02
-// per face; a remesh that is mostly needles (a fold across a thin part) would otherwise be
-// revisited pass after pass for almost no gain.
+// Repair attempts (a bad face tried, a vertex relocation tried) over all passes: this many
+// per face of the start mesh, plus a constant that lets a small mesh split its way out of long
+// thin faces. The shared meshes do not reach it; a remesh that is mostly needles (a fold across
+// a thin part) would otherwise be revisited pass after pass for almost no gain.
 constexpr double kAttemptsPerFace = 0.5;
-constexpr long kAttemptsBase = 1000;
+constexpr long kAttemptsBase = 20000;
 // Share of the progress for the repair passes (advancing with each face repaired); the quality
 // sweeps, which take as long on a big mesh, report the rest sweep by sweep.
 constexpr double kRepairShare = 0.5;
@@ -86,7 +86,7 @@ public:
         region.erase(std::unique(region.begin(), region.end()), region.end());
         bool moved = false;
         for (int v : region) {
-            if (!attempt()) break;
+            if (attempts_left <= 0) break;
             moved |= relocate(v);
         }
         return moved;
@@ -255,7 +255,9 @@ private:
     // ---- relocation ---------------------------------------------------------------------------
     //! Moves v where that raises the smallest angle score of its ring.
     bool relocate(int v) {
-        if (!ed_.relocate(v, Objective::Angle)) return false;
+        // Each relocation is an attempt: a face's repair may relocate its corners' whole ring,
+        // each trying dozens of positions.
+        if (!attempt() || !ed_.relocate(v, Objective::Angle)) return false;
         ++relocations;
         push_around(v);
         return true;
@@ -324,7 +326,11 @@ private:
         // The children lie between the old faces and p, which is on the reference; sampling them
         // would test points of the old faces that were never sampled, and block the very split
         // that brings a coarse patch closer to the reference.
-        if (ed_.candidate_score(tris) < 0 || !ed_.bound().within_error(tris, {p}, old_faces, false)) return false;
+        // Only validity counts here: a child wider than max_angle has a negative score yet is
+        // what the next split of its long edge repairs.
+        if (ed_.candidate_score(tris) == LocalEditor::kInvalidScore ||
+            !ed_.bound().within_error(tris, {p}, old_faces, false))
+            return false;
         ErrorBound::Taken taken = ed_.bound().take_samples(old_faces);
         const int x = m_.split(e, p);
         ed_.bound().give_samples(taken, ed_.faces_of(x));
@@ -425,6 +431,9 @@ SmallAngleReport remove_small_angles(SurfaceMesh& mesh, const AabbTree& referenc
     QualityOptimizationOptions quality;
     quality.sweeps = options.quality_sweeps;
     editor.set_fraction(kRepairShare);
+    // The quality pass only polishes: beyond the bound it would move as freely as the repair and
+    // run every sweep on a big mesh, for faces that already have every angle in range.
+    editor.bound().set_patch_allowance(false);
     const QualityOptimizationReport optimized = optimize_quality(editor, quality);
     report.quality_moves = optimized.sweep_moves + optimized.worst_moves;
     report.quality_seconds = optimized.seconds;
