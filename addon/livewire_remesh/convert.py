@@ -45,6 +45,57 @@ def mesh_triangles(obj_or_mesh):
     return V.astype(np.float64).reshape(n, 3), F.reshape(m, 3)
 
 
+def mesh_vertices(obj):
+    """V (float64 n x 3) of the object's own mesh data, as ``mesh_triangles`` reads it (syncs
+    the edit mesh first in Edit Mode)."""
+    if obj.mode == 'EDIT':
+        obj.update_from_editmode()
+    mesh = obj.data
+    V = np.empty(len(mesh.vertices) * 3, dtype=np.float32)
+    mesh.vertices.foreach_get("co", V)
+    return V.astype(np.float64).reshape(-1, 3)
+
+
+def face_reads(mesh):
+    """The face reads of ``mesh_triangles`` one at a time, for a caller that spreads them over
+    several event-loop ticks (the live-wire tool's start). A generator: each ``next()`` does one
+    read of ``mesh`` and yields its name; it returns what ``triangles_from_reads`` turns into the
+    same F as ``mesh_triangles`` (numpy only, so off the main thread too).
+
+    Tris and quads come from the polygons' loops, cheaper reads than the loop triangles (Blender
+    splits a quad 0-1-2, 0-2-3, the pattern of ``triangles_from_reads``); a mesh with n-gons
+    reads Blender's loop triangles, as its n-gons are split by Blender's polygon fill.
+    """
+    totals = np.empty(len(mesh.polygons), dtype=np.int32)
+    mesh.polygons.foreach_get("loop_total", totals)
+    yield "reading the faces"
+    if len(totals) and int(totals.max()) > 4:
+        mesh.calc_loop_triangles()
+        F = np.empty(len(mesh.loop_triangles) * 3, dtype=np.int32)
+        mesh.loop_triangles.foreach_get("vertices", F)
+        return {"F": F.reshape(-1, 3)}
+    starts = np.empty(len(mesh.polygons), dtype=np.int32)
+    mesh.polygons.foreach_get("loop_start", starts)
+    yield "reading the faces' corners"
+    loops = np.empty(len(mesh.loops), dtype=np.int32)
+    mesh.loops.foreach_get("vertex_index", loops)
+    return {"loops": loops, "starts": starts, "totals": totals}
+
+
+def triangles_from_reads(parts):
+    """F (int32 m x 3) of what ``face_reads`` read: polygon p's triangles in polygon order, its
+    corners k = 0..n-3 giving (l0, l(k+1), l(k+2)), as Blender's loop triangles of tris and
+    quads."""
+    if "F" in parts:
+        return parts["F"]
+    starts, totals, loops = parts["starts"], parts["totals"], parts["loops"]
+    count = totals.astype(np.int64) - 2
+    first = np.repeat(starts.astype(np.int64), count)
+    k = np.arange(len(first)) - np.repeat(np.cumsum(count) - count, count)
+    corners = np.stack([first, first + 1 + k, first + 2 + k], axis=1)
+    return np.ascontiguousarray(loops[corners], dtype=np.int32)
+
+
 def mesh_to_arrays(obj_or_mesh):
     """(V, F, tri_to_poly int32 m): mesh_triangles, and the polygon ``tri_to_poly[t]`` that
     triangle ``t`` came from."""

@@ -1,9 +1,10 @@
 """The live-wire drawing tool: ``livewire_remesh.draw_curve`` (a modal operator in the 3D view)
 and the "Live-wire" tool of Edit Mode's toolbar that starts it.
 
-At tool start the main thread only reads the mesh into arrays; a worker thread checks them and
-builds the mesh's LiveWire and its RayCaster (the last ones are kept for the next start on the
-same mesh). Each click seeds the LiveWire in another thread (live_drawing.SeedWorker), and the
+At tool start the main thread only reads the mesh into arrays, one read per event-loop tick
+(convert.face_reads), so no handler holds Blender for long; a worker thread then makes the
+triangles of what was read, checks them and builds the mesh's LiveWire and its RayCaster (the
+last ones are kept for the next start on the same mesh). Each click seeds the LiveWire in another thread (live_drawing.SeedWorker), and the
 paths drawn and stored are the native LiveWire's. Picking (the native ray cast on the same
 triangles the LiveWire has, so indices agree) and drawing are the only work done here.
 """
@@ -102,9 +103,11 @@ class _Tool:
     """Everything one run of the tool holds. Plain Python: the draw callback and the clean-up
     never touch the operator, which Blender may have freed."""
 
-    def __init__(self, context, obj, V, F, region, edit_index):
+    def __init__(self, context, obj, V, reads, region, edit_index):
         self.obj_name = obj.name
-        self.V, self.F = V, F
+        self.V, self.F = V, None
+        self.reads = reads           # convert.face_reads under way, until the worker starts
+        self.faces = len(obj.data.polygons)
         self.window, self.area, self.region = context.window, context.area, region
         self.workspace = context.workspace
         self.edit_index = edit_index
@@ -149,6 +152,9 @@ class _Tool:
             self.drawing.stop()
         if self.build is not None:
             self.build.cancel()    # stops at its next stage; its result is dropped
+        if self.reads is not None:
+            self.reads.close()
+            self.reads = None
         for step in (lambda: bpy.context.window_manager.event_timer_remove(self.timer),
                      lambda: self.window.cursor_modal_restore(),
                      lambda: self.workspace.status_text_set(None),
@@ -382,9 +388,10 @@ class LIVEWIRE_REMESH_OT_draw_curve(bpy.types.Operator):
             return {'CANCELLED'}
         try:
             obj = validate.mesh_object(context.active_object)
-            # Only reading the mesh is done here (bpy is main-thread only); checking it and
-            # every build run in the worker.
-            V, F = convert.mesh_triangles(obj)
+            # Only reading the mesh is done on the main thread (bpy is main-thread only), one
+            # read per tick: the positions here, the faces on the next timer ticks (_read).
+            # Making the triangles, checking them and every build run in the worker.
+            V = convert.mesh_vertices(obj)
             edit = None
             if self.curve >= 0:
                 curves = obj.livewire_remesh.curves
@@ -396,15 +403,13 @@ class LIVEWIRE_REMESH_OT_draw_curve(bpy.types.Operator):
         except ValueError as exc:
             self.report({'ERROR'}, str(exc))
             return {'CANCELLED'}
-        tool = self._tool = _Tool(context, obj, V, F, region, self.curve)
+        tool = self._tool = _Tool(context, obj, V, convert.face_reads(obj.data), region,
+                                  self.curve)
         tool.edit = edit
         tool.start(context)
-        tool.build = jobs.BackgroundJob(lambda progress: _prepare_or_reuse(V, F, obj.name,
-                                                                           progress),
-                                        name="livewire_remesh build").start()
-        tool.header("Live-wire: preparing %s (%d faces)..." % (obj.name, len(F)))
+        tool.header("Live-wire: preparing %s (%d faces)..." % (obj.name, tool.faces))
         context.workspace.status_text_set("Live-wire: preparing %d faces...  Esc: cancel"
-                                          % len(F))
+                                          % tool.faces)
         if event.type == 'LEFTMOUSE' and event.value == 'PRESS':
             # The click that started the tool (its keymap) is its first point.
             tool.pending_click = _Click(event)
@@ -492,14 +497,34 @@ class LIVEWIRE_REMESH_OT_draw_curve(bpy.types.Operator):
             return self._confirm()
         return {'RUNNING_MODAL'}
 
+    def _read(self):
+        """One read of the mesh's faces per timer tick; after the last, the worker makes the
+        triangles and prepares them."""
+        tool = self._tool
+        try:
+            text = next(tool.reads)
+        except StopIteration as done:
+            tool.reads = None
+            V, parts, name = tool.V, done.value, tool.obj_name
+
+            def build(progress):
+                return _prepare_or_reuse(V, convert.triangles_from_reads(parts), name, progress)
+
+            tool.build = jobs.BackgroundJob(build, name="livewire_remesh build").start()
+            text = "preparing %s" % name
+        tool.header("Live-wire: %s (%d faces)..." % (text, tool.faces))
+        return {'PASS_THROUGH'}
+
     def _timer(self):
         tool = self._tool
+        if tool.reads is not None:
+            return self._read()
         if tool.drawing is None:
             text = tool.build.text
             _, done = tool.build.poll()
             if not done:
                 if tool.build.text != text:
-                    tool.header("Live-wire: %s (%d faces)..." % (tool.build.text, len(tool.F)))
+                    tool.header("Live-wire: %s (%d faces)..." % (tool.build.text, tool.faces))
                 return {'PASS_THROUGH'}
             if tool.build.error is not None:
                 self.report({'ERROR'}, "Live-wire tool: %s" % tool.build.error)

@@ -1,7 +1,8 @@
 """The live-wire tool's start on a ~100k-triangle mesh does not block Blender: the invoke handler
-returns well within a frame budget (it only reads the mesh; the check, the LiveWire and the
-RayCaster are made in a worker thread while the header shows what is being built), and once
-ready, no event handler of the tool takes long either.
+returns well within a frame budget (it only reads the positions; the faces are read one read per
+timer tick, and the triangles, the check, the LiveWire and the RayCaster are made in a worker
+thread while the header shows what is being done), no handler of the tool takes long, and the
+triangles the tool made of the faces are Blender's own loop triangles.
 
     xvfb-run -a -s "-screen 0 1600x1000x24" blender --factory-startup --enable-event-simulate \
         --python tests/ui/test_draw_tool_start.py -- --out build/ui
@@ -60,6 +61,8 @@ def test():
         prepared_at_return = tool.drawing is not None
         yield from H.until(lambda: tool.drawing is not None, 120, "the tool to be ready")
         assert tool.caster.face_count == triangles and len(tool.F) == triangles
+        # The tool's triangles of quads and tris (from the polygons' loops) are Blender's.
+        assert (tool.F == convert.mesh_triangles(obj)[1]).all()
         # Once ready, it picks: the vertex under the middle of the view is on the sphere.
         mid = (view.region.width // 2, view.region.height // 2)
         view.move(mid)
@@ -73,10 +76,10 @@ def test():
         yield from H.until(lambda: not draw_tool._active, 30, "the tool to end")
         stats = draw_tool.last_stats
         read = time.perf_counter()
-        convert.mesh_triangles(obj)         # what the invoke spends most of its time on
+        convert.mesh_triangles(obj)         # the one-call read the tool spreads over ticks
         read = time.perf_counter() - read
         handlers = {k: 1000 * max(v) for k, v in stats.items()}
-        print("live-wire tool %s on %d triangles: invoke %.1f ms (reading the triangles: "
+        print("live-wire tool %s on %d triangles: invoke %.1f ms (mesh_triangles in one call: "
               "%.1f ms; prepared at return: %s); longest handler per event type, ms: %s" % (
                   run, triangles, 1000 * seconds, 1000 * read, prepared_at_return,
                   ", ".join("%s %.1f" % kv for kv in sorted(handlers.items()))), flush=True)
