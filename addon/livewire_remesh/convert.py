@@ -28,21 +28,34 @@ def mesh_triangles(obj_or_mesh):
     triangulation (left up to date on the mesh).
     """
     if isinstance(obj_or_mesh, bpy.types.Object):
-        if obj_or_mesh.mode == 'EDIT':
-            obj_or_mesh.update_from_editmode()
+        V = mesh_vertices(obj_or_mesh)
         mesh = obj_or_mesh.data
     else:
         mesh = obj_or_mesh
-    n = len(mesh.vertices)
+        V = _vertices(mesh)
+    mesh.calc_loop_triangles()
+    return V, _loop_triangles(mesh)
+
+
+def _vertices(mesh):
     # Read in Blender's own float32 (a plain copy, far faster than a converting read), then
     # widened: the same values.
-    V = np.empty(n * 3, dtype=np.float32)
+    V = np.empty(len(mesh.vertices) * 3, dtype=np.float32)
     mesh.vertices.foreach_get("co", V)
-    mesh.calc_loop_triangles()
-    m = len(mesh.loop_triangles)
-    F = np.empty(m * 3, dtype=np.int32)
-    mesh.loop_triangles.foreach_get("vertices", F)
-    return V.astype(np.float64).reshape(n, 3), F.reshape(m, 3)
+    return V.astype(np.float64).reshape(-1, 3)
+
+
+def _indices(collection, name, count):
+    """An index property of every item (int32). Read into unsigned 32-bit, the type Blender
+    stores indices in: that is its plain-copy read (a signed buffer takes the converting read,
+    ten times slower); no index comes near 2**31."""
+    out = np.empty(count, dtype=np.uint32)
+    collection.foreach_get(name, out)
+    return out.view(np.int32)
+
+
+def _loop_triangles(mesh):
+    return _indices(mesh.loop_triangles, "vertices", len(mesh.loop_triangles) * 3).reshape(-1, 3)
 
 
 def mesh_vertices(obj):
@@ -50,10 +63,7 @@ def mesh_vertices(obj):
     the edit mesh first in Edit Mode)."""
     if obj.mode == 'EDIT':
         obj.update_from_editmode()
-    mesh = obj.data
-    V = np.empty(len(mesh.vertices) * 3, dtype=np.float32)
-    mesh.vertices.foreach_get("co", V)
-    return V.astype(np.float64).reshape(-1, 3)
+    return _vertices(obj.data)
 
 
 def face_reads(mesh):
@@ -66,19 +76,21 @@ def face_reads(mesh):
     splits a quad 0-1-2, 0-2-3, the pattern of ``triangles_from_reads``); a mesh with n-gons
     reads Blender's loop triangles, as its n-gons are split by Blender's polygon fill.
     """
-    totals = np.empty(len(mesh.polygons), dtype=np.int32)
-    mesh.polygons.foreach_get("loop_total", totals)
+    totals = _indices(mesh.polygons, "loop_total", len(mesh.polygons))
     yield "reading the faces"
     if len(totals) and int(totals.max()) > 4:
         mesh.calc_loop_triangles()
-        F = np.empty(len(mesh.loop_triangles) * 3, dtype=np.int32)
-        mesh.loop_triangles.foreach_get("vertices", F)
-        return {"F": F.reshape(-1, 3)}
-    starts = np.empty(len(mesh.polygons), dtype=np.int32)
-    mesh.polygons.foreach_get("loop_start", starts)
+        return {"F": _loop_triangles(mesh)}
+    starts = _indices(mesh.polygons, "loop_start", len(mesh.polygons))
     yield "reading the faces' corners"
-    loops = np.empty(len(mesh.loops), dtype=np.int32)
-    mesh.loops.foreach_get("vertex_index", loops)
+    # 4.x keeps the corners' vertices as an attribute: a plain copy; 3.x: the loops' index.
+    corner_vert = mesh.attributes.get(".corner_vert")
+    if corner_vert is not None and corner_vert.data_type == 'INT' and \
+            len(corner_vert.data) == len(mesh.loops):
+        loops = np.empty(len(mesh.loops), dtype=np.int32)
+        corner_vert.data.foreach_get("value", loops)
+    else:
+        loops = _indices(mesh.loops, "vertex_index", len(mesh.loops))
     return {"loops": loops, "starts": starts, "totals": totals}
 
 

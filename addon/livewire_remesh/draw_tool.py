@@ -501,9 +501,12 @@ class LIVEWIRE_REMESH_OT_draw_curve(bpy.types.Operator):
         """One read of the mesh's faces per timer tick; after the last, the worker makes the
         triangles and prepares them."""
         tool = self._tool
+        start = time.perf_counter()
         try:
             text = next(tool.reads)
+            tool.record("TIMER " + text, time.perf_counter() - start)
         except StopIteration as done:
+            tool.record("TIMER last read", time.perf_counter() - start)
             tool.reads = None
             V, parts, name = tool.V, done.value, tool.obj_name
 
@@ -520,25 +523,31 @@ class LIVEWIRE_REMESH_OT_draw_curve(bpy.types.Operator):
         if tool.reads is not None:
             return self._read()
         if tool.drawing is None:
+            start = time.perf_counter()
             text = tool.build.text
             _, done = tool.build.poll()
             if not done:
                 if tool.build.text != text:
                     tool.header("Live-wire: %s (%d faces)..." % (tool.build.text, tool.faces))
+                tool.record("TIMER building", time.perf_counter() - start)
                 return {'PASS_THROUGH'}
             if tool.build.error is not None:
                 self.report({'ERROR'}, "Live-wire tool: %s" % tool.build.error)
                 return {'CANCELLED'}
             _built["last"] = tool.build.result
             tool.build = None
+            start = time.perf_counter()
             self._ready(_built["last"][1])
+            tool.record("TIMER ready", time.perf_counter() - start)
             if tool.pending_click is not None:
                 self._press(tool.pending_click)
                 tool.pressed = None
             return {'PASS_THROUGH'}
         s = tool.drawing
+        start = time.perf_counter()
         if s.poll():
             tool.refresh()
+            tool.record("TIMER refresh", time.perf_counter() - start)
         for message in s.errors:
             self.report({'WARNING'}, "Live-wire: %s" % message)
         s.errors.clear()

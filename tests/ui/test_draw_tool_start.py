@@ -16,6 +16,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 import bmesh  # noqa: E402
 import bpy  # noqa: E402
+import numpy as np  # noqa: E402
 
 import ui_harness as H  # noqa: E402
 from livewire_remesh import convert, draw_tool  # noqa: E402
@@ -62,7 +63,11 @@ def test():
         yield from H.until(lambda: tool.drawing is not None, 120, "the tool to be ready")
         assert tool.caster.face_count == triangles and len(tool.F) == triangles
         # The tool's triangles of quads and tris (from the polygons' loops) are Blender's.
-        assert (tool.F == convert.mesh_triangles(obj)[1]).all()
+        obj.data.calc_loop_triangles()
+        blender_F = np.empty(3 * triangles, dtype=np.int32)
+        obj.data.loop_triangles.foreach_get("vertices", blender_F)
+        assert (tool.F == blender_F.reshape(-1, 3)).all()
+        assert (convert.mesh_triangles(obj)[1] == tool.F).all()
         # Once ready, it picks: the vertex under the middle of the view is on the sphere.
         mid = (view.region.width // 2, view.region.height // 2)
         view.move(mid)
