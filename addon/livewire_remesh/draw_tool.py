@@ -24,7 +24,8 @@ from . import constants as C
 from . import convert, jobs, live_drawing, operators, pipeline, validate
 from .validate import ValidationError
 
-STATUS_KEYS = ("LMB: add point  |  LMB on a point: drag it (first point: close)  |  "
+STATUS_KEYS = ("LMB: add point  |  LMB on a point: drag it (first point: close; a stored "
+               "curve's point: edit that curve)  |  "
                "Ctrl LMB: insert point  |  Shift LMB: new curve  |  C: close/open  |  "
                "Backspace: remove last  |  Enter/Space: confirm  |  Esc/RMB: cancel  |  "
                "MMB/wheel/numpad: navigate")
@@ -209,6 +210,23 @@ class _Tool:
         radius = C.DRAW_SNAP_PIXELS * bpy.context.preferences.view.ui_scale
         return live_drawing.nearest_within(self.to_screen(controls, self.matrix()), coord,
                                            radius)
+
+    def stored_control_at(self, coord):
+        """(curve index, control index) of the stored curve's control vertex within the snap
+        radius of coord (the nearest), or None."""
+        obj = bpy.data.objects[self.obj_name]
+        radius = C.DRAW_SNAP_PIXELS * bpy.context.preferences.view.ui_scale
+        best, best_d = None, None
+        for k, crv in enumerate(obj.livewire_remesh.curves):
+            controls = [i for i in crv.indices() if 0 <= i < len(self.V)]
+            screen = self.to_screen(controls, self.matrix())
+            i = live_drawing.nearest_within(screen, coord, radius)
+            if i is None:
+                continue
+            d = (screen[i][0] - coord[0]) ** 2 + (screen[i][1] - coord[1]) ** 2
+            if best is None or d < best_d:
+                best, best_d = (k, crv.indices().index(controls[i])), d
+        return best
 
     def hover_at(self, coord):
         """What a click at coord would take: a control vertex within the snap radius (so the
@@ -573,6 +591,8 @@ class LIVEWIRE_REMESH_OT_draw_curve(bpy.types.Operator):
                 self.report({'INFO'}, "Live-wire: cannot insert there")
         elif i is not None:
             tool.pressed, tool.dragged = i, False
+        elif self._reopen(coord):
+            pass
         else:
             v = tool.pick(coord)
             if v is not None:
@@ -582,6 +602,30 @@ class LIVEWIRE_REMESH_OT_draw_curve(bpy.types.Operator):
                     self.report({'WARNING'}, "Live-wire: %s" % exc)
         tool.hover = tool.hover_at(coord)
         tool.refresh()
+
+    def _reopen(self, coord):
+        """A press on a stored curve's control vertex while nothing is drawn yet reopens that
+        curve for editing (Enter stores it in its place), the press dragging that vertex."""
+        tool = self._tool
+        s = tool.drawing
+        if s.curve.controls or s.finished or tool.edit_index >= 0:
+            return False
+        hit = tool.stored_control_at(coord)
+        if hit is None:
+            return False
+        k, i = hit
+        obj = bpy.data.objects[tool.obj_name]
+        crv = obj.livewire_remesh.curves[k]
+        try:
+            validate.curve(crv, tool.V, obj.name)
+        except ValueError as exc:
+            self.report({'WARNING'}, "Live-wire: %s" % exc)
+            return True
+        tool.edit_index = k
+        s.open(crv.indices(), crv.closed)
+        # Counted as dragged: the release of the press that opened the curve closes nothing.
+        tool.pressed, tool.dragged = i, True
+        return True
 
     def _release(self):
         tool = self._tool

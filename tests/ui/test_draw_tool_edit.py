@@ -17,38 +17,9 @@ import numpy as np  # noqa: E402
 
 import ui_harness as H  # noqa: E402
 from livewire_remesh import core, draw_tool, live_drawing  # noqa: E402
+from ui_harness import stored, tool_state, vertex_on_piece, wait_idle  # noqa: E402
 
 OUT = H.args().out
-
-
-def stored(obj):
-    return [(c.indices(), c.closed, np.array([p.co[:] for p in c.path]))
-            for c in obj.livewire_remesh.curves]
-
-
-def tool_state():
-    return draw_tool._active[0] if draw_tool._active else None
-
-
-def wait_idle():
-    def idle():
-        t = tool_state()
-        return t is not None and t.drawing is not None and t.drawing.worker.idle
-    yield from H.until(idle, 60, "the live-wire tool to be ready")
-    yield from H.frames(3)
-
-
-def vertex_on_piece(lw, controls, candidates):
-    """(k, v): a pickable vertex v that the traced piece from controls[k] to the next control
-    (closed: the last piece returns to the first) passes through, away from both ends."""
-    pairs = list(zip(controls, controls[1:] + controls[:1]))
-    for k, (a, b) in enumerate(pairs):
-        lw.seed(a)
-        on = [int(v) for v in lw.path_to(b).vertex if v >= 0]
-        picks = [v for v in on[2:-2] if v in set(candidates) and v not in controls]
-        if picks:
-            return k, picks[len(picks) // 2]
-    raise AssertionError("no pickable vertex inside any piece of %s" % controls)
 
 
 def test():

@@ -316,3 +316,39 @@ def sample_polyline(points_2d, step=2.0):
         out += [a + (b - a) * k / n for k in range(n)]
     out.append(P[-1])
     return np.array(out)
+
+
+# -- the live-wire tool's state -------------------------------------------------------------
+
+def stored(obj):
+    """(control vertices, closed, path points) of each stored curve of obj."""
+    return [(c.indices(), c.closed, np.array([p.co[:] for p in c.path]))
+            for c in obj.livewire_remesh.curves]
+
+
+def tool_state():
+    """The running live-wire tool, or None."""
+    from livewire_remesh import draw_tool
+    return draw_tool._active[0] if draw_tool._active else None
+
+
+def wait_idle():
+    """Until the running tool is ready and its seed worker idle."""
+    def idle():
+        t = tool_state()
+        return t is not None and t.drawing is not None and t.drawing.worker.idle
+    yield from until(idle, 60, "the live-wire tool to be ready")
+    yield from frames(3)
+
+
+def vertex_on_piece(lw, controls, candidates):
+    """(k, v): a pickable vertex v that the traced piece from controls[k] to the next control
+    (closed: the last piece returns to the first) passes through, away from both ends."""
+    pairs = list(zip(controls, controls[1:] + controls[:1]))
+    for k, (a, b) in enumerate(pairs):
+        lw.seed(a)
+        on = [int(v) for v in lw.path_to(b).vertex if v >= 0]
+        picks = [v for v in on[2:-2] if v in set(candidates) and v not in controls]
+        if picks:
+            return k, picks[len(picks) // 2]
+    raise AssertionError("no pickable vertex inside any piece of %s" % controls)
