@@ -1,8 +1,11 @@
 """The live-wire tool's main-thread work per event on big meshes, as the tool does it
 (draw_tool.py, live_drawing.py):
-- tool start: what the invoke handler does, reading the mesh object's triangles
-  (convert.mesh_triangles) and starting the worker; the worker then checks the arrays and builds
-  the LiveWire and the RayCaster (draw_tool.prepare), timed apart;
+- tool start: what the invoke handler does (reading the positions, convert.mesh_vertices), then
+  the face reads the timer ticks do one per tick (convert.face_reads: the longest tick and all of
+  them), beside the one-call read of the same arrays (convert.mesh_triangles) and the edit mesh's
+  sync (Object.update_from_editmode, which Edit Mode adds to the invoke); the worker then makes
+  the triangles, checks them and builds the LiveWire and the RayCaster (draw_tool.prepare),
+  timed apart;
 - a mouse move: the native ray cast (core.RayCaster), the hit triangle's nearest corner,
   path_to() from the seed and the polyline's line-list array;
 - a click: Drawing.add() on the main thread, then seed() in the worker thread (the GIL
@@ -47,25 +50,57 @@ def ms(seconds):
     return 1000.0 * seconds
 
 
-def run(faces, moves, clicks):
+def run(faces, moves, clicks, starts):
     V0, F0 = bumpy_torus(faces)
     obj = convert.new_object_from_arrays("bench torus", V0, F0)
 
-    # Tool start on the main thread: read the object's triangles, start the worker (three
-    # starts; the medians).
-    start_main, prepare_worker = [], []
-    for _ in range(3):
+    # Tool start on the main thread as the tool does it: the invoke, then one face read per tick;
+    # the worker makes the triangles and prepares them (the medians of --starts starts).
+    # Wall-clock and this thread's CPU time (time.thread_time: the work itself, without the
+    # waits a busy machine adds).
+    invoke, tick_max, ticks_all, ticks, one_call, prepare_worker = [], [], [], [], [], []
+    invoke_cpu, tick_max_cpu = [], []
+    for _ in range(starts):
+        t, c = time.perf_counter(), time.thread_time()
+        V = convert.mesh_vertices(obj)
+        invoke.append(time.perf_counter() - t)
+        invoke_cpu.append(time.thread_time() - c)
+        reads, times, cpu = convert.face_reads(obj.data), [], []
+        while True:
+            t, c = time.perf_counter(), time.thread_time()
+            try:
+                next(reads)
+            except StopIteration as done:
+                parts = done.value
+                break
+            finally:
+                times.append(time.perf_counter() - t)
+                cpu.append(time.thread_time() - c)
+        tick_max.append(max(times))
+        tick_max_cpu.append(max(cpu))
+        ticks_all.append(sum(times))
+        ticks.append(len(times))
         t = time.perf_counter()
-        V, F = convert.mesh_triangles(obj)
-        job = jobs.BackgroundJob(lambda progress: draw_tool.prepare(V, F, obj.name, progress),
-                                 name="bench prepare").start()
-        start_main.append(time.perf_counter() - t)
+        job = jobs.BackgroundJob(
+            lambda progress: draw_tool.prepare(V, convert.triangles_from_reads(parts), obj.name,
+                                               progress), name="bench prepare").start()
         job.wait()
         prepare_worker.append(time.perf_counter() - t)
         if job.error is not None:
             raise job.error
-    start_main, prepare_worker = np.median(start_main), np.median(prepare_worker)
+        t = time.perf_counter()
+        V1, F1 = convert.mesh_triangles(obj)
+        one_call.append(time.perf_counter() - t)
+        if not (np.array_equal(V1, V) and np.array_equal(F1, job.result.F)):
+            raise RuntimeError("the tool's reads differ from mesh_triangles")
+    bpy.context.view_layer.objects.active = obj
+    bpy.ops.object.mode_set(mode='EDIT')
+    t = time.perf_counter()
+    obj.update_from_editmode()
+    edit_sync = time.perf_counter() - t
+    bpy.ops.object.mode_set(mode='OBJECT')
     prepared = job.result
+    V, F = prepared.V, prepared.F
     t = time.perf_counter()
     type(prepared.caster)(V, F)      # the RayCaster's share of the preparation, alone
     build_caster = time.perf_counter() - t
@@ -106,7 +141,11 @@ def run(faces, moves, clicks):
     move = np.array(move)
     if drawn < len(targets) // 2:
         raise RuntimeError("only %d of %d moves had a live path" % (drawn, len(targets)))
-    return {"faces": len(F), "start_main": start_main, "prepare": prepare_worker,
+    return {"faces": len(F), "invoke": np.median(invoke), "tick_max": np.median(tick_max),
+            "invoke_cpu": np.median(invoke_cpu), "tick_max_cpu": np.median(tick_max_cpu),
+            "ticks_all": np.median(ticks_all), "ticks": ticks[0],
+            "one_call": np.median(one_call), "edit_sync": edit_sync,
+            "prepare": np.median(prepare_worker),
             "build_caster": build_caster,
             "move_median": float(np.median(move)), "move_p95": float(np.percentile(move, 95)),
             "move_max": float(move.max()), "click_main": float(np.median(click_main)),
@@ -118,16 +157,21 @@ def main():
     parser.add_argument("--faces", type=int, nargs="+", default=[10000, 100000, 1000000])
     parser.add_argument("--moves", type=int, default=200)
     parser.add_argument("--clicks", type=int, default=5)
+    parser.add_argument("--starts", type=int, default=5)
     argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
     a = parser.parse_args(argv)
-    print("| faces | start, main thread ms | prepare, worker s | RayCaster build s "
+    print("| faces | invoke ms (CPU) | face reads: ticks | longest tick ms (CPU) | all ticks ms "
+          "| one-call read ms | edit mesh sync ms | prepare, worker s | RayCaster build s "
           "| move median ms | move p95 ms | move max ms | click, main thread ms "
           "| seed, worker median ms | seed max ms |")
-    print("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    print("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     for faces in a.faces:
-        r = run(faces, a.moves, a.clicks)
-        print("| %d | %.1f | %.2f | %.2f | %.3f | %.3f | %.3f | %.3f | %.1f | %.1f |" % (
-            r["faces"], ms(r["start_main"]), r["prepare"], r["build_caster"],
+        r = run(faces, a.moves, a.clicks, a.starts)
+        print("| %d | %.2f (%.2f) | %d | %.2f (%.2f) | %.2f | %.1f | %.1f | %.2f | %.2f | %.3f | %.3f | %.3f "
+              "| %.3f | %.1f | %.1f |" % (
+            r["faces"], ms(r["invoke"]), ms(r["invoke_cpu"]), r["ticks"], ms(r["tick_max"]),
+            ms(r["tick_max_cpu"]), ms(r["ticks_all"]),
+            ms(r["one_call"]), ms(r["edit_sync"]), r["prepare"], r["build_caster"],
             ms(r["move_median"]), ms(r["move_p95"]), ms(r["move_max"]), ms(r["click_main"]),
             ms(r["click_seed"]), ms(r["seed_max"])), flush=True)
 
