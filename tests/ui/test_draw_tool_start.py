@@ -44,8 +44,50 @@ def timed_start(view):
     return seconds, draw_tool._active[0]
 
 
+def loop_triangles(mesh):
+    mesh.calc_loop_triangles()
+    F = np.empty(3 * len(mesh.loop_triangles), dtype=np.int32)
+    mesh.loop_triangles.foreach_get("vertices", F)
+    return F.reshape(-1, 3)
+
+
+def tool_reads(obj):
+    """(V, F) as the tool's start reads them: the positions, then the face reads step by step."""
+    V = convert.mesh_vertices(obj)
+    reads = convert.face_reads(obj.data)
+    while True:
+        try:
+            next(reads)
+        except StopIteration as done:
+            return V, convert.triangles_from_reads(done.value)
+
+
+def check_reads(view):
+    """The tool's reads give Blender's loop triangles on tris and quads (from the loops) and on
+    n-gons (Blender's own fill), in Object and Edit Mode."""
+    meshes = {
+        "grid": lambda bm: bmesh.ops.create_grid(bm, x_segments=5, y_segments=4, size=1.0),
+        "cylinder": lambda bm: bmesh.ops.create_cone(bm, cap_ends=True, segments=12,
+                                                     radius1=1.0, radius2=1.0, depth=2.0)}
+    for name, fill in meshes.items():
+        obj = H.bmesh_object(name, fill)
+        for mode in ('OBJECT', 'EDIT'):
+            with view.override():
+                bpy.ops.object.mode_set(mode=mode)
+            V, F = tool_reads(obj)
+            assert F.dtype == np.int32 and np.array_equal(F, loop_triangles(obj.data)), name
+            V1, F1 = convert.mesh_triangles(obj)
+            assert np.array_equal(V, V1) and np.array_equal(F, F1), name
+        with view.override():
+            bpy.ops.object.mode_set(mode='OBJECT')
+        mesh = obj.data
+        bpy.data.objects.remove(obj)
+        bpy.data.meshes.remove(mesh)
+
+
 def test():
     view = H.View()
+    check_reads(view)
     obj = uv_sphere("Sphere", 320, 157)
     view.front(distance=3.0)
     yield from view.key('ESC', (5, 5))       # the splash screen
@@ -63,10 +105,7 @@ def test():
         yield from H.until(lambda: tool.drawing is not None, 120, "the tool to be ready")
         assert tool.caster.face_count == triangles and len(tool.F) == triangles
         # The tool's triangles of quads and tris (from the polygons' loops) are Blender's.
-        obj.data.calc_loop_triangles()
-        blender_F = np.empty(3 * triangles, dtype=np.int32)
-        obj.data.loop_triangles.foreach_get("vertices", blender_F)
-        assert (tool.F == blender_F.reshape(-1, 3)).all()
+        assert np.array_equal(tool.F, loop_triangles(obj.data))
         assert (convert.mesh_triangles(obj)[1] == tool.F).all()
         # Once ready, it picks: the vertex under the middle of the view is on the sphere.
         mid = (view.region.width // 2, view.region.height // 2)
