@@ -4,8 +4,9 @@ and the "Live-wire" tool of Edit Mode's toolbar that starts it.
 At tool start the main thread only reads the mesh into arrays, one read per event-loop tick
 (convert.face_reads), so no handler holds Blender for long; a worker thread then makes the
 triangles of what was read, checks them and builds the mesh's LiveWire and its RayCaster (the
-last ones are kept for the next start on the same mesh). Each click seeds the LiveWire in another thread (live_drawing.SeedWorker), and the
-paths drawn and stored are the native LiveWire's. Picking (the native ray cast on the same
+last ones are kept for the next start on the same mesh). Each click seeds the LiveWire in
+another thread (live_drawing.SeedWorker), and the paths drawn and stored are the native
+LiveWire's. Picking (the native ray cast on the same
 triangles the LiveWire has, so indices agree) and drawing are the only work done here.
 """
 
@@ -42,7 +43,8 @@ _active = []
 # The last mesh prepared: (key, Prepared), the key being the object's name and the digest of its
 # arrays as read. One tuple, so a worker reading it never sees half of an update.
 _built = {"last": None}
-# Per-event handler times of the last run (seconds), for bench/ and the UI tests.
+# Per-event handler times of the last run (seconds), for bench/ and the UI tests; timer ticks
+# also by what they did ("TIMER reading the faces", "TIMER ready", ...).
 last_stats = {}
 
 
