@@ -167,8 +167,8 @@ def main():
     print("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     for faces in a.faces:
         r = run(faces, a.moves, a.clicks, a.starts)
-        print("| %d | %.2f (%.2f) | %d | %.2f (%.2f) | %.2f | %.1f | %.1f | %.2f | %.2f | %.3f | %.3f | %.3f "
-              "| %.3f | %.1f | %.1f |" % (
+        print("| %d | %.2f (%.2f) | %d | %.2f (%.2f) | %.2f | %.1f | %.1f | %.2f | %.2f "
+              "| %.3f | %.3f | %.3f | %.3f | %.1f | %.1f |" % (
             r["faces"], ms(r["invoke"]), ms(r["invoke_cpu"]), r["ticks"], ms(r["tick_max"]),
             ms(r["tick_max_cpu"]), ms(r["ticks_all"]),
             ms(r["one_call"]), ms(r["edit_sync"]), r["prepare"], r["build_caster"],
