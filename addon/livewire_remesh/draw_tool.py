@@ -25,8 +25,8 @@ from . import constants as C
 from . import convert, jobs, live_drawing, operators, pipeline, validate
 from .validate import ValidationError
 
-STATUS_KEYS = ("LMB: add point  |  LMB on a point: drag it (first point: close; a stored "
-               "curve's point: edit that curve)  |  "
+STATUS_KEYS = ("LMB: add point  |  LMB on a point: drag it (first point: close)  |  "
+               "drag a stored curve's point: edit that curve  |  "
                "Ctrl LMB: insert point  |  Shift LMB: new curve  |  C: close/open  |  "
                "Backspace: remove last  |  Enter/Space: confirm  |  Esc/RMB: cancel  |  "
                "MMB/wheel/numpad: navigate")
@@ -119,6 +119,7 @@ class _Tool:
         self.build = None
         self.hover = None
         self.pressed = None          # control vertex index under a left press
+        self.reopen = None           # (curve, control index, vertex) a drag from the press opens
         self.dragged = False
         self.confirming = False
         self.pending_click = None
@@ -489,6 +490,8 @@ class LIVEWIRE_REMESH_OT_draw_curve(bpy.types.Operator):
             coord = tool.region_coord(event)
             if coord is None:
                 return {'PASS_THROUGH'}
+            if tool.reopen is not None:
+                self._reopen(coord)
             hover = tool.hover_at(coord) if tool.pressed is None else tool.pick(coord)
             if hover != tool.hover:
                 tool.hover = hover
@@ -562,6 +565,8 @@ class LIVEWIRE_REMESH_OT_draw_curve(bpy.types.Operator):
             if tool.pending_click is not None:
                 self._press(tool.pending_click)
                 tool.pressed = None
+                if tool.reopen is not None:    # released before the tool was ready: a click
+                    self._release()
             return {'PASS_THROUGH'}
         s = tool.drawing
         start = time.perf_counter()
@@ -593,7 +598,7 @@ class LIVEWIRE_REMESH_OT_draw_curve(bpy.types.Operator):
                 self.report({'INFO'}, "Live-wire: cannot insert there")
         elif i is not None:
             tool.pressed, tool.dragged = i, False
-        elif self._reopen(coord):
+        elif self._reopen_at(coord):
             pass
         else:
             v = tool.pick(coord)
@@ -605,9 +610,10 @@ class LIVEWIRE_REMESH_OT_draw_curve(bpy.types.Operator):
         tool.hover = tool.hover_at(coord)
         tool.refresh()
 
-    def _reopen(self, coord):
-        """A press on a stored curve's control vertex while nothing is drawn yet reopens that
-        curve for editing (Enter stores it in its place), the press dragging that vertex."""
+    def _reopen_at(self, coord):
+        """A press on a stored curve's control vertex while nothing is drawn yet: dragging from
+        it reopens that curve for editing (Enter stores it in its place) and moves the vertex;
+        released where it was, it is a click (a new point there)."""
         tool = self._tool
         s = tool.drawing
         if s.curve.controls or s.finished or tool.edit_index >= 0:
@@ -616,21 +622,42 @@ class LIVEWIRE_REMESH_OT_draw_curve(bpy.types.Operator):
         if hit is None:
             return False
         k, i = hit
+        tool.reopen = (k, i, bpy.data.objects[tool.obj_name].livewire_remesh.curves[k]
+                       .indices()[i])
+        return True
+
+    def _reopen(self, coord):
+        """The drag from a stored control vertex left it: that curve is reopened, the vertex
+        being dragged."""
+        tool = self._tool
+        k, i, v = tool.reopen
+        picked = tool.pick(coord)
+        if picked is None or picked == v:
+            return
+        tool.reopen = None
         obj = bpy.data.objects[tool.obj_name]
         crv = obj.livewire_remesh.curves[k]
         try:
             validate.curve(crv, tool.V, obj.name)
         except ValueError as exc:
             self.report({'WARNING'}, "Live-wire: %s" % exc)
-            return True
+            return
         tool.edit_index = k
-        s.open(crv.indices(), crv.closed)
-        # Counted as dragged: the release of the press that opened the curve closes nothing.
-        tool.pressed, tool.dragged = i, True
-        return True
+        tool.drawing.open(crv.indices(), crv.closed)
+        tool.pressed, tool.dragged = i, False
 
     def _release(self):
         tool = self._tool
+        if tool.reopen is not None:
+            # No drag: a click on that vertex, a new point as anywhere else.
+            v = tool.reopen[2]
+            tool.reopen = None
+            try:
+                tool.drawing.add(v)
+            except ValueError as exc:
+                self.report({'WARNING'}, "Live-wire: %s" % exc)
+            tool.refresh()
+            return
         if tool.pressed is None:
             return
         i, dragged = tool.pressed, tool.dragged

@@ -1,6 +1,6 @@
 """Reopening a stored curve by clicks, in a real window: the live-wire tool runs for a new curve,
-a press on a control vertex of a stored curve (drawn by the curves overlay) reopens that curve and
-drags the vertex to another one, Ctrl+click inserts a control vertex, Enter stores the edited
+a drag from a control vertex of a stored curve (drawn by the curves overlay) reopens that curve
+and moves the vertex to another one (a plain click there adds a point, tests/ui/test_draw_tool.py), Ctrl+click inserts a control vertex, Enter stores the edited
 curve in place of the old one (control vertices, closed, the path traced through them), and one
 undo brings the old curve back.
 
@@ -60,7 +60,7 @@ def test():
     tool = tool_state()
     assert tool.edit_index == -1 and tool.drawing.curve.controls == []
 
-    # A press on the first curve's second control vertex reopens it; the drag moves that vertex.
+    # A drag from the first curve's second control vertex reopens it and moves that vertex.
     yield from view.drag(at[v1], at[w])
     yield from wait_idle()
     assert tool.edit_index == 0, tool.edit_index
