@@ -28,21 +28,84 @@ def mesh_triangles(obj_or_mesh):
     triangulation (left up to date on the mesh).
     """
     if isinstance(obj_or_mesh, bpy.types.Object):
-        if obj_or_mesh.mode == 'EDIT':
-            obj_or_mesh.update_from_editmode()
+        V = mesh_vertices(obj_or_mesh)
         mesh = obj_or_mesh.data
     else:
         mesh = obj_or_mesh
-    n = len(mesh.vertices)
+        V = _vertices(mesh)
+    mesh.calc_loop_triangles()
+    return V, _loop_triangles(mesh)
+
+
+def _vertices(mesh):
     # Read in Blender's own float32 (a plain copy, far faster than a converting read), then
     # widened: the same values.
-    V = np.empty(n * 3, dtype=np.float32)
+    V = np.empty(len(mesh.vertices) * 3, dtype=np.float32)
     mesh.vertices.foreach_get("co", V)
-    mesh.calc_loop_triangles()
-    m = len(mesh.loop_triangles)
-    F = np.empty(m * 3, dtype=np.int32)
-    mesh.loop_triangles.foreach_get("vertices", F)
-    return V.astype(np.float64).reshape(n, 3), F.reshape(m, 3)
+    return V.astype(np.float64).reshape(-1, 3)
+
+
+def _indices(collection, name, count):
+    """An index property of every item (int32). Read into unsigned 32-bit, the type Blender
+    stores indices in: that is its plain-copy read (a signed buffer takes the converting read,
+    ten times slower); no index comes near 2**31."""
+    out = np.empty(count, dtype=np.uint32)
+    collection.foreach_get(name, out)
+    return out.view(np.int32)
+
+
+def _loop_triangles(mesh):
+    return _indices(mesh.loop_triangles, "vertices", len(mesh.loop_triangles) * 3).reshape(-1, 3)
+
+
+def mesh_vertices(obj):
+    """V (float64 n x 3) of the object's own mesh data, as ``mesh_triangles`` reads it (syncs
+    the edit mesh first in Edit Mode)."""
+    if obj.mode == 'EDIT':
+        obj.update_from_editmode()
+    return _vertices(obj.data)
+
+
+def face_reads(mesh):
+    """The face reads of ``mesh_triangles`` one at a time, for a caller that spreads them over
+    several event-loop ticks (the live-wire tool's start). A generator: each ``next()`` does one
+    read of ``mesh`` and yields its name; it returns what ``triangles_from_reads`` turns into the
+    same F as ``mesh_triangles`` (numpy only, so off the main thread too).
+
+    Tris and quads come from the polygons' loops, cheaper reads than the loop triangles (Blender
+    splits a quad 0-1-2, 0-2-3, the pattern of ``triangles_from_reads``); a mesh with n-gons
+    reads Blender's loop triangles, as its n-gons are split by Blender's polygon fill.
+    """
+    totals = _indices(mesh.polygons, "loop_total", len(mesh.polygons))
+    yield "reading the faces"
+    if len(totals) and int(totals.max()) > 4:
+        mesh.calc_loop_triangles()
+        return {"F": _loop_triangles(mesh)}
+    starts = _indices(mesh.polygons, "loop_start", len(mesh.polygons))
+    yield "reading the faces' corners"
+    # 4.x keeps the corners' vertices as an attribute: a plain copy; 3.x: the loops' index.
+    corner_vert = mesh.attributes.get(".corner_vert")
+    if corner_vert is not None and corner_vert.data_type == 'INT' and \
+            len(corner_vert.data) == len(mesh.loops):
+        loops = np.empty(len(mesh.loops), dtype=np.int32)
+        corner_vert.data.foreach_get("value", loops)
+    else:
+        loops = _indices(mesh.loops, "vertex_index", len(mesh.loops))
+    return {"loops": loops, "starts": starts, "totals": totals}
+
+
+def triangles_from_reads(parts):
+    """F (int32 m x 3) of what ``face_reads`` read: polygon p's triangles in polygon order, its
+    corners k = 0..n-3 giving (l0, l(k+1), l(k+2)), as Blender's loop triangles of tris and
+    quads."""
+    if "F" in parts:
+        return parts["F"]
+    starts, totals, loops = parts["starts"], parts["totals"], parts["loops"]
+    count = totals.astype(np.int64) - 2
+    first = np.repeat(starts.astype(np.int64), count)
+    k = np.arange(len(first)) - np.repeat(np.cumsum(count) - count, count)
+    corners = np.stack([first, first + 1 + k, first + 2 + k], axis=1)
+    return np.ascontiguousarray(loops[corners], dtype=np.int32)
 
 
 def mesh_to_arrays(obj_or_mesh):

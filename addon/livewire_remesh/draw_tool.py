@@ -1,11 +1,13 @@
 """The live-wire drawing tool: ``livewire_remesh.draw_curve`` (a modal operator in the 3D view)
 and the "Live-wire" tool of Edit Mode's toolbar that starts it.
 
-At tool start the main thread only reads the mesh into arrays; a worker thread checks them and
-builds the mesh's LiveWire and its RayCaster (the last ones are kept for the next start on the
-same mesh). Each click seeds the LiveWire in another thread (live_drawing.SeedWorker), and the
-paths drawn and stored are the native LiveWire's. Picking (the native ray cast on the same
-triangles the LiveWire has, so indices agree) and drawing are the only work done here.
+At tool start the main thread only reads the mesh into arrays, one read per event-loop tick
+(convert.face_reads), so no handler holds Blender for long; a worker thread then makes the
+triangles of what was read, checks them and builds the mesh's LiveWire and its RayCaster (the
+last ones are kept for the next start on the same mesh). Each click seeds the LiveWire in
+another thread (live_drawing.SeedWorker), and the paths drawn and stored are the native
+LiveWire's. Picking (the native ray cast on the same triangles the LiveWire has, so indices
+agree) and drawing are the only work done here.
 """
 
 import time
@@ -24,6 +26,7 @@ from . import convert, jobs, live_drawing, operators, pipeline, validate
 from .validate import ValidationError
 
 STATUS_KEYS = ("LMB: add point  |  LMB on a point: drag it (first point: close)  |  "
+               "drag a stored curve's point: edit that curve  |  "
                "Ctrl LMB: insert point  |  Shift LMB: new curve  |  C: close/open  |  "
                "Backspace: remove last  |  Enter/Space: confirm  |  Esc/RMB: cancel  |  "
                "MMB/wheel/numpad: navigate")
@@ -40,7 +43,8 @@ _active = []
 # The last mesh prepared: (key, Prepared), the key being the object's name and the digest of its
 # arrays as read. One tuple, so a worker reading it never sees half of an update.
 _built = {"last": None}
-# Per-event handler times of the last run (seconds), for bench/ and the UI tests.
+# Per-event handler times of the last run (seconds), for bench/ and the UI tests; timer ticks
+# also by what they did ("TIMER reading the faces", "TIMER ready", ...).
 last_stats = {}
 
 
@@ -102,9 +106,11 @@ class _Tool:
     """Everything one run of the tool holds. Plain Python: the draw callback and the clean-up
     never touch the operator, which Blender may have freed."""
 
-    def __init__(self, context, obj, V, F, region, edit_index):
+    def __init__(self, context, obj, V, reads, region, edit_index):
         self.obj_name = obj.name
-        self.V, self.F = V, F
+        self.V, self.F = V, None
+        self.reads = reads           # convert.face_reads under way, until the worker starts
+        self.faces = len(obj.data.polygons)
         self.window, self.area, self.region = context.window, context.area, region
         self.workspace = context.workspace
         self.edit_index = edit_index
@@ -113,6 +119,7 @@ class _Tool:
         self.build = None
         self.hover = None
         self.pressed = None          # control vertex index under a left press
+        self.reopen = None           # (curve, control index, vertex) a drag from the press opens
         self.dragged = False
         self.confirming = False
         self.pending_click = None
@@ -149,6 +156,9 @@ class _Tool:
             self.drawing.stop()
         if self.build is not None:
             self.build.cancel()    # stops at its next stage; its result is dropped
+        if self.reads is not None:
+            self.reads.close()
+            self.reads = None
         for step in (lambda: bpy.context.window_manager.event_timer_remove(self.timer),
                      lambda: self.window.cursor_modal_restore(),
                      lambda: self.workspace.status_text_set(None),
@@ -203,6 +213,23 @@ class _Tool:
         radius = C.DRAW_SNAP_PIXELS * bpy.context.preferences.view.ui_scale
         return live_drawing.nearest_within(self.to_screen(controls, self.matrix()), coord,
                                            radius)
+
+    def stored_control_at(self, coord):
+        """(curve index, control index) of the stored curve's control vertex within the snap
+        radius of coord (the nearest), or None."""
+        obj = bpy.data.objects[self.obj_name]
+        radius = C.DRAW_SNAP_PIXELS * bpy.context.preferences.view.ui_scale
+        best, best_d = None, None
+        for k, crv in enumerate(obj.livewire_remesh.curves):
+            controls = [i for i in crv.indices() if 0 <= i < len(self.V)]
+            screen = self.to_screen(controls, self.matrix())
+            i = live_drawing.nearest_within(screen, coord, radius)
+            if i is None:
+                continue
+            d = (screen[i][0] - coord[0]) ** 2 + (screen[i][1] - coord[1]) ** 2
+            if best is None or d < best_d:
+                best, best_d = (k, crv.indices().index(controls[i])), d
+        return best
 
     def hover_at(self, coord):
         """What a click at coord would take: a control vertex within the snap radius (so the
@@ -382,9 +409,10 @@ class LIVEWIRE_REMESH_OT_draw_curve(bpy.types.Operator):
             return {'CANCELLED'}
         try:
             obj = validate.mesh_object(context.active_object)
-            # Only reading the mesh is done here (bpy is main-thread only); checking it and
-            # every build run in the worker.
-            V, F = convert.mesh_triangles(obj)
+            # Only reading the mesh is done on the main thread (bpy is main-thread only), one
+            # read per tick: the positions here, the faces on the next timer ticks (_read).
+            # Making the triangles, checking them and every build run in the worker.
+            V = convert.mesh_vertices(obj)
             edit = None
             if self.curve >= 0:
                 curves = obj.livewire_remesh.curves
@@ -396,15 +424,13 @@ class LIVEWIRE_REMESH_OT_draw_curve(bpy.types.Operator):
         except ValueError as exc:
             self.report({'ERROR'}, str(exc))
             return {'CANCELLED'}
-        tool = self._tool = _Tool(context, obj, V, F, region, self.curve)
+        tool = self._tool = _Tool(context, obj, V, convert.face_reads(obj.data), region,
+                                  self.curve)
         tool.edit = edit
         tool.start(context)
-        tool.build = jobs.BackgroundJob(lambda progress: _prepare_or_reuse(V, F, obj.name,
-                                                                           progress),
-                                        name="livewire_remesh build").start()
-        tool.header("Live-wire: preparing %s (%d faces)..." % (obj.name, len(F)))
+        tool.header("Live-wire: preparing %s (%d faces)..." % (obj.name, tool.faces))
         context.workspace.status_text_set("Live-wire: preparing %d faces...  Esc: cancel"
-                                          % len(F))
+                                          % tool.faces)
         if event.type == 'LEFTMOUSE' and event.value == 'PRESS':
             # The click that started the tool (its keymap) is its first point.
             tool.pending_click = _Click(event)
@@ -464,6 +490,8 @@ class LIVEWIRE_REMESH_OT_draw_curve(bpy.types.Operator):
             coord = tool.region_coord(event)
             if coord is None:
                 return {'PASS_THROUGH'}
+            if tool.reopen is not None:
+                self._reopen(coord)
             hover = tool.hover_at(coord) if tool.pressed is None else tool.pick(coord)
             if hover != tool.hover:
                 tool.hover = hover
@@ -492,28 +520,59 @@ class LIVEWIRE_REMESH_OT_draw_curve(bpy.types.Operator):
             return self._confirm()
         return {'RUNNING_MODAL'}
 
+    def _read(self):
+        """One read of the mesh's faces per timer tick; after the last, the worker makes the
+        triangles and prepares them."""
+        tool = self._tool
+        start = time.perf_counter()
+        try:
+            text = next(tool.reads)
+            tool.record("TIMER " + text, time.perf_counter() - start)
+        except StopIteration as done:
+            tool.record("TIMER last read", time.perf_counter() - start)
+            tool.reads = None
+            V, parts, name = tool.V, done.value, tool.obj_name
+
+            def build(progress):
+                return _prepare_or_reuse(V, convert.triangles_from_reads(parts), name, progress)
+
+            tool.build = jobs.BackgroundJob(build, name="livewire_remesh build").start()
+            text = "preparing %s" % name
+        tool.header("Live-wire: %s (%d faces)..." % (text, tool.faces))
+        return {'PASS_THROUGH'}
+
     def _timer(self):
         tool = self._tool
+        if tool.reads is not None:
+            return self._read()
         if tool.drawing is None:
+            start = time.perf_counter()
             text = tool.build.text
             _, done = tool.build.poll()
             if not done:
                 if tool.build.text != text:
-                    tool.header("Live-wire: %s (%d faces)..." % (tool.build.text, len(tool.F)))
+                    tool.header("Live-wire: %s (%d faces)..." % (tool.build.text, tool.faces))
+                tool.record("TIMER building", time.perf_counter() - start)
                 return {'PASS_THROUGH'}
             if tool.build.error is not None:
                 self.report({'ERROR'}, "Live-wire tool: %s" % tool.build.error)
                 return {'CANCELLED'}
             _built["last"] = tool.build.result
             tool.build = None
+            start = time.perf_counter()
             self._ready(_built["last"][1])
+            tool.record("TIMER ready", time.perf_counter() - start)
             if tool.pending_click is not None:
                 self._press(tool.pending_click)
                 tool.pressed = None
+                if tool.reopen is not None:    # released before the tool was ready: a click
+                    self._release()
             return {'PASS_THROUGH'}
         s = tool.drawing
+        start = time.perf_counter()
         if s.poll():
             tool.refresh()
+            tool.record("TIMER refresh", time.perf_counter() - start)
         for message in s.errors:
             self.report({'WARNING'}, "Live-wire: %s" % message)
         s.errors.clear()
@@ -539,6 +598,8 @@ class LIVEWIRE_REMESH_OT_draw_curve(bpy.types.Operator):
                 self.report({'INFO'}, "Live-wire: cannot insert there")
         elif i is not None:
             tool.pressed, tool.dragged = i, False
+        elif self._reopen_at(coord):
+            pass
         else:
             v = tool.pick(coord)
             if v is not None:
@@ -549,8 +610,54 @@ class LIVEWIRE_REMESH_OT_draw_curve(bpy.types.Operator):
         tool.hover = tool.hover_at(coord)
         tool.refresh()
 
+    def _reopen_at(self, coord):
+        """A press on a stored curve's control vertex while nothing is drawn yet: dragging from
+        it reopens that curve for editing (Enter stores it in its place) and moves the vertex;
+        released where it was, it is a click (a new point there)."""
+        tool = self._tool
+        s = tool.drawing
+        if s.curve.controls or s.finished or tool.edit_index >= 0:
+            return False
+        hit = tool.stored_control_at(coord)
+        if hit is None:
+            return False
+        k, i = hit
+        tool.reopen = (k, i, bpy.data.objects[tool.obj_name].livewire_remesh.curves[k]
+                       .indices()[i])
+        return True
+
+    def _reopen(self, coord):
+        """The drag from a stored control vertex left it: that curve is reopened, the vertex
+        being dragged."""
+        tool = self._tool
+        k, i, v = tool.reopen
+        picked = tool.pick(coord)
+        if picked is None or picked == v:
+            return
+        tool.reopen = None
+        obj = bpy.data.objects[tool.obj_name]
+        crv = obj.livewire_remesh.curves[k]
+        try:
+            validate.curve(crv, tool.V, obj.name)
+        except ValueError as exc:
+            self.report({'WARNING'}, "Live-wire: %s" % exc)
+            return
+        tool.edit_index = k
+        tool.drawing.open(crv.indices(), crv.closed)
+        tool.pressed, tool.dragged = i, False
+
     def _release(self):
         tool = self._tool
+        if tool.reopen is not None:
+            # No drag: a click on that vertex, a new point as anywhere else.
+            v = tool.reopen[2]
+            tool.reopen = None
+            try:
+                tool.drawing.add(v)
+            except ValueError as exc:
+                self.report({'WARNING'}, "Live-wire: %s" % exc)
+            tool.refresh()
+            return
         if tool.pressed is None:
             return
         i, dragged = tool.pressed, tool.dragged

@@ -1,7 +1,8 @@
 """The live-wire tool's start on a ~100k-triangle mesh does not block Blender: the invoke handler
-returns well within a frame budget (it only reads the mesh; the check, the LiveWire and the
-RayCaster are made in a worker thread while the header shows what is being built), and once
-ready, no event handler of the tool takes long either.
+returns well within a frame budget (it only reads the positions; the faces are read one read per
+timer tick, and the triangles, the check, the LiveWire and the RayCaster are made in a worker
+thread while the header shows what is being done), no handler of the tool takes long, and the
+triangles the tool made of the faces are Blender's own loop triangles.
 
     xvfb-run -a -s "-screen 0 1600x1000x24" blender --factory-startup --enable-event-simulate \
         --python tests/ui/test_draw_tool_start.py -- --out build/ui
@@ -15,6 +16,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 import bmesh  # noqa: E402
 import bpy  # noqa: E402
+import numpy as np  # noqa: E402
 
 import ui_harness as H  # noqa: E402
 from livewire_remesh import convert, draw_tool  # noqa: E402
@@ -42,8 +44,50 @@ def timed_start(view):
     return seconds, draw_tool._active[0]
 
 
+def loop_triangles(mesh):
+    mesh.calc_loop_triangles()
+    F = np.empty(3 * len(mesh.loop_triangles), dtype=np.int32)
+    mesh.loop_triangles.foreach_get("vertices", F)
+    return F.reshape(-1, 3)
+
+
+def tool_reads(obj):
+    """(V, F) as the tool's start reads them: the positions, then the face reads step by step."""
+    V = convert.mesh_vertices(obj)
+    reads = convert.face_reads(obj.data)
+    while True:
+        try:
+            next(reads)
+        except StopIteration as done:
+            return V, convert.triangles_from_reads(done.value)
+
+
+def check_reads(view):
+    """The tool's reads give Blender's loop triangles on tris and quads (from the loops) and on
+    n-gons (Blender's own fill), in Object and Edit Mode."""
+    meshes = {
+        "grid": lambda bm: bmesh.ops.create_grid(bm, x_segments=5, y_segments=4, size=1.0),
+        "cylinder": lambda bm: bmesh.ops.create_cone(bm, cap_ends=True, segments=12,
+                                                     radius1=1.0, radius2=1.0, depth=2.0)}
+    for name, fill in meshes.items():
+        obj = H.bmesh_object(name, fill)
+        for mode in ('OBJECT', 'EDIT'):
+            with view.override():
+                bpy.ops.object.mode_set(mode=mode)
+            V, F = tool_reads(obj)
+            assert F.dtype == np.int32 and np.array_equal(F, loop_triangles(obj.data)), name
+            V1, F1 = convert.mesh_triangles(obj)
+            assert np.array_equal(V, V1) and np.array_equal(F, F1), name
+        with view.override():
+            bpy.ops.object.mode_set(mode='OBJECT')
+        mesh = obj.data
+        bpy.data.objects.remove(obj)
+        bpy.data.meshes.remove(mesh)
+
+
 def test():
     view = H.View()
+    check_reads(view)
     obj = uv_sphere("Sphere", 320, 157)
     view.front(distance=3.0)
     yield from view.key('ESC', (5, 5))       # the splash screen
@@ -60,6 +104,9 @@ def test():
         prepared_at_return = tool.drawing is not None
         yield from H.until(lambda: tool.drawing is not None, 120, "the tool to be ready")
         assert tool.caster.face_count == triangles and len(tool.F) == triangles
+        # The tool's triangles of quads and tris (from the polygons' loops) are Blender's.
+        assert np.array_equal(tool.F, loop_triangles(obj.data))
+        assert (convert.mesh_triangles(obj)[1] == tool.F).all()
         # Once ready, it picks: the vertex under the middle of the view is on the sphere.
         mid = (view.region.width // 2, view.region.height // 2)
         view.move(mid)
@@ -73,10 +120,10 @@ def test():
         yield from H.until(lambda: not draw_tool._active, 30, "the tool to end")
         stats = draw_tool.last_stats
         read = time.perf_counter()
-        convert.mesh_triangles(obj)         # what the invoke spends most of its time on
+        convert.mesh_triangles(obj)         # the one-call read the tool spreads over ticks
         read = time.perf_counter() - read
         handlers = {k: 1000 * max(v) for k, v in stats.items()}
-        print("live-wire tool %s on %d triangles: invoke %.1f ms (reading the triangles: "
+        print("live-wire tool %s on %d triangles: invoke %.1f ms (mesh_triangles in one call: "
               "%.1f ms; prepared at return: %s); longest handler per event type, ms: %s" % (
                   run, triangles, 1000 * seconds, 1000 * read, prepared_at_return,
                   ", ".join("%s %.1f" % kv for kv in sorted(handlers.items()))), flush=True)
