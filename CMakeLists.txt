@@ -33,9 +33,37 @@ if(Eigen3_VERSION VERSION_LESS 3.3)
 endif()
 find_package(Threads REQUIRED)
 
-# The core: geometry only, no Python, no Blender.
-file(GLOB_RECURSE LWR_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/native/*.cpp)
-list(FILTER LWR_CORE_SOURCES EXCLUDE REGEX "/native/python/")
+# The core: geometry only, no Python, no Blender. Sources are listed, so that a new file is a
+# visible change of the build.
+set(LWR_CORE_SOURCES
+  ${CMAKE_SOURCE_DIR}/native/curvature/curvature.cpp
+  ${CMAKE_SOURCE_DIR}/native/io/mesh_io.cpp
+  ${CMAKE_SOURCE_DIR}/native/livewire/livewire.cpp
+  ${CMAKE_SOURCE_DIR}/native/livewire/metric.cpp
+  ${CMAKE_SOURCE_DIR}/native/measures/hausdorff.cpp
+  ${CMAKE_SOURCE_DIR}/native/measures/quality.cpp
+  ${CMAKE_SOURCE_DIR}/native/measures/triangle_quality.cpp
+  ${CMAKE_SOURCE_DIR}/native/mesh/creases.cpp
+  ${CMAKE_SOURCE_DIR}/native/mesh/orientation.cpp
+  ${CMAKE_SOURCE_DIR}/native/mesh/polygon.cpp
+  ${CMAKE_SOURCE_DIR}/native/mesh/primitives.cpp
+  ${CMAKE_SOURCE_DIR}/native/mesh/repair.cpp
+  ${CMAKE_SOURCE_DIR}/native/mesh/surface_mesh.cpp
+  ${CMAKE_SOURCE_DIR}/native/mesh/transfer.cpp
+  ${CMAKE_SOURCE_DIR}/native/mesh/validate.cpp
+  ${CMAKE_SOURCE_DIR}/native/remeshing/error_bound.cpp
+  ${CMAKE_SOURCE_DIR}/native/remeshing/local_editing.cpp
+  ${CMAKE_SOURCE_DIR}/native/remeshing/options.cpp
+  ${CMAKE_SOURCE_DIR}/native/remeshing/quality_optimization.cpp
+  ${CMAKE_SOURCE_DIR}/native/remeshing/remeshing.cpp
+  ${CMAKE_SOURCE_DIR}/native/remeshing/segment_remeshing.cpp
+  ${CMAKE_SOURCE_DIR}/native/remeshing/sizing.cpp
+  ${CMAKE_SOURCE_DIR}/native/remeshing/small_angle_removal.cpp
+  ${CMAKE_SOURCE_DIR}/native/segmentation/cut.cpp
+  ${CMAKE_SOURCE_DIR}/native/segmentation/embedding.cpp
+  ${CMAKE_SOURCE_DIR}/native/segmentation/refine.cpp
+  ${CMAKE_SOURCE_DIR}/native/segmentation/segmentation.cpp
+  ${CMAKE_SOURCE_DIR}/native/spatial/aabb_tree.cpp)
 add_library(lwr_core STATIC ${LWR_CORE_SOURCES})
 target_include_directories(lwr_core PUBLIC ${CMAKE_SOURCE_DIR}/native)
 target_link_libraries(lwr_core PUBLIC Eigen3::Eigen Threads::Threads)
@@ -55,7 +83,18 @@ if(LWR_BUILD_PYTHON)
   endif()
   find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
   find_package(pybind11 CONFIG REQUIRED)
-  file(GLOB LWR_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/native/python/*.cpp)
+  set(LWR_PY_SOURCES
+    ${CMAKE_SOURCE_DIR}/native/python/arrays.cpp
+    ${CMAKE_SOURCE_DIR}/native/python/bind_io.cpp
+    ${CMAKE_SOURCE_DIR}/native/python/bind_livewire.cpp
+    ${CMAKE_SOURCE_DIR}/native/python/bind_measures.cpp
+    ${CMAKE_SOURCE_DIR}/native/python/bind_mesh.cpp
+    ${CMAKE_SOURCE_DIR}/native/python/bind_options.cpp
+    ${CMAKE_SOURCE_DIR}/native/python/bind_remeshing.cpp
+    ${CMAKE_SOURCE_DIR}/native/python/bind_segmentation.cpp
+    ${CMAKE_SOURCE_DIR}/native/python/bind_small_angles.cpp
+    ${CMAKE_SOURCE_DIR}/native/python/bind_spatial.cpp
+    ${CMAKE_SOURCE_DIR}/native/python/module.cpp)
   pybind11_add_module(_native ${LWR_PY_SOURCES})
   target_link_libraries(_native PRIVATE lwr_core)
   set_target_properties(_native PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${LWR_MODULE_DIR})
@@ -81,7 +120,26 @@ if(LWR_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
-  file(GLOB LWR_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/native/*.cpp)
+  set(LWR_TEST_SOURCES
+    ${CMAKE_SOURCE_DIR}/tests/native/test_aabb_tree.cpp
+    ${CMAKE_SOURCE_DIR}/tests/native/test_curvature.cpp
+    ${CMAKE_SOURCE_DIR}/tests/native/test_fuzz_findings.cpp
+    ${CMAKE_SOURCE_DIR}/tests/native/test_livewire.cpp
+    ${CMAKE_SOURCE_DIR}/tests/native/test_local_editing.cpp
+    ${CMAKE_SOURCE_DIR}/tests/native/test_mesh_io.cpp
+    ${CMAKE_SOURCE_DIR}/tests/native/test_orientation.cpp
+    ${CMAKE_SOURCE_DIR}/tests/native/test_parallel.cpp
+    ${CMAKE_SOURCE_DIR}/tests/native/test_polygon.cpp
+    ${CMAKE_SOURCE_DIR}/tests/native/test_quality.cpp
+    ${CMAKE_SOURCE_DIR}/tests/native/test_ray_cast.cpp
+    ${CMAKE_SOURCE_DIR}/tests/native/test_real_meshes.cpp
+    ${CMAKE_SOURCE_DIR}/tests/native/test_remeshing.cpp
+    ${CMAKE_SOURCE_DIR}/tests/native/test_repair.cpp
+    ${CMAKE_SOURCE_DIR}/tests/native/test_segmentation.cpp
+    ${CMAKE_SOURCE_DIR}/tests/native/test_sizing.cpp
+    ${CMAKE_SOURCE_DIR}/tests/native/test_small_angles.cpp
+    ${CMAKE_SOURCE_DIR}/tests/native/test_surface_mesh.cpp
+    ${CMAKE_SOURCE_DIR}/tests/native/test_validate.cpp)
   add_executable(native_tests ${LWR_TEST_SOURCES})
   target_link_libraries(native_tests PRIVATE lwr_core GTest::gtest GTest::gtest_main)
   target_compile_definitions(native_tests PRIVATE LWR_MESH_DIR="${CMAKE_SOURCE_DIR}/../shared/data/meshes")

@@ -14,6 +14,7 @@
 #include "measures/hausdorff.h"
 #include "measures/quality.h"
 #include "mesh/creases.h"
+#include "remeshing/defaults.h"
 #include "mesh/parallel.h"
 #include "remeshing/remeshing.h"
 #include "remeshing/segment_remeshing.h"

@@ -6,15 +6,6 @@
 
 namespace lwr {
 
-//! Default bound on the distance to the reference, as a fraction of its bounding-box diagonal.
-constexpr double kDefaultMaxErrorFraction = 0.002;
-
-//! \p max_error as given, or for 0 (every stage's "default") kDefaultMaxErrorFraction of
-//! \p diagonal: the one place the default bound is resolved.
-inline double max_error_or_default(double max_error, double diagonal) {
-    return max_error == 0 ? kDefaultMaxErrorFraction * diagonal : max_error;
-}
-
 //! Two-sided sampled Hausdorff distance: the larger of max over samples of mesh 1 of the distance
 //! to mesh 2 and the reverse. Each mesh is sampled at its (referenced) vertices, its edge midpoints
 //! and deterministic low-discrepancy points inside the faces, distributed by area. With

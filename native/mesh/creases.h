@@ -8,12 +8,6 @@
 
 namespace lwr {
 
-//! Crease angle of the pipeline when the caller sets none: edges whose faces' normals differ by
-//! more are kept by phase 1, so a CAD crease is not cut by chords (fandisk: 0.54% -> 0.24%
-//! Hausdorff at the input's vertex count), and segmentation does not translate their vertices.
-//! Lower angles catch false creases at needle triangles (mannequin-devil).
-constexpr double kDefaultCreaseAngleDeg = 80;
-
 //! Faces with a smaller angle (degrees) are needles, whose normals define sharp edges only when
 //! a neighbour is coplanar with them within kCoplanarNeighbourDeg.
 constexpr double kReliableNormalAngleDeg = 5.0;

@@ -12,43 +12,12 @@
 
 namespace lwr::python {
 
-double checked_max_angle(double max_angle) {
-    if (!(max_angle > 60 && max_angle <= 180)) throw py::value_error("max_angle must be in (60, 180] degrees");
-    return max_angle;
-}
-
-int checked_quality_sweeps(int sweeps) {
-    if (sweeps < 0 || sweeps > 100) throw py::value_error("quality_sweeps must be in [0, 100]");
-    return sweeps;
-}
-
-py::dict to_dict(const SmallAngleReport& r) {
-    py::dict d;
-    d["bad_before"] = r.bad_before;
-    d["bad_after"] = r.bad_after;
-    d["wide_before"] = r.wide_before;
-    d["wide_after"] = r.wide_after;
-    d["min_angle_before"] = r.min_angle_before;
-    d["min_angle_after"] = r.min_angle_after;
-    d["collapses"] = r.collapses;
-    d["flips"] = r.flips;
-    d["splits"] = r.splits;
-    d["relocations"] = r.relocations;
-    d["quality_moves"] = r.quality_moves;
-    d["quality_seconds"] = r.quality_seconds;
-    d["attempts_exhausted"] = r.attempts_exhausted;
-    d["passes"] = r.passes;
-    d["seconds"] = r.seconds;
-    return d;
-}
-
-
 void bind_small_angles(py::module_& m) {
     m.def(
         "remove_small_angles",
-        [](const py::handle& V_, const py::handle& F_, const py::object& labels_, const py::object& reference_,
-           double min_angle, double max_angle, const py::object& max_error_, int quality_sweeps,
-           const py::object& locked_, const py::object& progress_) {
+        [](const py::handle& V_, const py::handle& F_, const py::object& labels_, const py::object& options_,
+           const py::object& reference_, const py::object& locked_, const py::object& progress_,
+           const py::kwargs& kwargs) {
             const Points V = to_points(V_);
             const Faces F = to_faces(F_, static_cast<int>(V.rows()));
             std::optional<Labels> labels;
@@ -64,15 +33,13 @@ void bind_small_angles(py::module_& m) {
             }
             std::vector<int> locked;
             if (!locked_.is_none()) locked = to_indices(locked_, static_cast<int>(V.rows()), "locked_vertices");
-            SmallAngleOptions options;
-            options.min_angle_deg = min_angle;
-            options.max_angle_deg = checked_max_angle(max_angle);
-            options.quality_sweeps = checked_quality_sweeps(quality_sweeps);
+            if (!options_.is_none() && !py::isinstance<SmallAngleOptions>(options_))
+                throw py::type_error("options must be a core.SmallAngleOptions or None");
+            py::object o = py::cast(options_.is_none() ? SmallAngleOptions{} : options_.cast<SmallAngleOptions>());
+            apply_kwargs(kwargs, {o}, "remove_small_angles");
+            SmallAngleOptions options = o.cast<SmallAngleOptions>();
+            validate(options);  // before the reference's tree is built
             options.progress = wrap_progress(progress_);
-            if (!max_error_.is_none()) {
-                options.max_error = max_error_.cast<double>();
-                if (!(options.max_error > 0)) throw py::value_error("max_error must be > 0 (or None)");
-            }
             SmallAngleReport report;
             SurfaceMesh mesh;
             {
@@ -83,19 +50,21 @@ void bind_small_angles(py::module_& m) {
                 const bool own = V0.rows() == 0;
                 const AabbTree reference(own ? V : V0, own ? F : F0);
                 if (!own) options.reference_points = V0;  // as segment_remesh(): where V0 is finer than V
-                options.max_error = max_error_or_default(options.max_error, bounding_box_diagonal(own ? V : V0));
+                options.max_error = resolve_max_error(options.max_error, bounding_box_diagonal(own ? V : V0));
                 report = remove_small_angles(mesh, reference, options);
             }
             py::object labels_out = py::none();
             if (labels) labels_out = py::cast(mesh.labels());
             return py::make_tuple(py::cast(mesh.points()), py::cast(mesh.faces()), labels_out, to_dict(report));
         },
-        py::arg("V"), py::arg("F"), py::arg("labels") = py::none(), py::kw_only(),
-        py::arg("reference") = py::none(), py::arg("min_angle") = kSmallAngleDeg,
-        py::arg("max_angle") = kDefaultMaxAngleDeg, py::arg("max_error") = py::none(),
-        py::arg("quality_sweeps") = SmallAngleOptions{}.quality_sweeps, py::arg("locked_vertices") = py::none(), py::arg("progress") = py::none(),
-        "Phase 2 of the paper's remeshing: remove every angle below min_angle (degrees), then every\n"
-        "one above max_angle (180 turns that off; report['wide_after'] counts those left), with local\n"
+        py::arg("V"), py::arg("F"), py::arg("labels") = py::none(), py::arg("options") = py::none(),
+        py::kw_only(), py::arg("reference") = py::none(), py::arg("locked_vertices") = py::none(),
+        py::arg("progress") = py::none(),
+        "Phase 2 of the paper's remeshing: remove_small_angles(V, F, labels=None,\n"
+        "options=SmallAngleOptions(), *, reference, locked_vertices, progress, **fields); fields\n"
+        "(SmallAngleOptions' names, min_angle / max_angle for the *_deg ones; None = the default)\n"
+        "override those of options. Removes every angle below min_angle_deg, then every\n"
+        "one above max_angle_deg (180 turns that off; report['wide_after'] counts those left), with local\n"
         "collapses, flips, relocations and splits, staying within max_error (default 0.2% of the\n"
         "reference's bounding-box diagonal) of reference = (V0, F0) (default: the input itself).\n"
         "A quality pass follows: quality_sweeps sweeps of flips and relocations raising the summed\n"

@@ -2,18 +2,31 @@
 
 #include <pybind11/pybind11.h>
 
+#include <initializer_list>
+
 namespace lwr {
+struct RemeshReport;
 struct SmallAngleReport;
+struct SegmentRemeshReport;
 }
 
 namespace lwr::python {
 
-//! The phase-2 report as a Python dict (bad_before, bad_after, min angles, operation counts).
+//! Each report as a Python dict, one key per field: the one conversion every binding that
+//! returns the report uses (a new field is one more key here).
+pybind11::dict to_dict(const RemeshReport& report);
 pybind11::dict to_dict(const SmallAngleReport& report);
-//! max_angle checked for phase 2: in (60, 180] degrees, else ValueError.
-double checked_max_angle(double max_angle);
-//! quality_sweeps checked for phase 2: in [0, 100], else ValueError.
-int checked_quality_sweeps(int sweeps);
+//! RAR's keys, "small_angles" (phase 2's dict), "degenerate_removed", "degenerate_left", "seconds".
+pybind11::dict to_dict(const SegmentRemeshReport& report);
+
+//! Keyword arguments onto options objects (core.RemeshOptions, core.SmallAngleOptions): each
+//! is set on every target with that field (feature_angle, min_angle, max_angle name the *_deg
+//! fields; None leaves the field as it is). An unknown name is a TypeError naming \p function.
+//! The values are checked where the options are used (validate() in the core).
+void apply_kwargs(const pybind11::kwargs& kwargs, std::initializer_list<pybind11::object> targets,
+                  const char* function);
+
+void bind_options(pybind11::module_& m);
 
 void bind_mesh(pybind11::module_& m);
 void bind_measures(pybind11::module_& m);

@@ -24,6 +24,7 @@ PYBIND11_MODULE(_native, m) {
     lwr::python::bind_livewire(m);
     lwr::python::bind_spatial(m);
     lwr::python::bind_segmentation(m);
+    lwr::python::bind_options(m);
     lwr::python::bind_small_angles(m);
     lwr::python::bind_remeshing(m);
 }

@@ -4,6 +4,7 @@
 // then a worst-first pass that lifts the poorest faces. No move adds a bad triangle.
 #pragma once
 
+#include "remeshing/defaults.h"
 #include "remeshing/local_editing.h"
 
 namespace lwr {
@@ -11,7 +12,7 @@ namespace lwr {
 struct QualityOptimizationOptions {
     //! Sweeps of flips and relocations raising the summed Q, stopping at the first one without a
     //! move; 0 -> none (and no worst-first pass either).
-    int sweeps = 10;
+    int sweeps = kDefaultQualitySweeps;
     //! The surface stays within this fraction of max_error: the rest is margin for what lies
     //! between the samples (the sampled Hausdorff distance sees more).
     double error_fraction = 0.7;

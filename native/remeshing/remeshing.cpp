@@ -159,25 +159,6 @@ double vertices_for_length(double area, double length) {
     return 2.0 * area / (std::sqrt(3.0) * length * length);
 }
 
-void check_options(const RemeshOptions& o) {
-    auto fail = [](const std::string& what) { throw std::invalid_argument("remesh: " + what); };
-    if (o.iterations < 1 || o.iterations > 1000) fail("iterations must be in [1, 1000]");
-    if (!(o.target_edge_length >= 0) || !std::isfinite(o.target_edge_length))
-        fail("target_edge_length must be positive (or 0 for the default)");
-    if (o.target_vertices < 0) fail("target_vertices must be positive (or 0 for the default)");
-    if (!(o.tolerance >= 0) || !std::isfinite(o.tolerance))
-        fail("tolerance must be positive (or 0 for the default)");
-    if (!(o.min_edge_length >= 0) || !std::isfinite(o.min_edge_length))
-        fail("min_edge_length must be positive (or 0 for the default)");
-    if (!(o.max_edge_length >= 0) || !std::isfinite(o.max_edge_length))
-        fail("max_edge_length must be positive (or 0 for the default)");
-    if (o.min_edge_length > 0 && o.max_edge_length > 0 && o.min_edge_length > o.max_edge_length)
-        fail("min_edge_length must not exceed max_edge_length");
-    if (!(o.max_error >= 0)) fail("max_error must be positive (or 0 for the default)");
-    if (!(o.feature_angle_deg >= 0) || !(o.feature_angle_deg < 180))
-        fail("feature_angle_deg must be in [0, 180)");
-}
-
 class Remesher {
 public:
     Remesher(SurfaceMesh& mesh, const RemeshOptions& options) : m_(mesh), opt_(options) {}
@@ -299,7 +280,7 @@ void Remesher::setup_sizing(Points V, Faces F, RemeshReport& report) {
         report.target_edge_length = length;
     }
     size_ = sizing_->sizes();  // the vertices of m_ are those of the input
-    report.max_error = max_error_or_default(opt_.max_error, diag);
+    report.max_error = resolve_max_error(opt_.max_error, diag);
     max_error_ = report.max_error;
 }
 
@@ -814,7 +795,7 @@ RemeshReport Remesher::run() {
 }  // namespace
 
 RemeshReport remesh_in_place(SurfaceMesh& mesh, const RemeshOptions& options) {
-    check_options(options);
+    validate(options);
     return Remesher(mesh, options).run();
 }
 

@@ -5,6 +5,7 @@
 
 #include "mesh/progress.h"
 #include "mesh/surface_mesh.h"
+#include "remeshing/defaults.h"
 
 namespace lwr {
 
@@ -16,7 +17,7 @@ struct RemeshOptions {
     double target_edge_length = 0;
     //! Uniform, when target_edge_length == 0: aim at about this many vertices (the length is
     //! estimated from the area, then corrected from the vertex count during the iterations);
-    //! more where the error control needs them (see max_error).
+    //! more where the error control needs them (see max_error). At most kMaxTargetVertices.
     int target_vertices = 0;
     //! Adaptive: the approximation error eps of the sizing field. 0 -> 0.001 * bbox diagonal.
     double tolerance = 0;
@@ -35,7 +36,7 @@ struct RemeshOptions {
     //! A goal, not a guarantee: the report says what was measured. 0 -> 0.002 * bbox diagonal; infinity -> no error
     //! control (plain RAR).
     double max_error = 0;
-    int iterations = 10;  //!< in [1, 1000]
+    int iterations = kDefaultIterations;  //!< in [1, kMaxIterations]
     //! > 0: edges whose faces' normals differ by more than this (degrees) are constrained too.
     double feature_angle_deg = 0;
     //! Project moved and new vertices back onto the input surface (constraint vertices onto
@@ -91,5 +92,9 @@ RemeshReport remesh(SurfaceMesh& mesh, const RemeshOptions& options);
 //! held twice, ~80 bytes per input vertex): then `mesh` is left partly remeshed. For callers that
 //! drop the mesh when it throws.
 RemeshReport remesh_in_place(SurfaceMesh& mesh, const RemeshOptions& options);
+
+//! The one check of the options remesh() takes (every remeshing entry point runs it first).
+//! \throw std::invalid_argument naming the first bad option and its value
+void validate(const RemeshOptions& options);
 
 }  // namespace lwr

@@ -25,12 +25,14 @@ Key key_of(const Vec3& p) { return {p.x(), p.y(), p.z()}; }
 
 SegmentRemeshReport segment_remesh(SurfaceMesh& mesh, const RemeshOptions& rar, const SmallAngleOptions& angles) {
     if (mesh.n_faces() == 0) throw std::invalid_argument("segment_remesh: the mesh has no faces");
+    validate(rar);  // both before phase 1, so that a bad phase-2 option costs no remesh
+    validate(angles);
     const auto start = std::chrono::steady_clock::now();
     if (mesh.has_garbage()) mesh.garbage_collection();
     const Points V0 = mesh.points();
     const Faces F0 = mesh.faces();
     SmallAngleOptions phase2 = angles;
-    phase2.max_error = max_error_or_default(phase2.max_error, bounding_box_diagonal(V0));
+    phase2.max_error = resolve_max_error(phase2.max_error, bounding_box_diagonal(V0));
     // Phase 1's faces may be much coarser than the surface (adaptive mode): its own samples
     // would miss the surface's bends between them, which are at the surface's vertices.
     phase2.reference_points = V0;

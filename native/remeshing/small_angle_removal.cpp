@@ -375,25 +375,11 @@ AngleCount count_bad(const SurfaceMesh& mesh, double theta, double max_angle) {
 
 SmallAngleReport remove_small_angles(SurfaceMesh& mesh, const AabbTree& reference,
                                      const SmallAngleOptions& options) {
-    if (!(options.min_angle_deg > 0 && options.min_angle_deg < 60))
-        throw std::invalid_argument("remove_small_angles: min_angle_deg must be in (0, 60), got " +
-                                    std::to_string(options.min_angle_deg));
-    if (!(options.max_error >= 0))
-        throw std::invalid_argument("remove_small_angles: max_error must be >= 0, got " +
-                                    std::to_string(options.max_error));
-    if (!(options.max_angle_deg > 60 && options.max_angle_deg <= 180))
-        throw std::invalid_argument("remove_small_angles: max_angle_deg must be in (60, 180], got " +
-                                    std::to_string(options.max_angle_deg));
-    if (options.max_passes < 1)
-        throw std::invalid_argument("remove_small_angles: max_passes must be >= 1, got " +
-                                    std::to_string(options.max_passes));
-    if (options.quality_sweeps < 0 || options.quality_sweeps > 100)
-        throw std::invalid_argument("remove_small_angles: quality_sweeps must be in [0, 100], got " +
-                                    std::to_string(options.quality_sweeps));
+    validate(options);
     const auto start = std::chrono::steady_clock::now();
     double max_error = options.max_error;
     // The tree does not expose its box; the mesh approximates the reference, so its box serves.
-    if (max_error == 0) max_error = max_error_or_default(max_error, bounding_box_diagonal(mesh.points()));
+    if (max_error == 0) max_error = resolve_max_error(max_error, bounding_box_diagonal(mesh.points()));
 
     SmallAngleReport report;
     const double max_angle = options.max_angle_deg;

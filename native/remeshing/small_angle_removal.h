@@ -12,21 +12,18 @@
 #include "measures/hausdorff.h"
 #include "mesh/progress.h"
 #include "mesh/surface_mesh.h"
+#include "remeshing/defaults.h"
 #include "spatial/aabb_tree.h"
 
 namespace lwr {
 
-//! Default largest angle: the paper's own result (its Table 2, "Ours") stays below it; with
-//! min_angle_deg >= 33.75 it holds by itself.
-constexpr double kDefaultMaxAngleDeg = 112.5;
-
 struct SmallAngleOptions {
-    double min_angle_deg = 30;  //!< triangles with a smaller angle are bad
+    double min_angle_deg = kDefaultMinAngleDeg;  //!< triangles with a smaller angle are bad
     //! Triangles with a larger angle are bad too, repaired after the small ones by the same
     //! operations (a corner 1 degree too wide weighs like one 1 degree too narrow); 180 -> off.
     double max_angle_deg = kDefaultMaxAngleDeg;
     double max_error = 0;       //!< bound on the distance to the reference; 0 -> 0.002 * the mesh's bbox diagonal
-    int max_passes = 100;       //!< full sweeps over the remaining bad triangles
+    int max_passes = kDefaultMaxPasses;  //!< full sweeps over the remaining bad triangles
     //! Points on the reference that must stay within max_error of the result too (or no farther
     //! than they start), besides the start mesh's own vertices and face centroids (projected):
     //! e.g. the reference's vertices, where the reference is finer than the mesh.
@@ -36,7 +33,7 @@ struct SmallAngleOptions {
     //! the sum), each move kept only when its new faces have every angle in [min_angle_deg,
     //! max_angle_deg] and the error bound holds (so it adds no bad triangle); 0 -> none. The
     //! sweeps stop at the first one without a move.
-    int quality_sweeps = 10;
+    int quality_sweeps = kDefaultQualitySweeps;  //!< in [0, kMaxQualitySweeps]
     Progress progress;          //!< the repairs (by faces repaired), then the quality sweeps
 };
 
@@ -62,10 +59,15 @@ struct SmallAngleReport {
 //! stay. Border and constrained edges are never flipped, nor edges between faces of different
 //! labels; labels follow the faces. The mesh is garbage-collected at the end and stays valid.
 //! What could not be repaired is in the report (bad_after), never hidden.
-//! \throw std::invalid_argument when min_angle_deg is outside (0, 60), max_angle_deg outside
-//!        (60, 180], max_error is negative, max_passes < 1 or quality_sweeps outside [0, 100]
+//! \throw std::invalid_argument for invalid options (see validate())
 //! \throw Cancelled when options.progress asks to stop (the mesh is then valid but partly processed)
 SmallAngleReport remove_small_angles(SurfaceMesh& mesh, const AabbTree& reference,
                                      const SmallAngleOptions& options = {});
+
+//! The one check of the options remove_small_angles() takes: min_angle_deg in (0, 60),
+//! max_angle_deg in (60, 180], max_error >= 0 (0: the default, infinity: unbounded),
+//! max_passes >= 1, quality_sweeps in [0, kMaxQualitySweeps].
+//! \throw std::invalid_argument naming the first bad option and its value
+void validate(const SmallAngleOptions& options);
 
 }  // namespace lwr

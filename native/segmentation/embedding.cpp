@@ -3,6 +3,7 @@
 #include "measures/quality.h"
 #include "measures/triangle_quality.h"
 #include "mesh/creases.h"
+#include "remeshing/defaults.h"
 
 #include <Eigen/Geometry>
 

@@ -4,6 +4,7 @@
 
 #include "measures/triangle_quality.h"
 #include "mesh/creases.h"
+#include "remeshing/defaults.h"
 #include "spatial/aabb_tree.h"
 
 #include <algorithm>

@@ -3,6 +3,7 @@
 
 #include "measures/triangle_quality.h"
 #include "measures/hausdorff.h"
+#include "remeshing/defaults.h"
 #include "measures/quality.h"
 #include "segmentation/embedding.h"
 
@@ -126,7 +127,7 @@ SegmentResult segment(const Points& V, const Faces& F, const std::vector<Curve>&
     const bool refine = options.method == SegmentOptions::Method::Refine;
     Embedding emb(mesh, static_cast<int>(curves.size()), options.min_angle_deg, refine,
                   options.snap_fraction);
-    const double max_error = max_error_or_default(options.max_error, bounding_box_diagonal(V));
+    const double max_error = resolve_max_error(options.max_error, bounding_box_diagonal(V));
     std::optional<AabbTree> surface;
     if (refine && std::isfinite(max_error) && !curves.empty()) {
         surface.emplace(V, F);

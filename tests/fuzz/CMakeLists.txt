@@ -1,8 +1,6 @@
-# libFuzzer targets: one executable per tests/fuzz/fuzz_*.cpp, seed corpus in corpus/<target>/.
-file(GLOB LWR_FUZZ_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_*.cpp)
-foreach(src ${LWR_FUZZ_SOURCES})
-  get_filename_component(name ${src} NAME_WE)
-  add_executable(${name} ${src})
+# libFuzzer targets: one executable per fuzz_<name>.cpp, seed corpus in corpus/<target>/.
+foreach(name fuzz_mesh fuzz_read_mesh fuzz_remesh fuzz_segment fuzz_trace)
+  add_executable(${name} ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp)
   target_link_libraries(${name} PRIVATE lwr_core)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
 endforeach()

@@ -1,5 +1,6 @@
 #include "livewire/livewire.h"
 #include "measures/hausdorff.h"
+#include "remeshing/defaults.h"
 #include "measures/quality.h"
 #include "measures/triangle_quality.h"
 #include "mesh/primitives.h"
