@@ -111,7 +111,7 @@ def main():
             (Vr, Fr, _), t = timed(core.remesh, V, F, mode=mode, **target)
             line("RAR %s" % mode, core.quality(Vr, Fr), core.hausdorff_percent(V, F, Vr, Fr), t)
             for min_angle in (30.0, 35.0):
-                (Vo, Fo, Lo, report), t = timed(core.remesh, Vs, Fs, Ls, mode=mode, segment_phase=True,
+                (Vo, Fo, Lo, report), t = timed(core.segment_remesh, Vs, Fs, Ls, mode=mode,
                                                 min_angle=min_angle, return_report=True, **target)
                 left = report["small_angles"]["bad_after"]
                 wide = report["small_angles"]["wide_after"]

@@ -38,7 +38,7 @@ import numpy as np  # noqa: E402
 
 import livewire_remesh  # noqa: E402
 from livewire_remesh import constants as C  # noqa: E402
-from livewire_remesh import pipeline  # noqa: E402
+from livewire_remesh import jobs, pipeline  # noqa: E402
 
 EXIT_OK, EXIT_ERROR = 0, 1
 MESH_SUFFIXES = (".off", ".obj", ".ply", ".stl")
@@ -335,14 +335,15 @@ def check_output_possible(path):
 
 
 class ProgressPrinter:
-    """progress(fraction) for the core: one stdout line per further 10 %; never cancels."""
+    """progress(fraction, step) for jobs.Stages: one stdout line per further 10 % of the job,
+    naming its step; never cancels."""
 
-    def __init__(self, stage):
-        self.stage, self.next = stage, 0.1
+    def __init__(self):
+        self.next = 0.1
 
-    def __call__(self, fraction):
+    def __call__(self, fraction, step=None):
         if fraction >= self.next:
-            print("%s %3d%%" % (self.stage, int(100 * fraction)), flush=True)
+            print("%3d%% %s" % (int(100 * fraction), step or ""), flush=True)
             while self.next <= fraction:
                 self.next += 0.1
         return True
@@ -409,43 +410,33 @@ def run(args):
                              "max_angle": args.max_angle, "crease_angle": args.crease_angle,
                              "max_error": args.max_error, "segmentation": args.segmentation,
                              "threads": threads}}
+    params = pipeline.RemeshParams(
+        mode=args.mode, target_edge_length=args.edge_length, target_vertices=args.target_vertices,
+        min_angle=args.min_angle, max_angle=args.max_angle, feature_angle=args.crease_angle,
+        max_error=args.max_error)
+    paths = None
     try:
-        report["input"] = pipeline.quality(V, F)
-        Vs, Fs, ls = V, F, labels
-        paths = None
         if curves:
             with timer.stage("trace"):
                 paths = pipeline.trace(V, F, curves)
             for entry, pts in zip(report["curves"], paths):
                 entry["traced_points"] = int(len(pts))
-            with timer.stage("segment"):
-                Vs, Fs, ls = pipeline.segment(V, F, curves, method=args.segmentation,
-                                              max_error=args.max_error)
-            report["segmented"] = pipeline.quality(Vs, Fs)
-        with timer.stage("remesh"):
-            V2, F2, l2, remesh_report = pipeline.remesh(
-                Vs, Fs, labels=ls, mode=args.mode, target_edge_length=args.edge_length,
-                target_vertices=args.target_vertices, min_angle=args.min_angle,
-                max_angle=args.max_angle, feature_angle=args.crease_angle,
-                max_error=args.max_error, progress=ProgressPrinter("remesh"))
-        report["remeshed"] = pipeline.quality(V2, F2)
-        report["remeshed_bad_angles"] = pipeline.bad_angles(remesh_report)
-        report["remeshed_degenerate_faces"] = int(len(pipeline.check(V2, F2)))
-        report["remesh_report"] = remesh_report
-        report["segments"] = int(len(np.unique(l2)))
-        report["hausdorff_percent"] = pipeline.hausdorff_percent(V, F, V2, F2)
-        report["bound"] = pipeline.bound_check(V, report["hausdorff_percent"], remesh_report)
-        report["bound_met"] = report["bound"]["met"]
+        printer = ProgressPrinter()
+        job = pipeline.remesh_job(V, F, labels, curves, params, method=args.segmentation,
+                                  stages=jobs.Stages(printer, None), timer=timer)
     except ValueError as exc:
         raise UserError("%s: %s" % (name, exc))
+    report.update(input=job.q_in, segmented=job.q_seg, remeshed=job.q_out,
+                  remeshed_bad_angles=job.bad_angles, remeshed_degenerate_faces=job.degenerate_faces,
+                  remesh_report=job.report, segments=int(len(np.unique(job.labels))),
+                  hausdorff_percent=job.hausdorff, bound=job.bound, bound_met=job.bound["met"])
     # A stage that did not run (no curves: no trace, no segmentation) has no time (null), not 0.
     report["seconds"] = {k: timer.seconds.get(k) for k in ("trace", "segment", "remesh")}
     report["seconds"]["total"] = timer.total()["total"]
 
     def build_blend():
-        store_blend(src, name, Vs, Fs, ls if curves else None, V2, F2, l2, args, report,
-                    paths, curves, V)
-    write_mesh_atomic(output, V2, F2, build_blend)
+        store_blend(src, name, job, report, paths, curves, V)
+    write_mesh_atomic(output, job.V, job.F, build_blend)
     report["output"] = os.path.abspath(output)
     write_json_atomic(report_path, report)
     print_table(report)
@@ -454,9 +445,10 @@ def run(args):
     return EXIT_OK
 
 
-def store_blend(src, name, Vs, Fs, ls, V2, F2, l2, args, report, paths=None, curves=(), V=None):
+def store_blend(src, name, job, report, paths=None, curves=(), V=None):
     """Objects of the .blend output: the input as loaded with its curves and traced paths, the
-    segmented and remeshed results with segment / small_angle / wide_angle attributes and segment
+    segmented (when there are ``curves``) and remeshed results of ``job`` (a
+    pipeline.RemeshResult) with segment / small_angle / wide_angle attributes and segment
     colours (bad faces red), and the quality box filled."""
     from livewire_remesh import convert, properties
     if paths:
@@ -465,15 +457,13 @@ def store_blend(src, name, Vs, Fs, ls, V2, F2, l2, args, report, paths=None, cur
                 [(list(map(int, v)), bool(c)) for v, c in curves]:
             convert.store_curves(src, curves, V)
         convert.store_paths(src, paths)
-    if ls is not None:
-        seg = convert.new_object_from_arrays(name + C.SEGMENTED_SUFFIX, Vs, Fs, like=src)
-        convert.write_segments(seg, ls)
-    rem = convert.new_object_from_arrays(name + C.REMESHED_SUFFIX, V2, F2, like=src)
-    small = pipeline.small_angle_flags(V2, F2, args.min_angle)
-    wide = pipeline.wide_angle_flags(V2, F2, args.max_angle)
-    convert.write_segments(rem, l2, bad=(small != 0) | (wide != 0))
-    convert.write_int_face_attribute(rem.data, C.SMALL_ANGLE_ATTRIBUTE, small)
-    convert.write_int_face_attribute(rem.data, C.WIDE_ANGLE_ATTRIBUTE, wide)
+    if curves:
+        seg = convert.new_object_from_arrays(name + C.SEGMENTED_SUFFIX, job.Vs, job.Fs, like=src)
+        convert.write_segments(seg, job.labels_s)
+    rem = convert.new_object_from_arrays(name + C.REMESHED_SUFFIX, job.V, job.F, like=src)
+    convert.write_segments(rem, job.labels, bad=(job.small_angle != 0) | (job.wide_angle != 0))
+    convert.write_int_face_attribute(rem.data, C.SMALL_ANGLE_ATTRIBUTE, job.small_angle)
+    convert.write_int_face_attribute(rem.data, C.WIDE_ANGLE_ATTRIBUTE, job.wide_angle)
     settings = bpy.context.scene.livewire_remesh
     for key, prop in (("input", settings.quality_input), ("segmented", settings.quality_segmented),
                       ("remeshed", settings.quality_remeshed)):

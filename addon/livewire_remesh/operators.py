@@ -1,7 +1,6 @@
 """Operators. Each native stage is prepared (validation + arrays) on the main thread, run on arrays
 only (possibly in a worker thread from the UI), then written back to Blender on the main thread."""
 
-import math
 import uuid
 
 import bmesh
@@ -67,7 +66,7 @@ class NativeJobOperator:
 
     def _failed(self, exc):
         """A native run that raised: a cancel is clean (nothing was changed), else an ERROR."""
-        level, message = failure_report(self.stage, exc)
+        level, message = pipeline.failure_report(self.stage, exc)
         self.report({level}, message)
         return {'CANCELLED'}
 
@@ -81,7 +80,7 @@ class NativeJobOperator:
             try:
                 result = job.run(None)
             except Exception as exc:
-                if not (isinstance(exc, ValueError) or is_cancel(exc)):
+                if not (isinstance(exc, ValueError) or pipeline.is_cancel(exc)):
                     raise
                 return self._failed(exc)
             _result_cache.update(key=job.key, result=result)
@@ -148,19 +147,6 @@ class NativeJobOperator:
         return {'RUNNING_MODAL'}
 
 
-def is_cancel(exc):
-    """Whether ``exc`` is the core's cancel (progress returned False)."""
-    from . import core
-    return isinstance(exc, core.Cancelled)
-
-
-def failure_report(stage, exc):
-    """(report level, message) for a native run of ``stage`` that raised ``exc``."""
-    if is_cancel(exc):
-        return 'INFO', "%s cancelled: nothing was changed" % stage
-    return 'ERROR', "%s failed: %s" % (stage, exc)
-
-
 # ---------------------------------------------------------------------------------------------
 # Shared preparation
 
@@ -206,36 +192,6 @@ def _poly_materials(obj):
     return convert.material_indices(obj.data)
 
 
-def _carry_materials(poly_mat, V_src, F_src, tri_to_poly, V_new, F_new):
-    """Material index per new face from the closest source face (None when not needed).
-    Arrays only: safe in the worker thread."""
-    if poly_mat is None:
-        return None
-    nearest = pipeline.closest_faces(V_src, F_src, V_new[F_new].mean(axis=1))
-    return poly_mat[tri_to_poly[nearest]]
-
-
-def _carry_corners(corner, V_src, F_src, V_new, F_new):
-    """The source's UV maps and colours (read_corner_layers) on the new corners, or None.
-    Arrays only: safe in the worker thread."""
-    if corner is None:
-        return None
-    return pipeline.transfer_corner_values(V_src, F_src, corner["values"], V_new, F_new)
-
-
-def _check_result(r):
-    """Refuse a native result whose per-face arrays do not match its faces, before any change."""
-    m = len(r["F"])
-    if len(r["F"]) == 0:
-        raise ValueError("the native stage returned an empty mesh")
-    if r["F"].min() < 0 or r["F"].max() >= len(r["V"]):
-        raise ValueError("the native stage returned a face index out of range")
-    polygons = len(r["polygons"]["totals"]) if r.get("polygons") is not None else m
-    for key, n in (("labels", m), ("small_angle", m), ("materials", polygons)):
-        if r.get(key) is not None and len(r[key]) != n:
-            raise ValueError("the native stage returned %d %s for %d faces" % (len(r[key]), key, n))
-
-
 def _remove_object(obj):
     mesh = obj.data
     bpy.data.objects.remove(obj)
@@ -245,20 +201,6 @@ def _remove_object(obj):
 
 # ---------------------------------------------------------------------------------------------
 # Curves
-
-
-def ordered_control_vertices(indices, closed):
-    """(indices, closed) of a new curve from clicked vertex indices in order: a last index equal
-    to the first closes the curve. Raises ValidationError for too few vertices."""
-    indices = list(indices)
-    if len(indices) >= 3 and indices[-1] == indices[0]:
-        indices, closed = indices[:-1], True
-    if len(set(indices)) < 2:
-        raise ValidationError("Fewer than two vertices in the selection history: click at least "
-                              "two vertices, in order, in vertex select mode")
-    if closed and len(set(indices)) < 3:
-        raise ValidationError("A closed curve needs at least three different vertices")
-    return indices, bool(closed)
 
 
 def _redraw_views(context):
@@ -311,7 +253,7 @@ class LIVEWIRE_REMESH_OT_add_curve(bpy.types.Operator):
             # Fixed on the first run, so that a redo keeps it whatever the scene says then.
             self.closed = context.scene.livewire_remesh.closed
         try:
-            indices, closed = ordered_control_vertices([v.index for v in verts], self.closed)
+            indices, closed = pipeline.ordered_control_vertices([v.index for v in verts], self.closed)
         except ValidationError as exc:
             self.report({'ERROR'}, str(exc))
             return {'CANCELLED'}
@@ -474,18 +416,6 @@ def _place_result(context, src, target, kind, keep_source_visible, keep_earlier)
         context.view_layer.objects.active = target
 
 
-def _degrees(radians):
-    """Degrees of an angle property: rounded to 1e-4, the float32 storage's precision, so that
-    180 degrees stored as float32 radians is 180 again, not just above the core's bound."""
-    return round(math.degrees(radians), 4)
-
-
-def _bad_flags(V, F, min_angle, max_angle):
-    """(small, wide): int32 per triangle, 1 below ``min_angle`` / above ``max_angle`` (degrees)."""
-    return (pipeline.small_angle_flags(V, F, min_angle),
-            pipeline.wide_angle_flags(V, F, max_angle))
-
-
 class LIVEWIRE_REMESH_OT_segment(NativeJobOperator, bpy.types.Operator):
     """Split the active mesh along its live-wire curves into segments, written to a new object
     beside it (or in place)"""
@@ -539,7 +469,7 @@ class LIVEWIRE_REMESH_OT_segment(NativeJobOperator, bpy.types.Operator):
             stages.step("carrying materials", 0.65)
             materials = None
             if poly_mat is not None:
-                per_tri = _carry_materials(poly_mat, V, F, tri_to_poly, V2, F2[polys["triangle"]])
+                per_tri = pipeline.carry_materials(poly_mat, V, F, tri_to_poly, V2, F2[polys["triangle"]])
                 materials = np.where(triangles, per_tri,
                                      poly_mat[np.maximum(polys["source_polygon"], 0)])
             stages.step("carrying UVs and colours", 0.8)
@@ -550,7 +480,7 @@ class LIVEWIRE_REMESH_OT_segment(NativeJobOperator, bpy.types.Operator):
                 per_loop[corner["loops"]] = corner["values"]
                 corner_values = per_loop[np.maximum(polys["source_loop"], 0)]
                 if triangles.any():
-                    corner_values[polys["corner"] >= 0] = _carry_corners(
+                    corner_values[polys["corner"] >= 0] = pipeline.carry_corners(
                         corner, V, F, V2, F2[polys["triangle"][triangles]])
             stages.step("measuring", 0.95)
             r = {"V": V2, "F": F2, "labels": labels, "materials": materials,
@@ -560,7 +490,7 @@ class LIVEWIRE_REMESH_OT_segment(NativeJobOperator, bpy.types.Operator):
             return r
 
         def finish(context, r):
-            _check_result(r)
+            pipeline.check_result(r)
             src = bpy.data.objects[name]
             polys = r["polygons"]
             if in_place:
@@ -637,14 +567,13 @@ class LIVEWIRE_REMESH_OT_remesh(NativeJobOperator, bpy.types.Operator):
         curves = []
         if labels is None and len(obj.livewire_remesh.curves):
             curves = validate.curves(obj, V)
-        min_angle, max_angle = _degrees(self.min_angle), _degrees(self.max_angle)
-        params = dict(mode=self.mode,
-                      target_edge_length=self.target_edge_length or None,
-                      target_vertices=self.target_vertices or None,
-                      tolerance=self.tolerance or None,
-                      iterations=self.iterations, min_angle=min_angle, max_angle=max_angle,
-                      feature_angle=_degrees(self.crease_angle),
-                      max_error=pipeline.max_error_option(self.error_bound, self.max_error))
+        params = pipeline.RemeshParams(
+            mode=self.mode, target_edge_length=self.target_edge_length or None,
+            target_vertices=self.target_vertices or None, tolerance=self.tolerance or None,
+            iterations=self.iterations, min_angle=pipeline.degrees(self.min_angle),
+            max_angle=pipeline.degrees(self.max_angle),
+            feature_angle=pipeline.degrees(self.crease_angle),
+            max_error=pipeline.max_error_option(self.error_bound, self.max_error))
         method, name, polygons = self.segmentation, obj.name, len(obj.data.polygons)
         made_from = obj.livewire_remesh.source
         made_from = made_from.name if made_from is not None else None
@@ -654,31 +583,18 @@ class LIVEWIRE_REMESH_OT_remesh(NativeJobOperator, bpy.types.Operator):
 
         def run(progress):
             stages = jobs.Stages(progress, lambda: core.Cancelled("remesh cancelled"))
-            Vs, Fs, ls = V, F, labels
-            if curves:
-                Vs, Fs, ls = pipeline.segment(V, F, curves, method=method,
-                                              max_error=params["max_error"],
-                                              progress=stages.step("segmenting", 0.1))
-            V2, F2, l2, report = pipeline.remesh(
-                Vs, Fs, labels=ls, progress=stages.step("remeshing", 0.85), **params)
-            stages.step("carrying materials", 0.86)
-            materials = _carry_materials(poly_mat, V, F, tri_to_poly, V2, F2)
-            stages.step("carrying UVs and colours", 0.88)
-            corner_values = _carry_corners(corner, V, F, V2, F2)
-            stages.step("measuring angles", 0.9)
-            small, wide = _bad_flags(V2, F2, min_angle, max_angle)
-            q = {"q_in": pipeline.quality(V, F),
-                 "q_seg": pipeline.quality(Vs, Fs) if curves else None,
-                 "q_out": pipeline.quality(V2, F2)}
-            hausdorff = pipeline.hausdorff_percent(
-                V, F, V2, F2, progress=stages.step("measuring the Hausdorff distance", 0.99))
+            job = pipeline.remesh_job(V, F, labels, curves, params, method=method, stages=stages)
+            stages.step("carrying materials", 0.97)
+            materials = pipeline.carry_materials(poly_mat, V, F, tri_to_poly, job.V, job.F)
+            stages.step("carrying UVs and colours", 0.99)
+            corner_values = pipeline.carry_corners(corner, V, F, job.V, job.F)
             stages.step("writing the result", 1.0)
-            return dict(q, V=V2, F=F2, labels=l2, report=report, materials=materials,
-                        corner_values=corner_values,
-                        small_angle=small, wide_angle=wide, hausdorff=hausdorff)
+            return dict(V=job.V, F=job.F, labels=job.labels, small_angle=job.small_angle,
+                        wide_angle=job.wide_angle, materials=materials,
+                        corner_values=corner_values, report=job.report, job=job)
 
         def finish(context, r):
-            _check_result(r)
+            pipeline.check_result(r)
             src = bpy.data.objects[name]
             target = convert.new_object_from_arrays(name + C.REMESHED_SUFFIX, r["V"], r["F"],
                                                     like=src)
@@ -701,51 +617,46 @@ class LIVEWIRE_REMESH_OT_remesh(NativeJobOperator, bpy.types.Operator):
             _place_result(context, src, target, 'REMESHED', self.keep_source_visible,
                           self.keep_earlier)
             settings = context.scene.livewire_remesh
-            _store_remesh_quality(settings, r, name, polygons, made_from, labels is not None)
-            properties.store_quality(settings.quality_remeshed, r["q_out"], target.name,
+            job = r["job"]
+            _store_remesh_quality(settings, job, name, polygons, made_from, labels is not None)
+            properties.store_quality(settings.quality_remeshed, job.q_out, target.name,
                                      len(target.data.polygons))
-            settings.hausdorff_percent = r["hausdorff"]
+            settings.hausdorff_percent = job.hausdorff
             settings.hausdorff_from = name
-            check = pipeline.bound_check(V, r["hausdorff"], r["report"])
-            settings.error_bound_percent = (-1.0 if check["max_error_percent"] is None
-                                            else check["max_error_percent"])
-            missed = pipeline.bound_warning(check)
+            bound = job.bound["max_error_percent"]
+            settings.error_bound_percent = -1.0 if bound is None else bound
+            missed = pipeline.bound_warning(job.bound)
             if missed:
                 self.report({'WARNING'}, "%s: %s" % (target.name, missed))
-            bad_small = pipeline.bad_angles(r["report"])
-            if bad_small:
-                self.report({'WARNING'}, "%s: %d triangles still have an angle below %g degrees "
-                            "(red; Select Bad Faces in the panel)"
-                            % (target.name, bad_small, params["min_angle"]))
-            wide = pipeline.wide_angles(r["report"])
-            if wide:
-                self.report({'WARNING'}, "%s: %d triangles still have an angle above %g degrees "
-                            "(red; Select Bad Faces in the panel)"
-                            % (target.name, wide, params["max_angle"]))
+            for count, side, angle in ((job.bad_angles, "below", params.min_angle),
+                                       (job.wide_angles, "above", params.max_angle)):
+                if count:
+                    self.report({'WARNING'}, "%s: %d triangles still have an angle %s %g degrees "
+                                "(red; Select Bad Faces in the panel)"
+                                % (target.name, count, side, angle))
             _redraw_views(context)
             self.report({'INFO'}, "%s: %d vertices, %d faces, %d segments"
                         % (target.name, len(r["V"]), len(r["F"]), n))
 
         key = pipeline.digest("remesh", name, V, F, labels if labels is not None else 0, curves,
-                      method, sorted(params.items()), corner["values"] if corner else 0,
+                      method, params, corner["values"] if corner else 0,
                       repr(corner and corner["layers"]))
         return Job(key, run, finish)
 
 
-def _store_remesh_quality(settings, r, name, polygons, made_from, input_segmented):
+def _store_remesh_quality(settings, job, name, polygons, made_from, input_segmented):
     """The quality box's Input and Segmented columns after a remesh of ``name``, each naming the
     object it measured: a segmented input is the Segmented column (Input stays when it is the
     object that one was made from); curves segmented inside the remesh make a Segmented column
     of a mesh that was not kept."""
     if input_segmented:
-        properties.store_quality(settings.quality_segmented, r["q_in"], name, polygons)
+        properties.store_quality(settings.quality_segmented, job.q_in, name, polygons)
         if not (settings.quality_input.valid and settings.quality_input.source == made_from):
             properties.clear_quality(settings.quality_input)
         return
-    properties.store_quality(settings.quality_input, r["q_in"], name, polygons)
-    if r["q_seg"] is not None:
-        properties.store_quality(settings.quality_segmented, r["q_seg"], "",
-                                 r["q_seg"]["faces"])
+    properties.store_quality(settings.quality_input, job.q_in, name, polygons)
+    if job.q_seg is not None:
+        properties.store_quality(settings.quality_segmented, job.q_seg, "", job.q_seg["faces"])
     else:
         properties.clear_quality(settings.quality_segmented)
 
@@ -838,8 +749,8 @@ class LIVEWIRE_REMESH_OT_select_bad_faces(bpy.types.Operator):
             if len(F) == 0:
                 raise ValidationError("'%s' has no faces" % obj.name)
             settings = context.scene.livewire_remesh
-            small, wide = _bad_flags(V, F, _degrees(settings.min_angle),
-                                     _degrees(settings.max_angle))
+            small, wide = pipeline.bad_flags(V, F, pipeline.degrees(settings.min_angle),
+                                             pipeline.degrees(settings.max_angle))
         except ValueError as exc:
             self.report({'ERROR'}, str(exc))
             return {'CANCELLED'}
@@ -847,7 +758,7 @@ class LIVEWIRE_REMESH_OT_select_bad_faces(bpy.types.Operator):
         bad[tri_to_poly[(small != 0) | (wide != 0)]] = True
         n = convert.select_faces(obj, bad)
         self.report({'INFO'}, "%d faces with an angle below %.4g or above %.4g degrees"
-                    % (n, _degrees(settings.min_angle), _degrees(settings.max_angle)))
+                    % (n, pipeline.degrees(settings.min_angle), pipeline.degrees(settings.max_angle)))
         return {'FINISHED'}
 
 

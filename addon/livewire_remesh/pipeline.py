@@ -5,7 +5,9 @@ No geometry is computed here. ``core`` is imported inside the functions, so the 
 (and shows ``core_error()``) when the compiled module is missing.
 """
 
+import dataclasses
 import hashlib
+import math
 import threading
 import time
 
@@ -209,29 +211,119 @@ def keep_polygons(polygons, F_blender, F, F2, labels, face_source, vertex_source
 
 
 def max_error_option(bounded, distance):
-    """core.remesh's max_error for the UI's pair: off -> no bound, 0 -> the core's default."""
+    """core.segment_remesh's max_error for the UI's pair: off -> no bound, 0 -> the core's default."""
     if not bounded:
         return float("inf")
     return distance if distance > 0 else None
 
 
-def remesh(V, F, labels=None, mode="uniform", target_edge_length=None, target_vertices=None,
-           tolerance=None, iterations=C.DEFAULT_ITERATIONS, min_angle=C.DEFAULT_MIN_ANGLE,
-           max_angle=C.DEFAULT_MAX_ANGLE, feature_angle=C.DEFAULT_CREASE_ANGLE, max_error=None,
-           progress=None):
-    """The paper's two phases (RAR per segment, then global small-angle removal):
-    (V, F, labels, report); report["small_angles"]["bad_after"] counts the triangles still below
-    ``min_angle`` (and ``wide_after`` those above ``max_angle``). ``max_error``: None = the
-    core's default bound, inf = none. ``progress`` returning False raises core.Cancelled."""
+@dataclasses.dataclass(frozen=True)
+class RemeshParams:
+    """What a remesh is asked for, as the panel and the batch script set it (angles in degrees;
+    None: the core's default; ``max_error`` inf: no bound). ``options()`` makes the core's
+    options objects of it."""
+    mode: str = "uniform"
+    target_edge_length: float = None
+    target_vertices: int = None
+    tolerance: float = None
+    iterations: int = C.DEFAULT_ITERATIONS
+    min_angle: float = C.DEFAULT_MIN_ANGLE
+    max_angle: float = C.DEFAULT_MAX_ANGLE
+    feature_angle: float = C.DEFAULT_CREASE_ANGLE
+    max_error: float = None
+
+    def options(self):
+        """(core.RemeshOptions, core.SmallAngleOptions) of these parameters (phase 1, phase 2)."""
+        from . import core
+        bound = 0.0 if self.max_error is None else float(self.max_error)
+        phase1 = core.RemeshOptions(
+            mode=self.mode, target_edge_length=self.target_edge_length,
+            target_vertices=self.target_vertices, tolerance=self.tolerance,
+            iterations=self.iterations, feature_angle_deg=self.feature_angle, max_error=bound)
+        phase2 = core.SmallAngleOptions(min_angle_deg=self.min_angle, max_angle_deg=self.max_angle,
+                                        max_error=bound)
+        return phase1, phase2
+
+
+def remesh(V, F, labels=None, params=RemeshParams(), progress=None):
+    """The paper's two phases (RAR per segment, then global small-angle removal) with
+    ``params`` (RemeshParams): (V, F, labels, report); report["small_angles"]["bad_after"]
+    counts the triangles still below ``params.min_angle`` (and ``wide_after`` those above
+    ``params.max_angle``). ``progress`` returning False raises core.Cancelled."""
     from . import core
     release_live_wire()
-    V2, F2, labels2, report = core.remesh(
-        V, F, labels, mode=mode, target_edge_length=target_edge_length,
-        target_vertices=target_vertices, tolerance=tolerance, iterations=iterations,
-        feature_angle=feature_angle, segment_phase=True, min_angle=min_angle,
-        max_angle=max_angle, max_error=max_error, return_report=True, progress=progress)
+    phase1, phase2 = params.options()
+    V2, F2, labels2, report = core.segment_remesh(V, F, labels, phase1=phase1, phase2=phase2,
+                                                  return_report=True, progress=progress)
     V2, F2 = as_arrays(V2, F2)
     return V2, F2, np.ascontiguousarray(labels2, dtype=np.int32), report
+
+
+@dataclasses.dataclass
+class RemeshResult:
+    """What remesh_job() made and measured: the segmented mesh (Vs, Fs, labels_s: the input
+    when there were no curves), the remesh (V, F, labels, report: core.segment_remesh's), its
+    bad faces (small_angle, wide_angle: int32 per face), its degenerate faces, the quality of
+    input, segmentation (None without curves) and result, the Hausdorff distance in percent of
+    the input's diagonal and the bound check (bound_check())."""
+    Vs: np.ndarray
+    Fs: np.ndarray
+    labels_s: np.ndarray
+    V: np.ndarray
+    F: np.ndarray
+    labels: np.ndarray
+    report: dict
+    small_angle: np.ndarray
+    wide_angle: np.ndarray
+    degenerate_faces: int
+    q_in: dict
+    q_seg: dict
+    q_out: dict
+    hausdorff: float
+    bound: dict
+
+    @property
+    def bad_angles(self):
+        return bad_angles(self.report)
+
+    @property
+    def wide_angles(self):
+        return wide_angles(self.report)
+
+
+def remesh_job(V, F, labels=None, curves=(), params=RemeshParams(), method="refine",
+               stages=None, timer=None):
+    """The whole remesh of the operator and of the batch script: segment along ``curves`` (when
+    there are any; ``method`` 'refine' or 'cut'), remesh with ``params``, then measure the
+    result (bad faces, quality, Hausdorff distance, the bound). ``stages``: a jobs.Stages for
+    progress and cancel (None: neither); ``timer``: a Timer that gets the "segment" and "remesh"
+    seconds. Returns a RemeshResult; ValueError for what the core refuses."""
+    from .jobs import Stages
+    stages = stages or Stages(None, None)
+    timer = timer or Timer()
+    Vs, Fs, ls = V, F, labels
+    if curves:
+        with timer.stage("segment"):
+            Vs, Fs, ls = segment(V, F, curves, method=method, max_error=params.max_error,
+                                 progress=stages.step("segmenting", 0.1))
+    with timer.stage("remesh"):
+        V2, F2, l2, report = remesh(Vs, Fs, ls, params, progress=stages.step("remeshing", 0.85))
+    stages.step("measuring angles", 0.87)
+    small, wide = bad_flags(V2, F2, params.min_angle, params.max_angle)
+    q_in, q_seg, q_out = quality(V, F), quality(Vs, Fs) if curves else None, quality(V2, F2)
+    hausdorff = hausdorff_percent(V, F, V2, F2,
+                                  progress=stages.step("measuring the Hausdorff distance", 0.95))
+    return RemeshResult(Vs=Vs, Fs=Fs, labels_s=ls, V=V2, F=F2, labels=l2, report=report,
+                        small_angle=small, wide_angle=wide,
+                        degenerate_faces=int(len(check(V2, F2))), q_in=q_in, q_seg=q_seg,
+                        q_out=q_out, hausdorff=hausdorff,
+                        bound=bound_check(V, hausdorff, report))
+
+
+def degrees(radians):
+    """Degrees of an angle property: rounded to 1e-4, the float32 storage's precision, so that
+    180 degrees stored as float32 radians is 180 again, not just above the core's bound."""
+    return round(math.degrees(radians), 4)
 
 
 def bad_angles(report):
@@ -303,6 +395,67 @@ def bound_warning(check):
     return ("Hausdorff distance %.4g (%.4f %% of the diagonal) exceeds the error bound %.4g "
             "(%.4f %%)" % (check["hausdorff"], check["hausdorff_percent"], check["max_error"],
                            check["max_error_percent"]))
+
+
+def is_cancel(exc):
+    """Whether ``exc`` is the core's cancel (progress returned False)."""
+    from . import core
+    return isinstance(exc, core.Cancelled)
+
+
+def failure_report(stage, exc):
+    """(report level, message) for a native run of ``stage`` that raised ``exc``."""
+    if is_cancel(exc):
+        return 'INFO', "%s cancelled: nothing was changed" % stage
+    return 'ERROR', "%s failed: %s" % (stage, exc)
+
+
+def ordered_control_vertices(indices, closed):
+    """(indices, closed) of a new curve from clicked vertex indices in order: a last index equal
+    to the first closes the curve. Raises ValidationError for too few vertices."""
+    from .validate import ValidationError
+    indices = list(indices)
+    if len(indices) >= 3 and indices[-1] == indices[0]:
+        indices, closed = indices[:-1], True
+    if len(set(indices)) < 2:
+        raise ValidationError("Fewer than two vertices in the selection history: click at least "
+                              "two vertices, in order, in vertex select mode")
+    if closed and len(set(indices)) < 3:
+        raise ValidationError("A closed curve needs at least three different vertices")
+    return indices, bool(closed)
+
+
+def carry_materials(poly_mat, V_src, F_src, tri_to_poly, V_new, F_new):
+    """Material index per new face from the closest source face (None when not needed)."""
+    if poly_mat is None:
+        return None
+    nearest = closest_faces(V_src, F_src, V_new[F_new].mean(axis=1))
+    return poly_mat[tri_to_poly[nearest]]
+
+
+def carry_corners(corner, V_src, F_src, V_new, F_new):
+    """The source's UV maps and colours (convert.read_corner_layers) on the new corners, or None."""
+    if corner is None:
+        return None
+    return transfer_corner_values(V_src, F_src, corner["values"], V_new, F_new)
+
+
+def check_result(r):
+    """Refuse a native result whose per-face arrays do not match its faces, before any change."""
+    m = len(r["F"])
+    if len(r["F"]) == 0:
+        raise ValueError("the native stage returned an empty mesh")
+    if r["F"].min() < 0 or r["F"].max() >= len(r["V"]):
+        raise ValueError("the native stage returned a face index out of range")
+    polygons = len(r["polygons"]["totals"]) if r.get("polygons") is not None else m
+    for key, n in (("labels", m), ("small_angle", m), ("materials", polygons)):
+        if r.get(key) is not None and len(r[key]) != n:
+            raise ValueError("the native stage returned %d %s for %d faces" % (len(r[key]), key, n))
+
+
+def bad_flags(V, F, min_angle, max_angle):
+    """(small, wide): int32 per triangle, 1 below ``min_angle`` / above ``max_angle`` (degrees)."""
+    return small_angle_flags(V, F, min_angle), wide_angle_flags(V, F, max_angle)
 
 
 class Timer:

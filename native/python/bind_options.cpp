@@ -57,7 +57,8 @@ void apply_kwargs(const py::kwargs& kwargs, std::initializer_list<py::object> ta
         for (const py::object& target : targets) {
             if (!py::hasattr(target, key.c_str())) continue;
             known = true;
-            if (!value.is_none()) target.attr(key.c_str()) = value;  // None: the option's default
+            // None: the option's default; a value the field cannot hold is pybind11's TypeError
+            if (!value.is_none()) target.attr(key.c_str()) = value;
         }
         if (!known)
             throw py::type_error(std::string(function) + "() got an unexpected keyword argument '" +

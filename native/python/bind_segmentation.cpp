@@ -96,11 +96,7 @@ void bind_segmentation(py::module_& m) {
             options.method = parse_method(method);
             options.progress = wrap_progress(progress);
             options.smooth = smooth;
-            if (!max_error.is_none()) {
-                options.max_error = max_error.cast<double>();
-                if (!(options.max_error > 0))
-                    throw py::value_error("max_error must be a positive number or inf");
-            }
+            if (!max_error.is_none()) options.max_error = max_error.cast<double>();  // checked by segment()
 
             // Curve objects and dicts now; (control_vertices, closed) pairs are traced below.
             std::vector<Curve> curves(curves_.size());

@@ -13,7 +13,8 @@ namespace lwr {
 namespace {
 
 //! Throws "<owner>.<name> must be <rule>, got <value>" unless ok.
-void require(bool ok, const char* owner, const char* name, const char* rule, double value) {
+template <class T>
+void require(bool ok, const char* owner, const char* name, const char* rule, T value) {
     if (ok) return;
     std::ostringstream s;
     s << owner << '.' << name << " must be " << rule << ", got " << value;

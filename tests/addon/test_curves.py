@@ -25,7 +25,7 @@ def test_add_curve_from_select_history_in_click_order():
 def test_closed_when_last_equals_first():
     # Blender's select_history holds each vertex once (re-clicking moves it to the end), so the
     # rule is checked on the ordering helper the operator uses.
-    from livewire_remesh.operators import ordered_control_vertices
+    from livewire_remesh.pipeline import ordered_control_vertices
     assert ordered_control_vertices([1, 4, 9, 1], False) == ([1, 4, 9], True)
     assert ordered_control_vertices([1, 4, 9], False) == ([1, 4, 9], False)
     assert ordered_control_vertices([1, 4, 9], True) == ([1, 4, 9], True)
@@ -150,6 +150,6 @@ def test_remesh_releases_the_live_wire():
     from livewire_remesh import core, pipeline
     V, F = pipeline.as_arrays(*core.icosphere(2))
     lw = weakref.ref(pipeline.live_wire(V, F))
-    pipeline.remesh(V, F, iterations=1)
+    pipeline.remesh(V, F, params=pipeline.RemeshParams(iterations=1))
     assert lw() is None
     assert pipeline.live_wire(V, F) is not None

@@ -32,14 +32,14 @@ def test_cancel_stops_native_side_and_is_a_clean_cancel():
     assert job.wait(60)
     assert job.cancelled and job.result is None
     assert isinstance(job.error, core.Cancelled)
-    assert operators.failure_report("remesh", job.error) == (
+    assert pipeline.failure_report("remesh", job.error) == (
         'INFO', "remesh cancelled: nothing was changed")
 
 
 def test_error_is_handed_over():
     V, F = _sphere()
-    job = BackgroundJob(lambda progress: pipeline.remesh(V, F, mode="nope")).start()
+    job = BackgroundJob(lambda progress: pipeline.remesh(V, F, params=pipeline.RemeshParams(mode="nope"))).start()
     assert job.wait(10)
     assert isinstance(job.error, ValueError) and "mode" in str(job.error)
-    level, message = operators.failure_report("remesh", job.error)
+    level, message = pipeline.failure_report("remesh", job.error)
     assert level == 'ERROR' and message.startswith("remesh failed:")

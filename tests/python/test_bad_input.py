@@ -414,14 +414,14 @@ def test_curve_from_another_mesh_is_rejected_or_valid():
 
 BAD_OPTIONS = [
     ("remesh mode", lambda: core.remesh(V0, F0, mode="fancy"), "mode must be 'uniform' or 'adaptive', got 'fancy'"),
-    ("remesh negative length", lambda: core.remesh(V0, F0, target_edge_length=-1.0), "target_edge_length must be a positive"),
+    ("remesh negative length", lambda: core.remesh(V0, F0, target_edge_length=-1.0), "target_edge_length must be positive"),
     ("remesh NaN length", lambda: core.remesh(V0, F0, target_edge_length=float("nan")), "target_edge_length"),
     ("remesh inf length", lambda: core.remesh(V0, F0, target_edge_length=float("inf")), "target_edge_length"),
     ("remesh tiny length", lambda: core.remesh(V0, F0, target_edge_length=1e-9), "vertices|unreasonable"),
     ("remesh iterations 0", lambda: core.remesh(V0, F0, iterations=0), "iterations must be in"),
     ("remesh iterations 1e9", lambda: core.remesh(V0, F0, iterations=10**9), "iterations must be in"),
-    ("remesh target_vertices 0", lambda: core.remesh(V0, F0, target_vertices=0), "target_vertices"),
-    ("remesh target_vertices 1e12", lambda: core.remesh(V0, F0, target_vertices=10**12), "target_vertices"),
+    ("remesh target_vertices -1", lambda: core.remesh(V0, F0, target_vertices=-1), "target_vertices"),
+    ("remesh target_vertices 3e7", lambda: core.remesh(V0, F0, target_vertices=3 * 10**7), "target_vertices"),
     ("remesh min > max", lambda: core.remesh(V0, F0, mode="adaptive", min_edge_length=1.0, max_edge_length=0.1), "min_edge_length"),
     ("remesh negative tolerance", lambda: core.remesh(V0, F0, mode="adaptive", tolerance=-1.0), "tolerance"),
     ("remesh feature_angle -1", lambda: core.remesh(V0, F0, feature_angle=-1.0), "feature_angle"),
@@ -478,7 +478,8 @@ def test_bad_options_are_value_errors(case):
     "call",
     [lambda: core.remesh(V0, F0, iterations=10**20), lambda: core.icosphere(2**40), lambda: core.box("3"),
      lambda: core.remesh(V0, F0, mode=3), lambda: core.segment(V0, F0, [], method=None),
-     lambda: core.LiveWire(V0, F0, steiner_points=2**40)],
+     lambda: core.LiveWire(V0, F0, steiner_points=2**40),
+         lambda: core.remesh(V0, F0, target_vertices=10**12)],
 )
 def test_wrong_python_types_are_type_errors(call):
     with pytest.raises(TypeError):

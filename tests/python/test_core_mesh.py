@@ -30,7 +30,7 @@ def test_check_mesh_names_degenerate_faces_and_the_pipeline_leaves_none():
     degenerate = core.check_mesh(V, F)
     assert face in degenerate.tolist()
     assert core.DEGENERATE_ANGLE > 0
-    V2, F2, _, report = core.remesh(V, F, segment_phase=True, max_error=float("inf"),
+    V2, F2, _, report = core.segment_remesh(V, F, max_error=float("inf"),
                                     return_report=True)
     assert len(core.check_mesh(V2, F2)) == 0
     assert report["degenerate_left"] == 0

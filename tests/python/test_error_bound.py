@@ -31,7 +31,7 @@ def segmented(name):
 def test_pipeline_removes_small_angles_within_error_bound(name, mode, min_angle):
     V, F, Vs, Fs, Ls = segmented(name)
     target = dict(target_vertices=len(V)) if mode == "uniform" else {}
-    Vo, Fo, Lo, report = core.remesh(Vs, Fs, Ls, mode=mode, segment_phase=True, min_angle=min_angle,
+    Vo, Fo, Lo, report = core.segment_remesh(Vs, Fs, Ls, mode=mode, min_angle=min_angle,
                                       return_report=True, **target)
     assert len(core.check_mesh(Vo, Fo)) == 0   # no degenerate face
     assert report["degenerate_left"] == 0
@@ -52,7 +52,7 @@ def test_pipeline_quality_at_least_plain_rar(name, mode):
     V, F, Vs, Fs, Ls = segmented(name)
     target = dict(target_vertices=len(V)) if mode == "uniform" else {}
     Vr, Fr, _ = core.remesh(V, F, mode=mode, **target)
-    Vo, Fo, _, report = core.remesh(Vs, Fs, Ls, mode=mode, segment_phase=True, return_report=True,
+    Vo, Fo, _, report = core.segment_remesh(Vs, Fs, Ls, mode=mode, return_report=True,
                                      **target)
     if mode == "uniform":
         assert abs(len(Vo) - len(Vr)) <= 0.05 * len(Vr)
@@ -65,8 +65,8 @@ def test_creases_are_kept_by_default_in_the_pipeline():
     """fandisk's sharp creases: with the default crease angle the uniform pipeline stays within
     0.3%; with creases turned off (feature_angle=0) chords cut them."""
     V, F, Vs, Fs, Ls = segmented("fandisk")
-    kept = core.remesh(Vs, Fs, Ls, target_vertices=len(V), segment_phase=True)
-    cut = core.remesh(Vs, Fs, Ls, target_vertices=len(V), segment_phase=True, feature_angle=0.0)
+    kept = core.segment_remesh(Vs, Fs, Ls, target_vertices=len(V))
+    cut = core.segment_remesh(Vs, Fs, Ls, target_vertices=len(V), feature_angle=0.0)
     kept_error = core.hausdorff_percent(V, F, kept[0], kept[1])
     assert kept_error <= 0.3
     assert core.hausdorff_percent(V, F, cut[0], cut[1]) > max(0.3, 1.2 * kept_error)
@@ -84,7 +84,7 @@ def test_lion_head_reaches_the_papers_ours_row():
     """Table 2, Lion head, "Ours": theta_min >= 30, nothing below 30, Q_min >= 0.52, Q_avg >= 0.870,
     theta_max <= 112.5, AR_max <= 1.79 (the worst few faces are phase 2's worst-first pass's)."""
     V, F, Vs, Fs, Ls = segmented("lion-head")
-    Vo, Fo, _ = core.remesh(Vs, Fs, Ls, target_vertices=len(V), segment_phase=True)
+    Vo, Fo, _ = core.segment_remesh(Vs, Fs, Ls, target_vertices=len(V))
     q = core.quality(Vo, Fo)
     assert abs(len(Vo) - len(V)) <= 0.02 * len(V)
     assert q["angle_min"] >= 30.0 and q["small_angle_percent"] == 0
@@ -99,8 +99,8 @@ def test_quality_pass_raises_the_mean_and_keeps_the_worst_in_bounds(name):
     faces meet the paper's "Ours" bars for lion-head (Q_min >= 0.52, AR_max <= 1.79) here too
     (the summed-Q sweeps may lower the smallest Q a little; the worst-first pass lifts it)."""
     V, F, Vs, Fs, Ls = segmented(name)
-    common = dict(target_vertices=len(V), segment_phase=True)
-    without = core.quality(*core.remesh(Vs, Fs, Ls, quality_sweeps=0, **common)[:2])
-    with_pass = core.quality(*core.remesh(Vs, Fs, Ls, **common)[:2])
+    common = dict(target_vertices=len(V))
+    without = core.quality(*core.segment_remesh(Vs, Fs, Ls, quality_sweeps=0, **common)[:2])
+    with_pass = core.quality(*core.segment_remesh(Vs, Fs, Ls, **common)[:2])
     assert with_pass["q_avg"] > without["q_avg"] + 0.005
     assert with_pass["q_min"] >= 0.52 and with_pass["ar_max"] <= 1.79

@@ -51,8 +51,8 @@ def test_cancel_raises_and_leaves_input_untouched():
     [
         (dict(mode="fancy"), "mode"),
         (dict(target_edge_length=-1.0), "target_edge_length"),
-        (dict(target_vertices=0), "target_vertices"),
-        (dict(tolerance=0.0), "tolerance"),
+        (dict(target_vertices=-1), "target_vertices"),
+        (dict(tolerance=-1.0), "tolerance"),
         (dict(iterations=0), "iterations"),
         (dict(iterations=1001), "iterations"),
         (dict(locked_vertices=np.array([10**6])), "locked_vertices"),
@@ -127,8 +127,7 @@ def test_thread_count_changes_speed_only(thread_setting):
     for threads in (1, 3):
         thread_setting(threads)
         assert core.threads() == threads
-        V2, F2, L2, report = core.remesh(V, F, labels, target_edge_length=0.08,
-                                         segment_phase=True, return_report=True)
+        V2, F2, L2, report = core.segment_remesh(V, F, labels, target_edge_length=0.08, return_report=True)
         runs.append((V2, F2, L2, core.hausdorff_percent(V, F, V2, F2)))
     (Va, Fa, La, ha), (Vb, Fb, Lb, hb) = runs
     assert np.array_equal(Va, Vb) and np.array_equal(Fa, Fb) and np.array_equal(La, Lb)

@@ -52,10 +52,10 @@ def test_sphere_loop_gives_two_halves(method):
         assert free["small_angle_faces"] == 0 and free["gaps"] == 0
 
 
-@pytest.mark.parametrize("bad", [0, -1.0, float("nan")])
+@pytest.mark.parametrize("bad", [-1.0, float("nan")])
 def test_segment_rejects_a_bad_error_bound(bad):
     V, F = rotated_sphere()
-    with pytest.raises(ValueError, match="max_error must be a positive number or inf"):
+    with pytest.raises(ValueError, match="max_error must be 0 .the default., positive or infinite"):
         core.segment(V, F, [(equator_controls(V), True)], max_error=bad)
 
 

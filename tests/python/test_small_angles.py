@@ -72,15 +72,15 @@ def test_reference_and_bad_arguments():
     with pytest.raises(ValueError, match="max_error"):
         core.remove_small_angles(V, F, max_error=-1.0)
     for bad in (50.0, 200.0, float("nan")):
-        with pytest.raises(ValueError, match="max_angle must be in"):
+        with pytest.raises(ValueError, match="max_angle_deg must be in"):
             core.remove_small_angles(V, F, max_angle=bad)
-        with pytest.raises(ValueError, match="max_angle must be in"):
-            core.remesh(V, F, segment_phase=True, max_angle=bad)
+        with pytest.raises(ValueError, match="max_angle_deg must be in"):
+            core.segment_remesh(V, F, max_angle=bad)
     for bad in (-1, 101):
         with pytest.raises(ValueError, match="quality_sweeps must be in"):
             core.remove_small_angles(V, F, quality_sweeps=bad)
         with pytest.raises(ValueError, match="quality_sweeps must be in"):
-            core.remesh(V, F, segment_phase=True, quality_sweeps=bad)
+            core.segment_remesh(V, F, quality_sweeps=bad)
     with pytest.raises(ValueError, match="reference"):
         core.remove_small_angles(V, F, reference=(V,))
     with pytest.raises(ValueError, match="locked_vertices"):
