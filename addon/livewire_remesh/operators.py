@@ -171,6 +171,21 @@ def _active_mesh(context, op):
     return obj
 
 
+def _chosen_item(op, context, items, active, missing):
+    """(obj, index) of the item ``op.index`` names in the active mesh's list ``items`` (-1: the
+    one at ``active``); index None after ``op`` reported the error (``missing(name, index, n)``)."""
+    obj = _active_mesh(context, op)
+    if obj is None:
+        return None, None
+    settings = obj.livewire_remesh
+    index = getattr(settings, active) if op.index < 0 else op.index
+    n = len(getattr(settings, items))
+    if not 0 <= index < n:
+        op.report({'ERROR'}, missing(obj.name, index, n))
+        return obj, None
+    return obj, index
+
+
 def _source(context, op):
     """(obj, V, F, tri_to_poly) of the active object, checked by the core."""
     obj = validate.mesh_object(context.active_object)
@@ -301,15 +316,11 @@ class LIVEWIRE_REMESH_OT_remove_curve(bpy.types.Operator):
                        description="Curve to remove, counted from 0; -1: the active curve")
 
     def execute(self, context):
-        obj = _active_mesh(context, self)
-        if obj is None:
+        obj, index = _chosen_item(self, context, "curves", "active_curve_index",
+                                  lambda name, i, n: "No curve %d on '%s' (it has %d)" % (i, name, n))
+        if index is None:
             return {'CANCELLED'}
         settings = obj.livewire_remesh
-        index = settings.active_curve_index if self.index < 0 else self.index
-        if not 0 <= index < len(settings.curves):
-            self.report({'ERROR'}, "No curve %d on '%s' (it has %d)"
-                        % (index, obj.name, len(settings.curves)))
-            return {'CANCELLED'}
         settings.curves.remove(index)
         settings.active_curve_index = min(index, len(settings.curves) - 1) if settings.curves else 0
         _redraw_views(context)
@@ -709,14 +720,11 @@ class LIVEWIRE_REMESH_OT_select_segment(bpy.types.Operator):
                        description="Segment of the list, counted from 0; -1: the active one")
 
     def execute(self, context):
-        obj = _active_mesh(context, self)
-        if obj is None:
+        obj, index = _chosen_item(self, context, "segments", "active_segment_index",
+                                  lambda name, i, n: "'%s' has no segment %d" % (name, i + 1))
+        if index is None:
             return {'CANCELLED'}
         settings = obj.livewire_remesh
-        index = settings.active_segment_index if self.index < 0 else self.index
-        if not 0 <= index < len(settings.segments):
-            self.report({'ERROR'}, "'%s' has no segment %d" % (obj.name, index + 1))
-            return {'CANCELLED'}
         if obj.mode == 'EDIT':
             # In Edit Mode attribute values are not readable through the mesh.
             bpy.ops.object.mode_set(mode='OBJECT')

@@ -85,6 +85,12 @@ Faces to_faces(const py::handle& obj, int n_vertices, const char* what) {
     return F;
 }
 
+MeshArrays to_mesh_arrays(const py::handle& V, const py::handle& F) {
+    MeshArrays a{to_points(V), Faces()};
+    a.F = to_faces(F, static_cast<int>(a.V.rows()));
+    return a;
+}
+
 Labels to_labels(const py::handle& obj, int n_faces, const char* what) {
     const py::array a = as_array(obj, what);
     require_shape(a, 1, 0, what);

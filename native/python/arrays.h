@@ -18,6 +18,9 @@ Points to_points(const py::handle& obj, const char* what = "V");
 Faces to_faces(const py::handle& obj, int n_vertices, const char* what = "F");
 //! (m,) integer array -> Labels. \throw py::value_error
 Labels to_labels(const py::handle& obj, int n_faces, const char* what = "labels");
+//! to_points(V) and to_faces(F) against its vertex count, in one call.
+MeshArrays to_mesh_arrays(const py::handle& V, const py::handle& F);
+
 //! Three finite real numbers (a sequence or array of shape (3,)) -> Vec3. \throw py::value_error
 Vec3 to_vec3(const py::handle& obj, const char* what);
 //! 1-D integer array of vertex indices in [0, n_vertices).

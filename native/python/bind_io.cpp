@@ -21,8 +21,7 @@ void bind_io(py::module_& m) {
     m.def(
         "write_mesh",
         [](const std::string& path, const py::handle& V_, const py::handle& F_) {
-            const Points V = to_points(V_);
-            const Faces F = to_faces(F_, static_cast<int>(V.rows()));
+            const auto [V, F] = to_mesh_arrays(V_, F_);
             try {
                 py::gil_scoped_release release;
                 write_mesh(path, V, F);

@@ -10,9 +10,8 @@ namespace lwr::python {
 namespace {
 
 LiveWireOptions::Metric parse_metric(const std::string& name) {
-    if (name == "anisotropic") return LiveWireOptions::Metric::Anisotropic;
-    if (name == "isotropic") return LiveWireOptions::Metric::Isotropic;
-    throw std::invalid_argument("LiveWire: metric must be 'anisotropic' or 'isotropic', got '" + name + "'");
+    return parse_choice<LiveWireOptions::Metric>(name, {{"anisotropic", LiveWireOptions::Metric::Anisotropic},
+                               {"isotropic", LiveWireOptions::Metric::Isotropic}}, "LiveWire: metric");
 }
 
 py::array_t<int> vertex_array(const Curve& c) {
@@ -71,8 +70,7 @@ void bind_livewire(py::module_& m) {
     py::class_<LiveWire>(m, "LiveWire",
                          "Live-wire tracing on one mesh: anisotropic geodesic curves through control vertices.")
         .def(py::init([](const py::handle& V_, const py::handle& F_, const std::string& metric, int steiner_points) {
-                 const Points V = to_points(V_);
-                 const Faces F = to_faces(F_, static_cast<int>(V.rows()));
+                 const auto [V, F] = to_mesh_arrays(V_, F_);
                  LiveWireOptions options;
                  options.metric = parse_metric(metric);
                  options.steiner_points = steiner_points;

@@ -10,47 +10,33 @@ void bind_measures(py::module_& m) {
     m.def(
         "quality",
         [](const py::handle& V_, const py::handle& F_) {
-            const Points V = to_points(V_);
-            const Faces F = to_faces(F_, static_cast<int>(V.rows()));
+            const auto [V, F] = to_mesh_arrays(V_, F_);
             QualityReport r;
             {
                 py::gil_scoped_release release;
                 r = quality(V, F);
             }
             py::dict d;
-            d["vertices"] = r.vertices;
-            d["faces"] = r.faces;
-            d["q_min"] = r.q_min;
-            d["q_avg"] = r.q_avg;
-            d["angle_min"] = r.angle_min;
-            d["angle_min_avg"] = r.angle_min_avg;
-            d["angle_max"] = r.angle_max;
-            d["small_angle_percent"] = r.small_angle_percent;
-            d["ar_max"] = r.ar_max;
-            d["ar_avg"] = r.ar_avg;
-            d["regular_percent"] = r.regular_percent;
+            put(d, "vertices", r.vertices, "faces", r.faces, "q_min", r.q_min, "q_avg", r.q_avg);
+            put(d, "angle_min", r.angle_min, "angle_min_avg", r.angle_min_avg, "angle_max", r.angle_max,
+                "small_angle_percent", r.small_angle_percent);
+            put(d, "ar_max", r.ar_max, "ar_avg", r.ar_avg, "regular_percent", r.regular_percent);
             return d;
         },
         py::arg("V"), py::arg("F"),
         "The paper's measures (Sec. 4.1) as a dict; angles in degrees, shares in percent.");
-    m.def(
-        "face_min_angles",
-        [](const py::handle& V_, const py::handle& F_) {
-            const Points V = to_points(V_);
-            const Faces F = to_faces(F_, static_cast<int>(V.rows()));
+    // One angle per triangle, without the GIL.
+    const auto per_face = [](auto measure) {
+        return [measure](const py::handle& V_, const py::handle& F_) {
+            const auto [V, F] = to_mesh_arrays(V_, F_);
             py::gil_scoped_release release;
-            return face_min_angles(V, F);
-        },
-        py::arg("V"), py::arg("F"), "Smallest angle of every triangle, in degrees.");
-    m.def(
-        "face_max_angles",
-        [](const py::handle& V_, const py::handle& F_) {
-            const Points V = to_points(V_);
-            const Faces F = to_faces(F_, static_cast<int>(V.rows()));
-            py::gil_scoped_release release;
-            return face_max_angles(V, F);
-        },
-        py::arg("V"), py::arg("F"), "Largest angle of every triangle, in degrees.");
+            return measure(V, F);
+        };
+    };
+    m.def("face_min_angles", per_face(&face_min_angles), py::arg("V"), py::arg("F"),
+          "Smallest angle of every triangle, in degrees.");
+    m.def("face_max_angles", per_face(&face_max_angles), py::arg("V"), py::arg("F"),
+          "Largest angle of every triangle, in degrees.");
     m.def(
         "hausdorff_percent",
         [](const py::handle& V1_, const py::handle& F1_, const py::handle& V2_, const py::handle& F2_,

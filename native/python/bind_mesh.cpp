@@ -23,8 +23,7 @@ void bind_mesh(py::module_& m) {
     m.def(
         "check_mesh",
         [](const py::handle& V_, const py::handle& F_) {
-            const Points V = to_points(V_);
-            const Faces F = to_faces(F_, static_cast<int>(V.rows()));
+            const auto [V, F] = to_mesh_arrays(V_, F_);
             std::vector<int> degenerate;
             {
                 py::gil_scoped_release release;
@@ -99,8 +98,7 @@ void bind_mesh(py::module_& m) {
     m.def(
         "closest_faces",
         [](const py::handle& V_, const py::handle& F_, const py::handle& P_) {
-            const Points V = to_points(V_);
-            const Faces F = to_faces(F_, static_cast<int>(V.rows()));
+            const auto [V, F] = to_mesh_arrays(V_, F_);
             const Points P = to_points(P_, "points");
             if (F.rows() == 0) throw std::invalid_argument("closest_faces: the mesh has no faces");
             py::gil_scoped_release release;
@@ -118,8 +116,7 @@ void bind_mesh(py::module_& m) {
            const py::handle& F_) {
             const Points Vs = to_points(Vs_, "Vs");
             const Faces Fs = to_faces(Fs_, static_cast<int>(Vs.rows()), "Fs");
-            const Points V = to_points(V_);
-            const Faces F = to_faces(F_, static_cast<int>(V.rows()));
+            const auto [V, F] = to_mesh_arrays(V_, F_);
             const auto arr = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(values_);
             if (!arr || arr.ndim() != 2)
                 throw py::value_error("transfer_corner_values: values must be a 2-D array (one row per "

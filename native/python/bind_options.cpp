@@ -18,9 +18,8 @@ const char* mode_name(RemeshOptions::Mode mode) {
 }
 
 RemeshOptions::Mode parse_mode(const std::string& name) {
-    if (name == "uniform") return RemeshOptions::Mode::Uniform;
-    if (name == "adaptive") return RemeshOptions::Mode::Adaptive;
-    throw std::invalid_argument("RemeshOptions.mode must be 'uniform' or 'adaptive', got '" + name + "'");
+    return parse_choice<RemeshOptions::Mode>(name, {{"uniform", RemeshOptions::Mode::Uniform}, {"adaptive", RemeshOptions::Mode::Adaptive}},
+                        "RemeshOptions.mode");
 }
 
 //! The short keyword names the functions took before the options objects (and still take).
@@ -29,7 +28,18 @@ std::string field_name(const std::string& key) {
     return key;
 }
 
-//! "Name(field=value, ...)" with the fields in declaration order.
+//! Binds each (name, member) pair as a read/write field and appends its name to \p names.
+template <class Class>
+void def_fields(Class&, std::vector<const char*>&) {}
+template <class Class, class Member, class... Rest>
+void def_fields(Class& cls, std::vector<const char*>& names, const char* name, Member member,
+                const Rest&... rest) {
+    cls.def_readwrite(name, member);
+    names.push_back(name);
+    def_fields(cls, names, rest...);
+}
+
+//! "Name(field=value, ...)" with the fields in the order given.
 template <class Class>
 void def_repr(Class& cls, const char* name, std::vector<const char*> fields) {
     cls.def("__repr__", [name, fields](const py::object& self) {
@@ -40,12 +50,14 @@ void def_repr(Class& cls, const char* name, std::vector<const char*> fields) {
     });
 }
 
-//! Sets d[key] = value for each (key, value) pair of the arguments.
-void put(py::dict&) {}
-template <class T, class... Rest>
-void put(py::dict& d, const char* key, const T& value, const Rest&... rest) {
-    d[key] = value;
-    put(d, rest...);
+//! Options(**fields): the defaults with the given fields set, as apply_kwargs() sets them.
+template <class Options>
+auto init_from_kwargs(const char* name) {
+    return py::init([name](const py::kwargs& kwargs) {
+        py::object o = py::cast(Options{});
+        apply_kwargs(kwargs, {o}, name);
+        return o.cast<Options>();
+    });
 }
 
 }  // namespace
@@ -112,45 +124,29 @@ void bind_options(py::module_& m) {
         "Options of RAR (phase 1), after Dunyach et al. 2013. 0 in a length, tolerance or\n"
         "max_error means the default (see remeshing.h); max_error=inf turns the error control off.\n"
         "Checked when a remesh runs (ValueError naming the option).");
-    rar.def(py::init([](const py::kwargs& kwargs) {
-                 py::object o = py::cast(RemeshOptions{});
-                 apply_kwargs(kwargs, {o}, "RemeshOptions");
-                 return o.cast<RemeshOptions>();
-             }),
-             "RemeshOptions(**fields): the defaults, with the given fields set.")
+    rar.def(init_from_kwargs<RemeshOptions>("RemeshOptions"), "RemeshOptions(**fields)")
         .def_property(
             "mode", [](const RemeshOptions& o) { return mode_name(o.mode); },
             [](RemeshOptions& o, const std::string& name) { o.mode = parse_mode(name); },
-            "'uniform' or 'adaptive'")
-        .def_readwrite("target_edge_length", &RemeshOptions::target_edge_length)
-        .def_readwrite("target_vertices", &RemeshOptions::target_vertices)
-        .def_readwrite("tolerance", &RemeshOptions::tolerance)
-        .def_readwrite("min_edge_length", &RemeshOptions::min_edge_length)
-        .def_readwrite("max_edge_length", &RemeshOptions::max_edge_length)
-        .def_readwrite("max_error", &RemeshOptions::max_error)
-        .def_readwrite("iterations", &RemeshOptions::iterations)
-        .def_readwrite("feature_angle_deg", &RemeshOptions::feature_angle_deg)
-        .def_readwrite("project", &RemeshOptions::project);
-    def_repr(rar, "RemeshOptions",
-             {"mode", "target_edge_length", "target_vertices", "tolerance", "min_edge_length",
-              "max_edge_length", "max_error", "iterations", "feature_angle_deg", "project"});
+            "'uniform' or 'adaptive'");
+    std::vector<const char*> rar_fields{"mode"};
+    using R = RemeshOptions;
+    def_fields(rar, rar_fields, "target_edge_length", &R::target_edge_length, "target_vertices",
+               &R::target_vertices, "tolerance", &R::tolerance, "min_edge_length", &R::min_edge_length,
+               "max_edge_length", &R::max_edge_length, "max_error", &R::max_error, "iterations",
+               &R::iterations, "feature_angle_deg", &R::feature_angle_deg, "project", &R::project);
+    def_repr(rar, "RemeshOptions", rar_fields);
 
     py::class_<SmallAngleOptions> angles(m, "SmallAngleOptions",
         "Options of the small-angle removal (phase 2). max_error 0 means the default (0.2% of\n"
         "the reference's bounding-box diagonal), inf no bound. Checked when the removal runs.");
-    angles.def(py::init([](const py::kwargs& kwargs) {
-                   py::object o = py::cast(SmallAngleOptions{});
-                   apply_kwargs(kwargs, {o}, "SmallAngleOptions");
-                   return o.cast<SmallAngleOptions>();
-               }),
-               "SmallAngleOptions(**fields): the defaults, with the given fields set.")
-        .def_readwrite("min_angle_deg", &SmallAngleOptions::min_angle_deg)
-        .def_readwrite("max_angle_deg", &SmallAngleOptions::max_angle_deg)
-        .def_readwrite("max_error", &SmallAngleOptions::max_error)
-        .def_readwrite("max_passes", &SmallAngleOptions::max_passes)
-        .def_readwrite("quality_sweeps", &SmallAngleOptions::quality_sweeps);
-    def_repr(angles, "SmallAngleOptions",
-             {"min_angle_deg", "max_angle_deg", "max_error", "max_passes", "quality_sweeps"});
+    angles.def(init_from_kwargs<SmallAngleOptions>("SmallAngleOptions"), "SmallAngleOptions(**fields)");
+    std::vector<const char*> angle_fields;
+    using S = SmallAngleOptions;
+    def_fields(angles, angle_fields, "min_angle_deg", &S::min_angle_deg, "max_angle_deg",
+               &S::max_angle_deg, "max_error", &S::max_error, "max_passes", &S::max_passes,
+               "quality_sweeps", &S::quality_sweeps);
+    def_repr(angles, "SmallAngleOptions", angle_fields);
 }
 
 }  // namespace lwr::python

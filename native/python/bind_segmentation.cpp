@@ -15,9 +15,8 @@ namespace lwr::python {
 namespace {
 
 SegmentOptions::Method parse_method(const std::string& name) {
-    if (name == "refine") return SegmentOptions::Method::Refine;
-    if (name == "cut") return SegmentOptions::Method::Cut;
-    throw std::invalid_argument("segment: method must be 'refine' or 'cut', got '" + name + "'");
+    return parse_choice<SegmentOptions::Method>(name, {{"refine", SegmentOptions::Method::Refine}, {"cut", SegmentOptions::Method::Cut}},
+                        "segment: method");
 }
 
 using IntArray = py::array_t<long long, py::array::c_style | py::array::forcecast>;
@@ -90,8 +89,7 @@ void bind_segmentation(py::module_& m) {
         [](const py::handle& V_, const py::handle& F_, const py::list& curves_, const std::string& method,
            bool smooth, const py::object& max_error, bool return_report, bool return_sources,
            const py::object& progress) -> py::object {
-            const Points V = to_points(V_);
-            const Faces F = to_faces(F_, static_cast<int>(V.rows()));
+            const auto [V, F] = to_mesh_arrays(V_, F_);
             SegmentOptions options;
             options.method = parse_method(method);
             options.progress = wrap_progress(progress);
@@ -142,12 +140,9 @@ void bind_segmentation(py::module_& m) {
             }
             if (!return_report) return out;
             py::dict report;
-            report["segments"] = r.segments;
-            report["added_vertices"] = r.added_vertices;
-            report["moved_vertices"] = r.moved_vertices;
-            report["gaps"] = r.gaps;
-            report["small_angle_faces"] = r.small_angle_faces;
-            report["seconds"] = seconds;
+            put(report, "segments", r.segments, "added_vertices", r.added_vertices, "moved_vertices",
+                r.moved_vertices);
+            put(report, "gaps", r.gaps, "small_angle_faces", r.small_angle_faces, "seconds", seconds);
             py::list items(out);
             items.append(report);
             return py::tuple(items);

@@ -18,8 +18,7 @@ void bind_small_angles(py::module_& m) {
         [](const py::handle& V_, const py::handle& F_, const py::object& labels_, const py::object& options_,
            const py::object& reference_, const py::object& locked_, const py::object& progress_,
            const py::kwargs& kwargs) {
-            const Points V = to_points(V_);
-            const Faces F = to_faces(F_, static_cast<int>(V.rows()));
+            const auto [V, F] = to_mesh_arrays(V_, F_);
             std::optional<Labels> labels;
             if (!labels_.is_none()) labels = to_labels(labels_, static_cast<int>(F.rows()));
             Points V0;

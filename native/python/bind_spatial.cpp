@@ -13,8 +13,7 @@ void bind_spatial(py::module_& m) {
                          "First-hit ray queries on a triangle mesh (an AABB tree over its faces, "
                          "built once). The tree keeps its own copy of the triangles.")
         .def(py::init([](const py::handle& V_, const py::handle& F_) {
-                 const Points V = to_points(V_);
-                 const Faces F = to_faces(F_, static_cast<int>(V.rows()));
+                 const auto [V, F] = to_mesh_arrays(V_, F_);
                  if (F.rows() == 0) throw py::value_error("RayCaster: F has no faces");
                  py::gil_scoped_release release;
                  return std::make_unique<AabbTree>(V, F);

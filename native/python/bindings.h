@@ -3,6 +3,9 @@
 #include <pybind11/pybind11.h>
 
 #include <initializer_list>
+#include <stdexcept>
+#include <string>
+#include <utility>
 
 namespace lwr {
 struct RemeshReport;
@@ -11,6 +14,27 @@ struct SegmentRemeshReport;
 }
 
 namespace lwr::python {
+
+//! Sets d[key] = value for each (key, value) pair of the arguments.
+inline void put(pybind11::dict&) {}
+template <class T, class... Rest>
+void put(pybind11::dict& d, const char* key, const T& value, const Rest&... rest) {
+    d[key] = value;
+    put(d, rest...);
+}
+
+//! The value of \p choices named \p name; else std::invalid_argument "<what> must be 'a' or
+//! 'b', got 'name'".
+template <class Enum>
+Enum parse_choice(const std::string& name, std::initializer_list<std::pair<const char*, Enum>> choices,
+                  const std::string& what) {
+    std::string names;
+    for (const auto& [text, value] : choices) {
+        if (name == text) return value;
+        names += std::string(names.empty() ? "'" : "' or '") + text;
+    }
+    throw std::invalid_argument(what + " must be " + names + "', got '" + name + "'");
+}
 
 //! Each report as a Python dict, one key per field: the one conversion every binding that
 //! returns the report uses (a new field is one more key here).
