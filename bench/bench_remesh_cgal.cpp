@@ -14,6 +14,7 @@
 #include "measures/hausdorff.h"
 #include "measures/quality.h"
 #include "mesh/creases.h"
+#include "remeshing/defaults.h"
 #include "mesh/parallel.h"
 #include "remeshing/remeshing.h"
 #include "remeshing/segment_remeshing.h"
@@ -75,8 +76,8 @@ std::vector<lwr::Curve> section_curve(const lwr::MeshArrays& in) {
     return {lw.trace(lwr::test::section_controls(in.V, in.F), true)};
 }
 
-// The add-on's pipeline with its defaults (pipeline.py: core.segment, then core.remesh with
-// segment_phase).
+// The add-on's pipeline with its defaults (pipeline.py: core.segment, then
+// core.segment_remesh).
 Run run_pipeline(const lwr::MeshArrays& in, const std::vector<lwr::Curve>& curves) {
     const auto t0 = std::chrono::steady_clock::now();
     const lwr::SegmentResult seg = lwr::segment(in.V, in.F, curves, lwr::SegmentOptions{});
