@@ -794,9 +794,9 @@ RemeshReport Remesher::run() {
     for (int v = 0; v < m_.vertices_size(); ++v)
         if (vertex_kind(m_, v) == Kind::Fixed) fixed_inputs_.push_back({v, v, corner[v]});
     for (const FixedInput& x : fixed_inputs_) report.fixed_vertices += !m_.is_isolated(x.vertex);
-    // Tall cone points, pinned where the remesh cuts them (turns of sharp lines are not: pinning
-    // them cost elephant 0.18 % -> 0.25 % Hausdorff, adaptive).
-    const double max_error = max_error_or_default(opt_.max_error, bounding_box_diagonal(m_.points()));
+    // Tall cone points, pinned where the remesh cuts them. Turns of sharp lines are not: on scans
+    // they are zigzags of noise, and a pinned vertex there pulls the remesh off the surface.
+    const double max_error = resolve_max_error(opt_.max_error, bounding_box_diagonal(m_.points()));
     for (int v : cone_vertices(m_, kConeHeight * max_error))
         if (vertex_kind(m_, v) != Kind::Fixed) cones_.push_back(v);
 
