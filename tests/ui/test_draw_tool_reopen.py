@@ -17,8 +17,8 @@ import bpy  # noqa: E402
 import numpy as np  # noqa: E402
 
 import ui_harness as H  # noqa: E402
-from livewire_remesh import core, draw_tool, live_drawing  # noqa: E402
-from ui_harness import stored, tool_state, vertex_on_piece, wait_idle  # noqa: E402
+from livewire_remesh import draw_tool, live_drawing  # noqa: E402
+from ui_harness import stored, tool_state, wait_idle  # noqa: E402
 
 OUT = H.args().out
 
@@ -26,18 +26,9 @@ OUT = H.args().out
 def test():
     os.makedirs(OUT, exist_ok=True)
     view = H.View()
-    obj = H.subdivided_suzanne()
-    view.front()
-    yield from view.key('ESC', (5, 5))       # the splash screen
-    yield from H.frames(4)
-    V, F = H.mesh_arrays(obj)
-    candidates, xy = H.pickable_vertices(view, obj, V, F)
-    lw = core.LiveWire(V, F)
-    forehead = H.choose([(0.5, 0.7)], candidates, xy, view.region)[0]
-    candidates = H.reachable(lw, candidates, forehead)    # the head, not the eyes
-    v0, v1, v2, w, a0, a1 = H.choose([(0.45, 0.68), (0.55, 0.68), (0.5, 0.3), (0.6, 0.45),
-                                      (0.35, 0.5), (0.4, 0.4)], candidates, xy, view.region)
-    at = {v: (round(xy[v][0]), round(xy[v][1])) for v in candidates}
+    obj, V, F, lw, candidates, at, chosen = yield from H.suzanne_head(
+        view, [(0.45, 0.68), (0.55, 0.68), (0.5, 0.3), (0.6, 0.45), (0.35, 0.5), (0.4, 0.4)])
+    v0, v1, v2, w, a0, a1 = chosen
 
     # Two stored curves, as the tool stores them, in their own undo step; the second (open,
     # away from the first) is the active one, so the reopened curve is found by the click.
@@ -70,14 +61,7 @@ def test():
     assert H.color_mask(view.region_pixels(shot), draw_tool.COLOR_CURVE[:3], 0.12).sum() > 50
 
     # Ctrl+click a vertex a piece passes through: it becomes a control vertex in that piece.
-    k, u = vertex_on_piece(lw, [v0, w, v2], candidates)
-    expected = [v0, w, v2]
-    expected.insert(k + 1, u)
-    view.move(at[u])
-    yield from H.frames(2)
-    yield from view.click(at[u], ctrl=True)
-    yield from wait_idle()
-    assert tool.drawing.curve.controls == expected, (tool.drawing.curve.controls, expected)
+    u, expected = yield from H.ctrl_click_into_piece(view, lw, [v0, w, v2], candidates, at)
 
     yield from view.key('RET', at[u])
     yield from H.until(lambda: not draw_tool._active, 30, "the tool to end")

@@ -352,3 +352,37 @@ def vertex_on_piece(lw, controls, candidates):
         if picks:
             return k, picks[len(picks) // 2]
     raise AssertionError("no pickable vertex inside any piece of %s" % controls)
+
+
+def suzanne_head(view, targets):
+    """(obj, V, F, lw, candidates, at, chosen): a subdivided Suzanne seen from the front (splash
+    screen closed), its pickable vertices on the head (not the eyes), their screen positions
+    ``at``, and the candidates nearest to ``targets`` (fractions of the region)."""
+    obj = subdivided_suzanne()
+    view.front()
+    yield from view.key('ESC', (5, 5))       # the splash screen
+    yield from frames(4)
+    V, F = mesh_arrays(obj)
+    candidates, xy = pickable_vertices(view, obj, V, F)
+    from livewire_remesh import core
+    lw = core.LiveWire(V, F)
+    forehead = choose([(0.5, 0.7)], candidates, xy, view.region)[0]
+    candidates = reachable(lw, candidates, forehead)
+    chosen = choose(targets, candidates, xy, view.region)
+    at = {v: (round(xy[v][0]), round(xy[v][1])) for v in candidates}
+    return obj, V, F, lw, candidates, at, chosen
+
+
+def ctrl_click_into_piece(view, lw, controls, candidates, at):
+    """Ctrl+clicks a vertex a piece of the running tool's curve passes through and checks that it
+    became a control vertex in that piece; returns (u, the control vertices expected now)."""
+    k, u = vertex_on_piece(lw, controls, candidates)
+    expected = list(controls)
+    expected.insert(k + 1, u)
+    view.move(at[u])
+    yield from frames(2)
+    yield from view.click(at[u], ctrl=True)
+    yield from wait_idle()
+    got = tool_state().drawing.curve.controls
+    assert got == expected, (got, expected)
+    return u, expected
