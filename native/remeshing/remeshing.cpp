@@ -38,10 +38,9 @@ constexpr double kDefaultTolerance = 0.001, kDefaultMinLength = 0.002, kDefaultM
 constexpr double kFlipNormalCos = 0.5;
 // Uniform mode: a collapse or flip may move the surface by at most this fraction of the local
 // target length (adaptive mode uses the tolerance). Keeps thin tips and ridges (the lion's ears).
-// With error control 0.1: a looser limit makes the control fight the collapses (cut fins refined
-// and cut again: mannequin-devil's count grew without end, elephant's and knot1's results got
-// worse). Without it the limit alone guards the surface, and 0.2 lets the short edges beside
-// lion-head's mane fins go (0.1 left 24 degree angles there), still closer than CGAL.
+// With error control 0.1: a looser limit makes the control fight the collapses (cut fins are
+// refined and cut again, and the count grows without end). Without it the limit alone guards the
+// surface, and 0.2 lets the short edges beside thin fins go (a tighter one leaves small angles).
 constexpr double kShapeDeviation = 0.1, kUncontrolledShapeDeviation = 0.2;
 // Error control: the sizing field shrinks where samples are farther from the input than this
 // fraction of max_error (the sampled Hausdorff distance also sees points between the samples),
@@ -50,8 +49,8 @@ constexpr double kShapeDeviation = 0.1, kUncontrolledShapeDeviation = 0.2;
 // this fraction of the measurement before: shorter edges did not bring the remesh closer to it.
 constexpr double kConeStall = 0.8;
 // Cones lower than this many times max_error over their neighbours are left to the error
-// control: on scans they are spikes of noise or small tips, and pinning them cost elephant
-// 0.24 % -> 0.29 % Hausdorff and 12 % of its vertices.
+// control: on scans they are spikes of noise or small tips, and pinning them pulls the remesh
+// off the surface around them and costs vertices.
 constexpr double kConeHeight = 5;
 constexpr double kErrorTarget = 0.4, kMinSizeFactor = 1.0 / 8, kGradation = 0.25;
 // Uniform mode with target_vertices: where one of the last kCountGrowthMeasurements error
