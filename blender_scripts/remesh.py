@@ -402,8 +402,8 @@ def run(args):
         print("remesh.py: warning: " + note)
 
     timer = pipeline.Timer()
-    report = {"input_file": args.input or "<Suzanne demo>", "input": None, "segmented": None,
-              "remeshed": None, "hausdorff_percent": None, "segments": None,
+    report = {"input_file": args.input or "<Suzanne demo>", "repairs": notes, "input": None,
+              "segmented": None, "remeshed": None, "hausdorff_percent": None, "segments": None,
               "curves": [{"vertices": v, "closed": c} for v, c in curves],
               "parameters": {"mode": args.mode, "target_vertices": args.target_vertices,
                              "edge_length": args.edge_length, "min_angle": args.min_angle,

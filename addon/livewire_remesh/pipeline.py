@@ -291,6 +291,24 @@ class RemeshResult:
         return wide_angles(self.report)
 
 
+def without_loose_vertices(V, F, curves=()):
+    """(V, F, curves) without the vertices no face uses, F and the curves' control vertices
+    renumbered. A remesh is of the surface; a loose vertex would also widen the bounding box that
+    the error bound and the Hausdorff percentage are taken of. ValueError for a control vertex
+    that is loose (the core's message)."""
+    used = np.zeros(len(V), dtype=bool)
+    used[np.asarray(F).ravel()] = True
+    if used.all():
+        return V, F, curves
+    for indices, _closed in curves:
+        for v in indices:
+            if not used[v]:
+                raise ValueError("control vertex %d lies on no face" % v)
+    new = np.cumsum(used) - 1
+    return (V[used], new[F].astype(F.dtype),
+            [([int(new[v]) for v in indices], closed) for indices, closed in curves])
+
+
 def remesh_job(V, F, labels=None, curves=(), params=RemeshParams(), method="refine",
                stages=None, timer=None):
     """The whole remesh of the operator and of the batch script: segment along ``curves`` (when
@@ -301,6 +319,7 @@ def remesh_job(V, F, labels=None, curves=(), params=RemeshParams(), method="refi
     from .jobs import Stages
     stages = stages or Stages(None, None)
     timer = timer or Timer()
+    V, F, curves = without_loose_vertices(V, F, curves)
     Vs, Fs, ls = V, F, labels
     if curves:
         with timer.stage("segment"):

@@ -23,22 +23,25 @@ def mesh_arrays(V, F, name):
     """(V, F, notes): the mesh repaired where the repair has one meaning and passed by the
     core's own check (non-manifold edge, bad index, degenerate face, ...); ``notes`` tell the user
     what was repaired. ValidationError naming the problem otherwise. The repairs:
+    - loose vertices (used by no face) stay, so that vertex indices stay valid; the remesh leaves
+      them out (pipeline.without_loose_vertices);
     - parts touching at a vertex get a copy of it per fan (core.split_nonmanifold_vertices; the
       copies are appended, so vertex indices stay valid);
     - faces pointing the other way than their neighbours are turned (pipeline.orient)."""
     if len(V) == 0 or len(F) == 0:
         raise ValidationError("'%s' is empty (%d vertices, %d faces)" % (name, len(V), len(F)))
+    notes = []
     if F.min() >= 0 and F.max() < len(V):
         loose = int(np.count_nonzero(np.bincount(F.ravel(), minlength=len(V)) == 0))
         if loose:
-            raise ValidationError("'%s' has %d loose vertices (used by no face): remove them "
-                                  "(Mesh > Clean Up > Delete Loose)" % (name, loose))
+            notes.append("'%s': %d loose vertices (used by no face) are left out of the result "
+                         "(Mesh > Clean Up > Delete Loose removes them from the source)"
+                         % (name, loose))
     try:
         pipeline.check(V, F)
-        return V, F, []
+        return V, F, notes
     except ValueError:
         pass    # the repairs below may help; anything else is named after them
-    notes = []
     try:
         V, F, copies = pipeline.split_nonmanifold_vertices(V, F)
         if copies:

@@ -28,6 +28,7 @@ SegmentRemeshReport segment_remesh(SurfaceMesh& mesh, const RemeshOptions& rar, 
     validate(rar);  // both before phase 1, so that a bad phase-2 option costs no remesh
     validate(angles);
     const auto start = std::chrono::steady_clock::now();
+    mesh.delete_isolated_vertices();  // the result has none; nor may they widen the bound's box
     if (mesh.has_garbage()) mesh.garbage_collection();
     const Points V0 = mesh.points();
     const Faces F0 = mesh.faces();

@@ -17,7 +17,7 @@ from addon_helpers import REPO, make_mesh_object, select_in_order
 
 SCRIPT = os.path.join(REPO, "blender_scripts", "remesh.py")
 TET = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 2 3 4\nf 3 1 4\n"
-REPORT_KEYS = {"input", "segmented", "remeshed", "hausdorff_percent", "segments", "seconds",
+REPORT_KEYS = {"repairs", "input", "segmented", "remeshed", "hausdorff_percent", "segments", "seconds",
                "remesh_report", "remeshed_bad_angles", "remeshed_degenerate_faces"}
 
 
@@ -123,6 +123,28 @@ def test_default_demo_blend_contents(tmp_path, run_main):
     settings = bpy.context.scene.livewire_remesh
     assert settings.quality_remeshed.valid and settings.quality_remeshed.faces == len(F)
     assert settings.hausdorff_percent == pytest.approx(report["hausdorff_percent"])
+
+
+def test_loose_vertex_is_left_out_and_reported(tmp_path, run_main):
+    obj = make_mesh_object("Ball", subdivisions=3)
+    select_in_order(obj, [0, 7, 30])
+    bpy.ops.livewire_remesh.add_curve(closed=True)
+    bpy.ops.object.mode_set(mode='OBJECT')
+    obj.data.vertices.add(1)
+    obj.data.vertices[-1].co = (5, 5, 5)
+    surface = np.array([v.co[:] for v in obj.data.vertices][:-1])
+    blend = str(tmp_path / "ball.blend")
+    bpy.ops.wm.save_as_mainfile(filepath=blend, copy=True)
+    proc = run_main(blend, "--output-dir", tmp_path / "out")
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    report = json.loads((tmp_path / "out" / "ball_report.json").read_text())
+    check_report(report, proc)
+    assert len(report["repairs"]) == 1 and "1 loose vertices" in report["repairs"][0]
+    assert "warning:" in proc.stdout and "1 loose vertices" in proc.stdout
+    assert report["segments"] == 2
+    # The bound is taken of the surface's box, not of one stretched to the loose vertex.
+    diag = np.linalg.norm(surface.max(axis=0) - surface.min(axis=0))
+    assert report["bound"]["max_error"] == pytest.approx(0.002 * diag, rel=1e-6)
 
 
 def test_obj_input_with_curves_json(tmp_path, run_main):

@@ -154,12 +154,13 @@ def test_validate_non_manifold_uses_core():
         validate.mesh_arrays(V, F, "bad")
 
 
-def test_validate_loose_vertex():
+def test_validate_keeps_a_loose_vertex_and_says_so():
     obj = make_mesh_object()
     obj.data.vertices.add(1)
     V, F, _ = convert.mesh_to_arrays(obj)
-    with pytest.raises(ValidationError, match="1 loose vertices"):
-        validate.mesh_arrays(V, F, obj.name)
+    V2, F2, notes = validate.mesh_arrays(V, F, obj.name)
+    assert V2 is V and F2 is F        # indices stay valid for the curves
+    assert len(notes) == 1 and "1 loose vertices (used by no face) are left out" in notes[0]
 
 
 def test_measure_operator_fills_quality_box():

@@ -1,7 +1,7 @@
 import bpy
 import pytest
 
-from addon_helpers import make_mesh_object, select_in_order
+from addon_helpers import link_active, make_mesh_object, select_in_order
 
 
 def curves_of(obj):
@@ -123,9 +123,12 @@ def test_add_curve_traces_when_available():
 
 
 def test_add_curve_untraceable_mesh_still_adds_with_warning():
-    """A mesh the core refuses (here: loose vertex) still gets the curve; tracing is skipped."""
-    obj = make_mesh_object("Loose")
-    obj.data.vertices.add(1)
+    """A mesh the core refuses (here: a non-manifold edge) still gets the curve; tracing is
+    skipped."""
+    mesh = bpy.data.meshes.new("Fin")
+    mesh.from_pydata([(0, 0, 0), (1, 0, 0), (0, 1, 0), (0, -1, 0), (0, 0, 1)], [],
+                     [(0, 1, 2), (1, 0, 3), (0, 1, 4)])
+    obj = link_active(bpy.data.objects.new("Fin", mesh))
     select_in_order(obj, [0, 1])
     assert bpy.ops.livewire_remesh.add_curve() == {'FINISHED'}
     assert len(obj.livewire_remesh.curves) == 1 and len(obj.livewire_remesh.curves[0].path) == 0

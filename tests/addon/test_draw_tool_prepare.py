@@ -32,10 +32,19 @@ def test_prepare_repairs_what_the_operators_repair():
 
 
 def test_prepare_refuses_a_bad_mesh_with_its_name():
+    # three triangles sharing one edge: non-manifold
+    V = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1]], float)
+    F = np.array([[0, 1, 2], [1, 0, 3], [0, 1, 4]], np.int32)
+    with pytest.raises(ValueError, match="'fin' cannot be processed"):
+        draw_tool.prepare(V, F, "fin")
+
+
+def test_prepare_takes_a_mesh_with_a_loose_vertex():
     V, F = core.icosphere(1)
-    V = np.vstack([V, [[5.0, 5.0, 5.0]]])       # a loose vertex
-    with pytest.raises(ValueError, match="'ball' has 1 loose vertices"):
-        draw_tool.prepare(V, F, "ball")
+    V = np.vstack([V, [[5.0, 5.0, 5.0]]])
+    prepared = draw_tool.prepare(V, F, "ball")
+    assert len(prepared.notes) == 1 and "loose" in prepared.notes[0]
+    assert len(prepared.V) == len(V)            # picked indices are the mesh's own
 
 
 def test_a_cancel_stops_at_the_next_stage():
