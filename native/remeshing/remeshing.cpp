@@ -31,7 +31,6 @@ constexpr double kSplitRatio = 4.0 / 3.0;
 constexpr double kCollapseRatio = 4.0 / 5.0;
 constexpr int kMaxSweeps = 10;      // bound on the split / collapse / flip sweeps of one pass
 constexpr int kSmoothingSteps = 5;  // tangential smoothing steps per iteration
-constexpr double kMaxVertices = 2e7;
 // Default sizing parameters, as fractions of the bounding-box diagonal.
 constexpr double kDefaultTolerance = 0.001, kDefaultMinLength = 0.002, kDefaultMaxLength = 0.05;
 // A flip's new faces must keep their normals within 60 degrees of the old ones' mean.
@@ -279,7 +278,7 @@ void Remesher::setup_sizing(Points V, Faces F, RemeshReport& report) {
         for (size_t v = 0; v < kappa.size(); ++v)
             base[v] = sizing_from_curvature(kappa[v], report.tolerance, report.min_edge_length,
                                             report.max_edge_length);
-        if (vertices_for_length(surface_area(m_), report.min_edge_length) > kMaxVertices)
+        if (vertices_for_length(surface_area(m_), report.min_edge_length) > kMaxTargetVertices)
             throw std::invalid_argument("remesh: min_edge_length too small (more than 2e7 vertices)");
         sizing_ = std::make_unique<SizingField>(std::move(V), std::move(F), std::move(base), kMinSizeFactor,
                                                 report.min_edge_length, kGradation);
@@ -300,7 +299,7 @@ double Remesher::uniform_length() const {
         length = std::sqrt(2.0 * surface_area(m_) / (std::sqrt(3.0) * opt_.target_vertices));
     if (length == 0) length = mean_edge_length(m_);
     if (!(length > 0)) throw std::invalid_argument("remesh: the mesh has no extent");
-    if (vertices_for_length(surface_area(m_), length) > kMaxVertices)
+    if (vertices_for_length(surface_area(m_), length) > kMaxTargetVertices)
         throw std::invalid_argument("remesh: target_edge_length too small (more than 2e7 vertices)");
     return length;
 }
