@@ -792,11 +792,6 @@ RemeshReport Remesher::run() {
     for (int v = 0; v < m_.vertices_size(); ++v)
         if (vertex_kind(m_, v) == Kind::Fixed) fixed_inputs_.push_back({v, v, corner[v]});
     for (const FixedInput& x : fixed_inputs_) report.fixed_vertices += !m_.is_isolated(x.vertex);
-    // Tall cone points, pinned where the remesh cuts them. Turns of sharp lines are not: on scans
-    // they are zigzags of noise, and a pinned vertex there pulls the remesh off the surface.
-    const double max_error = resolve_max_error(opt_.max_error, bounding_box_diagonal(m_.points()));
-    for (int v : cone_vertices(m_, kConeHeight * max_error))
-        if (vertex_kind(m_, v) != Kind::Fixed) cones_.push_back(v);
 
     Points V = m_.points();
     Faces F = m_.faces();
@@ -812,6 +807,10 @@ RemeshReport Remesher::run() {
         lines_ = std::make_unique<AabbTree>(V, line_F_);
     }
     setup_sizing(std::move(V), std::move(F), report);
+    // Tall cone points, pinned where the remesh cuts them. Turns of sharp lines are not: on scans
+    // they are zigzags of noise, and a pinned vertex there pulls the remesh off the surface.
+    for (int v : cone_vertices(m_, kConeHeight * report.max_error))
+        if (vertex_kind(m_, v) != Kind::Fixed) cones_.push_back(v);
     surface_face_.assign(m_.vertices_size(), -1);
     line_face_.assign(m_.vertices_size(), -1);
 

@@ -125,24 +125,36 @@ def test_default_demo_blend_contents(tmp_path, run_main):
     assert settings.hausdorff_percent == pytest.approx(report["hausdorff_percent"])
 
 
-def test_loose_vertex_is_left_out_and_reported(tmp_path, run_main):
+def _ball_with_curve_run(tmp_path, run_main, edit=lambda obj: None):
+    """Runs the script on a saved .blend of a ball with one stored closed curve (``edit`` may
+    change the mesh before saving); (proc, report), checked."""
     obj = make_mesh_object("Ball", subdivisions=3)
     select_in_order(obj, [0, 7, 30])
     bpy.ops.livewire_remesh.add_curve(closed=True)
     bpy.ops.object.mode_set(mode='OBJECT')
-    obj.data.vertices.add(1)
-    obj.data.vertices[-1].co = (5, 5, 5)
-    surface = np.array([v.co[:] for v in obj.data.vertices][:-1])
+    edit(obj)
     blend = str(tmp_path / "ball.blend")
     bpy.ops.wm.save_as_mainfile(filepath=blend, copy=True)
     proc = run_main(blend, "--output-dir", tmp_path / "out")
     assert proc.returncode == 0, proc.stdout + proc.stderr
     report = json.loads((tmp_path / "out" / "ball_report.json").read_text())
     check_report(report, proc)
+    return proc, report
+
+
+def test_loose_vertex_is_left_out_and_reported(tmp_path, run_main):
+    surface = []
+
+    def add_loose_vertex(obj):
+        surface.extend(v.co[:] for v in obj.data.vertices)
+        obj.data.vertices.add(1)
+        obj.data.vertices[-1].co = (5, 5, 5)
+    proc, report = _ball_with_curve_run(tmp_path, run_main, add_loose_vertex)
     assert len(report["repairs"]) == 1 and "1 loose vertices" in report["repairs"][0]
     assert "warning:" in proc.stdout and "1 loose vertices" in proc.stdout
     assert report["segments"] == 2
     # The bound is taken of the surface's box, not of one stretched to the loose vertex.
+    surface = np.array(surface)
     diag = np.linalg.norm(surface.max(axis=0) - surface.min(axis=0))
     assert report["bound"]["max_error"] == pytest.approx(0.002 * diag, rel=1e-6)
 
@@ -164,16 +176,7 @@ def test_obj_input_with_curves_json(tmp_path, run_main):
 
 
 def test_blend_input_uses_stored_curves(tmp_path, run_main):
-    obj = make_mesh_object("Ball", subdivisions=3)
-    select_in_order(obj, [0, 7, 30])
-    bpy.ops.livewire_remesh.add_curve(closed=True)
-    bpy.ops.object.mode_set(mode='OBJECT')
-    blend = str(tmp_path / "ball.blend")
-    bpy.ops.wm.save_as_mainfile(filepath=blend, copy=True)
-    proc = run_main(blend, "--output-dir", tmp_path / "out")
-    assert proc.returncode == 0, proc.stdout + proc.stderr
-    report = json.loads((tmp_path / "out" / "ball_report.json").read_text())
-    check_report(report, proc)
+    proc, report = _ball_with_curve_run(tmp_path, run_main)
     assert [(c["vertices"], c["closed"]) for c in report["curves"]] == [([0, 7, 30], True)]
     assert report["curves"][0]["traced_points"] >= 3
     assert report["segments"] == 2

@@ -95,14 +95,28 @@ BAD_ANGLES = [
 ]
 
 
-@pytest.mark.parametrize("field, value, message", BAD_RAR, ids=["%s=%s" % c[:2] for c in BAD_RAR])
-def test_each_bad_remesh_option_gets_its_error(field, value, message):
+def _calls(phase, V, F, options, field, value):
+    """Every way a bad option reaches the core: the options object, a keyword, the pipeline."""
+    if phase == "phase1":
+        return (lambda: core.remesh(V, F, None, options),
+                lambda: core.remesh(V, F, **{field: value}),
+                lambda: core.segment_remesh(V, F, phase1=options))
+    return (lambda: core.remove_small_angles(V, F, None, options),
+            lambda: core.remove_small_angles(V, F, **{field: value}),
+            lambda: core.segment_remesh(V, F, phase2=options))
+
+
+BAD = [("phase1", core.RemeshOptions) + c for c in BAD_RAR] + \
+    [("phase2", core.SmallAngleOptions) + c for c in BAD_ANGLES]
+
+
+@pytest.mark.parametrize("phase, Options, field, value, message", BAD,
+                         ids=["%s=%s" % c[2:4] for c in BAD])
+def test_each_bad_option_gets_its_error(phase, Options, field, value, message):
     V, F = _sphere()
-    options = core.RemeshOptions()
+    options = Options()
     setattr(options, field, value)
-    for call in (lambda: core.remesh(V, F, None, options),
-                 lambda: core.remesh(V, F, **{field: value}),
-                 lambda: core.segment_remesh(V, F, phase1=options)):
+    for call in _calls(phase, V, F, options, field, value):
         with pytest.raises(ValueError) as err:
             call()
         assert str(err.value) == message
@@ -112,19 +126,6 @@ def test_min_edge_length_above_max_is_named():
     V, F = _sphere()
     with pytest.raises(ValueError, match=r"RemeshOptions.min_edge_length must be at most max_edge_length, got 0.5"):
         core.remesh(V, F, mode="adaptive", min_edge_length=0.5, max_edge_length=0.1)
-
-
-@pytest.mark.parametrize("field, value, message", BAD_ANGLES, ids=["%s=%s" % c[:2] for c in BAD_ANGLES])
-def test_each_bad_small_angle_option_gets_its_error(field, value, message):
-    V, F = _sphere()
-    options = core.SmallAngleOptions()
-    setattr(options, field, value)
-    for call in (lambda: core.remove_small_angles(V, F, None, options),
-                 lambda: core.remove_small_angles(V, F, **{field: value}),
-                 lambda: core.segment_remesh(V, F, phase2=options)):
-        with pytest.raises(ValueError) as err:
-            call()
-        assert str(err.value) == message
 
 
 def test_a_value_the_field_cannot_hold_is_a_type_error():
