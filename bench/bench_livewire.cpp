@@ -60,7 +60,8 @@ void report(const std::string& name, const MeshArrays& m) {
     row("SurfaceMesh (validated)", sw.lap());
     const Curvature c = principal_curvatures(mesh);
     row("principal_curvatures", sw.lap());
-    const MetricField a = anisotropic_metric(c, PrincipalDirection::Max), b = anisotropic_metric(c, PrincipalDirection::Min);
+    const MetricField a = anisotropic_metric(c, PrincipalDirection::Max),
+                      b = anisotropic_metric(c, PrincipalDirection::Min);
     row("two metric fields", sw.lap());
     LiveWire lw(m.V, m.F);
     row("LiveWire build (all of the above + graph)", sw.lap());

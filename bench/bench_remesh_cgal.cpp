@@ -14,12 +14,12 @@
 #include "measures/hausdorff.h"
 #include "measures/quality.h"
 #include "mesh/creases.h"
-#include "remeshing/defaults.h"
 #include "mesh/parallel.h"
+#include "remeshing/defaults.h"
 #include "remeshing/remeshing.h"
 #include "remeshing/segment_remeshing.h"
-#include "segmentation/segmentation.h"
 #include "section_curve.h"
+#include "segmentation/segmentation.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/remesh.h>
@@ -28,9 +28,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <limits>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -100,10 +100,9 @@ Run run_cgal(const lwr::MeshArrays& in, double length) {
     for (auto e : mesh.edges())
         if (mesh.is_border(e)) constrained[e] = true;
     const auto t0 = std::chrono::steady_clock::now();
-    PMP::isotropic_remeshing(faces(mesh), length, mesh,
-                             CGAL::parameters::number_of_iterations(10)
-                                 .edge_is_constrained_map(constrained)
-                                 .protect_constraints(false));
+    PMP::isotropic_remeshing(
+        faces(mesh), length, mesh,
+        CGAL::parameters::number_of_iterations(10).edge_is_constrained_map(constrained).protect_constraints(false));
     const double s = seconds_since(t0);
     mesh.collect_garbage();
     Run r;
@@ -133,8 +132,8 @@ void print_row(const std::string& name, const char* who, const Run& r, const lwr
     const lwr::QualityReport q = lwr::quality(r.V, r.F);
     const double hd = lwr::hausdorff_percent(in.V, in.F, r.V, r.F);
     std::printf("| %s | %s | %.3f | %d | %.3f | %.4f | %.2f | %.2f | %.2f | %.3f | %.3f | %.1f | %.3f |\n",
-                name.c_str(), who, r.seconds, q.vertices, q.q_min, q.q_avg, q.angle_min, q.angle_min_avg,
-                q.angle_max, q.small_angle_percent, q.ar_max, q.regular_percent, hd);
+                name.c_str(), who, r.seconds, q.vertices, q.q_min, q.q_avg, q.angle_min, q.angle_min_avg, q.angle_max,
+                q.small_angle_percent, q.ar_max, q.regular_percent, hd);
 }
 
 }  // namespace
@@ -145,17 +144,23 @@ int main(int argc, char** argv) {
     bool pipeline = false;
     for (int i = 1; i < argc; ++i) {
         const std::string arg = argv[i];
-        if (arg == "--runs" && i + 1 < argc) runs = std::max(1, std::stoi(argv[++i]));
-        else if (arg == "--threads" && i + 1 < argc) lwr::set_max_threads(std::max(0, std::stoi(argv[++i])));
-        else if (arg == "--pipeline") pipeline = true;
-        else paths.push_back(arg);
+        if (arg == "--runs" && i + 1 < argc)
+            runs = std::max(1, std::stoi(argv[++i]));
+        else if (arg == "--threads" && i + 1 < argc)
+            lwr::set_max_threads(std::max(0, std::stoi(argv[++i])));
+        else if (arg == "--pipeline")
+            pipeline = true;
+        else
+            paths.push_back(arg);
     }
     std::printf("ours: %s, threads: %d\n\n", pipeline ? "the whole pipeline" : "RAR", lwr::max_threads());
     if (paths.empty())
         for (const auto& entry : std::filesystem::directory_iterator(LWR_MESH_DIR))
             if (entry.path().extension() == ".off") paths.push_back(entry.path().string());
     std::sort(paths.begin(), paths.end());
-    std::printf("| mesh | method | seconds | V | Q_min | Q_avg | theta_min | theta_min_avg | theta_max | <30 %% | AR_max | regular %% | Hausdorff %% |\n");
+    std::printf(
+        "| mesh | method | seconds | V | Q_min | Q_avg | theta_min | theta_min_avg | theta_max | <30 %% | AR_max | "
+        "regular %% | Hausdorff %% |\n");
     std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     std::vector<std::string> ratios;
     for (const auto& path : paths) {

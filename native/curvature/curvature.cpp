@@ -11,9 +11,7 @@ namespace {
 
 using Mat3 = Eigen::Matrix3d;
 
-bool is_live_vertex(const SurfaceMesh& mesh, int v) {
-    return !mesh.is_deleted_vertex(v) && !mesh.is_isolated(v);
-}
+bool is_live_vertex(const SurfaceMesh& mesh, int v) { return !mesh.is_deleted_vertex(v) && !mesh.is_isolated(v); }
 
 // Signed dihedral angle of an interior edge: angle between the two face normals, positive when
 // the surface is convex there (the far corner of one face lies below the other face's plane).

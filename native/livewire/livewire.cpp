@@ -75,8 +75,7 @@ SurfaceMesh renumbered(const SurfaceMesh& mesh, const std::vector<int>& order) {
         const std::array<int, 3> c = {index[fv[0]], index[fv[1]], index[fv[2]]};
         faces.push_back({std::min({c[0], c[1], c[2]}), c});
     }
-    std::stable_sort(faces.begin(), faces.end(),
-                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::stable_sort(faces.begin(), faces.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
     Faces F(faces.size(), 3);
     for (size_t f = 0; f < faces.size(); ++f)
         for (int i = 0; i < 3; ++i) F(f, i) = faces[f].second[i];
@@ -383,7 +382,7 @@ void propagate(const SteinerGraph& g, const SearchField& field, int source, int 
         const auto top = queue.pop();
         const float d = top.first;
         const int u = top.second;
-        if (d != dist[u]) continue;  // stale: u was reached cheaper since
+        if (d != dist[u]) continue;                                // stale: u was reached cheaper since
         if (stop_at >= 0 && queue.floor() > dist[stop_at]) break;  // nothing queued can improve it
         NodeSite su;
         auto relax = [&](int v, float cost) {
@@ -428,8 +427,8 @@ void propagate(const SteinerGraph& g, const SearchField& field, int source, int 
 void propagate_all(const SteinerGraph& g, const std::vector<SearchField>& fields, int source, int stop_at,
                    std::vector<Search>& searches) {
     searches.resize(fields.size());
-    parallel_for(static_cast<int>(fields.size()),
-                 [&](int i) { propagate(g, fields[i], source, stop_at, searches[i]); }, 1);
+    parallel_for(
+        static_cast<int>(fields.size()), [&](int i) { propagate(g, fields[i], source, stop_at, searches[i]); }, 1);
 }
 
 // The cheapest search's node path source -> w (w reachable in at least one of them).
@@ -499,25 +498,29 @@ LiveWire::LiveWire(const Points& V, const Faces& F, const LiveWireOptions& optio
     check_options(options);
     Impl& m = *impl_;
     m.mesh = validated_mesh(V, F, "LiveWire");
-    const long long nodes = m.mesh.vertices_size() + static_cast<long long>(options.steiner_points) * m.mesh.edges_size();
+    const long long nodes =
+        m.mesh.vertices_size() + static_cast<long long>(options.steiner_points) * m.mesh.edges_size();
     if (nodes > std::numeric_limits<int>::max())
         throw std::invalid_argument("LiveWire: " + std::to_string(m.mesh.edges_size()) + " edges with " +
                                     std::to_string(options.steiner_points) +
                                     " Steiner points each are too many graph nodes; use fewer points");
     // The graph does not depend on the metric: build both at once.
     std::vector<MetricField> metrics;
-    parallel_for(2, [&](int part) {
-        if (part == 0) {
-            m.component = connected_components(m.mesh);
-            m.graph = SteinerGraph(m.mesh, options.steiner_points);
-        } else if (options.metric == LiveWireOptions::Metric::Anisotropic) {
-            m.curvature = principal_curvatures(m.mesh, options.curvature_smoothing);
-            for (PrincipalDirection d : {PrincipalDirection::Max, PrincipalDirection::Min})
-                metrics.push_back(anisotropic_metric(m.curvature, d, options.alpha));
-        } else {
-            metrics.emplace_back();
-        }
-    }, 1);
+    parallel_for(
+        2,
+        [&](int part) {
+            if (part == 0) {
+                m.component = connected_components(m.mesh);
+                m.graph = SteinerGraph(m.mesh, options.steiner_points);
+            } else if (options.metric == LiveWireOptions::Metric::Anisotropic) {
+                m.curvature = principal_curvatures(m.mesh, options.curvature_smoothing);
+                for (PrincipalDirection d : {PrincipalDirection::Max, PrincipalDirection::Min})
+                    metrics.push_back(anisotropic_metric(m.curvature, d, options.alpha));
+            } else {
+                metrics.emplace_back();
+            }
+        },
+        1);
     for (const MetricField& f : metrics) m.fields.push_back(search_field(m.graph, f));
 }
 
@@ -535,8 +538,7 @@ int LiveWire::seed_vertex() const {
 Curve LiveWire::trace(const std::vector<int>& control_vertices, bool closed) const {
     const Impl& m = *impl_;
     const int n = static_cast<int>(control_vertices.size());
-    if (n < 2)
-        throw std::invalid_argument("trace: need at least two control vertices, got " + std::to_string(n));
+    if (n < 2) throw std::invalid_argument("trace: need at least two control vertices, got " + std::to_string(n));
     for (int v : control_vertices) m.check_vertex(v, "trace: control vertex");
     const int pieces = closed ? n : n - 1;
     for (int i = 0; i < pieces; ++i) {

@@ -22,145 +22,147 @@ constexpr int kProgressSlices = 20;  // progress reports per direction
 
 // What to sample on one mesh. Samples are generated on the fly, so memory stays O(faces).
 struct Sampling {
-  std::vector<int> vertices;                // vertices used by some face
-  std::vector<std::pair<int, int>> edges;   // each undirected edge once
-  std::vector<int> face_samples;            // interior samples per face
-  size_t sample_count = 0;
+    std::vector<int> vertices;               // vertices used by some face
+    std::vector<std::pair<int, int>> edges;  // each undirected edge once
+    std::vector<int> face_samples;           // interior samples per face
+    size_t sample_count = 0;
 
-  size_t item_count() const { return vertices.size() + edges.size() + face_samples.size(); }
+    size_t item_count() const { return vertices.size() + edges.size() + face_samples.size(); }
 };
 
 Sampling make_sampling(const Points& V, const Faces& F, int samples_per_unit_area_hint) {
-  Sampling s;
-  std::vector<char> used(V.rows(), 0);
-  s.edges.reserve(3 * F.rows());
-  std::vector<double> area(F.rows());
-  double total_area = 0;
-  for (Eigen::Index t = 0; t < F.rows(); ++t) {
-    for (int k = 0; k < 3; ++k) {
-      const int a = F(t, k), b = F(t, (k + 1) % 3);
-      used[a] = 1;
-      s.edges.emplace_back(std::min(a, b), std::max(a, b));
+    Sampling s;
+    std::vector<char> used(V.rows(), 0);
+    s.edges.reserve(3 * F.rows());
+    std::vector<double> area(F.rows());
+    double total_area = 0;
+    for (Eigen::Index t = 0; t < F.rows(); ++t) {
+        for (int k = 0; k < 3; ++k) {
+            const int a = F(t, k), b = F(t, (k + 1) % 3);
+            used[a] = 1;
+            s.edges.emplace_back(std::min(a, b), std::max(a, b));
+        }
+        const Vec3 a = V.row(F(t, 0)), b = V.row(F(t, 1)), c = V.row(F(t, 2));
+        area[t] = 0.5 * (b - a).cross(c - a).norm();
+        total_area += area[t];
     }
-    const Vec3 a = V.row(F(t, 0)), b = V.row(F(t, 1)), c = V.row(F(t, 2));
-    area[t] = 0.5 * (b - a).cross(c - a).norm();
-    total_area += area[t];
-  }
-  std::sort(s.edges.begin(), s.edges.end());
-  s.edges.erase(std::unique(s.edges.begin(), s.edges.end()), s.edges.end());
-  for (Eigen::Index i = 0; i < V.rows(); ++i)
-    if (used[i]) s.vertices.push_back(static_cast<int>(i));
+    std::sort(s.edges.begin(), s.edges.end());
+    s.edges.erase(std::unique(s.edges.begin(), s.edges.end()), s.edges.end());
+    for (Eigen::Index i = 0; i < V.rows(); ++i)
+        if (used[i]) s.vertices.push_back(static_cast<int>(i));
 
-  const double fixed = double(s.vertices.size() + s.edges.size());
-  double budget = samples_per_unit_area_hint > 0 ? samples_per_unit_area_hint * total_area
-                                                 : std::max(0.0, 10.0 * double(F.rows()) - fixed);
-  budget = std::min(budget, kMaxFaceSamples);
-  // Error diffusion spreads the budget by area while keeping the total exact and deterministic.
-  s.face_samples.resize(F.rows(), 0);
-  s.sample_count = s.vertices.size() + s.edges.size();
-  double carry = 0;
-  for (Eigen::Index t = 0; t < F.rows() && total_area > 0; ++t) {
-    carry += budget * area[t] / total_area;
-    const int k = static_cast<int>(std::floor(carry));
-    carry -= k;
-    s.face_samples[t] = k;
-    s.sample_count += k;
-  }
-  return s;
+    const double fixed = double(s.vertices.size() + s.edges.size());
+    double budget = samples_per_unit_area_hint > 0 ? samples_per_unit_area_hint * total_area
+                                                   : std::max(0.0, 10.0 * double(F.rows()) - fixed);
+    budget = std::min(budget, kMaxFaceSamples);
+    // Error diffusion spreads the budget by area while keeping the total exact and deterministic.
+    s.face_samples.resize(F.rows(), 0);
+    s.sample_count = s.vertices.size() + s.edges.size();
+    double carry = 0;
+    for (Eigen::Index t = 0; t < F.rows() && total_area > 0; ++t) {
+        carry += budget * area[t] / total_area;
+        const int k = static_cast<int>(std::floor(carry));
+        carry -= k;
+        s.face_samples[t] = k;
+        s.sample_count += k;
+    }
+    return s;
 }
 
 // Sample i of a face from the R2 sequence (Roberts 2018), folded from the unit square into the triangle.
 Vec3 face_sample(const Vec3& a, const Vec3& b, const Vec3& c, int i) {
-  constexpr double g = 1.32471795724474602596;  // plastic number
-  const double n = i + 1;
-  double u = 0.5 + n / g, v = 0.5 + n / (g * g);
-  u -= std::floor(u);
-  v -= std::floor(v);
-  if (u + v > 1) {
-    u = 1 - u;
-    v = 1 - v;
-  }
-  return a + u * (b - a) + v * (c - a);
+    constexpr double g = 1.32471795724474602596;  // plastic number
+    const double n = i + 1;
+    double u = 0.5 + n / g, v = 0.5 + n / (g * g);
+    u -= std::floor(u);
+    v -= std::floor(v);
+    if (u + v > 1) {
+        u = 1 - u;
+        v = 1 - v;
+    }
+    return a + u * (b - a) + v * (c - a);
 }
 
 // Largest distance from the samples of (V, F) to the mesh of `tree`; `report(share done)` after
 // each slice of the blocks (at most kProgressSlices).
 double one_sided(const Points& V, const Faces& F, const Sampling& s, const AabbTree& tree,
                  const std::function<void(double)>& report) {
-  const size_t items = s.item_count(), nv = s.vertices.size(), ne = s.edges.size();
-  const int blocks = static_cast<int>((items + kBlock - 1) / kBlock);
-  std::vector<double> block_max_sq(blocks, 0.0);
-  const auto run_block = [&](int block) {
-    double max_sq = 0;
-    const size_t begin = static_cast<size_t>(block) * kBlock;
-    const size_t end = std::min(items, begin + kBlock);
-    // Consecutive samples are close, so d(prev) + |q - prev| bounds d(q) and prunes the search.
-    bool have_prev = false;
-    Vec3 prev = Vec3::Zero();
-    double prev_d = 0;
-    const auto visit = [&](const Vec3& q) {
-      ClosestPoint hit;
-      if (have_prev) {
-        const double bound = prev_d + (q - prev).norm();
-        hit = tree.closest_point(q, bound * bound * (1 + 1e-9));
-      } else {
-        hit = tree.closest_point(q);
-      }
-      have_prev = true;
-      prev = q;
-      prev_d = std::sqrt(hit.sq_distance);
-      max_sq = std::max(max_sq, hit.sq_distance);
+    const size_t items = s.item_count(), nv = s.vertices.size(), ne = s.edges.size();
+    const int blocks = static_cast<int>((items + kBlock - 1) / kBlock);
+    std::vector<double> block_max_sq(blocks, 0.0);
+    const auto run_block = [&](int block) {
+        double max_sq = 0;
+        const size_t begin = static_cast<size_t>(block) * kBlock;
+        const size_t end = std::min(items, begin + kBlock);
+        // Consecutive samples are close, so d(prev) + |q - prev| bounds d(q) and prunes the search.
+        bool have_prev = false;
+        Vec3 prev = Vec3::Zero();
+        double prev_d = 0;
+        const auto visit = [&](const Vec3& q) {
+            ClosestPoint hit;
+            if (have_prev) {
+                const double bound = prev_d + (q - prev).norm();
+                hit = tree.closest_point(q, bound * bound * (1 + 1e-9));
+            } else {
+                hit = tree.closest_point(q);
+            }
+            have_prev = true;
+            prev = q;
+            prev_d = std::sqrt(hit.sq_distance);
+            max_sq = std::max(max_sq, hit.sq_distance);
+        };
+        for (size_t item = begin; item < end; ++item) {
+            if (item < nv) {
+                visit(V.row(s.vertices[item]));
+            } else if (item < nv + ne) {
+                const auto [a, b] = s.edges[item - nv];
+                visit(0.5 * (V.row(a) + V.row(b)).transpose());
+            } else {
+                const Eigen::Index t = static_cast<Eigen::Index>(item - nv - ne);
+                const Vec3 a = V.row(F(t, 0)), b = V.row(F(t, 1)), c = V.row(F(t, 2));
+                for (int i = 0; i < s.face_samples[t]; ++i) visit(face_sample(a, b, c, i));
+            }
+        }
+        block_max_sq[block] = max_sq;
     };
-    for (size_t item = begin; item < end; ++item) {
-      if (item < nv) {
-        visit(V.row(s.vertices[item]));
-      } else if (item < nv + ne) {
-        const auto [a, b] = s.edges[item - nv];
-        visit(0.5 * (V.row(a) + V.row(b)).transpose());
-      } else {
-        const Eigen::Index t = static_cast<Eigen::Index>(item - nv - ne);
-        const Vec3 a = V.row(F(t, 0)), b = V.row(F(t, 1)), c = V.row(F(t, 2));
-        for (int i = 0; i < s.face_samples[t]; ++i) visit(face_sample(a, b, c, i));
-      }
+    // Each slice keeps enough blocks for every thread.
+    const int slices = std::clamp(blocks / (kParallelBlocks * max_threads()), 1, kProgressSlices);
+    for (int slice = 0; slice < slices; ++slice) {
+        const int first = static_cast<int>(static_cast<long long>(blocks) * slice / slices);
+        const int last = static_cast<int>(static_cast<long long>(blocks) * (slice + 1) / slices);
+        parallel_for(
+            last - first, [&](int k) { run_block(first + k); }, kParallelBlocks);
+        report(static_cast<double>(last) / blocks);
     }
-    block_max_sq[block] = max_sq;
-  };
-  // Each slice keeps enough blocks for every thread.
-  const int slices = std::clamp(blocks / (kParallelBlocks * max_threads()), 1, kProgressSlices);
-  for (int slice = 0; slice < slices; ++slice) {
-    const int first = static_cast<int>(static_cast<long long>(blocks) * slice / slices);
-    const int last = static_cast<int>(static_cast<long long>(blocks) * (slice + 1) / slices);
-    parallel_for(last - first, [&](int k) { run_block(first + k); }, kParallelBlocks);
-    report(static_cast<double>(last) / blocks);
-  }
-  return blocks ? std::sqrt(*std::max_element(block_max_sq.begin(), block_max_sq.end())) : 0.0;
+    return blocks ? std::sqrt(*std::max_element(block_max_sq.begin(), block_max_sq.end())) : 0.0;
 }
 
 }  // namespace
 
 double hausdorff_distance(const Points& V1, const Faces& F1, const Points& V2, const Faces& F2,
                           int samples_per_unit_area_hint, const Progress& progress) {
-  if (samples_per_unit_area_hint < 0)
-    throw std::invalid_argument("hausdorff_distance: samples_per_unit_area_hint must not be negative");
-  report_progress(progress, 0);
-  // The trees check both meshes before anything is sampled.
-  const AabbTree tree1(V1, F1), tree2(V2, F2);
-  // The trees take about a tenth of the time, each direction about half the rest.
-  report_progress(progress, 0.1);
-  const double d12 = one_sided(V1, F1, make_sampling(V1, F1, samples_per_unit_area_hint), tree2,
-                               [&](double t) { report_progress(progress, 0.1 + 0.45 * t); });
-  const double d21 = one_sided(V2, F2, make_sampling(V2, F2, samples_per_unit_area_hint), tree1,
-                               [&](double t) { report_progress(progress, 0.55 + 0.45 * t); });
-  report_progress(progress, 1);
-  return std::max(d12, d21);
+    if (samples_per_unit_area_hint < 0)
+        throw std::invalid_argument("hausdorff_distance: samples_per_unit_area_hint must not be negative");
+    report_progress(progress, 0);
+    // The trees check both meshes before anything is sampled.
+    const AabbTree tree1(V1, F1), tree2(V2, F2);
+    // The trees take about a tenth of the time, each direction about half the rest.
+    report_progress(progress, 0.1);
+    const double d12 = one_sided(V1, F1, make_sampling(V1, F1, samples_per_unit_area_hint), tree2,
+                                 [&](double t) { report_progress(progress, 0.1 + 0.45 * t); });
+    const double d21 = one_sided(V2, F2, make_sampling(V2, F2, samples_per_unit_area_hint), tree1,
+                                 [&](double t) { report_progress(progress, 0.55 + 0.45 * t); });
+    report_progress(progress, 1);
+    return std::max(d12, d21);
 }
 
 double hausdorff_percent(const Points& V1, const Faces& F1, const Points& V2, const Faces& F2,
                          int samples_per_unit_area_hint, const Progress& progress) {
-  const double d = hausdorff_distance(V1, F1, V2, F2, samples_per_unit_area_hint, progress);
-  const double diagonal = (V1.colwise().maxCoeff() - V1.colwise().minCoeff()).norm();
-  if (!(diagonal > 0)) throw std::invalid_argument("hausdorff_percent: the first mesh's bounding box has zero diagonal");
-  return 100.0 * d / diagonal;
+    const double d = hausdorff_distance(V1, F1, V2, F2, samples_per_unit_area_hint, progress);
+    const double diagonal = (V1.colwise().maxCoeff() - V1.colwise().minCoeff()).norm();
+    if (!(diagonal > 0))
+        throw std::invalid_argument("hausdorff_percent: the first mesh's bounding box has zero diagonal");
+    return 100.0 * d / diagonal;
 }
 
 }  // namespace lwr

@@ -14,9 +14,8 @@ void check_face_indices(int n_vertices, const Faces& F) {
     for (Eigen::Index f = 0; f < F.rows(); ++f)
         for (int i = 0; i < 3; ++i)
             if (F(f, i) < 0 || F(f, i) >= n_vertices)
-                throw std::invalid_argument("face " + std::to_string(f) + ": vertex index " +
-                                            std::to_string(F(f, i)) + " out of range (" +
-                                            std::to_string(n_vertices) + " vertices)");
+                throw std::invalid_argument("face " + std::to_string(f) + ": vertex index " + std::to_string(F(f, i)) +
+                                            " out of range (" + std::to_string(n_vertices) + " vertices)");
 }
 
 Eigen::VectorXi vertex_valences(int n_vertices, const Faces& F) {

@@ -16,7 +16,7 @@ struct QualityReport {
     double angle_max = 0;            //!< degrees, largest angle in the mesh
     double small_angle_percent = 0;  //!< share of triangles with an angle below kSmallAngleDeg
     double ar_max = 0, ar_avg = 0;
-    double regular_percent = 0;      //!< share of vertices of valence 5, 6 or 7
+    double regular_percent = 0;  //!< share of vertices of valence 5, 6 or 7
 };
 
 //! \pre every index of F is in [0, V.rows()). Unreferenced vertices count as irregular.

@@ -11,9 +11,7 @@ namespace lwr {
 namespace {
 
 // atan2 of |u x v| and u.v stays accurate for angles near 0 and 180 degrees.
-double angle_between(const Vec3& u, const Vec3& v) {
-    return std::atan2(u.cross(v).norm(), u.dot(v)) * (180.0 / M_PI);
-}
+double angle_between(const Vec3& u, const Vec3& v) { return std::atan2(u.cross(v).norm(), u.dot(v)) * (180.0 / M_PI); }
 
 }  // namespace
 

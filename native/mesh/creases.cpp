@@ -26,23 +26,20 @@ bool reliable_normal(const SurfaceMesh& m, int h) {
     return false;
 }
 
-double angle_between(const Vec3& a, const Vec3& b) {
-    return std::atan2(a.cross(b).norm(), a.dot(b)) * 180.0 / M_PI;
-}
+double angle_between(const Vec3& a, const Vec3& b) { return std::atan2(a.cross(b).norm(), a.dot(b)) * 180.0 / M_PI; }
 
 }  // namespace
 
 bool is_sharp_edge(const SurfaceMesh& m, int e, double angle_deg) {
     const int f0 = m.face(2 * e), f1 = m.face(2 * e + 1);
     if (f0 < 0 || f1 < 0) return false;
-    return m.face_normal(f0).dot(m.face_normal(f1)) < std::cos(angle_deg * M_PI / 180.0) &&
-           reliable_normal(m, 2 * e) && reliable_normal(m, 2 * e + 1);
+    return m.face_normal(f0).dot(m.face_normal(f1)) < std::cos(angle_deg * M_PI / 180.0) && reliable_normal(m, 2 * e) &&
+           reliable_normal(m, 2 * e + 1);
 }
 
 std::vector<int> corner_vertices(const SurfaceMesh& m) {
     const auto is_line = [&](int e) {
-        return m.is_border_edge(e) || m.is_feature(e) ||
-               m.label(m.face(2 * e)) != m.label(m.face(2 * e + 1));
+        return m.is_border_edge(e) || m.is_feature(e) || m.label(m.face(2 * e)) != m.label(m.face(2 * e + 1));
     };
     std::vector<int> corners;
     for (int v = 0; v < m.vertices_size(); ++v) {

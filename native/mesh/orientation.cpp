@@ -12,7 +12,7 @@ namespace {
 struct Side {
     long long key;  //!< undirected edge (min * n + max)
     int face;
-    bool forward;   //!< the face runs the edge from min to max
+    bool forward;  //!< the face runs the edge from min to max
 };
 
 }  // namespace
@@ -26,8 +26,8 @@ OrientReport orient_faces(Faces& F, int n_vertices) {
             const int a = F(f, i), b = F(f, (i + 1) % 3);
             if (a < 0 || a >= n_vertices)
                 throw std::invalid_argument("orient_faces: face " + std::to_string(f) + ": vertex index " +
-                                            std::to_string(a) + " out of range (" +
-                                            std::to_string(n_vertices) + " vertices)");
+                                            std::to_string(a) + " out of range (" + std::to_string(n_vertices) +
+                                            " vertices)");
             if (a == b)
                 throw std::invalid_argument("orient_faces: degenerate face " + std::to_string(f) +
                                             ": repeats a vertex");
@@ -76,9 +76,8 @@ OrientReport orient_faces(Faces& F, int n_vertices) {
                     stack.push_back(g);
                 } else if (flip[g] != want) {
                     throw std::invalid_argument("orient_faces: the part holding face " + std::to_string(seed) +
-                                                " is not orientable (a Moebius strip): faces " +
-                                                std::to_string(f) + " and " + std::to_string(g) +
-                                                " cannot agree");
+                                                " is not orientable (a Moebius strip): faces " + std::to_string(f) +
+                                                " and " + std::to_string(g) + " cannot agree");
                 }
             }
         }

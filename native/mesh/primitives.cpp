@@ -49,8 +49,8 @@ MeshArrays subdivide_once(const MeshArrays& mesh);
 // Sizes are checked before anything is allocated, so a typo cannot exhaust the memory.
 void require_size(const char* who, double faces) {
     if (!(faces <= kMaxPrimitiveFaces))
-        throw std::invalid_argument(std::string(who) + ": would make " + std::to_string(faces) +
-                                    " faces, more than " + std::to_string(kMaxPrimitiveFaces));
+        throw std::invalid_argument(std::string(who) + ": would make " + std::to_string(faces) + " faces, more than " +
+                                    std::to_string(kMaxPrimitiveFaces));
 }
 
 bool finite_positive(double x) { return x > 0 && std::isfinite(x); }
@@ -101,13 +101,12 @@ MeshArrays subdivide_once(const MeshArrays& mesh) {
 MeshArrays icosphere(int level) {
     if (level < 0 || level > 8) throw std::invalid_argument("icosphere: level must be in 0..8");
     const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-    std::vector<Vec3> pts = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
-                             {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
-                             {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-    const std::vector<std::array<int, 3>> tris = {
-        {0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-        {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
-        {3, 8, 9},  {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
+    std::vector<Vec3> pts = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
+                             {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
+    const std::vector<std::array<int, 3>> tris = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                                                  {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                                                  {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                                                  {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
     MeshArrays m = from_lists(pts, tris);
     m = subdivide_midpoint(m, level);
     m.V.rowwise().normalize();
@@ -120,8 +119,7 @@ MeshArrays torus(double R, double r, int n, int m) {
     require_size("torus", 2.0 * n * m);
     return param_grid(n, m, true, true, [&](double u, double v) {
         const double a = 2 * M_PI * u, b = 2 * M_PI * v;
-        return Vec3((R + r * std::cos(b)) * std::cos(a), (R + r * std::cos(b)) * std::sin(a),
-                    r * std::sin(b));
+        return Vec3((R + r * std::cos(b)) * std::cos(a), (R + r * std::cos(b)) * std::sin(a), r * std::sin(b));
     });
 }
 
@@ -148,8 +146,7 @@ MeshArrays box(int n) {
     std::map<std::array<long, 3>, int> index;
     std::vector<Vec3> pts;
     auto point = [&](const Vec3& p) {
-        const std::array<long, 3> key = {std::lround(p.x() * n), std::lround(p.y() * n),
-                                         std::lround(p.z() * n)};
+        const std::array<long, 3> key = {std::lround(p.x() * n), std::lround(p.y() * n), std::lround(p.z() * n)};
         auto it = index.find(key);
         if (it != index.end()) return it->second;
         pts.push_back(p);

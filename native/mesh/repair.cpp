@@ -17,8 +17,7 @@ int split_nonmanifold_vertices(Points& V, Faces& F) {
         for (int k = 0; k < 3; ++k)
             if (F(f, k) < 0 || F(f, k) >= nv)
                 throw std::invalid_argument("split_nonmanifold_vertices: face " + std::to_string(f) +
-                                            " has vertex index " + std::to_string(F(f, k)) +
-                                            " out of range");
+                                            " has vertex index " + std::to_string(F(f, k)) + " out of range");
     // Corner 3f + k is vertex F(f, k) in face f; corners of one vertex joined through a shared
     // manifold edge belong to one fan (union-find).
     std::vector<long> parent(3 * nf);
@@ -99,8 +98,7 @@ bool collapse_edge(SurfaceMesh& m, int h) {
 
 bool flip_cap(SurfaceMesh& m, int h) {
     const int e = SurfaceMesh::edge(h);
-    if (m.is_feature(e) || !m.is_flip_ok(e) ||
-        m.label(m.face(h)) != m.label(m.face(SurfaceMesh::opposite(h))))
+    if (m.is_feature(e) || !m.is_flip_ok(e) || m.label(m.face(h)) != m.label(m.face(SurfaceMesh::opposite(h))))
         return false;
     m.flip(e);
     return true;
@@ -110,16 +108,14 @@ bool remove_degenerate_face(SurfaceMesh& m, int f) {
     std::array<int, 3> by_length = {m.halfedge_of_face(f), 0, 0};
     by_length[1] = m.next(by_length[0]);
     by_length[2] = m.next(by_length[1]);
-    std::sort(by_length.begin(), by_length.end(), [&](int a, int b) {
-        return m.edge_length(SurfaceMesh::edge(a)) < m.edge_length(SurfaceMesh::edge(b));
-    });
+    std::sort(by_length.begin(), by_length.end(),
+              [&](int a, int b) { return m.edge_length(SurfaceMesh::edge(a)) < m.edge_length(SurfaceMesh::edge(b)); });
     const double s = m.edge_length(SurfaceMesh::edge(by_length[0]));
     const double l = m.edge_length(SurfaceMesh::edge(by_length[2]));
     if (s <= kCoincidentRatio * l && collapse_edge(m, by_length[0])) return true;
     // A cap whose flip would duplicate an edge sits in a fold of slivers (a valence-3 vertex on
     // top of it): a collapse along one of its short edges, which add up to the long one, removes it.
-    return flip_cap(m, by_length[2]) || collapse_edge(m, by_length[0]) ||
-           collapse_edge(m, by_length[1]);
+    return flip_cap(m, by_length[2]) || collapse_edge(m, by_length[0]) || collapse_edge(m, by_length[1]);
 }
 
 }  // namespace

@@ -32,8 +32,7 @@ SurfaceMesh SurfaceMesh::from_arrays(const Points& V, const Faces& F) {
         for (int i = 0; i < 3; ++i) {
             if (F(f, i) < 0 || F(f, i) >= nv) {
                 std::ostringstream s;
-                s << "face " << f << ": vertex index " << F(f, i) << " out of range (" << nv
-                  << " vertices)";
+                s << "face " << f << ": vertex index " << F(f, i) << " out of range (" << nv << " vertices)";
                 throw std::invalid_argument(s.str());
             }
         }
@@ -51,8 +50,7 @@ SurfaceMesh SurfaceMesh::from_arrays(const Points& V, const Faces& F) {
     for (int f = 0; f < nf; ++f)
         for (int i = 0; i < 3; ++i) {
             const auto [lo, hi] = std::minmax(F(f, i), F(f, (i + 1) % 3));
-            corners[3 * f + i] = {(static_cast<uint64_t>(lo) << 32) | static_cast<uint32_t>(hi),
-                                  3 * f + i};
+            corners[3 * f + i] = {(static_cast<uint64_t>(lo) << 32) | static_cast<uint32_t>(hi), 3 * f + i};
         }
     std::sort(corners.begin(), corners.end(), [](const Corner& a, const Corner& b) {
         return a.key < b.key || (a.key == b.key && a.corner < b.corner);
@@ -69,9 +67,9 @@ SurfaceMesh SurfaceMesh::from_arrays(const Points& V, const Faces& F) {
         const int a = from_of(c0), b = to_of(c0);
         if (j - i > 2) {
             std::ostringstream s;
-            s << "edge (" << a << ", " << b << ") is shared by " << (j - i) << " faces ("
-              << c0 / 3 << ", " << corners[i + 1].corner / 3 << ", " << corners[i + 2].corner / 3
-              << (j - i > 3 ? ", ..." : "") << "): non-manifold edge or duplicate face";
+            s << "edge (" << a << ", " << b << ") is shared by " << (j - i) << " faces (" << c0 / 3 << ", "
+              << corners[i + 1].corner / 3 << ", " << corners[i + 2].corner / 3 << (j - i > 3 ? ", ..." : "")
+              << "): non-manifold edge or duplicate face";
             throw std::invalid_argument(s.str());
         }
         if (j - i == 2) {
@@ -79,16 +77,14 @@ SurfaceMesh SurfaceMesh::from_arrays(const Points& V, const Faces& F) {
             if (from_of(c1) == a) {
                 std::ostringstream s;
                 s << "face " << c1 / 3 << ": edge (" << a << ", " << b << ") is already used in "
-                  << "the same direction by face " << c0 / 3
-                  << " (non-manifold edge or inconsistent orientation)";
+                  << "the same direction by face " << c0 / 3 << " (non-manifold edge or inconsistent orientation)";
                 throw std::invalid_argument(s.str());
             }
             // Two faces on the same three vertices (a face and its reverse) close a two-face
             // pillow that no operation can keep valid.
             if (F(c0 / 3, (c0 % 3 + 2) % 3) == F(c1 / 3, (c1 % 3 + 2) % 3)) {
                 std::ostringstream s;
-                s << "face " << c1 / 3 << " duplicates face " << c0 / 3
-                  << " (same three vertices, duplicate face)";
+                s << "face " << c1 / 3 << " duplicates face " << c0 / 3 << " (same three vertices, duplicate face)";
                 throw std::invalid_argument(s.str());
             }
             partner[c0] = c1;
@@ -121,8 +117,7 @@ SurfaceMesh SurfaceMesh::from_arrays(const Points& V, const Faces& F) {
         if (m.hface_[h] != kInvalid) continue;
         const int v = m.from_vertex(h);
         if (border_out[v] != kInvalid)
-            throw std::invalid_argument(describe("non-manifold vertex", v) +
-                                        ": more than one border fan meets there");
+            throw std::invalid_argument(describe("non-manifold vertex", v) + ": more than one border fan meets there");
         border_out[v] = h;
     }
     for (int h = 0; h < m.halfedges_size(); ++h)
@@ -140,8 +135,7 @@ SurfaceMesh SurfaceMesh::from_arrays(const Points& V, const Faces& F) {
         int n = 0;
         m.for_each_outgoing(v, [&](int) { ++n; });
         if (n != out_count[v])
-            throw std::invalid_argument(describe("non-manifold vertex", v) +
-                                        ": several fans of faces meet there");
+            throw std::invalid_argument(describe("non-manifold vertex", v) + ": several fans of faces meet there");
     }
     return m;
 }
@@ -179,8 +173,8 @@ Labels SurfaceMesh::labels() const {
 
 void SurfaceMesh::set_labels(const Labels& labels) {
     if (labels.size() != n_faces())
-        throw std::invalid_argument("labels: " + std::to_string(labels.size()) +
-                                    " values for " + std::to_string(n_faces()) + " faces");
+        throw std::invalid_argument("labels: " + std::to_string(labels.size()) + " values for " +
+                                    std::to_string(n_faces()) + " faces");
     int i = 0;
     for (int f = 0; f < faces_size(); ++f)
         if (!fdeleted_[f]) flabel_[f] = labels[i++];
@@ -410,8 +404,7 @@ bool SurfaceMesh::is_collapse_ok(int v0v1) const {
     if (vl == vr) return false;
 
     // An interior edge between two border vertices would pinch the surface.
-    if (is_border_vertex(v0) && is_border_vertex(v1) && !is_border_halfedge(v0v1) &&
-        !is_border_halfedge(v1v0))
+    if (is_border_vertex(v0) && is_border_vertex(v1) && !is_border_halfedge(v0v1) && !is_border_halfedge(v1v0))
         return false;
 
     // The one-rings may share only vl and vr.
@@ -423,8 +416,7 @@ bool SurfaceMesh::is_collapse_ok(int v0v1) const {
     if (!ok) return false;
 
     // A closed mesh must not shrink below a tetrahedron.
-    if (!is_border_vertex(v0) && !is_border_vertex(v1) && valence(v0) == 3 && valence(v1) == 3)
-        return false;
+    if (!is_border_vertex(v0) && !is_border_vertex(v1) && valence(v0) == 3 && valence(v1) == 3) return false;
     return true;
 }
 
@@ -442,8 +434,10 @@ bool SurfaceMesh::collapse_folds_over(int h, double max_normal_angle_deg) const 
         const Vec3 n_old = (pa - vpoint_[v0]).cross(pb - vpoint_[v0]);
         const Vec3 n_new = (pa - target).cross(pb - target);
         const double lo = n_old.norm(), ln = n_new.norm();
-        if (ln <= 1e-14 * (pa - pb).squaredNorm()) folds = true;  // degenerate after
-        else if (lo > 0 && n_old.dot(n_new) < cos_limit * lo * ln) folds = true;
+        if (ln <= 1e-14 * (pa - pb).squaredNorm())
+            folds = true;  // degenerate after
+        else if (lo > 0 && n_old.dot(n_new) < cos_limit * lo * ln)
+            folds = true;
     });
     return folds;
 }
@@ -522,8 +516,7 @@ int SurfaceMesh::delete_isolated_vertices() {
 
 void SurfaceMesh::garbage_collection() {
     if (!has_garbage()) return;
-    std::vector<int> vmap(vertices_size(), kInvalid), hmap(halfedges_size(), kInvalid),
-        fmap(faces_size(), kInvalid);
+    std::vector<int> vmap(vertices_size(), kInvalid), hmap(halfedges_size(), kInvalid), fmap(faces_size(), kInvalid);
     int nv = 0, ne = 0, nf = 0;
     for (int v = 0; v < vertices_size(); ++v)
         if (!vdeleted_[v]) vmap[v] = nv++;
@@ -670,8 +663,7 @@ std::string SurfaceMesh::check_invariants(bool require_labels) const {
             h = rotate_cw(h);
         } while (h != h0 && n <= out_count[v]);
         if (n != out_count[v]) {
-            err << "vertex " << v << " is non-manifold (its fan covers " << n << " of "
-                << out_count[v] << " edges)";
+            err << "vertex " << v << " is non-manifold (its fan covers " << n << " of " << out_count[v] << " edges)";
             return err.str();
         }
         if (borders > 1) {

@@ -65,9 +65,7 @@ public:
     int rotate_ccw(int h) const { return opposite(prev(h)); }
 
     bool is_border_halfedge(int h) const { return hface_[h] == kInvalid; }
-    bool is_border_edge(int e) const {
-        return is_border_halfedge(2 * e) || is_border_halfedge(2 * e + 1);
-    }
+    bool is_border_edge(int e) const { return is_border_halfedge(2 * e) || is_border_halfedge(2 * e + 1); }
     bool is_border_vertex(int v) const {
         int h = vhalfedge_[v];
         return h == kInvalid || is_border_halfedge(h);
@@ -100,9 +98,7 @@ public:
     // Geometry.
     const Vec3& position(int v) const { return vpoint_[v]; }
     void set_position(int v, const Vec3& p) { vpoint_[v] = p; }
-    double edge_length(int e) const {
-        return (vpoint_[hvertex_[2 * e]] - vpoint_[hvertex_[2 * e + 1]]).norm();
-    }
+    double edge_length(int e) const { return (vpoint_[hvertex_[2 * e]] - vpoint_[hvertex_[2 * e + 1]]).norm(); }
     Vec3 face_normal(int f) const;  //!< unit normal (zero for a degenerate face)
     double face_area(int f) const;
     Vec3 vertex_normal(int v) const;  //!< angle-weighted unit normal

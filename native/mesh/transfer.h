@@ -19,8 +19,7 @@ using CornerValues = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen
 //! source corner of that triangle takes its values exactly.
 //! \throw std::invalid_argument when Fs or F is empty, an index is out of range, a coordinate or
 //! value is not finite, or \p source_values has not 3 Fs.rows() rows.
-CornerValues transfer_corner_values(const Points& Vs, const Faces& Fs,
-                                    const CornerValues& source_values, const Points& V,
-                                    const Faces& F);
+CornerValues transfer_corner_values(const Points& Vs, const Faces& Fs, const CornerValues& source_values,
+                                    const Points& V, const Faces& F);
 
 }  // namespace lwr

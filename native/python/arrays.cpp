@@ -45,8 +45,7 @@ py::array_t<int64_t, py::array::c_style> as_int64(const py::array& a, const char
 void check_index(int64_t value, int n, const char* what, py::ssize_t row) {
     if (value < 0 || value >= n) {
         std::ostringstream s;
-        s << what << '[' << row << "]: vertex index " << value << " out of range (" << n
-          << " vertices)";
+        s << what << '[' << row << "]: vertex index " << value << " out of range (" << n << " vertices)";
         throw py::value_error(s.str());
     }
 }
@@ -95,15 +94,15 @@ Labels to_labels(const py::handle& obj, int n_faces, const char* what) {
     const py::array a = as_array(obj, what);
     require_shape(a, 1, 0, what);
     if (a.shape(0) != n_faces)
-        throw py::value_error(std::string(what) + " has " + std::to_string(a.shape(0)) +
-                              " values for " + std::to_string(n_faces) + " faces");
+        throw py::value_error(std::string(what) + " has " + std::to_string(a.shape(0)) + " values for " +
+                              std::to_string(n_faces) + " faces");
     const auto d = as_int64(a, what);
     Labels L(n_faces);
     for (int i = 0; i < n_faces; ++i) {
         const int64_t v = d.data()[i];
         if (v < 0 || v > 1'000'000'000)
-            throw py::value_error(std::string(what) + '[' + std::to_string(i) + "]: label " +
-                                  std::to_string(v) + " must be in [0, 1e9]");
+            throw py::value_error(std::string(what) + '[' + std::to_string(i) + "]: label " + std::to_string(v) +
+                                  " must be in [0, 1e9]");
         L[i] = static_cast<int>(v);
     }
     return L;

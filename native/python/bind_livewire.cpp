@@ -10,8 +10,10 @@ namespace lwr::python {
 namespace {
 
 LiveWireOptions::Metric parse_metric(const std::string& name) {
-    return parse_choice<LiveWireOptions::Metric>(name, {{"anisotropic", LiveWireOptions::Metric::Anisotropic},
-                               {"isotropic", LiveWireOptions::Metric::Isotropic}}, "LiveWire: metric");
+    return parse_choice<LiveWireOptions::Metric>(
+        name,
+        {{"anisotropic", LiveWireOptions::Metric::Anisotropic}, {"isotropic", LiveWireOptions::Metric::Isotropic}},
+        "LiveWire: metric");
 }
 
 py::array_t<int> vertex_array(const Curve& c) {
@@ -46,11 +48,12 @@ void bind_livewire(py::module_& m) {
         .def_readonly("closed", &Curve::closed)
         .def_property_readonly(
             "control_points",
-            [](const Curve& c) { return py::array_t<int>(static_cast<py::ssize_t>(c.control_points.size()), c.control_points.data()); },
+            [](const Curve& c) {
+                return py::array_t<int>(static_cast<py::ssize_t>(c.control_points.size()), c.control_points.data());
+            },
             "Index into `points` of each control vertex, in order.")
         .def_property_readonly("vertex", &vertex_array, "(K,) mesh vertex of each point, -1 inside an edge.")
-        .def_property_readonly("edges", &edge_array,
-                               "(K, 2) edge (v0 < v1) holding each point, -1 -1 at a vertex.")
+        .def_property_readonly("edges", &edge_array, "(K, 2) edge (v0 < v1) holding each point, -1 -1 at a vertex.")
         .def_property_readonly(
             "t",
             [](const Curve& c) {
@@ -60,11 +63,12 @@ void bind_livewire(py::module_& m) {
                 return out;
             },
             "(K,) position along the edge: point = (1 - t) V[v0] + t V[v1]; 0 at a vertex.")
-        .def_property_readonly("length", &curve_length, "Euclidean length of the polyline (closed: with the closing segment).")
+        .def_property_readonly("length", &curve_length,
+                               "Euclidean length of the polyline (closed: with the closing segment).")
         .def("__len__", [](const Curve& c) { return c.points.size(); })
         .def("__repr__", [](const Curve& c) {
-            return "<Curve " + std::to_string(c.points.size()) + " points, " +
-                   std::to_string(c.control_points.size()) + " control points" + (c.closed ? ", closed>" : ">");
+            return "<Curve " + std::to_string(c.points.size()) + " points, " + std::to_string(c.control_points.size()) +
+                   " control points" + (c.closed ? ", closed>" : ">");
         });
 
     py::class_<LiveWire>(m, "LiveWire",

@@ -23,8 +23,7 @@ void bind_measures(py::module_& m) {
             put(d, "ar_max", r.ar_max, "ar_avg", r.ar_avg, "regular_percent", r.regular_percent);
             return d;
         },
-        py::arg("V"), py::arg("F"),
-        "The paper's measures (Sec. 4.1) as a dict; angles in degrees, shares in percent.");
+        py::arg("V"), py::arg("F"), "The paper's measures (Sec. 4.1) as a dict; angles in degrees, shares in percent.");
     // One angle per triangle, without the GIL.
     const auto per_face = [](auto measure) {
         return [measure](const py::handle& V_, const py::handle& F_) {
@@ -48,14 +47,13 @@ void bind_measures(py::module_& m) {
             py::gil_scoped_release release;
             return hausdorff_percent(V1, F1, V2, F2, 0, report);
         },
-        py::arg("V1"), py::arg("F1"), py::arg("V2"), py::arg("F2"), py::kw_only(),
-        py::arg("progress") = py::none(),
+        py::arg("V1"), py::arg("F1"), py::arg("V2"), py::arg("F2"), py::kw_only(), py::arg("progress") = py::none(),
         "Two-sided sampled Hausdorff distance, in percent of the first mesh's bounding-box diagonal. "
         "progress(fraction) returning False raises Cancelled.");
     m.def(
-        "bounding_box_diagonal",
-        [](const py::handle& V_) { return bounding_box_diagonal(to_points(V_)); },
-        py::arg("V"), "Length of the diagonal of the axis-aligned bounding box of the points V: "
+        "bounding_box_diagonal", [](const py::handle& V_) { return bounding_box_diagonal(to_points(V_)); },
+        py::arg("V"),
+        "Length of the diagonal of the axis-aligned bounding box of the points V: "
         "what hausdorff_percent and the default error bound are relative to.");
 }
 

@@ -1,21 +1,19 @@
 #include "measures/triangle_quality.h"
 #include "mesh/orientation.h"
-#include "mesh/repair.h"
 #include "mesh/primitives.h"
+#include "mesh/repair.h"
 #include "mesh/surface_mesh.h"
 #include "mesh/transfer.h"
 #include "mesh/validate.h"
-#include "spatial/aabb_tree.h"
 #include "python/arrays.h"
 #include "python/bindings.h"
+#include "spatial/aabb_tree.h"
 
 namespace lwr::python {
 
 namespace {
 
-py::tuple to_python(MeshArrays&& m) {
-    return py::make_tuple(py::cast(std::move(m.V)), py::cast(std::move(m.F)));
-}
+py::tuple to_python(MeshArrays&& m) { return py::make_tuple(py::cast(std::move(m.V)), py::cast(std::move(m.F))); }
 
 }  // namespace
 
@@ -75,26 +73,30 @@ void bind_mesh(py::module_& m) {
         "each further fan of faces around such a vertex given a copy of it appended to V2, so "
         "the indices of V stay valid. Edges with more than two faces are left as they are.");
 
-    m.def("icosphere", [](int level) { return to_python(icosphere(level)); }, py::arg("level"),
-          "Unit sphere: icosahedron subdivided `level` times. Returns (V, F).");
-    m.def("torus", [](double R, double r, int n, int k) { return to_python(torus(R, r, n, k)); },
-          py::arg("R"), py::arg("r"), py::arg("n"), py::arg("m"));
-    m.def("cylinder",
-          [](double r, double h, int n, int k) { return to_python(cylinder(r, h, n, k)); },
-          py::arg("r"), py::arg("h"), py::arg("n_around"), py::arg("n_up"));
-    m.def("box", [](int n) { return to_python(box(n)); }, py::arg("n"));
-    m.def("subdivide",
-          [](const py::handle& V_, const py::handle& F_, int times) {
-              MeshArrays a{to_points(V_), Faces()};
-              a.F = to_faces(F_, static_cast<int>(a.V.rows()));
-              {
-                  py::gil_scoped_release release;
-                  a = subdivide_midpoint(a, times);
-              }
-              return to_python(std::move(a));
-          },
-          py::arg("V"), py::arg("F"), py::arg("times") = 1,
-          "Split every triangle into four at edge midpoints, `times` times.");
+    m.def(
+        "icosphere", [](int level) { return to_python(icosphere(level)); }, py::arg("level"),
+        "Unit sphere: icosahedron subdivided `level` times. Returns (V, F).");
+    m.def(
+        "torus", [](double R, double r, int n, int k) { return to_python(torus(R, r, n, k)); }, py::arg("R"),
+        py::arg("r"), py::arg("n"), py::arg("m"));
+    m.def(
+        "cylinder", [](double r, double h, int n, int k) { return to_python(cylinder(r, h, n, k)); }, py::arg("r"),
+        py::arg("h"), py::arg("n_around"), py::arg("n_up"));
+    m.def(
+        "box", [](int n) { return to_python(box(n)); }, py::arg("n"));
+    m.def(
+        "subdivide",
+        [](const py::handle& V_, const py::handle& F_, int times) {
+            MeshArrays a{to_points(V_), Faces()};
+            a.F = to_faces(F_, static_cast<int>(a.V.rows()));
+            {
+                py::gil_scoped_release release;
+                a = subdivide_midpoint(a, times);
+            }
+            return to_python(std::move(a));
+        },
+        py::arg("V"), py::arg("F"), py::arg("times") = 1,
+        "Split every triangle into four at edge midpoints, `times` times.");
     m.def(
         "closest_faces",
         [](const py::handle& V_, const py::handle& F_, const py::handle& P_) {
@@ -104,8 +106,7 @@ void bind_mesh(py::module_& m) {
             py::gil_scoped_release release;
             const AabbTree tree(V, F);
             Eigen::VectorXi faces(P.rows());
-            for (Eigen::Index i = 0; i < P.rows(); ++i)
-                faces[i] = tree.closest_point(P.row(i).transpose()).face;
+            for (Eigen::Index i = 0; i < P.rows(); ++i) faces[i] = tree.closest_point(P.row(i).transpose()).face;
             return faces;
         },
         py::arg("V"), py::arg("F"), py::arg("points"),
@@ -119,10 +120,10 @@ void bind_mesh(py::module_& m) {
             const auto [V, F] = to_mesh_arrays(V_, F_);
             const auto arr = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(values_);
             if (!arr || arr.ndim() != 2)
-                throw py::value_error("transfer_corner_values: values must be a 2-D array (one row per "
-                                      "source face corner)");
-            const CornerValues values =
-                Eigen::Map<const CornerValues>(arr.data(), arr.shape(0), arr.shape(1));
+                throw py::value_error(
+                    "transfer_corner_values: values must be a 2-D array (one row per "
+                    "source face corner)");
+            const CornerValues values = Eigen::Map<const CornerValues>(arr.data(), arr.shape(0), arr.shape(1));
             CornerValues out;
             {
                 py::gil_scoped_release release;

@@ -18,8 +18,9 @@ const char* mode_name(RemeshOptions::Mode mode) {
 }
 
 RemeshOptions::Mode parse_mode(const std::string& name) {
-    return parse_choice<RemeshOptions::Mode>(name, {{"uniform", RemeshOptions::Mode::Uniform}, {"adaptive", RemeshOptions::Mode::Adaptive}},
-                        "RemeshOptions.mode");
+    return parse_choice<RemeshOptions::Mode>(
+        name, {{"uniform", RemeshOptions::Mode::Uniform}, {"adaptive", RemeshOptions::Mode::Adaptive}},
+        "RemeshOptions.mode");
 }
 
 //! The short keyword names the functions took before the options objects (and still take).
@@ -32,8 +33,7 @@ std::string field_name(const std::string& key) {
 template <class Class>
 void def_fields(Class&, std::vector<const char*>&) {}
 template <class Class, class Member, class... Rest>
-void def_fields(Class& cls, std::vector<const char*>& names, const char* name, Member member,
-                const Rest&... rest) {
+void def_fields(Class& cls, std::vector<const char*>& names, const char* name, Member member, const Rest&... rest) {
     cls.def_readwrite(name, member);
     names.push_back(name);
     def_fields(cls, names, rest...);
@@ -80,26 +80,22 @@ void apply_kwargs(const py::kwargs& kwargs, std::initializer_list<py::object> ta
 
 py::dict to_dict(const RemeshReport& r) {
     py::dict d;
-    put(d, "iterations_done", r.iterations_done, "target_edge_length", r.target_edge_length,
-        "tolerance", r.tolerance);
+    put(d, "iterations_done", r.iterations_done, "target_edge_length", r.target_edge_length, "tolerance", r.tolerance);
     put(d, "min_edge_length", r.min_edge_length, "max_edge_length", r.max_edge_length);
-    put(d, "input_vertices", r.input_vertices, "output_vertices", r.output_vertices, "vertex_goal",
-        r.vertex_goal);
+    put(d, "input_vertices", r.input_vertices, "output_vertices", r.output_vertices, "vertex_goal", r.vertex_goal);
     put(d, "constrained_edges", r.constrained_edges, "fixed_vertices", r.fixed_vertices);
     put(d, "rar_min_angle", r.min_angle, "rar_seconds", r.seconds);
-    put(d, "max_error", r.max_error, "rar_measured_error", r.measured_error,
-        "rar_samples_over_target", r.samples_over_target, "rar_vertex_cap_reached",
-        r.vertex_cap_reached);
+    put(d, "max_error", r.max_error, "rar_measured_error", r.measured_error, "rar_samples_over_target",
+        r.samples_over_target, "rar_vertex_cap_reached", r.vertex_cap_reached);
     return d;
 }
 
 py::dict to_dict(const SmallAngleReport& r) {
     py::dict d;
     put(d, "bad_before", r.bad_before, "bad_after", r.bad_after);
-    put(d, "wide_before", r.wide_before, "wide_after", r.wide_after, "min_angle_before",
-        r.min_angle_before, "min_angle_after", r.min_angle_after);
-    put(d, "collapses", r.collapses, "flips", r.flips, "splits", r.splits, "relocations",
-        r.relocations);
+    put(d, "wide_before", r.wide_before, "wide_after", r.wide_after, "min_angle_before", r.min_angle_before,
+        "min_angle_after", r.min_angle_after);
+    put(d, "collapses", r.collapses, "flips", r.flips, "splits", r.splits, "relocations", r.relocations);
     put(d, "quality_moves", r.quality_moves, "quality_seconds", r.quality_seconds);
     put(d, "attempts_exhausted", r.attempts_exhausted, "passes", r.passes, "seconds", r.seconds);
     return d;
@@ -107,8 +103,8 @@ py::dict to_dict(const SmallAngleReport& r) {
 
 py::dict to_dict(const SegmentRemeshReport& r) {
     py::dict d = to_dict(r.remesh);
-    put(d, "small_angles", to_dict(r.angles), "degenerate_removed", r.degenerate.removed,
-        "degenerate_left", r.degenerate.left, "seconds", r.seconds);
+    put(d, "small_angles", to_dict(r.angles), "degenerate_removed", r.degenerate.removed, "degenerate_left",
+        r.degenerate.left, "seconds", r.seconds);
     return d;
 }
 
@@ -120,32 +116,32 @@ void bind_options(py::module_& m) {
     m.attr("DEFAULT_MAX_ERROR_FRACTION") = kDefaultMaxErrorFraction;
     m.attr("DEFAULT_ITERATIONS") = kDefaultIterations;
 
-    py::class_<RemeshOptions> rar(m, "RemeshOptions",
+    py::class_<RemeshOptions> rar(
+        m, "RemeshOptions",
         "Options of RAR (phase 1), after Dunyach et al. 2013. 0 in a length, tolerance or\n"
         "max_error means the default (see remeshing.h); max_error=inf turns the error control off.\n"
         "Checked when a remesh runs (ValueError naming the option).");
     rar.def(init_from_kwargs<RemeshOptions>("RemeshOptions"), "RemeshOptions(**fields)")
         .def_property(
             "mode", [](const RemeshOptions& o) { return mode_name(o.mode); },
-            [](RemeshOptions& o, const std::string& name) { o.mode = parse_mode(name); },
-            "'uniform' or 'adaptive'");
+            [](RemeshOptions& o, const std::string& name) { o.mode = parse_mode(name); }, "'uniform' or 'adaptive'");
     std::vector<const char*> rar_fields{"mode"};
     using R = RemeshOptions;
-    def_fields(rar, rar_fields, "target_edge_length", &R::target_edge_length, "target_vertices",
-               &R::target_vertices, "tolerance", &R::tolerance, "min_edge_length", &R::min_edge_length,
-               "max_edge_length", &R::max_edge_length, "max_error", &R::max_error, "iterations",
-               &R::iterations, "feature_angle_deg", &R::feature_angle_deg, "project", &R::project);
+    def_fields(rar, rar_fields, "target_edge_length", &R::target_edge_length, "target_vertices", &R::target_vertices,
+               "tolerance", &R::tolerance, "min_edge_length", &R::min_edge_length, "max_edge_length",
+               &R::max_edge_length, "max_error", &R::max_error, "iterations", &R::iterations, "feature_angle_deg",
+               &R::feature_angle_deg, "project", &R::project);
     def_repr(rar, "RemeshOptions", rar_fields);
 
-    py::class_<SmallAngleOptions> angles(m, "SmallAngleOptions",
+    py::class_<SmallAngleOptions> angles(
+        m, "SmallAngleOptions",
         "Options of the small-angle removal (phase 2). max_error 0 means the default (0.2% of\n"
         "the reference's bounding-box diagonal), inf no bound. Checked when the removal runs.");
     angles.def(init_from_kwargs<SmallAngleOptions>("SmallAngleOptions"), "SmallAngleOptions(**fields)");
     std::vector<const char*> angle_fields;
     using S = SmallAngleOptions;
-    def_fields(angles, angle_fields, "min_angle_deg", &S::min_angle_deg, "max_angle_deg",
-               &S::max_angle_deg, "max_error", &S::max_error, "max_passes", &S::max_passes,
-               "quality_sweeps", &S::quality_sweeps);
+    def_fields(angles, angle_fields, "min_angle_deg", &S::min_angle_deg, "max_angle_deg", &S::max_angle_deg,
+               "max_error", &S::max_error, "max_passes", &S::max_passes, "quality_sweeps", &S::quality_sweeps);
     def_repr(angles, "SmallAngleOptions", angle_fields);
 }
 

@@ -18,25 +18,22 @@ py::object options_or(const py::object& given, const Options& fallback, const ch
     if (given.is_none()) return py::cast(fallback);
     if (!py::isinstance<Options>(given))
         throw py::type_error(std::string(what) + " must be a core." +
-                             py::str(py::type::handle_of<Options>().attr("__name__")).cast<std::string>() +
-                             " or None");
+                             py::str(py::type::handle_of<Options>().attr("__name__")).cast<std::string>() + " or None");
     return py::cast(given.cast<Options>());
 }
 
 //! Runs \p run on the mesh (V, F, labels, locked) without the GIL; (V, F, labels) after it, plus
 //! \p report_of(report) when \p return_report.
 template <class Report>
-py::object run_on_mesh(const py::handle& V_, const py::handle& F_, const py::object& labels_,
-                       const py::object& locked_, const char* what,
-                       const std::function<Report(SurfaceMesh&)>& run, bool return_report,
+py::object run_on_mesh(const py::handle& V_, const py::handle& F_, const py::object& labels_, const py::object& locked_,
+                       const char* what, const std::function<Report(SurfaceMesh&)>& run, bool return_report,
                        const std::function<py::dict(const Report&)>& report_of) {
     Points V = to_points(V_);
     const int n = static_cast<int>(V.rows());
     Faces F = to_faces(F_, n);
-    const Labels labels = labels_.is_none() ? Labels(Labels::Zero(F.rows()))
-                                            : to_labels(labels_, static_cast<int>(F.rows()));
-    const std::vector<int> locked =
-        locked_.is_none() ? std::vector<int>() : to_indices(locked_, n, "locked_vertices");
+    const Labels labels =
+        labels_.is_none() ? Labels(Labels::Zero(F.rows())) : to_labels(labels_, static_cast<int>(F.rows()));
+    const std::vector<int> locked = locked_.is_none() ? std::vector<int>() : to_indices(locked_, n, "locked_vertices");
     Report report;
     Points Vo;
     Faces Fo;
@@ -53,8 +50,8 @@ py::object run_on_mesh(const py::handle& V_, const py::handle& F_, const py::obj
         Fo = mesh.faces();
         Lo = mesh.labels();
     }
-    py::tuple result = py::make_tuple(py::cast(std::move(Vo)), py::cast(std::move(Fo)),
-                                      py::array_t<int32_t>(Lo.size(), Lo.data()));
+    py::tuple result =
+        py::make_tuple(py::cast(std::move(Vo)), py::cast(std::move(Fo)), py::array_t<int32_t>(Lo.size(), Lo.data()));
     if (!return_report) return std::move(result);
     return py::make_tuple(result[0], result[1], result[2], report_of(report));
 }
@@ -96,8 +93,7 @@ void bind_remeshing(py::module_& m) {
     m.def(
         "remesh",
         [](const py::handle& V, const py::handle& F, const py::object& labels, const py::object& options,
-           const py::object& locked, bool return_report, const py::object& progress,
-           const py::kwargs& kwargs) {
+           const py::object& locked, bool return_report, const py::object& progress, const py::kwargs& kwargs) {
             py::object o = options_or(options, RemeshOptions{}, "options");
             apply_kwargs(kwargs, {o}, "remesh");
             RemeshOptions opt = o.cast<RemeshOptions>();
@@ -105,7 +101,8 @@ void bind_remeshing(py::module_& m) {
             return run_on_mesh<RemeshReport>(
                 V, F, labels, locked, "remesh",
                 [&](SurfaceMesh& mesh) { return remesh_in_place(mesh, opt); },  // dropped on a throw
-                return_report, [&](const RemeshReport& r) {
+                return_report,
+                [&](const RemeshReport& r) {
                     // The keys of segment_remesh's report, so that one reader serves both.
                     SegmentRemeshReport whole;
                     whole.remesh = r;
@@ -116,15 +113,15 @@ void bind_remeshing(py::module_& m) {
                     return d;
                 });
         },
-        py::arg("V"), py::arg("F"), py::arg("labels") = py::none(), py::arg("options") = py::none(),
-        py::kw_only(), py::arg("locked_vertices") = py::none(), py::arg("return_report") = false,
-        py::arg("progress") = py::none(), kRemeshDoc);
+        py::arg("V"), py::arg("F"), py::arg("labels") = py::none(), py::arg("options") = py::none(), py::kw_only(),
+        py::arg("locked_vertices") = py::none(), py::arg("return_report") = false, py::arg("progress") = py::none(),
+        kRemeshDoc);
 
     m.def(
         "segment_remesh",
         [](const py::handle& V, const py::handle& F, const py::object& labels, const py::object& phase1,
-           const py::object& phase2, const py::object& locked, bool return_report,
-           const py::object& progress, const py::kwargs& kwargs) {
+           const py::object& phase2, const py::object& locked, bool return_report, const py::object& progress,
+           const py::kwargs& kwargs) {
             RemeshOptions pipeline_rar;
             pipeline_rar.feature_angle_deg = kDefaultCreaseAngleDeg;
             py::object o1 = options_or(phase1, pipeline_rar, "phase1");
@@ -145,9 +142,8 @@ void bind_remeshing(py::module_& m) {
                     return d;
                 });
         },
-        py::arg("V"), py::arg("F"), py::arg("labels") = py::none(), py::kw_only(),
-        py::arg("phase1") = py::none(), py::arg("phase2") = py::none(),
-        py::arg("locked_vertices") = py::none(), py::arg("return_report") = false,
+        py::arg("V"), py::arg("F"), py::arg("labels") = py::none(), py::kw_only(), py::arg("phase1") = py::none(),
+        py::arg("phase2") = py::none(), py::arg("locked_vertices") = py::none(), py::arg("return_report") = false,
         py::arg("progress") = py::none(), kSegmentRemeshDoc);
 }
 

@@ -15,8 +15,8 @@ namespace lwr::python {
 namespace {
 
 SegmentOptions::Method parse_method(const std::string& name) {
-    return parse_choice<SegmentOptions::Method>(name, {{"refine", SegmentOptions::Method::Refine}, {"cut", SegmentOptions::Method::Cut}},
-                        "segment: method");
+    return parse_choice<SegmentOptions::Method>(
+        name, {{"refine", SegmentOptions::Method::Refine}, {"cut", SegmentOptions::Method::Cut}}, "segment: method");
 }
 
 using IntArray = py::array_t<long long, py::array::c_style | py::array::forcecast>;
@@ -86,8 +86,8 @@ void bind_segmentation(py::module_& m) {
     m.attr("REFINE_ERROR_SHARE") = kRefineErrorShare;
     m.def(
         "segment",
-        [](const py::handle& V_, const py::handle& F_, const py::list& curves_, const std::string& method,
-           bool smooth, const py::object& max_error, bool return_report, bool return_sources,
+        [](const py::handle& V_, const py::handle& F_, const py::list& curves_, const std::string& method, bool smooth,
+           const py::object& max_error, bool return_report, bool return_sources,
            const py::object& progress) -> py::object {
             const auto [V, F] = to_mesh_arrays(V_, F_);
             SegmentOptions options;
@@ -109,10 +109,9 @@ void bind_segmentation(py::module_& m) {
                     curves[i] = curve_from_dict(py::reinterpret_borrow<py::dict>(item), what);
                 } else if (py::isinstance<py::tuple>(item) || py::isinstance<py::list>(item)) {
                     const py::sequence pair = py::reinterpret_borrow<py::sequence>(item);
-                    if (pair.size() != 2)
-                        throw py::value_error(what + ": expected (control_vertices, closed)");
-                    to_trace.push_back({i, to_indices(pair[0], static_cast<int>(V.rows()),
-                                                      (what + " control_vertices").c_str())});
+                    if (pair.size() != 2) throw py::value_error(what + ": expected (control_vertices, closed)");
+                    to_trace.push_back(
+                        {i, to_indices(pair[0], static_cast<int>(V.rows()), (what + " control_vertices").c_str())});
                     closed[i] = closed_flag(pair[1], what);
                 } else {
                     throw py::value_error(what + ": expected a Curve, a dict of arrays or (control_vertices, closed)");
@@ -134,14 +133,14 @@ void bind_segmentation(py::module_& m) {
             py::tuple out = py::make_tuple(r.mesh.points(), r.mesh.faces(), Labels(r.mesh.labels()));
             if (return_sources) {
                 auto as_array = [](const std::vector<int>& x) {
-                    return Eigen::VectorXi(Eigen::Map<const Eigen::VectorXi>(x.data(), static_cast<Eigen::Index>(x.size())));
+                    return Eigen::VectorXi(
+                        Eigen::Map<const Eigen::VectorXi>(x.data(), static_cast<Eigen::Index>(x.size())));
                 };
                 out = py::make_tuple(out[0], out[1], out[2], as_array(r.face_source), as_array(r.vertex_source));
             }
             if (!return_report) return out;
             py::dict report;
-            put(report, "segments", r.segments, "added_vertices", r.added_vertices, "moved_vertices",
-                r.moved_vertices);
+            put(report, "segments", r.segments, "added_vertices", r.added_vertices, "moved_vertices", r.moved_vertices);
             put(report, "gaps", r.gaps, "small_angle_faces", r.small_angle_faces, "seconds", seconds);
             py::list items(out);
             items.append(report);
@@ -153,7 +152,8 @@ void bind_segmentation(py::module_& m) {
         "Cuts the mesh along the curves and labels the faces by region: returns (V, F, labels) with "
         "int32 labels 0..k-1, plus a report dict {segments, added_vertices, moved_vertices, gaps, "
         "small_angle_faces, seconds} when return_report. Each curve is a core.Curve, a dict with "
-        "arrays vertex (K,), edges (K, 2), t (K,), closed and optionally control_points, or a (control_vertices, closed) pair "
+        "arrays vertex (K,), edges (K, 2), t (K,), closed and optionally control_points, or a (control_vertices, "
+        "closed) pair "
         "traced with a default LiveWire. method 'refine' (the paper's, few new vertices) or 'cut' "
         "(every curve point becomes a vertex). refine keeps the control vertices where they are and "
         "every triangle it makes within REFINE_ERROR_SHARE of max_error of the input surface (default: 0.2% of "

@@ -56,9 +56,8 @@ void bind_small_angles(py::module_& m) {
             if (labels) labels_out = py::cast(mesh.labels());
             return py::make_tuple(py::cast(mesh.points()), py::cast(mesh.faces()), labels_out, to_dict(report));
         },
-        py::arg("V"), py::arg("F"), py::arg("labels") = py::none(), py::arg("options") = py::none(),
-        py::kw_only(), py::arg("reference") = py::none(), py::arg("locked_vertices") = py::none(),
-        py::arg("progress") = py::none(),
+        py::arg("V"), py::arg("F"), py::arg("labels") = py::none(), py::arg("options") = py::none(), py::kw_only(),
+        py::arg("reference") = py::none(), py::arg("locked_vertices") = py::none(), py::arg("progress") = py::none(),
         "Phase 2 of the paper's remeshing: remove_small_angles(V, F, labels=None,\n"
         "options=SmallAngleOptions(), *, reference, locked_vertices, progress, **fields); fields\n"
         "(SmallAngleOptions' names, min_angle / max_angle for the *_deg ones; None = the default)\n"

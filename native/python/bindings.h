@@ -11,7 +11,7 @@ namespace lwr {
 struct RemeshReport;
 struct SmallAngleReport;
 struct SegmentRemeshReport;
-}
+}  // namespace lwr
 
 namespace lwr::python {
 

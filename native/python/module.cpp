@@ -11,7 +11,8 @@ PYBIND11_MODULE(_native, m) {
     m.def(
         "set_threads",
         [](int threads) {
-            if (threads < 0) throw pybind11::value_error("threads must be >= 0 (0: every core), got " + std::to_string(threads));
+            if (threads < 0)
+                throw pybind11::value_error("threads must be >= 0 (0: every core), got " + std::to_string(threads));
             lwr::set_max_threads(threads);
         },
         pybind11::arg("threads"),

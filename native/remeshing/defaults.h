@@ -27,11 +27,11 @@ constexpr double kDefaultMinAngleDeg = kSmallAngleDeg;
 //! min_angle_deg >= 33.75 it holds by itself.
 constexpr double kDefaultMaxAngleDeg = 112.5;
 
-constexpr int kDefaultIterations = 10;      //!< RAR's iterations
+constexpr int kDefaultIterations = 10;  //!< RAR's iterations
 constexpr int kMaxIterations = 1000;
 constexpr int kMaxTargetVertices = 20000000;  //!< more is no remesh a user waits for
-constexpr int kDefaultQualitySweeps = 10;   //!< phase 2's summed-quality sweeps
+constexpr int kDefaultQualitySweeps = 10;     //!< phase 2's summed-quality sweeps
 constexpr int kMaxQualitySweeps = 100;
-constexpr int kDefaultMaxPasses = 100;      //!< phase 2's sweeps over the bad triangles
+constexpr int kDefaultMaxPasses = 100;  //!< phase 2's sweeps over the bad triangles
 
 }  // namespace lwr

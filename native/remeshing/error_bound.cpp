@@ -38,18 +38,19 @@ ErrorBound::ErrorBound(const SurfaceMesh& mesh, const AabbTree& reference, doubl
     };
     parallel_for(n, [&](int i) {
         if (i >= nf && i < nf + nv && m_.is_isolated(i - nf)) return;
-        const Vec3 q = i < nf ? project(centroid(i))
+        const Vec3 q = i < nf        ? project(centroid(i))
                        : i < nf + nv ? project(m_.position(i - nf))
                                      : Vec3(reference_points.row(i - nf - nv).transpose());
         double hint = -1;  // none
-        if (compact && i < nf) hint = sq_distance_to(q, i);
+        if (compact && i < nf)
+            hint = sq_distance_to(q, i);
         else if (compact && i < nf + nv) {
             hint = std::numeric_limits<double>::infinity();
             m_.for_each_face_of_vertex(i - nf, [&](int f) { hint = std::min(hint, sq_distance_to(q, f)); });
         }
         // The margin covers the rounding of the tree's own distance to the same face.
-        const ClosestPoint cp = hint >= 0 && std::isfinite(hint) ? start.closest_point(q, hint * (1 + 1e-9))
-                                                                 : start.closest_point(q);
+        const ClosestPoint cp =
+            hint >= 0 && std::isfinite(hint) ? start.closest_point(q, hint * (1 + 1e-9)) : start.closest_point(q);
         all[i] = {q, cp.sq_distance};
         face[i] = cp.face;
     });
@@ -58,8 +59,8 @@ ErrorBound::ErrorBound(const SurfaceMesh& mesh, const AabbTree& reference, doubl
         if (face[i] != kInvalid) samples_[face[i]].push_back(all[i]);
 }
 
-bool ErrorBound::within_error(const std::vector<Tri>& tris, const std::vector<Vec3>& moved,
-                              FaceList old_faces, bool sample_new) const {
+bool ErrorBound::within_error(const std::vector<Tri>& tris, const std::vector<Vec3>& moved, FaceList old_faces,
+                              bool sample_new) const {
     // Where the start mesh is already farther than the bound (phase 1 may leave it so), a move
     // may go no farther than the patch it replaces: else every move there is refused, and its
     // slivers stay.
@@ -95,8 +96,8 @@ bool ErrorBound::within_error(const std::vector<Tri>& tris, const std::vector<Ve
 
 double ErrorBound::patch_distance_sq(FaceList faces) const {
     // A relocation tries many positions against one patch: its distance is found once.
-    if (patch_generation_ == generation_ && std::equal(faces.begin(), faces.end(), patch_faces_.begin(),
-                                                       patch_faces_.end()))
+    if (patch_generation_ == generation_ &&
+        std::equal(faces.begin(), faces.end(), patch_faces_.begin(), patch_faces_.end()))
         return patch_sq_;
     double d = 0;
     for (int f : faces) {
@@ -127,8 +128,9 @@ std::pair<int, double> ErrorBound::nearest_face(const Vec3& q, const std::vector
     Vec3 bary;
     for (int f : faces) {
         const auto t = m_.face_vertices(f);
-        const double d = (closest_point_on_triangle(q, m_.position(t[0]), m_.position(t[1]),
-                                                    m_.position(t[2]), bary) - q).squaredNorm();
+        const double d =
+            (closest_point_on_triangle(q, m_.position(t[0]), m_.position(t[1]), m_.position(t[2]), bary) - q)
+                .squaredNorm();
         if (d < best.second) best = {f, d};
     }
     return best;

@@ -45,8 +45,7 @@ class ErrorBound {
 public:
     //! Samples the reference: the start mesh's vertices and face centroids projected onto it, and
     //! \p reference_points. \pre mesh has no garbage
-    ErrorBound(const SurfaceMesh& mesh, const AabbTree& reference, double max_error,
-               const Points& reference_points);
+    ErrorBound(const SurfaceMesh& mesh, const AabbTree& reference, double max_error, const Points& reference_points);
 
     //! \p hint_sq: a guess of the squared distance, for the search (0: none).
     Vec3 project(const Vec3& q, double hint_sq = 0) const {
@@ -64,8 +63,8 @@ public:
 
     //! Forward: centroids and edge midpoints of the new triangles (unless !sample_new) and the
     //! moved points lie within the bound of the reference, or, where the replaced faces'
-    //! centroids and midpoints are farther, no farther than the farthest of those. Backward: the reference samples riding
-    //! on the replaced faces lie within the bound of the new triangles.
+    //! centroids and midpoints are farther, no farther than the farthest of those. Backward: the reference samples
+    //! riding on the replaced faces lie within the bound of the new triangles.
     bool within_error(const std::vector<Tri>& tris, const std::vector<Vec3>& moved, FaceList old_faces,
                       bool sample_new = true) const;
 
@@ -93,10 +92,10 @@ private:
     const SurfaceMesh& m_;
     const AabbTree& ref_;
     const double max_error_sq_;
-    double limit_sq_ = max_error_sq_;  // the squared bound of the current pass
+    double limit_sq_ = max_error_sq_;           // the squared bound of the current pass
     std::vector<std::vector<Sample>> samples_;  // per face
     bool patch_allowance_ = true;
-    long generation_ = 0;  // changes of the mesh (take_samples), for the cache below
+    long generation_ = 0;                   // changes of the mesh (take_samples), for the cache below
     mutable std::vector<int> patch_faces_;  // the last patch_distance_sq() query and result
     mutable double patch_sq_ = 0;
     mutable long patch_generation_ = -1;

@@ -15,7 +15,7 @@ namespace {
 constexpr double kFoldCos = 0.5;
 // Relocation search around the Laplacian centre: step lengths (fractions of the local edge
 // length, the paper's d = 1, 1/2, 1/4, 1/6, ..., eps) and the number of directions.
-constexpr std::array<double, 9> kRelocationSteps = {1.0,       1.0 / 2,  1.0 / 4,  1.0 / 6, 1.0 / 8,
+constexpr std::array<double, 9> kRelocationSteps = {1.0,      1.0 / 2,  1.0 / 4,  1.0 / 6, 1.0 / 8,
                                                     1.0 / 12, 1.0 / 16, 1.0 / 32, 1.0 / 64};
 constexpr int kDirections = 8;
 // Positions tried along a border / feature edge, as fractions of the edge.
@@ -37,9 +37,12 @@ double min_quality(const std::vector<Tri>& tris) {
     return q;
 }
 
-LocalEditor::LocalEditor(SurfaceMesh& mesh, const AabbTree& reference, double theta, double max_angle,
-                         double max_error, const Points& reference_points, Progress progress)
-    : m_(mesh), bound_(mesh, reference, max_error, reference_points), theta_(theta), max_angle_(max_angle),
+LocalEditor::LocalEditor(SurfaceMesh& mesh, const AabbTree& reference, double theta, double max_angle, double max_error,
+                         const Points& reference_points, Progress progress)
+    : m_(mesh),
+      bound_(mesh, reference, max_error, reference_points),
+      theta_(theta),
+      max_angle_(max_angle),
       progress_(std::move(progress)) {}
 
 void LocalEditor::tick() {
@@ -108,15 +111,13 @@ void LocalEditor::ring_of(int v, Ring& ring) const {
     ring.closed = !m_.is_border_vertex(v);
     m_.for_each_outgoing(v, [&](int h) {
         if (!m_.is_border_halfedge(h))
-            ring.faces.push_back({m_.face(h), m_.to_vertex(h), m_.to_vertex(m_.next(h)),
-                                  m_.face_normal(m_.face(h))});
+            ring.faces.push_back({m_.face(h), m_.to_vertex(h), m_.to_vertex(m_.next(h)), m_.face_normal(m_.face(h))});
     });
 }
 
 void LocalEditor::ring_tris(const Ring& ring, const Vec3& p, std::vector<Tri>& tris) const {
     tris.clear();
-    for (const RingFace& r : ring.faces)
-        tris.push_back({p, m_.position(r.a), m_.position(r.b), r.normal, ring.closed});
+    for (const RingFace& r : ring.faces) tris.push_back({p, m_.position(r.a), m_.position(r.b), r.normal, ring.closed});
 }
 
 bool LocalEditor::flippable(int e) const {

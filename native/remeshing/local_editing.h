@@ -39,8 +39,8 @@ double min_quality(const std::vector<Tri>& tris);
 class LocalEditor {
 public:
     //! \pre mesh has no garbage
-    LocalEditor(SurfaceMesh& mesh, const AabbTree& reference, double theta, double max_angle,
-                double max_error, const Points& reference_points, Progress progress);
+    LocalEditor(SurfaceMesh& mesh, const AabbTree& reference, double theta, double max_angle, double max_error,
+                const Points& reference_points, Progress progress);
 
     SurfaceMesh& mesh() { return m_; }
     const SurfaceMesh& mesh() const { return m_; }
@@ -69,8 +69,7 @@ public:
     //! Smallest angle_score() of candidate triangles, or kInvalidScore when one turns over or
     //! degenerates. Stops at the first triangle below \p floor (most candidates fail: the rest need
     //! not be scored).
-    double candidate_score(const std::vector<Tri>& tris,
-                           double floor = -std::numeric_limits<double>::infinity()) const;
+    double candidate_score(const std::vector<Tri>& tris, double floor = -std::numeric_limits<double>::infinity()) const;
     //! Below every valid score: a wide triangle's score is negative (down to theta - (180 -
     //! max_angle)), so a finite sentinel could rank a folded candidate above a wide face.
     static constexpr double kInvalidScore = -std::numeric_limits<double>::infinity();

@@ -136,7 +136,8 @@ private:
         std::vector<Tri>& tris = g.tris;
         const Vec3 p = m_.position(v), c = ed_.projected_centre(v, g.centre);
         for (int k = 0; k < 2; ++k) {
-            const Vec3 q = k == 0 ? c : ed_.bound().project(0.5 * (p + c), 0.26 * (c - p).squaredNorm() + ed_.bound().limit_sq());
+            const Vec3 q =
+                k == 0 ? c : ed_.bound().project(0.5 * (p + c), 0.26 * (c - p).squaredNorm() + ed_.bound().limit_sq());
             ed_.ring_tris(g.ring, q, tris);
             if (!gains_quality(tris, g.before) || !ed_.bound().within_error(tris, {q}, faces)) continue;
             ed_.move(v, q, faces);
@@ -168,7 +169,7 @@ private:
     LocalEditor& ed_;
     SurfaceMesh& m_;
     const double worst_bar_ = isosceles_quality(ed_.theta());  // see lift_worst()
-    GainCheck gain_buffer_;  // reused by summed_relocate()
+    GainCheck gain_buffer_;                                    // reused by summed_relocate()
 };
 
 }  // namespace

@@ -160,9 +160,7 @@ double surface_area(const SurfaceMesh& m) {
 }
 
 //! Vertices a mesh of equilateral triangles of edge `length` needs to cover `area`.
-double vertices_for_length(double area, double length) {
-    return 2.0 * area / (std::sqrt(3.0) * length * length);
-}
+double vertices_for_length(double area, double length) { return 2.0 * area / (std::sqrt(3.0) * length * length); }
 
 class Remesher {
 public:
@@ -172,12 +170,10 @@ public:
 
 private:
     bool too_long(int v0, int v1) const {
-        return (m_.position(v0) - m_.position(v1)).norm() >
-               kSplitRatio * std::min(size_[v0], size_[v1]);
+        return (m_.position(v0) - m_.position(v1)).norm() > kSplitRatio * std::min(size_[v0], size_[v1]);
     }
     bool too_short(int v0, int v1) const {
-        return (m_.position(v0) - m_.position(v1)).norm() <
-               kCollapseRatio * std::min(size_[v0], size_[v1]);
+        return (m_.position(v0) - m_.position(v1)).norm() < kCollapseRatio * std::min(size_[v0], size_[v1]);
     }
 
     //! How far a collapse or flip may move the surface near vertices with sizes s0, s1.
@@ -221,8 +217,8 @@ private:
     bool adaptive_ = false;
     double tolerance_ = 0;
     double vertex_goal_ = 0;  // the count steered at (uniform with target_vertices)
-    double max_error_ = 0;  // the report's, infinite without error control
-    double fraction_ = 0;      // the progress last reported
+    double max_error_ = 0;    // the report's, infinite without error control
+    double fraction_ = 0;     // the progress last reported
     bool vertex_cap_reached_ = false;
     int input_vertices_ = 0;  // a fine input may still split its long edges
     long ticks_ = 0;
@@ -238,14 +234,14 @@ private:
     std::vector<int> cones_;
     std::vector<double> cone_distance_;  // per cone, its distance at the last measurement
     void pin_cut_cones(double target, RemeshReport& report);
-    std::vector<FixedInput> fixed_inputs_;       // vertices that never move (nor get projected)
-    std::vector<double> size_;                   // sizing per vertex of m_
+    std::vector<FixedInput> fixed_inputs_;  // vertices that never move (nor get projected)
+    std::vector<double> size_;              // sizing per vertex of m_
     // Per vertex of m_: the input face resp. constraint line its last projection hit (-1: none
     // yet), the start of its next search.
     std::vector<int> surface_face_, line_face_;
     // Per face of m_ for the current smoothing step (cache_faces).
     struct alignas(64) FaceCache {  // one cache line
-        Vec3 normal;    // unit normal, zero when degenerate
+        Vec3 normal;                // unit normal, zero when degenerate
         Vec3 centroid;
         double area2;   // twice the area
         double weight;  // its weight in the centroid of its corners: area / (mean size)^2
@@ -255,9 +251,9 @@ private:
     // and their slots in ring_face_; per vertex v its faces in ring order at
     // ring_face_[ring_begin_[v] .. ring_begin_[v + 1]), and per slot v's angle in that face.
     struct FaceCorners {
-        int v[3];      // v[0] == -1: a deleted face
+        int v[3];  // v[0] == -1: a deleted face
         int slot[3];
-        double size;   // mean sizing of the corners
+        double size;  // mean sizing of the corners
     };
     std::vector<FaceCorners> corners_;
     std::vector<int> ring_begin_, ring_face_;
@@ -276,16 +272,16 @@ void Remesher::setup_sizing(Points V, Faces F, RemeshReport& report) {
         const std::vector<double> kappa = max_abs_curvature(m_);
         std::vector<double> base(kappa.size());
         for (size_t v = 0; v < kappa.size(); ++v)
-            base[v] = sizing_from_curvature(kappa[v], report.tolerance, report.min_edge_length,
-                                            report.max_edge_length);
+            base[v] = sizing_from_curvature(kappa[v], report.tolerance, report.min_edge_length, report.max_edge_length);
         if (vertices_for_length(surface_area(m_), report.min_edge_length) > kMaxTargetVertices)
             throw std::invalid_argument("remesh: min_edge_length too small (more than 2e7 vertices)");
         sizing_ = std::make_unique<SizingField>(std::move(V), std::move(F), std::move(base), kMinSizeFactor,
                                                 report.min_edge_length, kGradation);
     } else {
         const double length = uniform_length();
-        sizing_ = std::make_unique<SizingField>(std::move(V), std::move(F), std::vector<double>(m_.vertices_size(), length),
-                                                kMinSizeFactor, 0.0, kGradation);
+        sizing_ =
+            std::make_unique<SizingField>(std::move(V), std::move(F), std::vector<double>(m_.vertices_size(), length),
+                                          kMinSizeFactor, 0.0, kGradation);
         report.target_edge_length = length;
     }
     size_ = sizing_->sizes();  // the vertices of m_ are those of the input
@@ -345,12 +341,14 @@ void Remesher::pin_cut_cones(double target, RemeshReport& report) {
             if (sq < best_sq) best_sq = sq, best = v;
         }
         bool folds = best < 0;
-        if (!folds) m_.for_each_outgoing(best, [&](int h) {
-            if (m_.is_border_halfedge(h)) return;
-            const Vec3& a = m_.position(m_.to_vertex(h));
-            const Vec3& b = m_.position(m_.to_vertex(m_.next(h)));
-            if ((a - m_.position(best)).cross(b - m_.position(best)).dot((a - tip).cross(b - tip)) <= 0) folds = true;
-        });
+        if (!folds)
+            m_.for_each_outgoing(best, [&](int h) {
+                if (m_.is_border_halfedge(h)) return;
+                const Vec3& a = m_.position(m_.to_vertex(h));
+                const Vec3& b = m_.position(m_.to_vertex(m_.next(h)));
+                if ((a - m_.position(best)).cross(b - m_.position(best)).dot((a - tip).cross(b - tip)) <= 0)
+                    folds = true;
+            });
         if (folds) {
             left.push_back(c);
             last.push_back(d);
@@ -473,8 +471,7 @@ double vertex_min_angle(const SurfaceMesh& m, int v) {
     double min_angle = 180;
     m.for_each_face_of_vertex(v, [&](int f) {
         const auto c = m.face_vertices(f);
-        min_angle = std::min(min_angle, triangle_min_angle(m.position(c[0]), m.position(c[1]),
-                                                           m.position(c[2])));
+        min_angle = std::min(min_angle, triangle_min_angle(m.position(c[0]), m.position(c[1]), m.position(c[2])));
     });
     return min_angle;
 }
@@ -499,13 +496,11 @@ void Remesher::collapse_short_edges() {
                 refuse(e);
                 continue;
             }
-            const bool prefer01 =
-                a01 > a10 || (a01 == a10 && m_.valence(v1) >= m_.valence(v0));
+            const bool prefer01 = a01 > a10 || (a01 == a10 && m_.valence(v1) >= m_.valence(v0));
             const int h = prefer01 ? h01 : h10;
             // Never create an angle below the small-angle threshold that was not there already.
             const double best = std::max(a01, a10);
-            if (best < kSmallAngleDeg &&
-                best < std::min(vertex_min_angle(m_, v0), vertex_min_angle(m_, v1))) {
+            if (best < kSmallAngleDeg && best < std::min(vertex_min_angle(m_, v0), vertex_min_angle(m_, v1))) {
                 refuse(e);
                 continue;
             }
@@ -526,9 +521,7 @@ void Remesher::flip_edges() {
         valence[v] = m_.valence(v);
         if (m_.is_border_vertex(v)) target[v] = 4;
     }
-    auto unit_normal = [](const Vec3& a, const Vec3& b, const Vec3& c) {
-        return (b - a).cross(c - a).normalized();
-    };
+    auto unit_normal = [](const Vec3& a, const Vec3& b, const Vec3& c) { return (b - a).cross(c - a).normalized(); };
     // A flip depends only on its four vertices (valences, positions, c's ring): an edge refused
     // at time rejected[e] is refused again while none of them was in a flip since (changed[v]).
     std::vector<int> changed(m_.vertices_size(), 0), rejected(m_.edges_size(), -1);
@@ -551,8 +544,7 @@ void Remesher::flip_edges() {
             const int before = dev(a, 0) + dev(b, 0) + dev(c, 0) + dev(d, 0);
             const int after = dev(a, -1) + dev(b, -1) + dev(c, 1) + dev(d, 1);
             if (after > before || !m_.is_flip_ok(e)) continue;
-            const Vec3 &pa = m_.position(a), &pb = m_.position(b), &pc = m_.position(c),
-                       &pd = m_.position(d);
+            const Vec3 &pa = m_.position(a), &pb = m_.position(b), &pc = m_.position(c), &pd = m_.position(d);
             // Equal-valence flips only for non-Delaunay edges (opposite angles above 180 degrees,
             // i.e. cot(angle at c) + cot(angle at d) < 0): the only ones that can raise the angle.
             if (after == before) {
@@ -560,20 +552,17 @@ void Remesher::flip_edges() {
                 const double sc = ca.cross(cb).norm(), sd = da.cross(db).norm();
                 if (sc <= 0 || sd <= 0 || ca.dot(cb) * sd + da.dot(db) * sc >= 0) continue;
             }
-            const double angle_before =
-                std::min(triangle_min_angle(pb, pa, pc), triangle_min_angle(pa, pb, pd));
-            const double angle_after =
-                std::min(triangle_min_angle(pc, pb, pd), triangle_min_angle(pd, pa, pc));
+            const double angle_before = std::min(triangle_min_angle(pb, pa, pc), triangle_min_angle(pa, pb, pd));
+            const double angle_after = std::min(triangle_min_angle(pc, pb, pd), triangle_min_angle(pd, pa, pc));
             // Valence flips must not create a small angle that was not there; equal-valence
             // flips must improve the smallest angle (Delaunay-like).
-            const bool ok = after < before
-                                ? angle_after >= std::min(angle_before, kSmallAngleDeg)
-                                : angle_after > angle_before + 1e-9;
+            const bool ok = after < before ? angle_after >= std::min(angle_before, kSmallAngleDeg)
+                                           : angle_after > angle_before + 1e-9;
             if (!ok) continue;
             // The old edge must stay close to the new faces (flipping across a ridge cuts it).
             const Vec3 mid = 0.5 * (pa + pb);
-            if (std::min(point_triangle_distance(mid, pc, pb, pd),
-                         point_triangle_distance(mid, pd, pa, pc)) > max_deviation(a, b))
+            if (std::min(point_triangle_distance(mid, pc, pb, pd), point_triangle_distance(mid, pd, pa, pc)) >
+                max_deviation(a, b))
                 continue;
             const Vec3 mean = unit_normal(pb, pa, pc) + unit_normal(pa, pb, pd);
             if (unit_normal(pc, pb, pd).dot(mean) < kFlipNormalCos * mean.norm() ||
@@ -607,9 +596,9 @@ void Remesher::collect_garbage() {
     follow(line_face_);
     for (FixedInput& x : fixed_inputs_) x.vertex = index[x.vertex];
     // Collapses never remove a fixed vertex; should one go, it is dropped rather than indexed.
-    fixed_inputs_.erase(std::remove_if(fixed_inputs_.begin(), fixed_inputs_.end(),
-                                       [](const FixedInput& x) { return x.vertex < 0; }),
-                        fixed_inputs_.end());
+    fixed_inputs_.erase(
+        std::remove_if(fixed_inputs_.begin(), fixed_inputs_.end(), [](const FixedInput& x) { return x.vertex < 0; }),
+        fixed_inputs_.end());
     m_.garbage_collection();
     m_ = SurfaceMesh(m_);  // a copy without the capacity the splits left behind
 }
@@ -671,9 +660,8 @@ void Remesher::cache_faces() {
         for (int k = 0; k < 3; ++k) {
             const int j = (k + 2) % 3;
             if (fc.slot[k] < 0) continue;  // not a free vertex
-            ring_angle_[fc.slot[k]] = len[k] > 0 && len[j] > 0
-                                          ? std::acos(std::clamp(-e[k].dot(e[j]) / (len[k] * len[j]), -1.0, 1.0))
-                                          : 0.0;
+            ring_angle_[fc.slot[k]] =
+                len[k] > 0 && len[j] > 0 ? std::acos(std::clamp(-e[k].dot(e[j]) / (len[k] * len[j]), -1.0, 1.0)) : 0.0;
         }
     });
 }
@@ -703,8 +691,7 @@ Vec3 Remesher::line_step(int v, OnLine on_line) const {
 // Tangential displacement of v towards the (size- and area-weighted) centroid of its faces;
 // on a constraint line, along the line towards the weighted mean of its two line neighbours.
 Vec3 Remesher::smoothing_step(int v, Kind kind) const {
-    if (kind == Kind::Line)
-        return line_step(v, [&](int h) { return m_.is_feature(SurfaceMesh::edge(h)); });
+    if (kind == Kind::Line) return line_step(v, [&](int h) { return m_.is_feature(SurfaceMesh::edge(h)); });
     const Vec3& p = m_.position(v);
     // Angle-weighted vertex normal (as SurfaceMesh::vertex_normal) and weighted centroid.
     Vec3 n = Vec3::Zero(), centroid = Vec3::Zero();
@@ -761,9 +748,7 @@ void Remesher::smooth_and_project() {
             if (kind[v] != Kind::Fixed) m_.set_position(v, m_.position(v) + update[v]);
     }
     // Each vertex was on the input before smoothing: it is within its displacement of it.
-    parallel_for(n, [&](int v) {
-        project(v, kind[v], (m_.position(v) - start[v]).squaredNorm() * 1.01 + 1e-300);
-    });
+    parallel_for(n, [&](int v) { project(v, kind[v], (m_.position(v) - start[v]).squaredNorm() * 1.01 + 1e-300); });
     // Rebuilt by the next smoothing: freed for the error measurement's tree and the next splits.
     release(faces_);
     release(corners_);
@@ -814,8 +799,7 @@ RemeshReport Remesher::run() {
     surface_face_.assign(m_.vertices_size(), -1);
     line_face_.assign(m_.vertices_size(), -1);
 
-    const bool correct_count =
-        !adaptive_ && opt_.target_edge_length == 0 && opt_.target_vertices > 0;
+    const bool correct_count = !adaptive_ && opt_.target_edge_length == 0 && opt_.target_vertices > 0;
     vertex_goal_ = opt_.target_vertices;
     for (int it = 0; it < opt_.iterations; ++it) {
         progress(it, 0);
@@ -843,9 +827,8 @@ RemeshReport Remesher::run() {
     report.min_angle = 180;
     for (int f = 0; f < m_.faces_size(); ++f) {
         const auto c = m_.face_vertices(f);
-        report.min_angle = std::min(report.min_angle, triangle_min_angle(m_.position(c[0]),
-                                                                         m_.position(c[1]),
-                                                                         m_.position(c[2])));
+        report.min_angle =
+            std::min(report.min_angle, triangle_min_angle(m_.position(c[0]), m_.position(c[1]), m_.position(c[2])));
     }
     report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return report;

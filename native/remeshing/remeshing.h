@@ -50,7 +50,7 @@ struct RemeshReport {
     //! Uniform: the final base length (error control shortens edges locally); adaptive: the
     //! mean edge length of the result.
     double target_edge_length = 0;
-    double tolerance = 0;           //!< adaptive: the eps used
+    double tolerance = 0;                             //!< adaptive: the eps used
     double min_edge_length = 0, max_edge_length = 0;  //!< adaptive: the clamps used
     int input_vertices = 0, output_vertices = 0;
     //! Uniform with target_vertices: the count steered at in the end, above target_vertices
@@ -61,8 +61,8 @@ struct RemeshReport {
     //! Of those, the corners (corner_vertices()) not locked by the caller, plus the cone points
     //! pinned during the run (see remesh()).
     int corners = 0;
-    double min_angle = 0;       //!< degrees, smallest angle of the result
-    double max_error = 0;       //!< the bound used (infinity: no error control)
+    double min_angle = 0;  //!< degrees, smallest angle of the result
+    double max_error = 0;  //!< the bound used (infinity: no error control)
     //! The largest distance from an input sample to the remesh at the last error measurement
     //! (0 when none was made), and the samples then over the target 0.4 * max_error.
     double measured_error = 0;

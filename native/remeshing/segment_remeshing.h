@@ -11,10 +11,10 @@
 namespace lwr {
 
 struct SegmentRemeshReport {
-    RemeshReport remesh;        //!< phase 1
-    SmallAngleReport angles;    //!< phase 2
-    int boundary_vertices = 0;  //!< vertices on label boundaries locked during phase 1
-    int boundary_edges = 0;     //!< label-boundary edges constrained during phase 1
+    RemeshReport remesh;          //!< phase 1
+    SmallAngleReport angles;      //!< phase 2
+    int boundary_vertices = 0;    //!< vertices on label boundaries locked during phase 1
+    int boundary_edges = 0;       //!< label-boundary edges constrained during phase 1
     DegenerateReport degenerate;  //!< the degenerate faces phase 2 left, removed at the end
     double seconds = 0;
 };
@@ -24,10 +24,10 @@ struct SegmentRemeshReport {
 //! those locks are cleared (the caller's own locked vertices stay locked) and no edge stays
 //! constrained (label boundaries, creases of rar.feature_angle_deg and the caller's features may
 //! all move, within the error bound; borders stay borders); then remove_small_angles() against
-//! the surface \p mesh had on entry (with its vertices as reference_points). angles.max_error == 0 means 0.002 * that surface's bbox diagonal.
-//! Labels stay on the faces throughout. Last, the degenerate faces phase 2 could not repair are
-//! removed (remove_degenerate_faces), so that none leaves the pipeline.
-//! \throw std::invalid_argument for a mesh without faces and for invalid options (see remesh()
+//! the surface \p mesh had on entry (with its vertices as reference_points). angles.max_error == 0 means 0.002 * that
+//! surface's bbox diagonal. Labels stay on the faces throughout. Last, the degenerate faces phase 2 could not repair
+//! are removed (remove_degenerate_faces), so that none leaves the pipeline. \throw std::invalid_argument for a mesh
+//! without faces and for invalid options (see remesh()
 //!        and remove_small_angles())
 //! \throw Cancelled when a progress callback asks to stop
 SegmentRemeshReport segment_remesh(SurfaceMesh& mesh, const RemeshOptions& rar, const SmallAngleOptions& angles);

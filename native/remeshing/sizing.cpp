@@ -3,9 +3,9 @@
 #include "mesh/parallel.h"
 #include "spatial/aabb_tree.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <Eigen/Geometry>
 
 #include <queue>
 #include <stdexcept>
@@ -31,17 +31,21 @@ Vec3 row(const Points& V, int i) { return V.row(i).transpose(); }
 
 }  // namespace
 
-SizingField::SizingField(Points V, Faces F, std::vector<double> base, double min_factor,
-                         double min_size, double gradation)
-    : V_(std::move(V)), F_(std::move(F)), base_(std::move(base)), min_factor_(min_factor), min_size_(min_size), gradation_(gradation) {
+SizingField::SizingField(Points V, Faces F, std::vector<double> base, double min_factor, double min_size,
+                         double gradation)
+    : V_(std::move(V)),
+      F_(std::move(F)),
+      base_(std::move(base)),
+      min_factor_(min_factor),
+      min_size_(min_size),
+      gradation_(gradation) {
     const int n = static_cast<int>(V_.rows());
     if (static_cast<int>(base_.size()) != n)
-        throw std::invalid_argument("SizingField: base has " + std::to_string(base_.size()) +
-                                    " lengths for " + std::to_string(n) + " vertices");
+        throw std::invalid_argument("SizingField: base has " + std::to_string(base_.size()) + " lengths for " +
+                                    std::to_string(n) + " vertices");
     for (int i = 0; i < n; ++i)
         if (!(base_[i] > 0) || !std::isfinite(base_[i]))
-            throw std::invalid_argument("SizingField: base length of vertex " + std::to_string(i) +
-                                        " is not positive");
+            throw std::invalid_argument("SizingField: base length of vertex " + std::to_string(i) + " is not positive");
     edges_.reserve(3 * F_.rows());
     for (Eigen::Index f = 0; f < F_.rows(); ++f)
         for (int k = 0; k < 3; ++k) {
@@ -145,8 +149,10 @@ ErrorSample SizingField::cap_by_error(const SurfaceMesh& mesh, double target, bo
         if (distance_[i] <= target) continue;
         ++result.over_target;
         const double r = std::sqrt(target / distance_[i]);
-        if (i < n) ratio[i] = std::min(ratio[i], r);
-        else for (int v : edges_[i - n]) ratio[v] = std::min(ratio[v], r);
+        if (i < n)
+            ratio[i] = std::min(ratio[i], r);
+        else
+            for (int v : edges_[i - n]) ratio[v] = std::min(ratio[v], r);
     }
     for (int i = 0; i < n; ++i)
         if (ratio[i] < 1) factor_[i] = std::max(min_factor_, factor_[i] * std::max(kMaxShrink, ratio[i]));

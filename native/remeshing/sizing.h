@@ -13,8 +13,8 @@ namespace lwr {
 
 //! How far a remesh is from its reference, measured on samples (see SizingField::cap_by_error).
 struct ErrorSample {
-    double max_distance = 0;   //!< the largest sample distance, both directions
-    int over_target = 0;       //!< samples farther than the target
+    double max_distance = 0;  //!< the largest sample distance, both directions
+    int over_target = 0;      //!< samples farther than the target
 };
 
 //! A sizing field on a fixed reference mesh: size(i) = graded(base(i) * factor(i)), where the
@@ -28,8 +28,7 @@ public:
     //! reach; \p min_size: no size goes below it (the adaptive mode's min_edge_length; 0: none);
     //! \p gradation: the largest size change per unit of distance along reference edges.
     //! \throw std::invalid_argument when base has the wrong size or a non-positive entry.
-    SizingField(Points V, Faces F, std::vector<double> base, double min_factor,
-                double min_size, double gradation);
+    SizingField(Points V, Faces F, std::vector<double> base, double min_factor, double min_size, double gradation);
 
     //! Multiplies every base length by \p s > 0 (keeps the factors).
     void scale_base(double s);
@@ -70,8 +69,8 @@ private:
     std::vector<double> base_, factor_, size_, area_;  // area_ per reference face
     double min_factor_, min_size_, gradation_;
     std::vector<int> adjacency_start_, adjacency_;  // reference vertex neighbours (CSR)
-    std::vector<std::array<int, 2>> edges_;          // unique reference edges
-    std::vector<double> distance_;                   // last distance per sample (vertices, then edges)
+    std::vector<std::array<int, 2>> edges_;         // unique reference edges
+    std::vector<double> distance_;                  // last distance per sample (vertices, then edges)
     int calls_ = 0;
 };
 

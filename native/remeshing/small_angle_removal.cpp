@@ -242,8 +242,7 @@ private:
         const int h_short = halfedge_opposite_smallest_angle(f);
         int h1 = m_.next(h_short), h2 = m_.next(h1);
         if (m_.edge_length(SurfaceMesh::edge(h2)) > m_.edge_length(SurfaceMesh::edge(h1))) std::swap(h1, h2);
-        if (try_flip(SurfaceMesh::edge(h1)) || try_flip(SurfaceMesh::edge(h2)) ||
-            try_flip(SurfaceMesh::edge(h_short)))
+        if (try_flip(SurfaceMesh::edge(h1)) || try_flip(SurfaceMesh::edge(h2)) || try_flip(SurfaceMesh::edge(h_short)))
             return true;
         std::vector<int> edges;
         m_.for_each_outgoing(m_.to_vertex(m_.next(h_short)), [&](int h) { edges.push_back(SurfaceMesh::edge(h)); });
@@ -269,8 +268,7 @@ private:
         for (int v : corners) moved |= relocate(v);
         if (!m_.is_deleted_face(f) && ed_.face_score(f) < theta_) {
             std::vector<int> ring;
-            for (int v : corners)
-                m_.for_each_outgoing(v, [&](int h) { ring.push_back(m_.to_vertex(h)); });
+            for (int v : corners) m_.for_each_outgoing(v, [&](int h) { ring.push_back(m_.to_vertex(h)); });
             std::sort(ring.begin(), ring.end());
             ring.erase(std::unique(ring.begin(), ring.end()), ring.end());
             bool any = false;
@@ -379,8 +377,7 @@ AngleCount count_bad(const SurfaceMesh& mesh, double theta, double max_angle) {
 
 }  // namespace
 
-SmallAngleReport remove_small_angles(SurfaceMesh& mesh, const AabbTree& reference,
-                                     const SmallAngleOptions& options) {
+SmallAngleReport remove_small_angles(SurfaceMesh& mesh, const AabbTree& reference, const SmallAngleOptions& options) {
     validate(options);
     const auto start = std::chrono::steady_clock::now();
     double max_error = options.max_error;
@@ -399,7 +396,7 @@ SmallAngleReport remove_small_angles(SurfaceMesh& mesh, const AabbTree& referenc
                        options.progress);
     SmallAngleRepair repair(editor);
     repair.split_budget = 2L * mesh.n_faces() + 100;  // the constant lets a tiny mesh grow; no more
-    long budget = 50L * mesh.n_faces() + 1000;  // accepted operations, over all passes
+    long budget = 50L * mesh.n_faces() + 1000;        // accepted operations, over all passes
     repair.attempts_left = static_cast<long>(kAttemptsPerFace * mesh.n_faces()) + kAttemptsBase;
     const int bad_start = before.bad + before.wide;
     repair.repair_step = kRepairShare / std::max(bad_start, 1);

@@ -22,7 +22,7 @@ struct SmallAngleOptions {
     //! Triangles with a larger angle are bad too, repaired after the small ones by the same
     //! operations (a corner 1 degree too wide weighs like one 1 degree too narrow); 180 -> off.
     double max_angle_deg = kDefaultMaxAngleDeg;
-    double max_error = 0;       //!< bound on the distance to the reference; 0 -> 0.002 * the mesh's bbox diagonal
+    double max_error = 0;  //!< bound on the distance to the reference; 0 -> 0.002 * the mesh's bbox diagonal
     int max_passes = kDefaultMaxPasses;  //!< full sweeps over the remaining bad triangles
     //! Points on the reference that must stay within max_error of the result too (or no farther
     //! than they start), besides the start mesh's own vertices and face centroids (projected):
@@ -34,19 +34,19 @@ struct SmallAngleOptions {
     //! max_angle_deg] and the error bound holds (so it adds no bad triangle); 0 -> none. The
     //! sweeps stop at the first one without a move.
     int quality_sweeps = kDefaultQualitySweeps;  //!< in [0, kMaxQualitySweeps]
-    Progress progress;          //!< the repairs (by faces repaired), then the quality sweeps
+    Progress progress;                           //!< the repairs (by faces repaired), then the quality sweeps
 };
 
 struct SmallAngleReport {
-    int bad_before = 0, bad_after = 0;  //!< triangles with an angle below min_angle_deg
-    int wide_before = 0, wide_after = 0;  //!< triangles with an angle above max_angle_deg
+    int bad_before = 0, bad_after = 0;                 //!< triangles with an angle below min_angle_deg
+    int wide_before = 0, wide_after = 0;               //!< triangles with an angle above max_angle_deg
     double min_angle_before = 0, min_angle_after = 0;  //!< degrees
     int collapses = 0, flips = 0, splits = 0, relocations = 0, passes = 0;
     //! The repairs stopped at their budget of attempts (faces tried and vertex relocations tried,
     //! half a one per face of the start mesh plus a constant):
     //! bad_after may then be high for a mesh that is mostly needles.
     bool attempts_exhausted = false;
-    int quality_moves = 0;  //!< flips and relocations of the quality pass
+    int quality_moves = 0;       //!< flips and relocations of the quality pass
     double quality_seconds = 0;  //!< of seconds, those of the quality pass
     double seconds = 0;
 };

@@ -48,8 +48,8 @@ double score_triangle(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& r
 }
 
 struct Crossing {
-    int h;     //!< halfedge crossed
-    Vec3 p;    //!< crossing point
+    int h;   //!< halfedge crossed
+    Vec3 p;  //!< crossing point
 };
 
 struct Walk {
@@ -222,14 +222,16 @@ void Embedding::connect_chains(const std::vector<Polyline>& curves, double from,
     for (const Polyline& line : curves) points += line.p.size();
     size_t links_done = 0, links = 0;
     for (const auto& chain : chains) links += chain.size();
-    auto done_one = [&] { report(from + (to - from) * static_cast<double>(++links_done) / std::max<size_t>(links, 1)); };
+    auto done_one = [&] {
+        report(from + (to - from) * static_cast<double>(++links_done) / std::max<size_t>(links, 1));
+    };
     connect_budget = static_cast<int>(std::min<size_t>(kConnectCallsPerPoint * (points + 16), 1 << 30));
     for (int c = 0; c < static_cast<int>(chains.size()); ++c) {
         std::vector<std::pair<double, int>> chain = chains[c];
         std::sort(chain.begin(), chain.end());
-        chain.erase(std::unique(chain.begin(), chain.end(),
-                                [](const auto& x, const auto& y) { return x.second == y.second; }),
-                    chain.end());
+        chain.erase(
+            std::unique(chain.begin(), chain.end(), [](const auto& x, const auto& y) { return x.second == y.second; }),
+            chain.end());
         const int n = static_cast<int>(chain.size());
         for (int i = 0; i + 1 < n; ++i) {
             connect(curves[c], c, chain[i].second, chain[i].first, chain[i + 1].second, chain[i + 1].first);
@@ -308,12 +310,16 @@ void Embedding::collapse(int h) {
 
 void Embedding::apply(const Option& o, int curve) {
     switch (o.kind) {
-        case Option::Kind::Flip: flip(o.element); break;
+        case Option::Kind::Flip:
+            flip(o.element);
+            break;
         case Option::Kind::Move:
             move(o.element, o.point);
             put_on_curve(o.element, curve, o.s, false);
             break;
-        case Option::Kind::Split: put_on_curve(split(o.element, o.point), curve, o.s, false); break;
+        case Option::Kind::Split:
+            put_on_curve(split(o.element, o.point), curve, o.s, false);
+            break;
     }
 }
 
@@ -430,14 +436,16 @@ double Embedding::shortest_edge_around(int v) const {
     double shortest = std::numeric_limits<double>::infinity();
     mesh.for_each_outgoing(v, [&](int h) {
         shortest = std::min(shortest, mesh.edge_length(SurfaceMesh::edge(h)));
-        if (!mesh.is_border_halfedge(h)) shortest = std::min(shortest, mesh.edge_length(SurfaceMesh::edge(mesh.next(h))));
+        if (!mesh.is_border_halfedge(h))
+            shortest = std::min(shortest, mesh.edge_length(SurfaceMesh::edge(mesh.next(h))));
     });
     return shortest;
 }
 
 Option Embedding::option(Option::Kind kind, int element, const Vec3& point, double s) const {
     switch (kind) {
-        case Option::Kind::Flip: return {kind, element, point, s, tally_of_edge(element), tally_after_flip(element)};
+        case Option::Kind::Flip:
+            return {kind, element, point, s, tally_of_edge(element), tally_after_flip(element)};
         case Option::Kind::Move:
             return {kind, element, point, s, tally_around(element), tally_after_move(element, point)};
         case Option::Kind::Split:
@@ -508,7 +516,8 @@ void Embedding::connect(const Polyline& curve, int c, int a, double sa, int b, d
         mesh.set_feature(SurfaceMesh::edge(h), true);
         return;
     }
-    const Walk w = depth <= kMaxConnectDepth && --connect_budget >= 0 ? walk(mesh, a, b, curve.at(0.5 * (sa + sb))) : Walk{};
+    const Walk w =
+        depth <= kMaxConnectDepth && --connect_budget >= 0 ? walk(mesh, a, b, curve.at(0.5 * (sa + sb))) : Walk{};
     if (!w.ok) {
         ++gaps;
         return;
@@ -564,8 +573,7 @@ void Embedding::connect(const Polyline& curve, int c, int a, double sa, int b, d
     // none of these keeps the angles, translate an end from farther away.
     std::vector<Option> options, far_moves;
     // A crease is never flipped: the flipped edge would cut through the solid.
-    if (k == 1 && !is_sharp_edge(mesh, e, kDefaultCreaseAngleDeg))
-        options.push_back(option(Option::Kind::Flip, e));
+    if (k == 1 && !is_sharp_edge(mesh, e, kDefaultCreaseAngleDeg)) options.push_back(option(Option::Kind::Flip, e));
     if (by_quality) {
         for (int v : {mesh.from_vertex(x.h), mesh.to_vertex(x.h)}) {
             if (!movable(v)) continue;

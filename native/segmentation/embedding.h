@@ -37,7 +37,7 @@ struct Polyline {
 struct Tally {
     int bad = 0;
     double worst = 180;
-    bool valid = true;  //!< no triangle folds or degenerates
+    bool valid = true;                                   //!< no triangle folds or degenerates
     double angle() const { return valid ? worst : -1; }  //!< the smallest angle, -1 if not valid
 };
 
@@ -62,24 +62,23 @@ inline bool adds_bad(const std::vector<Option>& options, int pick) {
 //! which faces changed, so that quality checks can tell new triangles from input ones.
 class Embedding {
 public:
-    Embedding(SurfaceMesh& mesh, int n_curves, double min_angle_deg, bool by_quality,
-              double snap_fraction);
+    Embedding(SurfaceMesh& mesh, int n_curves, double min_angle_deg, bool by_quality, double snap_fraction);
 
     SurfaceMesh& mesh;
     const double min_angle;
     const bool by_quality;  //!< Refine: prefer flips and moves, avoid small angles; Cut: split
     const double snap_fraction;
 
-    std::vector<int> curve_of;   //!< per vertex: curve it lies on, or -1
-    std::vector<double> s_of;    //!< per vertex: its parameter on that curve
-    std::vector<uint8_t> pinned; //!< junction or end of an open curve: never moved
-    std::vector<uint8_t> moved;  //!< input vertex translated
+    std::vector<int> curve_of;          //!< per vertex: curve it lies on, or -1
+    std::vector<double> s_of;           //!< per vertex: its parameter on that curve
+    std::vector<uint8_t> pinned;        //!< junction or end of an open curve: never moved
+    std::vector<uint8_t> moved;         //!< input vertex translated
     std::vector<uint8_t> face_changed;  //!< per face: made or changed by an operation
     std::vector<int> changed_faces;     //!< those faces, in the order they changed (may be deleted since)
     //! Per curve: (s, vertex) of the vertices put on it, unordered; joined by connect_chains().
     std::vector<std::vector<std::pair<double, int>>> chains;
     int added = 0, removed = 0, moved_count = 0, gaps = 0;
-    int connect_budget = 0;  //!< connect() calls left (set by connect_chains)
+    int connect_budget = 0;       //!< connect() calls left (set by connect_chains)
     double detour_tolerance = 0;  //!< how far from the curve a detour() may run
     //! Refine: the input surface, and the squared distance from it that no new triangle's
     //! centroid or edge midpoint may exceed (an operation that would is not valid).

@@ -51,8 +51,7 @@ void translate_vertices(Embedding& emb, const std::vector<Curve>& curves, const 
         }
     }
     for (int v : candidates) target[v].ratio = target[v].distance / emb.shortest_edge_around(v);
-    std::sort(candidates.begin(), candidates.end(),
-              [&](int a, int b) { return target[a].ratio < target[b].ratio; });
+    std::sort(candidates.begin(), candidates.end(), [&](int a, int b) { return target[a].ratio < target[b].ratio; });
 
     for (int v : candidates) {
         const Target& t = target[v];
@@ -70,8 +69,8 @@ void translate_vertices(Embedding& emb, const std::vector<Curve>& curves, const 
 //! Puts one of the curve points `indices` (in order of preference) on the mesh: translates an end
 //! of its edge onto it or splits the edge there, whichever keeps the angles best. Returns the
 //! vertex now at the point, or -1.
-int place_point(Embedding& emb, EdgePointInserter& inserter, const Curve& curve,
-                const Polyline& line, int c, const std::vector<int>& indices) {
+int place_point(Embedding& emb, EdgePointInserter& inserter, const Curve& curve, const Polyline& line, int c,
+                const std::vector<int>& indices) {
     SurfaceMesh& m = emb.mesh;
     std::vector<Option> options;
     std::vector<int> index_of;
@@ -197,8 +196,7 @@ bool relax_off_curve(Embedding& emb, int v) {
 
 //! (5) Small angles that the embedding made next to the curve: slide its curve vertices along
 //! the curve, flip or collapse them away.
-void remove_small_angles(Embedding& emb, const std::vector<Polyline>& lines, int max_rounds,
-                         double from, double to) {
+void remove_small_angles(Embedding& emb, const std::vector<Polyline>& lines, int max_rounds, double from, double to) {
     SurfaceMesh& m = emb.mesh;
     auto improve = [&](int f) {
         for (int v : m.face_vertices(f))
@@ -270,8 +268,7 @@ bool slide_along_curve(Embedding& emb, const std::vector<Polyline>& lines, int v
     m.for_each_outgoing(v, [&](int h) {
         if (m.is_feature(SurfaceMesh::edge(h))) neighbours.push_back(m.to_vertex(h));
     });
-    if (neighbours.size() != 2 || emb.curve_of[neighbours[0]] != c || emb.curve_of[neighbours[1]] != c)
-        return false;
+    if (neighbours.size() != 2 || emb.curve_of[neighbours[0]] != c || emb.curve_of[neighbours[1]] != c) return false;
     const Polyline& line = lines[c];
     const double sv = emb.s_of[v];
     auto unwrap = [&](double s) {

@@ -1,10 +1,10 @@
 #include "segmentation/segmentation.h"
 #include "mesh/validate.h"
 
-#include "measures/triangle_quality.h"
 #include "measures/hausdorff.h"
-#include "remeshing/defaults.h"
 #include "measures/quality.h"
+#include "measures/triangle_quality.h"
+#include "remeshing/defaults.h"
 #include "segmentation/embedding.h"
 
 #include <cmath>
@@ -26,11 +26,11 @@ std::string where(int c, int i) { return "curve " + std::to_string(c) + ", point
 Polyline validated_polyline(const SurfaceMesh& mesh, const Curve& curve, int c) {
     const int n = static_cast<int>(curve.points.size());
     if (curve.closed && n < 3)
-        throw std::invalid_argument("segment: closed curve " + std::to_string(c) + " has " +
-                                    std::to_string(n) + " points, needs at least 3");
+        throw std::invalid_argument("segment: closed curve " + std::to_string(c) + " has " + std::to_string(n) +
+                                    " points, needs at least 3");
     if (!curve.closed && n < 2)
-        throw std::invalid_argument("segment: open curve " + std::to_string(c) + " has " +
-                                    std::to_string(n) + " points, needs at least 2");
+        throw std::invalid_argument("segment: open curve " + std::to_string(c) + " has " + std::to_string(n) +
+                                    " points, needs at least 2");
     const int nv = mesh.vertices_size();
     Polyline line;
     line.closed = curve.closed;
@@ -38,16 +38,15 @@ Polyline validated_polyline(const SurfaceMesh& mesh, const Curve& curve, int c) 
         const CurvePoint& p = curve.points[i];
         if (p.on_vertex()) {
             if (p.vertex >= nv)
-                throw std::invalid_argument("segment: " + where(c, i) + ": vertex " +
-                                            std::to_string(p.vertex) + " does not exist");
+                throw std::invalid_argument("segment: " + where(c, i) + ": vertex " + std::to_string(p.vertex) +
+                                            " does not exist");
             line.p.push_back(mesh.position(p.vertex));
             continue;
         }
         if (p.edge_v0 < 0 || p.edge_v1 < 0 || p.edge_v0 >= nv || p.edge_v1 >= nv ||
             mesh.find_halfedge(p.edge_v0, p.edge_v1) < 0)
-            throw std::invalid_argument("segment: " + where(c, i) + ": edge (" +
-                                        std::to_string(p.edge_v0) + ", " + std::to_string(p.edge_v1) +
-                                        ") does not exist");
+            throw std::invalid_argument("segment: " + where(c, i) + ": edge (" + std::to_string(p.edge_v0) + ", " +
+                                        std::to_string(p.edge_v1) + ") does not exist");
         if (!(p.t > 0 && p.t < 1))
             throw std::invalid_argument("segment: " + where(c, i) + ": t = " + std::to_string(p.t) +
                                         " is outside (0, 1)");
@@ -99,8 +98,7 @@ int count_small_angle_faces(const Embedding& emb) {
         if (m.is_deleted_face(f)) continue;
         const auto t = m.face_vertices(f);
         if (!emb.on_curve(t[0]) && !emb.on_curve(t[1]) && !emb.on_curve(t[2])) continue;
-        if (triangle_min_angle(m.position(t[0]), m.position(t[1]), m.position(t[2])) < emb.min_angle)
-            ++count;
+        if (triangle_min_angle(m.position(t[0]), m.position(t[1]), m.position(t[2])) < emb.min_angle) ++count;
     }
     return count;
 }
@@ -121,12 +119,10 @@ SegmentResult segment(const Points& V, const Faces& F, const std::vector<Curve>&
     report_progress(options.progress, 0.05);
     SurfaceMesh& mesh = result.mesh;
     std::vector<Polyline> lines;
-    for (int c = 0; c < static_cast<int>(curves.size()); ++c)
-        lines.push_back(validated_polyline(mesh, curves[c], c));
+    for (int c = 0; c < static_cast<int>(curves.size()); ++c) lines.push_back(validated_polyline(mesh, curves[c], c));
 
     const bool refine = options.method == SegmentOptions::Method::Refine;
-    Embedding emb(mesh, static_cast<int>(curves.size()), options.min_angle_deg, refine,
-                  options.snap_fraction);
+    Embedding emb(mesh, static_cast<int>(curves.size()), options.min_angle_deg, refine, options.snap_fraction);
     const double max_error = resolve_max_error(options.max_error, bounding_box_diagonal(V));
     std::optional<AabbTree> surface;
     if (refine && std::isfinite(max_error) && !curves.empty()) {
@@ -152,8 +148,7 @@ SegmentResult segment(const Points& V, const Faces& F, const std::vector<Curve>&
     // Live elements keep their order through garbage_collection(): the sources line up.
     const int n_input_faces = static_cast<int>(F.rows()), n_input_vertices = static_cast<int>(V.rows());
     for (int f = 0; f < mesh.faces_size(); ++f)
-        if (!mesh.is_deleted_face(f))
-            result.face_source.push_back(f < n_input_faces && !emb.face_changed[f] ? f : -1);
+        if (!mesh.is_deleted_face(f)) result.face_source.push_back(f < n_input_faces && !emb.face_changed[f] ? f : -1);
     for (int v = 0; v < mesh.vertices_size(); ++v)
         if (!mesh.is_deleted_vertex(v)) result.vertex_source.push_back(v < n_input_vertices ? v : -1);
     mesh.garbage_collection();

@@ -2,10 +2,10 @@
 // and every face gets the label of the region it lies in.
 //
 // Two methods. `Refine` is the paper's refinement (Khan et al. 2018, Sec. 3.2): vertices near the
-// curve are translated onto it (never the control vertices, which stay where they were picked), crossed edges are flipped or (every second one) split with the new
-// vertex on the curve, small angles near the new boundary are collapsed or flipped away, and the
-// boundary is smoothed along the curve; the mesh barely changes. Where cutting through would make
-// triangles below min_angle_deg (the curve runs through input slivers, or back along itself), the
+// curve are translated onto it (never the control vertices, which stay where they were picked), crossed edges are
+// flipped or (every second one) split with the new vertex on the curve, small angles near the new boundary are
+// collapsed or flipped away, and the boundary is smoothed along the curve; the mesh barely changes. Where cutting
+// through would make triangles below min_angle_deg (the curve runs through input slivers, or back along itself), the
 // chain follows existing edges within 0.3 mean edges of the curve instead, leaving the input's
 // triangles as they are; so does an operation whose triangles would leave the input surface by
 // more than a small share of the error bound. `Cut` is the Live-wire baseline of
@@ -25,11 +25,11 @@ namespace lwr {
 struct SegmentOptions {
     enum class Method { Refine, Cut };
     Method method = Method::Refine;
-    bool smooth = true;            //!< Refine: slide boundary vertices along the curve afterwards
-    double snap_fraction = 0.4;    //!< Refine: translate a vertex only if closer than this share
-                                   //!< of the shortest edge around it
-    double min_angle_deg = 20;     //!< Refine: no operation may create a smaller angle near the curve
-    int max_rounds = 50;           //!< bound of the clean-up and smoothing iterations
+    bool smooth = true;          //!< Refine: slide boundary vertices along the curve afterwards
+    double snap_fraction = 0.4;  //!< Refine: translate a vertex only if closer than this share
+                                 //!< of the shortest edge around it
+    double min_angle_deg = 20;   //!< Refine: no operation may create a smaller angle near the curve
+    int max_rounds = 50;         //!< bound of the clean-up and smoothing iterations
     //! Refine: the error bound of the pipeline (0: kDefaultMaxErrorFraction of the bounding-box
     //! diagonal; infinity: none). No triangle refine makes strays farther than
     //! kRefineErrorShare of it from the input surface.

@@ -30,21 +30,21 @@ constexpr int kStackSize = 64;
 
 // Outward rounding to float, so that the float box contains the double one.
 float float_below(double x) {
-  const float f = static_cast<float>(x);
-  return f > x ? std::nextafter(f, -std::numeric_limits<float>::infinity()) : f;
+    const float f = static_cast<float>(x);
+    return f > x ? std::nextafter(f, -std::numeric_limits<float>::infinity()) : f;
 }
 float float_above(double x) {
-  const float f = static_cast<float>(x);
-  return f < x ? std::nextafter(f, std::numeric_limits<float>::infinity()) : f;
+    const float f = static_cast<float>(x);
+    return f < x ? std::nextafter(f, std::numeric_limits<float>::infinity()) : f;
 }
 
 LWR_ALWAYS_INLINE double box_sq_distance(const Vec3& q, const float* lo, const float* hi) {
-  double d = 0;
-  for (int k = 0; k < 3; ++k) {
-    const double e = q[k] < lo[k] ? lo[k] - q[k] : q[k] > hi[k] ? q[k] - hi[k] : 0.0;
-    d += e * e;
-  }
-  return d;
+    double d = 0;
+    for (int k = 0; k < 3; ++k) {
+        const double e = q[k] < lo[k] ? lo[k] - q[k] : q[k] > hi[k] ? q[k] - hi[k] : 0.0;
+        d += e * e;
+    }
+    return d;
 }
 
 // box_sq_distance() of two boxes at once, branch free, with the same roundings (max(lo - q, q - hi,
@@ -52,370 +52,371 @@ LWR_ALWAYS_INLINE double box_sq_distance(const Vec3& q, const float* lo, const f
 template <class Node>
 LWR_ALWAYS_INLINE void sibling_sq_distances(const Vec3& q, const Node* c, double& d0, double& d1) {
 #if defined(__SSE2__) || defined(_M_X64)
-  __m128d s = _mm_setzero_pd();
-  for (int k = 0; k < 3; ++k) {
-    const __m128d lo = _mm_set_pd(c[1].lo[k], c[0].lo[k]), hi = _mm_set_pd(c[1].hi[k], c[0].hi[k]);
-    const __m128d qk = _mm_set1_pd(q[k]);
-    const __m128d e = _mm_max_pd(_mm_max_pd(_mm_sub_pd(lo, qk), _mm_sub_pd(qk, hi)), _mm_setzero_pd());
-    s = _mm_add_pd(s, _mm_mul_pd(e, e));
-  }
-  d0 = _mm_cvtsd_f64(s);
-  d1 = _mm_cvtsd_f64(_mm_unpackhi_pd(s, s));
+    __m128d s = _mm_setzero_pd();
+    for (int k = 0; k < 3; ++k) {
+        const __m128d lo = _mm_set_pd(c[1].lo[k], c[0].lo[k]), hi = _mm_set_pd(c[1].hi[k], c[0].hi[k]);
+        const __m128d qk = _mm_set1_pd(q[k]);
+        const __m128d e = _mm_max_pd(_mm_max_pd(_mm_sub_pd(lo, qk), _mm_sub_pd(qk, hi)), _mm_setzero_pd());
+        s = _mm_add_pd(s, _mm_mul_pd(e, e));
+    }
+    d0 = _mm_cvtsd_f64(s);
+    d1 = _mm_cvtsd_f64(_mm_unpackhi_pd(s, s));
 #else
-  d0 = box_sq_distance(q, c[0].lo, c[0].hi);
-  d1 = box_sq_distance(q, c[1].lo, c[1].hi);
+    d0 = box_sq_distance(q, c[0].lo, c[0].hi);
+    d1 = box_sq_distance(q, c[1].lo, c[1].hi);
 #endif
 }
 
 // Squared distance from q to the bounding box of triangle (a, b, c): a cheap lower bound.
 LWR_ALWAYS_INLINE double triangle_box_sq_distance(const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c) {
-  double d = 0;
-  for (int k = 0; k < 3; ++k) {
-    const double lo = std::min(std::min(a[k], b[k]), c[k]), hi = std::max(std::max(a[k], b[k]), c[k]);
-    const double e = std::max(std::max(lo - q[k], q[k] - hi), 0.0);
-    d += e * e;
-  }
-  return d;
+    double d = 0;
+    for (int k = 0; k < 3; ++k) {
+        const double lo = std::min(std::min(a[k], b[k]), c[k]), hi = std::max(std::max(a[k], b[k]), c[k]);
+        const double e = std::max(std::max(lo - q[k], q[k] - hi), 0.0);
+        d += e * e;
+    }
+    return d;
 }
 
 // Closest point of segment ab to p as the weight t of b.
 double closest_on_segment(const Vec3& p, const Vec3& a, const Vec3& b) {
-  const Vec3 ab = b - a;
-  const double len2 = ab.squaredNorm();
-  return len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+    const Vec3 ab = b - a;
+    const double len2 = ab.squaredNorm();
+    return len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
 }
 
 // A triangle with no area: the best of its three edges.
 Vec3 closest_on_degenerate(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, Vec3& bary) {
-  const Vec3* v[3] = {&a, &b, &c};
-  double best = std::numeric_limits<double>::infinity();
-  Vec3 result = a;
-  for (int i = 0; i < 3; ++i) {
-    const int j = (i + 1) % 3;
-    const double t = closest_on_segment(p, *v[i], *v[j]);
-    const Vec3 x = (1 - t) * *v[i] + t * *v[j];
-    const double d = (x - p).squaredNorm();
-    if (d < best) {
-      best = d;
-      result = x;
-      bary.setZero();
-      bary[i] = 1 - t;
-      bary[j] += t;
+    const Vec3* v[3] = {&a, &b, &c};
+    double best = std::numeric_limits<double>::infinity();
+    Vec3 result = a;
+    for (int i = 0; i < 3; ++i) {
+        const int j = (i + 1) % 3;
+        const double t = closest_on_segment(p, *v[i], *v[j]);
+        const Vec3 x = (1 - t) * *v[i] + t * *v[j];
+        const double d = (x - p).squaredNorm();
+        if (d < best) {
+            best = d;
+            result = x;
+            bary.setZero();
+            bary[i] = 1 - t;
+            bary[j] += t;
+        }
     }
-  }
-  return result;
+    return result;
 }
 
 // Where the ray o + t d enters box [lo, hi] within t in [0, t_max], or +inf when it misses it.
 // inv holds 1 / d per axis, 0 where d is 0 (the ray is parallel to that pair of slabs).
 double ray_box_entry(const Vec3& o, const Vec3& d, const Vec3& inv, const float* lo, const float* hi, double t_max) {
-  // The far end is widened by a few roundings, so a ray grazing a face of the box still enters.
-  constexpr double kWiden = 1 + 4 * std::numeric_limits<double>::epsilon();
-  double t0 = 0, t1 = t_max;
-  for (int k = 0; k < 3; ++k) {
-    if (d[k] == 0) {
-      if (o[k] < lo[k] || o[k] > hi[k]) return std::numeric_limits<double>::infinity();
-      continue;
+    // The far end is widened by a few roundings, so a ray grazing a face of the box still enters.
+    constexpr double kWiden = 1 + 4 * std::numeric_limits<double>::epsilon();
+    double t0 = 0, t1 = t_max;
+    for (int k = 0; k < 3; ++k) {
+        if (d[k] == 0) {
+            if (o[k] < lo[k] || o[k] > hi[k]) return std::numeric_limits<double>::infinity();
+            continue;
+        }
+        double a = (lo[k] - o[k]) * inv[k], b = (hi[k] - o[k]) * inv[k];
+        if (a > b) std::swap(a, b);
+        t0 = std::max(t0, a);
+        t1 = std::min(t1, b * kWiden);
+        if (t0 > t1) return std::numeric_limits<double>::infinity();
     }
-    double a = (lo[k] - o[k]) * inv[k], b = (hi[k] - o[k]) * inv[k];
-    if (a > b) std::swap(a, b);
-    t0 = std::max(t0, a);
-    t1 = std::min(t1, b * kWiden);
-    if (t0 > t1) return std::numeric_limits<double>::infinity();
-  }
-  return t0;
+    return t0;
 }
 
 }  // namespace
 
-bool ray_triangle(const Vec3& origin, const Vec3& direction, const Vec3& a, const Vec3& b, const Vec3& c,
-                  double& t, Vec3& bary) {
-  const Vec3 e1 = b - a, e2 = c - a;
-  const Vec3 p = direction.cross(e2);
-  const double det = e1.dot(p);
-  if (!(std::abs(det) > 0)) return false;  // no area, or the ray lies in the triangle's plane
-  const double inv = 1 / det;
-  const Vec3 s = origin - a;
-  const double u = s.dot(p) * inv;
-  if (!(u >= 0 && u <= 1)) return false;
-  const Vec3 q = s.cross(e1);
-  const double v = direction.dot(q) * inv;
-  if (!(v >= 0 && u + v <= 1)) return false;
-  const double hit = e2.dot(q) * inv;
-  if (!(hit >= 0) || !std::isfinite(hit)) return false;
-  t = hit;
-  bary = Vec3(1 - u - v, u, v);
-  return true;
+bool ray_triangle(const Vec3& origin, const Vec3& direction, const Vec3& a, const Vec3& b, const Vec3& c, double& t,
+                  Vec3& bary) {
+    const Vec3 e1 = b - a, e2 = c - a;
+    const Vec3 p = direction.cross(e2);
+    const double det = e1.dot(p);
+    if (!(std::abs(det) > 0)) return false;  // no area, or the ray lies in the triangle's plane
+    const double inv = 1 / det;
+    const Vec3 s = origin - a;
+    const double u = s.dot(p) * inv;
+    if (!(u >= 0 && u <= 1)) return false;
+    const Vec3 q = s.cross(e1);
+    const double v = direction.dot(q) * inv;
+    if (!(v >= 0 && u + v <= 1)) return false;
+    const double hit = e2.dot(q) * inv;
+    if (!(hit >= 0) || !std::isfinite(hit)) return false;
+    t = hit;
+    bary = Vec3(1 - u - v, u, v);
+    return true;
 }
 
 Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, Vec3& bary) {
-  const Vec3 ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) {  // vertex region a
-    bary = Vec3(1, 0, 0);
-    return a;
-  }
-  const Vec3 bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) {  // vertex region b
-    bary = Vec3(0, 1, 0);
-    return b;
-  }
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) {  // edge region ab
-    const double v = d1 / (d1 - d3);
-    bary = Vec3(1 - v, v, 0);
-    return a + v * ab;
-  }
-  const Vec3 cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) {  // vertex region c
-    bary = Vec3(0, 0, 1);
-    return c;
-  }
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) {  // edge region ac
-    const double w = d2 / (d2 - d6);
-    bary = Vec3(1 - w, 0, w);
-    return a + w * ac;
-  }
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {  // edge region bc
-    const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
-    bary = Vec3(0, 1 - w, w);
-    return b + w * (c - b);
-  }
-  // Interior. The sum is |ab x ac|^2, zero (or rounded below) only for a degenerate triangle.
-  const double sum = va + vb + vc;
-  if (!(sum > 0)) return closest_on_degenerate(p, a, b, c, bary);
-  const double v = vb / sum, w = vc / sum;
-  bary = Vec3(1 - v - w, v, w);
-  return a + ab * v + ac * w;
+    const Vec3 ab = b - a, ac = c - a, ap = p - a;
+    const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+    if (d1 <= 0 && d2 <= 0) {  // vertex region a
+        bary = Vec3(1, 0, 0);
+        return a;
+    }
+    const Vec3 bp = p - b;
+    const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+    if (d3 >= 0 && d4 <= d3) {  // vertex region b
+        bary = Vec3(0, 1, 0);
+        return b;
+    }
+    const double vc = d1 * d4 - d3 * d2;
+    if (vc <= 0 && d1 >= 0 && d3 <= 0) {  // edge region ab
+        const double v = d1 / (d1 - d3);
+        bary = Vec3(1 - v, v, 0);
+        return a + v * ab;
+    }
+    const Vec3 cp = p - c;
+    const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+    if (d6 >= 0 && d5 <= d6) {  // vertex region c
+        bary = Vec3(0, 0, 1);
+        return c;
+    }
+    const double vb = d5 * d2 - d1 * d6;
+    if (vb <= 0 && d2 >= 0 && d6 <= 0) {  // edge region ac
+        const double w = d2 / (d2 - d6);
+        bary = Vec3(1 - w, 0, w);
+        return a + w * ac;
+    }
+    const double va = d3 * d6 - d5 * d4;
+    if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {  // edge region bc
+        const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+        bary = Vec3(0, 1 - w, w);
+        return b + w * (c - b);
+    }
+    // Interior. The sum is |ab x ac|^2, zero (or rounded below) only for a degenerate triangle.
+    const double sum = va + vb + vc;
+    if (!(sum > 0)) return closest_on_degenerate(p, a, b, c, bary);
+    const double v = vb / sum, w = vc / sum;
+    bary = Vec3(1 - v - w, v, w);
+    return a + ab * v + ac * w;
 }
 
 AabbTree::AabbTree(const Points& V, const Faces& F) {
-  const Eigen::Index m = F.rows();
-  if (m == 0) throw std::invalid_argument("AabbTree: the mesh has no faces");
-  if (m > std::numeric_limits<int>::max() / 3) throw std::invalid_argument("AabbTree: too many faces");
-  for (Eigen::Index t = 0; t < m; ++t)
-    for (int k = 0; k < 3; ++k) {
-      const int i = F(t, k);
-      if (i < 0 || i >= V.rows())
-        throw std::invalid_argument("AabbTree: face " + std::to_string(t) + ": vertex index " + std::to_string(i) +
-                                    " out of range (" + std::to_string(V.rows()) + " vertices)");
-      if (!V.row(i).allFinite())
-        throw std::invalid_argument("AabbTree: vertex " + std::to_string(i) + " is not finite");
-    }
-
-  std::vector<Vec3> centroid(m);
-  for (Eigen::Index t = 0; t < m; ++t)
-    centroid[t] = (V.row(F(t, 0)) + V.row(F(t, 1)) + V.row(F(t, 2))).transpose() / 3.0;
-  std::vector<int> order(m);
-  std::iota(order.begin(), order.end(), 0);
-
-  // Splits are done from an explicit work list, so no recursion depth issue on big meshes.
-  // The children of a node are (first, first + 1), left children at odd indices.
-  struct BuildNode {
-    Vec3 lo, hi;
-    int first, count;
-  };
-  std::vector<BuildNode> build;
-  build.reserve(2 * (m / kLeafSize + 1));
-  build.push_back({Vec3::Zero(), Vec3::Zero(), 0, static_cast<int>(m)});
-  std::vector<int> todo{0};
-  while (!todo.empty()) {
-    const int ni = todo.back();
-    todo.pop_back();
-    const int first = build[ni].first, count = build[ni].count;
-    Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-    if (count <= kLeafSize) {  // a leaf; the boxes of inner nodes are their children's union (below)
-      for (int s = first; s < first + count; ++s)
+    const Eigen::Index m = F.rows();
+    if (m == 0) throw std::invalid_argument("AabbTree: the mesh has no faces");
+    if (m > std::numeric_limits<int>::max() / 3) throw std::invalid_argument("AabbTree: too many faces");
+    for (Eigen::Index t = 0; t < m; ++t)
         for (int k = 0; k < 3; ++k) {
-          const Vec3 p = V.row(F(order[s], k));
-          lo = lo.cwiseMin(p);
-          hi = hi.cwiseMax(p);
+            const int i = F(t, k);
+            if (i < 0 || i >= V.rows())
+                throw std::invalid_argument("AabbTree: face " + std::to_string(t) + ": vertex index " +
+                                            std::to_string(i) + " out of range (" + std::to_string(V.rows()) +
+                                            " vertices)");
+            if (!V.row(i).allFinite())
+                throw std::invalid_argument("AabbTree: vertex " + std::to_string(i) + " is not finite");
         }
-      build[ni].lo = lo;
-      build[ni].hi = hi;
-      continue;
-    }
-    Vec3 clo = lo, chi = hi;
-    for (int s = first; s < first + count; ++s) {
-      clo = clo.cwiseMin(centroid[order[s]]);
-      chi = chi.cwiseMax(centroid[order[s]]);
-    }
-    // The longest axis of the centroids' box separates them best.
-    int axis = 0;
-    (chi - clo).maxCoeff(&axis);
-    const int mid = first + count / 2;
-    std::nth_element(order.begin() + first, order.begin() + mid, order.begin() + first + count,
-                     [&](int x, int y) { return centroid[x][axis] < centroid[y][axis]; });
-    const int left = static_cast<int>(build.size());
-    build.push_back({Vec3::Zero(), Vec3::Zero(), first, mid - first});
-    build.push_back({Vec3::Zero(), Vec3::Zero(), mid, first + count - mid});
-    build[ni].first = left;
-    build[ni].count = 0;
-    todo.push_back(left);
-    todo.push_back(left + 1);
-  }
-  // Children come after their parent, so a backward pass has them ready (min and max are exact:
-  // the same boxes as from the triangles).
-  for (size_t i = build.size(); i-- > 0;)
-    if (build[i].count == 0) {
-      const BuildNode &l = build[build[i].first], &r = build[build[i].first + 1];
-      build[i].lo = l.lo.cwiseMin(r.lo);
-      build[i].hi = l.hi.cwiseMax(r.hi);
-    }
-  auto to_node = [](const BuildNode& b) {
-    Node n;
-    for (int k = 0; k < 3; ++k) {
-      n.lo[k] = float_below(b.lo[k]);
-      n.hi[k] = float_above(b.hi[k]);
-    }
-    n.first = b.count > 0 ? b.first : (b.first - 1) / 2;
-    n.count = b.count;
-    return n;
-  };
-  root_ = to_node(build[0]);
-  children_.resize(build.size() / 2);
-  for (size_t i = 1; i < build.size(); ++i) children_[(i - 1) / 2].node[(i - 1) % 2] = to_node(build[i]);
-  // Freed before the corners are copied: the build's peak memory is then about the tree's own.
-  std::vector<BuildNode>().swap(build);
-  std::vector<Vec3>().swap(centroid);
 
-  corners_.reserve(3 * m);
-  face_.reserve(m);
-  slot_.resize(m);
-  for (int t : order) {
-    for (int k = 0; k < 3; ++k) corners_.push_back(V.row(F(t, k)));
-    slot_[t] = static_cast<int>(face_.size());
-    face_.push_back(t);
-  }
+    std::vector<Vec3> centroid(m);
+    for (Eigen::Index t = 0; t < m; ++t)
+        centroid[t] = (V.row(F(t, 0)) + V.row(F(t, 1)) + V.row(F(t, 2))).transpose() / 3.0;
+    std::vector<int> order(m);
+    std::iota(order.begin(), order.end(), 0);
+
+    // Splits are done from an explicit work list, so no recursion depth issue on big meshes.
+    // The children of a node are (first, first + 1), left children at odd indices.
+    struct BuildNode {
+        Vec3 lo, hi;
+        int first, count;
+    };
+    std::vector<BuildNode> build;
+    build.reserve(2 * (m / kLeafSize + 1));
+    build.push_back({Vec3::Zero(), Vec3::Zero(), 0, static_cast<int>(m)});
+    std::vector<int> todo{0};
+    while (!todo.empty()) {
+        const int ni = todo.back();
+        todo.pop_back();
+        const int first = build[ni].first, count = build[ni].count;
+        Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+        if (count <= kLeafSize) {  // a leaf; the boxes of inner nodes are their children's union (below)
+            for (int s = first; s < first + count; ++s)
+                for (int k = 0; k < 3; ++k) {
+                    const Vec3 p = V.row(F(order[s], k));
+                    lo = lo.cwiseMin(p);
+                    hi = hi.cwiseMax(p);
+                }
+            build[ni].lo = lo;
+            build[ni].hi = hi;
+            continue;
+        }
+        Vec3 clo = lo, chi = hi;
+        for (int s = first; s < first + count; ++s) {
+            clo = clo.cwiseMin(centroid[order[s]]);
+            chi = chi.cwiseMax(centroid[order[s]]);
+        }
+        // The longest axis of the centroids' box separates them best.
+        int axis = 0;
+        (chi - clo).maxCoeff(&axis);
+        const int mid = first + count / 2;
+        std::nth_element(order.begin() + first, order.begin() + mid, order.begin() + first + count,
+                         [&](int x, int y) { return centroid[x][axis] < centroid[y][axis]; });
+        const int left = static_cast<int>(build.size());
+        build.push_back({Vec3::Zero(), Vec3::Zero(), first, mid - first});
+        build.push_back({Vec3::Zero(), Vec3::Zero(), mid, first + count - mid});
+        build[ni].first = left;
+        build[ni].count = 0;
+        todo.push_back(left);
+        todo.push_back(left + 1);
+    }
+    // Children come after their parent, so a backward pass has them ready (min and max are exact:
+    // the same boxes as from the triangles).
+    for (size_t i = build.size(); i-- > 0;)
+        if (build[i].count == 0) {
+            const BuildNode &l = build[build[i].first], &r = build[build[i].first + 1];
+            build[i].lo = l.lo.cwiseMin(r.lo);
+            build[i].hi = l.hi.cwiseMax(r.hi);
+        }
+    auto to_node = [](const BuildNode& b) {
+        Node n;
+        for (int k = 0; k < 3; ++k) {
+            n.lo[k] = float_below(b.lo[k]);
+            n.hi[k] = float_above(b.hi[k]);
+        }
+        n.first = b.count > 0 ? b.first : (b.first - 1) / 2;
+        n.count = b.count;
+        return n;
+    };
+    root_ = to_node(build[0]);
+    children_.resize(build.size() / 2);
+    for (size_t i = 1; i < build.size(); ++i) children_[(i - 1) / 2].node[(i - 1) % 2] = to_node(build[i]);
+    // Freed before the corners are copied: the build's peak memory is then about the tree's own.
+    std::vector<BuildNode>().swap(build);
+    std::vector<Vec3>().swap(centroid);
+
+    corners_.reserve(3 * m);
+    face_.reserve(m);
+    slot_.resize(m);
+    for (int t : order) {
+        for (int k = 0; k < 3; ++k) corners_.push_back(V.row(F(t, k)));
+        slot_[t] = static_cast<int>(face_.size());
+        face_.push_back(t);
+    }
 }
 
 ClosestPoint AabbTree::on_slot(const Vec3& q, int slot) const {
-  ClosestPoint r;
-  r.point = closest_point_on_triangle(q, corners_[3 * slot], corners_[3 * slot + 1], corners_[3 * slot + 2], r.bary);
-  r.face = face_[slot];
-  r.sq_distance = (r.point - q).squaredNorm();
-  return r;
+    ClosestPoint r;
+    r.point = closest_point_on_triangle(q, corners_[3 * slot], corners_[3 * slot + 1], corners_[3 * slot + 2], r.bary);
+    r.face = face_[slot];
+    r.sq_distance = (r.point - q).squaredNorm();
+    return r;
 }
 
 template <class BoxKey, class Leaf>
 void AabbTree::traverse(const double& bound, double root_key, BoxKey&& box_key, Leaf&& leaf) const {
-  struct Entry {
-    const Node* node;
-    double key;
-  };
-  Entry stack[kStackSize];
-  int top = 0;
-  stack[top++] = {&root_, root_key};
-  while (top > 0) {
-    const Entry e = stack[--top];
-    if (e.key > bound) continue;  // the bound may have shrunk since the push
-    const Node& n = *e.node;
-    if (n.count > 0) {
-      for (int s = n.first; s < n.first + n.count; ++s)
-        if (leaf(s, corners_[3 * s], corners_[3 * s + 1], corners_[3 * s + 2])) return;
-      continue;
+    struct Entry {
+        const Node* node;
+        double key;
+    };
+    Entry stack[kStackSize];
+    int top = 0;
+    stack[top++] = {&root_, root_key};
+    while (top > 0) {
+        const Entry e = stack[--top];
+        if (e.key > bound) continue;  // the bound may have shrunk since the push
+        const Node& n = *e.node;
+        if (n.count > 0) {
+            for (int s = n.first; s < n.first + n.count; ++s)
+                if (leaf(s, corners_[3 * s], corners_[3 * s + 1], corners_[3 * s + 2])) return;
+            continue;
+        }
+        const Node* c = children_[n.first].node;
+        double k0, k1;
+        box_key(c, k0, k1);
+        Entry near{&c[0], k0};
+        Entry far{&c[1], k1};
+        if (far.key < near.key) std::swap(near, far);
+        // The nearer child goes on top so it is searched first (and tightens a shrinking bound).
+        if (far.key <= bound) stack[top++] = far;
+        if (near.key <= bound) stack[top++] = near;
     }
-    const Node* c = children_[n.first].node;
-    double k0, k1;
-    box_key(c, k0, k1);
-    Entry near{&c[0], k0};
-    Entry far{&c[1], k1};
-    if (far.key < near.key) std::swap(near, far);
-    // The nearer child goes on top so it is searched first (and tightens a shrinking bound).
-    if (far.key <= bound) stack[top++] = far;
-    if (near.key <= bound) stack[top++] = near;
-  }
 }
 
 template <class Leaf>
 void AabbTree::visit(const Vec3& q, const double& bound, Leaf&& leaf) const {
-  traverse(
-      bound, box_sq_distance(q, root_.lo, root_.hi),
-      [&](const Node* c, double& k0, double& k1) { sibling_sq_distances(q, c, k0, k1); },
-      [&](int s, const Vec3& a, const Vec3& b, const Vec3& c) {
-        return triangle_box_sq_distance(q, a, b, c) <= bound && leaf(s, a, b, c);
-      });
+    traverse(
+        bound, box_sq_distance(q, root_.lo, root_.hi),
+        [&](const Node* c, double& k0, double& k1) { sibling_sq_distances(q, c, k0, k1); },
+        [&](int s, const Vec3& a, const Vec3& b, const Vec3& c) {
+            return triangle_box_sq_distance(q, a, b, c) <= bound && leaf(s, a, b, c);
+        });
 }
 
 ClosestPoint AabbTree::search(const Vec3& q, ClosestPoint best) const {
-  visit(q, best.sq_distance, [&](int s, const Vec3& a, const Vec3& b, const Vec3& c) {
-    Vec3 bary;
-    const Vec3 p = closest_point_on_triangle(q, a, b, c, bary);
-    const double d = (p - q).squaredNorm();
-    // `<=` only until the first hit, so that a hint equal to the distance still finds it.
-    if (d < best.sq_distance || (best.face < 0 && d <= best.sq_distance)) {
-      best.point = p;
-      best.face = face_[s];
-      best.sq_distance = d;
-      best.bary = bary;
-    }
-    return false;
-  });
-  return best;
+    visit(q, best.sq_distance, [&](int s, const Vec3& a, const Vec3& b, const Vec3& c) {
+        Vec3 bary;
+        const Vec3 p = closest_point_on_triangle(q, a, b, c, bary);
+        const double d = (p - q).squaredNorm();
+        // `<=` only until the first hit, so that a hint equal to the distance still finds it.
+        if (d < best.sq_distance || (best.face < 0 && d <= best.sq_distance)) {
+            best.point = p;
+            best.face = face_[s];
+            best.sq_distance = d;
+            best.bary = bary;
+        }
+        return false;
+    });
+    return best;
 }
 
 bool AabbTree::within(const Vec3& q, double sq_distance) const {
-  bool hit = false;
-  visit(q, sq_distance, [&](int, const Vec3& a, const Vec3& b, const Vec3& c) {
-    Vec3 bary;
-    hit = (closest_point_on_triangle(q, a, b, c, bary) - q).squaredNorm() <= sq_distance;
+    bool hit = false;
+    visit(q, sq_distance, [&](int, const Vec3& a, const Vec3& b, const Vec3& c) {
+        Vec3 bary;
+        hit = (closest_point_on_triangle(q, a, b, c, bary) - q).squaredNorm() <= sq_distance;
+        return hit;
+    });
     return hit;
-  });
-  return hit;
 }
 
 RayHit AabbTree::ray_cast(const Vec3& origin, const Vec3& direction, double t_max) const {
-  if (!origin.allFinite()) throw std::invalid_argument("ray_cast: the origin is not finite");
-  if (!direction.allFinite()) throw std::invalid_argument("ray_cast: the direction is not finite");
-  if (direction.isZero(0)) throw std::invalid_argument("ray_cast: the direction is zero");
-  if (!(t_max >= 0)) throw std::invalid_argument("ray_cast: t_max must be 0 or more");
-  Vec3 inv;
-  for (int k = 0; k < 3; ++k) inv[k] = direction[k] != 0 ? 1 / direction[k] : 0;
-  RayHit best;
-  best.t = t_max;
-  traverse(
-      best.t, ray_box_entry(origin, direction, inv, root_.lo, root_.hi, best.t),
-      [&](const Node* c, double& k0, double& k1) {
-        k0 = ray_box_entry(origin, direction, inv, c[0].lo, c[0].hi, best.t);
-        k1 = ray_box_entry(origin, direction, inv, c[1].lo, c[1].hi, best.t);
-      },
-      [&](int s, const Vec3& a, const Vec3& b, const Vec3& c) {
-        double t;
-        Vec3 bary;
-        if (ray_triangle(origin, direction, a, b, c, t, bary) && (t < best.t || (best.face < 0 && t <= best.t))) {
-          best.face = face_[s];
-          best.t = t;
-          best.bary = bary;
-        }
-        return false;
-      });
-  if (best.face < 0) best.t = std::numeric_limits<double>::infinity();
-  return best;
+    if (!origin.allFinite()) throw std::invalid_argument("ray_cast: the origin is not finite");
+    if (!direction.allFinite()) throw std::invalid_argument("ray_cast: the direction is not finite");
+    if (direction.isZero(0)) throw std::invalid_argument("ray_cast: the direction is zero");
+    if (!(t_max >= 0)) throw std::invalid_argument("ray_cast: t_max must be 0 or more");
+    Vec3 inv;
+    for (int k = 0; k < 3; ++k) inv[k] = direction[k] != 0 ? 1 / direction[k] : 0;
+    RayHit best;
+    best.t = t_max;
+    traverse(
+        best.t, ray_box_entry(origin, direction, inv, root_.lo, root_.hi, best.t),
+        [&](const Node* c, double& k0, double& k1) {
+            k0 = ray_box_entry(origin, direction, inv, c[0].lo, c[0].hi, best.t);
+            k1 = ray_box_entry(origin, direction, inv, c[1].lo, c[1].hi, best.t);
+        },
+        [&](int s, const Vec3& a, const Vec3& b, const Vec3& c) {
+            double t;
+            Vec3 bary;
+            if (ray_triangle(origin, direction, a, b, c, t, bary) && (t < best.t || (best.face < 0 && t <= best.t))) {
+                best.face = face_[s];
+                best.t = t;
+                best.bary = bary;
+            }
+            return false;
+        });
+    if (best.face < 0) best.t = std::numeric_limits<double>::infinity();
+    return best;
 }
 
 ClosestPoint AabbTree::closest_point(const Vec3& q) const {
-  ClosestPoint none;
-  none.sq_distance = std::numeric_limits<double>::infinity();
-  return search(q, none);
+    ClosestPoint none;
+    none.sq_distance = std::numeric_limits<double>::infinity();
+    return search(q, none);
 }
 
 ClosestPoint AabbTree::closest_point(const Vec3& q, double hint_sq_distance) const {
-  if (hint_sq_distance >= 0) {
-    ClosestPoint none;
-    none.sq_distance = hint_sq_distance;
-    ClosestPoint hit = search(q, none);
-    if (hit.face >= 0) return hit;
-  }
-  return closest_point(q);
+    if (hint_sq_distance >= 0) {
+        ClosestPoint none;
+        none.sq_distance = hint_sq_distance;
+        ClosestPoint hit = search(q, none);
+        if (hit.face >= 0) return hit;
+    }
+    return closest_point(q);
 }
 
 ClosestPoint AabbTree::closest_point_near(const Vec3& q, int hint_face) const {
-  if (hint_face < 0 || hint_face >= face_count()) return closest_point(q);
-  return search(q, on_slot(q, slot_[hint_face]));
+    if (hint_face < 0 || hint_face >= face_count()) return closest_point(q);
+    return search(q, on_slot(q, slot_[hint_face]));
 }
 
 }  // namespace lwr

@@ -49,11 +49,21 @@ inline void small_mesh(Bytes& in, Points& V, Faces& F) {
 inline void valid_mesh(Bytes& in, Points& V, Faces& F) {
     MeshArrays m;
     switch (in.index(6)) {
-        case 0: m = icosphere(in.index(2)); break;
-        case 1: m = grid(1 + in.index(5), 1 + in.index(5)); break;
-        case 2: m = box(1 + in.index(2)); break;
-        case 3: m = cylinder(1, 1 + in.unit(), 3 + in.index(6), 1 + in.index(3)); break;
-        case 4: m = torus(1, 0.3 + 0.5 * in.unit(), 3 + in.index(6), 3 + in.index(5)); break;
+        case 0:
+            m = icosphere(in.index(2));
+            break;
+        case 1:
+            m = grid(1 + in.index(5), 1 + in.index(5));
+            break;
+        case 2:
+            m = box(1 + in.index(2));
+            break;
+        case 3:
+            m = cylinder(1, 1 + in.unit(), 3 + in.index(6), 1 + in.index(3));
+            break;
+        case 4:
+            m = torus(1, 0.3 + 0.5 * in.unit(), 3 + in.index(6), 3 + in.index(5));
+            break;
         default: {
             const MeshArrays a = icosphere(in.index(2));
             m.V.resize(2 * a.V.rows(), 3);

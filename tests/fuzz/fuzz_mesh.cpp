@@ -54,8 +54,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
             case 1: {
                 const int h = 2 * e;
                 const double t = 0.1 + 0.8 * in.unit();
-                mesh.split(e, (1 - t) * mesh.position(mesh.from_vertex(h)) +
-                                  t * mesh.position(mesh.to_vertex(h)));
+                mesh.split(e, (1 - t) * mesh.position(mesh.from_vertex(h)) + t * mesh.position(mesh.to_vertex(h)));
                 check("split");
                 break;
             }

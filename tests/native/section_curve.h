@@ -18,7 +18,7 @@ namespace lwr::test {
 //! length, the section loop from the crossed edge nearest the box's axis point, `count` control
 //! vertices spread along it, each the end of its crossed edge nearer the plane.
 inline std::vector<int> section_controls(const Points& V, const Faces& F, int count = 6, double fraction = 0.75,
-                                  int axis = -1) {
+                                         int axis = -1) {
     const Vec3 lo = V.colwise().minCoeff(), hi = V.colwise().maxCoeff();
     if (axis < 0) (hi - lo).maxCoeff(&axis);
     const double level = lo[axis] + fraction * (hi[axis] - lo[axis]);

@@ -18,220 +18,220 @@ namespace {
 
 // The reference: every triangle, no tree.
 ClosestPoint brute_force(const Points& V, const Faces& F, const Vec3& q) {
-  ClosestPoint best;
-  best.sq_distance = std::numeric_limits<double>::infinity();
-  for (Eigen::Index t = 0; t < F.rows(); ++t) {
-    Vec3 bary;
-    const Vec3 p = closest_point_on_triangle(q, V.row(F(t, 0)), V.row(F(t, 1)), V.row(F(t, 2)), bary);
-    const double d = (p - q).squaredNorm();
-    if (d < best.sq_distance) best = {p, static_cast<int>(t), d, bary};
-  }
-  return best;
+    ClosestPoint best;
+    best.sq_distance = std::numeric_limits<double>::infinity();
+    for (Eigen::Index t = 0; t < F.rows(); ++t) {
+        Vec3 bary;
+        const Vec3 p = closest_point_on_triangle(q, V.row(F(t, 0)), V.row(F(t, 1)), V.row(F(t, 2)), bary);
+        const double d = (p - q).squaredNorm();
+        if (d < best.sq_distance) best = {p, static_cast<int>(t), d, bary};
+    }
+    return best;
 }
 
 void expect_matches_brute_force(const Points& V, const Faces& F, const std::vector<Vec3>& queries) {
-  const AabbTree tree(V, F);
-  for (const Vec3& q : queries) {
-    const ClosestPoint ref = brute_force(V, F, q);
-    const ClosestPoint got = tree.closest_point(q);
-    ASSERT_NEAR(got.sq_distance, ref.sq_distance, 1e-12 * std::max(1.0, ref.sq_distance)) << q.transpose();
-    ASSERT_GE(got.face, 0);
-    // The reported point lies on the reported face at the reported barycentric coordinates.
-    const Vec3 a = V.row(F(got.face, 0)), b = V.row(F(got.face, 1)), c = V.row(F(got.face, 2));
-    EXPECT_NEAR((got.bary[0] * a + got.bary[1] * b + got.bary[2] * c - got.point).norm(), 0, 1e-9);
-    EXPECT_NEAR((got.point - q).squaredNorm(), got.sq_distance, 1e-12 * std::max(1.0, got.sq_distance));
-    // A hint, right or wrong, does not change the answer.
-    EXPECT_EQ(tree.closest_point(q, got.sq_distance).sq_distance, got.sq_distance);
-    EXPECT_EQ(tree.closest_point(q, 0.5 * got.sq_distance).sq_distance, got.sq_distance);
-    EXPECT_EQ(tree.closest_point(q, 4 * got.sq_distance + 1).sq_distance, got.sq_distance);
-    // A bound at least the distance gives the unbounded answer itself, ties included (ErrorBound
-    // relies on it).
-    for (const double bound : {got.sq_distance, got.sq_distance * (1 + 1e-9), 4 * got.sq_distance + 1}) {
-      const ClosestPoint b = tree.closest_point(q, bound);
-      EXPECT_EQ(b.face, got.face);
-      EXPECT_EQ(b.point, got.point);
-      EXPECT_EQ(b.bary, got.bary);
+    const AabbTree tree(V, F);
+    for (const Vec3& q : queries) {
+        const ClosestPoint ref = brute_force(V, F, q);
+        const ClosestPoint got = tree.closest_point(q);
+        ASSERT_NEAR(got.sq_distance, ref.sq_distance, 1e-12 * std::max(1.0, ref.sq_distance)) << q.transpose();
+        ASSERT_GE(got.face, 0);
+        // The reported point lies on the reported face at the reported barycentric coordinates.
+        const Vec3 a = V.row(F(got.face, 0)), b = V.row(F(got.face, 1)), c = V.row(F(got.face, 2));
+        EXPECT_NEAR((got.bary[0] * a + got.bary[1] * b + got.bary[2] * c - got.point).norm(), 0, 1e-9);
+        EXPECT_NEAR((got.point - q).squaredNorm(), got.sq_distance, 1e-12 * std::max(1.0, got.sq_distance));
+        // A hint, right or wrong, does not change the answer.
+        EXPECT_EQ(tree.closest_point(q, got.sq_distance).sq_distance, got.sq_distance);
+        EXPECT_EQ(tree.closest_point(q, 0.5 * got.sq_distance).sq_distance, got.sq_distance);
+        EXPECT_EQ(tree.closest_point(q, 4 * got.sq_distance + 1).sq_distance, got.sq_distance);
+        // A bound at least the distance gives the unbounded answer itself, ties included (ErrorBound
+        // relies on it).
+        for (const double bound : {got.sq_distance, got.sq_distance * (1 + 1e-9), 4 * got.sq_distance + 1}) {
+            const ClosestPoint b = tree.closest_point(q, bound);
+            EXPECT_EQ(b.face, got.face);
+            EXPECT_EQ(b.point, got.point);
+            EXPECT_EQ(b.bary, got.bary);
+        }
+        // So does a starting face: the nearest, any other, or none (out of range).
+        const int m = static_cast<int>(F.rows());
+        for (const int hint : {got.face, (got.face * 7919 + 13) % m, m / 2, -1, m}) {
+            const ClosestPoint near = tree.closest_point_near(q, hint);
+            EXPECT_EQ(near.sq_distance, got.sq_distance) << "hint " << hint;
+            ASSERT_GE(near.face, 0);
+            EXPECT_NEAR((near.point - q).squaredNorm(), near.sq_distance, 1e-12 * std::max(1.0, near.sq_distance));
+        }
     }
-    // So does a starting face: the nearest, any other, or none (out of range).
-    const int m = static_cast<int>(F.rows());
-    for (const int hint : {got.face, (got.face * 7919 + 13) % m, m / 2, -1, m}) {
-      const ClosestPoint near = tree.closest_point_near(q, hint);
-      EXPECT_EQ(near.sq_distance, got.sq_distance) << "hint " << hint;
-      ASSERT_GE(near.face, 0);
-      EXPECT_NEAR((near.point - q).squaredNorm(), near.sq_distance, 1e-12 * std::max(1.0, near.sq_distance));
-    }
-  }
 }
 
 // Icosahedron subdivided `levels` times, projected onto the unit sphere.
 void sphere(int levels, Points& V, Faces& F) {
-  const double t = (1 + std::sqrt(5.0)) / 2;
-  std::vector<Vec3> v = {{-1, t, 0}, {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                         {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
-  std::vector<std::array<int, 3>> f = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-                                       {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                                       {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-                                       {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
-  for (int l = 0; l < levels; ++l) {
-    std::map<std::pair<int, int>, int> mid;
-    const auto midpoint = [&](int a, int b) {
-      const auto key = std::minmax(a, b);
-      const auto it = mid.find(key);
-      if (it != mid.end()) return it->second;
-      v.push_back(0.5 * (v[a] + v[b]));
-      return mid[key] = static_cast<int>(v.size()) - 1;
-    };
-    std::vector<std::array<int, 3>> g;
-    for (const auto& [a, b, c] : f) {
-      const int ab = midpoint(a, b), bc = midpoint(b, c), ca = midpoint(c, a);
-      g.insert(g.end(), {{a, ab, ca}, {b, bc, ab}, {c, ca, bc}, {ab, bc, ca}});
+    const double t = (1 + std::sqrt(5.0)) / 2;
+    std::vector<Vec3> v = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
+                           {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
+    std::vector<std::array<int, 3>> f = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                                         {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                                         {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                                         {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+    for (int l = 0; l < levels; ++l) {
+        std::map<std::pair<int, int>, int> mid;
+        const auto midpoint = [&](int a, int b) {
+            const auto key = std::minmax(a, b);
+            const auto it = mid.find(key);
+            if (it != mid.end()) return it->second;
+            v.push_back(0.5 * (v[a] + v[b]));
+            return mid[key] = static_cast<int>(v.size()) - 1;
+        };
+        std::vector<std::array<int, 3>> g;
+        for (const auto& [a, b, c] : f) {
+            const int ab = midpoint(a, b), bc = midpoint(b, c), ca = midpoint(c, a);
+            g.insert(g.end(), {{a, ab, ca}, {b, bc, ab}, {c, ca, bc}, {ab, bc, ca}});
+        }
+        f = g;
     }
-    f = g;
-  }
-  V.resize(v.size(), 3);
-  for (size_t i = 0; i < v.size(); ++i) V.row(i) = v[i].normalized();
-  F.resize(f.size(), 3);
-  for (size_t i = 0; i < f.size(); ++i) F.row(i) << f[i][0], f[i][1], f[i][2];
+    V.resize(v.size(), 3);
+    for (size_t i = 0; i < v.size(); ++i) V.row(i) = v[i].normalized();
+    F.resize(f.size(), 3);
+    for (size_t i = 0; i < f.size(); ++i) F.row(i) << f[i][0], f[i][1], f[i][2];
 }
 
 void square(double x0, double x1, Points& V, Faces& F) {
-  V.resize(4, 3);
-  V << x0, 0, 0, x1, 0, 0, x1, 1, 0, x0, 1, 0;
-  F.resize(2, 3);
-  F << 0, 1, 2, 0, 2, 3;
+    V.resize(4, 3);
+    V << x0, 0, 0, x1, 0, 0, x1, 1, 0, x0, 1, 0;
+    F.resize(2, 3);
+    F << 0, 1, 2, 0, 2, 3;
 }
 
 }  // namespace
 
 TEST(ClosestPointOnTriangle, RegionsAndDegenerateTriangles) {
-  const Vec3 a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
-  Vec3 bary;
-  EXPECT_EQ(closest_point_on_triangle(Vec3(0.25, 0.25, 3), a, b, c, bary), Vec3(0.25, 0.25, 0));
-  EXPECT_NEAR((bary - Vec3(0.5, 0.25, 0.25)).norm(), 0, 1e-15);
-  EXPECT_EQ(closest_point_on_triangle(Vec3(-1, -1, 1), a, b, c, bary), a);
-  EXPECT_EQ(closest_point_on_triangle(Vec3(2, -1, 0), a, b, c, bary), b);
-  EXPECT_EQ(closest_point_on_triangle(Vec3(0.5, -2, 0), a, b, c, bary), Vec3(0.5, 0, 0));
-  EXPECT_EQ(closest_point_on_triangle(Vec3(1, 1, 0), a, b, c, bary), Vec3(0.5, 0.5, 0));
-  // Collinear and collapsed triangles give finite answers on the segment or point.
-  const Vec3 p = closest_point_on_triangle(Vec3(0.5, 1, 0), a, b, Vec3(2, 0, 0), bary);
-  EXPECT_NEAR((p - Vec3(0.5, 0, 0)).norm(), 0, 1e-15);
-  EXPECT_NEAR(bary.sum(), 1, 1e-15);
-  EXPECT_EQ(closest_point_on_triangle(Vec3(3, 4, 5), b, b, b, bary), b);
+    const Vec3 a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
+    Vec3 bary;
+    EXPECT_EQ(closest_point_on_triangle(Vec3(0.25, 0.25, 3), a, b, c, bary), Vec3(0.25, 0.25, 0));
+    EXPECT_NEAR((bary - Vec3(0.5, 0.25, 0.25)).norm(), 0, 1e-15);
+    EXPECT_EQ(closest_point_on_triangle(Vec3(-1, -1, 1), a, b, c, bary), a);
+    EXPECT_EQ(closest_point_on_triangle(Vec3(2, -1, 0), a, b, c, bary), b);
+    EXPECT_EQ(closest_point_on_triangle(Vec3(0.5, -2, 0), a, b, c, bary), Vec3(0.5, 0, 0));
+    EXPECT_EQ(closest_point_on_triangle(Vec3(1, 1, 0), a, b, c, bary), Vec3(0.5, 0.5, 0));
+    // Collinear and collapsed triangles give finite answers on the segment or point.
+    const Vec3 p = closest_point_on_triangle(Vec3(0.5, 1, 0), a, b, Vec3(2, 0, 0), bary);
+    EXPECT_NEAR((p - Vec3(0.5, 0, 0)).norm(), 0, 1e-15);
+    EXPECT_NEAR(bary.sum(), 1, 1e-15);
+    EXPECT_EQ(closest_point_on_triangle(Vec3(3, 4, 5), b, b, b, bary), b);
 }
 
 TEST(AabbTree, MatchesBruteForceOnRandomSoup) {
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<double> u(-1, 1), small(-0.1, 0.1);
-  Points V(3000, 3);
-  Faces F(1000, 3);
-  for (int t = 0; t < 1000; ++t) {
-    const Vec3 centre(u(rng), u(rng), u(rng));
-    for (int k = 0; k < 3; ++k) V.row(3 * t + k) = centre + Vec3(small(rng), small(rng), small(rng));
-    F.row(t) << 3 * t, 3 * t + 1, 3 * t + 2;
-  }
-  std::vector<Vec3> queries;
-  for (int i = 0; i < 3000; ++i) queries.emplace_back(1.5 * u(rng), 1.5 * u(rng), 1.5 * u(rng));
-  expect_matches_brute_force(V, F, queries);
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> u(-1, 1), small(-0.1, 0.1);
+    Points V(3000, 3);
+    Faces F(1000, 3);
+    for (int t = 0; t < 1000; ++t) {
+        const Vec3 centre(u(rng), u(rng), u(rng));
+        for (int k = 0; k < 3; ++k) V.row(3 * t + k) = centre + Vec3(small(rng), small(rng), small(rng));
+        F.row(t) << 3 * t, 3 * t + 1, 3 * t + 2;
+    }
+    std::vector<Vec3> queries;
+    for (int i = 0; i < 3000; ++i) queries.emplace_back(1.5 * u(rng), 1.5 * u(rng), 1.5 * u(rng));
+    expect_matches_brute_force(V, F, queries);
 }
 
 TEST(AabbTree, MatchesBruteForceOnLionHead) {
-  const std::string path = LWR_MESH_DIR "/lion-head.off";
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not found";
-  const MeshArrays m = read_mesh(path);
-  const Vec3 lo = m.V.colwise().minCoeff(), hi = m.V.colwise().maxCoeff();
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<double> u(-0.2, 1.2);
-  std::vector<Vec3> queries;
-  for (int i = 0; i < 2000; ++i)
-    queries.push_back(lo + Vec3(u(rng), u(rng), u(rng)).cwiseProduct(hi - lo));
-  // Points right on or next to the surface, where ties between faces are common.
-  for (int i = 0; i < 1000; ++i) queries.push_back(m.V.row((i * 7919) % m.V.rows()).transpose() + 1e-4 * Vec3(u(rng), u(rng), u(rng)));
-  expect_matches_brute_force(m.V, m.F, queries);
+    const std::string path = LWR_MESH_DIR "/lion-head.off";
+    if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not found";
+    const MeshArrays m = read_mesh(path);
+    const Vec3 lo = m.V.colwise().minCoeff(), hi = m.V.colwise().maxCoeff();
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(-0.2, 1.2);
+    std::vector<Vec3> queries;
+    for (int i = 0; i < 2000; ++i) queries.push_back(lo + Vec3(u(rng), u(rng), u(rng)).cwiseProduct(hi - lo));
+    // Points right on or next to the surface, where ties between faces are common.
+    for (int i = 0; i < 1000; ++i)
+        queries.push_back(m.V.row((i * 7919) % m.V.rows()).transpose() + 1e-4 * Vec3(u(rng), u(rng), u(rng)));
+    expect_matches_brute_force(m.V, m.F, queries);
 }
 
 TEST(AabbTree, OutlivesItsInputAndIsThreadSafe) {
-  Points V;
-  Faces F;
-  sphere(3, V, F);
-  auto tree = std::make_unique<AabbTree>(V, F);
-  const Points V0 = V;
-  V.setZero();
-  F.resize(0, 3);
-  EXPECT_NEAR(tree->closest_point(Vec3(0, 0, 3)).sq_distance, 4.0, 1e-12);
-  std::vector<double> results(4);
-  std::vector<std::thread> threads;
-  for (int i = 0; i < 4; ++i)
-    threads.emplace_back([&, i] {
-      double s = 0;
-      for (int j = 0; j < 2000; ++j) s += tree->closest_point(Vec3(0.001 * j, 0.5, 1.5 + i)).sq_distance;
-      results[i] = s;
-    });
-  for (auto& t : threads) t.join();
-  for (int i = 0; i < 4; ++i) {
-    double s = 0;
-    for (int j = 0; j < 2000; ++j) s += tree->closest_point(Vec3(0.001 * j, 0.5, 1.5 + i)).sq_distance;
-    EXPECT_EQ(results[i], s);
-  }
+    Points V;
+    Faces F;
+    sphere(3, V, F);
+    auto tree = std::make_unique<AabbTree>(V, F);
+    const Points V0 = V;
+    V.setZero();
+    F.resize(0, 3);
+    EXPECT_NEAR(tree->closest_point(Vec3(0, 0, 3)).sq_distance, 4.0, 1e-12);
+    std::vector<double> results(4);
+    std::vector<std::thread> threads;
+    for (int i = 0; i < 4; ++i)
+        threads.emplace_back([&, i] {
+            double s = 0;
+            for (int j = 0; j < 2000; ++j) s += tree->closest_point(Vec3(0.001 * j, 0.5, 1.5 + i)).sq_distance;
+            results[i] = s;
+        });
+    for (auto& t : threads) t.join();
+    for (int i = 0; i < 4; ++i) {
+        double s = 0;
+        for (int j = 0; j < 2000; ++j) s += tree->closest_point(Vec3(0.001 * j, 0.5, 1.5 + i)).sq_distance;
+        EXPECT_EQ(results[i], s);
+    }
 }
 
 TEST(AabbTree, RejectsBadMeshes) {
-  Points V;
-  Faces F;
-  square(0, 1, V, F);
-  EXPECT_THROW(AabbTree(V, Faces(0, 3)), std::invalid_argument);
-  F(1, 2) = 4;
-  EXPECT_THROW(AabbTree(V, F), std::invalid_argument);
-  F(1, 2) = 3;
-  V(2, 0) = NAN;
-  EXPECT_THROW(AabbTree(V, F), std::invalid_argument);
+    Points V;
+    Faces F;
+    square(0, 1, V, F);
+    EXPECT_THROW(AabbTree(V, Faces(0, 3)), std::invalid_argument);
+    F(1, 2) = 4;
+    EXPECT_THROW(AabbTree(V, F), std::invalid_argument);
+    F(1, 2) = 3;
+    V(2, 0) = NAN;
+    EXPECT_THROW(AabbTree(V, F), std::invalid_argument);
 }
 
 TEST(AabbTree, DeepTreeOnManyTriangles) {
-  // A million sliver triangles along a line: a degenerate layout must not hurt the build.
-  const int n = 1 << 20;
-  Points V(n + 2, 3);
-  Faces F(n, 3);
-  for (int i = 0; i < n + 2; ++i) V.row(i) << i * 1e-3, (i % 2) * 1e-3, 0;
-  for (int i = 0; i < n; ++i) F.row(i) << i, i + 1, i + 2;
-  const AabbTree tree(V, F);
-  EXPECT_EQ(tree.face_count(), n);
-  EXPECT_NEAR(tree.closest_point(Vec3(500.0, 0.0005, 2)).sq_distance, 4.0, 1e-9);
+    // A million sliver triangles along a line: a degenerate layout must not hurt the build.
+    const int n = 1 << 20;
+    Points V(n + 2, 3);
+    Faces F(n, 3);
+    for (int i = 0; i < n + 2; ++i) V.row(i) << i * 1e-3, (i % 2) * 1e-3, 0;
+    for (int i = 0; i < n; ++i) F.row(i) << i, i + 1, i + 2;
+    const AabbTree tree(V, F);
+    EXPECT_EQ(tree.face_count(), n);
+    EXPECT_NEAR(tree.closest_point(Vec3(500.0, 0.0005, 2)).sq_distance, 4.0, 1e-9);
 }
 
 TEST(Hausdorff, SelfDistanceIsZero) {
-  Points V;
-  Faces F;
-  sphere(3, V, F);
-  // Zero up to the rounding of edge midpoints and face samples.
-  EXPECT_LT(hausdorff_distance(V, F, V, F), 1e-14);
-  EXPECT_LT(hausdorff_percent(V, F, V, F, 50), 1e-12);
+    Points V;
+    Faces F;
+    sphere(3, V, F);
+    // Zero up to the rounding of edge midpoints and face samples.
+    EXPECT_LT(hausdorff_distance(V, F, V, F), 1e-14);
+    EXPECT_LT(hausdorff_percent(V, F, V, F, 50), 1e-12);
 }
 
 TEST(Hausdorff, OffsetSphere) {
-  Points V;
-  Faces F;
-  sphere(4, V, F);  // 5120 faces, so the threaded path runs too
-  Points W = V;
-  for (Eigen::Index i = 0; i < W.rows(); ++i) W.row(i) *= 1.01;  // pushed out along the normals
-  const double d = hausdorff_distance(V, F, W, F);
-  EXPECT_NEAR(d, 0.01, 2e-4);
-  EXPECT_EQ(hausdorff_distance(W, F, V, F), d);
-  EXPECT_NEAR(hausdorff_distance(V, F, W, F, 2000), 0.01, 2e-4);
-  const double diagonal = (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
-  EXPECT_DOUBLE_EQ(hausdorff_percent(V, F, W, F), 100 * d / diagonal);
-  EXPECT_DOUBLE_EQ(hausdorff_percent(W, F, V, F), 100 * d / (1.01 * diagonal));
+    Points V;
+    Faces F;
+    sphere(4, V, F);  // 5120 faces, so the threaded path runs too
+    Points W = V;
+    for (Eigen::Index i = 0; i < W.rows(); ++i) W.row(i) *= 1.01;  // pushed out along the normals
+    const double d = hausdorff_distance(V, F, W, F);
+    EXPECT_NEAR(d, 0.01, 2e-4);
+    EXPECT_EQ(hausdorff_distance(W, F, V, F), d);
+    EXPECT_NEAR(hausdorff_distance(V, F, W, F, 2000), 0.01, 2e-4);
+    const double diagonal = (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
+    EXPECT_DOUBLE_EQ(hausdorff_percent(V, F, W, F), 100 * d / diagonal);
+    EXPECT_DOUBLE_EQ(hausdorff_percent(W, F, V, F), 100 * d / (1.01 * diagonal));
 }
 
 TEST(Hausdorff, TwoSidedAndPercentUsesFirstMesh) {
-  // B is the left half of A: A -> B is 0.5 (A's right corners), B -> A is 0.
-  Points A, B;
-  Faces FA, FB;
-  square(0, 1, A, FA);
-  square(0, 0.5, B, FB);
-  EXPECT_DOUBLE_EQ(hausdorff_distance(A, FA, B, FB), 0.5);
-  EXPECT_DOUBLE_EQ(hausdorff_distance(B, FB, A, FA), 0.5);
-  EXPECT_DOUBLE_EQ(hausdorff_percent(A, FA, B, FB), 100 * 0.5 / std::sqrt(2.0));
-  EXPECT_DOUBLE_EQ(hausdorff_percent(B, FB, A, FA), 100 * 0.5 / std::sqrt(1.25));
-  EXPECT_THROW(hausdorff_distance(A, FA, B, FB, -1), std::invalid_argument);
-  EXPECT_THROW(hausdorff_distance(A, Faces(0, 3), B, FB), std::invalid_argument);
+    // B is the left half of A: A -> B is 0.5 (A's right corners), B -> A is 0.
+    Points A, B;
+    Faces FA, FB;
+    square(0, 1, A, FA);
+    square(0, 0.5, B, FB);
+    EXPECT_DOUBLE_EQ(hausdorff_distance(A, FA, B, FB), 0.5);
+    EXPECT_DOUBLE_EQ(hausdorff_distance(B, FB, A, FA), 0.5);
+    EXPECT_DOUBLE_EQ(hausdorff_percent(A, FA, B, FB), 100 * 0.5 / std::sqrt(2.0));
+    EXPECT_DOUBLE_EQ(hausdorff_percent(B, FB, A, FA), 100 * 0.5 / std::sqrt(1.25));
+    EXPECT_THROW(hausdorff_distance(A, FA, B, FB, -1), std::invalid_argument);
+    EXPECT_THROW(hausdorff_distance(A, Faces(0, 3), B, FB), std::invalid_argument);
 }

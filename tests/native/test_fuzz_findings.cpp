@@ -35,9 +35,11 @@ TEST(FuzzFindings, SmallAngleRemovalWorkIsProportionalToTheMesh) {
     angles.max_passes = 1 + in.index(5);
     const SmallAngleReport r = remove_small_angles(mesh, reference, angles);
     EXPECT_EQ(mesh.check_invariants(true), "");
-    std::printf("[fuzz finding] %d faces -> %d, bad %d -> %d, collapses %d flips %d splits %d relocations %d passes %d, %.2f s\n",
-                faces, mesh.n_faces(), r.bad_before, r.bad_after, r.collapses, r.flips, r.splits, r.relocations,
-                r.passes, r.seconds);
+    std::printf(
+        "[fuzz finding] %d faces -> %d, bad %d -> %d, collapses %d flips %d splits %d relocations %d passes %d, %.2f "
+        "s\n",
+        faces, mesh.n_faces(), r.bad_before, r.bad_after, r.collapses, r.flips, r.splits, r.relocations, r.passes,
+        r.seconds);
     EXPECT_LE(r.splits, 2 * faces + 16);
     EXPECT_LE(r.collapses + r.flips + r.splits + r.relocations, 50 * faces + 100);
 }

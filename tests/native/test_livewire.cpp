@@ -123,8 +123,7 @@ TEST(LiveWire, AnisotropicFollowsBoxCrease) {
     const Curve curve = lw.trace({a, c});
     expect_valid_curve(lw, curve, {a, c});
     const double tol = 0.05 * mean_edge_length(lw.mesh());
-    for (const CurvePoint& p : curve.points)
-        EXPECT_LT(distance_to_segment(p.position, b.V.row(a), b.V.row(c)), tol);
+    for (const CurvePoint& p : curve.points) EXPECT_LT(distance_to_segment(p.position, b.V.row(a), b.V.row(c)), tol);
 }
 
 // Between points on either side of a crease, the anisotropic wire runs along the crease (cheap
@@ -220,8 +219,7 @@ TEST(LiveWire, BorderAndCrossingCurves) {
     const int c11 = nearest_vertex(g.V, {1, 1, 0}), c01 = nearest_vertex(g.V, {0, 1, 0});
     const Curve border = lw.trace({c00, c10, c11});
     expect_valid_curve(lw, border, {c00, c10, c11});
-    for (const CurvePoint& p : border.points)
-        EXPECT_TRUE(p.position.y() < 1e-12 || p.position.x() > 1 - 1e-12);
+    for (const CurvePoint& p : border.points) EXPECT_TRUE(p.position.y() < 1e-12 || p.position.x() > 1 - 1e-12);
     // Diagonals cross each other; each is straight on the flat grid.
     for (const auto& [a, b] : std::vector<std::pair<int, int>>{{c00, c11}, {c10, c01}}) {
         const Curve d = lw.trace({a, b});
@@ -415,7 +413,8 @@ double curve_cost(const Curve& c, const MetricField& field) {
     };
     double cost = 0;
     for (size_t i = 0; i + 1 < c.points.size(); ++i)
-        cost += step_cost(field, site(c.points[i]), site(c.points[i + 1]), c.points[i + 1].position - c.points[i].position);
+        cost +=
+            step_cost(field, site(c.points[i]), site(c.points[i + 1]), c.points[i + 1].position - c.points[i].position);
     return cost;
 }
 

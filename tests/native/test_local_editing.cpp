@@ -5,8 +5,8 @@
 #include "mesh/primitives.h"
 #include "remeshing/quality_optimization.h"
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include <cmath>
 #include <cstdio>
@@ -92,7 +92,7 @@ TEST(LocalEditor, LocksFeaturesAndLabelsConstrainTheMoves) {
     EXPECT_EQ(editor.freedom(locked), Freedom::Fixed);
     EXPECT_EQ(editor.freedom(mesh.to_vertex(out[3])), Freedom::Free);
     EXPECT_FALSE(editor.flippable(SurfaceMesh::edge(out[0])));  // a feature
-    EXPECT_FALSE(editor.flippable(SurfaceMesh::edge(h)));  // between labels
+    EXPECT_FALSE(editor.flippable(SurfaceMesh::edge(h)));       // between labels
     EXPECT_FALSE(editor.relocate(locked, Objective::Angle));
     EXPECT_EQ(mesh.position(locked), Vec3(s.V.row(locked).transpose()));
     // A face's score is its smallest angle when no angle is too wide.
@@ -130,8 +130,8 @@ TEST(QualityOptimization, RaisesSummedQualityAddingNoBadFaceWithinTheBound) {
         }
         q_sum[sweeps > 0] = after;
         EXPECT_LE(hausdorff_distance(s.V, s.F, mesh.points(), mesh.faces()), 1.5 * max_error);
-        std::printf("[jittered icosphere] %d sweeps: %d + %d moves, summed Q %.3f -> %.3f\n", sweeps,
-                    r.sweep_moves, r.worst_moves, before, after);
+        std::printf("[jittered icosphere] %d sweeps: %d + %d moves, summed Q %.3f -> %.3f\n", sweeps, r.sweep_moves,
+                    r.worst_moves, before, after);
     }
     EXPECT_GT(q_sum[1], q_sum[0]);
 }

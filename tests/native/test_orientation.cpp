@@ -65,7 +65,7 @@ TEST(Orientation, KeepsTheMajorityOfEachPart) {
     F << a.F, a.F.array() + n;
     std::vector<int> rows;
     for (int f = 0; f < m; ++f)
-        if (f % 4 != 0) rows.push_back(f);  // 3/4 of the first part
+        if (f % 4 != 0) rows.push_back(f);                 // 3/4 of the first part
     for (int f = m; f < 2 * m; f += 4) rows.push_back(f);  // 1/4 of the second
     Faces G = flipped_rows(F, rows);
     const OrientReport r = orient_faces(G, 2 * n);
@@ -93,8 +93,7 @@ TEST(Orientation, RefusesWhatCannotBeOriented) {
 
     Faces fan(3, 3);
     fan << 0, 1, 2, 1, 0, 3, 0, 1, 4;
-    EXPECT_NE(message_of(fan, 5).find("edge (0, 1) is shared by 3 faces"), std::string::npos)
-        << message_of(fan, 5);
+    EXPECT_NE(message_of(fan, 5).find("edge (0, 1) is shared by 3 faces"), std::string::npos) << message_of(fan, 5);
     Faces bad(1, 3);
     bad << 0, 1, 7;
     EXPECT_NE(message_of(bad, 3).find("out of range"), std::string::npos);

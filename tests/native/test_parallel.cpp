@@ -32,7 +32,8 @@ TEST(ParallelFor, VisitsEveryItemOnce) {
         for (int n : {0, 1, kMinParallelItems - 1, kMinParallelItems, 100003}) {
             std::vector<std::atomic<int>> seen(n);
             parallel_for(n, [&](int i) { seen[i].fetch_add(1); });
-            for (int i = 0; i < n; ++i) ASSERT_EQ(seen[i].load(), 1) << "threads " << threads << " n " << n << " item " << i;
+            for (int i = 0; i < n; ++i)
+                ASSERT_EQ(seen[i].load(), 1) << "threads " << threads << " n " << n << " item " << i;
         }
     }
 }
@@ -46,20 +47,23 @@ TEST(ParallelFor, UsesTheSettingAndOneThreadPerGrain) {
     const auto ids_for = [](int n, int grain, bool meet = false) {
         std::mutex mutex;
         std::set<std::thread::id> ids;
-        parallel_for(n, [&](int) {
-            {
-                const std::lock_guard<std::mutex> lock(mutex);
-                ids.insert(std::this_thread::get_id());
-            }
-            const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
-            while (meet && std::chrono::steady_clock::now() < until) {
+        parallel_for(
+            n,
+            [&](int) {
                 {
                     const std::lock_guard<std::mutex> lock(mutex);
-                    if (ids.size() >= 2) break;
+                    ids.insert(std::this_thread::get_id());
                 }
-                std::this_thread::sleep_for(std::chrono::milliseconds(1));
-            }
-        }, grain);
+                const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+                while (meet && std::chrono::steady_clock::now() < until) {
+                    {
+                        const std::lock_guard<std::mutex> lock(mutex);
+                        if (ids.size() >= 2) break;
+                    }
+                    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+                }
+            },
+            grain);
         return ids.size();
     };
     EXPECT_EQ(ids_for(3, kMinParallelItems), 1u);  // too few cheap items for a second thread

@@ -1,7 +1,7 @@
 #include "mesh/polygon.h"
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include <cmath>
 #include <set>

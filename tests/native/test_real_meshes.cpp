@@ -25,8 +25,7 @@ MeshArrays skinny_pipe(int n = 40) {
         for (int wall = 0; wall < 2; ++wall)
             for (int i = 0; i < n; ++i) {
                 const double a = 2 * M_PI * i / n;
-                m.V.row((2 * end + wall) * n + i) << radius[wall] * std::cos(a), end - 0.5,
-                    radius[wall] * std::sin(a);
+                m.V.row((2 * end + wall) * n + i) << radius[wall] * std::cos(a), end - 0.5, radius[wall] * std::sin(a);
             }
     auto at = [n](int end, int wall, int i) { return (2 * end + wall) * n + (i % n); };
     m.F.resize(8 * n, 3);

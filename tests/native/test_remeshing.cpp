@@ -76,10 +76,11 @@ TEST(Remeshing, LionHeadUniformBeatsPaperRar) {
     const Faces F = mesh.faces();
     const QualityReport q = quality(V, F);
     const double hd = hausdorff_percent(in.V, in.F, V, F);
-    std::printf("lion-head RAR: %d vertices, L=%.5f, Qmin %.3f Qavg %.4f min %.2f max %.2f <30 %.3f%% "
-                "ARmax %.3f reg %.1f%% Hausdorff %.3f%%, %.3f s\n",
-                q.vertices, rep.target_edge_length, q.q_min, q.q_avg, q.angle_min, q.angle_max,
-                q.small_angle_percent, q.ar_max, q.regular_percent, hd, rep.seconds);
+    std::printf(
+        "lion-head RAR: %d vertices, L=%.5f, Qmin %.3f Qavg %.4f min %.2f max %.2f <30 %.3f%% "
+        "ARmax %.3f reg %.1f%% Hausdorff %.3f%%, %.3f s\n",
+        q.vertices, rep.target_edge_length, q.q_min, q.q_avg, q.angle_min, q.angle_max, q.small_angle_percent, q.ar_max,
+        q.regular_percent, hd, rep.seconds);
     EXPECT_NEAR(q.vertices, 8356, 0.02 * 8356);
     // The paper's RAR row of Table 2 (lion head).
     EXPECT_GE(q.q_min, 0.439);
@@ -298,7 +299,13 @@ TEST(Remeshing, InPlaceMatchesRemesh) {
     EXPECT_EQ(ra.output_vertices, rb.output_vertices);
     EXPECT_TRUE(a.points() == b.points());
     EXPECT_TRUE(a.faces() == b.faces());
-    EXPECT_THROW(remesh_in_place(b, [] { RemeshOptions o; o.iterations = 0; return o; }()), std::invalid_argument);
+    EXPECT_THROW(remesh_in_place(b,
+                                 [] {
+                                     RemeshOptions o;
+                                     o.iterations = 0;
+                                     return o;
+                                 }()),
+                 std::invalid_argument);
 }
 
 TEST(Remeshing, InvalidOptionsThrow) {
@@ -314,9 +321,9 @@ TEST(Remeshing, InvalidOptionsThrow) {
     EXPECT_THROW(remesh(mesh, with([](RemeshOptions& o) { o.target_edge_length = -1; })), std::invalid_argument);
     EXPECT_THROW(remesh(mesh, with([](RemeshOptions& o) { o.target_edge_length = 1e-6; })), std::invalid_argument);
     EXPECT_THROW(remesh(mesh, with([](RemeshOptions& o) {
-                     o.mode = RemeshOptions::Mode::Adaptive;
-                     o.min_edge_length = 2, o.max_edge_length = 1;
-                 })),
+                            o.mode = RemeshOptions::Mode::Adaptive;
+                            o.min_edge_length = 2, o.max_edge_length = 1;
+                        })),
                  std::invalid_argument);
     SurfaceMesh empty;
     EXPECT_THROW(remesh(empty, RemeshOptions()), std::invalid_argument);
@@ -392,7 +399,9 @@ TEST(Remeshing, CutConePointsArePinned) {
                 EXPECT_LT(nearest, 1e-12) << "tip " << i << " cut at length " << length;
             }
         }
-        if (length < 0.2) EXPECT_LE(hausdorff_percent(in.V, in.F, m.points(), m.faces()), 0.2);
+        if (length < 0.2) {
+            EXPECT_LE(hausdorff_percent(in.V, in.F, m.points(), m.faces()), 0.2);
+        }
         for (int v = 0; v < m.vertices_size(); ++v) EXPECT_FALSE(m.is_locked(v)) << "vertex " << v;
     }
 }

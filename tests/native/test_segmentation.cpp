@@ -1,9 +1,9 @@
 #include "livewire/livewire.h"
 #include "measures/hausdorff.h"
-#include "remeshing/defaults.h"
 #include "measures/quality.h"
 #include "measures/triangle_quality.h"
 #include "mesh/primitives.h"
+#include "remeshing/defaults.h"
 #include "segmentation/segmentation.h"
 
 #include "section_curve.h"
@@ -96,7 +96,8 @@ Curve section_near(const Points& V, const Faces& F, const Vec3& n, double d, con
 
 MeshArrays rotated_sphere(int level) {
     MeshArrays s = icosphere(level);
-    const Eigen::Matrix3d R = (Eigen::AngleAxisd(0.13, Vec3::UnitX()) * Eigen::AngleAxisd(0.29, Vec3::UnitY())).toRotationMatrix();
+    const Eigen::Matrix3d R =
+        (Eigen::AngleAxisd(0.13, Vec3::UnitX()) * Eigen::AngleAxisd(0.29, Vec3::UnitY())).toRotationMatrix();
     for (int i = 0; i < s.V.rows(); ++i) s.V.row(i) = (R * s.V.row(i).transpose()).transpose();
     return s;
 }
@@ -429,10 +430,11 @@ TEST(Segmentation, LionHeadEarTable1) {
     ASSERT_TRUE(ear.closed);
     const QualityReport in = quality(lion.V, lion.F);
     auto row = [](const char* name, const QualityReport& q, double ms) {
-        printf("%-8s #v %5d  Qmin %.4f  Qavg %.4f  theta_min %6.2f  mean %5.1f  theta_max %6.1f  <30 %5.1f%%  "
-               "regular %5.1f%%  %.1f ms\n",
-               name, q.vertices, q.q_min, q.q_avg, q.angle_min, q.angle_min_avg, q.angle_max,
-               q.small_angle_percent, q.regular_percent, ms);
+        printf(
+            "%-8s #v %5d  Qmin %.4f  Qavg %.4f  theta_min %6.2f  mean %5.1f  theta_max %6.1f  <30 %5.1f%%  "
+            "regular %5.1f%%  %.1f ms\n",
+            name, q.vertices, q.q_min, q.q_avg, q.angle_min, q.angle_min_avg, q.angle_max, q.small_angle_percent,
+            q.regular_percent, ms);
     };
     printf("lion-head, left ear base: %zu curve points\n", ear.points.size());
     row("Input", in, 0);
@@ -502,10 +504,11 @@ TEST(Segmentation, LionHeadEarTraced) {
         const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         const SurfaceMesh& m = r.mesh;
         const QualityReport q = quality(m.points(), m.faces());
-        printf("%-8s #v %5d  Qmin %.4f  Qavg %.4f  theta_min %6.2f  mean %5.1f  theta_max %6.1f  <30 %5.1f%%  "
-               "regular %5.1f%%  %.1f ms\n",
-               method == SegmentOptions::Method::Cut ? "cut" : "refine", q.vertices, q.q_min, q.q_avg,
-               q.angle_min, q.angle_min_avg, q.angle_max, q.small_angle_percent, q.regular_percent, ms);
+        printf(
+            "%-8s #v %5d  Qmin %.4f  Qavg %.4f  theta_min %6.2f  mean %5.1f  theta_max %6.1f  <30 %5.1f%%  "
+            "regular %5.1f%%  %.1f ms\n",
+            method == SegmentOptions::Method::Cut ? "cut" : "refine", q.vertices, q.q_min, q.q_avg, q.angle_min,
+            q.angle_min_avg, q.angle_max, q.small_angle_percent, q.regular_percent, ms);
         EXPECT_EQ(m.check_invariants(true), "");
         EXPECT_EQ(r.segments, 2);
         EXPECT_EQ(r.gaps, 0);
@@ -526,8 +529,8 @@ TEST(Segmentation, LionHeadEarTraced) {
 // and mannequin-devil have needle regions, lion-head a curve that runs back along itself), at most
 // 0.5 % more vertices, the input's Q_avg, share below 30 degrees and regular share.
 TEST(Segmentation, SectionLoopOnEverySharedMesh) {
-    for (const char* name : {"camel.off", "elephant.off", "fandisk.off", "knot1.off", "lion-head.off",
-                             "mannequin-devil.off"}) {
+    for (const char* name :
+         {"camel.off", "elephant.off", "fandisk.off", "knot1.off", "lion-head.off", "mannequin-devil.off"}) {
         MeshArrays mesh;
         if (!lwr::test::load_shared_mesh(name, mesh)) continue;
         const auto t0 = std::chrono::steady_clock::now();
@@ -551,11 +554,12 @@ TEST(Segmentation, SectionLoopOnEverySharedMesh) {
         EXPECT_LT(hausdorff_distance(mesh.V, mesh.F, r.mesh.points(), r.mesh.faces()),
                   0.35 * mean_edge_length(SurfaceMesh::from_arrays(mesh.V, mesh.F)));
         auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
-        printf("%s: %zu curve points; refine +%d vertices, %d moved, Qavg %+.4f, <30 %+.2f, regular %+.2f; "
-               "live-wire build %.0f ms, trace %.0f ms, refine + cut %.0f ms\n",
-               name, curves[0].points.size(), r.added_vertices, r.moved_vertices, q.q_avg - in.q_avg,
-               q.small_angle_percent - in.small_angle_percent, q.regular_percent - in.regular_percent,
-               ms(t0, t1), ms(t1, t2), ms(t2, t3));
+        printf(
+            "%s: %zu curve points; refine +%d vertices, %d moved, Qavg %+.4f, <30 %+.2f, regular %+.2f; "
+            "live-wire build %.0f ms, trace %.0f ms, refine + cut %.0f ms\n",
+            name, curves[0].points.size(), r.added_vertices, r.moved_vertices, q.q_avg - in.q_avg,
+            q.small_angle_percent - in.small_angle_percent, q.regular_percent - in.regular_percent, ms(t0, t1),
+            ms(t1, t2), ms(t2, t3));
     }
 }
 
@@ -580,8 +584,7 @@ TEST(Segmentation, RefineStaysOnTheInputSurfaceAndKeepsControlVertices) {
         EXPECT_EQ(r.segments, 2);
         const Points V = r.mesh.points();
         const double d = hausdorff_distance(mesh.V, mesh.F, V, r.mesh.faces());
-        printf("%s: refine moved %d vertices, surface %.3g of the bound\n", name.c_str(),
-               r.moved_vertices, d / bound);
+        printf("%s: refine moved %d vertices, surface %.3g of the bound\n", name.c_str(), r.moved_vertices, d / bound);
         // Each new triangle is held within kRefineErrorShare of the bound at its centroid and edge
         // midpoints; between them, and from the input's side, the distance may be a little more.
         EXPECT_LE(d, 1.5 * kRefineErrorShare * bound);
@@ -608,7 +611,8 @@ TEST(Segmentation, RandomPlanesOnSphere) {
         ASSERT_EQ(curves.size(), 1u);
         for (auto method : kMethods) {
             const SegmentResult r = segment(s.V, s.F, curves, unbounded(method));
-            SCOPED_TRACE("trial " + std::to_string(trial) + (method == SegmentOptions::Method::Cut ? " cut" : " refine"));
+            SCOPED_TRACE("trial " + std::to_string(trial) +
+                         (method == SegmentOptions::Method::Cut ? " cut" : " refine"));
             ASSERT_EQ(r.mesh.check_invariants(true), "");
             EXPECT_EQ(r.segments, 2);
             EXPECT_EQ(r.gaps, 0);
@@ -653,7 +657,8 @@ TEST(Segmentation, RandomTracedCurvesOnNeedleMeshes) {
             }
             // An open curve elsewhere (curves that share a stretch are a known weakness of Refine).
             const Vec3 q = mesh.V.row(vertex(rng));
-            const int a = nearest_vertex(mesh.V, q), b = nearest_vertex(mesh.V, q + 2 * r * Vec3(1, 0.5, 0.2).normalized());
+            const int a = nearest_vertex(mesh.V, q),
+                      b = nearest_vertex(mesh.V, q + 2 * r * Vec3(1, 0.5, 0.2).normalized());
             if (a != b) curves.push_back(lw.trace({a, b}, false));
         }
         const auto results = segment_both_ways(mesh, curves, name);

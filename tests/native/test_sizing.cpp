@@ -38,8 +38,12 @@ TEST(Sizing, ShrinksWhereTheRemeshIsFarAndStaysGraded) {
     EXPECT_NEAR(e.max_distance, 0.1, 1e-9);
     const std::vector<double>& s = field.sizes();
     for (Eigen::Index v = 0; v < ref.V.rows(); ++v) {
-        if (ref.V(v, 2) > 0.95) EXPECT_LT(s[v], base) << "vertex " << v;  // in the dent
-        if (ref.V(v, 2) < 0) EXPECT_EQ(s[v], base) << "vertex " << v;     // far from it
+        if (ref.V(v, 2) > 0.95) {  // in the dent
+            EXPECT_LT(s[v], base) << "vertex " << v;
+        }
+        if (ref.V(v, 2) < 0) {  // far from it
+            EXPECT_EQ(s[v], base) << "vertex " << v;
+        }
         EXPECT_GE(s[v], base / 8 * (1 - 1e-12));
     }
     EXPECT_LE(max_slope(ref.V, ref.F, s), gradation * (1 + 1e-9));

@@ -1,12 +1,12 @@
 #include "io/mesh_io.h"
 #include "measures/hausdorff.h"
 #include "measures/quality.h"
-#include "remeshing/segment_remeshing.h"
 #include "measures/triangle_quality.h"
 #include "mesh/primitives.h"
+#include "remeshing/segment_remeshing.h"
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <cmath>
@@ -50,35 +50,36 @@ TEST_P(SmallAngles, SharedMeshReachesThresholdWithinHausdorffBound) {
     EXPECT_EQ(bad, r.bad_after) << "the report must agree with an independent count";
     EXPECT_EQ(r.bad_after, 0) << c.name << ": " << r.bad_after << " triangles below " << c.min_angle;
     EXPECT_NEAR(r.min_angle_after, angles.minCoeff(), 1e-9);
-    for (int f = 0; f < F.rows(); ++f) if (angles[f] < c.min_angle) {
-        const auto t = mesh.face_vertices(f);
-        auto ang = triangle_angles(mesh.position(t[0]), mesh.position(t[1]), mesh.position(t[2]));
-        std::printf("  bad face %d: angles %.1f %.1f %.1f border %d %d %d valence %d %d %d\n", f, ang[0], ang[1], ang[2],
-          mesh.is_border_vertex(t[0]), mesh.is_border_vertex(t[1]), mesh.is_border_vertex(t[2]),
-          mesh.valence(t[0]), mesh.valence(t[1]), mesh.valence(t[2]));
-    }
+    for (int f = 0; f < F.rows(); ++f)
+        if (angles[f] < c.min_angle) {
+            const auto t = mesh.face_vertices(f);
+            auto ang = triangle_angles(mesh.position(t[0]), mesh.position(t[1]), mesh.position(t[2]));
+            std::printf("  bad face %d: angles %.1f %.1f %.1f border %d %d %d valence %d %d %d\n", f, ang[0], ang[1],
+                        ang[2], mesh.is_border_vertex(t[0]), mesh.is_border_vertex(t[1]), mesh.is_border_vertex(t[2]),
+                        mesh.valence(t[0]), mesh.valence(t[1]), mesh.valence(t[2]));
+        }
     const double h = hausdorff_percent(in.V, in.F, V, F);
     EXPECT_LE(h, 0.3);
     const QualityReport q0 = quality(in.V, in.F), q1 = quality(V, F);
-    std::printf("[%s %.0f] bad %d -> %d, min angle %.2f -> %.2f, Q_avg %.4f -> %.4f, #v %d -> %d, "
-                "hausdorff %.3f%%, collapses %d flips %d splits %d relocations %d passes %d, %.2f s\n",
-                c.name, c.min_angle, r.bad_before, r.bad_after, r.min_angle_before, r.min_angle_after,
-                q0.q_avg, q1.q_avg, q0.vertices, q1.vertices, h, r.collapses, r.flips, r.splits,
-                r.relocations, r.passes, r.seconds);
+    std::printf(
+        "[%s %.0f] bad %d -> %d, min angle %.2f -> %.2f, Q_avg %.4f -> %.4f, #v %d -> %d, "
+        "hausdorff %.3f%%, collapses %d flips %d splits %d relocations %d passes %d, %.2f s\n",
+        c.name, c.min_angle, r.bad_before, r.bad_after, r.min_angle_before, r.min_angle_after, q0.q_avg, q1.q_avg,
+        q0.vertices, q1.vertices, h, r.collapses, r.flips, r.splits, r.relocations, r.passes, r.seconds);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    SharedMeshes, SmallAngles,
-    ::testing::Values(Case{"lion-head", 30}, Case{"fandisk", 30}, Case{"elephant", 30}, Case{"camel", 30},
-                      Case{"mannequin-devil", 30}, Case{"knot1", 30}, Case{"lion-head", 35},
-                      Case{"fandisk", 35}, Case{"elephant", 35}, Case{"camel", 35},
-                      Case{"mannequin-devil", 35}, Case{"knot1", 35}),
-    [](const ::testing::TestParamInfo<Case>& info) {
-        std::string n = std::string(info.param.name) + "_" + std::to_string(int(info.param.min_angle));
-        for (char& ch : n)
-            if (ch == '-') ch = '_';
-        return n;
-    });
+INSTANTIATE_TEST_SUITE_P(SharedMeshes, SmallAngles,
+                         ::testing::Values(Case{"lion-head", 30}, Case{"fandisk", 30}, Case{"elephant", 30},
+                                           Case{"camel", 30}, Case{"mannequin-devil", 30}, Case{"knot1", 30},
+                                           Case{"lion-head", 35}, Case{"fandisk", 35}, Case{"elephant", 35},
+                                           Case{"camel", 35}, Case{"mannequin-devil", 35}, Case{"knot1", 35}),
+                         [](const ::testing::TestParamInfo<Case>& info) {
+                             std::string n =
+                                 std::string(info.param.name) + "_" + std::to_string(int(info.param.min_angle));
+                             for (char& ch : n)
+                                 if (ch == '-') ch = '_';
+                             return n;
+                         });
 
 TEST(SegmentRemesh, TwoPhasesKeepLabelsLocksAndReachThirtyDegrees) {
     const std::string path = mesh_path("elephant");
@@ -135,9 +136,11 @@ TEST(SegmentRemesh, TwoPhasesKeepLabelsLocksAndReachThirtyDegrees) {
     EXPECT_EQ(wrong, 0);
     EXPECT_GT(seen[0], 0);
     EXPECT_GT(seen[1], 0);
-    std::printf("[segment_remesh elephant] #v %d -> %d, RAR min angle %.2f, bad %d -> %d, min angle %.2f, "
-                "hausdorff %.3f%%, %.2f s\n", static_cast<int>(in.V.rows()), mesh.n_vertices(),
-                r.remesh.min_angle, r.angles.bad_before, r.angles.bad_after, r.angles.min_angle_after, h, r.seconds);
+    std::printf(
+        "[segment_remesh elephant] #v %d -> %d, RAR min angle %.2f, bad %d -> %d, min angle %.2f, "
+        "hausdorff %.3f%%, %.2f s\n",
+        static_cast<int>(in.V.rows()), mesh.n_vertices(), r.remesh.min_angle, r.angles.bad_before, r.angles.bad_after,
+        r.angles.min_angle_after, h, r.seconds);
 }
 
 TEST(SmallAngles, LockedVerticesStayAndBordersKeepTheirShape) {
@@ -167,8 +170,7 @@ TEST(SmallAngles, LockedVerticesStayAndBordersKeepTheirShape) {
     for (int v = 0; v < mesh.vertices_size(); ++v)
         if (mesh.is_locked(v)) locked_after.push_back(mesh.position(v));
     ASSERT_EQ(locked_after.size(), locked.size());
-    for (const Vec3& p : locked)
-        EXPECT_NE(std::find(locked_after.begin(), locked_after.end(), p), locked_after.end());
+    for (const Vec3& p : locked) EXPECT_NE(std::find(locked_after.begin(), locked_after.end(), p), locked_after.end());
 
     double worst = 0;
     for (int v = 0; v < mesh.vertices_size(); ++v) {

@@ -160,8 +160,8 @@ TEST(SurfaceMesh, SplitKeepsLabelsAndBorder) {
     int border_edge = -1;
     for (int e = 0; e < m.edges_size(); ++e)
         if (m.is_border_edge(e)) border_edge = e;
-    const int v = m.split(border_edge, 0.5 * (m.position(m.to_vertex(2 * border_edge)) +
-                                              m.position(m.from_vertex(2 * border_edge))));
+    const int v = m.split(
+        border_edge, 0.5 * (m.position(m.to_vertex(2 * border_edge)) + m.position(m.from_vertex(2 * border_edge))));
     EXPECT_EQ(m.n_faces(), 3);
     EXPECT_TRUE(m.is_border_vertex(v));
     EXPECT_EQ(m.check_invariants(true), "");
@@ -175,8 +175,7 @@ TEST(SurfaceMesh, LinkConditionRefusesPinch) {
     // An interior edge joining two border vertices would pinch the square.
     for (int e = 0; e < m.edges_size(); ++e) {
         const int h = 2 * e;
-        if (!m.is_border_edge(e) && m.is_border_vertex(m.from_vertex(h)) &&
-            m.is_border_vertex(m.to_vertex(h))) {
+        if (!m.is_border_edge(e) && m.is_border_vertex(m.from_vertex(h)) && m.is_border_vertex(m.to_vertex(h))) {
             EXPECT_FALSE(m.is_collapse_ok(h));
         }
     }
