@@ -52,6 +52,7 @@ set(LWR_CORE_SOURCES
   ${CMAKE_SOURCE_DIR}/native/mesh/transfer.cpp
   ${CMAKE_SOURCE_DIR}/native/mesh/validate.cpp
   ${CMAKE_SOURCE_DIR}/native/remeshing/error_bound.cpp
+  ${CMAKE_SOURCE_DIR}/native/remeshing/error_control.cpp
   ${CMAKE_SOURCE_DIR}/native/remeshing/local_editing.cpp
   ${CMAKE_SOURCE_DIR}/native/remeshing/options.cpp
   ${CMAKE_SOURCE_DIR}/native/remeshing/quality_optimization.cpp
@@ -59,6 +60,7 @@ set(LWR_CORE_SOURCES
   ${CMAKE_SOURCE_DIR}/native/remeshing/segment_remeshing.cpp
   ${CMAKE_SOURCE_DIR}/native/remeshing/sizing.cpp
   ${CMAKE_SOURCE_DIR}/native/remeshing/small_angle_removal.cpp
+  ${CMAKE_SOURCE_DIR}/native/remeshing/tangential_smoothing.cpp
   ${CMAKE_SOURCE_DIR}/native/segmentation/cut.cpp
   ${CMAKE_SOURCE_DIR}/native/segmentation/embedding.cpp
   ${CMAKE_SOURCE_DIR}/native/segmentation/refine.cpp

@@ -8,6 +8,7 @@
 #include "mesh/progress.h"
 #include "mesh/surface_mesh.h"
 #include "remeshing/error_bound.h"
+#include "remeshing/freedom.h"
 #include "spatial/aabb_tree.h"
 
 #include <algorithm>
@@ -24,9 +25,6 @@ constexpr double kMinGain = 1e-3;
 // summed Q, or in the worst-first pass their smallest. A larger step (1e-2) stops too early: the
 // mean Q of an adaptive remesh can then end below plain RAR's.
 constexpr double kMinQualityGain = 1e-3;
-
-//! How a vertex may move.
-enum class Freedom { Free, Slide, Fixed };
 
 //! What a relocation maximises over the vertex's ring: the smallest angle score (the repair), or
 //! the smallest quality Q with every angle in [theta, max_angle] (the worst-first pass).

@@ -1,6 +1,7 @@
 #include "remeshing/remeshing.h"
 #include "mesh/creases.h"
 #include "mesh/parallel.h"
+#include "remeshing/remesher.h"
 #include "remeshing/sizing.h"
 #include "remeshing/small_angle_removal.h"
 
@@ -19,86 +20,30 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
-#include <thread>
 #include <vector>
 
 namespace lwr {
 
 namespace {
 
-// Dunyach et al.: split above 4/3 of the target length, collapse below 4/5 of it.
-constexpr double kSplitRatio = 4.0 / 3.0;
-constexpr double kCollapseRatio = 4.0 / 5.0;
-constexpr int kMaxSweeps = 10;      // bound on the split / collapse / flip sweeps of one pass
-constexpr int kSmoothingSteps = 5;  // tangential smoothing steps per iteration
+constexpr int kMaxSweeps = 10;  // bound on the split / collapse / flip sweeps of one pass
 // Default sizing parameters, as fractions of the bounding-box diagonal.
 constexpr double kDefaultTolerance = 0.001, kDefaultMinLength = 0.002, kDefaultMaxLength = 0.05;
+// Error control shrinks the sizing field down to this fraction of the base length, with this
+// gradation (length change per distance).
+constexpr double kMinSizeFactor = 1.0 / 8, kGradation = 0.25;
 // A flip's new faces must keep their normals within 60 degrees of the old ones' mean.
 constexpr double kFlipNormalCos = 0.5;
-// Uniform mode: a collapse or flip may move the surface by at most this fraction of the local
-// target length (adaptive mode uses the tolerance). Keeps thin tips and ridges (the lion's ears).
-// With error control 0.1: a looser limit makes the control fight the collapses (cut fins are
-// refined and cut again, and the count grows without end). Without it the limit alone guards the
-// surface, and 0.2 lets the short edges beside thin fins go (a tighter one leaves small angles).
-constexpr double kShapeDeviation = 0.1, kUncontrolledShapeDeviation = 0.2;
-// Error control: the sizing field shrinks where samples are farther from the input than this
-// fraction of max_error (the sampled Hausdorff distance also sees points between the samples),
-// down to this fraction of the base length, with this gradation (length change per distance).
-// A cut cone point is pinned when a measurement finds it over the error target and no nearer than
-// this fraction of the measurement before: shorter edges did not bring the remesh closer to it.
-constexpr double kConeStall = 0.8;
-// Cones lower than this many times max_error over their neighbours are left to the error
-// control: on scans they are spikes of noise or small tips, and pinning them pulls the remesh
-// off the surface around them and costs vertices.
-constexpr double kConeHeight = 5;
-constexpr double kErrorTarget = 0.4, kMinSizeFactor = 1.0 / 8, kGradation = 0.25;
-// Uniform mode with target_vertices: where one of the last kCountGrowthMeasurements error
-// measurements exceeds kCountYield * max_error (the count misses the bound by far, not by the
-// margin graded lengths can take back), the vertex goal grows by the ratio to max_error, at most
-// by kMaxCountStep per measurement.
-constexpr int kCountGrowthMeasurements = 2;
-constexpr double kCountYield = 1.5, kMaxCountStep = 2;
 // A split pass stops at this many times the vertices the sizing field asks for (a mesh following
 // the field has about that many; the error control shrinks the field by at most half a length per
 // iteration, and its smallest factor bounds it): where projected midpoints do not shorten the
 // edges (a fold across a thin part), each sweep would otherwise quadruple them (CGAL's pipe:
 // 4 GB in one pass; bones: 22k vertices to 690k).
 constexpr double kSplitHeadroom = 2;
-// Loops over the mesh's elements report progress (and honour a cancel) this often.
-constexpr int kProgressEvery = 4096;
-// Smoothing slows down where face normals deviate from the vertex normal (cosines below
-// kSmoothCos), and leaves a vertex in place below kSharpCos (a tip or a ridge).
-constexpr double kSharpCos = 0.3, kSmoothCos = 0.8;
-// An edge is a ridge where its faces' normals differ by more than a symmetric ridge whose faces
-// start the damping (cosine 2 kSmoothCos^2 - 1, about 74 degrees).
-constexpr double kRidgeCos = 2 * kSmoothCos * kSmoothCos - 1;
-// A vertex slides along its ridge only where the ridge turns by less than 45 degrees.
-constexpr double kStraightRidgeCos = 0.7071;
 
 double point_triangle_distance(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
     Vec3 bary;
     return (closest_point_on_triangle(p, a, b, c, bary) - p).norm();
-}
-
-//! Frees a vector's memory (clear() keeps it).
-template <class T>
-void release(std::vector<T>& v) {
-    std::vector<T>().swap(v);
-}
-
-//! How a vertex may move: freely on the surface, along its constraint line, or not at all.
-enum class Kind : uint8_t { Free, Line, Fixed };
-
-//! The kind of a vertex with `constrained` constrained edges.
-Kind kind_of(const SurfaceMesh& m, int v, int constrained) {
-    if (m.is_locked(v) || m.is_isolated(v)) return Kind::Fixed;
-    return constrained == 0 ? Kind::Free : constrained == 2 ? Kind::Line : Kind::Fixed;
-}
-
-Kind vertex_kind(const SurfaceMesh& m, int v) {
-    int constrained = 0;
-    m.for_each_outgoing(v, [&](int h) { constrained += m.is_feature(SurfaceMesh::edge(h)); });
-    return kind_of(m, v, constrained);
 }
 
 //! A needle's normal is noise: such faces do not make sharp edges.
@@ -124,7 +69,7 @@ std::vector<double> max_abs_curvature(const SurfaceMesh& m) {
     const Eigen::VectorXd raw = max_abs_curvature_one_ring(m);
     std::vector<double> kappa(n, -1.0);
     for (int v = 0; v < n; ++v)
-        if (!m.is_deleted_vertex(v) && vertex_kind(m, v) == Kind::Free && raw[v] >= 0) kappa[v] = raw[v];
+        if (!m.is_deleted_vertex(v) && vertex_freedom(m, v) == Freedom::Free && raw[v] >= 0) kappa[v] = raw[v];
     for (int round = 0; round < 2; ++round) {
         std::vector<double> smoothed(n, -1.0);
         for (int v = 0; v < n; ++v) {
@@ -161,104 +106,18 @@ double surface_area(const SurfaceMesh& m) {
 
 //! Vertices a mesh of equilateral triangles of edge `length` needs to cover `area`.
 double vertices_for_length(double area, double length) { return 2.0 * area / (std::sqrt(3.0) * length * length); }
+}  // namespace
 
-class Remesher {
-public:
-    Remesher(SurfaceMesh& mesh, const RemeshOptions& options) : m_(mesh), opt_(options) {}
+Freedom freedom_of(const SurfaceMesh& m, int v, int constrained) {
+    if (m.is_locked(v) || m.is_isolated(v)) return Freedom::Fixed;
+    return constrained == 0 ? Freedom::Free : constrained == 2 ? Freedom::Slide : Freedom::Fixed;
+}
 
-    RemeshReport run();
-
-private:
-    bool too_long(int v0, int v1) const {
-        return (m_.position(v0) - m_.position(v1)).norm() > kSplitRatio * std::min(size_[v0], size_[v1]);
-    }
-    bool too_short(int v0, int v1) const {
-        return (m_.position(v0) - m_.position(v1)).norm() < kCollapseRatio * std::min(size_[v0], size_[v1]);
-    }
-
-    //! How far a collapse or flip may move the surface near vertices with sizes s0, s1.
-    //! Never more than max_error: the error control cannot repair what the last iterations cut.
-    double max_deviation(int v0, int v1) const {
-        const double shape = std::isfinite(max_error_) ? kShapeDeviation : kUncontrolledShapeDeviation;
-        const double local = adaptive_ ? tolerance_ : shape * std::min(size_[v0], size_[v1]);
-        return std::min(local, max_error_);
-    }
-    //! \p V, \p F: the input's arrays (the field keeps them).
-    void setup_sizing(Points V, Faces F, RemeshReport& report);
-    double uniform_length() const;
-    //! Caps the sizing field by the measured error and steers it towards the vertex count.
-    void update_sizing(int it, bool correct_count, RemeshReport& report);
-    //! Moves v onto the input (its line or the surface) and takes the input's sizing there.
-    //! hint_sq_distance: an upper bound guess of the squared distance, for the tree search.
-    void project(int v, Kind kind, double hint_sq_distance);
-    void split_long_edges();
-    double collapse_min_angle(int h) const;
-    void collapse_short_edges();
-    void flip_edges();
-    //! Drops the deleted elements (every per-vertex array follows) and the mesh's spare capacity.
-    void collect_garbage();
-    void flatten_rings(std::vector<Kind>& kind);
-    void cache_faces();
-    Vec3 smoothing_step(int v, Kind kind) const;
-    template <class OnLine>
-    Vec3 line_step(int v, OnLine on_line) const;
-    void smooth_and_project();
-    void progress(int iteration, int pass) {
-        fraction_ = (iteration + pass / 4.0) / opt_.iterations;
-        report_progress(opt_.progress, fraction_);
-    }
-    //! Called per element of the passes' loops: reports the current fraction now and then.
-    void tick() {
-        if (++ticks_ % kProgressEvery == 0) report_progress(opt_.progress, fraction_);
-    }
-
-    SurfaceMesh& m_;
-    const RemeshOptions& opt_;
-    bool adaptive_ = false;
-    double tolerance_ = 0;
-    double vertex_goal_ = 0;  // the count steered at (uniform with target_vertices)
-    double max_error_ = 0;    // the report's, infinite without error control
-    double fraction_ = 0;     // the progress last reported
-    bool vertex_cap_reached_ = false;
-    int input_vertices_ = 0;  // a fine input may still split its long edges
-    long ticks_ = 0;
-    std::unique_ptr<AabbTree> surface_, lines_;  // the input surface and its constraint lines
-    Faces line_F_;                               // (i, j, j) per constrained input edge
-    // The field on the input, capped by the error; it holds the input's arrays.
-    std::unique_ptr<SizingField> sizing_;
-    struct FixedInput {
-        int vertex, input;  // in m_ (changes with collect_garbage()) and in the input
-        bool corner;        // locked by the run itself (a corner), unlocked after it
-    };
-    //! Cone points of the input (cone_vertices()) not fixed yet: pinned once the remesh cuts them.
-    std::vector<int> cones_;
-    std::vector<double> cone_distance_;  // per cone, its distance at the last measurement
-    void pin_cut_cones(double target, RemeshReport& report);
-    std::vector<FixedInput> fixed_inputs_;  // vertices that never move (nor get projected)
-    std::vector<double> size_;              // sizing per vertex of m_
-    // Per vertex of m_: the input face resp. constraint line its last projection hit (-1: none
-    // yet), the start of its next search.
-    std::vector<int> surface_face_, line_face_;
-    // Per face of m_ for the current smoothing step (cache_faces).
-    struct alignas(64) FaceCache {  // one cache line
-        Vec3 normal;                // unit normal, zero when degenerate
-        Vec3 centroid;
-        double area2;   // twice the area
-        double weight;  // its weight in the centroid of its corners: area / (mean size)^2
-    };
-    std::vector<FaceCache> faces_;
-    // The topology, fixed while smoothing, flattened by flatten_rings(): per face its corners
-    // and their slots in ring_face_; per vertex v its faces in ring order at
-    // ring_face_[ring_begin_[v] .. ring_begin_[v + 1]), and per slot v's angle in that face.
-    struct FaceCorners {
-        int v[3];  // v[0] == -1: a deleted face
-        int slot[3];
-        double size;  // mean sizing of the corners
-    };
-    std::vector<FaceCorners> corners_;
-    std::vector<int> ring_begin_, ring_face_;
-    std::vector<double> ring_angle_;
-};
+Freedom vertex_freedom(const SurfaceMesh& m, int v) {
+    int constrained = 0;
+    m.for_each_outgoing(v, [&](int h) { constrained += m.is_feature(SurfaceMesh::edge(h)); });
+    return freedom_of(m, v, constrained);
+}
 
 void Remesher::setup_sizing(Points V, Faces F, RemeshReport& report) {
     const double diag = bounding_box_diagonal(V);
@@ -300,9 +159,9 @@ double Remesher::uniform_length() const {
     return length;
 }
 
-void Remesher::project(int v, Kind kind, double hint_sq_distance) {
-    if (kind == Kind::Fixed) return;
-    const bool on_line = kind == Kind::Line;
+void Remesher::project(int v, Freedom freedom, double hint_sq_distance) {
+    if (freedom == Freedom::Fixed) return;
+    const bool on_line = freedom == Freedom::Slide;
     const AabbTree& tree = on_line ? *lines_ : *surface_;
     int& hint_face = (on_line ? line_face_ : surface_face_)[v];
     const ClosestPoint cp = hint_face >= 0 ? tree.closest_point_near(m_.position(v), hint_face)
@@ -316,85 +175,6 @@ void Remesher::project(int v, Kind kind, double hint_sq_distance) {
     const Faces& F = on_line ? line_F_ : sizing_->faces();
     const std::vector<double>& s = sizing_->sizes();
     size_[v] = cp.bary[0] * s[F(cp.face, 0)] + cp.bary[1] * s[F(cp.face, 1)] + cp.bary[2] * s[F(cp.face, 2)];
-}
-
-// A cone point the remesh cuts by more than the target is no chord error that shorter edges
-// reduce (no vertex lands on the tip): the nearest free vertex moves onto the tip and stays there
-// (a corner: unlocked after the run), unless that would turn one of its faces over.
-void Remesher::pin_cut_cones(double target, RemeshReport& report) {
-    std::vector<int> left;
-    std::vector<double> last;
-    for (size_t i = 0; i < cones_.size(); ++i) {
-        const int c = cones_[i];
-        const double d = sizing_->distance(c), before = cone_distance_.empty() ? -1 : cone_distance_[i];
-        if (!(d > target) || !(before > 0) || d < kConeStall * before) {
-            left.push_back(c);
-            last.push_back(d);
-            continue;
-        }
-        const Vec3 tip = sizing_->vertices().row(c).transpose();
-        int best = -1;
-        double best_sq = std::numeric_limits<double>::infinity();
-        for (int v = 0; v < m_.vertices_size(); ++v) {
-            if (m_.is_deleted_vertex(v) || m_.is_isolated(v) || vertex_kind(m_, v) != Kind::Free) continue;
-            const double sq = (m_.position(v) - tip).squaredNorm();
-            if (sq < best_sq) best_sq = sq, best = v;
-        }
-        bool folds = best < 0;
-        if (!folds)
-            m_.for_each_outgoing(best, [&](int h) {
-                if (m_.is_border_halfedge(h)) return;
-                const Vec3& a = m_.position(m_.to_vertex(h));
-                const Vec3& b = m_.position(m_.to_vertex(m_.next(h)));
-                if ((a - m_.position(best)).cross(b - m_.position(best)).dot((a - tip).cross(b - tip)) <= 0)
-                    folds = true;
-            });
-        if (folds) {
-            left.push_back(c);
-            last.push_back(d);
-            continue;
-        }
-        m_.set_position(best, tip);
-        m_.set_locked(best, true);
-        size_[best] = sizing_->sizes()[c];
-        fixed_inputs_.push_back({best, c, true});
-        ++report.corners;
-    }
-    cones_ = std::move(left);
-    cone_distance_ = std::move(last);
-}
-
-void Remesher::update_sizing(int it, bool correct_count, RemeshReport& report) {
-    // The mesh's vertices per vertex the field predicts, before the field changes.
-    const double expected = sizing_->expected_vertices();
-    bool resized = false;
-    // The error is measured up to one iteration before the count is last steered, so that the
-    // last steering sees a mesh that has followed the field.
-    if (std::isfinite(report.max_error) && it + 3 < opt_.iterations) {
-        const ErrorSample e = sizing_->cap_by_error(m_, kErrorTarget * report.max_error, correct_count);
-        pin_cut_cones(kErrorTarget * report.max_error, report);
-        report.measured_error = e.max_distance;
-        report.samples_over_target = e.over_target;
-        resized = e.over_target > 0;
-        // The bound wins over the count: where the count cannot come within the bound (a coarse
-        // input, whose every vertex is a corner the remesh cuts), it grows. Judged by the last
-        // measurements only: the first ones see a mesh that has not followed the field yet.
-        const bool late = it + 3 + kCountGrowthMeasurements >= opt_.iterations;
-        if (correct_count && late && e.max_distance > kCountYield * report.max_error)
-            vertex_goal_ *= std::min(kMaxCountStep, e.max_distance / report.max_error);
-    }
-    if (correct_count && expected > 0) {  // steer the lengths towards the vertex goal
-        sizing_->scale_to_vertices(vertex_goal_ * expected / m_.n_vertices());
-        resized = true;
-    }
-    if (!resized) return;
-    for (const FixedInput& x : fixed_inputs_) size_[x.vertex] = sizing_->sizes()[x.input];
-    // The others were just projected: projecting again finds their place quickly.
-    parallel_for(m_.vertices_size(), [&](int v) {
-        if (m_.is_deleted_vertex(v)) return;
-        const Kind kind = vertex_kind(m_, v);
-        if (kind != Kind::Fixed) project(v, kind, 1e-12 * size_[v] * size_[v]);
-    });
 }
 
 void Remesher::split_long_edges() {
@@ -421,7 +201,7 @@ void Remesher::split_long_edges() {
             if (constrained) line_face_[v] = line_face_[v0] >= 0 ? line_face_[v0] : line_face_[v1];
             // The endpoints lie on the input (its line for a constrained edge), so the midpoint
             // is within half the length of it.
-            project(v, constrained ? Kind::Line : Kind::Free,
+            project(v, constrained ? Freedom::Slide : Freedom::Free,
                     0.25 * (m_.position(v0) - m_.position(v1)).squaredNorm() * 1.01);
             changed = true;
         }
@@ -433,9 +213,9 @@ void Remesher::split_long_edges() {
 // collapse is not allowed (constraints, topology, fold-over, too long edges).
 double Remesher::collapse_min_angle(int h) const {
     const int v0 = m_.from_vertex(h), v1 = m_.to_vertex(h);
-    const Kind kind = vertex_kind(m_, v0);
-    if (kind == Kind::Fixed) return -1;
-    if (kind == Kind::Line) {
+    const Freedom freedom = vertex_freedom(m_, v0);
+    if (freedom == Freedom::Fixed) return -1;
+    if (freedom == Freedom::Slide) {
         // Only along the line, and the edges merged away with the faces must be free.
         if (!m_.is_feature(SurfaceMesh::edge(h))) return -1;
         const int o = SurfaceMesh::opposite(h);
@@ -466,6 +246,8 @@ double Remesher::collapse_min_angle(int h) const {
     return min_angle;
 }
 
+namespace {
+
 // Smallest angle of the faces around v.
 double vertex_min_angle(const SurfaceMesh& m, int v) {
     double min_angle = 180;
@@ -475,6 +257,8 @@ double vertex_min_angle(const SurfaceMesh& m, int v) {
     });
     return min_angle;
 }
+
+}  // namespace
 
 void Remesher::collapse_short_edges() {
     // Whether an edge may collapse depends only on the one-rings of its ends: an edge refused
@@ -603,160 +387,6 @@ void Remesher::collect_garbage() {
     m_ = SurfaceMesh(m_);  // a copy without the capacity the splits left behind
 }
 
-// Also classifies every vertex into `kind` (Fixed for deleted ones). Only free vertices get
-// ring slots: the others do not use their corner angles.
-void Remesher::flatten_rings(std::vector<Kind>& kind) {
-    const int n = m_.vertices_size();
-    kind.assign(n, Kind::Fixed);
-    std::vector<int> slot_of(m_.halfedges_size(), -1);
-    ring_begin_.resize(n + 1);
-    ring_face_.clear();
-    for (int v = 0; v < n; ++v) {
-        ring_begin_[v] = static_cast<int>(ring_face_.size());
-        if (m_.is_deleted_vertex(v)) continue;
-        int constrained = 0;
-        m_.for_each_outgoing(v, [&](int h) { constrained += m_.is_feature(SurfaceMesh::edge(h)); });
-        kind[v] = kind_of(m_, v, constrained);
-        if (kind[v] != Kind::Free) continue;
-        m_.for_each_outgoing(v, [&](int h) {
-            if (m_.is_border_halfedge(h)) return;
-            slot_of[h] = static_cast<int>(ring_face_.size());
-            ring_face_.push_back(m_.face(h));
-        });
-    }
-    ring_begin_[n] = static_cast<int>(ring_face_.size());
-    ring_angle_.resize(ring_face_.size());
-    corners_.resize(m_.faces_size());
-    for (int f = 0; f < m_.faces_size(); ++f) {
-        FaceCorners& c = corners_[f];
-        c.v[0] = -1;
-        if (m_.is_deleted_face(f)) continue;
-        // Corner k is from_vertex(h[k]) = to_vertex(h[k + 2]).
-        const int h[3] = {m_.halfedge_of_face(f), m_.next(h[0]), m_.next(h[1])};
-        for (int k = 0; k < 3; ++k) {
-            c.v[k] = m_.to_vertex(h[(k + 2) % 3]);
-            c.slot[k] = slot_of[h[k]];
-        }
-        c.size = (size_[c.v[0]] + size_[c.v[1]] + size_[c.v[2]]) / 3.0;
-    }
-}
-
-// One pass over the faces computes what a smoothing step of their corners needs.
-void Remesher::cache_faces() {
-    faces_.resize(m_.faces_size());
-    parallel_for(m_.faces_size(), [&](int f) {
-        const FaceCorners& fc = corners_[f];
-        if (fc.v[0] < 0) return;
-        const Vec3* p[3] = {&m_.position(fc.v[0]), &m_.position(fc.v[1]), &m_.position(fc.v[2])};
-        const Vec3 cross = (*p[1] - *p[0]).cross(*p[2] - *p[0]);
-        FaceCache& c = faces_[f];
-        c.area2 = cross.norm();
-        c.normal = c.area2 > 0 ? Vec3(cross / c.area2) : Vec3::Zero();
-        c.centroid = (*p[0] + *p[1] + *p[2]) / 3.0;
-        c.weight = std::max(0.5 * c.area2, 1e-300) / (fc.size * fc.size);
-        // Edge k runs from corner k to corner k + 1; corner k lies between edges k and k + 2.
-        const Vec3 e[3] = {*p[1] - *p[0], *p[2] - *p[1], *p[0] - *p[2]};
-        const double len[3] = {e[0].norm(), e[1].norm(), e[2].norm()};
-        for (int k = 0; k < 3; ++k) {
-            const int j = (k + 2) % 3;
-            if (fc.slot[k] < 0) continue;  // not a free vertex
-            ring_angle_[fc.slot[k]] =
-                len[k] > 0 && len[j] > 0 ? std::acos(std::clamp(-e[k].dot(e[j]) / (len[k] * len[j]), -1.0, 1.0)) : 0.0;
-        }
-    });
-}
-
-// Displacement of v along the line through its two neighbours across the outgoing halfedges h
-// with on_line(h), towards their (size-weighted) mean.
-template <class OnLine>
-Vec3 Remesher::line_step(int v, OnLine on_line) const {
-    const Vec3& p = m_.position(v);
-    Vec3 mean = Vec3::Zero(), tangent = Vec3::Zero();
-    double weight = 0;
-    int count = 0;
-    m_.for_each_outgoing(v, [&](int h) {
-        if (!on_line(h)) return;
-        const int w = m_.to_vertex(h);
-        const Vec3 d = m_.position(w) - p;
-        const double len = d.norm(), wt = len / (0.5 * (size_[v] + size_[w]));
-        mean += wt * (p + 0.5 * d);
-        weight += wt;
-        if (len > 0) tangent += (count++ == 0 ? 1.0 : -1.0) * d / len;
-    });
-    if (weight <= 0 || tangent.norm() == 0) return Vec3::Zero();
-    tangent.normalize();
-    return tangent * tangent.dot(mean / weight - p);
-}
-
-// Tangential displacement of v towards the (size- and area-weighted) centroid of its faces;
-// on a constraint line, along the line towards the weighted mean of its two line neighbours.
-Vec3 Remesher::smoothing_step(int v, Kind kind) const {
-    if (kind == Kind::Line) return line_step(v, [&](int h) { return m_.is_feature(SurfaceMesh::edge(h)); });
-    const Vec3& p = m_.position(v);
-    // Angle-weighted vertex normal (as SurfaceMesh::vertex_normal) and weighted centroid.
-    Vec3 n = Vec3::Zero(), centroid = Vec3::Zero();
-    double weight = 0;
-    const int begin = ring_begin_[v], end = ring_begin_[v + 1];
-    for (int k = begin; k < end; ++k) {
-        const FaceCache& f = faces_[ring_face_[k]];
-        n += ring_angle_[k] * f.normal;
-        centroid += f.weight * f.centroid;
-        weight += f.weight;
-    }
-    if (weight <= 0) return Vec3::Zero();
-    const double n_len = n.norm();
-    if (n_len > 0) n /= n_len;
-    double min_cos = 1;
-    for (int k = begin; k < end; ++k) {
-        const FaceCache& f = faces_[ring_face_[k]];
-        if (f.area2 > 0) min_cos = std::min(min_cos, f.normal.dot(n));
-    }
-    const Vec3 u = centroid / weight - p;
-    const Vec3 tangential = u - n * n.dot(u);
-    if (min_cos >= kSmoothCos) return tangential;
-    // A vertex on a tip or ridge moves less: sliding off it would cut the ridge. On a ridge (two
-    // ridge edges) it slides along the ridge instead, which keeps the ridge and evens its edges.
-    const double damping = std::clamp((min_cos - kSharpCos) / (kSmoothCos - kSharpCos), 0.0, 1.0);
-    auto on_ridge = [&](int h) {
-        const FaceCache &a = faces_[m_.face(h)], &b = faces_[m_.face(SurfaceMesh::opposite(h))];
-        return a.area2 > 0 && b.area2 > 0 && a.normal.dot(b.normal) < kRidgeCos;
-    };
-    int ridges = 0;
-    Vec3 d[2];
-    m_.for_each_outgoing(v, [&](int h) {
-        if (on_ridge(h) && ridges++ < 2) d[ridges - 1] = (m_.position(m_.to_vertex(h)) - p).normalized();
-    });
-    // A ridge that turns sharply is a tip: it stays.
-    if (ridges == 2 && -d[0].dot(d[1]) > kStraightRidgeCos)
-        return damping * tangential + (1 - damping) * line_step(v, on_ridge);
-    return damping * tangential;
-}
-
-void Remesher::smooth_and_project() {
-    const int n = m_.vertices_size();
-    std::vector<Kind> kind;
-    flatten_rings(kind);
-    std::vector<Vec3> update(n, Vec3::Zero()), start(n);
-    for (int v = 0; v < n; ++v) start[v] = m_.position(v);
-    for (int step = 0; step < kSmoothingSteps; ++step) {
-        report_progress(opt_.progress, fraction_);
-        cache_faces();
-        parallel_for(n, [&](int v) {
-            if (kind[v] != Kind::Fixed) update[v] = smoothing_step(v, kind[v]);
-        });
-        for (int v = 0; v < n; ++v)
-            if (kind[v] != Kind::Fixed) m_.set_position(v, m_.position(v) + update[v]);
-    }
-    // Each vertex was on the input before smoothing: it is within its displacement of it.
-    parallel_for(n, [&](int v) { project(v, kind[v], (m_.position(v) - start[v]).squaredNorm() * 1.01 + 1e-300); });
-    // Rebuilt by the next smoothing: freed for the error measurement's tree and the next splits.
-    release(faces_);
-    release(corners_);
-    release(ring_begin_);
-    release(ring_face_);
-    release(ring_angle_);
-}
-
 RemeshReport Remesher::run() {
     const auto start = std::chrono::steady_clock::now();
     RemeshReport report;
@@ -775,7 +405,7 @@ RemeshReport Remesher::run() {
         }
     report.constrained_edges = mark_constraints(m_, opt_.feature_angle_deg);
     for (int v = 0; v < m_.vertices_size(); ++v)
-        if (vertex_kind(m_, v) == Kind::Fixed) fixed_inputs_.push_back({v, v, corner[v]});
+        if (vertex_freedom(m_, v) == Freedom::Fixed) fixed_inputs_.push_back({v, v, corner[v]});
     for (const FixedInput& x : fixed_inputs_) report.fixed_vertices += !m_.is_isolated(x.vertex);
 
     Points V = m_.points();
@@ -792,10 +422,7 @@ RemeshReport Remesher::run() {
         lines_ = std::make_unique<AabbTree>(V, line_F_);
     }
     setup_sizing(std::move(V), std::move(F), report);
-    // Tall cone points, pinned where the remesh cuts them. Turns of sharp lines are not: on scans
-    // they are zigzags of noise, and a pinned vertex there pulls the remesh off the surface.
-    for (int v : cone_vertices(m_, kConeHeight * report.max_error))
-        if (vertex_kind(m_, v) != Kind::Fixed) cones_.push_back(v);
+    find_cones(report.max_error);
     surface_face_.assign(m_.vertices_size(), -1);
     line_face_.assign(m_.vertices_size(), -1);
 
@@ -833,8 +460,6 @@ RemeshReport Remesher::run() {
     report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return report;
 }
-
-}  // namespace
 
 RemeshReport remesh_in_place(SurfaceMesh& mesh, const RemeshOptions& options) {
     validate(options);
