@@ -242,6 +242,7 @@ int SurfaceMesh::new_vertex(const Vec3& p) {
     vhalfedge_.push_back(kInvalid);
     vlocked_.push_back(0);
     vdeleted_.push_back(0);
+    vprops_.push_back();
     return vertices_size() - 1;
 }
 
@@ -257,6 +258,9 @@ int SurfaceMesh::new_edge(int from, int to) {
     hface_.push_back(kInvalid);
     efeature_.push_back(0);
     edeleted_.push_back(0);
+    hprops_.push_back();
+    hprops_.push_back();
+    eprops_.push_back();
     return h;
 }
 
@@ -264,7 +268,16 @@ int SurfaceMesh::new_face(int label) {
     fhalfedge_.push_back(kInvalid);
     flabel_.push_back(label);
     fdeleted_.push_back(0);
+    fprops_.push_back();
     return faces_size() - 1;
+}
+
+void SurfaceMesh::make_triangle(int f, int a, int b, int c) {
+    fhalfedge_[f] = a;
+    hface_[a] = hface_[b] = hface_[c] = f;
+    link(a, b);
+    link(b, c);
+    link(c, a);
 }
 
 void SurfaceMesh::adjust_outgoing_halfedge(int v) {
@@ -331,23 +344,10 @@ int SurfaceMesh::split(int e, const Vec3& p) {
 
     if (f0 != kInvalid) {
         const int h1 = next(h0), h2 = next(h1);
-        const int v1 = hvertex_[h1];
-        const int e0 = new_edge(v, v1), t0 = opposite(e0);
+        const int e0 = new_edge(v, hvertex_[h1]);
         const int f1 = new_face(flabel_[f0]);
-        fhalfedge_[f0] = h0;
-        fhalfedge_[f1] = h2;
-        hface_[h1] = f0;
-        hface_[t0] = f0;
-        hface_[h0] = f0;
-        hface_[h2] = f1;
-        hface_[t1] = f1;
-        hface_[e0] = f1;
-        link(h0, h1);
-        link(h1, t0);
-        link(t0, h0);
-        link(e0, h2);
-        link(h2, t1);
-        link(t1, e0);
+        make_triangle(f0, h0, h1, opposite(e0));
+        make_triangle(f1, h2, t1, e0);
     } else {
         link(prev(h0), t1);
         link(t1, h0);
@@ -355,23 +355,10 @@ int SurfaceMesh::split(int e, const Vec3& p) {
 
     if (f3 != kInvalid) {
         const int o1 = next(o0), o2 = next(o1);
-        const int v3 = hvertex_[o1];
-        const int e2 = new_edge(v, v3), t2 = opposite(e2);
+        const int e2 = new_edge(v, hvertex_[o1]);
         const int f2 = new_face(flabel_[f3]);
-        fhalfedge_[f2] = o1;
-        fhalfedge_[f3] = o0;
-        hface_[o1] = f2;
-        hface_[t2] = f2;
-        hface_[e1] = f2;
-        hface_[o2] = f3;
-        hface_[o0] = f3;
-        hface_[e2] = f3;
-        link(e1, o1);
-        link(o1, t2);
-        link(t2, e1);
-        link(o0, e2);
-        link(e2, o2);
-        link(o2, o0);
+        make_triangle(f2, o1, opposite(e2), e1);
+        make_triangle(f3, o0, e2, o2);
     } else {
         link(e1, next(o0));
         link(o0, e1);
@@ -516,7 +503,8 @@ int SurfaceMesh::delete_isolated_vertices() {
 
 void SurfaceMesh::garbage_collection() {
     if (!has_garbage()) return;
-    std::vector<int> vmap(vertices_size(), kInvalid), hmap(halfedges_size(), kInvalid), fmap(faces_size(), kInvalid);
+    std::vector<int> vmap(vertices_size(), kInvalid), hmap(halfedges_size(), kInvalid), emap(edges_size(), kInvalid),
+        fmap(faces_size(), kInvalid);
     int nv = 0, ne = 0, nf = 0;
     for (int v = 0; v < vertices_size(); ++v)
         if (!vdeleted_[v]) vmap[v] = nv++;
@@ -524,7 +512,7 @@ void SurfaceMesh::garbage_collection() {
         if (!edeleted_[e]) {
             hmap[2 * e] = 2 * ne;
             hmap[2 * e + 1] = 2 * ne + 1;
-            ++ne;
+            emap[e] = ne++;
         }
     for (int f = 0; f < faces_size(); ++f)
         if (!fdeleted_[f]) fmap[f] = nf++;
@@ -546,7 +534,7 @@ void SurfaceMesh::garbage_collection() {
         hface_[t] = remap(hface_[h], fmap);
     }
     for (int e = 0; e < edges_size(); ++e)
-        if (!edeleted_[e]) efeature_[hmap[2 * e] / 2] = efeature_[e];
+        if (!edeleted_[e]) efeature_[emap[e]] = efeature_[e];
     for (int f = 0; f < faces_size(); ++f) {
         const int t = fmap[f];
         if (t == kInvalid) continue;
@@ -565,6 +553,10 @@ void SurfaceMesh::garbage_collection() {
     flabel_.resize(nf);
     fdeleted_.assign(nf, 0);
     deleted_vertices_ = deleted_edges_ = deleted_faces_ = 0;
+    vprops_.compact(vmap, nv);
+    hprops_.compact(hmap, 2 * ne);
+    eprops_.compact(emap, ne);
+    fprops_.compact(fmap, nf);
 }
 
 // ---------------------------------------------------------------------------------------------

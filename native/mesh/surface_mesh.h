@@ -6,6 +6,7 @@
 // border loops, so circulating around any manifold vertex needs no special case.
 #pragma once
 
+#include "mesh/properties.h"
 #include "mesh/types.h"
 
 #include <cstdint>
@@ -112,6 +113,26 @@ public:
     bool is_feature(int e) const { return efeature_[e]; }
     void set_feature(int e, bool feature) { efeature_[e] = feature; }
 
+    // Named per-element properties (properties.h), pmp-library's pattern: P is VertexProperty<T>,
+    // HalfedgeProperty<T>, EdgeProperty<T> or FaceProperty<T>. They grow with the elements (new
+    // ones take `value`), garbage_collection() compacts them like the elements, and a copy of the
+    // mesh copies them. An algorithm adds its temporary ones and removes them when it is done.
+    //! \throw std::logic_error if the mesh has a property of that name already.
+    template <class P>
+    P add_property(const std::string& name, typename P::value_type value = {}) {
+        return properties(P::kind).template add<P>(name, std::move(value));
+    }
+    //! An invalid handle (false) if there is no such property of that type.
+    template <class P>
+    P get_property(const std::string& name) const {
+        return properties(P::kind).template get<P>(name);
+    }
+    template <class P>
+    void remove_property(P& p) {
+        properties(P::kind).remove(p);
+    }
+    std::vector<std::string> property_names(Element kind) const { return properties(kind).names(); }
+
     // Topological operations. Each keeps the mesh valid when its is_*_ok() test passes.
     //! An interior edge whose flip would not create a duplicate edge.
     bool is_flip_ok(int e) const;
@@ -146,7 +167,24 @@ private:
         hnext_[h] = hnext;
         hprev_[hnext] = h;
     }
+    //! Makes a, b, c the halfedge loop of face f, starting at a.
+    void make_triangle(int f, int a, int b, int c);
     void adjust_outgoing_halfedge(int v);
+    PropertyContainer& properties(Element kind) {
+        return const_cast<PropertyContainer&>(static_cast<const SurfaceMesh*>(this)->properties(kind));
+    }
+    const PropertyContainer& properties(Element kind) const {
+        switch (kind) {
+            case Element::Vertex:
+                return vprops_;
+            case Element::Halfedge:
+                return hprops_;
+            case Element::Edge:
+                return eprops_;
+            default:
+                return fprops_;
+        }
+    }
     void remove_edge_helper(int h);
     void remove_loop_helper(int h);
 
@@ -158,6 +196,7 @@ private:
     std::vector<int> fhalfedge_, flabel_;
     std::vector<uint8_t> fdeleted_;
     int deleted_vertices_ = 0, deleted_edges_ = 0, deleted_faces_ = 0;
+    PropertyContainer vprops_, hprops_, eprops_, fprops_;
 };
 
 }  // namespace lwr

@@ -8,9 +8,11 @@
 
 namespace lwr {
 
-ErrorBound::ErrorBound(const SurfaceMesh& mesh, const AabbTree& reference, double max_error,
-                       const Points& reference_points)
-    : m_(mesh), ref_(reference), max_error_sq_(max_error * max_error) {
+ErrorBound::ErrorBound(SurfaceMesh& mesh, const AabbTree& reference, double max_error, const Points& reference_points)
+    : m_(mesh),
+      ref_(reference),
+      max_error_sq_(max_error * max_error),
+      samples_(mesh.add_property<FaceProperty<std::vector<Sample>>>("error_bound:samples")) {
     // Points of the reference that must stay within max_error of the mesh (or no farther than
     // they start): the start mesh's vertices and face centroids projected onto it, and the
     // caller's points of it (between the start mesh's samples of a coarse face the reference
@@ -54,7 +56,6 @@ ErrorBound::ErrorBound(const SurfaceMesh& mesh, const AabbTree& reference, doubl
         all[i] = {q, cp.sq_distance};
         face[i] = cp.face;
     });
-    samples_.resize(nf);
     for (int i = 0; i < n; ++i)
         if (face[i] != kInvalid) samples_[face[i]].push_back(all[i]);
 }
@@ -147,7 +148,6 @@ ErrorBound::Taken ErrorBound::take_samples(FaceList old_faces, bool moving_withi
 }
 
 void ErrorBound::give_samples(Taken& taken, FaceList new_faces) {
-    if (samples_.size() < static_cast<size_t>(m_.faces_size())) samples_.resize(m_.faces_size());
     const bool lazy = taken.around.empty();
     taken.around.insert(taken.around.end(), new_faces.begin(), new_faces.end());
     std::vector<int> all;  // new faces and those around, when first needed

@@ -45,7 +45,9 @@ class ErrorBound {
 public:
     //! Samples the reference: the start mesh's vertices and face centroids projected onto it, and
     //! \p reference_points. \pre mesh has no garbage
-    ErrorBound(const SurfaceMesh& mesh, const AabbTree& reference, double max_error, const Points& reference_points);
+    ErrorBound(SurfaceMesh& mesh, const AabbTree& reference, double max_error, const Points& reference_points);
+    ErrorBound(const ErrorBound&) = delete;
+    ~ErrorBound() { m_.remove_property(samples_); }
 
     //! \p hint_sq: a guess of the squared distance, for the search (0: none).
     Vec3 project(const Vec3& q, double hint_sq = 0) const {
@@ -89,11 +91,11 @@ private:
     //! The face of `faces` nearest to q and the squared distance (-1, inf for none).
     std::pair<int, double> nearest_face(const Vec3& q, const std::vector<int>& faces) const;
 
-    const SurfaceMesh& m_;
+    SurfaceMesh& m_;
     const AabbTree& ref_;
     const double max_error_sq_;
-    double limit_sq_ = max_error_sq_;           // the squared bound of the current pass
-    std::vector<std::vector<Sample>> samples_;  // per face
+    double limit_sq_ = max_error_sq_;  // the squared bound of the current pass
+    FaceProperty<std::vector<Sample>> samples_;
     bool patch_allowance_ = true;
     long generation_ = 0;                   // changes of the mesh (take_samples), for the cache below
     mutable std::vector<int> patch_faces_;  // the last patch_distance_sq() query and result

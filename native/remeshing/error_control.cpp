@@ -81,7 +81,7 @@ void Remesher::pin_cut_cones(double target, RemeshReport& report) {
         m_.set_position(best, tip);
         m_.set_locked(best, true);
         size_[best] = sizing_->sizes()[c];
-        fixed_inputs_.push_back({best, c, true});
+        fixed_inputs_[best] = {c, true};
         ++report.corners;
     }
     cones_ = std::move(left);
@@ -112,7 +112,8 @@ void Remesher::update_sizing(int it, bool correct_count, RemeshReport& report) {
         resized = true;
     }
     if (!resized) return;
-    for (const FixedInput& x : fixed_inputs_) size_[x.vertex] = sizing_->sizes()[x.input];
+    for (int v = 0; v < m_.vertices_size(); ++v)
+        if (fixed_inputs_[v].input >= 0) size_[v] = sizing_->sizes()[fixed_inputs_[v].input];
     // The others were just projected: projecting again finds their place quickly.
     parallel_for(m_.vertices_size(), [&](int v) {
         if (m_.is_deleted_vertex(v)) return;

@@ -37,6 +37,13 @@ Freedom vertex_freedom(const SurfaceMesh& m, int v);
 class Remesher {
 public:
     Remesher(SurfaceMesh& mesh, const RemeshOptions& options) : m_(mesh), opt_(options) {}
+    Remesher(const Remesher&) = delete;
+    ~Remesher() {
+        m_.remove_property(fixed_inputs_);
+        m_.remove_property(size_);
+        m_.remove_property(surface_face_);
+        m_.remove_property(line_face_);
+    }
 
     RemeshReport run();
 
@@ -67,7 +74,7 @@ private:
     double collapse_min_angle(int h) const;
     void collapse_short_edges();
     void flip_edges();
-    //! Drops the deleted elements (every per-vertex array follows) and the mesh's spare capacity.
+    //! Drops the deleted elements (the properties follow) and the mesh's spare capacity.
     void collect_garbage();
     void flatten_rings(std::vector<Freedom>& freedom);
     void cache_faces();
@@ -99,8 +106,8 @@ private:
     // The field on the input, capped by the error; it holds the input's arrays.
     std::unique_ptr<SizingField> sizing_;
     struct FixedInput {
-        int vertex, input;  // in m_ (changes with collect_garbage()) and in the input
-        bool corner;        // locked by the run itself (a corner), unlocked after it
+        int input = -1;       // the vertex of the input, -1 for a vertex that is not fixed
+        bool corner = false;  // locked by the run itself (a corner), unlocked after it
     };
     //! Cone points of the input (cone_vertices()) not fixed yet: pinned once the remesh cuts them.
     std::vector<int> cones_;
@@ -108,11 +115,12 @@ private:
     //! Collects cones_: the input's tall cone points (see remesh()) that are not fixed.
     void find_cones(double max_error);
     void pin_cut_cones(double target, RemeshReport& report);
-    std::vector<FixedInput> fixed_inputs_;  // vertices that never move (nor get projected)
-    std::vector<double> size_;              // sizing per vertex of m_
-    // Per vertex of m_: the input face resp. constraint line its last projection hit (-1: none
-    // yet), the start of its next search.
-    std::vector<int> surface_face_, line_face_;
+    // Per vertex of m_: whether it never moves (nor gets projected), its sizing, and the input
+    // face resp. constraint line its last projection hit (-1: none yet), its next search's start.
+    VertexProperty<FixedInput> fixed_inputs_ = m_.add_property<VertexProperty<FixedInput>>("remesh:fixed");
+    VertexProperty<double> size_ = m_.add_property<VertexProperty<double>>("remesh:size");
+    VertexProperty<int> surface_face_ = m_.add_property<VertexProperty<int>>("remesh:surface_face", -1);
+    VertexProperty<int> line_face_ = m_.add_property<VertexProperty<int>>("remesh:line_face", -1);
     // Per face of m_ for the current smoothing step (cache_faces).
     struct alignas(64) FaceCache {  // one cache line
         Vec3 normal;                // unit normal, zero when degenerate

@@ -143,7 +143,7 @@ void Remesher::setup_sizing(Points V, Faces F, RemeshReport& report) {
                                           kMinSizeFactor, 0.0, kGradation);
         report.target_edge_length = length;
     }
-    size_ = sizing_->sizes();  // the vertices of m_ are those of the input
+    size_.vector() = sizing_->sizes();  // the vertices of m_ are those of the input
     report.max_error = resolve_max_error(opt_.max_error, diag);
     max_error_ = report.max_error;
 }
@@ -193,10 +193,7 @@ void Remesher::split_long_edges() {
             }
             const bool constrained = m_.is_feature(e);
             const int v = m_.split(e, 0.5 * (m_.position(v0) + m_.position(v1)));
-            size_.resize(m_.vertices_size());
             size_[v] = 0.5 * (size_[v0] + size_[v1]);
-            surface_face_.resize(m_.vertices_size(), -1);
-            line_face_.resize(m_.vertices_size(), -1);
             surface_face_[v] = surface_face_[v0] >= 0 ? surface_face_[v0] : surface_face_[v1];
             if (constrained) line_face_[v] = line_face_[v0] >= 0 ? line_face_[v0] : line_face_[v1];
             // The endpoints lie on the input (its line for a constrained edge), so the midpoint
@@ -360,31 +357,12 @@ void Remesher::flip_edges() {
     }
 }
 
-// garbage_collection() keeps the live elements in their order: a per-vertex array follows by
-// dropping the entries of the deleted vertices. Collecting before smoothing sizes its caches by
-// the live faces (the first splits about double the mesh, the collapses take half of it back).
+// Collecting before smoothing sizes its caches by the live faces (the first splits about double
+// the mesh, the collapses take half of it back).
 void Remesher::collect_garbage() {
     if (!m_.has_garbage()) return;
-    std::vector<int> index(m_.vertices_size(), -1);
-    int n = 0;
-    for (int v = 0; v < m_.vertices_size(); ++v)
-        if (!m_.is_deleted_vertex(v)) index[v] = n++;
-    auto follow = [&](auto& a) {
-        for (size_t v = 0; v < index.size(); ++v)
-            if (index[v] >= 0) a[index[v]] = a[v];
-        a.resize(n);
-        a.shrink_to_fit();
-    };
-    follow(size_);
-    follow(surface_face_);
-    follow(line_face_);
-    for (FixedInput& x : fixed_inputs_) x.vertex = index[x.vertex];
-    // Collapses never remove a fixed vertex; should one go, it is dropped rather than indexed.
-    fixed_inputs_.erase(
-        std::remove_if(fixed_inputs_.begin(), fixed_inputs_.end(), [](const FixedInput& x) { return x.vertex < 0; }),
-        fixed_inputs_.end());
-    m_.garbage_collection();
-    m_ = SurfaceMesh(m_);  // a copy without the capacity the splits left behind
+    m_.garbage_collection();  // the properties follow the vertices
+    m_ = SurfaceMesh(m_);     // a copy without the capacity the splits left behind; handles stay valid
 }
 
 RemeshReport Remesher::run() {
@@ -405,8 +383,10 @@ RemeshReport Remesher::run() {
         }
     report.constrained_edges = mark_constraints(m_, opt_.feature_angle_deg);
     for (int v = 0; v < m_.vertices_size(); ++v)
-        if (vertex_freedom(m_, v) == Freedom::Fixed) fixed_inputs_.push_back({v, v, corner[v]});
-    for (const FixedInput& x : fixed_inputs_) report.fixed_vertices += !m_.is_isolated(x.vertex);
+        if (vertex_freedom(m_, v) == Freedom::Fixed) {
+            fixed_inputs_[v] = {v, corner[v]};
+            report.fixed_vertices += !m_.is_isolated(v);
+        }
 
     Points V = m_.points();
     Faces F = m_.faces();
@@ -423,8 +403,6 @@ RemeshReport Remesher::run() {
     }
     setup_sizing(std::move(V), std::move(F), report);
     find_cones(report.max_error);
-    surface_face_.assign(m_.vertices_size(), -1);
-    line_face_.assign(m_.vertices_size(), -1);
 
     const bool correct_count = !adaptive_ && opt_.target_edge_length == 0 && opt_.target_vertices > 0;
     vertex_goal_ = opt_.target_vertices;
@@ -443,8 +421,8 @@ RemeshReport Remesher::run() {
         if (it + 2 < opt_.iterations) update_sizing(it, correct_count, report);
     }
     progress(opt_.iterations, 0);
-    for (const FixedInput& x : fixed_inputs_)
-        if (x.corner) m_.set_locked(x.vertex, false);
+    for (int v = 0; v < m_.vertices_size(); ++v)
+        if (fixed_inputs_[v].corner) m_.set_locked(v, false);
     m_.garbage_collection();
 
     report.target_edge_length = adaptive_ ? mean_edge_length(m_) : sizing_->base().front();

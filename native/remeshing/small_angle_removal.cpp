@@ -38,14 +38,20 @@ constexpr double kRepairShare = 0.5;
 //! The repair: bad faces, worst angle score first, each by collapse, flip, relocation or split.
 class SmallAngleRepair {
 public:
-    explicit SmallAngleRepair(LocalEditor& editor) : ed_(editor), m_(editor.mesh()), theta_(editor.theta()) {}
+    explicit SmallAngleRepair(LocalEditor& editor)
+        : ed_(editor),
+          m_(editor.mesh()),
+          theta_(editor.theta()),
+          visits_(m_.add_property<FaceProperty<int>>("repair:visits")) {}
+    SmallAngleRepair(const SmallAngleRepair&) = delete;
+    ~SmallAngleRepair() { m_.remove_property(visits_); }
 
     //! Processes the bad faces once, lowest face_score() first; returns whether anything changed.
     bool pass(double fraction, long& budget) {
         ed_.set_fraction(fraction);
         for (int f = 0; f < m_.faces_size(); ++f)
             if (!m_.is_deleted_face(f)) push(f);
-        visits_.assign(m_.faces_size(), 0);
+        std::fill(visits_.vector().begin(), visits_.vector().end(), 0);
         bool changed = false;
         long pops = 0;
         while (!queue_.empty() && budget > 0) {
@@ -53,7 +59,6 @@ public:
             queue_.pop();
             if ((++pops & 511) == 0) report_progress(ed_.progress(), ed_.fraction());
             if (f >= m_.faces_size() || m_.is_deleted_face(f) || ed_.face_score(f) != score) continue;
-            if (visits_.size() < static_cast<size_t>(m_.faces_size())) visits_.resize(m_.faces_size(), 0);
             if (visits_[f]++ >= kMaxVisitsPerPass) continue;
             if (!attempt()) break;
             if (improve(f)) {
@@ -352,7 +357,7 @@ private:
     const double theta_;
     using Entry = std::pair<double, int>;
     std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue_;
-    std::vector<int> visits_;
+    FaceProperty<int> visits_;  // per face: times processed in this pass
     std::vector<int> tabu_;
 };
 

@@ -192,18 +192,25 @@ Polyline::Nearest Polyline::nearest(const Vec3& q, double lo, double hi) const {
 // Embedding: operations
 
 Embedding::Embedding(SurfaceMesh& m, int n_curves, double min_angle_deg, bool quality, double snap)
-    : mesh(m), min_angle(min_angle_deg), by_quality(quality), snap_fraction(snap), chains(n_curves) {
+    : mesh(m),
+      min_angle(min_angle_deg),
+      by_quality(quality),
+      snap_fraction(snap),
+      curve_of(m.add_property<VertexProperty<int>>("embedding:curve", -1)),
+      s_of(m.add_property<VertexProperty<double>>("embedding:s")),
+      pinned(m.add_property<VertexProperty<uint8_t>>("embedding:pinned")),
+      moved(m.add_property<VertexProperty<uint8_t>>("embedding:moved")),
+      face_changed(m.add_property<FaceProperty<uint8_t>>("embedding:changed")),
+      chains(n_curves) {
     detour_tolerance = kDetourTolerance * mean_edge_length(mesh);
-    grow();
 }
 
-void Embedding::grow() {
-    const size_t nv = mesh.vertices_size(), nf = mesh.faces_size();
-    curve_of.resize(nv, -1);
-    s_of.resize(nv, 0.0);
-    pinned.resize(nv, 0);
-    moved.resize(nv, 0);
-    face_changed.resize(nf, 0);
+Embedding::~Embedding() {
+    mesh.remove_property(curve_of);
+    mesh.remove_property(s_of);
+    mesh.remove_property(pinned);
+    mesh.remove_property(moved);
+    mesh.remove_property(face_changed);
 }
 
 void Embedding::put_on_curve(int v, int curve, double s, bool pin) {
@@ -288,7 +295,6 @@ void Embedding::move(int v, const Vec3& p) {
 int Embedding::split(int e, const Vec3& p) {
     const int v = mesh.split(e, p);
     ++added;
-    grow();
     mesh.for_each_face_of_vertex(v, [&](int f) { mark_changed(f); });
     return v;
 }

@@ -63,18 +63,21 @@ inline bool adds_bad(const std::vector<Option>& options, int pick) {
 class Embedding {
 public:
     Embedding(SurfaceMesh& mesh, int n_curves, double min_angle_deg, bool by_quality, double snap_fraction);
+    Embedding(const Embedding&) = delete;
+    ~Embedding();  //!< removes its properties from the mesh
 
     SurfaceMesh& mesh;
     const double min_angle;
     const bool by_quality;  //!< Refine: prefer flips and moves, avoid small angles; Cut: split
     const double snap_fraction;
 
-    std::vector<int> curve_of;          //!< per vertex: curve it lies on, or -1
-    std::vector<double> s_of;           //!< per vertex: its parameter on that curve
-    std::vector<uint8_t> pinned;        //!< junction or end of an open curve: never moved
-    std::vector<uint8_t> moved;         //!< input vertex translated
-    std::vector<uint8_t> face_changed;  //!< per face: made or changed by an operation
-    std::vector<int> changed_faces;     //!< those faces, in the order they changed (may be deleted since)
+    // Properties of the mesh, following its operations.
+    VertexProperty<int> curve_of;        //!< curve the vertex lies on, or -1
+    VertexProperty<double> s_of;         //!< its parameter on that curve
+    VertexProperty<uint8_t> pinned;      //!< junction or end of an open curve: never moved
+    VertexProperty<uint8_t> moved;       //!< input vertex translated
+    FaceProperty<uint8_t> face_changed;  //!< made or changed by an operation
+    std::vector<int> changed_faces;      //!< those faces, in the order they changed (may be deleted since)
     //! Per curve: (s, vertex) of the vertices put on it, unordered; joined by connect_chains().
     std::vector<std::vector<std::pair<double, int>>> chains;
     int added = 0, removed = 0, moved_count = 0, gaps = 0;
@@ -135,7 +138,6 @@ public:
     void connect_chains(const std::vector<Polyline>& curves, double from = 0, double to = 1);
 
 private:
-    void grow();
     //! Adds a triangle an operation would make; it must keep the orientation of ref0 and ref1.
     void add_new(Tally& t, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& ref0, const Vec3& ref1) const;
     void add_face(Tally& t, int f) const;  //!< adds an existing face

@@ -122,35 +122,38 @@ SegmentResult segment(const Points& V, const Faces& F, const std::vector<Curve>&
     for (int c = 0; c < static_cast<int>(curves.size()); ++c) lines.push_back(validated_polyline(mesh, curves[c], c));
 
     const bool refine = options.method == SegmentOptions::Method::Refine;
-    Embedding emb(mesh, static_cast<int>(curves.size()), options.min_angle_deg, refine, options.snap_fraction);
-    const double max_error = resolve_max_error(options.max_error, bounding_box_diagonal(V));
-    std::optional<AabbTree> surface;
-    if (refine && std::isfinite(max_error) && !curves.empty()) {
-        surface.emplace(V, F);
-        emb.input_surface = &*surface;
-        emb.surface_tolerance_sq = std::pow(kRefineErrorShare * max_error, 2);
-    }
-    // Building the mesh and the tree take about a tenth of the time; labelling the rest.
-    report_progress(options.progress, 0.1);
-    emb.progress = options.progress;
-    emb.progress_from = 0.1;
-    emb.progress_to = 0.9;
-    if (refine)
-        segmentation_detail::refine(emb, curves, lines, options);
-    else
-        segmentation_detail::cut(emb, curves, lines);
+    {  // the embedding's properties leave the mesh with it
+        Embedding emb(mesh, static_cast<int>(curves.size()), options.min_angle_deg, refine, options.snap_fraction);
+        const double max_error = resolve_max_error(options.max_error, bounding_box_diagonal(V));
+        std::optional<AabbTree> surface;
+        if (refine && std::isfinite(max_error) && !curves.empty()) {
+            surface.emplace(V, F);
+            emb.input_surface = &*surface;
+            emb.surface_tolerance_sq = std::pow(kRefineErrorShare * max_error, 2);
+        }
+        // Building the mesh and the tree take about a tenth of the time; labelling the rest.
+        report_progress(options.progress, 0.1);
+        emb.progress = options.progress;
+        emb.progress_from = 0.1;
+        emb.progress_to = 0.9;
+        if (refine)
+            segmentation_detail::refine(emb, curves, lines, options);
+        else
+            segmentation_detail::cut(emb, curves, lines);
 
-    result.segments = label_by_flood_fill(mesh);
-    result.gaps = emb.gaps;
-    result.moved_vertices = emb.moved_count;
-    result.small_angle_faces = count_small_angle_faces(emb);
-    report_progress(options.progress, 0.95);
-    // Live elements keep their order through garbage_collection(): the sources line up.
-    const int n_input_faces = static_cast<int>(F.rows()), n_input_vertices = static_cast<int>(V.rows());
-    for (int f = 0; f < mesh.faces_size(); ++f)
-        if (!mesh.is_deleted_face(f)) result.face_source.push_back(f < n_input_faces && !emb.face_changed[f] ? f : -1);
-    for (int v = 0; v < mesh.vertices_size(); ++v)
-        if (!mesh.is_deleted_vertex(v)) result.vertex_source.push_back(v < n_input_vertices ? v : -1);
+        result.segments = label_by_flood_fill(mesh);
+        result.gaps = emb.gaps;
+        result.moved_vertices = emb.moved_count;
+        result.small_angle_faces = count_small_angle_faces(emb);
+        report_progress(options.progress, 0.95);
+        // Live elements keep their order through garbage_collection(): the sources line up.
+        const int n_input_faces = static_cast<int>(F.rows()), n_input_vertices = static_cast<int>(V.rows());
+        for (int f = 0; f < mesh.faces_size(); ++f)
+            if (!mesh.is_deleted_face(f))
+                result.face_source.push_back(f < n_input_faces && !emb.face_changed[f] ? f : -1);
+        for (int v = 0; v < mesh.vertices_size(); ++v)
+            if (!mesh.is_deleted_vertex(v)) result.vertex_source.push_back(v < n_input_vertices ? v : -1);
+    }
     mesh.garbage_collection();
     result.added_vertices = mesh.n_vertices() - static_cast<int>(V.rows());
     result.unlabeled_left = 0;

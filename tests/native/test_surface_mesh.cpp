@@ -119,7 +119,7 @@ TEST(SurfaceMesh, RandomOperationsKeepInvariants) {
     }
 }
 
-// The remesher's per-vertex arrays follow garbage_collection() by dropping deleted entries.
+// Properties follow garbage_collection() because it keeps the live elements in their order.
 TEST(SurfaceMesh, GarbageCollectionKeepsTheOrderOfLiveElements) {
     const MeshArrays in = icosphere(3);
     SurfaceMesh m = SurfaceMesh::from_arrays(in.V, in.F);
@@ -179,4 +179,103 @@ TEST(SurfaceMesh, LinkConditionRefusesPinch) {
             EXPECT_FALSE(m.is_collapse_ok(h));
         }
     }
+}
+
+TEST(SurfaceMeshProperties, AddGetRemove) {
+    const MeshArrays g = grid(2, 2);
+    SurfaceMesh m = SurfaceMesh::from_arrays(g.V, g.F);
+    auto size = m.add_property<VertexProperty<double>>("v:size", 2.5);
+    ASSERT_TRUE(size);
+    EXPECT_EQ(static_cast<int>(size.vector().size()), m.vertices_size());
+    for (int v = 0; v < m.vertices_size(); ++v) EXPECT_EQ(size[v], 2.5);
+    size[3] = 7;
+    EXPECT_EQ(m.get_property<VertexProperty<double>>("v:size")[3], 7);
+    EXPECT_FALSE(m.get_property<VertexProperty<int>>("v:size")) << "the type is part of the lookup";
+    EXPECT_FALSE(m.get_property<FaceProperty<double>>("v:size")) << "each element kind has its own names";
+    EXPECT_THROW(m.add_property<VertexProperty<double>>("v:size"), std::logic_error);
+    auto flag = m.add_property<EdgeProperty<uint8_t>>("e:flag");
+    auto half = m.add_property<HalfedgeProperty<int>>("h:id", -1);
+    EXPECT_EQ(static_cast<int>(flag.vector().size()), m.edges_size());
+    EXPECT_EQ(static_cast<int>(half.vector().size()), m.halfedges_size());
+    EXPECT_EQ(m.property_names(Element::Vertex), std::vector<std::string>{"v:size"});
+    m.remove_property(size);
+    EXPECT_FALSE(size);
+    EXPECT_FALSE(m.get_property<VertexProperty<double>>("v:size"));
+    EXPECT_TRUE(m.property_names(Element::Vertex).empty());
+}
+
+TEST(SurfaceMeshProperties, GrowWithSplitsAndCompactWithCollapses) {
+    const MeshArrays in = icosphere(2);
+    SurfaceMesh m = SurfaceMesh::from_arrays(in.V, in.F);
+    auto vid = m.add_property<VertexProperty<int>>("v:id", -1);
+    auto eid = m.add_property<EdgeProperty<int>>("e:id", -1);
+    auto hid = m.add_property<HalfedgeProperty<int>>("h:id", -1);
+    auto fid = m.add_property<FaceProperty<int>>("f:id", -1);
+    for (int v = 0; v < m.vertices_size(); ++v) vid[v] = v;
+    for (int e = 0; e < m.edges_size(); ++e) eid[e] = e;
+    for (int h = 0; h < m.halfedges_size(); ++h) hid[h] = h;
+    for (int f = 0; f < m.faces_size(); ++f) fid[f] = f;
+    const int nv = m.vertices_size(), ne = m.edges_size();
+    for (int e = 0; e < ne; e += 7)
+        m.split(e, 0.5 * (m.position(m.to_vertex(2 * e)) + m.position(m.from_vertex(2 * e))));
+    ASSERT_GT(m.vertices_size(), nv);
+    EXPECT_EQ(static_cast<int>(vid.vector().size()), m.vertices_size());
+    EXPECT_EQ(static_cast<int>(eid.vector().size()), m.edges_size());
+    EXPECT_EQ(static_cast<int>(hid.vector().size()), m.halfedges_size());
+    EXPECT_EQ(static_cast<int>(fid.vector().size()), m.faces_size());
+    EXPECT_EQ(vid[m.vertices_size() - 1], -1) << "new elements take the default";
+    EXPECT_EQ(fid[m.faces_size() - 1], -1);
+
+    for (int e = 0; e < m.edges_size(); e += 5)
+        if (!m.is_deleted_edge(e) && m.is_collapse_ok(2 * e)) m.collapse(2 * e);
+    ASSERT_TRUE(m.has_garbage());
+    // What each live element holds, in index order: garbage collection must keep it.
+    auto live = [&](auto& prop, int n, auto deleted) {
+        std::vector<int> out;
+        for (int i = 0; i < n; ++i)
+            if (!deleted(i)) out.push_back(prop[i]);
+        return out;
+    };
+    const auto v_before = live(vid, m.vertices_size(), [&](int v) { return m.is_deleted_vertex(v); });
+    const auto e_before = live(eid, m.edges_size(), [&](int e) { return m.is_deleted_edge(e); });
+    const auto h_before = live(hid, m.halfedges_size(), [&](int h) { return m.is_deleted_edge(h / 2); });
+    const auto f_before = live(fid, m.faces_size(), [&](int f) { return m.is_deleted_face(f); });
+    m.garbage_collection();
+    ASSERT_EQ(m.check_invariants(), "");
+    EXPECT_EQ(vid.vector(), v_before);
+    EXPECT_EQ(eid.vector(), e_before);
+    EXPECT_EQ(hid.vector(), h_before);
+    EXPECT_EQ(fid.vector(), f_before);
+}
+
+TEST(SurfaceMeshProperties, CopiesAndAssignmentsKeepHandlesToTheirOwnMesh) {
+    const MeshArrays g = grid(3, 3);
+    SurfaceMesh m = SurfaceMesh::from_arrays(g.V, g.F);
+    auto w = m.add_property<VertexProperty<double>>("v:w", 1.0);
+    w[0] = 5;
+    SurfaceMesh copy = m;
+    auto cw = copy.get_property<VertexProperty<double>>("v:w");
+    ASSERT_TRUE(cw);
+    EXPECT_EQ(cw[0], 5);
+    cw[0] = 6;
+    EXPECT_EQ(w[0], 5) << "a copy has its own values";
+
+    // Assigning a copy (as a remesher does to drop spare capacity) keeps the handle valid.
+    m.split(0, m.position(m.to_vertex(0)) * 0.5 + m.position(m.from_vertex(0)) * 0.5);
+    w[m.vertices_size() - 1] = 9;
+    m = SurfaceMesh(m);
+    EXPECT_EQ(static_cast<int>(w.vector().size()), m.vertices_size());
+    EXPECT_EQ(w[0], 5);
+    EXPECT_EQ(w[m.vertices_size() - 1], 9);
+    EXPECT_EQ(w.vector().capacity(), w.vector().size());
+    m = copy;  // copy assignment: the values of copy, in the same array
+    EXPECT_EQ(w[0], 6);
+    EXPECT_EQ(static_cast<int>(w.vector().size()), m.vertices_size());
+
+    // A mesh assigned from one without the property loses it; one with another type replaces it.
+    auto only_here = m.add_property<FaceProperty<int>>("f:only");
+    m = SurfaceMesh(copy);
+    EXPECT_FALSE(m.get_property<FaceProperty<int>>("f:only"));
+    EXPECT_EQ(m.get_property<VertexProperty<double>>("v:w")[0], 6);
+    (void)only_here;
 }
