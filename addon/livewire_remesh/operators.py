@@ -171,19 +171,27 @@ def _active_mesh(context, op):
     return obj
 
 
-def _chosen_item(op, context, items, active, missing):
-    """(obj, index) of the item ``op.index`` names in the active mesh's list ``items`` (-1: the
-    one at ``active``); index None after ``op`` reported the error (``missing(name, index, n)``)."""
-    obj = _active_mesh(context, op)
-    if obj is None:
-        return None, None
-    settings = obj.livewire_remesh
-    index = getattr(settings, active) if op.index < 0 else op.index
-    n = len(getattr(settings, items))
-    if not 0 <= index < n:
-        op.report({'ERROR'}, missing(obj.name, index, n))
-        return obj, None
-    return obj, index
+class _ListItemOperator:
+    """An operator on one item of a list of the active mesh's settings: ``item_list`` is (the
+    list, the property holding its active index, the message for a missing item with fields
+    name, index, number (from 1) and count); subclasses define ``apply``."""
+    bl_options = {'REGISTER', 'UNDO'}
+
+    index: IntProperty(name="Index", default=-1, options={'SKIP_SAVE'},
+                       description="Item of the list, counted from 0; -1: the active one")
+
+    def execute(self, context):
+        obj = _active_mesh(context, self)
+        if obj is None:
+            return {'CANCELLED'}
+        items, active, missing = self.item_list
+        settings = obj.livewire_remesh
+        index = getattr(settings, active) if self.index < 0 else self.index
+        n = len(getattr(settings, items))
+        if not 0 <= index < n:
+            self.report({'ERROR'}, missing.format(name=obj.name, index=index, number=index + 1, count=n))
+            return {'CANCELLED'}
+        return self.apply(context, obj, settings, index)
 
 
 def _source(context, op):
@@ -306,21 +314,13 @@ class LIVEWIRE_REMESH_OT_add_curve(bpy.types.Operator):
         return {'FINISHED'}
 
 
-class LIVEWIRE_REMESH_OT_remove_curve(bpy.types.Operator):
+class LIVEWIRE_REMESH_OT_remove_curve(_ListItemOperator, bpy.types.Operator):
     """Remove a live-wire curve"""
     bl_idname = "livewire_remesh.remove_curve"
     bl_label = "Remove Curve"
-    bl_options = {'REGISTER', 'UNDO'}
+    item_list = ("curves", "active_curve_index", "No curve {index} on '{name}' (it has {count})")
 
-    index: IntProperty(name="Index", default=-1, options={'SKIP_SAVE'},
-                       description="Curve to remove, counted from 0; -1: the active curve")
-
-    def execute(self, context):
-        obj, index = _chosen_item(self, context, "curves", "active_curve_index",
-                                  lambda name, i, n: "No curve %d on '%s' (it has %d)" % (i, name, n))
-        if index is None:
-            return {'CANCELLED'}
-        settings = obj.livewire_remesh
+    def apply(self, context, obj, settings, index):
         settings.curves.remove(index)
         settings.active_curve_index = min(index, len(settings.curves) - 1) if settings.curves else 0
         _redraw_views(context)
@@ -427,7 +427,20 @@ def _place_result(context, src, target, kind, keep_source_visible, keep_earlier)
         context.view_layer.objects.active = target
 
 
-class LIVEWIRE_REMESH_OT_segment(NativeJobOperator, bpy.types.Operator):
+class _ResultJobOperator(NativeJobOperator):
+    """A job that writes its result as a new object beside the source (segment, remesh)."""
+    keep_source_visible: BoolProperty(name="Keep Source Visible",
+                                      description="Leave the source visible; off: hide it")
+    keep_earlier: BoolProperty(name="Keep Earlier Results",
+                               description="Keep this object's earlier result of the same "
+                                           "operation; off: replace it")
+    carry_data: BoolProperty(name="Carry UVs and Colours", default=True,
+                             description="Carry the UV maps and colour attributes onto the "
+                                         "result by projection onto the source; off: the result "
+                                         "has none")
+
+
+class LIVEWIRE_REMESH_OT_segment(_ResultJobOperator, bpy.types.Operator):
     """Split the active mesh along its live-wire curves into segments, written to a new object
     beside it (or in place)"""
     bl_idname = "livewire_remesh.segment"
@@ -445,15 +458,6 @@ class LIVEWIRE_REMESH_OT_segment(NativeJobOperator, bpy.types.Operator):
     in_place: BoolProperty(name="In Place",
                            description="Replace the active object's mesh; off: write "
                                        "<name>%s beside it" % C.SEGMENTED_SUFFIX)
-    keep_source_visible: BoolProperty(name="Keep Source Visible",
-                                      description="Leave the source visible; off: hide it")
-    keep_earlier: BoolProperty(name="Keep Earlier Results",
-                               description="Keep this object's earlier segmented result; off: "
-                                           "replace it")
-    carry_data: BoolProperty(name="Carry UVs and Colours", default=True,
-                             description="Carry the UV maps and colour attributes onto the "
-                                         "result by projection onto the source; off: the result "
-                                         "has none")
 
     def prepare(self, context):
         obj = validate.mesh_object(context.active_object)
@@ -548,7 +552,7 @@ class LIVEWIRE_REMESH_OT_segment(NativeJobOperator, bpy.types.Operator):
         return Job(None if in_place else key, run, finish)
 
 
-class LIVEWIRE_REMESH_OT_remesh(NativeJobOperator, bpy.types.Operator):
+class LIVEWIRE_REMESH_OT_remesh(_ResultJobOperator, bpy.types.Operator):
     """Remesh the active mesh segment by segment, then repair every angle below the minimum
     (and above the maximum) angle. Writes <name>_remeshed beside it; the active object is not
     modified"""
@@ -562,15 +566,6 @@ class LIVEWIRE_REMESH_OT_remesh(NativeJobOperator, bpy.types.Operator):
                    "min_angle", "max_angle", "crease_angle", "error_bound", "max_error",
                    "segmentation", "keep_source_visible", "keep_earlier", "carry_data")
 
-    keep_source_visible: BoolProperty(name="Keep Source Visible",
-                                      description="Leave the source visible; off: hide it")
-    keep_earlier: BoolProperty(name="Keep Earlier Results",
-                               description="Keep this object's earlier remeshed result; off: "
-                                           "replace it")
-    carry_data: BoolProperty(name="Carry UVs and Colours", default=True,
-                             description="Carry the UV maps and colour attributes onto the "
-                                         "result by projection onto the source; off: the result "
-                                         "has none")
 
     def prepare(self, context):
         obj, V, F, tri_to_poly = _source(context, self)
@@ -710,21 +705,13 @@ class LIVEWIRE_REMESH_OT_show_segments(bpy.types.Operator):
         return {'FINISHED'}
 
 
-class LIVEWIRE_REMESH_OT_select_segment(bpy.types.Operator):
+class LIVEWIRE_REMESH_OT_select_segment(_ListItemOperator, bpy.types.Operator):
     """Select the faces of this segment in Edit Mode"""
     bl_idname = "livewire_remesh.select_segment"
     bl_label = "Select Segment"
-    bl_options = {'REGISTER', 'UNDO'}
+    item_list = ("segments", "active_segment_index", "'{name}' has no segment {number}")
 
-    index: IntProperty(name="Segment", default=-1, options={'SKIP_SAVE'},
-                       description="Segment of the list, counted from 0; -1: the active one")
-
-    def execute(self, context):
-        obj, index = _chosen_item(self, context, "segments", "active_segment_index",
-                                  lambda name, i, n: "'%s' has no segment %d" % (name, i + 1))
-        if index is None:
-            return {'CANCELLED'}
-        settings = obj.livewire_remesh
+    def apply(self, context, obj, settings, index):
         if obj.mode == 'EDIT':
             # In Edit Mode attribute values are not readable through the mesh.
             bpy.ops.object.mode_set(mode='OBJECT')

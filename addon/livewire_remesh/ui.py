@@ -45,6 +45,10 @@ class _Sidebar:
     bl_region_type = 'UI'
     bl_category = C.PANEL_CATEGORY
 
+    def draw(self, context):
+        """Every panel draws the scene's settings: draw_panel(layout, settings, context)."""
+        self.draw_panel(self.layout, context.scene.livewire_remesh, context)
+
 
 def _mesh(context):
     obj = context.active_object
@@ -64,9 +68,7 @@ class LIVEWIRE_REMESH_PT_main(_Sidebar, bpy.types.Panel):
     bl_label = "Live-wire Remesh"
     bl_idname = "LIVEWIRE_REMESH_PT_main"
 
-    def draw(self, context):
-        layout = self.layout
-        settings = context.scene.livewire_remesh
+    def draw_panel(self, layout, settings, context):
         obj = _mesh(context)
         error = pipeline.core_error()
         if error:
@@ -104,9 +106,7 @@ class LIVEWIRE_REMESH_PT_main(_Sidebar, bpy.types.Panel):
 class LIVEWIRE_REMESH_PT_segment(_MeshSubPanel, bpy.types.Panel):
     bl_label = "Segment"
 
-    def draw(self, context):
-        layout = self.layout
-        settings = context.scene.livewire_remesh
+    def draw_panel(self, layout, settings, context):
         layout.row().prop(settings, "segmentation", expand=True)
         layout.prop(settings, "in_place")
         _core_button(layout, "livewire_remesh.segment", "Segment Along Curves")
@@ -115,9 +115,7 @@ class LIVEWIRE_REMESH_PT_segment(_MeshSubPanel, bpy.types.Panel):
 class LIVEWIRE_REMESH_PT_remesh(_MeshSubPanel, bpy.types.Panel):
     bl_label = "Remesh"
 
-    def draw(self, context):
-        layout = self.layout
-        settings = context.scene.livewire_remesh
+    def draw_panel(self, layout, settings, context):
         col = layout.column(align=True)
         col.prop(settings, "mode", text="")
         col.prop(settings, "target_edge_length")
@@ -140,9 +138,7 @@ class LIVEWIRE_REMESH_PT_remesh(_MeshSubPanel, bpy.types.Panel):
 class LIVEWIRE_REMESH_PT_results(_MeshSubPanel, bpy.types.Panel):
     bl_label = "Results"
 
-    def draw(self, context):
-        layout = self.layout
-        settings = context.scene.livewire_remesh
+    def draw_panel(self, layout, settings, context):
         obj = _mesh(context)
         col = layout.column(align=True)
         col.prop(settings, "keep_source_visible")
@@ -207,9 +203,7 @@ class LIVEWIRE_REMESH_PT_quality(_Sidebar, bpy.types.Panel):
     bl_parent_id = "LIVEWIRE_REMESH_PT_main"
     bl_options = {'DEFAULT_CLOSED'}
 
-    def draw(self, context):
-        layout = self.layout
-        settings = context.scene.livewire_remesh
+    def draw_panel(self, layout, settings, context):
         _core_button(layout, "livewire_remesh.measure", "Measure Active")
         _quality_column(layout, "Input", settings.quality_input)
         _quality_column(layout, "Segmented", settings.quality_segmented)

@@ -17,26 +17,26 @@ namespace lwr::segmentation_detail {
 
 namespace {
 
+Vec3 triangle_normal(const Vec3& a, const Vec3& b, const Vec3& c) { return (b - a).cross(c - a); }
+
+//! The corners of the face of halfedge h: where h starts, where it ends, and the one opposite.
+struct HalfedgeTriangle {
+    const Vec3& from;
+    const Vec3& to;
+    const Vec3& apex;
+};
+HalfedgeTriangle triangle_of(const SurfaceMesh& m, int h) {
+    return {m.position(m.from_vertex(h)), m.position(m.to_vertex(h)), m.position(m.to_vertex(m.next(h)))};
+}
+
+Tally not_allowed() {
+    Tally t;
+    t.valid = false;
+    return t;
+}
+
 //! An operation folds a face when its normal turns by more than this.
 constexpr double kMaxNormalTurnDeg = 60.0;
-//! Bound of the recursion that splits a link between two curve vertices.
-constexpr int kMaxConnectDepth = 48;
-//! Farthest translation onto the curve, as a share of the shortest edge around the vertex, when
-//! nothing nearer keeps the angles.
-constexpr double kFarMoveFraction = 0.5;
-//! Bound of the connect() calls per curve point (each inserts or joins; a few suffice).
-constexpr size_t kConnectCallsPerPoint = 64;
-//! Bound of the faces a straight walk between two curve vertices may cross.
-constexpr int kMaxWalkSteps = 256;
-//! A chain may follow existing edges instead of cutting through input triangles when its vertices
-//! and edge midpoints stay this close to the curve, in mean edge lengths of the input.
-constexpr double kDetourTolerance = 0.3;
-//! Cost factor of an existing chain edge on such a path (an edge of the input costs 1).
-constexpr double kChainEdgeCost = 0.25;
-//! Bound of the vertices the search for such a path visits.
-constexpr int kMaxDetourVisits = 256;
-
-Vec3 triangle_normal(const Vec3& a, const Vec3& b, const Vec3& c) { return (b - a).cross(c - a); }
 
 //! Smallest angle of (a, b, c), or -1 if its normal turned away from `reference`.
 double score_triangle(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& reference) {
@@ -57,6 +57,9 @@ struct Walk {
     int hit_vertex = -1;  //!< the walk ran into this vertex before reaching b
     std::vector<Crossing> crossings;
 };
+
+//! Bound of the faces a straight walk between two curve vertices may cross.
+constexpr int kMaxWalkSteps = 256;
 
 //! The edges crossed by the section of the surface with the plane through a and b whose normal
 //! is `n` (unit, perpendicular to b - a), walking from a towards b.
@@ -191,6 +194,10 @@ Polyline::Nearest Polyline::nearest(const Vec3& q, double lo, double hi) const {
 // ---------------------------------------------------------------------------------------------
 // Embedding: operations
 
+//! A chain may follow existing edges instead of cutting through input triangles when its vertices
+//! and edge midpoints stay this close to the curve, in mean edge lengths of the input (detour()).
+constexpr double kDetourTolerance = 0.3;
+
 Embedding::Embedding(SurfaceMesh& m, int n_curves, double min_angle_deg, bool quality, double snap)
     : mesh(m),
       min_angle(min_angle_deg),
@@ -223,6 +230,9 @@ void Embedding::put_on_curve(int v, int curve, double s, bool pin) {
     if (pin) pinned[v] = 1;
     chains[curve].push_back({s, v});
 }
+
+//! Bound of the connect() calls per curve point (each inserts or joins; a few suffice).
+constexpr size_t kConnectCallsPerPoint = 64;
 
 void Embedding::connect_chains(const std::vector<Polyline>& curves, double from, double to) {
     size_t points = 0;
@@ -392,9 +402,7 @@ Tally Embedding::tally_after_split(int e, const Vec3& p) const {
     for (int i = 0; i < 2; ++i) {
         const int h = SurfaceMesh::halfedge_of_edge(e, i);
         if (mesh.is_border_halfedge(h)) continue;
-        const Vec3& x = mesh.position(mesh.from_vertex(h));
-        const Vec3& y = mesh.position(mesh.to_vertex(h));
-        const Vec3& o = mesh.position(mesh.to_vertex(mesh.next(h)));
+        const auto [x, y, o] = triangle_of(mesh, h);
         const Vec3 ref = triangle_normal(x, y, o);
         add_new(t, x, p, o, ref, ref);
         add_new(t, p, y, o, ref, ref);
@@ -403,29 +411,21 @@ Tally Embedding::tally_after_split(int e, const Vec3& p) const {
 }
 
 Tally Embedding::tally_after_flip(int e) const {
-    Tally t;
-    if (!mesh.is_flip_ok(e)) {
-        t.valid = false;
-        return t;
-    }
+    if (!mesh.is_flip_ok(e)) return not_allowed();
     const int h0 = SurfaceMesh::halfedge_of_edge(e, 0), h1 = SurfaceMesh::halfedge_of_edge(e, 1);
-    const Vec3& x = mesh.position(mesh.from_vertex(h0));
-    const Vec3& y = mesh.position(mesh.to_vertex(h0));
-    const Vec3& o0 = mesh.position(mesh.to_vertex(mesh.next(h0)));
-    const Vec3& o1 = mesh.position(mesh.to_vertex(mesh.next(h1)));
+    const auto [x, y, o0] = triangle_of(mesh, h0);
+    const Vec3& o1 = triangle_of(mesh, h1).apex;
     const Vec3 ref0 = triangle_normal(x, y, o0), ref1 = triangle_normal(y, x, o1);
     // Each new face must keep the orientation of both old ones.
+    Tally t;
     add_new(t, x, o1, o0, ref0, ref1);
     add_new(t, o1, y, o0, ref0, ref1);
     return t;
 }
 
 Tally Embedding::tally_after_collapse(int h) const {
+    if (!mesh.is_collapse_ok(h)) return not_allowed();
     Tally t;
-    if (!mesh.is_collapse_ok(h)) {
-        t.valid = false;
-        return t;
-    }
     const int v0 = mesh.from_vertex(h), v1 = mesh.to_vertex(h);
     const Vec3& p = mesh.position(v1);
     mesh.for_each_outgoing(v0, [&](int g) {
@@ -476,6 +476,11 @@ int Embedding::choose(const std::vector<Option>& options) const {
 // ---------------------------------------------------------------------------------------------
 // Embedding: joining two curve vertices
 
+//! Cost factor of an existing chain edge on a detour (an edge of the input costs 1).
+constexpr double kChainEdgeCost = 0.25;
+//! Bound of the vertices the search for a detour visits.
+constexpr int kMaxDetourVisits = 256;
+
 std::vector<int> Embedding::detour(const Polyline& curve, int c, int a, double sa, int b, double sb) const {
     auto near = [&](const Vec3& q) { return curve.nearest(q, sa, sb).distance < detour_tolerance; };
     // Dijkstra over edge lengths from a, through vertices near the curve and not on another curve.
@@ -514,6 +519,12 @@ std::vector<int> Embedding::detour(const Polyline& curve, int c, int a, double s
     std::reverse(path.begin(), path.end());
     return path;
 }
+
+//! Bound of the recursion that splits a link between two curve vertices.
+constexpr int kMaxConnectDepth = 48;
+//! Farthest translation onto the curve, as a share of the shortest edge around the vertex, when
+//! nothing nearer keeps the angles.
+constexpr double kFarMoveFraction = 0.5;
 
 void Embedding::connect(const Polyline& curve, int c, int a, double sa, int b, double sb, int depth) {
     if (a == b) return;

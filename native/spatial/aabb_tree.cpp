@@ -149,42 +149,35 @@ bool ray_triangle(const Vec3& origin, const Vec3& direction, const Vec3& a, cons
 }
 
 Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, Vec3& bary) {
+    // Ericson's region tests: a vertex region gives corner i, an edge region the point at t from
+    // corner i towards corner j.
+    const Vec3* corner[3] = {&a, &b, &c};
+    auto at_corner = [&](int i) {
+        bary = Vec3::Zero();
+        bary[i] = 1;
+        return *corner[i];
+    };
+    auto on_edge = [&](int i, int j, double t) {
+        bary = Vec3::Zero();
+        bary[i] = 1 - t;
+        bary[j] = t;
+        return Vec3(*corner[i] + t * (*corner[j] - *corner[i]));
+    };
     const Vec3 ab = b - a, ac = c - a, ap = p - a;
     const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-    if (d1 <= 0 && d2 <= 0) {  // vertex region a
-        bary = Vec3(1, 0, 0);
-        return a;
-    }
+    if (d1 <= 0 && d2 <= 0) return at_corner(0);
     const Vec3 bp = p - b;
     const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-    if (d3 >= 0 && d4 <= d3) {  // vertex region b
-        bary = Vec3(0, 1, 0);
-        return b;
-    }
+    if (d3 >= 0 && d4 <= d3) return at_corner(1);
     const double vc = d1 * d4 - d3 * d2;
-    if (vc <= 0 && d1 >= 0 && d3 <= 0) {  // edge region ab
-        const double v = d1 / (d1 - d3);
-        bary = Vec3(1 - v, v, 0);
-        return a + v * ab;
-    }
+    if (vc <= 0 && d1 >= 0 && d3 <= 0) return on_edge(0, 1, d1 / (d1 - d3));
     const Vec3 cp = p - c;
     const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-    if (d6 >= 0 && d5 <= d6) {  // vertex region c
-        bary = Vec3(0, 0, 1);
-        return c;
-    }
+    if (d6 >= 0 && d5 <= d6) return at_corner(2);
     const double vb = d5 * d2 - d1 * d6;
-    if (vb <= 0 && d2 >= 0 && d6 <= 0) {  // edge region ac
-        const double w = d2 / (d2 - d6);
-        bary = Vec3(1 - w, 0, w);
-        return a + w * ac;
-    }
+    if (vb <= 0 && d2 >= 0 && d6 <= 0) return on_edge(0, 2, d2 / (d2 - d6));
     const double va = d3 * d6 - d5 * d4;
-    if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {  // edge region bc
-        const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
-        bary = Vec3(0, 1 - w, w);
-        return b + w * (c - b);
-    }
+    if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return on_edge(1, 2, (d4 - d3) / ((d4 - d3) + (d5 - d6)));
     // Interior. The sum is |ab x ac|^2, zero (or rounded below) only for a degenerate triangle.
     const double sum = va + vb + vc;
     if (!(sum > 0)) return closest_on_degenerate(p, a, b, c, bary);
