@@ -19,7 +19,8 @@ when it was missed), the segment count, the seconds per stage, core.remesh's own
 ``remeshed_bad_angles``: the triangles still below --min-angle, and ``remeshed_degenerate_faces``:
 the triangles without area (core.check_mesh; each a WARNING line when non-zero).
 Exit codes: 0 = done; 1 = bad input, a failed stage or a missing native build (one line on
-stderr); 2 = bad arguments.
+stderr); 2 = bad arguments (argparse's, or the core's check of an option, named as on the
+command line).
 """
 
 import argparse
@@ -40,7 +41,7 @@ import livewire_remesh  # noqa: E402
 from livewire_remesh import constants as C  # noqa: E402
 from livewire_remesh import jobs, pipeline  # noqa: E402
 
-EXIT_OK, EXIT_ERROR = 0, 1
+EXIT_OK, EXIT_ERROR, EXIT_USAGE = 0, 1, 2
 MESH_SUFFIXES = (".off", ".obj", ".ply", ".stl")
 
 
@@ -71,22 +72,44 @@ def parse_args(argv):
     p.add_argument("--threads", type=int, default=0,
                    help="threads the native core uses (default 0: every core); the result is "
                         "the same for every count")
-    args = p.parse_args(argv)
-    if args.target_vertices is not None and args.target_vertices <= 0:
-        p.error("--target-vertices must be positive")
-    if args.edge_length is not None and not args.edge_length > 0:
-        p.error("--edge-length must be positive")
-    if not 0 < args.min_angle < 60:
-        p.error("--min-angle must be between 0 and 60 degrees")
-    if not 60 < args.max_angle <= 180:
-        p.error("--max-angle must be above 60 and at most 180 degrees")
-    if not 0 <= args.crease_angle < 180:
-        p.error("--crease-angle must be at least 0 and below 180 degrees")
-    if args.max_error is not None and not args.max_error > 0:
-        p.error("--max-error must be positive")
-    if args.threads < 0:
-        p.error("--threads must be 0 (every core) or more")
-    return args
+    return p.parse_args(argv)
+
+
+class OptionError(Exception):
+    """An option the core refuses: reported on one line naming the command-line option, exit 2."""
+
+
+# The core names an option by its field (core.RemeshOptions, core.SmallAngleOptions,
+# core.set_threads); the script's message names the command-line option instead.
+OPTION_OF_FIELD = {
+    "RemeshOptions.target_edge_length": "--edge-length",
+    "RemeshOptions.target_vertices": "--target-vertices",
+    "RemeshOptions.feature_angle_deg": "--crease-angle",
+    "RemeshOptions.max_error": "--max-error",
+    "SmallAngleOptions.min_angle_deg": "--min-angle",
+    "SmallAngleOptions.max_angle_deg": "--max-angle",
+    "SmallAngleOptions.max_error": "--max-error",
+    "threads": "--threads",
+}
+
+
+def checked_options(args):
+    """(pipeline.RemeshParams, threads) of ``args``, checked by the core (its validate() and
+    set_threads hold the one copy of each rule); OptionError with the core's message."""
+    params = pipeline.RemeshParams(
+        mode=args.mode, target_edge_length=args.edge_length, target_vertices=args.target_vertices,
+        min_angle=args.min_angle, max_angle=args.max_angle, feature_angle=args.crease_angle,
+        max_error=args.max_error)
+    try:
+        params.check()
+        threads = pipeline.set_threads(args.threads)
+    except ValueError as exc:
+        message = str(exc)
+        field = message.split(" ", 1)[0]
+        if field in OPTION_OF_FIELD:
+            message = OPTION_OF_FIELD[field] + message[len(field):]
+        raise OptionError(message)
+    return params, threads
 
 
 # ---- input ------------------------------------------------------------------------------------
@@ -383,7 +406,7 @@ def run(args):
         raise UserError(error)
     if not hasattr(bpy.types.Scene, "livewire_remesh"):
         livewire_remesh.register()
-    threads = pipeline.set_threads(args.threads)
+    params, threads = checked_options(args)
     out_dir = args.output_dir
     name, V, F, curves, labels, src = load_input(args)
     stem = name.lower() if args.input is None else os.path.splitext(os.path.basename(args.input))[0]
@@ -410,10 +433,6 @@ def run(args):
                              "max_angle": args.max_angle, "crease_angle": args.crease_angle,
                              "max_error": args.max_error, "segmentation": args.segmentation,
                              "threads": threads}}
-    params = pipeline.RemeshParams(
-        mode=args.mode, target_edge_length=args.edge_length, target_vertices=args.target_vertices,
-        min_angle=args.min_angle, max_angle=args.max_angle, feature_angle=args.crease_angle,
-        max_error=args.max_error)
     paths = None
     try:
         if curves:
@@ -481,6 +500,9 @@ def main(argv):
     except UserError as exc:
         print("remesh.py: error: %s" % exc, file=sys.stderr)
         return EXIT_ERROR
+    except OptionError as exc:
+        print("remesh.py: error: %s" % exc, file=sys.stderr)
+        return EXIT_USAGE
     except Exception as exc:  # an unexpected failure: one clear line first, details after
         print("remesh.py: internal error: %s: %s" % (type(exc).__name__, exc), file=sys.stderr)
         if os.environ.get("LWR_DEBUG"):

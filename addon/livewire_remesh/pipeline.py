@@ -244,6 +244,12 @@ class RemeshParams:
                                         max_error=bound)
         return phase1, phase2
 
+    def check(self):
+        """Raises the core's ValueError (naming the options field and its rule) for the first
+        parameter the core refuses, before any work: the core holds the one copy of each rule."""
+        for options in self.options():
+            options.validate()
+
 
 def remesh(V, F, labels=None, params=RemeshParams(), progress=None):
     """The paper's two phases (RAR per segment, then global small-angle removal) with

@@ -227,16 +227,21 @@ def test_bad_arguments_exit_2(tmp_path, run_main):
     assert "not allowed with argument" in proc.stderr
 
 
+# The core's checks (validate(), set_threads), named by the command-line option.
 @pytest.mark.parametrize("args, message", [
-    (("--max-angle", "50"), "--max-angle must be above 60"),
-    (("--crease-angle", "180"), "--crease-angle must be at least 0 and below 180"),
-    (("--max-error", "0"), "--max-error must be positive"),
-    (("--max-error", "nan"), "--max-error must be positive"),
-    (("--threads", "-1"), "--threads must be 0 (every core) or more"),
+    (("--min-angle", "70"), "--min-angle must be in (0, 60) degrees, got 70"),
+    (("--max-angle", "50"), "--max-angle must be in (60, 180] degrees, got 50"),
+    (("--crease-angle", "180"), "--crease-angle must be in [0, 180) degrees, got 180"),
+    (("--max-error", "-1"), "--max-error must be positive, 0 for the default or inf for none, got -1"),
+    (("--max-error", "nan"), "--max-error must be positive, 0 for the default or inf for none, got nan"),
+    (("--target-vertices", "-5"), "--target-vertices must be in [1, 2e7] (or 0 for the default), got -5"),
+    (("--edge-length", "-0.5"), "--edge-length must be positive (or 0 for the default), got -0.5"),
+    (("--threads", "-1"), "--threads must be >= 0 (0: every core), got -1"),
 ])
-def test_bad_angle_and_error_arguments_exit_2(tmp_path, run_main, args, message):
+def test_bad_option_values_get_the_cores_error_and_exit_2(tmp_path, run_main, args, message):
     proc = run_main(*args, "--output-dir", tmp_path / "out")
-    assert proc.returncode == 2 and message in proc.stderr
+    assert proc.returncode == 2
+    assert stderr_lines(proc) == ["remesh.py: error: " + message], proc.stderr
     assert not (tmp_path / "out").exists()
 
 

@@ -96,12 +96,15 @@ BAD_ANGLES = [
 
 
 def _calls(phase, V, F, options, field, value):
-    """Every way a bad option reaches the core: the options object, a keyword, the pipeline."""
+    """Every way a bad option reaches the core: its validate(), the options object, a keyword,
+    the pipeline."""
     if phase == "phase1":
-        return (lambda: core.remesh(V, F, None, options),
+        return (options.validate,
+                lambda: core.remesh(V, F, None, options),
                 lambda: core.remesh(V, F, **{field: value}),
                 lambda: core.segment_remesh(V, F, phase1=options))
-    return (lambda: core.remove_small_angles(V, F, None, options),
+    return (options.validate,
+            lambda: core.remove_small_angles(V, F, None, options),
             lambda: core.remove_small_angles(V, F, **{field: value}),
             lambda: core.segment_remesh(V, F, phase2=options))
 
@@ -120,6 +123,11 @@ def test_each_bad_option_gets_its_error(phase, Options, field, value, message):
         with pytest.raises(ValueError) as err:
             call()
         assert str(err.value) == message
+
+
+def test_validate_accepts_the_defaults():
+    assert core.RemeshOptions().validate() is None
+    assert core.SmallAngleOptions().validate() is None
 
 
 def test_min_edge_length_above_max_is_named():
