@@ -194,5 +194,6 @@ def panel_width():
 def layout_of(cls, context):
     """What panel class ``cls`` draws, recorded."""
     rec = Recorder()
-    cls.draw(type("P", (), {"layout": rec})(), context)
+    # A stand-in for the panel instance: its layout, and the panel's own drawing (ui._Sidebar.draw).
+    cls.draw(type("P", (), {"layout": rec, "draw_panel": getattr(cls, "draw_panel", None)})(), context)
     return rec

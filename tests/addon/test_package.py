@@ -107,7 +107,8 @@ def test_missing_build_registers_panel_shows_error_operators_disabled(tmp_path):
         "    enabled = True",
         "    def __getattr__(self, name): return lambda *a, **k: L()",
         "    def label(self, text='', icon='NONE', **k): labels.append((text, icon))",
-        "ui.LIVEWIRE_REMESH_PT_main.draw(types.SimpleNamespace(layout=L()), bpy.context)",
+        "P = ui.LIVEWIRE_REMESH_PT_main",
+        "P.draw(type('P', (), {'layout': L(), 'draw_panel': P.draw_panel})(), bpy.context)",
         "assert labels[0] == (error, 'ERROR'), labels",
         "print('checked')",
     ])

@@ -44,7 +44,9 @@ class RecordingLayout:
 
 def draw(panel_cls, context):
     log = []
-    panel_cls.draw(types.SimpleNamespace(layout=RecordingLayout(log)), context)
+    # A stand-in for the panel instance: its layout, and the panel's own drawing (ui._Sidebar.draw).
+    stand_in = type("P", (), {"layout": RecordingLayout(log), "draw_panel": getattr(panel_cls, "draw_panel", None)})
+    panel_cls.draw(stand_in(), context)
     return log
 
 
