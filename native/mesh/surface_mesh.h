@@ -1,5 +1,6 @@
 // The one mesh type of the library: a half-edge triangle mesh with the per-element flags that
-// every stage of the pipeline carries (face labels, vertex locks, edge features).
+// every stage of the pipeline carries (face labels, vertex locks, edge features), and named
+// per-element properties (properties.h) for an algorithm's own data.
 //
 // Modelled on pmp-library's SurfaceMesh, with plain int handles: halfedges come in pairs,
 // so edge(h) = h / 2 and opposite(h) = h ^ 1. Border halfedges have face -1 and are linked into
