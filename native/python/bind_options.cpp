@@ -132,8 +132,9 @@ void bind_options(py::module_& m) {
                &R::max_edge_length, "max_error", &R::max_error, "iterations", &R::iterations, "feature_angle_deg",
                &R::feature_angle_deg, "project", &R::project);
     def_repr(rar, "RemeshOptions", rar_fields);
-    rar.def("validate", [](const RemeshOptions& o) { validate(o); },
-            "Raises ValueError naming the first field that breaks its rule (what a remesh checks first).");
+    rar.def(
+        "validate", [](const RemeshOptions& o) { validate(o); },
+        "Raises ValueError naming the first field that breaks its rule (what a remesh checks first).");
 
     py::class_<SmallAngleOptions> angles(
         m, "SmallAngleOptions",
@@ -145,8 +146,9 @@ void bind_options(py::module_& m) {
     def_fields(angles, angle_fields, "min_angle_deg", &S::min_angle_deg, "max_angle_deg", &S::max_angle_deg,
                "max_error", &S::max_error, "max_passes", &S::max_passes, "quality_sweeps", &S::quality_sweeps);
     def_repr(angles, "SmallAngleOptions", angle_fields);
-    angles.def("validate", [](const SmallAngleOptions& o) { validate(o); },
-               "Raises ValueError naming the first field that breaks its rule (what a removal checks first).");
+    angles.def(
+        "validate", [](const SmallAngleOptions& o) { validate(o); },
+        "Raises ValueError naming the first field that breaks its rule (what a removal checks first).");
 }
 
 }  // namespace lwr::python
