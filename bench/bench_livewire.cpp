@@ -1,6 +1,6 @@
 // Live-wire speed per stage (issue #4): ./build/bench/bench_livewire [lion-head.off path]
-// On icosphere(6) (81,920 faces) and lion-head subdivided once and twice (66,696 and 266,784
-// faces): the stages of the LiveWire build, one seed (both metric variants, in parallel), path_to
+// On icosphere(6) (81,920 faces), the bumpy torus of bench/live_wire_tool.py (99,846 faces) and
+// lion-head subdivided once and twice (66,696 and 266,784 faces): the stages of the LiveWire build, one seed (both metric variants, in parallel), path_to
 // and a trace. Wall and CPU (all threads of the process) per stage, the load average of the
 // machine and the peak RSS.
 #include "curvature/curvature.h"
@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
@@ -39,6 +40,28 @@ struct Stopwatch {
         return r;
     }
 };
+
+// bench/live_wire_tool.py's mesh: a torus (R = 1, r = 0.35) with bumps, n x m quads split in two.
+MeshArrays bumpy_torus(int faces) {
+    const int n = std::max(static_cast<int>(std::lround(std::sqrt(faces / 2.0 * 3.0))), 8);
+    const int m = std::max(static_cast<int>(std::lround(faces / 2.0 / n)), 8);
+    const double pi = 3.14159265358979323846;
+    MeshArrays out;
+    out.V.resize(n * m, 3);
+    out.F.resize(2 * n * m, 3);
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < m; ++j) {
+            const double u = 2 * pi * i / n, v = 2 * pi * j / m;
+            const double r = 0.35 * (1 + 0.15 * std::sin(7 * u) * std::sin(3 * v));
+            out.V.row(i * m + j) << (1 + r * std::cos(v)) * std::cos(u), (1 + r * std::cos(v)) * std::sin(u),
+                r * std::sin(v);
+            const int a = i * m + j, b = ((i + 1) % n) * m + j, c = ((i + 1) % n) * m + (j + 1) % m,
+                      d = i * m + (j + 1) % m;
+            out.F.row(i * m + j) << a, b, c;
+            out.F.row(n * m + i * m + j) << a, c, d;
+        }
+    return out;
+}
 
 void row(const char* stage, std::pair<double, double> t) {
     std::printf("| %s | %.1f | %.1f |\n", stage, t.first, t.second);
@@ -93,6 +116,7 @@ void report(const std::string& name, const MeshArrays& m) {
 
 int main(int argc, char** argv) {
     report("icosphere(6)", icosphere(6));
+    report("bumpy torus (bench/live_wire_tool.py)", bumpy_torus(100000));
     const std::string lion = argc > 1 ? argv[1] : std::string(LWR_MESH_DIR) + "/lion-head.off";
     if (!std::ifstream(lion)) {
         std::printf("\n%s not readable: lion-head skipped\n", lion.c_str());
