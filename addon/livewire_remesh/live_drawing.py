@@ -136,12 +136,13 @@ class Drawing:
         if self.lw.seed_vertex != a:
             return None
         try:
-            curve = self.lw.path_to(b)
+            # Never waits: while the seed runs, paths near it are final first, the rest None.
+            curve = self.lw.path_to(b, wait=False)
         except ValueError:
             if self.lw.seed_vertex != a:
                 return None
             raise
-        return curve if len(curve) and int(curve.vertex[0]) == a else None
+        return curve if curve is not None and len(curve) and int(curve.vertex[0]) == a else None
 
     def _request(self):
         """Ask for every missing piece of every curve, and the seed at the last control."""
@@ -164,7 +165,8 @@ class Drawing:
             self.worker.seed(last)
 
     def poll(self):
-        """Collect the worker's results; True when something new can be drawn."""
+        """Collect the worker's results; True when something new can be drawn (always while the
+        worker runs)."""
         changed = False
         for kind, a, b, curve, error in self.worker.results():
             if kind == "seed":
@@ -179,7 +181,8 @@ class Drawing:
                 self.errors.append(str(error))
                 self._drop_unreachable(a, b)
             changed = True
-        return changed
+        # While a seed runs its paths become final from the seed outwards: draw them as they do.
+        return changed or not self.worker.idle
 
     def _drop_unreachable(self, a, b):
         """b cannot be reached from a (another part of the mesh): undo the click that asked."""

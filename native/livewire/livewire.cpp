@@ -5,11 +5,14 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
+#include <condition_variable>
 #include <cstdint>
 #include <limits>
 #include <mutex>
 #include <numeric>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -20,6 +23,8 @@ namespace {
 
 constexpr int kMaxSteinerPoints = 16;
 constexpr float kUnreached = std::numeric_limits<float>::infinity();
+// Queue pops per step of a seed's search between two looks of path_to() (about 0.2 ms).
+constexpr size_t kSeedChunk = 1024;
 
 // A cache-friendly vertex order: by the Morton code of the position (21 bits per axis in the
 // bounding box), so that vertices close on the surface are close in memory and the search's
@@ -364,26 +369,46 @@ struct Search {
     std::vector<float> dist;
     std::vector<int> pred;
     BucketQueue queue;  // kept with the search so that repeated searches reuse its memory
+    //! Every node closer than this is final (its distance and predecessor change no more).
+    float final_below = 0;
 };
 
-// Dijkstra with a bucket queue; stops once `stop_at` is final (-1: never).
-void propagate(const SteinerGraph& g, const SearchField& field, int source, int stop_at, Search& s) {
+// The largest float not above x >= 0.
+float float_below(double x) {
+    const float f = static_cast<float>(x);
+    return double(f) > x ? std::nextafter(f, 0.0f) : f;
+}
+
+// Starts a search from `source`: Dijkstra with a bucket queue, run by advance().
+void start(const SteinerGraph& g, const SearchField& field, int source, Search& s) {
     s.dist.assign(g.size(), kUnreached);
     s.pred.assign(g.size(), -1);
     s.queue.reset(field.bucket_width, g.longest_arc());
+    s.dist[source] = 0;
+    s.queue.push(0.0f, source);
+    s.final_below = 0;
+}
+
+// Pops up to `pops` entries; stops early once `stop_at` is final (-1: never) or the queue is
+// empty. Sets final_below (infinite once the queue is empty); true when the search is over.
+#if defined(__GNUC__)
+__attribute__((noinline, noclone))  // one copy (GCC's clones per caller kept a neighbour call apart, +8 %)
+#endif
+bool advance(const SteinerGraph& g, const SearchField& field, int stop_at, size_t pops, Search& s) {
     float* const dist = s.dist.data();
     int* const pred = s.pred.data();
     const VertexSite* const sites = field.sites.data();
     BucketQueue& queue = s.queue;
-    dist[source] = 0;
-    queue.push(0.0f, source);
-    while (!queue.empty()) {
+    for (; pops > 0 && !queue.empty(); --pops) {
         // Named copies, not a structured binding: lambdas below capture them (C++17).
         const auto top = queue.pop();
         const float d = top.first;
         const int u = top.second;
-        if (d != dist[u]) continue;                                // stale: u was reached cheaper since
-        if (stop_at >= 0 && queue.floor() > dist[stop_at]) break;  // nothing queued can improve it
+        if (d != dist[u]) continue;  // stale: u was reached cheaper since
+        if (stop_at >= 0 && queue.floor() > dist[stop_at]) {
+            s.final_below = float_below(queue.floor());
+            return true;  // nothing queued can improve it
+        }
         NodeSite su;
         auto relax = [&](int v, float cost) {
             const float nd = d + cost;
@@ -421,26 +446,54 @@ void propagate(const SteinerGraph& g, const SearchField& field, int source, int 
             g.for_each_neighbor_of_point(e, j, on_vertex, on_points);
         }
     }
+    // Below the current bucket every node left the queue, and keys pushed from now on are at
+    // least the bucket's floor, so no distance below it changes any more.
+    s.final_below = queue.empty() ? kUnreached : float_below(queue.floor());
+    return queue.empty();
 }
 
-// Runs one propagation per field (in parallel when there are two).
+// Runs one search per field to completion or until stop_at is final (in parallel when there
+// are two).
 void propagate_all(const SteinerGraph& g, const std::vector<SearchField>& fields, int source, int stop_at,
                    std::vector<Search>& searches) {
     searches.resize(fields.size());
     parallel_for(
-        static_cast<int>(fields.size()), [&](int i) { propagate(g, fields[i], source, stop_at, searches[i]); }, 1);
+        static_cast<int>(fields.size()),
+        [&](int i) {
+            start(g, fields[i], source, searches[i]);
+            advance(g, fields[i], stop_at, std::numeric_limits<size_t>::max(), searches[i]);
+        },
+        1);
 }
 
-// The cheapest search's node path source -> w (w reachable in at least one of them).
+// The node path source -> w of the search with the least distance to w (the first of equal
+// ones; w reachable in at least one of them).
+std::vector<int> node_path(const Search& best, int w) {
+    std::vector<int> path;
+    const size_t bound = best.pred.size();
+    for (int u = w; u != -1 && path.size() <= bound; u = best.pred[u]) path.push_back(u);
+    std::reverse(path.begin(), path.end());
+    return path;
+}
+
 std::vector<int> best_path(const std::vector<Search>& searches, int w) {
     const Search* best = &searches[0];
     for (const Search& s : searches)
         if (s.dist[w] < best->dist[w]) best = &s;
-    std::vector<int> path;
-    const size_t bound = best->pred.size();
-    for (int u = w; u != -1 && path.size() <= bound; u = best->pred[u]) path.push_back(u);
-    std::reverse(path.begin(), path.end());
-    return path;
+    return node_path(*best, w);
+}
+
+// The search best_path would take for w once all are complete, if that is decided already
+// (nullptr if not): the least final distance, where every search that is not final at w has
+// its floor above it (so its distance will be larger).
+const Search* decided_best(const std::vector<const Search*>& searches, int w) {
+    const Search* best = nullptr;
+    for (const Search* s : searches)
+        if (s->dist[w] < s->final_below && (!best || s->dist[w] < best->dist[w])) best = s;
+    if (!best) return nullptr;
+    for (const Search* s : searches)
+        if (!(s->dist[w] < s->final_below) && !(s->final_below > best->dist[w])) return nullptr;
+    return best;
 }
 
 std::vector<int> connected_components(const SurfaceMesh& mesh) {
@@ -474,11 +527,42 @@ struct LiveWire::Impl {
     std::vector<int> component;
     SteinerGraph graph;
     std::vector<SearchField> fields;  // one per metric field
-    // seed() propagates into `spare` and swaps it in, so path_to() (under result_mutex) always
-    // reads a complete propagation, even while another thread seeds.
-    std::mutex seed_mutex, result_mutex;
-    int seed = -1;
-    std::vector<Search> seeded, spare;
+    // seed() publishes its searches as they go: each is advanced a chunk at a time under its
+    // own mutex, and path_to() answers for a vertex as soon as its path is final (the nodes
+    // nearest the seed first), waiting on `progressed` for the next chunk otherwise.
+    std::mutex seed_mutex;  // one seed() at a time
+    std::atomic<int> seed{-1};
+    struct SeedSearch {
+        Search search;
+        int source = -1;  // graph node the search started from
+        std::mutex mutex;
+    };
+    std::vector<std::unique_ptr<SeedSearch>> seeded;  // one per field
+    std::mutex progress_mutex;
+    std::condition_variable progressed;
+
+    //! The curve from the seed to w if it is final in the seeded searches, else nothing.
+    std::optional<Curve> settled_path(int seed, int w) {
+        const int source = graph.node_of_vertex(seed);
+        std::vector<std::unique_lock<std::mutex>> locks;
+        std::vector<const Search*> searches;
+        for (const auto& s : seeded) {
+            locks.emplace_back(s->mutex);
+            searches.push_back(&s->search);
+            if (s->source != source) return std::nullopt;  // not started yet
+        }
+        const Search* best = decided_best(searches, graph.node_of_vertex(w));
+        if (!best) return std::nullopt;
+        Curve curve;
+        for (int node : node_path(*best, graph.node_of_vertex(w))) curve.points.push_back(graph.curve_point(node));
+        curve.control_points.push_back(0);
+        if (curve.points.size() > 1) curve.control_points.push_back(static_cast<int>(curve.points.size()) - 1);
+        return curve;
+    }
+    void notify_progress() {
+        { const std::lock_guard<std::mutex> waking(progress_mutex); }
+        progressed.notify_all();
+    }
 
     void check_vertex(int v, const char* what) const {
         if (v < 0 || v >= mesh.vertices_size())
@@ -521,7 +605,10 @@ LiveWire::LiveWire(const Points& V, const Faces& F, const LiveWireOptions& optio
             }
         },
         1);
-    for (const MetricField& f : metrics) m.fields.push_back(search_field(m.graph, f));
+    for (const MetricField& f : metrics) {
+        m.fields.push_back(search_field(m.graph, f));
+        m.seeded.push_back(std::make_unique<Impl::SeedSearch>());
+    }
 }
 
 LiveWire::~LiveWire() = default;
@@ -530,10 +617,7 @@ LiveWire& LiveWire::operator=(LiveWire&&) noexcept = default;
 
 const SurfaceMesh& LiveWire::mesh() const { return impl_->mesh; }
 const Curvature& LiveWire::curvature() const { return impl_->curvature; }
-int LiveWire::seed_vertex() const {
-    const std::lock_guard<std::mutex> reading(impl_->result_mutex);
-    return impl_->seed;
-}
+int LiveWire::seed_vertex() const { return impl_->seed; }
 
 Curve LiveWire::trace(const std::vector<int>& control_vertices, bool closed) const {
     const Impl& m = *impl_;
@@ -576,23 +660,56 @@ void LiveWire::seed(int v) {
     Impl& m = *impl_;
     m.check_vertex(v, "seed: vertex");
     const std::lock_guard<std::mutex> seeding(m.seed_mutex);
-    propagate_all(m.graph, m.fields, m.graph.node_of_vertex(v), -1, m.spare);
-    const std::lock_guard<std::mutex> publishing(m.result_mutex);
-    m.seeded.swap(m.spare);
+    const int source = m.graph.node_of_vertex(v);
     m.seed = v;
+    const int n = static_cast<int>(m.fields.size());
+    try {
+        parallel_for(
+            n,
+            [&](int i) {
+                Impl::SeedSearch& s = *m.seeded[i];
+                {
+                    const std::lock_guard<std::mutex> writing(s.mutex);
+                    start(m.graph, m.fields[i], source, s.search);
+                    s.source = source;
+                }
+                for (bool done = false; !done;) {
+                    {
+                        const std::lock_guard<std::mutex> writing(s.mutex);
+                        done = advance(m.graph, m.fields[i], -1, kSeedChunk, s.search);
+                    }
+                    m.notify_progress();
+                }
+            },
+            1);
+    } catch (...) {
+        // No half-made propagation stays readable: path_to() then says there is no seed.
+        for (const auto& s : m.seeded) {
+            const std::lock_guard<std::mutex> writing(s->mutex);
+            s->source = -1;
+        }
+        m.seed = -1;
+        m.notify_progress();
+        throw;
+    }
+}
+
+std::optional<Curve> LiveWire::path_to_if_final(int w) const {
+    Impl& m = *impl_;
+    const int seed = m.seed;
+    if (seed < 0) throw std::invalid_argument("path_to: no seed set (call seed first)");
+    m.check_vertex(w, "path_to: vertex");
+    m.check_connected(seed, w);
+    return m.settled_path(seed, w);
 }
 
 Curve LiveWire::path_to(int w) const {
     Impl& m = *impl_;
-    const std::lock_guard<std::mutex> reading(m.result_mutex);
-    if (m.seed < 0) throw std::invalid_argument("path_to: no seed set (call seed first)");
-    m.check_vertex(w, "path_to: vertex");
-    m.check_connected(m.seed, w);
-    Curve curve;
-    for (int node : best_path(m.seeded, m.graph.node_of_vertex(w))) curve.points.push_back(m.graph.curve_point(node));
-    curve.control_points.push_back(0);
-    if (curve.points.size() > 1) curve.control_points.push_back(static_cast<int>(curve.points.size()) - 1);
-    return curve;
+    std::unique_lock<std::mutex> waiting(m.progress_mutex);
+    for (;;) {
+        if (std::optional<Curve> curve = path_to_if_final(w)) return *std::move(curve);
+        m.progressed.wait(waiting);
+    }
 }
 
 double curve_length(const Curve& curve) {

@@ -9,6 +9,7 @@
 #include "mesh/surface_mesh.h"
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 namespace lwr {
@@ -42,13 +43,19 @@ public:
     Curve trace(const std::vector<int>& control_vertices, bool closed = false) const;
 
     //! Propagates distances once from vertex v (both variants when anisotropic, in parallel).
+    //! v is the seed from the start of the call; the propagation is readable while it runs:
+    //! paths to the vertices nearest v are final first, and path_to() from another thread
+    //! answers for them at once.
     //! \throw std::invalid_argument if v is out of range or on no face.
     void seed(int v);
-    //! The curve from the seed to vertex w, by walking predecessors (no propagation).
+    //! The curve from the seed to vertex w, by walking predecessors (no propagation); while
+    //! seed() still runs and w's path is not final, waits until it is.
     //! control_points = {0, last}, or {0} when w is the seed.
     //! \throw std::invalid_argument if no seed is set, w is out of range, or w is not reachable.
     Curve path_to(int w) const;
-    int seed_vertex() const;  //!< -1 before seed()
+    //! path_to(w) if w's path is final now, else nothing (never waits).
+    std::optional<Curve> path_to_if_final(int w) const;
+    int seed_vertex() const;  //!< -1 before seed(); the seed being propagated during seed()
 
     const SurfaceMesh& mesh() const;
     const Curvature& curvature() const;

@@ -3,6 +3,7 @@
 #include "python/bindings.h"
 
 #include <memory>
+#include <optional>
 #include <string>
 
 namespace lwr::python {
@@ -100,9 +101,27 @@ void bind_livewire(py::module_& m) {
                 py::gil_scoped_release release;
                 lw.seed(v);
             },
-            py::arg("v"), "Propagates distances once from vertex v, for path_to().")
-        .def("path_to", &LiveWire::path_to, py::arg("w"),
-             "The curve from the seed to vertex w, from the stored propagation (instant).")
+            py::arg("v"),
+            "Propagates distances once from vertex v, for path_to(); v is seed_vertex from the start "
+            "of the call, and path_to() from other threads reads the propagation as it goes.")
+        .def(
+            "path_to",
+            [](const LiveWire& lw, int w, bool wait) -> py::object {
+                if (!wait) {
+                    std::optional<Curve> curve = lw.path_to_if_final(w);
+                    return curve ? py::cast(*std::move(curve)) : py::none();
+                }
+                Curve curve;
+                {
+                    py::gil_scoped_release release;
+                    curve = lw.path_to(w);
+                }
+                return py::cast(std::move(curve));
+            },
+            py::arg("w"), py::arg("wait") = true,
+            "The curve from the seed to vertex w, from the stored propagation (instant once seed() "
+            "returned). While a seed() runs in another thread, the vertices nearest the seed are "
+            "ready first: wait=True waits for w's path, wait=False returns None until it is final.")
         .def_property_readonly("seed_vertex", &LiveWire::seed_vertex, "The seed vertex, -1 before seed().");
 }
 

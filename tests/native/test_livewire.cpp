@@ -1,16 +1,20 @@
 #include "livewire/livewire.h"
 #include "livewire/metric.h"
 #include "measures/quality.h"
+#include "mesh/parallel.h"
 #include "mesh/primitives.h"
 #include "shared_meshes.h"
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <queue>
 #include <set>
+#include <thread>
 
 using namespace lwr;
 
@@ -233,6 +237,7 @@ TEST(LiveWire, SeedThenPathToMatchesTrace) {
     LiveWire lw(t.V, t.F);
     EXPECT_EQ(lw.seed_vertex(), -1);
     EXPECT_THROW(lw.path_to(3), std::invalid_argument);
+    EXPECT_THROW(lw.path_to_if_final(3), std::invalid_argument);
     lw.seed(5);
     EXPECT_EQ(lw.seed_vertex(), 5);
     for (int w : {17, 200, 433}) {
@@ -243,6 +248,71 @@ TEST(LiveWire, SeedThenPathToMatchesTrace) {
     const Curve self = lw.path_to(5);
     ASSERT_EQ(self.points.size(), 1u);
     EXPECT_EQ(self.points[0].vertex, 5);
+}
+
+bool same_points(const Curve& a, const Curve& b) {
+    if (a.points.size() != b.points.size()) return false;
+    for (size_t i = 0; i < a.points.size(); ++i)
+        if (a.points[i].position != b.points[i].position || a.points[i].vertex != b.points[i].vertex) return false;
+    return true;
+}
+
+// A seed's paths are read while it runs (the tool draws the live path from the nearest vertices
+// on): what path_to_if_final gives then, and what a waiting path_to gives, is the complete
+// propagation's path, point for point.
+TEST(LiveWire, PathsReadDuringSeedAreThoseOfTheCompleteSeed) {
+    const MeshArrays m = icosphere(5);
+    LiveWire lw(m.V, m.F);
+    const int n = static_cast<int>(m.V.rows());
+    std::vector<int> targets;
+    for (int w = 1; w < n; w += 97) targets.push_back(w);
+    int read_during = 0;
+    for (int attempt = 0; attempt < 20 && read_during == 0; ++attempt) {
+        const int seed = (attempt * 7919) % n;
+        std::atomic<bool> seeding{true};
+        std::map<int, Curve> early;
+        Curve waited;
+        std::thread reader([&] {
+            while (lw.seed_vertex() != seed) std::this_thread::yield();
+            waited = lw.path_to(targets.back());
+            std::set<int> pending;
+            while (seeding)
+                for (int w : targets)
+                    if (!early.count(w) && seeding) {
+                        if (std::optional<Curve> c = lw.path_to_if_final(w)) {
+                            early.emplace(w, *c);
+                            read_during += static_cast<int>(pending.count(w));  // not final, then final
+                        } else {
+                            pending.insert(w);
+                        }
+                    }
+        });
+        lw.seed(seed);
+        seeding = false;
+        reader.join();
+        EXPECT_TRUE(same_points(waited, lw.path_to(targets.back())));
+        for (const auto& [w, c] : early) {
+            EXPECT_EQ(c.points.front().vertex, seed);
+            EXPECT_TRUE(same_points(c, lw.path_to(w))) << "seed " << seed << " -> " << w;
+        }
+    }
+    EXPECT_GT(read_during, 0) << "no path became final while the reader watched";
+    // After seed() every path is final.
+    for (int w : targets) EXPECT_TRUE(lw.path_to_if_final(w).has_value());
+}
+
+// The two variants propagate on threads of their own; the thread setting changes nothing.
+TEST(LiveWire, PathsDoNotDependOnTheThreadCount) {
+    const MeshArrays m = torus(2.0, 0.7, 60, 30);
+    LiveWire lw(m.V, m.F);
+    std::vector<Curve> paths[2];
+    for (int run = 0; run < 2; ++run) {
+        set_max_threads(run == 0 ? 1 : 0);
+        lw.seed(11);
+        for (int w = 0; w < m.V.rows(); w += 37) paths[run].push_back(lw.path_to(w));
+    }
+    set_max_threads(0);
+    for (size_t i = 0; i < paths[0].size(); ++i) EXPECT_TRUE(same_points(paths[0][i], paths[1][i])) << i;
 }
 
 TEST(LiveWire, RejectsBadInput) {

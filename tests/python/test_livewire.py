@@ -120,3 +120,35 @@ def test_seed_while_reading_from_another_thread():
         lw.seed(v)
     t.join()
     assert not errors
+
+
+def test_path_to_during_seed_is_none_or_the_final_path():
+    V, F = core.icosphere(5)
+    lw = core.LiveWire(V, F)
+    targets = list(range(1, len(V), 301))
+    early, errors = {}, []
+    seeding = threading.Event()
+    seeding.set()
+
+    def read():
+        try:
+            while lw.seed_vertex != 3:
+                pass
+            while seeding.is_set():
+                for w in targets:
+                    c = lw.path_to(w, wait=False)
+                    if c is not None and seeding.is_set():
+                        early.setdefault(w, c)
+        except Exception as e:  # pragma: no cover - reported below
+            errors.append(e)
+
+    t = threading.Thread(target=read)
+    t.start()
+    lw.seed(3)
+    seeding.clear()
+    t.join()
+    assert not errors
+    for w, c in early.items():
+        assert np.array_equal(c.points, lw.path_to(w).points)
+    for w in targets:
+        assert lw.path_to(w, wait=False) is not None
