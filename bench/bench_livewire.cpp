@@ -1,8 +1,9 @@
 // Live-wire speed per stage (issue #4): ./build/bench/bench_livewire [lion-head.off path]
 // On icosphere(6) (81,920 faces), the bumpy torus of bench/live_wire_tool.py (99,846 faces) and
-// lion-head subdivided once and twice (66,696 and 266,784 faces): the stages of the LiveWire build, one seed (both metric variants, in parallel), path_to
-// and a trace. Wall and CPU (all threads of the process) per stage, the load average of the
-// machine and the peak RSS.
+// lion-head subdivided once and twice (66,696 and 266,784 faces): the stages of the LiveWire
+// build, one seed (both metric variants, in parallel), the time until a seed's first path near
+// the seed is final, path_to and a trace. Wall and CPU (all threads of the process) per stage,
+// the load average of the machine and the peak RSS.
 #include "curvature/curvature.h"
 #include "io/mesh_io.h"
 #include "livewire/livewire.h"
@@ -13,6 +14,7 @@
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -20,6 +22,7 @@
 #include <ctime>
 #include <fstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 using namespace lwr;
@@ -63,6 +66,25 @@ MeshArrays bumpy_torus(int faces) {
     return out;
 }
 
+// A vertex `rings` edge rings from v (breadth first; the last one reached).
+int ring_vertex(const SurfaceMesh& mesh, int v, int rings) {
+    std::vector<int> front = {v}, seen = {v};
+    for (int r = 0; r < rings; ++r) {
+        std::vector<int> next;
+        for (int u : front)
+            mesh.for_each_outgoing(u, [&](int h) {
+                const int w = mesh.to_vertex(h);
+                if (std::find(seen.begin(), seen.end(), w) == seen.end()) {
+                    seen.push_back(w);
+                    next.push_back(w);
+                }
+            });
+        if (next.empty()) break;
+        front.swap(next);
+    }
+    return front.back();
+}
+
 void row(const char* stage, std::pair<double, double> t) {
     std::printf("| %s | %.1f | %.1f |\n", stage, t.first, t.second);
 }
@@ -96,6 +118,29 @@ void report(const std::string& name, const MeshArrays& m) {
     }
     std::sort(seeds.begin(), seeds.end());
     row("seed, both variants (median of 5)", seeds[2]);
+    // The first path the tool can draw after a click: from another thread, the time from the
+    // start of seed() until path_to_if_final() of a vertex 10 edge rings away answers; then the
+    // seed's own time with that reader beside it.
+    std::vector<double> first;
+    for (int i = 0; i < 5; ++i) {
+        const int seed = (i * 104729 + 17) % mesh.vertices_size();
+        const int near = ring_vertex(mesh, seed, 10);
+        const auto t0 = std::chrono::steady_clock::now();
+        std::atomic<double> answered{-1};
+        std::thread reader([&] {
+            // Asked every 0.5 ms, as a UI asks on its events (not spinning, which would slow
+            // the seed: it lets a waiting reader in between two steps).
+            while (lw.seed_vertex() != seed || !lw.path_to_if_final(near))
+                std::this_thread::sleep_for(std::chrono::microseconds(500));
+            answered = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        });
+        lw.seed(seed);
+        reader.join();
+        first.push_back(answered);
+    }
+    sw.lap();
+    std::sort(first.begin(), first.end());
+    std::printf("| seed, first path final (10 rings out, median of 5) | %.1f | |\n", first[2]);
     const int n = 1000;
     size_t points = 0;
     for (int i = 0; i < n; ++i) points += lw.path_to((i * 7919) % mesh.vertices_size()).points.size();

@@ -15,6 +15,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <utility>
 
 namespace lwr {
@@ -540,14 +541,19 @@ struct LiveWire::Impl {
     std::vector<std::unique_ptr<SeedSearch>> seeded;  // one per field
     std::mutex progress_mutex;
     std::condition_variable progressed;
+    // Readers waiting for the search mutexes: a search lets them in between two chunks (a
+    // mutex is not fair, and the search would take it back at once).
+    std::atomic<int> readers_waiting{0};
 
     //! The curve from the seed to w if it is final in the seeded searches, else nothing.
     std::optional<Curve> settled_path(int seed, int w) {
         const int source = graph.node_of_vertex(seed);
         std::vector<std::unique_lock<std::mutex>> locks;
         std::vector<const Search*> searches;
+        ++readers_waiting;
+        for (const auto& s : seeded) locks.emplace_back(s->mutex);
+        --readers_waiting;
         for (const auto& s : seeded) {
-            locks.emplace_back(s->mutex);
             searches.push_back(&s->search);
             if (s->source != source) return std::nullopt;  // not started yet
         }
@@ -663,22 +669,36 @@ void LiveWire::seed(int v) {
     const int source = m.graph.node_of_vertex(v);
     m.seed = v;
     const int n = static_cast<int>(m.fields.size());
+    // Thread t advances searches t, t + threads, ... a chunk each in turn, so that on fewer
+    // threads than variants every variant still grows from the seed at once.
+    const int threads = std::max(1, std::min(max_threads(), n));
     try {
         parallel_for(
-            n,
-            [&](int i) {
-                Impl::SeedSearch& s = *m.seeded[i];
-                {
+            threads,
+            [&](int t) {
+                std::vector<int> running;
+                for (int i = t; i < n; i += threads) {
+                    Impl::SeedSearch& s = *m.seeded[i];
                     const std::lock_guard<std::mutex> writing(s.mutex);
                     start(m.graph, m.fields[i], source, s.search);
                     s.source = source;
+                    running.push_back(i);
                 }
-                for (bool done = false; !done;) {
-                    {
-                        const std::lock_guard<std::mutex> writing(s.mutex);
-                        done = advance(m.graph, m.fields[i], -1, kSeedChunk, s.search);
+                while (!running.empty()) {
+                    for (size_t k = 0; k < running.size();) {
+                        const int i = running[k];
+                        bool done;
+                        {
+                            const std::lock_guard<std::mutex> writing(m.seeded[i]->mutex);
+                            done = advance(m.graph, m.fields[i], -1, kSeedChunk, m.seeded[i]->search);
+                        }
+                        if (done)
+                            running.erase(running.begin() + static_cast<long>(k));
+                        else
+                            ++k;
                     }
                     m.notify_progress();
+                    while (m.readers_waiting.load() > 0) std::this_thread::yield();
                 }
             },
             1);
