@@ -9,7 +9,9 @@
 - a mouse move: the native ray cast (core.RayCaster), the hit triangle's nearest corner,
   path_to() from the seed and the polyline's line-list array;
 - a click: Drawing.add() on the main thread, then seed() in the worker thread (the GIL
-  released).
+  released): its wall time, the process's CPU time meanwhile (every thread: the work without the
+  waits of a busy machine), and the time until the live path to a vertex 10 edge rings away is
+  drawable (Drawing.live_piece, asked every millisecond while the seed runs).
 
     blender -b --factory-startup --python bench/live_wire_tool.py -- [--faces 10000 100000 1000000]
 
@@ -44,6 +46,18 @@ def bumpy_torus(faces):
     F = np.concatenate([np.stack([a, b, c], -1).reshape(-1, 3),
                         np.stack([a, c, d], -1).reshape(-1, 3)]).astype(np.int32)
     return V, F
+
+
+def ring_vertex(F, v, rings):
+    """A vertex `rings` edge rings from v (the last one reached, breadth first)."""
+    seen, front = {v}, [v]
+    for _ in range(rings):
+        ring = set(np.unique(F[np.isin(F, front).any(axis=1)]).tolist()) - seen
+        if not ring:
+            break
+        seen |= ring
+        front = sorted(ring)
+    return front[-1]
 
 
 def ms(seconds):
@@ -108,13 +122,20 @@ def run(faces, moves, clicks, starts):
 
     rng = np.random.default_rng(1)
     s = live_drawing.Drawing(lw, V)
-    click_main, click_seed = [], []
+    click_main, click_seed, click_cpu, click_first = [], [], [], []
     for v in rng.choice(len(V), clicks, replace=False):
-        t = time.perf_counter()
+        near = ring_vertex(F, int(v), 10)
+        t, c = time.perf_counter(), time.process_time()
         s.add(int(v))
         click_main.append(time.perf_counter() - t)
+        # The live path to a vertex 10 rings out, asked every millisecond as mouse moves ask.
+        while s.live_piece(near) is None and not s.worker.idle:
+            time.sleep(0.001)
+        first = time.perf_counter() - t
         s.worker.wait_idle(600)
         click_seed.append(time.perf_counter() - t)
+        click_cpu.append(time.process_time() - c)
+        click_first.append(first if s.live_piece(near) is not None else np.nan)
         s.poll()
 
     # Rays from outside the torus toward points on it, as the cursor's rays hit the surface.
@@ -149,7 +170,8 @@ def run(faces, moves, clicks, starts):
             "build_caster": build_caster,
             "move_median": float(np.median(move)), "move_p95": float(np.percentile(move, 95)),
             "move_max": float(move.max()), "click_main": float(np.median(click_main)),
-            "click_seed": float(np.median(click_seed)), "seed_max": float(max(click_seed))}
+            "click_seed": float(np.median(click_seed)), "seed_max": float(max(click_seed)),
+            "click_cpu": float(np.median(click_cpu)), "click_first": float(np.median(click_first))}
 
 
 def main():
@@ -163,17 +185,18 @@ def main():
     print("| faces | invoke ms (CPU) | face reads: ticks | longest tick ms (CPU) | all ticks ms "
           "| one-call read ms | edit mesh sync ms | prepare, worker s | RayCaster build s "
           "| move median ms | move p95 ms | move max ms | click, main thread ms "
-          "| seed, worker median ms | seed max ms |")
-    print("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+          "| seed, worker median ms | seed max ms | seed CPU ms | first live path ms |")
+    print("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     for faces in a.faces:
         r = run(faces, a.moves, a.clicks, a.starts)
         print("| %d | %.2f (%.2f) | %d | %.2f (%.2f) | %.2f | %.1f | %.1f | %.2f | %.2f "
-              "| %.3f | %.3f | %.3f | %.3f | %.1f | %.1f |" % (
+              "| %.3f | %.3f | %.3f | %.3f | %.1f | %.1f | %.1f | %.1f |" % (
             r["faces"], ms(r["invoke"]), ms(r["invoke_cpu"]), r["ticks"], ms(r["tick_max"]),
             ms(r["tick_max_cpu"]), ms(r["ticks_all"]),
             ms(r["one_call"]), ms(r["edit_sync"]), r["prepare"], r["build_caster"],
             ms(r["move_median"]), ms(r["move_p95"]), ms(r["move_max"]), ms(r["click_main"]),
-            ms(r["click_seed"]), ms(r["seed_max"])), flush=True)
+            ms(r["click_seed"]), ms(r["seed_max"]), ms(r["click_cpu"]), ms(r["click_first"])),
+              flush=True)
 
 
 main()
