@@ -53,7 +53,8 @@ public:
     //! control_points = {0, last}, or {0} when w is the seed.
     //! \throw std::invalid_argument if no seed is set, w is out of range, or w is not reachable.
     Curve path_to(int w) const;
-    //! path_to(w) if w's path is final now, else nothing (never waits).
+    //! path_to(w) if w's path is final now, else nothing (waits for no propagation, only for
+    //! the step of 1024 queue pops a running seed may be in).
     std::optional<Curve> path_to_if_final(int w) const;
     int seed_vertex() const;  //!< -1 before seed(); the seed being propagated during seed()
 
