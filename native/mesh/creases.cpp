@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 
 namespace lwr {
@@ -77,6 +78,66 @@ std::vector<int> cone_vertices(const SurfaceMesh& m, double min_height) {
             cones.push_back(v);
     }
     return cones;
+}
+
+ScaleFeatures scale_features(const SurfaceMesh& m, double max_error) {
+    ScaleFeatures out;
+    const double cut = kFeatureCutBounds * max_error;
+    double total = 0;
+    int edges = 0;
+    for (int e = 0; e < m.edges_size(); ++e)
+        if (!m.is_deleted_edge(e)) total += m.edge_length(e), ++edges;
+    const double scale = edges > 0 ? total / edges : 0;
+    std::vector<char> line(m.edges_size(), 0);
+    for (int e = 0; e < m.edges_size(); ++e) {
+        if (m.is_deleted_edge(e)) continue;
+        if (m.is_border_edge(e)) {
+            line[e] = 1;
+            continue;
+        }
+        if (!is_sharp_edge(m, e, kMinCreaseDeg)) continue;
+        const double theta = angle_between(m.face_normal(m.face(2 * e)), m.face_normal(m.face(2 * e + 1)));
+        const double length = std::min(m.edge_length(e), scale);
+        if (0.5 * length * std::sin(0.5 * theta * M_PI / 180.0) > cut) {
+            line[e] = 1;
+            out.creases.push_back(e);
+        }
+    }
+    // A crease continues into another line at one end at least: a lone sharp edge is a scan's
+    // tip or fold, no line of the shape.
+    auto lines_at = [&](int v) {
+        int n = 0;
+        m.for_each_outgoing(v, [&](int h) { n += line[SurfaceMesh::edge(h)] != 0; });
+        return n;
+    };
+    std::vector<int> lone;
+    for (int e : out.creases)
+        if (lines_at(m.to_vertex(2 * e)) == 1 && lines_at(m.to_vertex(2 * e + 1)) == 1) lone.push_back(e);
+    for (int e : lone) line[e] = 0;
+    out.creases.erase(std::remove_if(out.creases.begin(), out.creases.end(), [&](int e) { return !line[e]; }),
+                      out.creases.end());
+    std::vector<char> corner(m.vertices_size(), 0);
+    for (int v = 0; v < m.vertices_size(); ++v) {
+        if (m.is_deleted_vertex(v) || m.is_isolated(v)) continue;
+        int lines = 0, ends[2] = {-1, -1};
+        m.for_each_outgoing(v, [&](int h) {
+            if (!line[SurfaceMesh::edge(h)]) return;
+            if (lines < 2) ends[lines] = m.to_vertex(h);
+            ++lines;
+        });
+        if (lines == 0) continue;
+        bool keep = lines != 2;
+        if (!keep) {
+            const Vec3 &p = m.position(v), &a = m.position(ends[0]), &b = m.position(ends[1]);
+            const double turn = angle_between(p - a, b - p);
+            const double length = std::min({(p - a).norm(), (b - p).norm(), scale});
+            keep = turn > kCornerTurnDeg || 0.5 * length * std::sin(0.5 * turn * M_PI / 180.0) > cut;
+        }
+        corner[v] = keep;
+    }
+    for (int v = 0; v < m.vertices_size(); ++v)
+        if (corner[v]) out.corners.push_back(v);
+    return out;
 }
 
 }  // namespace lwr

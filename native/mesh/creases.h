@@ -41,4 +41,32 @@ constexpr double kConeDefectDeg = 40;
 //! their faces (the tip's height: a noise spike of a scan is low, a polyhedron's corner is not).
 std::vector<int> cone_vertices(const SurfaceMesh& m, double min_height = 0);
 
+//! Bends below this (degrees) are no creases however long their edges: a scan's gentle curvature.
+constexpr double kMinCreaseDeg = 10;
+//! A feature whose cut at the input's scale (see ScaleFeatures) is within this many error bounds
+//! is left to the remesh's error control, which shortens the edges where chords cut (a coarse
+//! smooth surface, knot1's tube: every edge bent by 22 degrees, none a crease); beyond it the
+//! feature is the shape's own (a coarse polyhedron's edge, a CAD part's outline).
+constexpr double kFeatureCutBounds = 4;
+
+//! The features of \p m that a remesh at its own scale cuts by more than kFeatureCutBounds *
+//! \p max_error unless it keeps them. The scale of an edge or a turn is its own length, at most
+//! the mean edge length (a remesh's edges are about as long): a chord between points half that
+//! far on either side of a bend by angle a (of the surface's normals, or of a line) passes
+//! length / 2 * sin(a / 2) from it. So only a coarse mesh has such features: at the default
+//! bound (0.2 % of the diagonal) its mean edge is over 1.6 % of the diagonal.
+struct ScaleFeatures {
+    //! Interior edges bent by more than kMinCreaseDeg (with reliable normals, is_sharp_edge())
+    //! whose chord cut is beyond the bound and which continue into another such edge or a border
+    //! at one end at least, in increasing order.
+    std::vector<int> creases;
+    //! Vertices, in increasing order, where more than two lines (those creases and border edges)
+    //! meet, where one ends, where two meet and turn by more than kCornerTurnDeg or by a cut
+    //! beyond the bound. (Cone points off every line are left to remesh(), which pins those it
+    //! cuts.)
+    std::vector<int> corners;
+};
+//! \pre max_error > 0 (infinity: only the turns over kCornerTurnDeg and the junctions count)
+ScaleFeatures scale_features(const SurfaceMesh& m, double max_error);
+
 }  // namespace lwr

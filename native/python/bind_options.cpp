@@ -92,7 +92,7 @@ py::dict to_dict(const RemeshReport& r) {
 
 py::dict to_dict(const SmallAngleReport& r) {
     py::dict d;
-    put(d, "bad_before", r.bad_before, "bad_after", r.bad_after);
+    put(d, "bad_before", r.bad_before, "bad_after", r.bad_after, "pinned_after", r.pinned_after);
     put(d, "wide_before", r.wide_before, "wide_after", r.wide_after, "min_angle_before", r.min_angle_before,
         "min_angle_after", r.min_angle_after);
     put(d, "collapses", r.collapses, "flips", r.flips, "splits", r.splits, "relocations", r.relocations);

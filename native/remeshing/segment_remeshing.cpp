@@ -4,6 +4,8 @@
 #include "spatial/aabb_tree.h"
 
 #include <chrono>
+#include <cmath>
+#include <memory>
 #include <set>
 #include <stdexcept>
 #include <tuple>
@@ -32,6 +34,7 @@ SegmentRemeshReport segment_remesh(SurfaceMesh& mesh, const RemeshOptions& rar, 
     if (mesh.has_garbage()) mesh.garbage_collection();
     const Points V0 = mesh.points();
     const Faces F0 = mesh.faces();
+    SegmentRemeshReport report;
     SmallAngleOptions phase2 = angles;
     phase2.max_error = resolve_max_error(phase2.max_error, bounding_box_diagonal(V0));
     // Phase 1's faces may be much coarser than the surface (adaptive mode): its own samples
@@ -43,8 +46,25 @@ SegmentRemeshReport segment_remesh(SurfaceMesh& mesh, const RemeshOptions& rar, 
     std::set<Key> caller_locked;
     for (int v = 0; v < mesh.vertices_size(); ++v)
         if (mesh.is_locked(v)) caller_locked.insert(key_of(mesh.position(v)));
+    // The input's corners, border turns and creases that a remesh at its scale would cut beyond
+    // the bound are kept through both phases (a box's corners and edges, a sheet's outline):
+    // the corners locked, the creases constrained.
+    const ScaleFeatures features = scale_features(mesh, phase2.max_error);
+    std::set<Key> kept = caller_locked;
+    for (int v : features.corners) {
+        if (!mesh.is_locked(v)) ++report.kept_corners;
+        mesh.set_locked(v, true);
+        kept.insert(key_of(mesh.position(v)));
+    }
+    Faces crease_segments(features.creases.size(), 3);
+    for (size_t i = 0; i < features.creases.size(); ++i) {
+        const int e = features.creases[i];
+        mesh.set_feature(e, true);
+        const int a = mesh.to_vertex(2 * e), b = mesh.to_vertex(2 * e + 1);
+        crease_segments.row(static_cast<Eigen::Index>(i)) << a, b, b;
+    }
+    report.kept_creases = static_cast<int>(features.creases.size());
 
-    SegmentRemeshReport report;
     for (int e = 0; e < mesh.edges_size(); ++e) {
         if (!is_label_boundary(mesh, e)) continue;
         ++report.boundary_edges;
@@ -60,14 +80,30 @@ SegmentRemeshReport segment_remesh(SurfaceMesh& mesh, const RemeshOptions& rar, 
     report.remesh = remesh_in_place(mesh, rar);  // the mesh is no longer the input on a throw anyway
 
     for (int v = 0; v < mesh.vertices_size(); ++v)
-        if (!mesh.is_deleted_vertex(v) && mesh.is_locked(v) && !caller_locked.count(key_of(mesh.position(v))))
+        if (!mesh.is_deleted_vertex(v) && mesh.is_locked(v) && !kept.count(key_of(mesh.position(v))))
             mesh.set_locked(v, false);
-    // Phase 2 may move every boundary and crease: fixed ones would keep the needles next to them
-    // (sharp edges found at needle triangles are not creases); the error bound keeps true ones.
+    // Phase 2 may move every other boundary and crease: fixed ones would keep the needles next to
+    // them (sharp edges found at needle triangles are not creases); the error bound keeps true ones.
+    // Phase 1's edges on the kept creases stay constrained (its constrained edges lie on the lines
+    // they follow: on a crease both ends and the midpoint are on it).
+    const double on_line_sq = std::pow(1e-9 * bounding_box_diagonal(V0), 2);
+    const std::unique_ptr<AabbTree> creases =
+        features.creases.empty() ? nullptr : std::make_unique<AabbTree>(V0, crease_segments);
+    auto on_crease = [&](int e) {
+        const Vec3 &a = mesh.position(mesh.to_vertex(2 * e)), &b = mesh.position(mesh.to_vertex(2 * e + 1));
+        return creases && creases->within(a, on_line_sq) && creases->within(b, on_line_sq) &&
+               creases->within(0.5 * (a + b), on_line_sq);
+    };
     for (int e = 0; e < mesh.edges_size(); ++e)
-        if (!mesh.is_deleted_edge(e)) mesh.set_feature(e, false);
+        if (!mesh.is_deleted_edge(e)) mesh.set_feature(e, mesh.is_feature(e) && on_crease(e));
     const AabbTree reference(V0, F0);  // built after phase 1, which has a tree of its own
     report.angles = remove_small_angles(mesh, reference, phase2);
+    // The result carries no constraints of its own (the caller's locks stay).
+    for (int v = 0; v < mesh.vertices_size(); ++v)
+        if (!mesh.is_deleted_vertex(v) && mesh.is_locked(v) && !caller_locked.count(key_of(mesh.position(v))))
+            mesh.set_locked(v, false);
+    for (int e = 0; e < mesh.edges_size(); ++e)
+        if (!mesh.is_deleted_edge(e)) mesh.set_feature(e, false);
     report.degenerate = remove_degenerate_faces(mesh);
     report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return report;

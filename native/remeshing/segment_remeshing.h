@@ -15,6 +15,8 @@ struct SegmentRemeshReport {
     SmallAngleReport angles;      //!< phase 2
     int boundary_vertices = 0;    //!< vertices on label boundaries locked during phase 1
     int boundary_edges = 0;       //!< label-boundary edges constrained during phase 1
+    int kept_corners = 0;         //!< input corners locked through both phases (scale_features())
+    int kept_creases = 0;         //!< input edges kept as creases through both phases (scale_features())
     DegenerateReport degenerate;  //!< the degenerate faces phase 2 left, removed at the end
     double seconds = 0;
 };

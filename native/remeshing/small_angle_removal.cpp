@@ -35,6 +35,25 @@ constexpr long kAttemptsBase = 20000;
 // sweeps, which take as long on a big mesh, report the rest sweep by sweep.
 constexpr double kRepairShare = 0.5;
 
+//! Whether f's smallest angle, below theta, lies between two constrained edges of f at a vertex
+//! that cannot move (an input corner sharper than theta): no operation can lift it, so the repair
+//! leaves it (splitting there would only multiply it).
+bool pinned_small_angle(const LocalEditor& ed, int f) {
+    const SurfaceMesh& m = ed.mesh();
+    const int h0 = m.halfedge_of_face(f);
+    int h = h0, corner = -1;
+    double smallest = 181;
+    do {  // the corner at from_vertex(h), between edge(h) and edge(prev(h))
+        const int hp = m.prev(h);
+        const double a =
+            triangle_angles(m.position(m.from_vertex(h)), m.position(m.to_vertex(h)), m.position(m.from_vertex(hp)))[0];
+        if (a < smallest) smallest = a, corner = h;
+        h = m.next(h);
+    } while (h != h0);
+    return smallest < ed.theta() && ed.constrained(SurfaceMesh::edge(corner)) &&
+           ed.constrained(SurfaceMesh::edge(m.prev(corner))) && ed.freedom(m.from_vertex(corner)) == Freedom::Fixed;
+}
+
 //! The repair: bad faces, worst angle score first, each by collapse, flip, relocation or split.
 class SmallAngleRepair {
 public:
@@ -113,7 +132,7 @@ private:
 
     void push(int f) {
         const double a = ed_.face_score(f);
-        if (a < theta_) queue_.emplace(a, f);
+        if (a < theta_ && !pinned_small_angle(ed_, f)) queue_.emplace(a, f);
     }
     void push_around(int v) {
         if (!m_.is_deleted_vertex(v)) m_.for_each_face_of_vertex(v, [&](int f) { push(f); });
@@ -430,6 +449,7 @@ SmallAngleReport remove_small_angles(SurfaceMesh& mesh, const AabbTree& referenc
 
     const AngleCount after = count_bad(mesh, options.min_angle_deg, max_angle);
     report.bad_after = after.bad;
+    for (int f = 0; f < mesh.faces_size(); ++f) report.pinned_after += pinned_small_angle(editor, f);
     report.wide_after = after.wide;
     report.min_angle_after = after.min_angle;
     report.collapses = repair.collapses;

@@ -38,7 +38,11 @@ struct SmallAngleOptions {
 };
 
 struct SmallAngleReport {
-    int bad_before = 0, bad_after = 0;                 //!< triangles with an angle below min_angle_deg
+    int bad_before = 0, bad_after = 0;  //!< triangles with an angle below min_angle_deg
+    //! Of bad_after, those whose smallest angle lies between two constrained edges (borders,
+    //! features) at a vertex that cannot move: an input corner sharper than min_angle_deg, which
+    //! the repair leaves as it is.
+    int pinned_after = 0;
     int wide_before = 0, wide_after = 0;               //!< triangles with an angle above max_angle_deg
     double min_angle_before = 0, min_angle_after = 0;  //!< degrees
     int collapses = 0, flips = 0, splits = 0, relocations = 0, passes = 0;

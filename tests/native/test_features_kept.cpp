@@ -1,0 +1,124 @@
+// The whole remesh (segment_remesh, both phases, the pipeline's defaults) keeps the input's
+// corners, its border turns over kCornerTurnDeg and its creases: on coarse polyhedra a corner
+// moved by phase 2 costs more than the error bound.
+#include "measures/hausdorff.h"
+#include "measures/quality.h"
+#include "mesh/creases.h"
+#include "mesh/primitives.h"
+#include "remeshing/segment_remeshing.h"
+
+#include <gtest/gtest.h>
+#include <Eigen/Geometry>
+
+#include <cmath>
+
+using namespace lwr;
+
+namespace {
+
+SegmentRemeshReport run_pipeline(SurfaceMesh& mesh) {
+    RemeshOptions rar;
+    rar.feature_angle_deg = kDefaultCreaseAngleDeg;
+    return segment_remesh(mesh, rar, SmallAngleOptions{});
+}
+
+//! The distance from p to the nearest vertex of m.
+double nearest_vertex(const SurfaceMesh& m, const Vec3& p) {
+    double best = INFINITY;
+    for (int v = 0; v < m.vertices_size(); ++v)
+        if (!m.is_deleted_vertex(v)) best = std::min(best, (m.position(v) - p).norm());
+    return best;
+}
+
+//! Every listed input vertex is a vertex of the result, where it was; the result is within the
+//! default bound of the input.
+SegmentRemeshReport expect_kept(const MeshArrays& in, const std::vector<int>& vertices) {
+    SurfaceMesh mesh = SurfaceMesh::from_arrays(in.V, in.F);
+    const SegmentRemeshReport r = run_pipeline(mesh);
+    EXPECT_EQ(mesh.check_invariants(), "");
+    mesh.garbage_collection();
+    const double diagonal = bounding_box_diagonal(in.V);
+    for (int v : vertices) EXPECT_LT(nearest_vertex(mesh, in.V.row(v).transpose()), 1e-9 * diagonal) << "vertex " << v;
+    EXPECT_LE(hausdorff_percent(in.V, in.F, mesh.points(), mesh.faces()), 100 * kDefaultMaxErrorFraction * 1.05);
+    EXPECT_GT(r.kept_corners, 0);
+    return r;
+}
+
+//! The border vertices of \p in where the border turns by more than kCornerTurnDeg.
+std::vector<int> border_turns(const MeshArrays& in) {
+    const SurfaceMesh m = SurfaceMesh::from_arrays(in.V, in.F);
+    std::vector<int> out;
+    for (int v = 0; v < m.vertices_size(); ++v) {
+        if (!m.is_border_vertex(v)) continue;
+        std::vector<int> ends;
+        m.for_each_outgoing(v, [&](int h) {
+            if (m.is_border_edge(SurfaceMesh::edge(h))) ends.push_back(m.to_vertex(h));
+        });
+        const Vec3 a = m.position(v) - m.position(ends[0]), b = m.position(ends[1]) - m.position(v);
+        if (std::atan2(a.cross(b).norm(), a.dot(b)) * 180 / M_PI > kCornerTurnDeg) out.push_back(v);
+    }
+    return out;
+}
+
+}  // namespace
+
+TEST(FeaturesKept, BoxKeepsItsCorners) {
+    const MeshArrays in = box(1);  // 8 corners, 12 creases of 90 degrees
+    std::vector<int> all;
+    for (int v = 0; v < in.V.rows(); ++v) all.push_back(v);
+    expect_kept(in, all);
+}
+
+TEST(FeaturesKept, PyramidKeepsItsApexAndBase) {
+    // A long square pyramid (CGAL's pyramid.off): edges bent by 50 to 90 degrees.
+    MeshArrays in;
+    in.V.resize(5, 3);
+    in.V << -1, -0.5, -0.5, -1, -0.5, 0.5, -1, 0.5, 0.5, -1, 0.5, -0.5, 1, 0, 0;
+    in.F.resize(6, 3);
+    in.F << 1, 0, 4, 2, 1, 4, 3, 2, 4, 0, 3, 4, 0, 1, 2, 0, 2, 3;
+    const SegmentRemeshReport r = expect_kept(in, {0, 1, 2, 3, 4});
+    // The apex's faces have 27.3 degrees between two kept edges: those four are left as they are
+    // (and said), not split again and again.
+    EXPECT_EQ(r.angles.pinned_after, 4);
+    EXPECT_EQ(r.angles.bad_after, 4);
+    EXPECT_LT(r.angles.splits, 60);
+}
+
+TEST(FeaturesKept, LShapedSheetKeepsItsBorderTurns) {
+    // An L of three unit squares, folded by 40 degrees along x = 1, and a border vertex (8) where
+    // the border turns by 7 degrees only.
+    MeshArrays in;
+    in.V.resize(9, 3);
+    const double c = std::cos(40 * M_PI / 180), s = std::sin(40 * M_PI / 180);
+    in.V << 0, 0, 0, 1, 0, 0, 1 + c, 0, s, 1 + c, 1, s, 1, 1, 0, 1, 2, 0, 0, 2, 0, 0, 1, 0, 1 + 0.5 * c, -0.03, 0.5 * s;
+    in.F.resize(7, 3);
+    in.F << 0, 1, 4, 0, 4, 7, 7, 4, 5, 7, 5, 6, 1, 8, 4, 8, 2, 3, 8, 3, 4;
+    const std::vector<int> turns = border_turns(in);
+    ASSERT_EQ(turns, (std::vector<int>{0, 1, 2, 3, 4, 5, 6}));  // not 7 (straight) nor 8 (7 degrees)
+    expect_kept(in, turns);
+}
+
+TEST(ScaleFeatures, FindsABoxsCreasesAndCornersButNothingOnASphere) {
+    const SurfaceMesh cube = SurfaceMesh::from_arrays(box(1).V, box(1).F);
+    const ScaleFeatures f = scale_features(cube, 0.002 * bounding_box_diagonal(cube.points()));
+    EXPECT_EQ(f.creases.size(), 12u);
+    EXPECT_EQ(f.corners.size(), 8u);
+    const MeshArrays ball = icosphere(3);
+    const SurfaceMesh sphere = SurfaceMesh::from_arrays(ball.V, ball.F);
+    const ScaleFeatures g = scale_features(sphere, 0.002 * bounding_box_diagonal(ball.V));
+    EXPECT_TRUE(g.creases.empty());
+    EXPECT_TRUE(g.corners.empty());
+}
+
+TEST(ScaleFeatures, AGentleBendIsACreaseOnlyWhereItsChordCutsBeyondTheBound) {
+    // Two unit squares meeting at 20 degrees: the cut at a unit scale is 0.5 sin(10 deg) = 0.087.
+    MeshArrays in;
+    in.V.resize(6, 3);
+    const double c = std::cos(20 * M_PI / 180), s = std::sin(20 * M_PI / 180);
+    in.V << 0, 0, 0, 1, 0, 0, 1 + c, 0, s, 0, 1, 0, 1, 1, 0, 1 + c, 1, s;
+    in.F.resize(4, 3);
+    in.F << 0, 1, 4, 0, 4, 3, 1, 2, 5, 1, 5, 4;
+    const SurfaceMesh m = SurfaceMesh::from_arrays(in.V, in.F);
+    EXPECT_EQ(scale_features(m, 0.087 / kFeatureCutBounds * 0.9).creases.size(), 1u);
+    EXPECT_TRUE(scale_features(m, 0.087 / kFeatureCutBounds * 1.1).creases.empty());
+}
