@@ -80,7 +80,7 @@ std::vector<int> cone_vertices(const SurfaceMesh& m, double min_height) {
     return cones;
 }
 
-ScaleFeatures scale_features(const SurfaceMesh& m, double max_error) {
+ScaleFeatures scale_features(const SurfaceMesh& m, double max_error, double min_angle_deg) {
     ScaleFeatures out;
     const double cut = kFeatureCutBounds * max_error;
     double total = 0;
@@ -103,6 +103,42 @@ ScaleFeatures scale_features(const SurfaceMesh& m, double max_error) {
             out.creases.push_back(e);
         }
     }
+    // A crease that makes a wedge sharper than min_angle_deg with the next line around a vertex
+    // is left free: kept, it would pin triangles narrower than that (a pyramid's apex, a crease
+    // meeting a border at a sharp angle); the error bound keeps it as well as it can.
+    std::vector<int> sharp;
+    for (int v = 0; v < m.vertices_size(); ++v) {
+        if (m.is_deleted_vertex(v) || m.is_isolated(v)) continue;
+        m.for_each_outgoing(v, [&](int h) {
+            if (!line[SurfaceMesh::edge(h)] || m.is_border_halfedge(h)) return;
+            double wedge = 0;
+            for (int g = h;;) {
+                const int b = m.prev(g);
+                wedge += angle_between(m.position(m.to_vertex(g)) - m.position(v),
+                                       m.position(m.from_vertex(b)) - m.position(v));
+                g = SurfaceMesh::opposite(b);
+                if (line[SurfaceMesh::edge(g)]) {
+                    if (wedge < min_angle_deg) {
+                        sharp.push_back(SurfaceMesh::edge(h));
+                        sharp.push_back(SurfaceMesh::edge(g));
+                    }
+                    return;
+                }
+                if (m.is_border_halfedge(g) || g == h) return;
+            }
+        });
+    }
+    // Where such creases meet, the corner stays all the same (the pyramid's apex).
+    std::vector<char> corner(m.vertices_size(), 0);
+    for (int e : sharp)
+        for (int i : {0, 1}) {
+            const int v = m.to_vertex(2 * e + i);
+            int lines = 0;
+            m.for_each_outgoing(v, [&](int h) { lines += line[SurfaceMesh::edge(h)] != 0; });
+            if (lines > 2) corner[v] = 1;
+        }
+    for (int e : sharp)
+        if (!m.is_border_edge(e)) line[e] = 0;
     // A crease continues into another line at one end at least: a lone sharp edge is a scan's
     // tip or fold, no line of the shape.
     auto lines_at = [&](int v) {
@@ -116,7 +152,6 @@ ScaleFeatures scale_features(const SurfaceMesh& m, double max_error) {
     for (int e : lone) line[e] = 0;
     out.creases.erase(std::remove_if(out.creases.begin(), out.creases.end(), [&](int e) { return !line[e]; }),
                       out.creases.end());
-    std::vector<char> corner(m.vertices_size(), 0);
     for (int v = 0; v < m.vertices_size(); ++v) {
         if (m.is_deleted_vertex(v) || m.is_isolated(v)) continue;
         int lines = 0, ends[2] = {-1, -1};
@@ -133,7 +168,7 @@ ScaleFeatures scale_features(const SurfaceMesh& m, double max_error) {
             const double length = std::min({(p - a).norm(), (b - p).norm(), scale});
             keep = turn > kCornerTurnDeg || 0.5 * length * std::sin(0.5 * turn * M_PI / 180.0) > cut;
         }
-        corner[v] = keep;
+        corner[v] = corner[v] || keep;
     }
     for (int v = 0; v < m.vertices_size(); ++v)
         if (corner[v]) out.corners.push_back(v);

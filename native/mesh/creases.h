@@ -57,8 +57,9 @@ constexpr double kFeatureCutBounds = 4;
 //! bound (0.2 % of the diagonal) its mean edge is over 1.6 % of the diagonal.
 struct ScaleFeatures {
     //! Interior edges bent by more than kMinCreaseDeg (with reliable normals, is_sharp_edge())
-    //! whose chord cut is beyond the bound and which continue into another such edge or a border
-    //! at one end at least, in increasing order.
+    //! whose chord cut is beyond the bound, which make no wedge sharper than min_angle_deg with
+    //! another line and continue into another such edge or a border at one end at least, in
+    //! increasing order.
     std::vector<int> creases;
     //! Vertices, in increasing order, where more than two lines (those creases and border edges)
     //! meet, where one ends, where two meet and turn by more than kCornerTurnDeg or by a cut
@@ -66,7 +67,9 @@ struct ScaleFeatures {
     //! cuts.)
     std::vector<int> corners;
 };
+//! Creases that make a wedge sharper than \p min_angle_deg with the next line around a vertex are
+//! left out (kept, they would pin triangles that narrow).
 //! \pre max_error > 0 (infinity: only the turns over kCornerTurnDeg and the junctions count)
-ScaleFeatures scale_features(const SurfaceMesh& m, double max_error);
+ScaleFeatures scale_features(const SurfaceMesh& m, double max_error, double min_angle_deg = 0);
 
 }  // namespace lwr

@@ -21,14 +21,18 @@ struct SegmentRemeshReport {
     double seconds = 0;
 };
 
-//! Remeshes \p mesh in place in the two phases of the paper. Phase 1: every vertex on a label
-//! boundary is locked and every label-boundary edge constrained, then remesh(mesh, rar). Phase 2:
-//! those locks are cleared (the caller's own locked vertices stay locked) and no edge stays
-//! constrained (label boundaries, creases of rar.feature_angle_deg and the caller's features may
-//! all move, within the error bound; borders stay borders); then remove_small_angles() against
+//! Remeshes \p mesh in place in the two phases of the paper. First the input's features at its
+//! own scale (scale_features() with the phase-2 bound: a coarse polyhedron's corners and edges, a
+//! sheet's outline) are locked (corners) and constrained (creases) for both phases. Phase 1: every
+//! vertex on a label boundary is locked and every label-boundary edge constrained, then
+//! remesh(mesh, rar). Phase 2: those locks are cleared (the caller's own locked vertices and the
+//! kept corners stay locked) and only the edges on kept creases stay constrained (label
+//! boundaries, creases of rar.feature_angle_deg and the caller's features may all move, within
+//! the error bound; borders stay borders); then remove_small_angles() against
 //! the surface \p mesh had on entry (with its vertices as reference_points). angles.max_error == 0 means 0.002 * that
 //! surface's bbox diagonal. Labels stay on the faces throughout. Last, the degenerate faces phase 2 could not repair
-//! are removed (remove_degenerate_faces), so that none leaves the pipeline. \throw std::invalid_argument for a mesh
+//! are removed (remove_degenerate_faces), so that none leaves the pipeline. The result has no locks
+//! but the caller's and no constrained edges. \throw std::invalid_argument for a mesh
 //! without faces and for invalid options (see remesh()
 //!        and remove_small_angles())
 //! \throw Cancelled when a progress callback asks to stop

@@ -327,6 +327,17 @@ private:
                 break;
             h = g;
         }
+        // Splitting the edge across a wedge narrower than 2 theta between two constrained edges
+        // at a vertex that cannot move would divide it: a half narrower than theta, unrepairable.
+        for (int g : {h, SurfaceMesh::opposite(h)}) {
+            if (m_.is_border_halfedge(g)) continue;
+            const int n = m_.next(g), p = m_.prev(g), apex = m_.to_vertex(n);
+            if (ed_.constrained(SurfaceMesh::edge(n)) && ed_.constrained(SurfaceMesh::edge(p)) &&
+                ed_.freedom(apex) == Freedom::Fixed &&
+                triangle_angles(m_.position(apex), m_.position(m_.from_vertex(g)), m_.position(m_.to_vertex(g)))[0] <
+                    2 * theta_)
+                return false;
+        }
         const int e = SurfaceMesh::edge(h);
         const Vec3& u = m_.position(m_.from_vertex(h));
         const Vec3& w = m_.position(m_.to_vertex(h));

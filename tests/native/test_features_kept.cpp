@@ -30,16 +30,17 @@ double nearest_vertex(const SurfaceMesh& m, const Vec3& p) {
     return best;
 }
 
-//! Every listed input vertex is a vertex of the result, where it was; the result is within the
-//! default bound of the input.
-SegmentRemeshReport expect_kept(const MeshArrays& in, const std::vector<int>& vertices) {
+//! Every listed input vertex is a vertex of the result, where it was; with \p bound the result is
+//! within the default bound of the input.
+SegmentRemeshReport expect_kept(const MeshArrays& in, const std::vector<int>& vertices, bool bound = true) {
     SurfaceMesh mesh = SurfaceMesh::from_arrays(in.V, in.F);
     const SegmentRemeshReport r = run_pipeline(mesh);
     EXPECT_EQ(mesh.check_invariants(), "");
     mesh.garbage_collection();
     const double diagonal = bounding_box_diagonal(in.V);
     for (int v : vertices) EXPECT_LT(nearest_vertex(mesh, in.V.row(v).transpose()), 1e-9 * diagonal) << "vertex " << v;
-    EXPECT_LE(hausdorff_percent(in.V, in.F, mesh.points(), mesh.faces()), 100 * kDefaultMaxErrorFraction * 1.05);
+    if (bound)
+        EXPECT_LE(hausdorff_percent(in.V, in.F, mesh.points(), mesh.faces()), 100 * kDefaultMaxErrorFraction * 1.05);
     EXPECT_GT(r.kept_corners, 0);
     return r;
 }
@@ -70,18 +71,35 @@ TEST(FeaturesKept, BoxKeepsItsCorners) {
 }
 
 TEST(FeaturesKept, PyramidKeepsItsApexAndBase) {
-    // A long square pyramid (CGAL's pyramid.off): edges bent by 50 to 90 degrees.
+    // A long square pyramid (CGAL's pyramid.off): edges bent by 87 to 95 degrees, meeting at the
+    // apex at 27.3 degrees. The corners stay; the edges to the apex are free (kept, they would
+    // pin triangles of 27.3 degrees), so the bound is not promised here.
     MeshArrays in;
     in.V.resize(5, 3);
     in.V << -1, -0.5, -0.5, -1, -0.5, 0.5, -1, 0.5, 0.5, -1, 0.5, -0.5, 1, 0, 0;
     in.F.resize(6, 3);
     in.F << 1, 0, 4, 2, 1, 4, 3, 2, 4, 0, 3, 4, 0, 1, 2, 0, 2, 3;
-    const SegmentRemeshReport r = expect_kept(in, {0, 1, 2, 3, 4});
-    // The apex's faces have 27.3 degrees between two kept edges: those four are left as they are
-    // (and said), not split again and again.
-    EXPECT_EQ(r.angles.pinned_after, 4);
-    EXPECT_EQ(r.angles.bad_after, 4);
-    EXPECT_LT(r.angles.splits, 60);
+    expect_kept(in, {0, 1, 2, 3, 4}, false);
+    const ScaleFeatures f =
+        scale_features(SurfaceMesh::from_arrays(in.V, in.F), 0.002 * bounding_box_diagonal(in.V), kDefaultMinAngleDeg);
+    EXPECT_EQ(f.creases.size(), 4u);  // the base's
+    EXPECT_EQ(f.corners, (std::vector<int>{0, 1, 2, 3, 4}));
+}
+
+TEST(FeaturesKept, SharpBorderCornerIsLeftAndSaid) {
+    // A flat triangle with a corner of 20 degrees: its corners are kept, so its triangles there
+    // keep an angle of 20 degrees; the repair leaves them (no splitting them again and again) and
+    // the report counts them.
+    MeshArrays in;
+    in.V.resize(3, 3);
+    const double t = std::tan(10 * M_PI / 180);
+    in.V << 0, 0, 0, 1, -t, 0, 1, t, 0;
+    in.F.resize(1, 3);
+    in.F << 0, 1, 2;
+    const SegmentRemeshReport r = expect_kept(in, {0, 1, 2});
+    EXPECT_GE(r.angles.pinned_after, 1);
+    EXPECT_EQ(r.angles.bad_after, r.angles.pinned_after);
+    EXPECT_LT(r.angles.splits, 40);
 }
 
 TEST(FeaturesKept, LShapedSheetKeepsItsBorderTurns) {
