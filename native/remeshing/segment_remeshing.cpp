@@ -49,7 +49,9 @@ SegmentRemeshReport segment_remesh(SurfaceMesh& mesh, const RemeshOptions& rar, 
     // The input's corners, border turns and creases that a remesh at its scale would cut beyond
     // the bound are kept through both phases (a box's corners and edges, a sheet's outline):
     // the corners locked, the creases constrained.
-    const ScaleFeatures features = scale_features(mesh, phase2.max_error, phase2.min_angle_deg);
+    // Without creases asked for (feature_angle_deg 0), only the border's corners.
+    const double crease_error = rar.feature_angle_deg > 0 ? phase2.max_error : INFINITY;
+    const ScaleFeatures features = scale_features(mesh, crease_error, phase2.min_angle_deg);
     std::set<Key> kept = caller_locked;
     for (int v : features.corners) {
         if (!mesh.is_locked(v)) ++report.kept_corners;

@@ -22,8 +22,9 @@ struct SegmentRemeshReport {
 };
 
 //! Remeshes \p mesh in place in the two phases of the paper. First the input's features at its
-//! own scale (scale_features() with the phase-2 bound: a coarse polyhedron's corners and edges, a
-//! sheet's outline) are locked (corners) and constrained (creases) for both phases. Phase 1: every
+//! own scale (scale_features() with the phase-2 bound and min_angle_deg: a coarse polyhedron's
+//! corners and edges, a sheet's outline; with rar.feature_angle_deg 0 the border's corners alone)
+//! are locked (corners) and constrained (creases) for both phases. Phase 1: every
 //! vertex on a label boundary is locked and every label-boundary edge constrained, then
 //! remesh(mesh, rar). Phase 2: those locks are cleared (the caller's own locked vertices and the
 //! kept corners stay locked) and only the edges on kept creases stay constrained (label

@@ -140,3 +140,14 @@ TEST(ScaleFeatures, AGentleBendIsACreaseOnlyWhereItsChordCutsBeyondTheBound) {
     EXPECT_EQ(scale_features(m, 0.087 / kFeatureCutBounds * 0.9).creases.size(), 1u);
     EXPECT_TRUE(scale_features(m, 0.087 / kFeatureCutBounds * 1.1).creases.empty());
 }
+
+TEST(FeaturesKept, NoCreasesWhenNoneAreAskedFor) {
+    // Crease angle 0 keeps no creases: the box's corners and edges may move (within the bound).
+    const MeshArrays in = box(1);
+    SurfaceMesh mesh = SurfaceMesh::from_arrays(in.V, in.F);
+    RemeshOptions rar;
+    rar.feature_angle_deg = 0;
+    const SegmentRemeshReport r = segment_remesh(mesh, rar, SmallAngleOptions{});
+    EXPECT_EQ(r.kept_creases, 0);
+    EXPECT_EQ(r.kept_corners, 0);
+}
