@@ -41,6 +41,9 @@ constexpr double kRepairShare = 0.5;
 bool pinned_small_angle(const LocalEditor& ed, int f) {
     const SurfaceMesh& m = ed.mesh();
     const int h0 = m.halfedge_of_face(f);
+    int constrained = 0;  // cheap test first: most faces have no constrained edge
+    for (int g = h0, k = 0; k < 3; ++k, g = m.next(g)) constrained += ed.constrained(SurfaceMesh::edge(g));
+    if (constrained < 2) return false;
     int h = h0, corner = -1;
     double smallest = 181;
     do {  // the corner at from_vertex(h), between edge(h) and edge(prev(h))
