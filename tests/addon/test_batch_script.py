@@ -271,13 +271,14 @@ def test_threads_argument_reaches_the_core(tmp_path, run_main):
 
 def test_missed_error_bound_is_reported(tmp_path, run_main):
     """A sphere remeshed at twice its edge length under a bound no chord can keep (1e-6 of the
-    radius): the report and one WARNING line naming both figures say that it was missed."""
+    radius), with no creases kept (at that bound every edge of it would be one): the report and
+    one WARNING line naming both figures say that it was missed."""
     from livewire_remesh import core
     V, F = core.icosphere(2)
     core.write_mesh(str(tmp_path / "sphere.off"), V, F)
     out = tmp_path / "out"
     proc = run_main(tmp_path / "sphere.off", "--output-dir", out, "--edge-length", "0.6",
-                    "--max-error", "1e-6")
+                    "--max-error", "1e-6", "--crease-angle", "0")
     assert proc.returncode == 0, proc.stdout + proc.stderr
     report = json.loads((out / "sphere_report.json").read_text())
     check_report(report, proc, curves=False)
