@@ -39,8 +39,9 @@ SegmentRemeshReport expect_kept(const MeshArrays& in, const std::vector<int>& ve
     mesh.garbage_collection();
     const double diagonal = bounding_box_diagonal(in.V);
     for (int v : vertices) EXPECT_LT(nearest_vertex(mesh, in.V.row(v).transpose()), 1e-9 * diagonal) << "vertex " << v;
-    if (bound)
+    if (bound) {
         EXPECT_LE(hausdorff_percent(in.V, in.F, mesh.points(), mesh.faces()), 100 * kDefaultMaxErrorFraction * 1.05);
+    }
     EXPECT_GT(r.kept_corners, 0);
     return r;
 }
