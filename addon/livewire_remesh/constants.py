@@ -61,6 +61,12 @@ SEGMENT_TRACE_SHARE = 0.3
 # How often the UI timer polls a running native job (seconds).
 JOB_POLL_INTERVAL = 0.1
 
+# The live-wire tool's start reads a mesh in Edit Mode from its edit mesh in slices of this many
+# vertices, faces or n-gon corners (a fraction of a millisecond each), as many per timer tick as
+# fit in the budget (seconds: a share of a 60 Hz frame), so no tick holds Blender for long.
+EDIT_READ_SLICE = 2048
+EDIT_READ_BUDGET = 0.004
+
 # The live-wire tool snaps to a control vertex within this many pixels (times the UI scale), as
 # the knife tool snaps.
 DRAW_SNAP_PIXELS = 10

@@ -66,6 +66,14 @@ def mesh_vertices(obj):
     return _vertices(obj.data)
 
 
+def face_count(obj):
+    """Polygons of the object's mesh as they are now (in Edit Mode its edit mesh's)."""
+    if obj.mode == 'EDIT':
+        import bmesh
+        return len(bmesh.from_edit_mesh(obj.data).faces)
+    return len(obj.data.polygons)
+
+
 def face_reads(mesh):
     """The face reads of ``mesh_triangles`` one at a time, for a caller that spreads them over
     several event-loop ticks (the live-wire tool's start). A generator: each ``next()`` does one
@@ -94,18 +102,106 @@ def face_reads(mesh):
     return {"loops": loops, "starts": starts, "totals": totals}
 
 
+def edit_mesh_reads(mesh, size=C.EDIT_READ_SLICE):
+    """The reads of ``face_reads``, and the positions, of a mesh in Edit Mode, straight from its
+    edit mesh (``bmesh.from_edit_mesh``: no copy, where ``Object.update_from_editmode`` copies
+    the whole edit mesh into the mesh in one call). A generator: each ``next()`` reads one slice
+    (``size`` vertices, faces, or n-gon corners) and yields (what it read, how many); it returns
+    the ``parts`` of ``triangles_from_reads``, with the positions V (float64 n x 3) added. Raises
+    ValueError when the edit mesh changes between slices.
+
+    V, F and their vertex indices are those ``mesh_triangles`` gives after the sync: a vertex's
+    index is its place in the edit mesh, the one it takes when the edit mesh is written back;
+    tris and quads are split as ``face_reads`` splits them, n-gons by Blender's tessellation of a
+    mesh (the one Object Mode reads) made of their corners alone."""
+    import bmesh
+    bm = bmesh.from_edit_mesh(mesh)
+    counts = (len(bm.verts), len(bm.faces))
+
+    def check():
+        if (len(bm.verts), len(bm.faces)) != counts:
+            raise ValueError("'%s' changed while the live-wire tool read it (%d vertices, %d "
+                             "faces, then %d and %d)" % ((mesh.name,) + counts
+                                                         + (len(bm.verts), len(bm.faces))))
+        bm.verts.index_update()     # indices are their places (a no-op while they are)
+
+    nv, nf = counts
+    V = np.empty((nv, 3), dtype=np.float64)
+    for a in range(0, nv, size):
+        check()
+        part = bm.verts[a:a + size]
+        V[a:a + len(part)] = [v.co[:] for v in part]
+        yield "reading the vertices", len(part)
+    totals = np.empty(nf, dtype=np.int64)
+    loops = []
+    for a in range(0, nf, size):
+        check()
+        part = bm.faces[a:a + size]
+        totals[a:a + len(part)] = [len(f.verts) for f in part]
+        loops.append(np.array([v.index for f in part for v in f.verts], dtype=np.int32))
+        yield "reading the faces", len(part)
+    # Joining the slices is left to triangles_from_reads (off the main thread) unless n-gons
+    # need them here.
+    parts = {"V": V, "loops": loops, "totals": totals}
+    ngons = np.flatnonzero(totals > 4)
+    if len(ngons):
+        loops = parts["loops"] = _joined(loops)
+        starts = parts["starts"] = np.cumsum(totals) - totals
+        pieces, k = [], 0
+        corners = np.cumsum(totals[ngons])
+        while k < len(ngons):
+            # As many n-gons as fit in ``size`` corners, at least one.
+            done = int(corners[k - 1]) if k else 0
+            end = max(k + 1, int(np.searchsorted(corners, done + size, 'right')))
+            pieces.append(_ngon_triangles(V, loops, starts[ngons[k:end]], totals[ngons[k:end]]))
+            yield "splitting the n-gons", int(corners[end - 1]) - done
+            k = end
+        parts["ngon_F"] = np.concatenate(pieces)
+    return parts
+
+
+def _joined(arrays):
+    return np.concatenate(arrays) if len(arrays) else np.empty(0, dtype=np.int32)
+
+
+def _ngon_triangles(V, loops, starts, totals):
+    """Blender's loop triangles (vertex indices, int32 m x 3) of the polygons whose corners are
+    ``loops[starts[i]:starts[i] + totals[i]]``, from a scratch mesh holding those polygons alone
+    (one vertex per corner: a polygon's triangles depend on its corners' positions only)."""
+    corners = np.concatenate([loops[s:s + n] for s, n in zip(starts.tolist(), totals.tolist())])
+    mesh = bpy.data.meshes.new("livewire_remesh n-gons")
+    try:
+        mesh.vertices.add(len(corners))
+        mesh.vertices.foreach_set("co", V[corners].astype(np.float32).ravel())
+        mesh.loops.add(len(corners))
+        mesh.loops.foreach_set("vertex_index", np.arange(len(corners), dtype=np.int32))
+        mesh.polygons.add(len(totals))
+        mesh.polygons.foreach_set("loop_start", (np.cumsum(totals) - totals).astype(np.int32))
+        mesh.polygons.foreach_set("loop_total", totals.astype(np.int32))
+        mesh.update()
+        mesh.calc_loop_triangles()
+        return corners[_loop_triangles(mesh)]
+    finally:
+        bpy.data.meshes.remove(mesh)
+
+
 def triangles_from_reads(parts):
-    """F (int32 m x 3) of what ``face_reads`` read: polygon p's triangles in polygon order, its
-    corners k = 0..n-3 giving (l0, l(k+1), l(k+2)), as Blender's loop triangles of tris and
-    quads."""
+    """F (int32 m x 3) of what ``face_reads`` or ``edit_mesh_reads`` read: polygon p's
+    triangles in polygon order, its corners k = 0..n-3 giving (l0, l(k+1), l(k+2)), as Blender's
+    loop triangles of tris and quads; n-gons' rows from ``ngon_F`` when read apart."""
     if "F" in parts:
         return parts["F"]
-    starts, totals, loops = parts["starts"], parts["totals"], parts["loops"]
+    totals, loops = parts["totals"], parts["loops"]
+    loops = _joined(loops) if isinstance(loops, list) else loops
+    starts = parts["starts"] if "starts" in parts else np.cumsum(totals) - totals
     count = totals.astype(np.int64) - 2
     first = np.repeat(starts.astype(np.int64), count)
     k = np.arange(len(first)) - np.repeat(np.cumsum(count) - count, count)
     corners = np.stack([first, first + 1 + k, first + 2 + k], axis=1)
-    return np.ascontiguousarray(loops[corners], dtype=np.int32)
+    F = np.ascontiguousarray(loops[corners], dtype=np.int32)
+    if "ngon_F" in parts:
+        F[np.repeat(totals > 4, count)] = parts["ngon_F"]
+    return F
 
 
 def mesh_to_arrays(obj_or_mesh):

@@ -2,10 +2,11 @@
 and the "Live-wire" tool of Edit Mode's toolbar that starts it.
 
 At tool start the main thread only reads the mesh into arrays, one read per event-loop tick
-(convert.face_reads), so no handler holds Blender for long; a worker thread then makes the
-triangles of what was read, checks them and builds the mesh's LiveWire and its RayCaster (the
-last ones are kept for the next start on the same mesh). Each click seeds the LiveWire in
-another thread (live_drawing.SeedWorker), and the paths drawn and stored are the native
+(convert.face_reads; in Edit Mode the edit mesh itself, in slices, as many per tick as fit in a
+few milliseconds: convert.edit_mesh_reads), so no handler holds Blender for long; a worker
+thread then makes the triangles of what was read, checks them and builds the mesh's LiveWire
+and its RayCaster (the last ones are kept for the next start on the same mesh). Each click
+seeds the LiveWire in another thread (live_drawing.SeedWorker), and the paths drawn and stored are the native
 LiveWire's. Picking (the native ray cast on the same triangles the LiveWire has, so indices
 agree) and drawing are the only work done here.
 """
@@ -46,6 +47,8 @@ _built = {"last": None}
 # Per-event handler times of the last run (seconds), for bench/ and the UI tests; timer ticks
 # also by what they did ("TIMER reading the faces", "TIMER ready", ...).
 last_stats = {}
+# The mesh reads of the last run's start, per timer tick: [(what, how many or None, seconds)].
+last_reads = []
 
 
 def _is_navigation(event):
@@ -106,11 +109,14 @@ class _Tool:
     """Everything one run of the tool holds. Plain Python: the draw callback and the clean-up
     never touch the operator, which Blender may have freed."""
 
-    def __init__(self, context, obj, V, reads, region, edit_index):
+    def __init__(self, context, obj, V, reads, faces, region, edit_index):
         self.obj_name = obj.name
-        self.V, self.F = V, None
-        self.reads = reads           # convert.face_reads under way, until the worker starts
-        self.faces = len(obj.data.polygons)
+        self.V, self.F = V, None     # V None: the reads give it (Edit Mode)
+        self.reads = reads           # the mesh reads under way, until the worker starts
+        # Seconds of reading per timer tick past its first read (0: one read per tick).
+        self.budget = C.EDIT_READ_BUDGET if V is None else 0.0
+        self.read_ticks = []
+        self.faces = faces
         self.window, self.area, self.region = context.window, context.area, region
         self.workspace = context.workspace
         self.edit_index = edit_index
@@ -171,6 +177,7 @@ class _Tool:
         self.timer = None
         last_stats.clear()
         last_stats.update({k: list(v) for k, v in self.stats.items()})
+        last_reads[:] = self.read_ticks
 
     def record(self, kind, seconds):
         self.stats.setdefault(kind, []).append(seconds)
@@ -410,21 +417,27 @@ class LIVEWIRE_REMESH_OT_draw_curve(bpy.types.Operator):
         try:
             obj = validate.mesh_object(context.active_object)
             # Only reading the mesh is done on the main thread (bpy is main-thread only), one
-            # read per tick: the positions here, the faces on the next timer ticks (_read).
-            # Making the triangles, checking them and every build run in the worker.
-            V = convert.mesh_vertices(obj)
+            # read per tick: the positions here, the faces on the next timer ticks (_read). In
+            # Edit Mode all of it from the edit mesh, slice by slice on those ticks (syncing it
+            # into the mesh first would be one long call). Making the triangles, checking them
+            # and every build run in the worker.
+            if obj.mode == 'EDIT':
+                V, reads = None, convert.edit_mesh_reads(obj.data)
+            else:
+                V, reads = convert.mesh_vertices(obj), convert.face_reads(obj.data)
             edit = None
             if self.curve >= 0:
                 curves = obj.livewire_remesh.curves
                 if self.curve >= len(curves):
                     raise ValidationError("'%s' has no curve %d (it has %d)"
                                           % (obj.name, self.curve, len(curves)))
-                validate.curve(curves[self.curve], V, obj.name)
+                if V is not None:
+                    validate.curve(curves[self.curve], V, obj.name)
                 edit = (curves[self.curve].indices(), curves[self.curve].closed)
         except ValueError as exc:
             self.report({'ERROR'}, str(exc))
             return {'CANCELLED'}
-        tool = self._tool = _Tool(context, obj, V, convert.face_reads(obj.data), region,
+        tool = self._tool = _Tool(context, obj, V, reads, convert.face_count(obj), region,
                                   self.curve)
         tool.edit = edit
         tool.start(context)
@@ -521,17 +534,35 @@ class LIVEWIRE_REMESH_OT_draw_curve(bpy.types.Operator):
         return {'RUNNING_MODAL'}
 
     def _read(self):
-        """One read of the mesh's faces per timer tick; after the last, the worker makes the
-        triangles and prepares them."""
+        """One read of the mesh per timer tick (Edit Mode: slices while the tick is within its
+        budget); after the last, the worker makes the triangles and prepares them."""
         tool = self._tool
         start = time.perf_counter()
+        tick = []
+        tool.read_ticks.append(tick)
         try:
-            text = next(tool.reads)
+            while True:
+                t = time.perf_counter()
+                step = next(tool.reads)
+                text, count = step if isinstance(step, tuple) else (step, None)
+                tick.append((text, count, time.perf_counter() - t))
+                if time.perf_counter() - start >= tool.budget:
+                    break
             tool.record("TIMER " + text, time.perf_counter() - start)
         except StopIteration as done:
             tool.record("TIMER last read", time.perf_counter() - start)
             tool.reads = None
-            V, parts, name = tool.V, done.value, tool.obj_name
+            parts, name = done.value, tool.obj_name
+            if tool.V is None:
+                tool.V = parts.pop("V")
+                if tool.edit is not None:
+                    try:
+                        validate.curve(bpy.data.objects[name].livewire_remesh.curves[
+                            tool.edit_index], tool.V, name)
+                    except ValueError as exc:
+                        self.report({'ERROR'}, str(exc))
+                        return {'CANCELLED'}
+            V = tool.V
 
             def build(progress):
                 return _prepare_or_reuse(V, convert.triangles_from_reads(parts), name, progress)
