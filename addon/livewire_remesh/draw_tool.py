@@ -47,7 +47,8 @@ _built = {"last": None}
 # Per-event handler times of the last run (seconds), for bench/ and the UI tests; timer ticks
 # also by what they did ("TIMER reading the faces", "TIMER ready", ...).
 last_stats = {}
-# The mesh reads of the last run's start, per timer tick: [(what, how many or None, seconds)].
+# The mesh reads of the last run's start, per timer tick: [(what, how many or None, seconds,
+# this thread's CPU seconds)].
 last_reads = []
 
 
@@ -407,6 +408,7 @@ class LIVEWIRE_REMESH_OT_draw_curve(bpy.types.Operator):
         return True
 
     def invoke(self, context, event):
+        start = time.perf_counter()
         if _active:
             self.report({'ERROR'}, "The live-wire tool is already running")
             return {'CANCELLED'}
@@ -448,6 +450,7 @@ class LIVEWIRE_REMESH_OT_draw_curve(bpy.types.Operator):
             # The click that started the tool (its keymap) is its first point.
             tool.pending_click = _Click(event)
         context.window_manager.modal_handler_add(self)
+        tool.record("invoke", time.perf_counter() - start)
         return {'RUNNING_MODAL'}
 
     def _ready(self, prepared):
@@ -542,10 +545,10 @@ class LIVEWIRE_REMESH_OT_draw_curve(bpy.types.Operator):
         tool.read_ticks.append(tick)
         try:
             while True:
-                t = time.perf_counter()
+                t, cpu = time.perf_counter(), time.thread_time()
                 step = next(tool.reads)
                 text, count = step if isinstance(step, tuple) else (step, None)
-                tick.append((text, count, time.perf_counter() - t))
+                tick.append((text, count, time.perf_counter() - t, time.thread_time() - cpu))
                 if time.perf_counter() - start >= tool.budget:
                     break
             tool.record("TIMER " + text, time.perf_counter() - start)

@@ -2,7 +2,9 @@
 returns well within a frame budget (it only reads the positions; the faces are read one read per
 timer tick, and the triangles, the check, the LiveWire and the RayCaster are made in a worker
 thread while the header shows what is being done), no handler of the tool takes long, and the
-triangles the tool made of the faces are Blender's own loop triangles.
+triangles the tool made of the faces are Blender's own loop triangles. In Edit Mode the tool reads
+the edit mesh itself over many ticks, each one stopping once it has spent its budget, and gets the
+arrays Object Mode reads (so it reuses what the Object Mode start prepared).
 
     xvfb-run -a -s "-screen 0 1600x1000x24" blender --factory-startup --enable-event-simulate \
         --python tests/ui/test_draw_tool_start.py -- --out build/ui
@@ -19,7 +21,7 @@ import bpy  # noqa: E402
 import numpy as np  # noqa: E402
 
 import ui_harness as H  # noqa: E402
-from livewire_remesh import convert, draw_tool  # noqa: E402
+from livewire_remesh import constants as C, convert, draw_tool  # noqa: E402
 
 OUT = H.args().out
 # Generous bounds, so a busy machine does not fail the test; the figures are printed (and kept in
@@ -99,41 +101,92 @@ def test():
     # best of them, as a busy machine may stall any one.
     invokes, worst_handlers = [], []
     for run in ("first start", "second start (prepared mesh kept)", "third start"):
-        seconds, tool = timed_start(view)
-        # The invoke returned before the mesh was prepared: the worker builds meanwhile.
-        prepared_at_return = tool.drawing is not None
-        yield from H.until(lambda: tool.drawing is not None, 120, "the tool to be ready")
-        assert tool.caster.face_count == triangles and len(tool.F) == triangles
-        # The tool's triangles of quads and tris (from the polygons' loops) are Blender's.
-        assert np.array_equal(tool.F, loop_triangles(obj.data))
-        assert (convert.mesh_triangles(obj)[1] == tool.F).all()
-        # Once ready, it picks: the vertex under the middle of the view is on the sphere.
-        mid = (view.region.width // 2, view.region.height // 2)
-        view.move(mid)
-        yield from H.frames(3)
-        assert tool.hover is not None
-        yield from view.click(mid)
-        yield from H.until(lambda: tool.drawing.worker.idle, 120, "the first seed")
-        view.move((mid[0] + 40, mid[1] + 30))
-        yield from H.frames(3)
-        yield from view.key('ESC', mid)
-        yield from H.until(lambda: not draw_tool._active, 30, "the tool to end")
-        stats = draw_tool.last_stats
-        read = time.perf_counter()
-        convert.mesh_triangles(obj)         # the one-call read the tool spreads over ticks
-        read = time.perf_counter() - read
-        handlers = {k: 1000 * max(v) for k, v in stats.items()}
-        print("live-wire tool %s on %d triangles: invoke %.1f ms (mesh_triangles in one call: "
-              "%.1f ms; prepared at return: %s); longest handler per event type, ms: %s" % (
-                  run, triangles, 1000 * seconds, 1000 * read, prepared_at_return,
-                  ", ".join("%s %.1f" % kv for kv in sorted(handlers.items()))), flush=True)
-        assert not prepared_at_return
-        assert 'MOUSEMOVE' in stats and 'TIMER' in stats, sorted(stats)
+        seconds, handlers = yield from start_and_use(view, obj, triangles, run)
         invokes.append(seconds)
         worst_handlers.append(max(handlers.values()) / 1000)
     assert min(invokes) < INVOKE_BOUND, "invokes took %s ms" % [round(1000 * t) for t in invokes]
     assert min(worst_handlers) < HANDLER_BOUND, "longest handlers: %s ms" % [
         round(1000 * t) for t in worst_handlers]
+
+    # Edit Mode: the same mesh read from the edit mesh, slice by slice.
+    with view.override():
+        bpy.ops.object.mode_set(mode='EDIT')
+    yield from H.frames(3)
+    kept = draw_tool._built["last"][1]
+    sync = time.perf_counter()
+    obj.update_from_editmode()          # the one call the tool's reads replace
+    sync = time.perf_counter() - sync
+    _, handlers = yield from start_and_use(view, obj, triangles, "Edit Mode start", kept)
+    check_spread(draw_tool.last_reads, obj, handlers, sync)
+    with view.override():
+        bpy.ops.object.mode_set(mode='OBJECT')
+
+
+def start_and_use(view, obj, triangles, run, kept=None):
+    """Start the tool, check what it read, pick, click, move, Esc; (invoke seconds, the longest
+    handler per event type in ms). ``kept``: the preparation the start must reuse."""
+    seconds, tool = timed_start(view)
+    # The invoke returned before the mesh was prepared: the worker builds meanwhile.
+    prepared_at_return = tool.drawing is not None
+    yield from H.until(lambda: tool.drawing is not None, 120, "the tool to be ready")
+    assert tool.caster.face_count == triangles and len(tool.F) == triangles
+    # The tool's triangles of quads and tris (from the polygons' loops) are Blender's.
+    V, F = convert.mesh_triangles(obj)       # syncs the edit mesh in Edit Mode
+    assert np.array_equal(tool.F, loop_triangles(obj.data)) and np.array_equal(tool.F, F)
+    assert np.array_equal(tool.V, V)
+    if kept is not None:
+        assert tool.caster is kept.caster, "the same arrays, so the kept preparation is reused"
+    # Once ready, it picks: the vertex under the middle of the view is on the sphere.
+    mid = (view.region.width // 2, view.region.height // 2)
+    view.move(mid)
+    yield from H.frames(3)
+    assert tool.hover is not None
+    yield from view.click(mid)
+    yield from H.until(lambda: tool.drawing.worker.idle, 120, "the first seed")
+    view.move((mid[0] + 40, mid[1] + 30))
+    yield from H.frames(3)
+    yield from view.key('ESC', mid)
+    yield from H.until(lambda: not draw_tool._active, 30, "the tool to end")
+    stats = draw_tool.last_stats
+    read = time.perf_counter()
+    convert.mesh_triangles(obj)         # the one-call read the tool spreads over ticks
+    read = time.perf_counter() - read
+    handlers = {k: 1000 * max(v) for k, v in stats.items()}
+    print("live-wire tool %s on %d triangles: invoke %.1f ms (mesh_triangles in one call: "
+          "%.1f ms; prepared at return: %s); longest handler per event type, ms: %s" % (
+              run, triangles, 1000 * seconds, 1000 * read, prepared_at_return,
+              ", ".join("%s %.1f" % kv for kv in sorted(handlers.items()))), flush=True)
+    assert not prepared_at_return
+    assert 'MOUSEMOVE' in stats and 'TIMER' in stats, sorted(stats)
+    return seconds, handlers
+
+
+def check_spread(ticks, obj, handlers, sync):
+    """The Edit Mode reads ran over many timer ticks, a slice of at most EDIT_READ_SLICE
+    elements at a time, each tick starting no slice once it had spent EDIT_READ_BUDGET; every
+    vertex and face was read once."""
+    slices = [s for tick in ticks for s in tick]
+    counts = {}
+    for what, count, _, _ in slices:
+        assert count is not None and 0 < count <= C.EDIT_READ_SLICE, (what, count)
+        counts[what] = counts.get(what, 0) + count
+    assert counts == {"reading the vertices": len(obj.data.vertices),
+                      "reading the faces": len(obj.data.polygons)}, counts
+    assert len(ticks) > 2, [len(t) for t in ticks]
+    for tick in ticks:
+        before_last = sum(seconds for _, _, seconds, _ in tick[:-1])
+        assert before_last < C.EDIT_READ_BUDGET, "a tick went on past its budget: %s" % tick
+    wall = [1000 * sum(s[2] for s in tick) for tick in ticks]
+    cpu = [1000 * sum(s[3] for s in tick) for tick in ticks]
+    print("live-wire tool Edit Mode start: the reads took %d ticks (%d slices, at most %d per "
+          "tick), %.1f ms in all (CPU %.1f); longest tick's reads %.1f ms (CPU: longest %.1f), "
+          "longest slice %.2f ms (CPU %.2f); invoke %.1f ms, longest timer tick %.1f ms; "
+          "Object.update_from_editmode in one call: %.1f ms" % (
+              len(ticks), len(slices), max(len(t) for t in ticks), sum(wall), sum(cpu),
+              max(wall), max(cpu), 1000 * max(s[2] for s in slices),
+              1000 * max(s[3] for s in slices), handlers["invoke"],
+              max(v for k, v in handlers.items() if k.startswith('TIMER')), 1000 * sync),
+          flush=True)
 
 
 H.run("test_draw_tool_start", test)
