@@ -2,10 +2,13 @@
 (draw_tool.py, live_drawing.py):
 - tool start: what the invoke handler does (reading the positions, convert.mesh_vertices), then
   the face reads the timer ticks do one per tick (convert.face_reads: the longest tick and all of
-  them), beside the one-call read of the same arrays (convert.mesh_triangles) and the edit mesh's
-  sync (Object.update_from_editmode, which Edit Mode adds to the invoke); the worker then makes
-  the triangles, checks them and builds the LiveWire and the RayCaster (draw_tool.prepare),
+  them), beside the one-call read of the same arrays (convert.mesh_triangles); the worker then
+  makes the triangles, checks them and builds the LiveWire and the RayCaster (draw_tool.prepare),
   timed apart;
+- tool start in Edit Mode: the invoke (the edit mesh's face count), then the edit mesh read in
+  slices (convert.edit_mesh_reads), as many per timer tick as fit in the tool's budget
+  (constants.EDIT_READ_BUDGET), beside the edit mesh's sync into the mesh in one call
+  (Object.update_from_editmode, what the reads replace);
 - a mouse move: the native ray cast (core.RayCaster), the hit triangle's nearest corner,
   path_to() from the seed and the polyline's line-list array;
 - a click: Drawing.add() on the main thread, then seed() in the worker thread (the GIL
@@ -29,6 +32,7 @@ import numpy as np
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(REPO, "addon"))
 
+from livewire_remesh import constants as C  # noqa: E402
 from livewire_remesh import convert, draw_tool, jobs, live_drawing  # noqa: E402
 
 
@@ -109,9 +113,10 @@ def run(faces, moves, clicks, starts):
             raise RuntimeError("the tool's reads differ from mesh_triangles")
     bpy.context.view_layer.objects.active = obj
     bpy.ops.object.mode_set(mode='EDIT')
-    t = time.perf_counter()
+    edit = [edit_start(obj, V, job.result.F) for _ in range(starts)]
+    t, c = time.perf_counter(), time.thread_time()
     obj.update_from_editmode()
-    edit_sync = time.perf_counter() - t
+    edit_sync = (time.perf_counter() - t, time.thread_time() - c)
     bpy.ops.object.mode_set(mode='OBJECT')
     prepared = job.result
     V, F = prepared.V, prepared.F
@@ -166,12 +171,39 @@ def run(faces, moves, clicks, starts):
             "invoke_cpu": np.median(invoke_cpu), "tick_max_cpu": np.median(tick_max_cpu),
             "ticks_all": np.median(ticks_all), "ticks": ticks[0],
             "one_call": np.median(one_call), "edit_sync": edit_sync,
+            "edit": {k: np.median([e[k] for e in edit]) for k in edit[0]},
             "prepare": np.median(prepare_worker),
             "build_caster": build_caster,
             "move_median": float(np.median(move)), "move_p95": float(np.percentile(move, 95)),
             "move_max": float(move.max()), "click_main": float(np.median(click_main)),
             "click_seed": float(np.median(click_seed)), "seed_max": float(max(click_seed)),
             "click_cpu": float(np.median(click_cpu)), "click_first": float(np.median(click_first))}
+
+
+def edit_start(obj, V, F):
+    """An Edit Mode start as the tool does it: the invoke, then the slices grouped into timer
+    ticks by the budget (draw_tool._read); checks that the reads are Object Mode's arrays."""
+    t, c = time.perf_counter(), time.thread_time()
+    convert.face_count(obj)
+    reads = convert.edit_mesh_reads(obj.data)
+    out = {"invoke": time.perf_counter() - t, "invoke_cpu": time.thread_time() - c}
+    ticks, done = [], None
+    while done is None:
+        t, c = time.perf_counter(), time.thread_time()
+        while True:
+            try:
+                next(reads)
+            except StopIteration as stop:
+                done = stop.value
+                break
+            if time.perf_counter() - t >= C.EDIT_READ_BUDGET:
+                break
+        ticks.append((time.perf_counter() - t, time.thread_time() - c))
+    if not (np.array_equal(done["V"], V) and np.array_equal(convert.triangles_from_reads(done), F)):
+        raise RuntimeError("the Edit Mode reads differ from the Object Mode ones")
+    wall, cpu = zip(*ticks)
+    out.update(ticks=len(ticks), tick_max=max(wall), tick_max_cpu=max(cpu), ticks_all=sum(wall))
+    return out
 
 
 def main():
@@ -183,17 +215,23 @@ def main():
     argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
     a = parser.parse_args(argv)
     print("| faces | invoke ms (CPU) | face reads: ticks | longest tick ms (CPU) | all ticks ms "
-          "| one-call read ms | edit mesh sync ms | prepare, worker s | RayCaster build s "
+          "| one-call read ms | Edit Mode: invoke ms (CPU) | Edit Mode: ticks "
+          "| Edit Mode: longest tick ms (CPU) | Edit Mode: all ticks ms "
+          "| edit mesh sync in one call ms (CPU) | prepare, worker s | RayCaster build s "
           "| move median ms | move p95 ms | move max ms | click, main thread ms "
           "| seed, worker median ms | seed max ms | seed CPU ms | first live path ms |")
-    print("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    print("|---:" * 21 + "|")
     for faces in a.faces:
         r = run(faces, a.moves, a.clicks, a.starts)
-        print("| %d | %.2f (%.2f) | %d | %.2f (%.2f) | %.2f | %.1f | %.1f | %.2f | %.2f "
+        e = r["edit"]
+        print("| %d | %.2f (%.2f) | %d | %.2f (%.2f) | %.2f | %.1f | %.2f (%.2f) | %d "
+              "| %.2f (%.2f) | %.1f | %.1f (%.1f) | %.2f | %.2f "
               "| %.3f | %.3f | %.3f | %.3f | %.1f | %.1f | %.1f | %.1f |" % (
             r["faces"], ms(r["invoke"]), ms(r["invoke_cpu"]), r["ticks"], ms(r["tick_max"]),
-            ms(r["tick_max_cpu"]), ms(r["ticks_all"]),
-            ms(r["one_call"]), ms(r["edit_sync"]), r["prepare"], r["build_caster"],
+            ms(r["tick_max_cpu"]), ms(r["ticks_all"]), ms(r["one_call"]),
+            ms(e["invoke"]), ms(e["invoke_cpu"]), e["ticks"], ms(e["tick_max"]),
+            ms(e["tick_max_cpu"]), ms(e["ticks_all"]),
+            ms(r["edit_sync"][0]), ms(r["edit_sync"][1]), r["prepare"], r["build_caster"],
             ms(r["move_median"]), ms(r["move_p95"]), ms(r["move_max"]), ms(r["click_main"]),
             ms(r["click_seed"]), ms(r["seed_max"]), ms(r["click_cpu"]), ms(r["click_first"])),
               flush=True)
