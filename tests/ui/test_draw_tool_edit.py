@@ -1,7 +1,10 @@
 """Editing a stored curve with the live-wire tool, in a real window: Edit Active reopens the
 active curve, a control vertex is dragged to another vertex, Ctrl+click inserts one, Enter stores
 the edited curve in place of the old one (control vertices, closed, the path traced through the
-new vertex), and one undo brings the old curve back.
+new vertex), and one undo brings the old curve back. In Edit Mode, where the tool reads the edit
+mesh over several ticks, the curve is checked against the edit mesh once it is read: as it is, it
+reopens; with a control vertex moved in the edit mesh (not written to the mesh yet), it is
+refused.
 
     xvfb-run -a -s "-screen 0 1600x1000x24" blender --factory-startup --enable-event-simulate \
         --python tests/ui/test_draw_tool_edit.py -- --out build/ui
@@ -12,6 +15,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
+import bmesh  # noqa: E402
 import bpy  # noqa: E402
 import numpy as np  # noqa: E402
 
@@ -82,6 +86,27 @@ def test():
     restored = stored(obj)
     assert [c[:2] for c in restored] == [([v0, v1, v2], True)], [c[:2] for c in restored]
     assert np.array_equal(restored[0][2], before[0][2])
+
+    with view.override():
+        bpy.ops.object.mode_set(mode='EDIT')
+    yield from H.frames(3)
+    with view.override():
+        assert bpy.ops.livewire_remesh.draw_curve('INVOKE_DEFAULT', curve=0) == {'RUNNING_MODAL'}
+    yield from wait_idle()
+    assert tool_state().drawing.curve.controls == [v0, v1, v2]
+    yield from view.key('ESC', at[u])
+    yield from H.until(lambda: not draw_tool._active, 30, "the tool to end")
+    bm = bmesh.from_edit_mesh(obj.data)
+    bm.verts.ensure_lookup_table()
+    bm.verts[v1].co.z += 0.2
+    bmesh.update_edit_mesh(obj.data)
+    with view.override():
+        assert bpy.ops.livewire_remesh.draw_curve('INVOKE_DEFAULT', curve=0) == {'RUNNING_MODAL'}
+    tool = tool_state()
+    yield from H.until(lambda: not draw_tool._active, 30, "the tool to refuse the moved curve")
+    assert tool.drawing is None and tool.V[v1][2] == bm.verts[v1].co.z
+    with view.override():
+        bpy.ops.object.mode_set(mode='OBJECT')
 
 
 H.run("test_draw_tool_edit", test)
