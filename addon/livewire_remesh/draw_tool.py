@@ -6,8 +6,8 @@ At tool start the main thread only reads the mesh into arrays, one read per even
 few milliseconds: convert.edit_mesh_reads), so no handler holds Blender for long; a worker
 thread then makes the triangles of what was read, checks them and builds the mesh's LiveWire
 and its RayCaster (the last ones are kept for the next start on the same mesh). Each click
-seeds the LiveWire in another thread (live_drawing.SeedWorker), and the paths drawn and stored are the native
-LiveWire's. Picking (the native ray cast on the same triangles the LiveWire has, so indices
+seeds the LiveWire in another thread (live_drawing.SeedWorker), and the paths drawn and stored
+are the native LiveWire's. Picking (the native ray cast on the same triangles the LiveWire has, so indices
 agree) and drawing are the only work done here.
 """
 
