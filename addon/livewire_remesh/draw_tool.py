@@ -7,8 +7,8 @@ few milliseconds: convert.edit_mesh_reads), so no handler holds Blender for long
 thread then makes the triangles of what was read, checks them and builds the mesh's LiveWire
 and its RayCaster (the last ones are kept for the next start on the same mesh). Each click
 seeds the LiveWire in another thread (live_drawing.SeedWorker), and the paths drawn and stored
-are the native LiveWire's. Picking (the native ray cast on the same triangles the LiveWire has, so indices
-agree) and drawing are the only work done here.
+are the native LiveWire's. Picking (the native ray cast on the same triangles the LiveWire has,
+so indices agree) and drawing are the only work done here.
 """
 
 import time
