@@ -36,6 +36,17 @@ def test_check_mesh_names_degenerate_faces_and_the_pipeline_leaves_none():
     assert report["degenerate_left"] == 0
 
 
+def test_segment_remesh_reports_the_box_corners_and_edges_it_keeps():
+    V, F = core.box(2)
+    labels = (V[F].mean(axis=1)[:, 0] > 0).astype(np.int32)
+    V2, F2, _, report = core.segment_remesh(V, F, labels, return_report=True)
+    assert report["kept_corners"] == 8 and report["kept_creases"] > 0 and report["boundary_edges"] > 0
+    corners = V[(np.abs(V) == np.abs(V).max(axis=0)).all(axis=1)]
+    assert len(corners) == 8
+    for corner in corners:
+        assert np.min(np.linalg.norm(V2 - corner, axis=1)) < 1e-9
+
+
 @pytest.mark.parametrize(
     "mutate, message",
     [
