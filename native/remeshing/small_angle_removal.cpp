@@ -36,8 +36,9 @@ constexpr long kAttemptsBase = 20000;
 constexpr double kRepairShare = 0.5;
 
 //! Whether f's smallest angle, below theta, lies between two constrained edges of f at a vertex
-//! that cannot move (an input corner sharper than theta): no operation can lift it, so the repair
-//! leaves it (splitting there would only multiply it).
+//! that cannot move (at an input corner sharper than theta, no operation can lift it; the report
+//! counts these). The repair still tries such faces: along a scan's border polyline, collapses and
+//! relocations next to the corner often do lift it.
 bool pinned_small_angle(const LocalEditor& ed, int f) {
     const SurfaceMesh& m = ed.mesh();
     const int h0 = m.halfedge_of_face(f);
@@ -135,7 +136,7 @@ private:
 
     void push(int f) {
         const double a = ed_.face_score(f);
-        if (a < theta_ && !pinned_small_angle(ed_, f)) queue_.emplace(a, f);
+        if (a < theta_) queue_.emplace(a, f);
     }
     void push_around(int v) {
         if (!m_.is_deleted_vertex(v)) m_.for_each_face_of_vertex(v, [&](int f) { push(f); });
