@@ -23,6 +23,13 @@ bool is_label_boundary(const SurfaceMesh& mesh, int e) {
 using Key = std::tuple<double, double, double>;
 Key key_of(const Vec3& p) { return {p.x(), p.y(), p.z()}; }
 
+//! Unlocks every vertex whose position is not among \p keep.
+void unlock_all_but(SurfaceMesh& mesh, const std::set<Key>& keep) {
+    for (int v = 0; v < mesh.vertices_size(); ++v)
+        if (!mesh.is_deleted_vertex(v) && mesh.is_locked(v) && !keep.count(key_of(mesh.position(v))))
+            mesh.set_locked(v, false);
+}
+
 }  // namespace
 
 SegmentRemeshReport segment_remesh(SurfaceMesh& mesh, const RemeshOptions& rar, const SmallAngleOptions& angles) {
@@ -36,7 +43,8 @@ SegmentRemeshReport segment_remesh(SurfaceMesh& mesh, const RemeshOptions& rar, 
     const Faces F0 = mesh.faces();
     SegmentRemeshReport report;
     SmallAngleOptions phase2 = angles;
-    phase2.max_error = resolve_max_error(phase2.max_error, bounding_box_diagonal(V0));
+    const double diagonal = bounding_box_diagonal(V0);
+    phase2.max_error = resolve_max_error(phase2.max_error, diagonal);
     // Phase 1's faces may be much coarser than the surface (adaptive mode): its own samples
     // would miss the surface's bends between them, which are at the surface's vertices.
     phase2.reference_points = V0;
@@ -81,14 +89,12 @@ SegmentRemeshReport segment_remesh(SurfaceMesh& mesh, const RemeshOptions& rar, 
     }
     report.remesh = remesh_in_place(mesh, rar);  // the mesh is no longer the input on a throw anyway
 
-    for (int v = 0; v < mesh.vertices_size(); ++v)
-        if (!mesh.is_deleted_vertex(v) && mesh.is_locked(v) && !kept.count(key_of(mesh.position(v))))
-            mesh.set_locked(v, false);
+    unlock_all_but(mesh, kept);
     // Phase 2 may move every other boundary and crease: fixed ones would keep the needles next to
     // them (sharp edges found at needle triangles are not creases); the error bound keeps true ones.
     // Phase 1's edges on the kept creases stay constrained (its constrained edges lie on the lines
     // they follow: on a crease both ends and the midpoint are on it).
-    const double on_line_sq = std::pow(1e-9 * bounding_box_diagonal(V0), 2);
+    const double on_line_sq = std::pow(1e-9 * diagonal, 2);
     const std::unique_ptr<AabbTree> creases =
         features.creases.empty() ? nullptr : std::make_unique<AabbTree>(V0, crease_segments);
     auto on_crease = [&](int e) {
@@ -101,9 +107,7 @@ SegmentRemeshReport segment_remesh(SurfaceMesh& mesh, const RemeshOptions& rar, 
     const AabbTree reference(V0, F0);  // built after phase 1, which has a tree of its own
     report.angles = remove_small_angles(mesh, reference, phase2);
     // The result carries no constraints of its own (the caller's locks stay).
-    for (int v = 0; v < mesh.vertices_size(); ++v)
-        if (!mesh.is_deleted_vertex(v) && mesh.is_locked(v) && !caller_locked.count(key_of(mesh.position(v))))
-            mesh.set_locked(v, false);
+    unlock_all_but(mesh, caller_locked);
     for (int e = 0; e < mesh.edges_size(); ++e)
         if (!mesh.is_deleted_edge(e)) mesh.set_feature(e, false);
     report.degenerate = remove_degenerate_faces(mesh);

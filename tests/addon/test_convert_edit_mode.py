@@ -8,6 +8,7 @@ import bpy
 import numpy as np
 import pytest
 
+import tool_reads
 from addon_helpers import link_active
 from livewire_remesh import convert
 
@@ -37,28 +38,6 @@ def mixed_mesh(name="Mixed"):
     return obj
 
 
-def read_edit_mode(obj, size=None):
-    """(V, F, [(what, count)]) as the tool reads an Edit Mode mesh, slice by slice."""
-    reads = convert.edit_mesh_reads(obj.data, *([] if size is None else [size]))
-    slices = []
-    while True:
-        try:
-            slices.append(next(reads))
-        except StopIteration as done:
-            return done.value["V"], convert.triangles_from_reads(done.value), slices
-
-
-def read_object_mode(obj):
-    """(V, F) as the tool reads an Object Mode mesh."""
-    V = convert.mesh_vertices(obj)
-    reads = convert.face_reads(obj.data)
-    while True:
-        try:
-            next(reads)
-        except StopIteration as done:
-            return V, convert.triangles_from_reads(done.value)
-
-
 def edit(obj):
     """Edits that leave the edit mesh's order unlike a fresh one's: vertices deleted (gaps),
     a face extruded (new vertices at the end), one n-gon made of a new face."""
@@ -79,11 +58,11 @@ def test_edit_mode_reads_are_object_mode_reads(size):
     obj = mixed_mesh()
     bpy.ops.object.mode_set(mode='EDIT')
     edit(obj)
-    V, F, slices = read_edit_mode(obj, size)
+    V, F, slices = tool_reads.edit_mode(obj, size)
     # The sync read of the same edit mesh, then the Object Mode reads after leaving Edit Mode.
     V1, F1 = convert.mesh_triangles(obj)
     bpy.ops.object.mode_set(mode='OBJECT')
-    V2, F2 = read_object_mode(obj)
+    V2, F2 = tool_reads.object_mode(obj)
     assert V.dtype == np.float64 and F.dtype == np.int32
     for W, G in ((V1, F1), (V2, F2)):
         assert np.array_equal(V, W)
@@ -114,7 +93,7 @@ def test_the_edit_mesh_is_read_as_it_is_now():
     bm.verts.ensure_lookup_table()
     bm.verts[0].co.x = 7.0
     bmesh.update_edit_mesh(obj.data)
-    V, F, _ = read_edit_mode(obj)
+    V, F, _ = tool_reads.edit_mode(obj)
     assert V[0, 0] == 7.0 and obj.data.vertices[0].co.x != 7.0
     assert np.array_equal(F, convert.mesh_triangles(obj)[1])
 

@@ -15,12 +15,14 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "addon"))
 
 import bmesh  # noqa: E402
 import bpy  # noqa: E402
 import numpy as np  # noqa: E402
 
-import ui_harness as H  # noqa: E402
+import ui_harness as H  # noqa: E402  (puts the add-on on sys.path)
+import tool_reads  # noqa: E402
 from livewire_remesh import constants as C, convert, draw_tool  # noqa: E402
 
 OUT = H.args().out
@@ -53,17 +55,6 @@ def loop_triangles(mesh):
     return F.reshape(-1, 3)
 
 
-def tool_reads(obj):
-    """(V, F) as the tool's start reads them: the positions, then the face reads step by step."""
-    V = convert.mesh_vertices(obj)
-    reads = convert.face_reads(obj.data)
-    while True:
-        try:
-            next(reads)
-        except StopIteration as done:
-            return V, convert.triangles_from_reads(done.value)
-
-
 def check_reads(view):
     """The tool's reads give Blender's loop triangles on tris and quads (from the loops) and on
     n-gons (Blender's own fill), in Object and Edit Mode."""
@@ -76,7 +67,7 @@ def check_reads(view):
         for mode in ('OBJECT', 'EDIT'):
             with view.override():
                 bpy.ops.object.mode_set(mode=mode)
-            V, F = tool_reads(obj)
+            V, F = tool_reads.object_mode(obj)
             assert F.dtype == np.int32 and np.array_equal(F, loop_triangles(obj.data)), name
             V1, F1 = convert.mesh_triangles(obj)
             assert np.array_equal(V, V1) and np.array_equal(F, F1), name
