@@ -309,8 +309,13 @@ public:
         buckets_[i & mask_].push_back({key, node});
         ++size_;
     }
-    //! Demands !empty().
-    std::pair<float, int> pop() {
+    //! Demands !empty(). `dist` is the caller's distance per node: on entering a bucket its
+    //! entries whose key is no longer their node's distance (stale: the node was pushed again,
+    //! lower) are dropped in one branch-free pass, since in the search's loop that test would be
+    //! a mispredicted branch for most of them (two thirds of the entries are stale). Entries
+    //! pushed into the bucket after that (label-correcting) are left for the caller to test.
+    //! Node -1 when only stale entries were left (the queue is empty then).
+    std::pair<float, int> pop(const float* dist) {
         for (;;) {
             std::vector<Entry>& b = buckets_[current_ & mask_];
             if (cursor_ < b.size()) {
@@ -321,6 +326,15 @@ public:
             b.clear();
             cursor_ = 0;
             ++current_;
+            std::vector<Entry>& next = buckets_[current_ & mask_];
+            size_t live = 0;
+            for (const Entry& x : next) {
+                next[live] = x;
+                live += x.key == dist[x.node];
+            }
+            size_ -= next.size() - live;
+            next.resize(live);
+            if (size_ == 0) return {0.0f, -1};
         }
     }
 
@@ -402,10 +416,11 @@ bool advance(const SteinerGraph& g, const SearchField& field, int stop_at, size_
     BucketQueue& queue = s.queue;
     for (; pops > 0 && !queue.empty(); --pops) {
         // Named copies, not a structured binding: lambdas below capture them (C++17).
-        const auto top = queue.pop();
+        const auto top = queue.pop(dist);
         const float d = top.first;
         const int u = top.second;
-        if (d != dist[u]) continue;  // stale: u was reached cheaper since
+        if (u < 0) break;            // only stale entries were left
+        if (d != dist[u]) continue;  // stale: pushed into its bucket after pop() entered it
         if (stop_at >= 0 && queue.floor() > dist[stop_at]) {
             s.final_below = float_below(queue.floor());
             return true;  // nothing queued can improve it
