@@ -516,3 +516,27 @@ TEST(LiveWire, TracesAreShortestPathsOfTheSteinerGraph) {
         }
     }
 }
+
+// A needle triangle makes the arcs span more than the bucket ring's 2^14 widths, so the queue's
+// buckets are wider than the cheapest arc and the search is label-correcting: a node may be
+// lowered after it left the queue and be queued again, also into the bucket being emptied (the
+// entries the queue's stale filter has already passed). Its traces are still the explicit
+// graph's shortest paths.
+TEST(LiveWire, LabelCorrectingSearchOnANeedleFindsShortestPaths) {
+    MeshArrays m = grid(12, 12);
+    const int needle = nearest_vertex(m.V, {0.5, 0.5, 0}), toward = nearest_vertex(m.V, {5.0 / 12, 0.5, 0});
+    m.V.row(needle) = m.V.row(toward) + 1e-7 * (m.V.row(needle) - m.V.row(toward)) / (1.0 / 12);
+    const SurfaceMesh mesh = SurfaceMesh::from_arrays(m.V, m.F);
+    LiveWireOptions o;
+    o.metric = LiveWireOptions::Metric::Isotropic;
+    const LiveWire lw(m.V, m.F, o);
+    const ReferenceGraph reference(mesh, o.steiner_points, MetricField{});
+    for (const auto& [from, to] : std::vector<std::pair<Vec3, Vec3>>{
+             {{0, 0.5, 0}, {1, 0.5, 0}}, {{0.5, 0, 0}, {0.5, 1, 0}}, {{0.1, 0.2, 0}, {0.9, 0.7, 0}}}) {
+        const int a = nearest_vertex(m.V, from), b = nearest_vertex(m.V, to);
+        const Curve curve = lw.trace({a, b});
+        expect_valid_curve(lw, curve, {a, b});
+        const double best = reference.distance(a, b);
+        EXPECT_NEAR(curve_cost(curve, MetricField{}), best, 1e-5 * best) << a << " -> " << b;
+    }
+}
