@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -126,6 +127,14 @@ double ray_box_entry(const Vec3& o, const Vec3& d, const Vec3& inv, const float*
     return t0;
 }
 
+// Per thread: the tree and slot of the last closest-point or within() answer.
+struct LastAnswer {
+    unsigned tree = 0;
+    int slot = -1;
+};
+thread_local LastAnswer last_answer;
+std::atomic<unsigned> tree_count{0};
+
 }  // namespace
 
 bool ray_triangle(const Vec3& origin, const Vec3& direction, const Vec3& a, const Vec3& b, const Vec3& c, double& t,
@@ -186,7 +195,7 @@ Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, cons
     return a + ab * v + ac * w;
 }
 
-AabbTree::AabbTree(const Points& V, const Faces& F) {
+AabbTree::AabbTree(const Points& V, const Faces& F) : id_(++tree_count) {
     const Eigen::Index m = F.rows();
     if (m == 0) throw std::invalid_argument("AabbTree: the mesh has no faces");
     if (m > std::numeric_limits<int>::max() / 3) throw std::invalid_argument("AabbTree: too many faces");
@@ -287,6 +296,13 @@ AabbTree::AabbTree(const Points& V, const Faces& F) {
     }
 }
 
+int AabbTree::last_slot() const {
+    const LastAnswer& last = last_answer;
+    return last.tree == id_ && last.slot < face_count() ? last.slot : -1;
+}
+
+void AabbTree::remember(int slot) const { last_answer = {id_, slot}; }
+
 ClosestPoint AabbTree::on_slot(const Vec3& q, int slot) const {
     ClosestPoint r;
     r.point = closest_point_on_triangle(q, corners_[3 * slot], corners_[3 * slot + 1], corners_[3 * slot + 2], r.bary);
@@ -353,13 +369,21 @@ ClosestPoint AabbTree::search(const Vec3& q, ClosestPoint best) const {
 }
 
 bool AabbTree::within(const Vec3& q, double sq_distance) const {
-    bool hit = false;
-    visit(q, sq_distance, [&](int, const Vec3& a, const Vec3& b, const Vec3& c) {
+    // The same test on the last answer's triangle first: a yes there is the search's yes.
+    auto near = [&](const Vec3& a, const Vec3& b, const Vec3& c) {
         Vec3 bary;
-        hit = (closest_point_on_triangle(q, a, b, c, bary) - q).squaredNorm() <= sq_distance;
-        return hit;
+        return (closest_point_on_triangle(q, a, b, c, bary) - q).squaredNorm() <= sq_distance;
+    };
+    const int last = last_slot();
+    if (last >= 0 && near(corners_[3 * last], corners_[3 * last + 1], corners_[3 * last + 2])) return true;
+    int found = -1;
+    visit(q, sq_distance, [&](int s, const Vec3& a, const Vec3& b, const Vec3& c) {
+        if (!near(a, b, c)) return false;
+        found = s;
+        return true;
     });
-    return hit;
+    if (found >= 0) remember(found);
+    return found >= 0;
 }
 
 RayHit AabbTree::ray_cast(const Vec3& origin, const Vec3& direction, double t_max) const {
@@ -392,24 +416,34 @@ RayHit AabbTree::ray_cast(const Vec3& origin, const Vec3& direction, double t_ma
 }
 
 ClosestPoint AabbTree::closest_point(const Vec3& q) const {
-    ClosestPoint none;
-    none.sq_distance = std::numeric_limits<double>::infinity();
-    return search(q, none);
+    return closest_point(q, std::numeric_limits<double>::infinity());
 }
 
 ClosestPoint AabbTree::closest_point(const Vec3& q, double hint_sq_distance) const {
-    if (hint_sq_distance >= 0) {
-        ClosestPoint none;
-        none.sq_distance = hint_sq_distance;
-        ClosestPoint hit = search(q, none);
-        if (hit.face >= 0) return hit;
+    // A search bounded by a value at least the nearest distance finds what the unbounded one
+    // finds, ties included: the hint, else the distance to the last answer's triangle (one of
+    // the distances the search compares), else none.
+    const int last = last_slot();
+    const double last_sq = last >= 0 ? on_slot(q, last).sq_distance : std::numeric_limits<double>::infinity();
+    ClosestPoint best;
+    best.face = -1;
+    for (const double bound : {hint_sq_distance, last_sq, std::numeric_limits<double>::infinity()}) {
+        if (!(bound >= 0) || (bound > last_sq && bound != std::numeric_limits<double>::infinity())) continue;
+        best.sq_distance = bound;
+        best = search(q, best);
+        if (best.face >= 0) {
+            remember(slot_[best.face]);
+            break;
+        }
     }
-    return closest_point(q);
+    return best;
 }
 
 ClosestPoint AabbTree::closest_point_near(const Vec3& q, int hint_face) const {
     if (hint_face < 0 || hint_face >= face_count()) return closest_point(q);
-    return search(q, on_slot(q, slot_[hint_face]));
+    const ClosestPoint best = search(q, on_slot(q, slot_[hint_face]));
+    remember(slot_[best.face]);  // the hint's face at worst
+    return best;
 }
 
 }  // namespace lwr

@@ -36,7 +36,9 @@ struct RayHit {
 
 //! Median-split AABB hierarchy over triangles. The tree copies the triangle corners, so it stays
 //! valid after V and F are gone. Queries are const and touch no shared mutable state, so several
-//! threads may query one tree at the same time.
+//! threads may query one tree at the same time. Each thread remembers the triangle its last query
+//! of a tree found and tries it first (callers query along the mesh, so the next answer is
+//! usually that triangle or beside it); answers never depend on it.
 class AabbTree {
 public:
     //! Builds the tree over the triangles F of V.
@@ -101,6 +103,11 @@ private:
     // The closest point of the triangle in `slot`.
     ClosestPoint on_slot(const Vec3& q, int slot) const;
 
+    // The slot of this thread's last answer from this tree, when it is valid (else -1).
+    int last_slot() const;
+    void remember(int slot) const;
+
+    unsigned id_;  // tells the trees apart for the per-thread last answer
     Node root_;
     std::vector<Children> children_;
     std::vector<Vec3> corners_;  // 3 per triangle, in leaf order
