@@ -99,8 +99,13 @@ public:
 private:
     // ---- summed quality ---------------------------------------------------------------------------
     //! Whether candidate triangles raise the summed quality \p before of the faces they replace.
+    //! (summed_quality_in_range() with the sum first: it needs no angle, and most candidates fail it.)
     bool gains_quality(const std::vector<Tri>& tris, double before) const {
-        return ed_.summed_quality_in_range(tris) >= before + kMinQualityGain;
+        return summed_quality(tris) >= before + kMinQualityGain && in_range(tris);
+    }
+    //! Whether no candidate triangle has an angle outside [theta, max_angle], turns over or degenerates.
+    bool in_range(const std::vector<Tri>& tris) const {
+        return !(ed_.candidate_score(tris, ed_.theta()) < ed_.theta());
     }
     //! Flips e when that raises the summed quality of its two faces.
     bool summed_flip(int e) {
@@ -161,8 +166,9 @@ private:
     bool worst_flip(int e) {
         if (!ed_.flippable(e)) return false;
         const LocalEditor::FlipCandidate c = ed_.flip_candidate(e);
-        return ed_.min_quality_in_range(c.tris, ed_.summed_face_quality(c.faces)) >=
-                   ed_.min_face_quality(c.faces) + kMinQualityGain &&
+        // (min_quality_in_range() with the cheap tests first.)
+        return min_quality(c.tris) >= ed_.min_face_quality(c.faces) + kMinQualityGain &&
+               !(summed_quality(c.tris) < ed_.summed_face_quality(c.faces)) && in_range(c.tris) &&
                ed_.flip_within_error(e, c);
     }
 
