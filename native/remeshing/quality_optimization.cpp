@@ -55,7 +55,7 @@ public:
             // Which vertices may gain, judged in parallel before the moves (the moves re-check).
             std::vector<char> may(m_.vertices_size(), 0);
             parallel_for(m_.vertices_size(), [&](int v) {
-                GainCheck g;
+                thread_local GainCheck g;  // its vectors keep their memory from vertex to vertex
                 may[v] = active[v] && may_gain(v, g);
             });
             for (int v = 0; v < m_.vertices_size(); ++v) {
