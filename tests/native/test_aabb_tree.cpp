@@ -149,6 +149,61 @@ TEST(AabbTree, MatchesBruteForceOnLionHead) {
     expect_matches_brute_force(m.V, m.F, queries);
 }
 
+TEST(AabbTree, AnswersDoNotDependOnTheQueryBefore) {
+    // Each thread's last answer is tried first: a query must get the same answer, ties and
+    // bounds included, after a query next to it, far from it or on another tree.
+    const std::string path = LWR_MESH_DIR "/lion-head.off";
+    if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not found";
+    const MeshArrays m = read_mesh(path);
+    const AabbTree tree(m.V, m.F), other(m.V, m.F);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(-1, 1);
+    const double scale = 1e-3 * (m.V.colwise().maxCoeff() - m.V.colwise().minCoeff()).norm();
+    std::vector<Vec3> queries;  // on and next to the surface: vertices (ties), edge midpoints
+    for (int i = 0; i < 600; ++i) {
+        const int f = (i * 7919) % static_cast<int>(m.F.rows());
+        const Vec3 a = m.V.row(m.F(f, 0)), b = m.V.row(m.F(f, 1));
+        queries.push_back(i % 3 == 0   ? a
+                          : i % 3 == 1 ? Vec3(0.5 * (a + b))
+                                       : Vec3(a + scale * Vec3(u(rng), u(rng), u(rng))));
+    }
+    std::vector<ClosestPoint> fresh(queries.size());
+    std::vector<char> near(queries.size());
+    for (size_t i = 0; i < queries.size(); ++i) {  // a new thread has made no query before
+        std::thread([&] { fresh[i] = tree.closest_point(queries[i]); }).join();
+        std::thread([&] { near[i] = tree.within(queries[i], scale * scale); }).join();
+    }
+    for (size_t i = 0; i < queries.size(); ++i) {
+        const Vec3& q = queries[i];
+        // Before: a query elsewhere, and next to q inside each face at q's vertex (all at
+        // distance 0 from a vertex query: a last answer the search must not prefer).
+        std::vector<Vec3> befores = {queries[(i + 1) % queries.size()], queries[(i * 31 + 7) % queries.size()]};
+        const int v = m.F((i * 7919) % static_cast<int>(m.F.rows()), 0);
+        for (Eigen::Index g = 0; i % 3 == 0 && g < m.F.rows(); ++g)
+            if (m.F(g, 0) == v || m.F(g, 1) == v || m.F(g, 2) == v)
+                befores.push_back(
+                    0.99 * q + 0.01 * (m.V.row(m.F(g, 0)) + m.V.row(m.F(g, 1)) + m.V.row(m.F(g, 2))).transpose() / 3);
+        for (const Vec3& before : befores) {
+            other.closest_point(q);  // another tree's answer in between: no last answer to try
+            const ClosestPoint alone = tree.closest_point(q);
+            ASSERT_EQ(alone.face, fresh[i].face) << i;
+            tree.closest_point(before);
+            const ClosestPoint got = tree.closest_point(q);
+            ASSERT_EQ(got.face, fresh[i].face) << i;
+            ASSERT_EQ(got.point, fresh[i].point) << i;
+            ASSERT_EQ(got.bary, fresh[i].bary) << i;
+            ASSERT_EQ(got.sq_distance, fresh[i].sq_distance) << i;
+            // A bound below the distance, and one above it.
+            tree.closest_point(before);
+            ASSERT_EQ(tree.closest_point(q, 0.5 * fresh[i].sq_distance).face, fresh[i].face) << i;
+            tree.closest_point(before);
+            ASSERT_EQ(tree.closest_point(q, 4 * fresh[i].sq_distance + scale * scale).face, fresh[i].face) << i;
+            tree.closest_point(before);
+            ASSERT_EQ(tree.within(q, scale * scale), near[i] != 0) << i;
+        }
+    }
+}
+
 TEST(AabbTree, OutlivesItsInputAndIsThreadSafe) {
     Points V;
     Faces F;
