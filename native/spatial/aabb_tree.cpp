@@ -127,12 +127,14 @@ double ray_box_entry(const Vec3& o, const Vec3& d, const Vec3& inv, const float*
     return t0;
 }
 
-// Per thread: the tree and slot of the last closest-point or within() answer.
+// Per thread: the tree and slot of the last closest-point or within() answer, for a few trees
+// (callers alternate between two: a reference and the mesh that follows it).
 struct LastAnswer {
     unsigned tree = 0;
     int slot = -1;
 };
-thread_local LastAnswer last_answer;
+constexpr unsigned kLastAnswers = 4;
+thread_local LastAnswer last_answers[kLastAnswers];
 std::atomic<unsigned> tree_count{0};
 
 }  // namespace
@@ -297,11 +299,11 @@ AabbTree::AabbTree(const Points& V, const Faces& F) : id_(++tree_count) {
 }
 
 int AabbTree::last_slot() const {
-    const LastAnswer& last = last_answer;
+    const LastAnswer& last = last_answers[id_ % kLastAnswers];
     return last.tree == id_ && last.slot < face_count() ? last.slot : -1;
 }
 
-void AabbTree::remember(int slot) const { last_answer = {id_, slot}; }
+void AabbTree::remember(int slot) const { last_answers[id_ % kLastAnswers] = {id_, slot}; }
 
 ClosestPoint AabbTree::on_slot(const Vec3& q, int slot) const {
     ClosestPoint r;

@@ -184,7 +184,7 @@ TEST(AabbTree, AnswersDoNotDependOnTheQueryBefore) {
                 befores.push_back(
                     0.99 * q + 0.01 * (m.V.row(m.F(g, 0)) + m.V.row(m.F(g, 1)) + m.V.row(m.F(g, 2))).transpose() / 3);
         for (const Vec3& before : befores) {
-            other.closest_point(q);  // another tree's answer in between: no last answer to try
+            other.closest_point(q);  // another tree's answer in between
             const ClosestPoint alone = tree.closest_point(q);
             ASSERT_EQ(alone.face, fresh[i].face) << i;
             tree.closest_point(before);
