@@ -425,12 +425,13 @@ ClosestPoint AabbTree::closest_point(const Vec3& q, double hint_sq_distance) con
     // A search bounded by a value at least the nearest distance finds what the unbounded one
     // finds, ties included: the hint, else the distance to the last answer's triangle (one of
     // the distances the search compares), else none.
+    const double none = std::numeric_limits<double>::infinity();
     const int last = last_slot();
-    const double last_sq = last >= 0 ? on_slot(q, last).sq_distance : std::numeric_limits<double>::infinity();
+    const double last_sq = last >= 0 ? on_slot(q, last).sq_distance : none;
     ClosestPoint best;
     best.face = -1;
-    for (const double bound : {hint_sq_distance, last_sq, std::numeric_limits<double>::infinity()}) {
-        if (!(bound >= 0) || (bound > last_sq && bound != std::numeric_limits<double>::infinity())) continue;
+    for (const double bound : {hint_sq_distance < last_sq ? hint_sq_distance : -1.0, last_sq, none}) {
+        if (!(bound >= 0)) continue;  // no hint, or one looser than the last answer's
         best.sq_distance = bound;
         best = search(q, best);
         if (best.face >= 0) {
