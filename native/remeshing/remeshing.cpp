@@ -34,6 +34,8 @@ constexpr double kDefaultTolerance = 0.001, kDefaultMinLength = 0.002, kDefaultM
 constexpr double kMinSizeFactor = 1.0 / 8, kGradation = 0.25;
 // A flip's new faces must keep their normals within 60 degrees of the old ones' mean.
 constexpr double kFlipNormalCos = 0.5;
+// An edge shorter than this fraction of the local length is a needle's short side.
+constexpr double kNeedleSlack = 0.1;
 // A split pass stops at this many times the vertices the sizing field asks for (a mesh following
 // the field has about that many; the error control shrinks the field by at most half a length per
 // iteration, and its smallest factor bounds it): where projected midpoints do not shorten the
@@ -219,14 +221,20 @@ double Remesher::collapse_min_angle(int h) const {
         if (!m_.is_border_halfedge(h) && m_.is_feature(SurfaceMesh::edge(m_.prev(h)))) return -1;
         if (!m_.is_border_halfedge(o) && m_.is_feature(SurfaceMesh::edge(m_.next(o)))) return -1;
     }
-    // No edge may become too long; one that already was may stay (a needle's long sides).
+    // No edge may become too long; one that already was may stay if it grows no longer (a
+    // needle's long sides). A needle's short side, under kNeedleSlack of the local length,
+    // collapses all the same: its ends are nearly one point, so either direction keeps about the
+    // same lengths, and refusing any growth refuses one direction per neighbour, both for most
+    // needles beside edges the splits have not shortened yet (they piled up there).
     bool long_edge = false;
-    m_.for_each_outgoing(v0, [&](int g) {
-        const int a = m_.to_vertex(g);
-        if (a != v1 && too_long(v1, a) &&
-            (m_.position(v1) - m_.position(a)).norm() > (m_.position(v0) - m_.position(a)).norm())
-            long_edge = true;
-    });
+    const bool needle = (m_.position(v0) - m_.position(v1)).norm() < kNeedleSlack * std::min(size_[v0], size_[v1]);
+    if (!needle)
+        m_.for_each_outgoing(v0, [&](int g) {
+            const int a = m_.to_vertex(g);
+            if (a != v1 && too_long(v1, a) &&
+                (m_.position(v1) - m_.position(a)).norm() > (m_.position(v0) - m_.position(a)).norm())
+                long_edge = true;
+        });
     if (long_edge || !m_.is_collapse_ok(h) || m_.collapse_folds_over(h)) return -1;
     const Vec3 &p0 = m_.position(v0), &p1 = m_.position(v1);
     double min_angle = 180, deviation = std::numeric_limits<double>::infinity();

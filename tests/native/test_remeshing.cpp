@@ -225,6 +225,20 @@ TEST(Remeshing, BorderKeepsItsShape) {
     }
 }
 
+// A CAD-style tube: one row of wall triangles, each 3 long and 0.1 wide. The splits of the first
+// iterations leave needles beside edges they have not shortened yet; their short sides must
+// collapse (refusing every collapse that lengthens a too long edge at all left RAR's smallest
+// angle at 17.7 degrees).
+TEST(Remeshing, NeedlesBesideLongEdgesCollapse) {
+    const MeshArrays in = cylinder(1.0, 3.0, 64, 1);
+    SurfaceMesh mesh = SurfaceMesh::from_arrays(in.V, in.F);
+    RemeshOptions opt;
+    opt.feature_angle_deg = kDefaultCreaseAngleDeg;
+    const RemeshReport r = remesh(mesh, opt);
+    EXPECT_GT(r.min_angle, 25.0);
+    EXPECT_LT(mesh.n_faces(), 2000);
+}
+
 TEST(Remeshing, CornerVerticesAreWhereLinesMeetOrTurn) {
     // A square's border turns at its 4 corners; a box's creases are sharp edges, no lines of
     // their own; a sphere has no corners (cone points off every line are none).
