@@ -222,19 +222,19 @@ double Remesher::collapse_min_angle(int h) const {
         if (!m_.is_border_halfedge(o) && m_.is_feature(SurfaceMesh::edge(m_.next(o)))) return -1;
     }
     // No edge may become too long; one that already was may stay if it grows no longer (a
-    // needle's long sides). A needle's short side, under kNeedleSlack of the local length,
-    // collapses all the same: its ends are nearly one point, so either direction keeps about the
-    // same lengths, and refusing any growth refuses one direction per neighbour, both for most
-    // needles beside edges the splits have not shortened yet (they piled up there).
+    // needle's long sides). Nor may it grow when it was too long already, except by the collapse
+    // of a needle's short side (under kNeedleSlack of the local length): its ends are nearly one
+    // point, so either direction keeps about the same lengths, and refusing any growth refuses
+    // one direction per neighbour, both for most needles beside edges the splits have not
+    // shortened yet (they piled up there).
     bool long_edge = false;
     const bool needle = (m_.position(v0) - m_.position(v1)).norm() < kNeedleSlack * std::min(size_[v0], size_[v1]);
-    if (!needle)
-        m_.for_each_outgoing(v0, [&](int g) {
-            const int a = m_.to_vertex(g);
-            if (a != v1 && too_long(v1, a) &&
-                (m_.position(v1) - m_.position(a)).norm() > (m_.position(v0) - m_.position(a)).norm())
-                long_edge = true;
-        });
+    m_.for_each_outgoing(v0, [&](int g) {
+        const int a = m_.to_vertex(g);
+        if (a != v1 && too_long(v1, a) && !(needle && too_long(v0, a)) &&
+            (m_.position(v1) - m_.position(a)).norm() > (m_.position(v0) - m_.position(a)).norm())
+            long_edge = true;
+    });
     if (long_edge || !m_.is_collapse_ok(h) || m_.collapse_folds_over(h)) return -1;
     const Vec3 &p0 = m_.position(v0), &p1 = m_.position(v1);
     double min_angle = 180, deviation = std::numeric_limits<double>::infinity();
