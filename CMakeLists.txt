@@ -125,6 +125,7 @@ if(LWR_BUILD_TESTS)
   set(LWR_TEST_SOURCES
     ${CMAKE_SOURCE_DIR}/tests/native/test_aabb_tree.cpp
     ${CMAKE_SOURCE_DIR}/tests/native/test_curvature.cpp
+    ${CMAKE_SOURCE_DIR}/tests/native/test_error_bound_coarse.cpp
     ${CMAKE_SOURCE_DIR}/tests/native/test_features_kept.cpp
     ${CMAKE_SOURCE_DIR}/tests/native/test_fuzz_findings.cpp
     ${CMAKE_SOURCE_DIR}/tests/native/test_livewire.cpp

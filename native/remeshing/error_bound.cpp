@@ -1,12 +1,36 @@
 #include "remeshing/error_bound.h"
 
+#include "mesh/creases.h"
 #include "mesh/parallel.h"
+#include "remeshing/sizing.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
 namespace lwr {
+
+Points reference_samples(const Points& V, const Faces& F, double max_error) {
+    if (!(max_error > 0) || !std::isfinite(max_error)) return V;  // no bound, or none to sample at
+    const double spacing = kReferenceSpacingBounds * max_error;
+    const std::vector<ReferenceEdge> edges = reference_edges(V, F);
+    std::vector<std::array<int, 2>> pairs;
+    for (const ReferenceEdge& e : edges) pairs.push_back({e.a, e.b});
+    const double scale = mean_edge_length(V, pairs);
+    std::vector<Vec3> extra;
+    for (const ReferenceEdge& e : edges) {
+        const Vec3 pa = V.row(e.a).transpose(), pb = V.row(e.b).transpose();
+        const double length = (pb - pa).norm();
+        if (!(bend_cut(std::min(length, scale), e.bend) > kFeatureCutBounds * max_error)) continue;
+        const int k = static_cast<int>(std::ceil(length / spacing));
+        for (int j = 1; j < k; ++j) extra.push_back(pa + static_cast<double>(j) / k * (pb - pa));
+    }
+    Points out(V.rows() + static_cast<Eigen::Index>(extra.size()), 3);
+    out.topRows(V.rows()) = V;
+    for (size_t i = 0; i < extra.size(); ++i) out.row(V.rows() + static_cast<Eigen::Index>(i)) = extra[i].transpose();
+    return out;
+}
 
 ErrorBound::ErrorBound(SurfaceMesh& mesh, const AabbTree& reference, double max_error, const Points& reference_points)
     : m_(mesh),

@@ -41,6 +41,16 @@ private:
     const int* last_;
 };
 
+//! Points of the reference (\p V, \p F) for ErrorBound's reference_points: its vertices, and
+//! points kReferenceSpacingBounds * \p max_error apart along its edges bent so much that a
+//! chord over their length (at most the mean edge length) would cut them beyond
+//! kFeatureCutBounds * max_error (bend_cut(); scale_features()' measure): a coarse reference's. Between its vertices
+//! the mesh has no samples of its own that keep such a bend (a remesh of a few large faces), and a move could cut it
+//! unseen. Without a finite bound > 0: the vertices.
+Points reference_samples(const Points& V, const Faces& F, double max_error);
+//! reference_samples()' spacing, in error bounds.
+constexpr double kReferenceSpacingBounds = 2;
+
 class ErrorBound {
 public:
     //! Samples the reference: the start mesh's vertices and face centroids projected onto it, and

@@ -95,7 +95,9 @@ void Remesher::update_sizing(int it, bool correct_count, RemeshReport& report) {
     // The error is measured up to one iteration before the count is last steered, so that the
     // last steering sees a mesh that has followed the field.
     if (std::isfinite(report.max_error) && it + 3 < opt_.iterations) {
-        const ErrorSample e = sizing_->cap_by_error(m_, kErrorTarget * report.max_error, correct_count);
+        // Coarse bends: those scale_features() would keep as creases, had they continued a line.
+        const ErrorSample e = sizing_->cap_by_error(m_, kErrorTarget * report.max_error, correct_count,
+                                                    kFeatureCutBounds * report.max_error);
         pin_cut_cones(kErrorTarget * report.max_error, report);
         report.measured_error = e.max_distance;
         report.samples_over_target = e.over_target;

@@ -1,6 +1,7 @@
 #include "remeshing/segment_remeshing.h"
 
 #include "measures/quality.h"
+#include "remeshing/error_bound.h"
 #include "spatial/aabb_tree.h"
 
 #include <chrono>
@@ -45,9 +46,10 @@ SegmentRemeshReport segment_remesh(SurfaceMesh& mesh, const RemeshOptions& rar, 
     SmallAngleOptions phase2 = angles;
     const double diagonal = bounding_box_diagonal(V0);
     phase2.max_error = resolve_max_error(phase2.max_error, diagonal);
-    // Phase 1's faces may be much coarser than the surface (adaptive mode): its own samples
-    // would miss the surface's bends between them, which are at the surface's vertices.
-    phase2.reference_points = V0;
+    // Phase 1's faces may be much coarser than the surface (adaptive mode), or the surface coarser
+    // than the bound: its own samples would miss the surface's bends between them, which are at
+    // the surface's vertices and along its edges.
+    phase2.reference_points = reference_samples(V0, F0, phase2.max_error);
 
     // Locked vertices never move, so the caller's ones are recognised by position after phase 1
     // (indices change when RAR collects garbage).

@@ -19,6 +19,9 @@ namespace {
 // One call shrinks a factor at most this much: the mesh needs an iteration to follow the field,
 // and the error measured meanwhile still reflects the old lengths.
 constexpr double kMaxShrink = 0.5;
+// At a coarse bend (see sample_points()) the lengths may have far to go: the reference's long
+// edges down to the bound's scale within the iterations.
+constexpr double kMaxCoarseShrink = 0.25;
 // Margin of the search hint around the last distance of a sample, in local lengths.
 constexpr double kHintMargin = 0.05;
 // At most this fraction of the samples refine per call.
@@ -26,10 +29,57 @@ constexpr double kMaxOverFraction = 0.1;
 // Samples closer than this fraction of the target are measured every kRecheckEvery-th call.
 constexpr double kRecheck = 0.5;
 constexpr int kRecheckEvery = 3;
+// A coarse bend (see sample_points()) gets a sample per this many local lengths, at most
+// kMaxEdgeSamples.
+constexpr double kSampleSpacing = 2;
+constexpr int kMaxEdgeSamples = 64;
+// At a coarse bend no length shrinks below this many targets (unless min_factor allows it): the
+// chord across a bend of 90 degrees at that length cuts it by about the target.
+constexpr double kMinSizeTargets = 3;
 
 Vec3 row(const Points& V, int i) { return V.row(i).transpose(); }
 
 }  // namespace
+
+std::vector<ReferenceEdge> reference_edges(const Points& V, const Faces& F) {
+    struct Side {
+        int a, b, face;
+    };
+    std::vector<Side> sides;
+    sides.reserve(3 * F.rows());
+    for (Eigen::Index f = 0; f < F.rows(); ++f)
+        for (int k = 0; k < 3; ++k) {
+            const int a = F(f, k), b = F(f, (k + 1) % 3);
+            sides.push_back({std::min(a, b), std::max(a, b), static_cast<int>(f)});
+        }
+    std::sort(sides.begin(), sides.end(), [](const Side& x, const Side& y) {
+        return x.a != y.a ? x.a < y.a : x.b != y.b ? x.b < y.b : x.face < y.face;
+    });
+    auto normal = [&](int f) {
+        const Vec3 a = row(V, F(f, 0));
+        return Vec3((row(V, F(f, 1)) - a).cross(row(V, F(f, 2)) - a).normalized());
+    };
+    std::vector<ReferenceEdge> edges;
+    for (size_t i = 0; i < sides.size();) {
+        size_t j = i + 1;
+        while (j < sides.size() && sides[j].a == sides[i].a && sides[j].b == sides[i].b) ++j;
+        double bend = 0;  // a border or non-manifold edge: none
+        if (j == i + 2) {
+            const Vec3 n0 = normal(sides[i].face), n1 = normal(sides[i + 1].face);
+            // sin(theta / 2) = |n0 - n1| / 2 for unit normals theta apart (0 for a degenerate face)
+            if (n0.allFinite() && n1.allFinite()) bend = std::min(1.0, 0.5 * (n0 - n1).norm());
+        }
+        edges.push_back({sides[i].a, sides[i].b, bend});
+        i = j;
+    }
+    return edges;
+}
+
+double mean_edge_length(const Points& V, const std::vector<std::array<int, 2>>& edges) {
+    double total = 0;
+    for (const auto& [a, b] : edges) total += (row(V, a) - row(V, b)).norm();
+    return edges.empty() ? 0 : total / static_cast<double>(edges.size());
+}
 
 SizingField::SizingField(Points V, Faces F, std::vector<double> base, double min_factor, double min_size,
                          double gradation)
@@ -46,15 +96,11 @@ SizingField::SizingField(Points V, Faces F, std::vector<double> base, double min
     for (int i = 0; i < n; ++i)
         if (!(base_[i] > 0) || !std::isfinite(base_[i]))
             throw std::invalid_argument("SizingField: base length of vertex " + std::to_string(i) + " is not positive");
-    edges_.reserve(3 * F_.rows());
-    for (Eigen::Index f = 0; f < F_.rows(); ++f)
-        for (int k = 0; k < 3; ++k) {
-            const int a = F_(f, k), b = F_(f, (k + 1) % 3);
-            edges_.push_back({std::min(a, b), std::max(a, b)});
-        }
-    std::sort(edges_.begin(), edges_.end());
-    edges_.erase(std::unique(edges_.begin(), edges_.end()), edges_.end());
-    edges_.shrink_to_fit();  // each edge was there twice
+    for (const ReferenceEdge& e : reference_edges(V_, F_)) {
+        edges_.push_back({e.a, e.b});
+        bend_.push_back(e.bend);
+    }
+    mean_edge_ = mean_edge_length(V_, edges_);
     adjacency_start_.assign(n + 1, 0);
     for (const auto& e : edges_) ++adjacency_start_[e[0] + 1], ++adjacency_start_[e[1] + 1];
     for (int i = 0; i < n; ++i) adjacency_start_[i + 1] += adjacency_start_[i];
@@ -117,21 +163,47 @@ void SizingField::grade() {
     }
 }
 
-ErrorSample SizingField::cap_by_error(const SurfaceMesh& mesh, double target, bool fixed_count) {
+bool SizingField::coarse_bend(int e, double coarse_cut) const {
+    const auto [a, b] = edges_[e];
+    return bend_cut(std::min((row(V_, a) - row(V_, b)).norm(), mean_edge_), bend_[e]) > coarse_cut;
+}
+
+std::vector<Vec3> SizingField::sample_points(int i, double coarse_cut) const {
+    // A group is a vertex or an edge of the reference. A coarse bend gets a sample per
+    // kSampleSpacing local lengths, other edges their midpoint: on a coarse reference the
+    // remesh's edges are much shorter than the reference's, and a bend the remesh cuts between
+    // an edge's midpoint and its ends went unseen.
+    const int n = static_cast<int>(V_.rows());
+    if (i < n) return {row(V_, i)};
+    const auto [a, b] = edges_[i - n];
+    const Vec3 pa = row(V_, a), pb = row(V_, b);
+    if (!coarse_bend(i - n, coarse_cut)) return {0.5 * (pa + pb)};
+    const int k =
+        std::clamp(static_cast<int>(std::ceil((pb - pa).norm() / (kSampleSpacing * std::min(size_[a], size_[b])))), 1,
+                   kMaxEdgeSamples);
+    std::vector<Vec3> points;
+    for (int j = 0; j < k; ++j) points.push_back(pa + (j + 0.5) / k * (pb - pa));
+    return points;
+}
+
+ErrorSample SizingField::cap_by_error(const SurfaceMesh& mesh, double target, bool fixed_count, double coarse_cut) {
     const int n = static_cast<int>(V_.rows()), ne = static_cast<int>(edges_.size());
+    const int groups = n + ne;
     const AabbTree current(mesh.points(), mesh.faces());
-    if (distance_.empty()) distance_.assign(n + ne, -1.0);
+    if (distance_.empty()) distance_.assign(groups, -1.0);
     ++calls_;
-    parallel_for(n + ne, [&](int i) {
+    parallel_for(groups, [&](int i) {
         // Samples well within the target are measured every third call only: the mesh changes
         // little between iterations.
         if (distance_[i] >= 0 && distance_[i] < kRecheck * target && (i + calls_) % kRecheckEvery != 0) return;
+        const std::vector<Vec3> points = sample_points(i, coarse_cut);
         const int a = i < n ? i : edges_[i - n][0], b = i < n ? i : edges_[i - n][1];
-        const Vec3 q = 0.5 * (row(V_, a) + row(V_, b));
         // The last distance, with a margin, prunes the search well (a miss only costs a second search).
         const double s = std::max(size_[a], size_[b]);
         const double hint = distance_[i] < 0 ? 0.25 * s * s : std::pow(2 * distance_[i] + kHintMargin * s, 2);
-        distance_[i] = std::sqrt(current.closest_point(q, hint).sq_distance);
+        double d = 0;
+        for (const Vec3& q : points) d = std::max(d, current.closest_point(q, hint).sq_distance);
+        distance_[i] = std::sqrt(d);
     });
     // Where the target cannot be met everywhere with the lengths at hand (a fixed vertex count),
     // only the worst samples refine per call, so that the error evens out instead of every
@@ -143,19 +215,31 @@ ErrorSample SizingField::cap_by_error(const SurfaceMesh& mesh, double target, bo
         target = std::max(target, *quantile);
     }
     ErrorSample result;
-    std::vector<double> ratio(n, 1.0);  // per reference vertex: the smallest sqrt(target / distance)
-    for (int i = 0; i < n + ne; ++i) {
+    std::vector<double> ratio(n, 1.0);  // per reference vertex: the smallest shrink ratio
+    std::vector<char> coarse(n, 0);     // per reference vertex: at a coarse bend over the target
+    for (int i = 0; i < groups; ++i) {
         result.max_distance = std::max(result.max_distance, distance_[i]);
         if (distance_[i] <= target) continue;
         ++result.over_target;
-        const double r = std::sqrt(target / distance_[i]);
-        if (i < n)
-            ratio[i] = std::min(ratio[i], r);
-        else
-            for (int v : edges_[i - n]) ratio[v] = std::min(ratio[v], r);
+        if (i < n) {
+            ratio[i] = std::min(ratio[i], std::sqrt(target / distance_[i]));
+            continue;
+        }
+        // A chord's error shrinks with the square of the length, a cut bend only linearly.
+        const bool bend = coarse_bend(i - n, coarse_cut);
+        const double r = bend ? target / distance_[i] : std::sqrt(target / distance_[i]);
+        for (int v : edges_[i - n]) {
+            ratio[v] = std::min(ratio[v], r);
+            coarse[v] = coarse[v] || bend;
+        }
     }
-    for (int i = 0; i < n; ++i)
-        if (ratio[i] < 1) factor_[i] = std::max(min_factor_, factor_[i] * std::max(kMaxShrink, ratio[i]));
+    // The least factor is min_factor, but at a coarse bend lengths may shrink further, down to
+    // kMinSizeTargets targets: there the base is the coarse reference's long edges.
+    for (int i = 0; i < n; ++i) {
+        if (!(ratio[i] < 1)) continue;
+        const double floor = coarse[i] ? std::min(min_factor_, kMinSizeTargets * target / base_[i]) : min_factor_;
+        factor_[i] = std::max(floor, factor_[i] * std::max(coarse[i] ? kMaxCoarseShrink : kMaxShrink, ratio[i]));
+    }
     if (result.over_target > 0) grade();
     return result;
 }

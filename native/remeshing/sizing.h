@@ -7,9 +7,24 @@
 #include "mesh/types.h"
 
 #include <array>
+#include <cmath>
 #include <vector>
 
 namespace lwr {
+
+//! An edge of a reference mesh, a < b, with its bend: sin(theta / 2) for the angle theta between
+//! its two faces' normals (0 on a border or a non-manifold edge).
+struct ReferenceEdge {
+    int a, b;
+    double bend;
+};
+//! The unique edges of (V, F), in increasing order of (a, b).
+std::vector<ReferenceEdge> reference_edges(const Points& V, const Faces& F);
+//! How far a chord between points half of \p length away on either side of an edge with
+//! \p bend (ReferenceEdge::bend) passes from it.
+inline double bend_cut(double length, double bend) { return 0.5 * length * bend; }
+//! The mean length of \p edges (pairs of rows of V; 0 for none).
+double mean_edge_length(const Points& V, const std::vector<std::array<int, 2>>& edges);
 
 //! How far a remesh is from its reference, measured on samples (see SizingField::cap_by_error).
 struct ErrorSample {
@@ -39,16 +54,18 @@ public:
     void scale_to_vertices(double count);
 
     //! Measures the distance from the reference to \p mesh on samples (reference vertices and
-    //! edge midpoints; the reverse direction follows: where the remesh is close to every
-    //! reference point its chords are close too, as long as it stays on the reference, which the
-    //! remesher's projection ensures). Where a sample is farther than \p target, the factors of
-    //! its reference vertices shrink by sqrt(target / distance) (chord error grows with the
-    //! square of the length), at most by half per call, then the sizes are graded again.
-    //! \p fixed_count: the caller keeps the vertex count (scale_to_vertices()); then at most the
-    //! worst 10% of the samples refine per call, so that where the count cannot meet the target
-    //! the error evens out instead of every length shrinking and the steering scaling them all
-    //! back up.
-    ErrorSample cap_by_error(const SurfaceMesh& mesh, double target, bool fixed_count);
+    //! edge midpoints, and along the coarse bends: edges whose bend a chord over their length,
+    //! at most the reference's mean edge length, would cut by more than \p coarse_cut (bend_cut();
+    //! the scale of scale_features()), which only a coarse reference has; the reverse direction follows: where the
+    //! remesh is close to every reference point its chords are close too, as long as it stays on the reference, which
+    //! the remesher's projection ensures). Where a sample is farther than \p target, the factors of its reference
+    //! vertices shrink by sqrt(target / distance) (chord error grows with the square of the length; at such a coarse
+    //! bend by target / distance: a cut bend shrinks linearly), at most by half per call (a quarter at a coarse bend),
+    //! then the sizes are graded again. Factors stay at least min_factor but at those coarse bends, whose lengths may
+    //! go down to a few targets. \p fixed_count: the caller keeps the vertex count (scale_to_vertices()); then at most
+    //! the worst 10% of the samples refine per call, so that where the count cannot meet the target the error evens out
+    //! instead of every length shrinking and the steering scaling them all back up.
+    ErrorSample cap_by_error(const SurfaceMesh& mesh, double target, bool fixed_count, double coarse_cut = INFINITY);
 
     //! The distance from reference vertex \p i to the mesh at the last cap_by_error() (-1 before).
     double distance(int i) const { return distance_.empty() ? -1.0 : distance_[i]; }
@@ -63,6 +80,10 @@ public:
 
 private:
     void grade();
+    //! Whether reference edge e is a coarse bend (see cap_by_error()).
+    bool coarse_bend(int e, double coarse_cut) const;
+    //! The sample points of group i: vertex i (i < n), else edge i - n.
+    std::vector<Vec3> sample_points(int i, double coarse_cut) const;
 
     Points V_;
     Faces F_;
@@ -70,7 +91,9 @@ private:
     double min_factor_, min_size_, gradation_;
     std::vector<int> adjacency_start_, adjacency_;  // reference vertex neighbours (CSR)
     std::vector<std::array<int, 2>> edges_;         // unique reference edges
-    std::vector<double> distance_;                  // last distance per sample (vertices, then edges)
+    std::vector<double> bend_;                      // per edge: ReferenceEdge::bend
+    double mean_edge_ = 0;                          // the reference's mean edge length
+    std::vector<double> distance_;                  // last distance per sample group (vertices, then edges)
     int calls_ = 0;
 };
 

@@ -61,3 +61,60 @@ TEST(Sizing, RejectsBadBase) {
     base[5] = 0;
     EXPECT_THROW(SizingField(ref.V, ref.F, base, 0.125, 0.0, 0.25), std::invalid_argument);
 }
+
+namespace {
+
+// A roof: a ridge 4 long from (0, 0, 0) to (4, 0, 0) between two slopes.
+MeshArrays roof() {
+    MeshArrays m;
+    m.V.resize(6, 3);
+    m.V << 0, 0, 0, 4, 0, 0, 0, -1, -0.5, 4, -1, -0.5, 0, 1, -0.5, 4, 1, -0.5;
+    m.F.resize(4, 3);
+    m.F << 0, 2, 3, 0, 3, 1, 0, 1, 5, 0, 5, 4;
+    return m;
+}
+
+}  // namespace
+
+// The roof with its ridge's ends and midpoint in place but dipped by 0.2 between them, at x = 1
+// and x = 3: every vertex and edge midpoint of the roof lies on it.
+SurfaceMesh dipped_roof() {
+    Points V(9, 3);
+    V << 0, 0, 0, 2, 0, 0, 4, 0, 0, 1, 0, -0.2, 3, 0, -0.2, 0, -1, -0.5, 4, -1, -0.5, 0, 1, -0.5, 4, 1, -0.5;
+    Faces F(10, 3);
+    // The ridge 0-3-1-4-2, fanned to the y = -1 side (5, 6) and the y = 1 side (7, 8).
+    F << 0, 5, 3, 3, 5, 6, 3, 6, 1, 1, 6, 4, 4, 6, 2, 0, 3, 7, 3, 8, 7, 3, 1, 8, 1, 4, 8, 4, 2, 8;
+    return SurfaceMesh::from_arrays(V, F);
+}
+
+TEST(Sizing, SamplesACoarseBendAlongItsLength) {
+    // Only samples along the ridge see the dips, and only a coarse bend is sampled so.
+    const MeshArrays ref = roof();
+    const SurfaceMesh mesh = dipped_roof();
+    const double base = 0.25, target = 0.01;
+    SizingField plain(ref.V, ref.F, std::vector<double>(ref.V.rows(), base), 1.0 / 8, 0.0, 0.25);
+    SizingField coarse(ref.V, ref.F, std::vector<double>(ref.V.rows(), base), 1.0 / 8, 0.0, 0.25);
+    const ErrorSample p = plain.cap_by_error(mesh, target, false);
+    const ErrorSample c = coarse.cap_by_error(mesh, target, false, 0.1);  // the ridge's cut: about 0.6
+    EXPECT_GT(c.max_distance, p.max_distance + 0.03) << p.max_distance << " " << c.max_distance;
+    EXPECT_LT(coarse.sizes()[0], plain.sizes()[0]);  // the ridge's ends shrink
+    EXPECT_LT(coarse.sizes()[1], plain.sizes()[1]);
+}
+
+TEST(Sizing, ACoarseBendShrinksLinearlyAndBelowTheFloorOfALongBase) {
+    // A cut bend's distance falls linearly with the length, not with its square: one call
+    // shrinks its ends by target / distance (at most to a quarter), and repeated calls take a
+    // long base below min_factor (1 / 8), down to a few targets.
+    const MeshArrays ref = roof();
+    const SurfaceMesh mesh = dipped_roof();
+    const double base = 2, target = 0.01;
+    SizingField plain(ref.V, ref.F, std::vector<double>(ref.V.rows(), base), 1.0 / 8, 0.0, 0.25);
+    SizingField coarse(ref.V, ref.F, std::vector<double>(ref.V.rows(), base), 1.0 / 8, 0.0, 0.25);
+    for (int call = 0; call < 20; ++call) {
+        plain.cap_by_error(mesh, target, false);
+        coarse.cap_by_error(mesh, target, false, 0.1);
+    }
+    EXPECT_GE(plain.sizes()[0], base / 8 * (1 - 1e-12));
+    EXPECT_LT(coarse.sizes()[0], base / 8);
+    EXPECT_GE(coarse.sizes()[0], 3 * target * (1 - 1e-9));
+}

@@ -1,0 +1,68 @@
+// The error bound on coarse inputs, whose faces are much larger than the remesh's: the error
+// control samples the input's long edges along their length, shrinks lengths below its usual
+// floor where those are still too long for the bound, and phase 2 checks its moves against
+// points along the input's edges, not its vertices only.
+#include "measures/hausdorff.h"
+#include "remeshing/error_bound.h"
+#include "remeshing/segment_remeshing.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace lwr;
+
+namespace {
+
+// A fan of six uneven faces bent by 13 to 21 degrees between them: too gentle for creases at
+// the default crease angle, so the remesh must follow the bends by its edge lengths.
+MeshArrays bent_fan() {
+    MeshArrays m;
+    m.V.resize(7, 3);
+    m.V << 14.0, 30.3, 2.9, 13.0, -0.3, 9.7, 22.1, -64.9, 13.7, -17.7, 29.5, -11.3, -16.2, 5.2, -3.7, -16.9, -25.1,
+        -0.8, -26.0, 5.6, -4.2;
+    m.F.resize(6, 3);
+    m.F << 3, 4, 0, 1, 0, 4, 5, 2, 4, 1, 4, 2, 4, 3, 6, 4, 6, 5;
+    return m;
+}
+
+}  // namespace
+
+TEST(ErrorBoundCoarse, ABentFanOfSixFacesIsRemeshedWithinTheBound) {
+    // Segment boundaries across the fan make the remesh refine it; between the few samples a
+    // coarse input had (its vertices and edge midpoints) its bends were cut by 0.30-0.37 % of
+    // the diagonal against the default bound of 0.2 %.
+    const MeshArrays in = bent_fan();
+    for (const std::vector<int>& labels : {std::vector<int>{0, 0, 0, 1, 1, 1}, std::vector<int>{0, 0, 1, 1, 0, 0}}) {
+        SurfaceMesh mesh = SurfaceMesh::from_arrays(in.V, in.F);
+        mesh.set_labels(Eigen::Map<const Labels>(labels.data(), 6));
+        RemeshOptions rar;
+        rar.feature_angle_deg = kDefaultCreaseAngleDeg;
+        segment_remesh(mesh, rar, SmallAngleOptions{});
+        mesh.garbage_collection();
+        const double percent = hausdorff_percent(in.V, in.F, mesh.points(), mesh.faces());
+        EXPECT_LE(percent, 100 * kDefaultMaxErrorFraction) << "labels " << labels[2];
+    }
+}
+
+TEST(ErrorBoundCoarse, ReferenceSamplesLieAlongCoarseBendsAtTheSpacing) {
+    // Two triangles folded by 90 degrees along their shared edge 0-2 (length sqrt 2): a chord
+    // over the mean edge length (1.08) cuts the fold by 0.38, beyond kFeatureCutBounds bounds of
+    // 0.05, so the fold gets points 2 * 0.05 apart; the borders are no bends. The vertices come
+    // first, as given.
+    Points V(4, 3);
+    V << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0.5, 0.5, std::sqrt(0.5);
+    Faces F(2, 3);
+    F << 0, 1, 2, 0, 2, 3;
+    const Points S = reference_samples(V, F, 0.05);
+    EXPECT_EQ(S.topRows(4), V);
+    ASSERT_EQ(S.rows(), 4 + 14);  // ceil(sqrt 2 / 0.1) = 15 pieces
+    for (Eigen::Index i = 4; i < S.rows(); ++i) {
+        EXPECT_NEAR(S(i, 0), S(i, 1), 1e-12) << "sample " << i;
+        EXPECT_NEAR(S(i, 2), 0, 1e-12) << "sample " << i;
+        EXPECT_NEAR(S(i, 0), (i - 3) / 15.0, 1e-12) << "sample " << i;
+    }
+    // A bound so loose that the fold's cut is within kFeatureCutBounds of it, or none: the vertices.
+    EXPECT_EQ(reference_samples(V, F, 0.1).rows(), 4);
+    EXPECT_EQ(reference_samples(V, F, INFINITY).rows(), 4);
+}
