@@ -19,7 +19,7 @@ namespace {
 // One call shrinks a factor at most this much: the mesh needs an iteration to follow the field,
 // and the error measured meanwhile still reflects the old lengths.
 constexpr double kMaxShrink = 0.5;
-// At a coarse bend (see sample_points()) the lengths may have far to go: the reference's long
+// At a coarse bend (see sample_count()) the lengths may have far to go: the reference's long
 // edges down to the bound's scale within the iterations.
 constexpr double kMaxCoarseShrink = 0.25;
 // Margin of the search hint around the last distance of a sample, in local lengths.
@@ -29,7 +29,7 @@ constexpr double kMaxOverFraction = 0.1;
 // Samples closer than this fraction of the target are measured every kRecheckEvery-th call.
 constexpr double kRecheck = 0.5;
 constexpr int kRecheckEvery = 3;
-// A coarse bend (see sample_points()) gets a sample per this many local lengths, at most
+// A coarse bend (see sample_count()) gets a sample per this many local lengths, at most
 // kMaxEdgeSamples.
 constexpr double kSampleSpacing = 2;
 constexpr int kMaxEdgeSamples = 64;
@@ -168,22 +168,24 @@ bool SizingField::coarse_bend(int e, double coarse_cut) const {
     return bend_cut(std::min((row(V_, a) - row(V_, b)).norm(), mean_edge_), bend_[e]) > coarse_cut;
 }
 
-std::vector<Vec3> SizingField::sample_points(int i, double coarse_cut) const {
+int SizingField::sample_count(int i, double coarse_cut) const {
     // A group is a vertex or an edge of the reference. A coarse bend gets a sample per
     // kSampleSpacing local lengths, other edges their midpoint: on a coarse reference the
     // remesh's edges are much shorter than the reference's, and a bend the remesh cuts between
     // an edge's midpoint and its ends went unseen.
     const int n = static_cast<int>(V_.rows());
-    if (i < n) return {row(V_, i)};
+    if (i < n || !coarse_bend(i - n, coarse_cut)) return 1;
     const auto [a, b] = edges_[i - n];
-    const Vec3 pa = row(V_, a), pb = row(V_, b);
-    if (!coarse_bend(i - n, coarse_cut)) return {0.5 * (pa + pb)};
-    const int k =
-        std::clamp(static_cast<int>(std::ceil((pb - pa).norm() / (kSampleSpacing * std::min(size_[a], size_[b])))), 1,
-                   kMaxEdgeSamples);
-    std::vector<Vec3> points;
-    for (int j = 0; j < k; ++j) points.push_back(pa + (j + 0.5) / k * (pb - pa));
-    return points;
+    const double length = (row(V_, a) - row(V_, b)).norm();
+    return std::clamp(static_cast<int>(std::ceil(length / (kSampleSpacing * std::min(size_[a], size_[b])))), 1,
+                      kMaxEdgeSamples);
+}
+
+Vec3 SizingField::sample_point(int i, int j, int k) const {
+    const int n = static_cast<int>(V_.rows());
+    if (i < n) return row(V_, i);
+    const Vec3 pa = row(V_, edges_[i - n][0]), pb = row(V_, edges_[i - n][1]);
+    return k == 1 ? Vec3(0.5 * (pa + pb)) : Vec3(pa + (j + 0.5) / k * (pb - pa));
 }
 
 ErrorSample SizingField::cap_by_error(const SurfaceMesh& mesh, double target, bool fixed_count, double coarse_cut) {
@@ -196,13 +198,13 @@ ErrorSample SizingField::cap_by_error(const SurfaceMesh& mesh, double target, bo
         // Samples well within the target are measured every third call only: the mesh changes
         // little between iterations.
         if (distance_[i] >= 0 && distance_[i] < kRecheck * target && (i + calls_) % kRecheckEvery != 0) return;
-        const std::vector<Vec3> points = sample_points(i, coarse_cut);
         const int a = i < n ? i : edges_[i - n][0], b = i < n ? i : edges_[i - n][1];
         // The last distance, with a margin, prunes the search well (a miss only costs a second search).
         const double s = std::max(size_[a], size_[b]);
         const double hint = distance_[i] < 0 ? 0.25 * s * s : std::pow(2 * distance_[i] + kHintMargin * s, 2);
         double d = 0;
-        for (const Vec3& q : points) d = std::max(d, current.closest_point(q, hint).sq_distance);
+        const int k = sample_count(i, coarse_cut);
+        for (int j = 0; j < k; ++j) d = std::max(d, current.closest_point(sample_point(i, j, k), hint).sq_distance);
         distance_[i] = std::sqrt(d);
     });
     // Where the target cannot be met everywhere with the lengths at hand (a fixed vertex count),

@@ -82,8 +82,10 @@ private:
     void grade();
     //! Whether reference edge e is a coarse bend (see cap_by_error()).
     bool coarse_bend(int e, double coarse_cut) const;
-    //! The sample points of group i: vertex i (i < n), else edge i - n.
-    std::vector<Vec3> sample_points(int i, double coarse_cut) const;
+    //! How many sample points group i has: vertex i (i < n), else edge i - n.
+    int sample_count(int i, double coarse_cut) const;
+    //! Sample point j of the k of group i.
+    Vec3 sample_point(int i, int j, int k) const;
 
     Points V_;
     Faces F_;
