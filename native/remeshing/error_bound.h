@@ -48,8 +48,10 @@ private:
 //! the mesh has no samples of its own that keep such a bend (a remesh of a few large faces), and a move could cut it
 //! unseen. Without a finite bound > 0: the vertices.
 Points reference_samples(const Points& V, const Faces& F, double max_error);
-//! reference_samples()' spacing, in error bounds.
+//! reference_samples()' spacing, in error bounds, while the points number at most
+//! kReferenceSampleBudget or the reference's vertex count, whichever is larger.
 constexpr double kReferenceSpacingBounds = 2;
+constexpr double kReferenceSampleBudget = 1 << 16;
 
 class ErrorBound {
 public:

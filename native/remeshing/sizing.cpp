@@ -34,8 +34,10 @@ constexpr int kRecheckEvery = 3;
 constexpr double kSampleSpacing = 2;
 constexpr int kMaxEdgeSamples = 64;
 // At a coarse bend no length shrinks below this many targets (unless min_factor allows it): the
-// chord across a bend of 90 degrees at that length cuts it by about the target.
-constexpr double kMinSizeTargets = 3;
+// chord across a bend of 90 degrees at that length cuts it by about the target. Nor below
+// kMinCoarseFactor of its base, which bounds the vertex count by the base's under any bound (a
+// bound far below the faces' size makes every edge a coarse bend).
+constexpr double kMinSizeTargets = 3, kMinCoarseFactor = 1.0 / 32;
 
 Vec3 row(const Points& V, int i) { return V.row(i).transpose(); }
 
@@ -236,10 +238,12 @@ ErrorSample SizingField::cap_by_error(const SurfaceMesh& mesh, double target, bo
         }
     }
     // The least factor is min_factor, but at a coarse bend lengths may shrink further, down to
-    // kMinSizeTargets targets: there the base is the coarse reference's long edges.
+    // kMinSizeTargets targets (and kMinCoarseFactor): there the base is the coarse reference's long edges.
     for (int i = 0; i < n; ++i) {
         if (!(ratio[i] < 1)) continue;
-        const double floor = coarse[i] ? std::min(min_factor_, kMinSizeTargets * target / base_[i]) : min_factor_;
+        const double floor =
+            coarse[i] ? std::min(min_factor_, std::max(kMinCoarseFactor, kMinSizeTargets * target / base_[i]))
+                      : min_factor_;
         factor_[i] = std::max(floor, factor_[i] * std::max(coarse[i] ? kMaxCoarseShrink : kMaxShrink, ratio[i]));
     }
     if (result.over_target > 0) grade();

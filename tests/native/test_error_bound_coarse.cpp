@@ -66,3 +66,15 @@ TEST(ErrorBoundCoarse, ReferenceSamplesLieAlongCoarseBendsAtTheSpacing) {
     EXPECT_EQ(reference_samples(V, F, 0.1).rows(), 4);
     EXPECT_EQ(reference_samples(V, F, INFINITY).rows(), 4);
 }
+
+TEST(ErrorBoundCoarse, ReferenceSamplesScaleWithTheMeshNotTheBound) {
+    // The same fold under a bound a million times finer than its edges: the points are spaced
+    // wider, so that they number kReferenceSampleBudget, not sqrt 2 / 2e-9 (7e8, 17 GB).
+    Points V(4, 3);
+    V << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0.5, 0.5, std::sqrt(0.5);
+    Faces F(2, 3);
+    F << 0, 1, 2, 0, 2, 3;
+    const Points S = reference_samples(V, F, 1e-9);
+    EXPECT_LE(S.rows(), 4 + kReferenceSampleBudget + 1);
+    EXPECT_GE(S.rows(), 4 + kReferenceSampleBudget - 1);
+}
