@@ -236,7 +236,10 @@ TEST(Remeshing, NeedlesBesideLongEdgesCollapse) {
     opt.feature_angle_deg = kDefaultCreaseAngleDeg;
     const RemeshReport r = remesh(mesh, opt);
     EXPECT_GT(r.min_angle, 25.0);
-    EXPECT_LT(mesh.n_faces(), 2000);
+    // The wall's folds are coarse bends: the bound takes about 2900 faces; needles left to pile
+    // up would take many more.
+    EXPECT_LT(mesh.n_faces(), 4000);
+    EXPECT_LE(r.measured_error, r.max_error);
 }
 
 TEST(Remeshing, CornerVerticesAreWhereLinesMeetOrTurn) {
