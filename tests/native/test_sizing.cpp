@@ -104,7 +104,7 @@ TEST(Sizing, SamplesACoarseBendAlongItsLength) {
 TEST(Sizing, ACoarseBendShrinksLinearlyAndBelowTheFloorOfALongBase) {
     // A cut bend's distance falls linearly with the length, not with its square: one call
     // shrinks its ends by target / distance (at most to a quarter), and repeated calls take a
-    // long base below min_factor (1 / 8), down to a few targets.
+    // long base below min_factor (1 / 8), down to a few targets or 1 / 32 of the base.
     const MeshArrays ref = roof();
     const SurfaceMesh mesh = dipped_roof();
     const double base = 2, target = 0.01;
@@ -116,5 +116,5 @@ TEST(Sizing, ACoarseBendShrinksLinearlyAndBelowTheFloorOfALongBase) {
     }
     EXPECT_GE(plain.sizes()[0], base / 8 * (1 - 1e-12));
     EXPECT_LT(coarse.sizes()[0], base / 8);
-    EXPECT_GE(coarse.sizes()[0], 3 * target * (1 - 1e-9));
+    EXPECT_NEAR(coarse.sizes()[0], std::max(3 * target, base / 32), 1e-9);
 }
