@@ -98,7 +98,7 @@ ScaleFeatures scale_features(const SurfaceMesh& m, double max_error, double min_
         if (!is_sharp_edge(m, e, kMinCreaseDeg)) continue;
         const double theta = angle_between(m.face_normal(m.face(2 * e)), m.face_normal(m.face(2 * e + 1)));
         const double length = std::min(m.edge_length(e), scale);
-        if (0.5 * length * std::sin(0.5 * theta * M_PI / 180.0) > cut) {
+        if (bend_cut(length, std::sin(0.5 * theta * M_PI / 180.0)) > cut) {
             line[e] = 1;
             out.creases.push_back(e);
         }
@@ -166,7 +166,7 @@ ScaleFeatures scale_features(const SurfaceMesh& m, double max_error, double min_
             const Vec3 &p = m.position(v), &a = m.position(ends[0]), &b = m.position(ends[1]);
             const double turn = angle_between(p - a, b - p);
             const double length = std::min({(p - a).norm(), (b - p).norm(), scale});
-            keep = turn > kCornerTurnDeg || 0.5 * length * std::sin(0.5 * turn * M_PI / 180.0) > cut;
+            keep = turn > kCornerTurnDeg || bend_cut(length, std::sin(0.5 * turn * M_PI / 180.0)) > cut;
         }
         corner[v] = corner[v] || keep;
     }

@@ -48,6 +48,9 @@ constexpr double kMinCreaseDeg = 10;
 //! smooth surface, knot1's tube: every edge bent by 22 degrees, none a crease); beyond it the
 //! feature is the shape's own (a coarse polyhedron's edge, a CAD part's outline).
 constexpr double kFeatureCutBounds = 4;
+//! How far a chord between points half of \p length away on either side of a bend passes from
+//! it, for \p sin_half_angle = sin(a / 2) of the bend's angle a.
+inline double bend_cut(double length, double sin_half_angle) { return 0.5 * length * sin_half_angle; }
 
 //! The features of \p m that a remesh at its own scale cuts by more than kFeatureCutBounds *
 //! \p max_error unless it keeps them. The scale of an edge or a turn is its own length, at most

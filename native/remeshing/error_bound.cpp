@@ -5,7 +5,6 @@
 #include "remeshing/sizing.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <limits>
 
@@ -13,27 +12,18 @@ namespace lwr {
 
 Points reference_samples(const Points& V, const Faces& F, double max_error) {
     if (!(max_error > 0) || !std::isfinite(max_error)) return V;  // no bound, or none to sample at
-    const std::vector<ReferenceEdge> edges = reference_edges(V, F);
-    std::vector<std::array<int, 2>> pairs;
-    for (const ReferenceEdge& e : edges) pairs.push_back({e.a, e.b});
-    const double scale = mean_edge_length(V, pairs);
-    std::vector<double> bent;  // the lengths of the edges to sample, 0 for the others
-    double total = 0;
-    for (const ReferenceEdge& e : edges) {
-        const double length = (V.row(e.b) - V.row(e.a)).norm();
-        const bool sampled = bend_cut(std::min(length, scale), e.bend) > kFeatureCutBounds * max_error;
-        bent.push_back(sampled ? length : 0);
-        total += bent.back();
-    }
+    std::vector<ReferenceEdge> bent;                              // the coarse bends
+    double total = 0;                                             // their length
+    for (const ReferenceEdge& e : reference_edges(V, F))
+        if (e.cut > kFeatureCutBounds * max_error) bent.push_back(e), total += e.length;
     // The count scales with the mesh, not with the bound: a bound far below the faces' size
     // (every edge a coarse bend) spaces the points wider rather than making millions.
     const double budget = std::max<double>(kReferenceSampleBudget, static_cast<double>(V.rows()));
     const double spacing = std::max(kReferenceSpacingBounds * max_error, total / budget);
     std::vector<Vec3> extra;
-    for (size_t i = 0; i < edges.size(); ++i) {
-        if (!(bent[i] > 0)) continue;
-        const Vec3 pa = V.row(edges[i].a).transpose(), pb = V.row(edges[i].b).transpose();
-        const int k = static_cast<int>(std::ceil(bent[i] / spacing));
+    for (const ReferenceEdge& e : bent) {
+        const Vec3 pa = V.row(e.a).transpose(), pb = V.row(e.b).transpose();
+        const int k = static_cast<int>(std::ceil(e.length / spacing));
         for (int j = 1; j < k; ++j) extra.push_back(pa + static_cast<double>(j) / k * (pb - pa));
     }
     Points out(V.rows() + static_cast<Eigen::Index>(extra.size()), 3);

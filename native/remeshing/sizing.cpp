@@ -62,6 +62,8 @@ std::vector<ReferenceEdge> reference_edges(const Points& V, const Faces& F) {
         return Vec3((row(V, F(f, 1)) - a).cross(row(V, F(f, 2)) - a).normalized());
     };
     std::vector<ReferenceEdge> edges;
+    std::vector<double> bends;  // sin(theta / 2) of each edge's faces' normals
+    double total = 0;
     for (size_t i = 0; i < sides.size();) {
         size_t j = i + 1;
         while (j < sides.size() && sides[j].a == sides[i].a && sides[j].b == sides[i].b) ++j;
@@ -71,16 +73,15 @@ std::vector<ReferenceEdge> reference_edges(const Points& V, const Faces& F) {
             // sin(theta / 2) = |n0 - n1| / 2 for unit normals theta apart (0 for a degenerate face)
             if (n0.allFinite() && n1.allFinite()) bend = std::min(1.0, 0.5 * (n0 - n1).norm());
         }
-        edges.push_back({sides[i].a, sides[i].b, bend});
+        const double length = (row(V, sides[i].a) - row(V, sides[i].b)).norm();
+        edges.push_back({sides[i].a, sides[i].b, length, 0});
+        bends.push_back(bend);
+        total += length;
         i = j;
     }
+    const double mean = edges.empty() ? 0 : total / static_cast<double>(edges.size());
+    for (size_t e = 0; e < edges.size(); ++e) edges[e].cut = bend_cut(std::min(edges[e].length, mean), bends[e]);
     return edges;
-}
-
-double mean_edge_length(const Points& V, const std::vector<std::array<int, 2>>& edges) {
-    double total = 0;
-    for (const auto& [a, b] : edges) total += (row(V, a) - row(V, b)).norm();
-    return edges.empty() ? 0 : total / static_cast<double>(edges.size());
 }
 
 SizingField::SizingField(Points V, Faces F, std::vector<double> base, double min_factor, double min_size,
@@ -100,9 +101,8 @@ SizingField::SizingField(Points V, Faces F, std::vector<double> base, double min
             throw std::invalid_argument("SizingField: base length of vertex " + std::to_string(i) + " is not positive");
     for (const ReferenceEdge& e : reference_edges(V_, F_)) {
         edges_.push_back({e.a, e.b});
-        bend_.push_back(e.bend);
+        cut_.push_back(e.cut);
     }
-    mean_edge_ = mean_edge_length(V_, edges_);
     adjacency_start_.assign(n + 1, 0);
     for (const auto& e : edges_) ++adjacency_start_[e[0] + 1], ++adjacency_start_[e[1] + 1];
     for (int i = 0; i < n; ++i) adjacency_start_[i + 1] += adjacency_start_[i];
@@ -163,11 +163,6 @@ void SizingField::grade() {
             }
         }
     }
-}
-
-bool SizingField::coarse_bend(int e, double coarse_cut) const {
-    const auto [a, b] = edges_[e];
-    return bend_cut(std::min((row(V_, a) - row(V_, b)).norm(), mean_edge_), bend_[e]) > coarse_cut;
 }
 
 int SizingField::sample_count(int i, double coarse_cut) const {

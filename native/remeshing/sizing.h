@@ -3,6 +3,7 @@
 // that neighbouring lengths differ by a bounded slope (what keeps the triangles well shaped).
 #pragma once
 
+#include "mesh/creases.h"
 #include "mesh/surface_mesh.h"
 #include "mesh/types.h"
 
@@ -12,19 +13,16 @@
 
 namespace lwr {
 
-//! An edge of a reference mesh, a < b, with its bend: sin(theta / 2) for the angle theta between
-//! its two faces' normals (0 on a border or a non-manifold edge).
+//! An edge of a reference mesh, a < b, with its length and its cut: bend_cut() of its length, at
+//! most the mesh's mean edge length, and of its two faces' normals (0 on a border or a
+//! non-manifold edge), scale_features()' measure of a bend. An edge whose cut is beyond
+//! kFeatureCutBounds bounds is a coarse bend: only a coarse reference has them.
 struct ReferenceEdge {
     int a, b;
-    double bend;
+    double length, cut;
 };
 //! The unique edges of (V, F), in increasing order of (a, b).
 std::vector<ReferenceEdge> reference_edges(const Points& V, const Faces& F);
-//! How far a chord between points half of \p length away on either side of an edge with
-//! \p bend (ReferenceEdge::bend) passes from it.
-inline double bend_cut(double length, double bend) { return 0.5 * length * bend; }
-//! The mean length of \p edges (pairs of rows of V; 0 for none).
-double mean_edge_length(const Points& V, const std::vector<std::array<int, 2>>& edges);
 
 //! How far a remesh is from its reference, measured on samples (see SizingField::cap_by_error).
 struct ErrorSample {
@@ -81,7 +79,7 @@ public:
 private:
     void grade();
     //! Whether reference edge e is a coarse bend (see cap_by_error()).
-    bool coarse_bend(int e, double coarse_cut) const;
+    bool coarse_bend(int e, double coarse_cut) const { return cut_[e] > coarse_cut; }
     //! How many sample points group i has: vertex i (i < n), else edge i - n.
     int sample_count(int i, double coarse_cut) const;
     //! Sample point j of the k of group i.
@@ -93,8 +91,7 @@ private:
     double min_factor_, min_size_, gradation_;
     std::vector<int> adjacency_start_, adjacency_;  // reference vertex neighbours (CSR)
     std::vector<std::array<int, 2>> edges_;         // unique reference edges
-    std::vector<double> bend_;                      // per edge: ReferenceEdge::bend
-    double mean_edge_ = 0;                          // the reference's mean edge length
+    std::vector<double> cut_;                       // per edge: ReferenceEdge::cut
     std::vector<double> distance_;                  // last distance per sample group (vertices, then edges)
     int calls_ = 0;
 };

@@ -87,13 +87,17 @@ SurfaceMesh dipped_roof() {
     return SurfaceMesh::from_arrays(V, F);
 }
 
+// A field of one base length over \p ref: min_factor 1 / 8, no minimum size, gradation 0.25.
+static SizingField uniform_field(const MeshArrays& ref, double base) {
+    return SizingField(ref.V, ref.F, std::vector<double>(ref.V.rows(), base), 1.0 / 8, 0.0, 0.25);
+}
+
 TEST(Sizing, SamplesACoarseBendAlongItsLength) {
     // Only samples along the ridge see the dips, and only a coarse bend is sampled so.
     const MeshArrays ref = roof();
     const SurfaceMesh mesh = dipped_roof();
     const double base = 0.25, target = 0.01;
-    SizingField plain(ref.V, ref.F, std::vector<double>(ref.V.rows(), base), 1.0 / 8, 0.0, 0.25);
-    SizingField coarse(ref.V, ref.F, std::vector<double>(ref.V.rows(), base), 1.0 / 8, 0.0, 0.25);
+    SizingField plain = uniform_field(ref, base), coarse = uniform_field(ref, base);
     const ErrorSample p = plain.cap_by_error(mesh, target, false);
     const ErrorSample c = coarse.cap_by_error(mesh, target, false, 0.1);  // the ridge's cut: about 0.6
     EXPECT_GT(c.max_distance, p.max_distance + 0.03) << p.max_distance << " " << c.max_distance;
@@ -108,8 +112,7 @@ TEST(Sizing, ACoarseBendShrinksLinearlyAndBelowTheFloorOfALongBase) {
     const MeshArrays ref = roof();
     const SurfaceMesh mesh = dipped_roof();
     const double base = 2, target = 0.01;
-    SizingField plain(ref.V, ref.F, std::vector<double>(ref.V.rows(), base), 1.0 / 8, 0.0, 0.25);
-    SizingField coarse(ref.V, ref.F, std::vector<double>(ref.V.rows(), base), 1.0 / 8, 0.0, 0.25);
+    SizingField plain = uniform_field(ref, base), coarse = uniform_field(ref, base);
     for (int call = 0; call < 20; ++call) {
         plain.cap_by_error(mesh, target, false);
         coarse.cap_by_error(mesh, target, false, 0.1);
