@@ -76,7 +76,14 @@ public:
     //! smallest Q of the faces they replace. Returns the accepted moves.
     int lift_worst() {
         int total = 0;
+        // A lift reads the mesh and the error samples within two rings of f's corners, and a move
+        // changes them within two rings of what it moved: a face that failed is tried again only
+        // when a move since came that near (else it would fail the same way).
+        changed_.assign(m_.vertices_size(), 0);
+        failed_.assign(m_.faces_size(), 0);
         for (int round = 0; round < kWorstRounds; ++round) {
+            changed_.resize(m_.vertices_size(), 0);
+            failed_.resize(m_.faces_size(), 0);
             std::vector<std::pair<double, int>> worst;
             for (int f = 0; f < m_.faces_size(); ++f)
                 if (!m_.is_deleted_face(f)) {
@@ -87,8 +94,15 @@ public:
             int moves = 0;
             for (const auto& [q, f] : worst) {
                 if (m_.is_deleted_face(f) || ed_.face_quality(f) != q) continue;
+                const auto corners = m_.face_vertices(f);
+                if (failed_[f] > 0 &&
+                    std::max({changed_[corners[0]], changed_[corners[1]], changed_[corners[2]]}) <= failed_[f])
+                    continue;
                 ed_.tick();
-                moves += lift_face(f);
+                if (lift_face(f))
+                    ++moves;
+                else
+                    failed_[f] = stamp_;
             }
             total += moves;
             if (moves == 0) break;
@@ -156,11 +170,32 @@ private:
     bool lift_face(int f) {
         const auto corners = m_.face_vertices(f);
         int h = m_.halfedge_of_face(f);
-        for (int k = 0; k < 3; ++k, h = m_.next(h))
-            if (worst_flip(SurfaceMesh::edge(h))) return true;
+        for (int k = 0; k < 3; ++k, h = m_.next(h)) {
+            const int e = SurfaceMesh::edge(h);
+            if (!worst_flip(e)) continue;
+            ++stamp_;
+            for (int side = 0; side < 2; ++side) {  // the flipped edge's four corners
+                const int g = SurfaceMesh::halfedge_of_edge(e, side);
+                mark_two_rings(m_.to_vertex(g));
+                mark_two_rings(m_.to_vertex(m_.next(g)));
+            }
+            return true;
+        }
         for (int v : corners)
-            if (ed_.relocate(v, Objective::Quality)) return true;
+            if (ed_.relocate(v, Objective::Quality)) {
+                ++stamp_;
+                mark_two_rings(v);
+                return true;
+            }
         return false;
+    }
+    //! Stamps v and the vertices within two rings of it as changed by the current move.
+    void mark_two_rings(int v) {
+        m_.for_each_outgoing(v, [&](int h) {
+            const int u = m_.to_vertex(h);
+            m_.for_each_outgoing(u, [&](int g) { changed_[m_.to_vertex(g)] = stamp_; });
+        });
+        changed_[v] = stamp_;
     }
     //! Flips e when that raises the smallest quality of its two faces (see lift_worst()).
     bool worst_flip(int e) {
@@ -176,6 +211,10 @@ private:
     SurfaceMesh& m_;
     const double worst_bar_ = isosceles_quality(ed_.theta());  // see lift_worst()
     GainCheck gain_buffer_;                                    // reused by summed_relocate()
+    // lift_worst(): moves so far, and per vertex the move that last changed its two rings, per
+    // face the move count when its lift last failed (0: none).
+    long stamp_ = 1;
+    std::vector<long> changed_, failed_;
 };
 
 }  // namespace
