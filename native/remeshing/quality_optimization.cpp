@@ -26,7 +26,8 @@ double isosceles_quality(double theta_deg) {
 
 class QualityOptimizer {
 public:
-    explicit QualityOptimizer(LocalEditor& editor) : ed_(editor), m_(editor.mesh()) {}
+    QualityOptimizer(LocalEditor& editor, bool skip_unchanged)
+        : ed_(editor), m_(editor.mesh()), skip_unchanged_(skip_unchanged) {}
 
     //! Up to \p sweeps sweeps of flips and relocations (to the projected Laplacian centre, else
     //! halfway there) that raise the summed quality Q of the faces they replace. Returns the
@@ -95,9 +96,11 @@ public:
             for (const auto& [q, f] : worst) {
                 if (m_.is_deleted_face(f) || ed_.face_quality(f) != q) continue;
                 const auto corners = m_.face_vertices(f);
-                if (failed_[f] > 0 &&
-                    std::max({changed_[corners[0]], changed_[corners[1]], changed_[corners[2]]}) <= failed_[f])
+                if (skip_unchanged_ && failed_[f] > 0 &&
+                    std::max({changed_[corners[0]], changed_[corners[1]], changed_[corners[2]]}) <= failed_[f]) {
+                    ++skipped_;
                     continue;
+                }
                 ed_.tick();
                 if (lift_face(f))
                     ++moves;
@@ -109,6 +112,8 @@ public:
         }
         return total;
     }
+    //! The faces lift_worst() did not try again.
+    int skipped() const { return skipped_; }
 
 private:
     // ---- summed quality ---------------------------------------------------------------------------
@@ -213,8 +218,10 @@ private:
     GainCheck gain_buffer_;                                    // reused by summed_relocate()
     // lift_worst(): moves so far, and per vertex the move that last changed its two rings, per
     // face the move count when its lift last failed (0: none).
+    const bool skip_unchanged_;
     long stamp_ = 1;
     std::vector<long> changed_, failed_;
+    int skipped_ = 0;  // faces not tried again
 };
 
 }  // namespace
@@ -225,9 +232,10 @@ QualityOptimizationReport optimize_quality(LocalEditor& editor, const QualityOpt
     // Quality is not worth the error the repairs may spend: this pass keeps within a fraction of
     // the bound.
     editor.bound().set_fraction(options.error_fraction);
-    QualityOptimizer optimizer(editor);
+    QualityOptimizer optimizer(editor, options.skip_unchanged);
     report.sweep_moves = optimizer.sweep(options.sweeps);
     if (options.sweeps > 0) report.worst_moves = optimizer.lift_worst();
+    report.worst_skipped = optimizer.skipped();
     report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return report;
 }

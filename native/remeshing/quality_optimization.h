@@ -16,11 +16,16 @@ struct QualityOptimizationOptions {
     //! The surface stays within this fraction of max_error: the rest is margin for what lies
     //! between the samples (the sampled Hausdorff distance sees more).
     double error_fraction = 0.7;
+    //! The worst-first pass skips a face whose lift failed while nothing within two rings of its
+    //! corners moved since (the same lift would fail again); false tries every face every round
+    //! (the same result, for tests).
+    bool skip_unchanged = true;
 };
 
 struct QualityOptimizationReport {
-    int sweep_moves = 0;  //!< flips and relocations of the summed-Q sweeps
-    int worst_moves = 0;  //!< those of the worst-first pass
+    int sweep_moves = 0;    //!< flips and relocations of the summed-Q sweeps
+    int worst_moves = 0;    //!< those of the worst-first pass
+    int worst_skipped = 0;  //!< the worst-first pass's faces not tried again (see skip_unchanged)
     double seconds = 0;
 };
 

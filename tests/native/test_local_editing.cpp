@@ -188,3 +188,31 @@ TEST(ErrorBound, BeyondTheBoundAMoveMayGoNoFartherThanThePatchItReplaces) {
     const Vec3 along = flat.position(v) + Vec3(0.02, 0.01, 0);
     EXPECT_TRUE(within.within_error(ring_at(flat, along), {along}, faces));
 }
+
+TEST(QualityOptimization, SkippingUnchangedFacesChangesNothing) {
+    // The worst-first pass tries a face that failed again only when a move came within two rings
+    // of it: the result must be that of trying every face in every round, with some skipped.
+    const MeshArrays s = jittered_sphere(3, 0.15);
+    const AabbTree reference(s.V, s.F);
+    const double max_error = 0.01 * bounding_box_diagonal(s.V);
+    Points points[2];
+    Faces faces[2];
+    int skipped[2] = {0, 0};
+    for (int skip : {0, 1}) {
+        SurfaceMesh mesh = SurfaceMesh::from_arrays(s.V, s.F);
+        LocalEditor editor(mesh, reference, 30, 112.5, max_error, Points(), Progress());
+        QualityOptimizationOptions options;
+        options.sweeps = 1;
+        options.skip_unchanged = skip;
+        const QualityOptimizationReport r = optimize_quality(editor, options);
+        skipped[skip] = r.worst_skipped;
+        points[skip] = mesh.points();
+        faces[skip] = mesh.faces();
+        std::printf("[jittered icosphere] skip %d: %d + %d moves, %d skipped\n", skip, r.sweep_moves, r.worst_moves,
+                    r.worst_skipped);
+    }
+    EXPECT_EQ(skipped[0], 0);
+    EXPECT_GT(skipped[1], 0);
+    EXPECT_TRUE(points[0] == points[1]);
+    EXPECT_TRUE(faces[0] == faces[1]);
+}
