@@ -79,7 +79,7 @@ namespace {
 // A face's shortest edge at most this fraction of its longest: its ends (nearly) coincide.
 constexpr double kCoincidentRatio = 1e-3;
 // Repairs may make a neighbour degenerate in turn; rounds until none is left or nothing changes.
-constexpr int kDegenerateRounds = 8;
+constexpr int kDegenerateRounds = 16;
 
 bool is_degenerate_face(const SurfaceMesh& m, int f) {
     const auto t = m.face_vertices(f);
@@ -115,7 +115,25 @@ bool remove_degenerate_face(SurfaceMesh& m, int f) {
     if (s <= kCoincidentRatio * l && collapse_edge(m, by_length[0])) return true;
     // A cap whose flip would duplicate an edge sits in a fold of slivers (a valence-3 vertex on
     // top of it): a collapse along one of its short edges, which add up to the long one, removes it.
-    return flip_cap(m, by_length[2]) || collapse_edge(m, by_length[0]) || collapse_edge(m, by_length[1]);
+    if (flip_cap(m, by_length[2]) || collapse_edge(m, by_length[0]) || collapse_edge(m, by_length[1])) return true;
+    // A corner of valence 3 off the border is the tip of a fin of slivers: its three faces become
+    // one (which the next round may find degenerate too, and collapse: two corners that coincide
+    // may share the tip as a third neighbour, which forbids their collapse while it stays).
+    for (int h : by_length) {
+        const int v = m.from_vertex(h);
+        if (m.valence(v) != 3 || m.is_border_vertex(v) || m.is_locked(v)) continue;
+        std::vector<int> out;
+        m.for_each_outgoing(v, [&](int g) { out.push_back(g); });
+        for (int g : out)
+            if (m.is_collapse_ok(g)) {
+                m.collapse(g);
+                return true;
+            }
+    }
+    // Two corners that coincide but may not collapse (they share more neighbours than the two
+    // faces of their edge): the needle's other long edge flips, which leaves the surface as it
+    // is (its ends are one point) and takes one shared neighbour away for the next round.
+    return s <= kCoincidentRatio * l && flip_cap(m, by_length[1]);
 }
 
 }  // namespace

@@ -137,11 +137,15 @@ double ErrorBound::patch_distance_sq(FaceList faces) const {
 }
 
 std::vector<int> ErrorBound::surrounding(FaceList old_faces) const {
+    // Sorted for the membership test: a patch around a vertex of valence k has k faces, each
+    // with vertices of valence k, and a linear search made a collapse there cubic in k.
+    std::vector<int> old(old_faces.begin(), old_faces.end());
+    std::sort(old.begin(), old.end());
     std::vector<int> out;
-    for (int f : old_faces)
+    for (int f : old)
         for (int v : m_.face_vertices(f))
             m_.for_each_face_of_vertex(v, [&](int g) {
-                if (std::find(old_faces.begin(), old_faces.end(), g) == old_faces.end()) out.push_back(g);
+                if (!std::binary_search(old.begin(), old.end(), g)) out.push_back(g);
             });
     std::sort(out.begin(), out.end());
     out.erase(std::unique(out.begin(), out.end()), out.end());

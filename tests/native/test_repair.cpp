@@ -115,6 +115,32 @@ TEST(Repair, DegenerateFacesRemovedSurfaceKept) {
     EXPECT_LT(hausdorff_distance(in.V, in.F, m.points(), m.faces()), 1e-8);
 }
 
+// Phase 1's slivers folded into a fin (a patch of couplingdown's remesh): corners 0 and 2
+// coincide but share three neighbours, 1, 3 and 6, so their edge may not collapse, and every
+// other flip or collapse duplicated an edge or folded a face. Vertex 1, of valence 3, is the
+// fin's tip: its three faces become one, and then 0 and 2 collapse.
+TEST(Repair, DegenerateFacesInAFinOfSliversRemoved) {
+    Points V(9, 3);
+    V << 0.22012599999999999, 2.3976615904474308e-10, 0.10901729162769473,  //
+        0.20912, 8.6477999999999999e-10, 0.10901729497827424,               //
+        0.22012599999999999, 2.3976615812960882e-10, 0.10901729330298446,   //
+        0.20905112914606652, -0.0013141757174629325, 0.1085266882423607,    //
+        0.20912, 8.6477999999999999e-10, 0.10905524205460793,               //
+        0.22012599999999999, 2.3975924561061558e-10, 0.10902994769988054,   //
+        0.20912, 8.6477999999999999e-10, 0.10905524079814066,               //
+        0.22012599999999999, 2.3975067070525213e-10, 0.10904564712463208,   //
+        0.20912, 8.6477999999999999e-10, 0.10905492165544936;
+    Faces F(10, 3);
+    F << 0, 1, 2, 2, 1, 3, 1, 0, 3, 4, 5, 2, 6, 3, 0, 2, 6, 0, 3, 4, 2, 7, 2, 8, 6, 2, 7, 5, 8, 2;
+    ASSERT_EQ(degenerate_faces(V, F).size(), 2u);
+    SurfaceMesh m = SurfaceMesh::from_arrays(V, F);
+    const DegenerateReport r = remove_degenerate_faces(m);
+    EXPECT_EQ(r.left, 0);
+    EXPECT_EQ(m.check_invariants(), "");
+    EXPECT_TRUE(degenerate_faces(m.points(), m.faces()).empty());
+    EXPECT_GT(m.n_faces(), 0);
+}
+
 TEST(Repair, MeshWithoutDegenerateFacesUnchanged) {
     const MeshArrays in = icosphere(2);
     EXPECT_TRUE(degenerate_faces(in.V, in.F).empty());
