@@ -10,6 +10,13 @@
 
 namespace lwr {
 
+namespace {
+
+// Samples projected between two progress reports while the bound is set up.
+constexpr int kSetupBlock = 1 << 12;
+
+}  // namespace
+
 Points reference_samples(const Points& V, const Faces& F, double max_error) {
     if (!(max_error > 0) || !std::isfinite(max_error)) return V;  // no bound, or none to sample at
     std::vector<ReferenceEdge> bent;                              // the coarse bends
@@ -32,7 +39,8 @@ Points reference_samples(const Points& V, const Faces& F, double max_error) {
     return out;
 }
 
-ErrorBound::ErrorBound(SurfaceMesh& mesh, const AabbTree& reference, double max_error, const Points& reference_points)
+ErrorBound::ErrorBound(SurfaceMesh& mesh, const AabbTree& reference, double max_error, const Points& reference_points,
+                       const Progress& progress)
     : m_(mesh),
       ref_(reference),
       max_error_sq_(max_error * max_error),
@@ -62,24 +70,34 @@ ErrorBound::ErrorBound(SurfaceMesh& mesh, const AabbTree& reference, double max_
         return (closest_point_on_triangle(q, m_.position(t[0]), m_.position(t[1]), m_.position(t[2]), bary) - q)
             .squaredNorm();
     };
-    parallel_for(n, [&](int i) {
-        if (i >= nf && i < nf + nv && m_.is_isolated(i - nf)) return;
-        const Vec3 q = i < nf        ? project(centroid(i))
-                       : i < nf + nv ? project(m_.position(i - nf))
-                                     : Vec3(reference_points.row(i - nf - nv).transpose());
-        double hint = -1;  // none
-        if (compact && i < nf)
-            hint = sq_distance_to(q, i);
-        else if (compact && i < nf + nv) {
-            hint = std::numeric_limits<double>::infinity();
-            m_.for_each_face_of_vertex(i - nf, [&](int f) { hint = std::min(hint, sq_distance_to(q, f)); });
+    // In blocks, between which progress is reported: a remesh of 100k faces takes seconds here.
+    for (int first = 0; first < n; first += kSetupBlock) {
+        try {
+            report_progress(progress, 0);
+        } catch (...) {
+            m_.remove_property(samples_);  // no destructor runs for a constructor that throws
+            throw;
         }
-        // The margin covers the rounding of the tree's own distance to the same face.
-        const ClosestPoint cp =
-            hint >= 0 && std::isfinite(hint) ? start.closest_point(q, hint * (1 + 1e-9)) : start.closest_point(q);
-        all[i] = {q, cp.sq_distance};
-        face[i] = cp.face;
-    });
+        parallel_for(std::min(kSetupBlock, n - first), [&](int k) {
+            const int i = first + k;
+            if (i >= nf && i < nf + nv && m_.is_isolated(i - nf)) return;
+            const Vec3 q = i < nf        ? project(centroid(i))
+                           : i < nf + nv ? project(m_.position(i - nf))
+                                         : Vec3(reference_points.row(i - nf - nv).transpose());
+            double hint = -1;  // none
+            if (compact && i < nf)
+                hint = sq_distance_to(q, i);
+            else if (compact && i < nf + nv) {
+                hint = std::numeric_limits<double>::infinity();
+                m_.for_each_face_of_vertex(i - nf, [&](int f) { hint = std::min(hint, sq_distance_to(q, f)); });
+            }
+            // The margin covers the rounding of the tree's own distance to the same face.
+            const ClosestPoint cp =
+                hint >= 0 && std::isfinite(hint) ? start.closest_point(q, hint * (1 + 1e-9)) : start.closest_point(q);
+            all[i] = {q, cp.sq_distance};
+            face[i] = cp.face;
+        });
+    }
     for (int i = 0; i < n; ++i)
         if (face[i] != kInvalid) samples_[face[i]].push_back(all[i]);
 }

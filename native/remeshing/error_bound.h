@@ -3,6 +3,7 @@
 // the reference both ways.
 #pragma once
 
+#include "mesh/progress.h"
 #include "mesh/surface_mesh.h"
 #include "spatial/aabb_tree.h"
 
@@ -56,8 +57,10 @@ constexpr double kReferenceSampleBudget = 1 << 16;
 class ErrorBound {
 public:
     //! Samples the reference: the start mesh's vertices and face centroids projected onto it, and
-    //! \p reference_points. \pre mesh has no garbage
-    ErrorBound(SurfaceMesh& mesh, const AabbTree& reference, double max_error, const Points& reference_points);
+    //! \p reference_points. \p progress is called with 0 every few thousand samples (a cancel
+    //! throws Cancelled). \pre mesh has no garbage
+    ErrorBound(SurfaceMesh& mesh, const AabbTree& reference, double max_error, const Points& reference_points,
+               const Progress& progress = {});
     ErrorBound(const ErrorBound&) = delete;
     ~ErrorBound() { m_.remove_property(samples_); }
 

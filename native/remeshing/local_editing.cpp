@@ -40,7 +40,7 @@ double min_quality(const std::vector<Tri>& tris) {
 LocalEditor::LocalEditor(SurfaceMesh& mesh, const AabbTree& reference, double theta, double max_angle, double max_error,
                          const Points& reference_points, Progress progress)
     : m_(mesh),
-      bound_(mesh, reference, max_error, reference_points),
+      bound_(mesh, reference, max_error, reference_points, progress),  // before progress_ takes it
       theta_(theta),
       max_angle_(max_angle),
       progress_(std::move(progress)) {}

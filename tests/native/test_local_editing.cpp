@@ -71,6 +71,21 @@ TEST(ErrorBound, AcceptsTheMeshAsItIsAndRejectsAVertexPulledOff) {
     EXPECT_DOUBLE_EQ(bound.limit_sq(), 0.25 * max_error * max_error);
 }
 
+// Setting the bound up projects a sample per face and vertex onto the reference: seconds on a
+// remesh of 100k faces, during which a cancel must be seen.
+TEST(LocalEditor, ReportsProgressAndHonoursACancelWhileTheBoundIsSetUp) {
+    const MeshArrays s = icosphere(5);  // 20480 faces, 10242 vertices: several blocks of samples
+    SurfaceMesh mesh = SurfaceMesh::from_arrays(s.V, s.F);
+    const AabbTree reference(s.V, s.F);
+    int calls = 0;
+    {
+        LocalEditor editor(mesh, reference, 30, 120, 0.01, Points(), [&](double) { return ++calls, true; });
+    }
+    EXPECT_GE(calls, 5);
+    EXPECT_THROW(LocalEditor(mesh, reference, 30, 120, 0.01, Points(), [](double) { return false; }), Cancelled);
+    EXPECT_TRUE(mesh.property_names(Element::Face).empty());  // the cancelled editor left nothing behind
+}
+
 TEST(LocalEditor, LocksFeaturesAndLabelsConstrainTheMoves) {
     const MeshArrays s = icosphere(2);
     SurfaceMesh mesh = SurfaceMesh::from_arrays(s.V, s.F);
