@@ -35,6 +35,32 @@ constexpr double kCountYield = 1.5, kMaxCountStep = 2;
 
 }  // namespace
 
+// A first remesh at a length beyond the input's features (a coarse part's hole narrower than it,
+// a rounded edge) collapses them into faces across, which the error control's later refinement
+// does not take back: those faces' corners lie on the input and its samples lie near other faces
+// (anchor: a disc across a hole 4 % of the diagonal off). So where a chord of the length cuts the
+// curvature by more than a coarse bend does, the field starts at the length that cuts it by the
+// error target. Vertices of a constraint line take the line's turn over its segments' mean length:
+// the surface's estimate is meaningless across a crease.
+void Remesher::cap_by_curvature(std::vector<double> kappa) {
+    if (!std::isfinite(max_error_)) return;
+    for (int v = 0; v < m_.vertices_size(); ++v) {
+        if (m_.is_deleted_vertex(v) || vertex_freedom(m_, v) != Freedom::Slide) continue;
+        Vec3 ends[2];
+        int count = 0;
+        m_.for_each_outgoing(v, [&](int h) {
+            if (m_.is_feature(SurfaceMesh::edge(h)) && count < 2) ends[count++] = m_.position(m_.to_vertex(h));
+        });
+        if (count != 2) continue;
+        const Vec3 a = ends[0] - m_.position(v), b = ends[1] - m_.position(v);
+        const double la = a.norm(), lb = b.norm();
+        if (!(la > 0) || !(lb > 0)) continue;
+        const double turn = std::acos(std::clamp(-a.dot(b) / (la * lb), -1.0, 1.0));
+        kappa[v] = std::max(kappa[v], 2 * turn / (la + lb));
+    }
+    sizing_->cap_by_curvature(kappa, kErrorTarget * max_error_, kFeatureCutBounds * max_error_);
+}
+
 // Tall cone points, pinned where the remesh cuts them. Turns of sharp lines are not: on scans
 // they are zigzags of noise, and a pinned vertex there pulls the remesh off the surface.
 void Remesher::find_cones(double max_error) {

@@ -145,9 +145,10 @@ void Remesher::setup_sizing(Points V, Faces F, RemeshReport& report) {
                                           kMinSizeFactor, 0.0, kGradation);
         report.target_edge_length = length;
     }
-    size_.vector() = sizing_->sizes();  // the vertices of m_ are those of the input
     report.max_error = resolve_max_error(opt_.max_error, diag);
     max_error_ = report.max_error;
+    if (!adaptive_) cap_by_curvature(max_abs_curvature(m_));  // adaptive lengths follow it already
+    size_.vector() = sizing_->sizes();                        // the vertices of m_ are those of the input
 }
 
 double Remesher::uniform_length() const {
@@ -180,7 +181,7 @@ void Remesher::project(int v, Freedom freedom, double hint_sq_distance) {
 }
 
 void Remesher::split_long_edges() {
-    const double max_vertices = kSplitHeadroom * sizing_->expected_vertices() + input_vertices_;
+    const double max_vertices = kSplitHeadroom * sizing_->integrated_vertices() + input_vertices_;
     for (int sweep = 0; sweep < kMaxSweeps; ++sweep) {
         bool changed = false;
         const int n_edges = m_.edges_size();

@@ -125,6 +125,34 @@ double SizingField::expected_vertices() const {
     return count;
 }
 
+namespace {
+
+// The integral over a triangle of area A of 1 / s^2, s linear with values a, b, c at the corners:
+// 2 A times the second divided difference of -ln s (whose second derivative is 1 / s^2).
+double inverse_square_integral(double area, double a, double b, double c) {
+    if (a > b) std::swap(a, b);
+    if (b > c) std::swap(b, c);
+    if (a > b) std::swap(a, b);
+    // Nearly equal sizes: the mean's value, within (c - a)^2 / a^2 of the integral.
+    if (c - a < 1e-4 * a) {
+        const double s = (a + b + c) / 3;
+        return area / (s * s);
+    }
+    // First divided differences of -ln s: -ln(y / x) / (y - x), -1 / x when y == x.
+    auto first = [](double x, double y) { return y > x ? -std::log1p((y - x) / x) / (y - x) : -1 / x; };
+    return 2 * area * (first(b, c) - first(a, b)) / (c - a);
+}
+
+}  // namespace
+
+double SizingField::integrated_vertices() const {
+    double count = 0;
+    for (Eigen::Index f = 0; f < F_.rows(); ++f)
+        count +=
+            2 / std::sqrt(3.0) * inverse_square_integral(area_[f], size_[F_(f, 0)], size_[F_(f, 1)], size_[F_(f, 2)]);
+    return count;
+}
+
 void SizingField::scale_to_vertices(double count) {
     // The gradation term does not scale with the base: two rounds come close enough.
     for (int round = 0; round < 2; ++round) {
@@ -132,6 +160,17 @@ void SizingField::scale_to_vertices(double count) {
         if (!(expected > 0) || !(count > 0) || !std::isfinite(expected / count)) return;  // no area
         scale_base(std::sqrt(expected / count));
     }
+}
+
+void SizingField::cap_by_curvature(const std::vector<double>& kappa, double target, double coarse_cut) {
+    bool changed = false;
+    for (size_t i = 0; i < kappa.size() && i < size_.size(); ++i) {
+        if (!(kappa[i] > 0) || !(kappa[i] * size_[i] * size_[i] / 8 > coarse_cut)) continue;
+        const double length = std::sqrt(8 * target / kappa[i]);
+        factor_[i] = std::max(min_factor_, std::min(factor_[i], length / base_[i]));
+        changed = true;
+    }
+    if (changed) grade();
 }
 
 void SizingField::scale_base(double s) {
@@ -216,6 +255,37 @@ ErrorSample SizingField::cap_by_error(const SurfaceMesh& mesh, double target, bo
     ErrorSample result;
     std::vector<double> ratio(n, 1.0);  // per reference vertex: the smallest shrink ratio
     std::vector<char> coarse(n, 0);     // per reference vertex: at a coarse bend over the target
+    // The other direction, near coarse bends: a remesh edge whose ends lie on the reference may
+    // still pass far off it, across a concave bend whose reference samples lie near other edges.
+    // Its midpoint, measured against the reference, shrinks the lengths of the reference face
+    // nearest it. Dense references have no coarse bends, and their remesh edges are no such chords.
+    std::vector<char> at_bend(n, 0);
+    bool any_bend = false;
+    for (size_t e = 0; e < edges_.size(); ++e)
+        if (coarse_bend(static_cast<int>(e), coarse_cut))
+            at_bend[edges_[e][0]] = at_bend[edges_[e][1]] = any_bend = true;
+    if (any_bend) {
+        if (!reference_) reference_ = std::make_unique<AabbTree>(V_, F_);
+        const int me = mesh.edges_size();
+        std::vector<double> dist(me, 0);
+        std::vector<int> near(me, -1);
+        parallel_for(me, [&](int e) {
+            if (mesh.is_deleted_edge(e)) return;
+            const Vec3 c = 0.5 * (mesh.position(mesh.to_vertex(2 * e)) + mesh.position(mesh.to_vertex(2 * e + 1)));
+            const ClosestPoint cp = reference_->closest_point(c);
+            dist[e] = std::sqrt(cp.sq_distance);
+            near[e] = cp.face;
+        });
+        for (int e = 0; e < me; ++e) {
+            if (near[e] < 0) continue;
+            const int f = near[e];
+            if (!at_bend[F_(f, 0)] && !at_bend[F_(f, 1)] && !at_bend[F_(f, 2)]) continue;
+            result.max_distance = std::max(result.max_distance, dist[e]);
+            if (dist[e] <= target) continue;
+            ++result.over_target;
+            for (int k = 0; k < 3; ++k) ratio[F_(f, k)] = std::min(ratio[F_(f, k)], std::sqrt(target / dist[e]));
+        }
+    }
     for (int i = 0; i < groups; ++i) {
         result.max_distance = std::max(result.max_distance, distance_[i]);
         if (distance_[i] <= target) continue;

@@ -6,9 +6,11 @@
 #include "mesh/creases.h"
 #include "mesh/surface_mesh.h"
 #include "mesh/types.h"
+#include "spatial/aabb_tree.h"
 
 #include <array>
 #include <cmath>
+#include <memory>
 #include <vector>
 
 namespace lwr {
@@ -43,10 +45,22 @@ public:
     //! \throw std::invalid_argument when base has the wrong size or a non-positive entry.
     SizingField(Points V, Faces F, std::vector<double> base, double min_factor, double min_size, double gradation);
 
+    //! Shrinks the factors where a chord of the size at curvature \p kappa (per reference vertex,
+    //! negative: unknown) would cut the surface by more than \p coarse_cut (kappa size^2 / 8): down
+    //! to the length whose chord cuts it by \p target, at least min_factor. Before a first remesh
+    //! at a size beyond the reference's features (a hole narrower than the length) collapses them
+    //! into faces across, which no later refinement takes back.
+    void cap_by_curvature(const std::vector<double>& kappa, double target, double coarse_cut);
     //! Multiplies every base length by \p s > 0 (keeps the factors).
     void scale_base(double s);
-    //! About how many vertices a mesh of equilateral triangles following the field has.
+    //! About how many vertices a mesh of equilateral triangles following the field has, from the
+    //! mean size of each reference face (what the vertex count is steered by).
     double expected_vertices() const;
+    //! The same count from the field as the remesher reads it, linear in each reference face: the
+    //! integral of the density 2 / (sqrt(3) size^2). At least expected_vertices() (the density is
+    //! convex in the size), and far more on a coarse reference whose faces span from short lengths
+    //! at a bend to long ones: what bounds the splits.
+    double integrated_vertices() const;
     //! Scales the base lengths so that expected_vertices() is about \p count (nothing happens
     //! when either is not positive, e.g. for a reference without area).
     void scale_to_vertices(double count);
@@ -94,6 +108,7 @@ private:
     std::vector<double> cut_;                       // per edge: ReferenceEdge::cut
     std::vector<double> distance_;                  // last distance per sample group (vertices, then edges)
     int calls_ = 0;
+    std::unique_ptr<AabbTree> reference_;  // of (V_, F_), built at the first cap_by_error()
 };
 
 }  // namespace lwr
