@@ -126,6 +126,7 @@ if(LWR_BUILD_TESTS)
     ${CMAKE_SOURCE_DIR}/tests/native/test_aabb_tree.cpp
     ${CMAKE_SOURCE_DIR}/tests/native/test_curvature.cpp
     ${CMAKE_SOURCE_DIR}/tests/native/test_error_bound_coarse.cpp
+    ${CMAKE_SOURCE_DIR}/tests/native/test_error_bound_features.cpp
     ${CMAKE_SOURCE_DIR}/tests/native/test_features_kept.cpp
     ${CMAKE_SOURCE_DIR}/tests/native/test_fuzz_findings.cpp
     ${CMAKE_SOURCE_DIR}/tests/native/test_livewire.cpp

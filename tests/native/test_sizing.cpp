@@ -121,3 +121,78 @@ TEST(Sizing, ACoarseBendShrinksLinearlyAndBelowTheFloorOfALongBase) {
     EXPECT_LT(coarse.sizes()[0], base / 8);
     EXPECT_NEAR(coarse.sizes()[0], std::max(3 * target, base / 32), 1e-9);
 }
+
+TEST(Sizing, RemeshEdgesNearACoarseBendAreMeasuredAgainstTheReference) {
+    // Reference: two triangles folded by 90 degrees along edge 0-2, a coarse bend at a cut of 0.2.
+    // "Remesh": the same two triangles and, apart, a triangle whose corners lie on the reference
+    // but whose edge 1-3 passes 0.354 off it. Every reference sample lies on the first part (at
+    // distance 0): only the remesh edge's midpoint sees the chord.
+    Points V(4, 3);
+    V << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0.5, 0.5, std::sqrt(0.5);
+    Faces F(2, 3);
+    F << 0, 1, 2, 0, 2, 3;
+    Points MV(7, 3);
+    MV << V, V.row(1), V.row(3), V.row(2);
+    Faces MF(3, 3);
+    MF << 0, 1, 2, 0, 2, 3, 4, 6, 5;
+    const SurfaceMesh mesh = SurfaceMesh::from_arrays(MV, MF);
+    const double base = 0.5, chord = 0.5 / std::sqrt(2.0);
+    const MeshArrays ref{V, F};
+    SizingField coarse = uniform_field(ref, base), dense = uniform_field(ref, base);
+    const ErrorSample c = coarse.cap_by_error(mesh, 0.05, false, 0.2);
+    EXPECT_NEAR(c.max_distance, chord, 1e-9);
+    EXPECT_GT(c.over_target, 0);
+    EXPECT_LT(coarse.sizes()[0], base);  // on both faces
+    EXPECT_LT(coarse.sizes()[2], base);
+    // Without coarse bends (a dense reference) the remesh's edges are not measured.
+    const ErrorSample d = dense.cap_by_error(mesh, 0.05, false);
+    EXPECT_EQ(d.max_distance, 0);
+    EXPECT_EQ(dense.sizes()[0], base);
+}
+
+TEST(Sizing, CurvatureCapsTheFieldOnlyWhereItsChordsCutFarBeyondTheBound) {
+    // A unit sphere: curvature 1, so a chord of 0.5 cuts it by 0.5^2 / 8 = 0.031.
+    const MeshArrays ref = icosphere(3);
+    const double base = 0.5, target = 0.002;
+    const std::vector<double> kappa(ref.V.rows(), 1.0);
+    SizingField far = uniform_field(ref, base), near = uniform_field(ref, base), unknown = uniform_field(ref, base);
+    far.cap_by_curvature(kappa, target, 0.01);
+    near.cap_by_curvature(kappa, target, 0.05);
+    unknown.cap_by_curvature(std::vector<double>(ref.V.rows(), -1.0), target, 0.01);
+    for (Eigen::Index v = 0; v < ref.V.rows(); ++v) {
+        EXPECT_NEAR(far.sizes()[v], std::sqrt(8 * target), 1e-12);  // its chord cuts by the target
+        EXPECT_EQ(near.sizes()[v], base);
+        EXPECT_EQ(unknown.sizes()[v], base);
+    }
+    // Never below min_factor (1 / 8) of the base.
+    SizingField tight = uniform_field(ref, base);
+    tight.cap_by_curvature(kappa, 1e-6, 0.01);
+    EXPECT_NEAR(tight.sizes()[0], base / 8, 1e-12);
+}
+
+TEST(Sizing, IntegratedVerticesIntegrateTheFieldLinearInEachFace) {
+    // One triangle with sizes 0.01, 0.1 and 0.2 at its corners (no grading between them): the
+    // density 2 / (sqrt 3 s^2) summed over a fine subdivision, against the closed form.
+    Points V(3, 3);
+    V << 0, 0, 0, 1, 0, 0, 0, 1, 0;
+    Faces F(1, 3);
+    F << 0, 1, 2;
+    const std::vector<double> sizes = {0.01, 0.1, 0.2};
+    const SizingField field(V, F, sizes, 1.0 / 8, 0.0, 1e9);
+    const int n = 1000;
+    double sum = 0;
+    const double cell = 0.5 / (static_cast<double>(n) * n);  // area of each small triangle
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; i + j < n; ++j)
+            for (int up = 0; up < (i + j + 1 < n ? 2 : 1); ++up) {
+                // centroid of the small triangle, in barycentric coordinates (u, w) of corners 1, 2
+                const double u = (i + (up ? 2.0 : 1.0) / 3) / n, w = (j + (up ? 2.0 : 1.0) / 3) / n;
+                const double s = (1 - u - w) * sizes[0] + u * sizes[1] + w * sizes[2];
+                sum += cell * 2 / (std::sqrt(3.0) * s * s);
+            }
+    EXPECT_NEAR(field.integrated_vertices(), sum, 2e-3 * sum);
+    EXPECT_GT(field.integrated_vertices(), 2 * field.expected_vertices());  // from the mean size, 0.103
+    // Equal sizes: both are the equilateral count.
+    const SizingField even(V, F, std::vector<double>(3, 0.1), 1.0 / 8, 0.0, 0.25);
+    EXPECT_NEAR(even.integrated_vertices(), even.expected_vertices(), 1e-12 * even.expected_vertices());
+}
