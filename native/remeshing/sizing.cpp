@@ -163,6 +163,9 @@ void SizingField::scale_to_vertices(double count) {
 }
 
 void SizingField::cap_by_curvature(const std::vector<double>& kappa, double target, double coarse_cut) {
+    bool coarse = false;
+    for (size_t e = 0; e < edges_.size() && !coarse; ++e) coarse = coarse_bend(static_cast<int>(e), coarse_cut);
+    if (!coarse) return;
     bool changed = false;
     for (size_t i = 0; i < kappa.size() && i < size_.size(); ++i) {
         if (!(kappa[i] > 0) || !(kappa[i] * size_[i] * size_[i] / 8 > coarse_cut)) continue;

@@ -47,7 +47,9 @@ public:
 
     //! Shrinks the factors where a chord of the size at curvature \p kappa (per reference vertex,
     //! negative: unknown) would cut the surface by more than \p coarse_cut (kappa size^2 / 8): down
-    //! to the length whose chord cuts it by \p target, at least min_factor. Before a first remesh
+    //! to the length whose chord cuts it by \p target, at least min_factor; only on a coarse reference
+    //! (one with coarse bends at \p coarse_cut, see cap_by_error()): a dense one's remesh at its own
+    //! scale follows its curvature, and a one-ring estimate there is noise. Before a first remesh
     //! at a size beyond the reference's features (a hole narrower than the length) collapses them
     //! into faces across, which no later refinement takes back.
     void cap_by_curvature(const std::vector<double>& kappa, double target, double coarse_cut);

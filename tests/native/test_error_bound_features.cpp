@@ -28,7 +28,8 @@ MeshArrays plate_with_hole(int n, double r, double t) {
         for (int k = 0; k < 4; ++k)
             m.V.row(side * per + k) << std::sqrt(2.0) * std::cos(pi / 4 + k * pi / 2),
                 std::sqrt(2.0) * std::sin(pi / 4 + k * pi / 2), z;
-        for (int i = 0; i < n; ++i) m.V.row(side * per + 4 + i) << r * std::cos(2 * pi * i / n), r * std::sin(2 * pi * i / n), z;
+        for (int i = 0; i < n; ++i)
+            m.V.row(side * per + 4 + i) << r * std::cos(2 * pi * i / n), r * std::sin(2 * pi * i / n), z;
     }
     auto corner = [&](int side, int k) { return side * per + ((k % 4) + 4) % 4; };
     auto ring = [&](int side, int i) { return side * per + 4 + ((i % n) + n) % n; };
@@ -50,7 +51,8 @@ MeshArrays plate_with_hole(int n, double r, double t) {
         faces.push_back({corner(0, k), corner(1, k), corner(1, k + 1)});
     }
     m.F.resize(static_cast<Eigen::Index>(faces.size()), 3);
-    for (size_t f = 0; f < faces.size(); ++f) m.F.row(static_cast<Eigen::Index>(f)) << faces[f][0], faces[f][1], faces[f][2];
+    for (size_t f = 0; f < faces.size(); ++f)
+        m.F.row(static_cast<Eigen::Index>(f)) << faces[f][0], faces[f][1], faces[f][2];
     orient_faces(m.F, static_cast<int>(m.V.rows()));
     return m;
 }

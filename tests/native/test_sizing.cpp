@@ -151,8 +151,9 @@ TEST(Sizing, RemeshEdgesNearACoarseBendAreMeasuredAgainstTheReference) {
 }
 
 TEST(Sizing, CurvatureCapsTheFieldOnlyWhereItsChordsCutFarBeyondTheBound) {
-    // A unit sphere: curvature 1, so a chord of 0.5 cuts it by 0.5^2 / 8 = 0.031.
-    const MeshArrays ref = icosphere(3);
+    // An icosahedron taken as a unit sphere: curvature 1, so a chord of 0.5 cuts it by
+    // 0.5^2 / 8 = 0.031; its edges are coarse bends (cut 0.19).
+    const MeshArrays ref = icosphere(0);
     const double base = 0.5, target = 0.002;
     const std::vector<double> kappa(ref.V.rows(), 1.0);
     SizingField far = uniform_field(ref, base), near = uniform_field(ref, base), unknown = uniform_field(ref, base);
@@ -168,6 +169,11 @@ TEST(Sizing, CurvatureCapsTheFieldOnlyWhereItsChordsCutFarBeyondTheBound) {
     SizingField tight = uniform_field(ref, base);
     tight.cap_by_curvature(kappa, 1e-6, 0.01);
     EXPECT_NEAR(tight.sizes()[0], base / 8, 1e-12);
+    // A dense reference (no coarse bend at that cut) keeps its field.
+    const MeshArrays fine = icosphere(3);
+    SizingField dense = uniform_field(fine, base);
+    dense.cap_by_curvature(std::vector<double>(fine.V.rows(), 1.0), target, 0.01);
+    EXPECT_EQ(dense.sizes()[0], base);
 }
 
 TEST(Sizing, IntegratedVerticesIntegrateTheFieldLinearInEachFace) {
