@@ -35,13 +35,14 @@ constexpr double kCountYield = 1.5, kMaxCountStep = 2;
 
 }  // namespace
 
-// A first remesh at a length beyond the input's features (a coarse part's hole narrower than it,
-// a rounded edge) collapses them into faces across, which the error control's later refinement
-// does not take back: those faces' corners lie on the input and its samples lie near other faces
-// (anchor: a disc across a hole 4 % of the diagonal off). So where a chord of the length cuts the
-// curvature by more than a coarse bend does, the field starts at the length that cuts it by the
-// error target. Vertices of a constraint line take the line's turn over its segments' mean length:
-// the surface's estimate is meaningless across a crease.
+// On a coarse input, a first remesh at a length beyond the input's features (a CAD part's hole
+// narrower than it, a rounded edge) collapses them into faces across, which the error control's
+// later refinement does not take back: those faces' corners lie on the input and its samples lie
+// near other faces (CGAL's anchor: discs across a hole, 4 % of the diagonal off). So where a chord
+// of the length cuts the curvature by more than a coarse bend does, the field starts at the length
+// that cuts it by the error target (SizingField::cap_by_curvature()). Vertices of a constraint line
+// take the line's turn over its segments' mean length: the surface's estimate is meaningless
+// across a crease.
 void Remesher::cap_by_curvature(std::vector<double> kappa) {
     if (!std::isfinite(max_error_)) return;
     for (int v = 0; v < m_.vertices_size(); ++v) {

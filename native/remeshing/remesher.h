@@ -112,11 +112,11 @@ private:
     //! Cone points of the input (cone_vertices()) not fixed yet: pinned once the remesh cuts them.
     std::vector<int> cones_;
     std::vector<double> cone_distance_;  // per cone, its distance at the last measurement
-    //! Collects cones_: the input's tall cone points (see remesh()) that are not fixed.
     //! Uniform mode: caps the field where the length would cut the input's curvature \p kappa
     //! (per input vertex, negative: unknown; constraint lines use their own turn) far beyond the
     //! bound (error_control.cpp).
     void cap_by_curvature(std::vector<double> kappa);
+    //! Collects cones_: the input's tall cone points (see remesh()) that are not fixed.
     void find_cones(double max_error);
     void pin_cut_cones(double target, RemeshReport& report);
     // Per vertex of m_: whether it never moves (nor gets projected), its sizing, and the input

@@ -70,15 +70,17 @@ public:
     //! Measures the distance from the reference to \p mesh on samples (reference vertices and
     //! edge midpoints, and along the coarse bends: edges whose bend a chord over their length,
     //! at most the reference's mean edge length, would cut by more than \p coarse_cut (bend_cut();
-    //! the scale of scale_features()), which only a coarse reference has; the reverse direction follows: where the
-    //! remesh is close to every reference point its chords are close too, as long as it stays on the reference, which
-    //! the remesher's projection ensures). Where a sample is farther than \p target, the factors of its reference
-    //! vertices shrink by sqrt(target / distance) (chord error grows with the square of the length; at such a coarse
-    //! bend by target / distance: a cut bend shrinks linearly), at most by half per call (a quarter at a coarse bend),
-    //! then the sizes are graded again. Factors stay at least min_factor but at those coarse bends, whose lengths may
-    //! go down to a few targets. \p fixed_count: the caller keeps the vertex count (scale_to_vertices()); then at most
-    //! the worst 10% of the samples refine per call, so that where the count cannot meet the target the error evens out
-    //! instead of every length shrinking and the steering scaling them all back up.
+    //! the scale of scale_features()), which only a coarse reference has). On a dense reference the reverse direction
+    //! follows: where the remesh is close to every reference point its chords are close too, as long as it stays on the
+    //! reference, which the remesher's projection ensures. On a coarse one a remesh edge may span a concave bend whose
+    //! samples lie near other edges, so the midpoints of the remesh's edges nearest a reference face at a coarse bend
+    //! are measured too, and shrink that face's vertices. Where a sample is farther than \p target, the factors of
+    //! its reference vertices shrink by sqrt(target / distance) (chord error grows with the square of the length; at
+    //! such a coarse bend by target / distance: a cut bend shrinks linearly), at most by half per call (a quarter at a
+    //! coarse bend), then the sizes are graded again. Factors stay at least min_factor but at those coarse bends, whose
+    //! lengths may go down to a few targets. \p fixed_count: the caller keeps the vertex count (scale_to_vertices());
+    //! then at most the worst 10% of the samples refine per call, so that where the count cannot meet the target the
+    //! error evens out instead of every length shrinking and the steering scaling them all back up.
     ErrorSample cap_by_error(const SurfaceMesh& mesh, double target, bool fixed_count, double coarse_cut = INFINITY);
 
     //! The distance from reference vertex \p i to the mesh at the last cap_by_error() (-1 before).
