@@ -6,9 +6,11 @@
 #include "mesh/creases.h"
 #include "mesh/surface_mesh.h"
 #include "mesh/types.h"
+#include "spatial/aabb_tree.h"
 
 #include <array>
 #include <cmath>
+#include <memory>
 #include <vector>
 
 namespace lwr {
@@ -43,10 +45,24 @@ public:
     //! \throw std::invalid_argument when base has the wrong size or a non-positive entry.
     SizingField(Points V, Faces F, std::vector<double> base, double min_factor, double min_size, double gradation);
 
+    //! Shrinks the factors where a chord of the size at curvature \p kappa (per reference vertex,
+    //! negative: unknown) would cut the surface by more than \p coarse_cut (kappa size^2 / 8): down
+    //! to the length whose chord cuts it by \p target, at least min_factor; only on a coarse reference
+    //! (one with coarse bends at \p coarse_cut, see cap_by_error()): a dense one's remesh at its own
+    //! scale follows its curvature, and a one-ring estimate there is noise. Before a first remesh
+    //! at a size beyond the reference's features (a hole narrower than the length) collapses them
+    //! into faces across, which no later refinement takes back.
+    void cap_by_curvature(const std::vector<double>& kappa, double target, double coarse_cut);
     //! Multiplies every base length by \p s > 0 (keeps the factors).
     void scale_base(double s);
-    //! About how many vertices a mesh of equilateral triangles following the field has.
+    //! About how many vertices a mesh of equilateral triangles following the field has, from the
+    //! mean size of each reference face (what the vertex count is steered by).
     double expected_vertices() const;
+    //! The same count from the field as the remesher reads it, linear in each reference face: the
+    //! integral of the density 2 / (sqrt(3) size^2). At least expected_vertices() (the density is
+    //! convex in the size), and far more on a coarse reference whose faces span from short lengths
+    //! at a bend to long ones: what bounds the splits.
+    double integrated_vertices() const;
     //! Scales the base lengths so that expected_vertices() is about \p count (nothing happens
     //! when either is not positive, e.g. for a reference without area).
     void scale_to_vertices(double count);
@@ -54,15 +70,17 @@ public:
     //! Measures the distance from the reference to \p mesh on samples (reference vertices and
     //! edge midpoints, and along the coarse bends: edges whose bend a chord over their length,
     //! at most the reference's mean edge length, would cut by more than \p coarse_cut (bend_cut();
-    //! the scale of scale_features()), which only a coarse reference has; the reverse direction follows: where the
-    //! remesh is close to every reference point its chords are close too, as long as it stays on the reference, which
-    //! the remesher's projection ensures). Where a sample is farther than \p target, the factors of its reference
-    //! vertices shrink by sqrt(target / distance) (chord error grows with the square of the length; at such a coarse
-    //! bend by target / distance: a cut bend shrinks linearly), at most by half per call (a quarter at a coarse bend),
-    //! then the sizes are graded again. Factors stay at least min_factor but at those coarse bends, whose lengths may
-    //! go down to a few targets. \p fixed_count: the caller keeps the vertex count (scale_to_vertices()); then at most
-    //! the worst 10% of the samples refine per call, so that where the count cannot meet the target the error evens out
-    //! instead of every length shrinking and the steering scaling them all back up.
+    //! the scale of scale_features()), which only a coarse reference has). On a dense reference the reverse direction
+    //! follows: where the remesh is close to every reference point its chords are close too, as long as it stays on the
+    //! reference, which the remesher's projection ensures. On a coarse one a remesh edge may span a concave bend whose
+    //! samples lie near other edges, so the midpoints of the remesh's edges nearest a reference face at a coarse bend
+    //! are measured too, and shrink that face's vertices. Where a sample is farther than \p target, the factors of
+    //! its reference vertices shrink by sqrt(target / distance) (chord error grows with the square of the length; at
+    //! such a coarse bend by target / distance: a cut bend shrinks linearly), at most by half per call (a quarter at a
+    //! coarse bend), then the sizes are graded again. Factors stay at least min_factor but at those coarse bends, whose
+    //! lengths may go down to a few targets. \p fixed_count: the caller keeps the vertex count (scale_to_vertices());
+    //! then at most the worst 10% of the samples refine per call, so that where the count cannot meet the target the
+    //! error evens out instead of every length shrinking and the steering scaling them all back up.
     ErrorSample cap_by_error(const SurfaceMesh& mesh, double target, bool fixed_count, double coarse_cut = INFINITY);
 
     //! The distance from reference vertex \p i to the mesh at the last cap_by_error() (-1 before).
@@ -94,6 +112,7 @@ private:
     std::vector<double> cut_;                       // per edge: ReferenceEdge::cut
     std::vector<double> distance_;                  // last distance per sample group (vertices, then edges)
     int calls_ = 0;
+    std::unique_ptr<AabbTree> reference_;  // of (V_, F_), built at the first cap_by_error()
 };
 
 }  // namespace lwr
