@@ -276,7 +276,14 @@ ErrorSample SizingField::cap_by_error(const SurfaceMesh& mesh, double target, bo
             if (mesh.is_deleted_edge(e)) return;
             const Vec3 c = 0.5 * (mesh.position(mesh.to_vertex(2 * e)) + mesh.position(mesh.to_vertex(2 * e + 1)));
             const ClosestPoint cp = reference_->closest_point(c);
-            dist[e] = std::sqrt(cp.sq_distance);
+            // Only the offset off the nearest face's plane: a chord across a bend passes off it,
+            // while an edge beyond an open border's outline (a cut notch, the remesh across a
+            // zero-area face) lies in it, which shorter lengths do not take back. A zero-area
+            // face has no plane to be off.
+            const Vec3 p0 = row(V_, F_(cp.face, 0));
+            const Vec3 normal = (row(V_, F_(cp.face, 1)) - p0).cross(row(V_, F_(cp.face, 2)) - p0);
+            if (!(normal.norm() > 0)) return;
+            dist[e] = std::abs((c - cp.point).dot(normal.normalized()));
             near[e] = cp.face;
         });
         for (int e = 0; e < me; ++e) {
