@@ -181,7 +181,8 @@ void Remesher::project(int v, Freedom freedom, double hint_sq_distance) {
 }
 
 void Remesher::split_long_edges() {
-    const double max_vertices = kSplitHeadroom * sizing_->integrated_vertices() + input_vertices_;
+    const double max_vertices =
+        kSplitHeadroom * (sizing_->integrated_vertices() + sizing_->integrated_edge_vertices()) + input_vertices_;
     for (int sweep = 0; sweep < kMaxSweeps; ++sweep) {
         bool changed = false;
         const int n_edges = m_.edges_size();

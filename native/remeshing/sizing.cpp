@@ -153,6 +153,18 @@ double SizingField::integrated_vertices() const {
     return count;
 }
 
+double SizingField::integrated_edge_vertices() const {
+    double count = 0;
+    for (const auto& [a, b] : edges_) {
+        const double length = (row(V_, a) - row(V_, b)).norm(), lo = std::min(size_[a], size_[b]),
+                     hi = std::max(size_[a], size_[b]);
+        if (!(lo > 0)) continue;
+        // The integral of 1 / size, linear from lo to hi along the edge.
+        count += hi > lo ? length * std::log1p((hi - lo) / lo) / (hi - lo) : length / lo;
+    }
+    return count;
+}
+
 void SizingField::scale_to_vertices(double count) {
     // The gradation term does not scale with the base: two rounds come close enough.
     for (int round = 0; round < 2; ++round) {

@@ -63,6 +63,11 @@ public:
     //! convex in the size), and far more on a coarse reference whose faces span from short lengths
     //! at a bend to long ones: what bounds the splits.
     double integrated_vertices() const;
+    //! The vertices that splitting each reference edge down to the field adds, the integral of
+    //! 1 / size along it: a remesh starting from a coarse reference subdivides its edges before
+    //! any collapse, and around a fan of many long edges, or along a long thin face, these exceed
+    //! the face integral.
+    double integrated_edge_vertices() const;
     //! Scales the base lengths so that expected_vertices() is about \p count (nothing happens
     //! when either is not positive, e.g. for a reference without area).
     void scale_to_vertices(double count);
