@@ -150,6 +150,54 @@ TEST(Sizing, RemeshEdgesNearACoarseBendAreMeasuredAgainstTheReference) {
     EXPECT_EQ(dense.sizes()[0], base);
 }
 
+TEST(Sizing, RemeshEdgesBeyondAnOpenOutlineAreNoChords) {
+    // The folded reference of the test above (a coarse bend at a cut of 0.2), and a "remesh" of
+    // it with, apart, a triangle in face 0's plane whose corner (0.5, -0.5, 0) lies beyond the
+    // reference's border y = 0: its edges' midpoints lie 0.25 off the outline, in the plane, a
+    // notch shorter lengths do not take back. Only offsets off the plane count.
+    Points V(4, 3);
+    V << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0.5, 0.5, std::sqrt(0.5);
+    Faces F(2, 3);
+    F << 0, 1, 2, 0, 2, 3;
+    Points MV(7, 3);
+    MV << V, 0, 0, 0, 1, 0, 0, 0.5, -0.5, 0;
+    Faces MF(3, 3);
+    MF << 0, 1, 2, 0, 2, 3, 4, 6, 5;
+    const SurfaceMesh mesh = SurfaceMesh::from_arrays(MV, MF);
+    const double base = 0.5;
+    const MeshArrays ref{V, F};
+    SizingField field = uniform_field(ref, base);
+    const ErrorSample e = field.cap_by_error(mesh, 0.05, false, 0.2);
+    EXPECT_LT(e.max_distance, 1e-12);
+    EXPECT_EQ(e.over_target, 0);
+    EXPECT_EQ(field.sizes()[0], base);
+    EXPECT_EQ(field.sizes()[1], base);
+}
+
+TEST(Sizing, EdgeVerticesCountAFansSplitsTheFaceIntegralMisses) {
+    // A fan of 32 unit spokes from a centre of size 0.01 to a rim of size 1 (no grading): splitting
+    // each spoke down to the field adds the integral of 1 / size along it, ln(100) / 0.99, and the
+    // spokes' sum is several times the face integral, which the thin faces keep small.
+    const int k = 32;
+    Points V(k + 1, 3);
+    Faces F(k, 3);
+    V.row(0) << 0, 0, 0;
+    for (int i = 0; i < k; ++i) {
+        const double a = 2 * M_PI * i / k;
+        V.row(i + 1) << std::cos(a), std::sin(a), 0;
+        F.row(i) << 0, i + 1, (i + 1) % k + 1;
+    }
+    std::vector<double> sizes(k + 1, 1.0);
+    sizes[0] = 0.01;
+    const SizingField field(V, F, sizes, 1.0 / 8, 0.0, 1e9);
+    const double rim = 2 * std::sin(M_PI / k);  // rim edges: size 1 at both ends
+    EXPECT_NEAR(field.integrated_edge_vertices(), k * (std::log(100.0) / 0.99 + rim), 1e-9);
+    EXPECT_GT(field.integrated_edge_vertices(), 3 * field.integrated_vertices());
+    // Equal sizes: length / size.
+    const SizingField even(V, F, std::vector<double>(k + 1, 0.5), 1.0 / 8, 0.0, 1e9);
+    EXPECT_NEAR(even.integrated_edge_vertices(), k * (1 + rim) / 0.5, 1e-9);
+}
+
 TEST(Sizing, CurvatureCapsTheFieldOnlyWhereItsChordsCutFarBeyondTheBound) {
     // An icosahedron taken as a unit sphere: curvature 1, so a chord of 0.5 cuts it by
     // 0.5^2 / 8 = 0.031; its edges are coarse bends (cut 0.19).
