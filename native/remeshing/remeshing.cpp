@@ -40,7 +40,10 @@ constexpr double kNeedleSlack = 0.1;
 // the field has about that many; the error control shrinks the field by at most half a length per
 // iteration, and its smallest factor bounds it): where projected midpoints do not shorten the
 // edges (a fold across a thin part), each sweep would otherwise quadruple them (CGAL's pipe:
-// 4 GB in one pass; bones: 22k vertices to 690k).
+// 4 GB in one pass; bones: 22k vertices to 690k). What the field asks for is the larger of its
+// face integral and the splits of the input's edges down to it: a coarse input's first sweeps
+// subdivide its long edges (fans of many, long thin faces) before any collapse, and a cap below
+// that stops a sweep halfway, leaving the rest of the surface at the input's edges.
 constexpr double kSplitHeadroom = 2;
 
 double point_triangle_distance(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
@@ -182,7 +185,8 @@ void Remesher::project(int v, Freedom freedom, double hint_sq_distance) {
 
 void Remesher::split_long_edges() {
     const double max_vertices =
-        kSplitHeadroom * (sizing_->integrated_vertices() + sizing_->integrated_edge_vertices()) + input_vertices_;
+        kSplitHeadroom * std::max(sizing_->integrated_vertices(), sizing_->integrated_edge_vertices()) +
+        input_vertices_;
     for (int sweep = 0; sweep < kMaxSweeps; ++sweep) {
         bool changed = false;
         const int n_edges = m_.edges_size();
