@@ -305,7 +305,12 @@ ErrorSample SizingField::cap_by_error(const SurfaceMesh& mesh, double target, bo
             result.max_distance = std::max(result.max_distance, dist[e]);
             if (dist[e] <= target) continue;
             ++result.over_target;
-            for (int k = 0; k < 3; ++k) ratio[F_(f, k)] = std::min(ratio[F_(f, k)], std::sqrt(target / dist[e]));
+            // A chord across a cut bend: its distance falls linearly with the length.
+            for (int k = 0; k < 3; ++k) {
+                const int v = F_(f, k);
+                ratio[v] = std::min(ratio[v], at_bend[v] ? target / dist[e] : std::sqrt(target / dist[e]));
+                coarse[v] = coarse[v] || at_bend[v];
+            }
         }
     }
     for (int i = 0; i < groups; ++i) {

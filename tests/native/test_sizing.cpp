@@ -142,8 +142,10 @@ TEST(Sizing, RemeshEdgesNearACoarseBendAreMeasuredAgainstTheReference) {
     const ErrorSample c = coarse.cap_by_error(mesh, 0.05, false, 0.2);
     EXPECT_NEAR(c.max_distance, chord, 1e-9);
     EXPECT_GT(c.over_target, 0);
-    EXPECT_LT(coarse.sizes()[0], base);  // on both faces
-    EXPECT_LT(coarse.sizes()[2], base);
+    // The bend's ends 0 and 2 shrink as at a cut bend, linearly (0.05 / 0.354, at most to a
+    // quarter), not as a chord (by the square root, at most to a half).
+    EXPECT_NEAR(coarse.sizes()[0], base / 4, 1e-12);
+    EXPECT_NEAR(coarse.sizes()[2], base / 4, 1e-12);
     // Without coarse bends (a dense reference) the remesh's edges are not measured.
     const ErrorSample d = dense.cap_by_error(mesh, 0.05, false);
     EXPECT_EQ(d.max_distance, 0);
