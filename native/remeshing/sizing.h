@@ -61,7 +61,7 @@ public:
     //! The same count from the field as the remesher reads it, linear in each reference face: the
     //! integral of the density 2 / (sqrt(3) size^2). At least expected_vertices() (the density is
     //! convex in the size), and far more on a coarse reference whose faces span from short lengths
-    //! at a bend to long ones: what bounds the splits.
+    //! at a bend to long ones: with integrated_edge_vertices(), what bounds the splits.
     double integrated_vertices() const;
     //! The vertices that splitting each reference edge down to the field adds, the integral of
     //! 1 / size along it: a remesh starting from a coarse reference subdivides its edges before
