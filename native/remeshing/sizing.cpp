@@ -153,6 +153,18 @@ double SizingField::integrated_vertices() const {
     return count;
 }
 
+double SizingField::integrated_edge_vertices() const {
+    double count = 0;
+    for (const auto& [a, b] : edges_) {
+        const double length = (row(V_, a) - row(V_, b)).norm(), lo = std::min(size_[a], size_[b]),
+                     hi = std::max(size_[a], size_[b]);
+        if (!(lo > 0)) continue;
+        // The integral of 1 / size, linear from lo to hi along the edge.
+        count += hi > lo ? length * std::log1p((hi - lo) / lo) / (hi - lo) : length / lo;
+    }
+    return count;
+}
+
 void SizingField::scale_to_vertices(double count) {
     // The gradation term does not scale with the base: two rounds come close enough.
     for (int round = 0; round < 2; ++round) {
@@ -276,7 +288,14 @@ ErrorSample SizingField::cap_by_error(const SurfaceMesh& mesh, double target, bo
             if (mesh.is_deleted_edge(e)) return;
             const Vec3 c = 0.5 * (mesh.position(mesh.to_vertex(2 * e)) + mesh.position(mesh.to_vertex(2 * e + 1)));
             const ClosestPoint cp = reference_->closest_point(c);
-            dist[e] = std::sqrt(cp.sq_distance);
+            // Only the offset off the nearest face's plane: a chord across a bend passes off it,
+            // while an edge beyond an open border's outline (a cut notch, the remesh across a
+            // zero-area face) lies in it, which shorter lengths do not take back. A zero-area
+            // face has no plane to be off.
+            const Vec3 p0 = row(V_, F_(cp.face, 0));
+            const Vec3 normal = (row(V_, F_(cp.face, 1)) - p0).cross(row(V_, F_(cp.face, 2)) - p0);
+            if (!(normal.norm() > 0)) return;
+            dist[e] = std::abs((c - cp.point).dot(normal.normalized()));
             near[e] = cp.face;
         });
         for (int e = 0; e < me; ++e) {
@@ -286,7 +305,12 @@ ErrorSample SizingField::cap_by_error(const SurfaceMesh& mesh, double target, bo
             result.max_distance = std::max(result.max_distance, dist[e]);
             if (dist[e] <= target) continue;
             ++result.over_target;
-            for (int k = 0; k < 3; ++k) ratio[F_(f, k)] = std::min(ratio[F_(f, k)], std::sqrt(target / dist[e]));
+            // A chord across a cut bend: its distance falls linearly with the length.
+            for (int k = 0; k < 3; ++k) {
+                const int v = F_(f, k);
+                ratio[v] = std::min(ratio[v], at_bend[v] ? target / dist[e] : std::sqrt(target / dist[e]));
+                coarse[v] = coarse[v] || at_bend[v];
+            }
         }
     }
     for (int i = 0; i < groups; ++i) {
