@@ -21,6 +21,15 @@ double max_slope(const Points& V, const Faces& F, const std::vector<double>& siz
     return slope;
 }
 
+// Two triangles folded by 90 degrees along edge 0-2: a coarse bend at a cut of 0.2.
+MeshArrays folded_pair() {
+    Points V(4, 3);
+    V << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0.5, 0.5, std::sqrt(0.5);
+    Faces F(2, 3);
+    F << 0, 1, 2, 0, 2, 3;
+    return {V, F};
+}
+
 }  // namespace
 
 TEST(Sizing, ShrinksWhereTheRemeshIsFarAndStaysGraded) {
@@ -123,21 +132,18 @@ TEST(Sizing, ACoarseBendShrinksLinearlyAndBelowTheFloorOfALongBase) {
 }
 
 TEST(Sizing, RemeshEdgesNearACoarseBendAreMeasuredAgainstTheReference) {
-    // Reference: two triangles folded by 90 degrees along edge 0-2, a coarse bend at a cut of 0.2.
+    // Reference: folded_pair().
     // "Remesh": the same two triangles and, apart, a triangle whose corners lie on the reference
     // but whose edge 1-3 passes 0.354 off it. Every reference sample lies on the first part (at
     // distance 0): only the remesh edge's midpoint sees the chord.
-    Points V(4, 3);
-    V << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0.5, 0.5, std::sqrt(0.5);
-    Faces F(2, 3);
-    F << 0, 1, 2, 0, 2, 3;
+    const MeshArrays ref = folded_pair();
+    const Points& V = ref.V;
     Points MV(7, 3);
     MV << V, V.row(1), V.row(3), V.row(2);
     Faces MF(3, 3);
     MF << 0, 1, 2, 0, 2, 3, 4, 6, 5;
     const SurfaceMesh mesh = SurfaceMesh::from_arrays(MV, MF);
     const double base = 0.5, chord = 0.5 / std::sqrt(2.0);
-    const MeshArrays ref{V, F};
     SizingField coarse = uniform_field(ref, base), dense = uniform_field(ref, base);
     const ErrorSample c = coarse.cap_by_error(mesh, 0.05, false, 0.2);
     EXPECT_NEAR(c.max_distance, chord, 1e-9);
@@ -157,17 +163,14 @@ TEST(Sizing, RemeshEdgesBeyondAnOpenOutlineAreNoChords) {
     // it with, apart, a triangle in face 0's plane whose corner (0.5, -0.5, 0) lies beyond the
     // reference's border y = 0: its edges' midpoints lie 0.25 off the outline, in the plane, a
     // notch shorter lengths do not take back. Only offsets off the plane count.
-    Points V(4, 3);
-    V << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0.5, 0.5, std::sqrt(0.5);
-    Faces F(2, 3);
-    F << 0, 1, 2, 0, 2, 3;
+    const MeshArrays ref = folded_pair();
+    const Points& V = ref.V;
     Points MV(7, 3);
     MV << V, 0, 0, 0, 1, 0, 0, 0.5, -0.5, 0;
     Faces MF(3, 3);
     MF << 0, 1, 2, 0, 2, 3, 4, 6, 5;
     const SurfaceMesh mesh = SurfaceMesh::from_arrays(MV, MF);
     const double base = 0.5;
-    const MeshArrays ref{V, F};
     SizingField field = uniform_field(ref, base);
     const ErrorSample e = field.cap_by_error(mesh, 0.05, false, 0.2);
     EXPECT_LT(e.max_distance, 1e-12);
