@@ -184,9 +184,11 @@ void Remesher::project(int v, Freedom freedom, double hint_sq_distance) {
 }
 
 void Remesher::split_long_edges() {
-    const double max_vertices =
-        kSplitHeadroom * std::max(sizing_->integrated_vertices(), sizing_->integrated_edge_vertices()) +
-        input_vertices_;
+    // The edge splits count only on a coarse input: a dense one's edges are shorter than the field.
+    const double field = sizing_->has_coarse_bends(kFeatureCutBounds * max_error_)
+                             ? std::max(sizing_->integrated_vertices(), sizing_->integrated_edge_vertices())
+                             : sizing_->integrated_vertices();
+    const double max_vertices = kSplitHeadroom * field + input_vertices_;
     for (int sweep = 0; sweep < kMaxSweeps; ++sweep) {
         bool changed = false;
         const int n_edges = m_.edges_size();

@@ -165,6 +165,12 @@ double SizingField::integrated_edge_vertices() const {
     return count;
 }
 
+bool SizingField::has_coarse_bends(double coarse_cut) const {
+    for (size_t e = 0; e < edges_.size(); ++e)
+        if (coarse_bend(static_cast<int>(e), coarse_cut)) return true;
+    return false;
+}
+
 void SizingField::scale_to_vertices(double count) {
     // The gradation term does not scale with the base: two rounds come close enough.
     for (int round = 0; round < 2; ++round) {
@@ -175,9 +181,7 @@ void SizingField::scale_to_vertices(double count) {
 }
 
 void SizingField::cap_by_curvature(const std::vector<double>& kappa, double target, double coarse_cut) {
-    bool coarse = false;
-    for (size_t e = 0; e < edges_.size() && !coarse; ++e) coarse = coarse_bend(static_cast<int>(e), coarse_cut);
-    if (!coarse) return;
+    if (!has_coarse_bends(coarse_cut)) return;
     bool changed = false;
     for (size_t i = 0; i < kappa.size() && i < size_.size(); ++i) {
         if (!(kappa[i] > 0) || !(kappa[i] * size_[i] * size_[i] / 8 > coarse_cut)) continue;

@@ -68,6 +68,9 @@ public:
     //! any collapse, and around a fan of many long edges, or along a long thin face, these exceed
     //! the face integral.
     double integrated_edge_vertices() const;
+    //! Whether some reference edge is a coarse bend at \p coarse_cut (see cap_by_error()): only a
+    //! coarse reference has one.
+    bool has_coarse_bends(double coarse_cut) const;
     //! Scales the base lengths so that expected_vertices() is about \p count (nothing happens
     //! when either is not positive, e.g. for a reference without area).
     void scale_to_vertices(double count);

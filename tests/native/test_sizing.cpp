@@ -255,3 +255,11 @@ TEST(Sizing, IntegratedVerticesIntegrateTheFieldLinearInEachFace) {
     const SizingField even(V, F, std::vector<double>(3, 0.1), 1.0 / 8, 0.0, 0.25);
     EXPECT_NEAR(even.integrated_vertices(), even.expected_vertices(), 1e-12 * even.expected_vertices());
 }
+
+TEST(Sizing, OnlyACoarseReferenceHasCoarseBends) {
+    // The folded pair is coarse at a cut of 0.2 (see above), and no chord cuts it by half its edge;
+    // a fine sphere has no such bend. The split cap counts the edge splits only where there are some.
+    EXPECT_TRUE(uniform_field(folded_pair(), 0.5).has_coarse_bends(0.2));
+    EXPECT_FALSE(uniform_field(folded_pair(), 0.5).has_coarse_bends(0.5));
+    EXPECT_FALSE(uniform_field(icosphere(4), 0.05).has_coarse_bends(0.001));
+}
