@@ -184,7 +184,8 @@ void Remesher::project(int v, Freedom freedom, double hint_sq_distance) {
 }
 
 void Remesher::split_long_edges() {
-    // The edge splits count only on a coarse input: a dense one's edges are shorter than the field.
+    // The edge splits count only on a coarse input, whose first sweeps split long input edges: on a
+    // dense scan the higher cap only lets needle walls grow further.
     const double field = sizing_->has_coarse_bends(kFeatureCutBounds * max_error_)
                              ? std::max(sizing_->integrated_vertices(), sizing_->integrated_edge_vertices())
                              : sizing_->integrated_vertices();
