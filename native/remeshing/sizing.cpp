@@ -102,6 +102,7 @@ SizingField::SizingField(Points V, Faces F, std::vector<double> base, double min
     for (const ReferenceEdge& e : reference_edges(V_, F_)) {
         edges_.push_back({e.a, e.b});
         cut_.push_back(e.cut);
+        length_.push_back(e.length);
     }
     adjacency_start_.assign(n + 1, 0);
     for (const auto& e : edges_) ++adjacency_start_[e[0] + 1], ++adjacency_start_[e[1] + 1];
@@ -155,9 +156,9 @@ double SizingField::integrated_vertices() const {
 
 double SizingField::integrated_edge_vertices() const {
     double count = 0;
-    for (const auto& [a, b] : edges_) {
-        const double length = (row(V_, a) - row(V_, b)).norm(), lo = std::min(size_[a], size_[b]),
-                     hi = std::max(size_[a], size_[b]);
+    for (size_t e = 0; e < edges_.size(); ++e) {
+        const auto [a, b] = edges_[e];
+        const double length = length_[e], lo = std::min(size_[a], size_[b]), hi = std::max(size_[a], size_[b]);
         if (!(lo > 0)) continue;
         // The integral of 1 / size, linear from lo to hi along the edge.
         count += hi > lo ? length * std::log1p((hi - lo) / lo) / (hi - lo) : length / lo;

@@ -118,6 +118,7 @@ private:
     std::vector<int> adjacency_start_, adjacency_;  // reference vertex neighbours (CSR)
     std::vector<std::array<int, 2>> edges_;         // unique reference edges
     std::vector<double> cut_;                       // per edge: ReferenceEdge::cut
+    std::vector<double> length_;                    // per edge: ReferenceEdge::length
     std::vector<double> distance_;                  // last distance per sample group (vertices, then edges)
     int calls_ = 0;
     std::unique_ptr<AabbTree> reference_;  // of (V_, F_), built at the first cap_by_error()
