@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <tuple>
 
 namespace lwr {
 
@@ -37,6 +38,109 @@ Points reference_samples(const Points& V, const Faces& F, double max_error) {
     out.topRows(V.rows()) = V;
     for (size_t i = 0; i < extra.size(); ++i) out.row(V.rows() + static_cast<Eigen::Index>(i)) = extra[i].transpose();
     return out;
+}
+
+namespace {
+
+//! A point of the reference the mesh misses, and where the mesh should reach for it: edge
+//! (split there) or face (its edge nearest to q).
+struct Miss {
+    double sq;
+    Vec3 q;
+    int edge = kInvalid, face = kInvalid;
+};
+
+//! The edge of face \p f nearest to \p q that is not constrained (kInvalid for none), and the
+//! parameter of the point of it nearest to q (from its halfedge's start).
+std::pair<int, double> nearest_free_edge(const SurfaceMesh& mesh, int f, const Vec3& q) {
+    std::pair<int, double> best = {kInvalid, 0.5};
+    double best_sq = std::numeric_limits<double>::infinity();
+    const int h0 = mesh.halfedge_of_face(f);
+    for (int h : {h0, mesh.next(h0), mesh.prev(h0)}) {
+        if (mesh.is_feature(SurfaceMesh::edge(h))) continue;
+        const Vec3 &a = mesh.position(mesh.from_vertex(h)), &b = mesh.position(mesh.to_vertex(h));
+        const double len_sq = (b - a).squaredNorm();
+        if (!(len_sq > 0)) continue;
+        const double t = std::clamp((q - a).dot(b - a) / len_sq, 0.0, 1.0);
+        const double d = (a + t * (b - a) - q).squaredNorm();
+        if (d < best_sq) best_sq = d, best = {h, t};
+    }
+    return best;
+}
+
+}  // namespace
+
+int insert_missed_points(SurfaceMesh& mesh, const AabbTree& reference, const Points& reference_points,
+                         double max_error) {
+    if (!(max_error > 0) || !std::isfinite(max_error)) return 0;
+    const double limit_sq = max_error * max_error;
+    int inserted = 0;
+    for (int round = 0; round < kBoundRepairRounds; ++round) {
+        std::vector<Miss> misses;
+        // Backward: points of the reference beyond the bound of the mesh, reached from the face nearest them.
+        const AabbTree tree(mesh.points(), mesh.faces());  // its rows are the faces: no garbage
+        std::vector<ClosestPoint> found(reference_points.rows());
+        parallel_for(static_cast<int>(reference_points.rows()),
+                     [&](int i) { found[i] = tree.closest_point(reference_points.row(i).transpose()); });
+        for (Eigen::Index i = 0; i < reference_points.rows(); ++i)
+            if (found[i].sq_distance > limit_sq)
+                misses.push_back({found[i].sq_distance, reference_points.row(i).transpose(), kInvalid, found[i].face});
+        // Forward: the mesh's edge midpoints and face centroids beyond the bound of the reference,
+        // moved onto their projections (those may lie nearer another part of the mesh: a thin part).
+        const int ne = mesh.edges_size(), nf = mesh.faces_size();
+        std::vector<ClosestPoint> back(ne + nf);
+        parallel_for(ne + nf, [&](int i) {
+            Vec3 p;
+            if (i < ne) {
+                p = 0.5 * (mesh.position(mesh.to_vertex(2 * i)) + mesh.position(mesh.to_vertex(2 * i + 1)));
+            } else {
+                const auto t = mesh.face_vertices(i - ne);
+                p = (mesh.position(t[0]) + mesh.position(t[1]) + mesh.position(t[2])) / 3;
+            }
+            back[i] = reference.closest_point(p);
+        });
+        for (int i = 0; i < ne + nf; ++i)
+            if (back[i].sq_distance > limit_sq)
+                misses.push_back(
+                    {back[i].sq_distance, back[i].point, i < ne ? i : kInvalid, i < ne ? kInvalid : i - ne});
+        if (misses.empty()) break;
+        // Farthest first; faces changed in this round wait for the next (the tree has the old ones).
+        std::sort(misses.begin(), misses.end(), [](const Miss& x, const Miss& y) { return x.sq > y.sq; });
+        std::vector<char> changed(nf, 0);
+        int done = 0;
+        for (const Miss& m : misses) {
+            int h = kInvalid;
+            double t = 0.5;
+            if (m.edge != kInvalid) {
+                if (!mesh.is_feature(m.edge)) h = SurfaceMesh::halfedge_of_edge(m.edge, 0);
+            } else if (!changed[m.face]) {
+                std::tie(h, t) = nearest_free_edge(mesh, m.face, m.q);
+            }
+            if (h == kInvalid) continue;
+            const int f0 = mesh.face(h), f1 = mesh.face(SurfaceMesh::opposite(h));
+            if ((f0 != kInvalid && changed[f0]) || (f1 != kInvalid && changed[f1])) continue;
+            for (int g : {f0, f1})
+                if (g != kInvalid) changed[g] = 1;
+            // Away from the edge's ends, so that no new edge is shorter than a fifth of it.
+            t = std::clamp(t, 0.2, 0.8);
+            const Vec3 a = mesh.position(mesh.from_vertex(h)), b = mesh.position(mesh.to_vertex(h));
+            const int v = mesh.split(SurfaceMesh::edge(h), a + t * (b - a));
+            changed.resize(mesh.faces_size(), 1);
+            ++inserted, ++done;
+            // Onto q unless a face around v turns over (then it stays on the edge).
+            std::vector<std::pair<int, Vec3>> normals;
+            mesh.for_each_face_of_vertex(v, [&](int g) { normals.emplace_back(g, mesh.face_normal(g)); });
+            const Vec3 p = mesh.position(v);
+            mesh.set_position(v, m.q);
+            for (const auto& [g, n] : normals)
+                if (!(mesh.face_normal(g).dot(n) > 0)) {
+                    mesh.set_position(v, p);
+                    break;
+                }
+        }
+        if (done == 0) break;
+    }
+    return inserted;
 }
 
 ErrorBound::ErrorBound(SurfaceMesh& mesh, const AabbTree& reference, double max_error, const Points& reference_points,

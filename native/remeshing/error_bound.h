@@ -54,6 +54,17 @@ Points reference_samples(const Points& V, const Faces& F, double max_error);
 constexpr double kReferenceSpacingBounds = 2;
 constexpr double kReferenceSampleBudget = 1 << 16;
 
+//! Where phase 1 left the mesh farther than \p max_error from the reference (\p reference_points
+//! beyond it, or the mesh's edge midpoints and face centroids beyond it from \p reference), a
+//! vertex is inserted on the nearest edge and moved onto the reference point it missed (onto the
+//! projection, for the mesh's own points), unless that turns a face over; up to
+//! kBoundRepairRounds rounds. Constrained edges are not split. Returns the vertices inserted.
+//! Phase 2's bound then holds the mesh there (each sample may go no farther than it starts).
+//! \pre mesh has no garbage
+int insert_missed_points(SurfaceMesh& mesh, const AabbTree& reference, const Points& reference_points,
+                         double max_error);
+constexpr int kBoundRepairRounds = 3;
+
 class ErrorBound {
 public:
     //! Samples the reference: the start mesh's vertices and face centroids projected onto it, and

@@ -107,6 +107,10 @@ SegmentRemeshReport segment_remesh(SurfaceMesh& mesh, const RemeshOptions& rar, 
     for (int e = 0; e < mesh.edges_size(); ++e)
         if (!mesh.is_deleted_edge(e)) mesh.set_feature(e, mesh.is_feature(e) && on_crease(e));
     const AabbTree reference(V0, F0);  // built after phase 1, which has a tree of its own
+    // Where phase 1 missed the bound (a tip or bend its sizing did not reach, its vertex cap),
+    // phase 2 alone would keep the distance: each sample may stay as far as it starts.
+    if (mesh.has_garbage()) mesh.garbage_collection();
+    insert_missed_points(mesh, reference, phase2.reference_points, phase2.max_error);
     report.angles = remove_small_angles(mesh, reference, phase2);
     // The result carries no constraints of its own (the caller's locks stay).
     unlock_all_but(mesh, caller_locked);
