@@ -5,6 +5,7 @@
 #include "measures/hausdorff.h"
 #include "remeshing/error_bound.h"
 #include "remeshing/segment_remeshing.h"
+#include "spatial/aabb_tree.h"
 
 #include <gtest/gtest.h>
 
@@ -77,4 +78,52 @@ TEST(ErrorBoundCoarse, ReferenceSamplesScaleWithTheMeshNotTheBound) {
     const Points S = reference_samples(V, F, 1e-9);
     EXPECT_LE(S.rows(), 4 + kReferenceSampleBudget + 1);
     EXPECT_GE(S.rows(), 4 + kReferenceSampleBudget - 1);
+}
+
+namespace {
+
+// A valley: the square [0, 2]^2 folded down to depth 0.1 along x = 1.
+MeshArrays valley() {
+    MeshArrays m;
+    m.V.resize(6, 3);
+    m.V << 0, 0, 0, 0, 2, 0, 1, 0, -0.1, 1, 2, -0.1, 2, 0, 0, 2, 2, 0;
+    m.F.resize(4, 3);
+    m.F << 0, 2, 3, 0, 3, 1, 2, 4, 5, 2, 5, 3;
+    return m;
+}
+
+double farthest_vertex(const Points& from, const AabbTree& to) {
+    double d = 0;
+    for (Eigen::Index i = 0; i < from.rows(); ++i)
+        d = std::max(d, to.closest_point(from.row(i).transpose()).sq_distance);
+    return std::sqrt(d);
+}
+
+}  // namespace
+
+TEST(ErrorBoundCoarse, MissedPointsGetAVertexOnTheReference) {
+    // The flat chord over the valley, corners on it: its bottom is 0.1 away, beyond the bound
+    // 0.02, and the small-angle pass could only keep that distance (each sample may stay as far
+    // as it starts). The repair reaches the bottom's vertices, and every vertex it adds lies on
+    // the valley.
+    const MeshArrays ref = valley();
+    const AabbTree reference(ref.V, ref.F);
+    Points V(4, 3);
+    V << 0, 0, 0, 2, 0, 0, 2, 2, 0, 0, 2, 0;
+    Faces F(2, 3);
+    F << 0, 1, 2, 0, 2, 3;
+    SurfaceMesh mesh = SurfaceMesh::from_arrays(V, F);
+    const double max_error = 0.02;
+    ASSERT_GT(farthest_vertex(ref.V, AabbTree(mesh.points(), mesh.faces())), 0.09);
+    const int inserted = insert_missed_points(mesh, reference, ref.V, max_error);
+    EXPECT_GT(inserted, 0);
+    EXPECT_EQ(mesh.n_vertices(), 4 + inserted);
+    EXPECT_EQ(mesh.check_invariants(), "");
+    EXPECT_LE(farthest_vertex(ref.V, AabbTree(mesh.points(), mesh.faces())), max_error);
+    for (int v = 4; v < mesh.vertices_size(); ++v)
+        EXPECT_LT(reference.closest_point(mesh.position(v)).sq_distance, 1e-24) << "vertex " << v;
+    // Within the bound already, or without one: nothing changes.
+    SurfaceMesh same = SurfaceMesh::from_arrays(ref.V, ref.F);
+    EXPECT_EQ(insert_missed_points(same, reference, ref.V, max_error), 0);
+    EXPECT_EQ(insert_missed_points(mesh, reference, ref.V, INFINITY), 0);
 }
