@@ -20,10 +20,10 @@ constexpr int kSetupBlock = 1 << 12;
 
 Points reference_samples(const Points& V, const Faces& F, double max_error) {
     if (!(max_error > 0) || !std::isfinite(max_error)) return V;  // no bound, or none to sample at
-    std::vector<ReferenceEdge> bent;                              // the coarse bends
+    std::vector<ReferenceEdge> bent;                              // the bends a chord cuts beyond the bound
     double total = 0;                                             // their length
     for (const ReferenceEdge& e : reference_edges(V, F))
-        if (e.cut > kFeatureCutBounds * max_error) bent.push_back(e), total += e.length;
+        if (e.cut > max_error) bent.push_back(e), total += e.length;
     // The count scales with the mesh, not with the bound: a bound far below the faces' size
     // (every edge a coarse bend) spaces the points wider rather than making millions.
     const double budget = std::max<double>(kReferenceSampleBudget, static_cast<double>(V.rows()));
@@ -79,9 +79,13 @@ int insert_missed_points(SurfaceMesh& mesh, const AabbTree& reference, const Poi
         std::vector<Miss> misses;
         // Backward: points of the reference beyond the bound of the mesh, reached from the face nearest them.
         const AabbTree tree(mesh.points(), mesh.faces());  // its rows are the faces: no garbage
-        std::vector<ClosestPoint> found(reference_points.rows());
-        parallel_for(static_cast<int>(reference_points.rows()),
-                     [&](int i) { found[i] = tree.closest_point(reference_points.row(i).transpose()); });
+        // Nearly all points are within it: the bound check, which stops at the first face within,
+        // sorts them out before the search for the nearest.
+        std::vector<ClosestPoint> found(reference_points.rows());  // sq_distance 0: within
+        parallel_for(static_cast<int>(reference_points.rows()), [&](int i) {
+            const Vec3 q = reference_points.row(i).transpose();
+            if (!tree.within(q, limit_sq)) found[i] = tree.closest_point(q);
+        });
         for (Eigen::Index i = 0; i < reference_points.rows(); ++i)
             if (found[i].sq_distance > limit_sq)
                 misses.push_back({found[i].sq_distance, reference_points.row(i).transpose(), kInvalid, found[i].face});
@@ -97,7 +101,7 @@ int insert_missed_points(SurfaceMesh& mesh, const AabbTree& reference, const Poi
                 const auto t = mesh.face_vertices(i - ne);
                 p = (mesh.position(t[0]) + mesh.position(t[1]) + mesh.position(t[2])) / 3;
             }
-            back[i] = reference.closest_point(p);
+            if (!reference.within(p, limit_sq)) back[i] = reference.closest_point(p);
         });
         for (int i = 0; i < ne + nf; ++i)
             if (back[i].sq_distance > limit_sq)

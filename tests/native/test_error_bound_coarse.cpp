@@ -48,8 +48,8 @@ TEST(ErrorBoundCoarse, ABentFanOfSixFacesIsRemeshedWithinTheBound) {
 
 TEST(ErrorBoundCoarse, ReferenceSamplesLieAlongCoarseBendsAtTheSpacing) {
     // Two triangles folded by 90 degrees along their shared edge 0-2 (length sqrt 2): a chord
-    // over the mean edge length (1.08) cuts the fold by 0.38, beyond kFeatureCutBounds bounds of
-    // 0.05, so the fold gets points 2 * 0.05 apart; the borders are no bends. The vertices come
+    // over the mean edge length (1.08) cuts the fold by 0.38, beyond the bound 0.05, so the fold
+    // gets points 2 * 0.05 apart; the borders are no bends. The vertices come
     // first, as given.
     Points V(4, 3);
     V << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0.5, 0.5, std::sqrt(0.5);
@@ -63,8 +63,11 @@ TEST(ErrorBoundCoarse, ReferenceSamplesLieAlongCoarseBendsAtTheSpacing) {
         EXPECT_NEAR(S(i, 2), 0, 1e-12) << "sample " << i;
         EXPECT_NEAR(S(i, 0), (i - 3) / 15.0, 1e-12) << "sample " << i;
     }
-    // A bound so loose that the fold's cut is within kFeatureCutBounds of it, or none: the vertices.
-    EXPECT_EQ(reference_samples(V, F, 0.1).rows(), 4);
+    // A bound beyond the fold's cut, or none: the vertices. One that the cut exceeds by less
+    // than kFeatureCutBounds still gets the points (a dense mesh's crease, cut between its
+    // vertices by a remesh that rounds it).
+    EXPECT_EQ(reference_samples(V, F, 0.4).rows(), 4);
+    EXPECT_EQ(reference_samples(V, F, 0.2).rows(), 4 + 3);  // ceil(sqrt 2 / 0.4) = 4 pieces
     EXPECT_EQ(reference_samples(V, F, INFINITY).rows(), 4);
 }
 
