@@ -131,16 +131,28 @@ int insert_missed_points(SurfaceMesh& mesh, const AabbTree& reference, const Poi
             const int v = mesh.split(SurfaceMesh::edge(h), a + t * (b - a));
             changed.resize(mesh.faces_size(), 1);
             ++inserted, ++done;
-            // Onto q unless a face around v turns over (then it stays on the edge).
+            // Onto q unless a face around v turns over, or its faces then leave the reference
+            // farther than the bound and than they were (q on another sheet of a thin part):
+            // then it stays on the edge.
             std::vector<std::pair<int, Vec3>> normals;
             mesh.for_each_face_of_vertex(v, [&](int g) { normals.emplace_back(g, mesh.face_normal(g)); });
+            auto farthest_sq = [&] {  // of the centroids and midpoints of the faces around v
+                double d = 0;
+                for (const auto& [g, n] : normals) {
+                    const auto c = mesh.face_vertices(g);
+                    const Vec3 &x = mesh.position(c[0]), &y = mesh.position(c[1]), &z = mesh.position(c[2]);
+                    for (const Vec3& s :
+                         {Vec3((x + y + z) / 3), Vec3(0.5 * (x + y)), Vec3(0.5 * (y + z)), Vec3(0.5 * (z + x))})
+                        if (!reference.within(s, std::max(d, limit_sq))) d = reference.closest_point(s).sq_distance;
+                }
+                return d;
+            };
+            const double before = farthest_sq();
             const Vec3 p = mesh.position(v);
             mesh.set_position(v, m.q);
-            for (const auto& [g, n] : normals)
-                if (!(mesh.face_normal(g).dot(n) > 0)) {
-                    mesh.set_position(v, p);
-                    break;
-                }
+            bool keep = farthest_sq() <= std::max(before, limit_sq);
+            for (const auto& [g, n] : normals) keep = keep && mesh.face_normal(g).dot(n) > 0;
+            if (!keep) mesh.set_position(v, p);
         }
         if (done == 0) break;
     }
