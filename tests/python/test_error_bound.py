@@ -62,14 +62,16 @@ def test_pipeline_quality_at_least_plain_rar(name, mode):
 
 
 def test_creases_are_kept_by_default_in_the_pipeline():
-    """fandisk's sharp creases: with the default crease angle the uniform pipeline stays within
-    0.3%; with creases turned off (feature_angle=0) chords cut them."""
+    """fandisk's sharp creases: with the default crease angle the uniform pipeline keeps them as
+    constrained lines and stays within 0.3%; with creases turned off (feature_angle=0) none is
+    kept, and the error bound alone still holds the surface near them (phase 2's samples along
+    the input's sharp edges, the repair of phase 1's misses)."""
     V, F, Vs, Fs, Ls = segmented("fandisk")
-    kept = core.segment_remesh(Vs, Fs, Ls, target_vertices=len(V))
-    cut = core.segment_remesh(Vs, Fs, Ls, target_vertices=len(V), feature_angle=0.0)
-    kept_error = core.hausdorff_percent(V, F, kept[0], kept[1])
-    assert kept_error <= 0.3
-    assert core.hausdorff_percent(V, F, cut[0], cut[1]) > max(0.3, 1.2 * kept_error)
+    kept = core.segment_remesh(Vs, Fs, Ls, target_vertices=len(V), return_report=True)
+    cut = core.segment_remesh(Vs, Fs, Ls, target_vertices=len(V), feature_angle=0.0, return_report=True)
+    assert kept[3]["constrained_edges"] > cut[3]["constrained_edges"]
+    assert core.hausdorff_percent(V, F, kept[0], kept[1]) <= 0.3
+    assert core.hausdorff_percent(V, F, cut[0], cut[1]) <= 0.3
 
 
 def test_error_control_can_be_switched_off():
