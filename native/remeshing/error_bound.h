@@ -58,7 +58,8 @@ constexpr double kReferenceSampleBudget = 1 << 16;
 //! Where phase 1 left the mesh farther than \p max_error from the reference (\p reference_points
 //! beyond it, or the mesh's edge midpoints and face centroids beyond it from \p reference), a
 //! vertex is inserted on the nearest edge and moved onto the reference point it missed (onto the
-//! projection, for the mesh's own points), unless that turns a face over; up to
+//! projection, for the mesh's own points), unless that turns a face over or takes its faces
+//! farther from the reference than the bound and than they were; up to
 //! kBoundRepairRounds rounds. Constrained edges are not split. Returns the vertices inserted.
 //! Phase 2's bound then holds the mesh there (each sample may go no farther than it starts).
 //! \pre mesh has no garbage
