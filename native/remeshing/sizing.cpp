@@ -193,6 +193,17 @@ void SizingField::cap_by_curvature(const std::vector<double>& kappa, double targ
     if (changed) grade();
 }
 
+void SizingField::cap_lines_by_turn(const std::vector<double>& kappa, double target) {
+    bool changed = false;
+    for (size_t i = 0; i < kappa.size() && i < size_.size(); ++i) {
+        if (!(kappa[i] > 0) || !(kappa[i] * size_[i] * size_[i] / 8 > target)) continue;
+        const double length = std::sqrt(8 * target / kappa[i]);
+        factor_[i] = std::max(min_factor_, std::min(factor_[i], length / base_[i]));
+        changed = true;
+    }
+    if (changed) grade();
+}
+
 void SizingField::scale_base(double s) {
     for (double& b : base_) b *= s;
     grade();
