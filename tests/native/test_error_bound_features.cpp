@@ -71,3 +71,19 @@ TEST(ErrorBoundFeatures, AHoleNarrowerThanTheLengthKeepsItsWall) {
     EXPECT_GT(report.target_edge_length, 0.3);
     EXPECT_LT(hausdorff_percent(in.V, in.F, mesh.points(), mesh.faces()), 1.5);
 }
+
+TEST(ErrorBoundFeatures, ASheetsHoleNarrowerThanTheLengthKeepsItsOutline) {
+    // One side of the plate alone, an open sheet (a CAD exporter's unstitched face): the hole is a
+    // border loop, flat, so no bend of the surface marks it. At the mean edge the border's chords
+    // cut across the hole and the faces covered it (5.3 % of the diagonal off): every input sample
+    // lies in the remesh's plane, so the error control saw none of it. The border's turn caps the
+    // field before the first iteration.
+    const MeshArrays plate = plate_with_hole(40, 0.3, 0.15);
+    const int per = 4 + 40, faces = 4 * (1 + 2 * 40 / 8);
+    const MeshArrays in{plate.V.topRows(per), plate.F.topRows(faces)};
+    SurfaceMesh mesh = SurfaceMesh::from_arrays(in.V, in.F);
+    const RemeshReport report = remesh(mesh, RemeshOptions{});
+    mesh.garbage_collection();
+    EXPECT_GT(report.target_edge_length, 0.3);
+    EXPECT_LT(hausdorff_percent(in.V, in.F, mesh.points(), mesh.faces()), 0.3);
+}

@@ -229,6 +229,27 @@ TEST(Sizing, CurvatureCapsTheFieldOnlyWhereItsChordsCutFarBeyondTheBound) {
     EXPECT_EQ(dense.sizes()[0], base);
 }
 
+TEST(Sizing, ALinesTurnCapsTheFieldOnAnyReference) {
+    // A dense reference (no coarse bend) whose vertex 0 is the turn of a line, curvature 1: a
+    // chord of 0.5 cuts it by 0.031, beyond the target, so the field there starts at the length
+    // whose chord cuts it by the target (cap_by_curvature() leaves a dense reference alone).
+    const MeshArrays fine = icosphere(3);
+    const double base = 0.5, target = 0.002;
+    std::vector<double> kappa(fine.V.rows(), -1.0);
+    kappa[0] = 1;
+    SizingField lines = uniform_field(fine, base), surface = uniform_field(fine, base);
+    lines.cap_lines_by_turn(kappa, target);
+    surface.cap_by_curvature(kappa, target, 0.01);
+    EXPECT_NEAR(lines.sizes()[0], std::sqrt(8 * target), 1e-12);
+    EXPECT_EQ(surface.sizes()[0], base);
+    EXPECT_GT(lines.sizes()[fine.V.rows() - 1], lines.sizes()[0]);  // graded away from it
+    // A gentle turn (curvature 0.01: the chord cuts it by 0.0003) keeps the field.
+    kappa[0] = 0.01;
+    SizingField gentle = uniform_field(fine, base);
+    gentle.cap_lines_by_turn(kappa, target);
+    EXPECT_EQ(gentle.sizes()[0], base);
+}
+
 TEST(Sizing, IntegratedVerticesIntegrateTheFieldLinearInEachFace) {
     // One triangle with sizes 0.01, 0.1 and 0.2 at its corners (no grading between them): the
     // density 2 / (sqrt 3 s^2) summed over a fine subdivision, against the closed form.
