@@ -43,13 +43,14 @@ constexpr double kCountYield = 1.5, kMaxCountStep = 2;
 // that cuts it by the error target (SizingField::cap_by_curvature()). Vertices of a constraint line
 // take the line's turn over its segments' mean length: the surface's estimate is meaningless
 // across a crease.
-// A constraint line's turn is capped on any input (SizingField::cap_lines_by_turn()): a border edge
-// that cuts a bend of its outline (a plate's bolt hole, a rounded corner) stays in the surface's
-// plane, where the error control's samples of the input lie on it, so no measurement shortens it
-// (CGAL's boeing: unstitched plates whose holes the remesh covered, 1.3 % of the diagonal off).
+// A border's turn is capped on any input (SizingField::cap_lines_by_turn()): a border edge that
+// cuts a bend of its outline (a plate's bolt hole, a rounded corner) stays in the surface's plane,
+// where the error control's samples of the input lie on it, so no measurement shortens it (CGAL's
+// boeing: unstitched plates whose holes the remesh covered, 1.3 % of the diagonal off). A chord
+// of a crease or a segment boundary leaves the surface, which the error control does see.
 void Remesher::cap_by_curvature(std::vector<double> kappa) {
     if (!std::isfinite(max_error_)) return;
-    std::vector<double> turns(kappa.size(), -1.0);
+    std::vector<double> borders(kappa.size(), -1.0);
     for (int v = 0; v < m_.vertices_size(); ++v) {
         if (m_.is_deleted_vertex(v) || vertex_freedom(m_, v) != Freedom::Slide) continue;
         Vec3 ends[2];
@@ -62,11 +63,12 @@ void Remesher::cap_by_curvature(std::vector<double> kappa) {
         const double la = a.norm(), lb = b.norm();
         if (!(la > 0) || !(lb > 0)) continue;
         const double turn = std::acos(std::clamp(-a.dot(b) / (la * lb), -1.0, 1.0));
-        turns[v] = 2 * turn / (la + lb);
-        kappa[v] = std::max(kappa[v], turns[v]);
+        const double line = 2 * turn / (la + lb);
+        kappa[v] = std::max(kappa[v], line);
+        if (m_.is_border_vertex(v)) borders[v] = line;
     }
     sizing_->cap_by_curvature(kappa, kErrorTarget * max_error_, kFeatureCutBounds * max_error_);
-    sizing_->cap_lines_by_turn(turns, kErrorTarget * max_error_);
+    sizing_->cap_lines_by_turn(borders, kErrorTarget * max_error_);
 }
 
 // Tall cone points, pinned where the remesh cuts them. Turns of sharp lines are not: on scans
