@@ -48,14 +48,15 @@ LWR_ALWAYS_INLINE double box_sq_distance(const Vec3& q, const float* lo, const f
     return d;
 }
 
-// box_sq_distance() of two boxes at once, branch free, with the same roundings (max(lo - q, q - hi,
-// 0) is the scalar's per-axis gap, as lo <= hi): the two sibling boxes of a node.
-template <class Node>
-LWR_ALWAYS_INLINE void sibling_sq_distances(const Vec3& q, const Node* c, double& d0, double& d1) {
+// box_sq_distance() of a pair's two boxes at once, branch free, with the same roundings
+// (max(lo - q, q - hi, 0) is the scalar's per-axis gap, as lo <= hi).
+template <class Children>
+LWR_ALWAYS_INLINE void sibling_sq_distances(const Vec3& q, const Children& c, double& d0, double& d1) {
 #if defined(__SSE2__) || defined(_M_X64)
     __m128d s = _mm_setzero_pd();
     for (int k = 0; k < 3; ++k) {
-        const __m128d lo = _mm_set_pd(c[1].lo[k], c[0].lo[k]), hi = _mm_set_pd(c[1].hi[k], c[0].hi[k]);
+        const __m128d lo = _mm_cvtps_pd(_mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(c.lo[k]))));
+        const __m128d hi = _mm_cvtps_pd(_mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(c.hi[k]))));
         const __m128d qk = _mm_set1_pd(q[k]);
         const __m128d e = _mm_max_pd(_mm_max_pd(_mm_sub_pd(lo, qk), _mm_sub_pd(qk, hi)), _mm_setzero_pd());
         s = _mm_add_pd(s, _mm_mul_pd(e, e));
@@ -63,20 +64,28 @@ LWR_ALWAYS_INLINE void sibling_sq_distances(const Vec3& q, const Node* c, double
     d0 = _mm_cvtsd_f64(s);
     d1 = _mm_cvtsd_f64(_mm_unpackhi_pd(s, s));
 #else
-    d0 = box_sq_distance(q, c[0].lo, c[0].hi);
-    d1 = box_sq_distance(q, c[1].lo, c[1].hi);
+    const float lo0[3] = {c.lo[0][0], c.lo[1][0], c.lo[2][0]}, hi0[3] = {c.hi[0][0], c.hi[1][0], c.hi[2][0]};
+    const float lo1[3] = {c.lo[0][1], c.lo[1][1], c.lo[2][1]}, hi1[3] = {c.hi[0][1], c.hi[1][1], c.hi[2][1]};
+    d0 = box_sq_distance(q, lo0, hi0);
+    d1 = box_sq_distance(q, lo1, hi1);
 #endif
 }
 
-// Squared distance from q to the bounding box of triangle (a, b, c): a cheap lower bound.
-LWR_ALWAYS_INLINE double triangle_box_sq_distance(const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c) {
-    double d = 0;
-    for (int k = 0; k < 3; ++k) {
-        const double lo = std::min(std::min(a[k], b[k]), c[k]), hi = std::max(std::max(a[k], b[k]), c[k]);
-        const double e = std::max(std::max(lo - q[k], q[k] - hi), 0.0);
-        d += e * e;
-    }
-    return d;
+// box_sq_distance() of one triangle's float box, branch free (x and y in one SSE2 step): a
+// lower bound of the distance to the triangle, at most the one of its double box.
+template <class Box>
+LWR_ALWAYS_INLINE double triangle_box_sq_distance(const Vec3& q, const Box& box) {
+#if defined(__SSE2__) || defined(_M_X64)
+    const __m128d lo = _mm_cvtps_pd(_mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(box.lo))));
+    const __m128d hi = _mm_cvtps_pd(_mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(box.hi))));
+    const __m128d qxy = _mm_loadu_pd(q.data());
+    const __m128d e = _mm_max_pd(_mm_max_pd(_mm_sub_pd(lo, qxy), _mm_sub_pd(qxy, hi)), _mm_setzero_pd());
+    const __m128d s = _mm_mul_pd(e, e);
+    const double ez = std::max(std::max(box.lo[2] - q[2], q[2] - box.hi[2]), 0.0);
+    return (_mm_cvtsd_f64(s) + _mm_cvtsd_f64(_mm_unpackhi_pd(s, s))) + ez * ez;
+#else
+    return box_sq_distance(q, box.lo, box.hi);
+#endif
 }
 
 // Closest point of segment ab to p as the weight t of b.
@@ -159,7 +168,9 @@ bool ray_triangle(const Vec3& origin, const Vec3& direction, const Vec3& a, cons
     return true;
 }
 
-Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, Vec3& bary) {
+namespace {
+// closest_point_on_triangle(), inlined into the queries' leaf tests (their hottest call).
+LWR_ALWAYS_INLINE Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, Vec3& bary) {
     // Ericson's region tests: a vertex region gives corner i, an edge region the point at t from
     // corner i towards corner j.
     const Vec3* corner[3] = {&a, &b, &c};
@@ -195,6 +206,11 @@ Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, cons
     const double v = vb / sum, w = vc / sum;
     bary = Vec3(1 - v - w, v, w);
     return a + ab * v + ac * w;
+}
+}  // namespace
+
+Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, Vec3& bary) {
+    return closest_on_triangle(p, a, b, c, bary);
 }
 
 AabbTree::AabbTree(const Points& V, const Faces& F) : id_(++tree_count) {
@@ -271,19 +287,26 @@ AabbTree::AabbTree(const Points& V, const Faces& F) : id_(++tree_count) {
             build[i].lo = l.lo.cwiseMin(r.lo);
             build[i].hi = l.hi.cwiseMax(r.hi);
         }
-    auto to_node = [](const BuildNode& b) {
-        Node n;
-        for (int k = 0; k < 3; ++k) {
-            n.lo[k] = float_below(b.lo[k]);
-            n.hi[k] = float_above(b.hi[k]);
-        }
-        n.first = b.count > 0 ? b.first : (b.first - 1) / 2;
-        n.count = b.count;
-        return n;
+    // A build node's (first, count) as Children stores it: an inner node's pair index.
+    auto link = [](const BuildNode& b, int& first, int& count) {
+        first = b.count > 0 ? b.first : (b.first - 1) / 2;
+        count = b.count;
     };
-    root_ = to_node(build[0]);
+    for (int k = 0; k < 3; ++k) {
+        root_lo_[k] = float_below(build[0].lo[k]);
+        root_hi_[k] = float_above(build[0].hi[k]);
+    }
+    link(build[0], root_first_, root_count_);
     children_.resize(build.size() / 2);
-    for (size_t i = 1; i < build.size(); ++i) children_[(i - 1) / 2].node[(i - 1) % 2] = to_node(build[i]);
+    for (size_t i = 1; i < build.size(); ++i) {
+        Children& c = children_[(i - 1) / 2];
+        const int side = static_cast<int>((i - 1) % 2);
+        for (int k = 0; k < 3; ++k) {
+            c.lo[k][side] = float_below(build[i].lo[k]);
+            c.hi[k][side] = float_above(build[i].hi[k]);
+        }
+        link(build[i], c.first[side], c.count[side]);
+    }
     // Freed before the corners are copied: the build's peak memory is then about the tree's own.
     std::vector<BuildNode>().swap(build);
     std::vector<Vec3>().swap(centroid);
@@ -291,8 +314,17 @@ AabbTree::AabbTree(const Points& V, const Faces& F) : id_(++tree_count) {
     corners_.reserve(3 * m);
     face_.reserve(m);
     slot_.resize(m);
+    box_.resize(m);
     for (int t : order) {
-        for (int k = 0; k < 3; ++k) corners_.push_back(V.row(F(t, k)));
+        TriangleBox& box = box_[face_.size()];
+        for (int k = 0; k < 3; ++k) {
+            const Vec3 p = V.row(F(t, k));
+            corners_.push_back(p);
+            for (int j = 0; j < 3; ++j) {
+                box.lo[j] = k == 0 ? float_below(p[j]) : std::min(box.lo[j], float_below(p[j]));
+                box.hi[j] = k == 0 ? float_above(p[j]) : std::max(box.hi[j], float_above(p[j]));
+            }
+        }
         slot_[t] = static_cast<int>(face_.size());
         face_.push_back(t);
     }
@@ -307,7 +339,7 @@ void AabbTree::remember(int slot) const { last_answers[id_ % kLastAnswers] = {id
 
 ClosestPoint AabbTree::on_slot(const Vec3& q, int slot) const {
     ClosestPoint r;
-    r.point = closest_point_on_triangle(q, corners_[3 * slot], corners_[3 * slot + 1], corners_[3 * slot + 2], r.bary);
+    r.point = closest_on_triangle(q, corners_[3 * slot], corners_[3 * slot + 1], corners_[3 * slot + 2], r.bary);
     r.face = face_[slot];
     r.sq_distance = (r.point - q).squaredNorm();
     return r;
@@ -316,47 +348,53 @@ ClosestPoint AabbTree::on_slot(const Vec3& q, int slot) const {
 template <class BoxKey, class Leaf>
 void AabbTree::traverse(const double& bound, double root_key, BoxKey&& box_key, Leaf&& leaf) const {
     struct Entry {
-        const Node* node;
+        int first, count;  // as Children::first and count
         double key;
     };
     Entry stack[kStackSize];
     int top = 0;
-    stack[top++] = {&root_, root_key};
-    while (top > 0) {
-        const Entry e = stack[--top];
-        if (e.key > bound) continue;  // the bound may have shrunk since the push
-        const Node& n = *e.node;
-        if (n.count > 0) {
-            for (int s = n.first; s < n.first + n.count; ++s)
-                if (leaf(s, corners_[3 * s], corners_[3 * s + 1], corners_[3 * s + 2])) return;
-            continue;
+    Entry e{root_first_, root_count_, root_key};
+    if (e.key > bound) return;
+    for (;;) {
+        if (e.count == 0) {
+            const Children& c = children_[e.first];
+            double k[2];
+            box_key(c, k[0], k[1]);
+            // Into the nearer child at once (the first on a tie), the other one kept for later;
+            // branch free, as which child is nearer is hard to predict.
+            const int near = k[1] < k[0], far = 1 - near;
+            stack[top] = {c.first[far], c.count[far], k[far]};
+            top += k[far] <= bound;
+            if (k[near] <= bound) {
+                e = {c.first[near], c.count[near], k[near]};
+                continue;
+            }
+        } else {
+            for (int s = e.first; s < e.first + e.count; ++s)
+                if (leaf(s)) return;
         }
-        const Node* c = children_[n.first].node;
-        double k0, k1;
-        box_key(c, k0, k1);
-        Entry near{&c[0], k0};
-        Entry far{&c[1], k1};
-        if (far.key < near.key) std::swap(near, far);
-        // The nearer child goes on top so it is searched first (and tightens a shrinking bound).
-        if (far.key <= bound) stack[top++] = far;
-        if (near.key <= bound) stack[top++] = near;
+        do {  // the next kept node still within the bound, which may have shrunk since
+            if (top == 0) return;
+            e = stack[--top];
+        } while (e.key > bound);
     }
 }
 
 template <class Leaf>
 void AabbTree::visit(const Vec3& q, const double& bound, Leaf&& leaf) const {
     traverse(
-        bound, box_sq_distance(q, root_.lo, root_.hi),
-        [&](const Node* c, double& k0, double& k1) { sibling_sq_distances(q, c, k0, k1); },
-        [&](int s, const Vec3& a, const Vec3& b, const Vec3& c) {
-            return triangle_box_sq_distance(q, a, b, c) <= bound && leaf(s, a, b, c);
+        bound, box_sq_distance(q, root_lo_, root_hi_),
+        [&](const Children& c, double& k0, double& k1) { sibling_sq_distances(q, c, k0, k1); },
+        [&](int s) {
+            return triangle_box_sq_distance(q, box_[s]) <= bound &&
+                   leaf(s, corners_[3 * s], corners_[3 * s + 1], corners_[3 * s + 2]);
         });
 }
 
 ClosestPoint AabbTree::search(const Vec3& q, ClosestPoint best) const {
     visit(q, best.sq_distance, [&](int s, const Vec3& a, const Vec3& b, const Vec3& c) {
         Vec3 bary;
-        const Vec3 p = closest_point_on_triangle(q, a, b, c, bary);
+        const Vec3 p = closest_on_triangle(q, a, b, c, bary);
         const double d = (p - q).squaredNorm();
         // `<=` only until the first hit, so that a hint equal to the distance still finds it.
         if (d < best.sq_distance || (best.face < 0 && d <= best.sq_distance)) {
@@ -374,7 +412,7 @@ bool AabbTree::within(const Vec3& q, double sq_distance) const {
     // The same test on the last answer's triangle first: a yes there is the search's yes.
     auto near = [&](const Vec3& a, const Vec3& b, const Vec3& c) {
         Vec3 bary;
-        return (closest_point_on_triangle(q, a, b, c, bary) - q).squaredNorm() <= sq_distance;
+        return (closest_on_triangle(q, a, b, c, bary) - q).squaredNorm() <= sq_distance;
     };
     const int last = last_slot();
     if (last >= 0 && near(corners_[3 * last], corners_[3 * last + 1], corners_[3 * last + 2])) return true;
@@ -398,15 +436,19 @@ RayHit AabbTree::ray_cast(const Vec3& origin, const Vec3& direction, double t_ma
     RayHit best;
     best.t = t_max;
     traverse(
-        best.t, ray_box_entry(origin, direction, inv, root_.lo, root_.hi, best.t),
-        [&](const Node* c, double& k0, double& k1) {
-            k0 = ray_box_entry(origin, direction, inv, c[0].lo, c[0].hi, best.t);
-            k1 = ray_box_entry(origin, direction, inv, c[1].lo, c[1].hi, best.t);
+        best.t, ray_box_entry(origin, direction, inv, root_lo_, root_hi_, best.t),
+        [&](const Children& c, double& k0, double& k1) {
+            for (int side = 0; side < 2; ++side) {
+                const float lo[3] = {c.lo[0][side], c.lo[1][side], c.lo[2][side]};
+                const float hi[3] = {c.hi[0][side], c.hi[1][side], c.hi[2][side]};
+                (side == 0 ? k0 : k1) = ray_box_entry(origin, direction, inv, lo, hi, best.t);
+            }
         },
-        [&](int s, const Vec3& a, const Vec3& b, const Vec3& c) {
+        [&](int s) {
             double t;
             Vec3 bary;
-            if (ray_triangle(origin, direction, a, b, c, t, bary) && (t < best.t || (best.face < 0 && t <= best.t))) {
+            if (ray_triangle(origin, direction, corners_[3 * s], corners_[3 * s + 1], corners_[3 * s + 2], t, bary) &&
+                (t < best.t || (best.face < 0 && t <= best.t))) {
                 best.face = face_[s];
                 best.t = t;
                 best.bary = bary;

@@ -75,21 +75,23 @@ public:
     int face_count() const { return static_cast<int>(face_.size()); }
 
 private:
-    // Boxes in float, rounded outwards (they still contain their triangles): two sibling nodes
-    // share one cache line.
-    struct Node {
-        float lo[3], hi[3];
-        int first;  // leaf: first triangle slot; inner node: index of its pair in children_
-        int count;  // leaf: number of triangles; 0 for an inner node
-    };
+    // A node's two children, their boxes in float, rounded outwards (they still contain their
+    // triangles), axis by axis with the two children side by side: one cache line, and one
+    // load and conversion per axis bound gives both children's values.
     struct alignas(64) Children {
-        Node node[2];
+        float lo[3][2], hi[3][2];
+        int first[2];  // leaf: first triangle slot; inner node: index of its pair in children_
+        int count[2];  // leaf: number of triangles; 0 for an inner node
+    };
+    // A triangle's own box, float and rounded outwards like the nodes': the leaves' cheap test.
+    struct TriangleBox {
+        float lo[3], hi[3];
     };
 
     // Depth first over the nodes whose key (a lower bound of what the box's triangles can give;
-    // +inf: nothing; root_key for the root, box_key(children, key0, key1) for a node's pair of
+    // +inf: nothing; root_key for the root, box_key(pair, key0, key1) for a node's pair of
     // children) is at most `bound`, the smaller key first, calling
-    // leaf(slot, a, b, c) for each triangle of those leaves until it returns true; `bound` may
+    // leaf(slot) for each triangle of those leaves until it returns true; `bound` may
     // shrink meanwhile. The closest-point and ray queries differ only in their keys and leaves.
     template <class BoxKey, class Leaf>
     void traverse(const double& bound, double root_key, BoxKey&& box_key, Leaf&& leaf) const;
@@ -108,11 +110,13 @@ private:
     void remember(int slot) const;
 
     unsigned id_;  // tells the trees apart for the per-thread last answer
-    Node root_;
+    float root_lo_[3], root_hi_[3];
+    int root_first_, root_count_;  // as Children::first and count
     std::vector<Children> children_;
-    std::vector<Vec3> corners_;  // 3 per triangle, in leaf order
-    std::vector<int> face_;      // original face index per triangle slot
-    std::vector<int> slot_;      // triangle slot per original face index
+    std::vector<Vec3> corners_;     // 3 per triangle, in leaf order
+    std::vector<TriangleBox> box_;  // per triangle slot
+    std::vector<int> face_;         // original face index per triangle slot
+    std::vector<int> slot_;         // triangle slot per original face index
 };
 
 }  // namespace lwr
