@@ -134,6 +134,31 @@ TEST(AabbTree, MatchesBruteForceOnRandomSoup) {
     expect_matches_brute_force(V, F, queries);
 }
 
+TEST(AabbTree, FloatBoxesMissNoTriangleFarFromTheOrigin) {
+    // Boxes are stored in float: at coordinates float cannot hold (a mesh far from the origin,
+    // triangles much smaller than a float step there) each box must still hold its triangle,
+    // or a query on a corner misses the distance 0.
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u(0, 1);
+    const Vec3 offset(12345.678901, -9876.54321, 31415.9265);
+    Points V(600, 3);
+    Faces F(200, 3);
+    for (int t = 0; t < 200; ++t) {
+        const Vec3 centre = offset + 0.01 * Vec3(u(rng), u(rng), u(rng));
+        for (int k = 0; k < 3; ++k) V.row(3 * t + k) = centre + 1e-6 * Vec3(u(rng), u(rng), u(rng));
+        F.row(t) << 3 * t, 3 * t + 1, 3 * t + 2;
+    }
+    const AabbTree tree(V, F);
+    for (Eigen::Index i = 0; i < V.rows(); ++i) {
+        const Vec3 q = V.row(i);
+        EXPECT_EQ(tree.closest_point(q).sq_distance, 0) << i;
+        EXPECT_TRUE(tree.within(q, 0)) << i;
+    }
+    std::vector<Vec3> queries;
+    for (int i = 0; i < 500; ++i) queries.push_back(offset + 0.012 * Vec3(u(rng), u(rng), u(rng)));
+    expect_matches_brute_force(V, F, queries);
+}
+
 TEST(AabbTree, MatchesBruteForceOnLionHead) {
     const std::string path = LWR_MESH_DIR "/lion-head.off";
     if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not found";
