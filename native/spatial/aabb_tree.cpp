@@ -316,14 +316,17 @@ AabbTree::AabbTree(const Points& V, const Faces& F) : id_(++tree_count) {
     slot_.resize(m);
     box_.resize(m);
     for (int t : order) {
-        TriangleBox& box = box_[face_.size()];
+        Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
         for (int k = 0; k < 3; ++k) {
             const Vec3 p = V.row(F(t, k));
             corners_.push_back(p);
-            for (int j = 0; j < 3; ++j) {
-                box.lo[j] = k == 0 ? float_below(p[j]) : std::min(box.lo[j], float_below(p[j]));
-                box.hi[j] = k == 0 ? float_above(p[j]) : std::max(box.hi[j], float_above(p[j]));
-            }
+            lo = lo.cwiseMin(p);
+            hi = hi.cwiseMax(p);
+        }
+        TriangleBox& box = box_[face_.size()];
+        for (int k = 0; k < 3; ++k) {
+            box.lo[k] = float_below(lo[k]);
+            box.hi[k] = float_above(hi[k]);
         }
         slot_[t] = static_cast<int>(face_.size());
         face_.push_back(t);
