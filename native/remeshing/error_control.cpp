@@ -43,14 +43,19 @@ constexpr double kCountYield = 1.5, kMaxCountStep = 2;
 // that cuts it by the error target (SizingField::cap_by_curvature()). Vertices of a constraint line
 // take the line's turn over its segments' mean length: the surface's estimate is meaningless
 // across a crease.
-// A border's turn is capped on any input (SizingField::cap_lines_by_turn()): a border edge that
-// cuts a bend of its outline (a plate's bolt hole, a rounded corner) stays in the surface's plane,
-// where the error control's samples of the input lie on it, so no measurement shortens it (CGAL's
-// boeing: unstitched plates whose holes the remesh covered, 1.3 % of the diagonal off). A chord
-// of a crease or a segment boundary leaves the surface, which the error control does see.
+// A constraint line's turn is capped on any input (SizingField::cap_lines_by_turn()): a border edge
+// that cuts a bend of its outline (a plate's bolt hole, a rounded corner) stays in the surface's
+// plane, where the error control's samples of the input lie on it, so no measurement shortens it
+// (CGAL's boeing: unstitched plates whose holes the remesh covered, 1.3 % of the diagonal off).
+// A crease's chord does leave the surface, but the error control shortens it only once the first
+// passes have cut the bend into slivers (CGAL's turbine and man: 0 degrees without the cap).
+// Not when the lengths are steered towards a vertex count: there the count grows with the measured
+// error (update_sizing()), and with the lines capped it grew half as much, so the surface between
+// them kept longer edges (the shared elephant at its input's count: 5526 vertices instead of 9826,
+// the same distance, Q_avg 0.895 instead of 0.903).
 void Remesher::cap_by_curvature(std::vector<double> kappa) {
     if (!std::isfinite(max_error_)) return;
-    std::vector<double> borders(kappa.size(), -1.0);
+    std::vector<double> turns(kappa.size(), -1.0);
     for (int v = 0; v < m_.vertices_size(); ++v) {
         if (m_.is_deleted_vertex(v) || vertex_freedom(m_, v) != Freedom::Slide) continue;
         Vec3 ends[2];
@@ -63,12 +68,11 @@ void Remesher::cap_by_curvature(std::vector<double> kappa) {
         const double la = a.norm(), lb = b.norm();
         if (!(la > 0) || !(lb > 0)) continue;
         const double turn = std::acos(std::clamp(-a.dot(b) / (la * lb), -1.0, 1.0));
-        const double line = 2 * turn / (la + lb);
-        kappa[v] = std::max(kappa[v], line);
-        if (m_.is_border_vertex(v)) borders[v] = line;
+        turns[v] = 2 * turn / (la + lb);
+        kappa[v] = std::max(kappa[v], turns[v]);
     }
     sizing_->cap_by_curvature(kappa, kErrorTarget * max_error_, kFeatureCutBounds * max_error_);
-    sizing_->cap_lines_by_turn(borders, kErrorTarget * max_error_);
+    if (!steers_count()) sizing_->cap_lines_by_turn(turns, kErrorTarget * max_error_);
 }
 
 // Tall cone points, pinned where the remesh cuts them. Turns of sharp lines are not: on scans

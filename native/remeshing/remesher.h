@@ -65,6 +65,8 @@ private:
     //! \p V, \p F: the input's arrays (the field keeps them).
     void setup_sizing(Points V, Faces F, RemeshReport& report);
     double uniform_length() const;
+    //! Uniform with a vertex count and no length: the lengths are steered towards the count.
+    bool steers_count() const { return !adaptive_ && opt_.target_edge_length == 0 && opt_.target_vertices > 0; }
     //! Caps the sizing field by the measured error and steers it towards the vertex count.
     void update_sizing(int it, bool correct_count, RemeshReport& report);
     //! Moves v onto the input (its line or the surface) and takes the input's sizing there.

@@ -421,7 +421,7 @@ RemeshReport Remesher::run() {
     setup_sizing(std::move(V), std::move(F), report);
     find_cones(report.max_error);
 
-    const bool correct_count = !adaptive_ && opt_.target_edge_length == 0 && opt_.target_vertices > 0;
+    const bool correct_count = steers_count();
     vertex_goal_ = opt_.target_vertices;
     for (int it = 0; it < opt_.iterations; ++it) {
         progress(it, 0);

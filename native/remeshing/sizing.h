@@ -53,7 +53,7 @@ public:
     //! at a size beyond the reference's features (a hole narrower than the length) collapses them
     //! into faces across, which no later refinement takes back.
     void cap_by_curvature(const std::vector<double>& kappa, double target, double coarse_cut);
-    //! Shrinks the factors at the vertices of constraint lines (the remesher passes its borders) where a chord
+    //! Shrinks the factors at the vertices of constraint lines (borders, kept creases) where a chord
     //! of the size would cut the line's turn \p kappa (per reference vertex, its turn over its
     //! segments' mean length; negative: none) by more than \p target: down to the length whose
     //! chord cuts it by \p target, at least min_factor. On any reference: a chord along a border
