@@ -47,8 +47,8 @@ constexpr double kCountYield = 1.5, kMaxCountStep = 2;
 // that cuts a bend of its outline (a plate's bolt hole, a rounded corner) stays in the surface's
 // plane, where the error control's samples of the input lie on it, so no measurement shortens it
 // (CGAL's boeing: unstitched plates whose holes the remesh covered, 1.3 % of the diagonal off).
-// A crease's chord does leave the surface, but the error control shortens it only once the first
-// passes have cut the bend into slivers (CGAL's turbine and man: 0 degrees without the cap).
+// A crease's chord does leave the surface, where the error control sees it, but only after the
+// first passes, which left slivers along it (CGAL's turbine and man: 0 degrees without the cap).
 // Not when the lengths are steered towards a vertex count: there the count grows with the measured
 // error (update_sizing()), and with the lines capped it grew half as much, so the surface between
 // them kept longer edges (the shared elephant at its input's count: 5526 vertices instead of 9826,
