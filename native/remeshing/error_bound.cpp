@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <tuple>
 
 namespace lwr {
@@ -75,29 +76,44 @@ int insert_missed_points(SurfaceMesh& mesh, const AabbTree& reference, const Poi
     if (!(max_error > 0) || !std::isfinite(max_error)) return 0;
     const double limit_sq = max_error * max_error;
     int inserted = 0;
+    // After the first round only what the last one touched is measured again: the points it
+    // missed, and the faces it changed with their edges (a split moves the mesh only there).
+    std::vector<int> points(reference_points.rows());
+    std::iota(points.begin(), points.end(), 0);
+    std::vector<char> changed;  // empty: every face
     for (int round = 0; round < kBoundRepairRounds; ++round) {
         std::vector<Miss> misses;
         // Backward: points of the reference beyond the bound of the mesh, reached from the face nearest them.
-        const AabbTree tree(mesh.points(), mesh.faces());  // its rows are the faces: no garbage
         // Nearly all points are within it: the bound check, which stops at the first face within,
         // sorts them out before the search for the nearest.
-        std::vector<ClosestPoint> found(reference_points.rows());  // sq_distance 0: within
-        parallel_for(static_cast<int>(reference_points.rows()), [&](int i) {
-            const Vec3 q = reference_points.row(i).transpose();
-            if (!tree.within(q, limit_sq)) found[i] = tree.closest_point(q);
-        });
-        for (Eigen::Index i = 0; i < reference_points.rows(); ++i)
-            if (found[i].sq_distance > limit_sq)
-                misses.push_back({found[i].sq_distance, reference_points.row(i).transpose(), kInvalid, found[i].face});
+        std::vector<ClosestPoint> found(points.size());  // sq_distance 0: within
+        if (!points.empty()) {
+            const AabbTree tree(mesh.points(), mesh.faces());  // its rows are the faces: no garbage
+            parallel_for(static_cast<int>(points.size()), [&](int i) {
+                const Vec3 q = reference_points.row(points[i]).transpose();
+                if (!tree.within(q, limit_sq)) found[i] = tree.closest_point(q);
+            });
+        }
+        std::vector<int> missed;
+        for (size_t i = 0; i < points.size(); ++i)
+            if (found[i].sq_distance > limit_sq) {
+                missed.push_back(points[i]);
+                misses.push_back(
+                    {found[i].sq_distance, reference_points.row(points[i]).transpose(), kInvalid, found[i].face});
+            }
+        points = std::move(missed);
         // Forward: the mesh's edge midpoints and face centroids beyond the bound of the reference,
         // moved onto their projections (those may lie nearer another part of the mesh: a thin part).
         const int ne = mesh.edges_size(), nf = mesh.faces_size();
+        auto measured = [&](int f) { return changed.empty() || (f != kInvalid && changed[f]); };
         std::vector<ClosestPoint> back(ne + nf);
         parallel_for(ne + nf, [&](int i) {
             Vec3 p;
             if (i < ne) {
+                if (!measured(mesh.face(2 * i)) && !measured(mesh.face(2 * i + 1))) return;
                 p = 0.5 * (mesh.position(mesh.to_vertex(2 * i)) + mesh.position(mesh.to_vertex(2 * i + 1)));
             } else {
+                if (!measured(i - ne)) return;
                 const auto t = mesh.face_vertices(i - ne);
                 p = (mesh.position(t[0]) + mesh.position(t[1]) + mesh.position(t[2])) / 3;
             }
@@ -110,7 +126,7 @@ int insert_missed_points(SurfaceMesh& mesh, const AabbTree& reference, const Poi
         if (misses.empty()) break;
         // Farthest first; faces changed in this round wait for the next (the tree has the old ones).
         std::sort(misses.begin(), misses.end(), [](const Miss& x, const Miss& y) { return x.sq > y.sq; });
-        std::vector<char> changed(nf, 0);
+        changed.assign(nf, 0);
         int done = 0;
         for (const Miss& m : misses) {
             int h = kInvalid;
