@@ -182,21 +182,18 @@ void SizingField::scale_to_vertices(double count) {
 }
 
 void SizingField::cap_by_curvature(const std::vector<double>& kappa, double target, double coarse_cut) {
-    if (!has_coarse_bends(coarse_cut)) return;
-    bool changed = false;
-    for (size_t i = 0; i < kappa.size() && i < size_.size(); ++i) {
-        if (!(kappa[i] > 0) || !(kappa[i] * size_[i] * size_[i] / 8 > coarse_cut)) continue;
-        const double length = std::sqrt(8 * target / kappa[i]);
-        factor_[i] = std::max(min_factor_, std::min(factor_[i], length / base_[i]));
-        changed = true;
-    }
-    if (changed) grade();
+    if (has_coarse_bends(coarse_cut)) cap_where_cut(kappa, coarse_cut, target);
 }
 
 void SizingField::cap_lines_by_turn(const std::vector<double>& kappa, double target) {
+    cap_where_cut(kappa, target, target);
+}
+
+void SizingField::cap_where_cut(const std::vector<double>& kappa, double cut, double target) {
     bool changed = false;
     for (size_t i = 0; i < kappa.size() && i < size_.size(); ++i) {
-        if (!(kappa[i] > 0) || !(kappa[i] * size_[i] * size_[i] / 8 > target)) continue;
+        // A chord of length s cuts a bend of curvature kappa by kappa s^2 / 8.
+        if (!(kappa[i] > 0) || !(kappa[i] * size_[i] * size_[i] / 8 > cut)) continue;
         const double length = std::sqrt(8 * target / kappa[i]);
         factor_[i] = std::max(min_factor_, std::min(factor_[i], length / base_[i]));
         changed = true;

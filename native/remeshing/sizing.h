@@ -110,6 +110,9 @@ public:
 
 private:
     void grade();
+    //! Where a chord of the size would cut the curvature \p kappa (per reference vertex) by more
+    //! than \p cut, the factor falls to the length whose chord cuts it by \p target.
+    void cap_where_cut(const std::vector<double>& kappa, double cut, double target);
     //! Whether reference edge e is a coarse bend (see cap_by_error()).
     bool coarse_bend(int e, double coarse_cut) const { return cut_[e] > coarse_cut; }
     //! How many sample points group i has: vertex i (i < n), else edge i - n.
