@@ -48,6 +48,12 @@ LWR_ALWAYS_INLINE double box_sq_distance(const Vec3& q, const float* lo, const f
     return d;
 }
 
+// The box of child \p side (0 or 1) of a pair, as the scalar tests take it.
+template <class Children>
+LWR_ALWAYS_INLINE void child_box(const Children& c, int side, float lo[3], float hi[3]) {
+    for (int k = 0; k < 3; ++k) lo[k] = c.lo[k][side], hi[k] = c.hi[k][side];
+}
+
 // box_sq_distance() of a pair's two boxes at once, branch free, with the same roundings
 // (max(lo - q, q - hi, 0) is the scalar's per-axis gap, as lo <= hi).
 template <class Children>
@@ -64,10 +70,11 @@ LWR_ALWAYS_INLINE void sibling_sq_distances(const Vec3& q, const Children& c, do
     d0 = _mm_cvtsd_f64(s);
     d1 = _mm_cvtsd_f64(_mm_unpackhi_pd(s, s));
 #else
-    const float lo0[3] = {c.lo[0][0], c.lo[1][0], c.lo[2][0]}, hi0[3] = {c.hi[0][0], c.hi[1][0], c.hi[2][0]};
-    const float lo1[3] = {c.lo[0][1], c.lo[1][1], c.lo[2][1]}, hi1[3] = {c.hi[0][1], c.hi[1][1], c.hi[2][1]};
-    d0 = box_sq_distance(q, lo0, hi0);
-    d1 = box_sq_distance(q, lo1, hi1);
+    float lo[3], hi[3];
+    child_box(c, 0, lo, hi);
+    d0 = box_sq_distance(q, lo, hi);
+    child_box(c, 1, lo, hi);
+    d1 = box_sq_distance(q, lo, hi);
 #endif
 }
 
@@ -441,11 +448,11 @@ RayHit AabbTree::ray_cast(const Vec3& origin, const Vec3& direction, double t_ma
     traverse(
         best.t, ray_box_entry(origin, direction, inv, root_lo_, root_hi_, best.t),
         [&](const Children& c, double& k0, double& k1) {
-            for (int side = 0; side < 2; ++side) {
-                const float lo[3] = {c.lo[0][side], c.lo[1][side], c.lo[2][side]};
-                const float hi[3] = {c.hi[0][side], c.hi[1][side], c.hi[2][side]};
-                (side == 0 ? k0 : k1) = ray_box_entry(origin, direction, inv, lo, hi, best.t);
-            }
+            float lo[3], hi[3];
+            child_box(c, 0, lo, hi);
+            k0 = ray_box_entry(origin, direction, inv, lo, hi, best.t);
+            child_box(c, 1, lo, hi);
+            k1 = ray_box_entry(origin, direction, inv, lo, hi, best.t);
         },
         [&](int s) {
             double t;
