@@ -34,6 +34,7 @@ import numpy as np
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.environ.get("LWR_ADDON_DIR", os.path.join(ROOT, "addon")))
+from livewire_remesh import constants as C, core  # noqa: E402
 
 DEFAULT_CACHE = "/var/cache/livewire-remesh/cgal-data"
 PACKAGE = "libcgal-demo"
@@ -137,7 +138,6 @@ def plane_cut_curve(V, F, count=CONTROL_VERTICES):
 
 def prepare(path, work):
     """(input for remesh.py, curves JSON path or None, input faces or None, note)."""
-    from livewire_remesh import core
     stem = os.path.splitext(os.path.basename(path))[0]
     try:
         V, F = core.read_mesh(path)
@@ -155,6 +155,96 @@ def prepare(path, work):
     with open(curves, "w") as f:
         json.dump({"curves": [{"vertices": curve[0], "closed": curve[1]}]}, f)
     return mesh, curves, len(F), "" if curve[1] else "open curve"
+
+
+# ---- the input's corners -----------------------------------------------------------------------
+#
+# Checked on every result: an output vertex at each border vertex where the border turns by more
+# than TURN_DEG (the issue's bar) or where more than two border edges meet; and, at each corner (a
+# vertex where more than two creases of the batch script's crease angle meet, or an interior
+# vertex whose angles sum to 360 degrees +- more than CONE_DEFECT_DEG), the output surface within
+# the bound. (A scan's noise spikes are cones too: the remesh may pass beside them, within the bound.)
+
+TURN_DEG = 30.0
+CONE_DEFECT_DEG = 40.0
+
+
+def _angle_deg(a, b):
+    return np.degrees(np.arctan2(np.linalg.norm(np.cross(a, b), axis=-1), (a * b).sum(-1)))
+
+
+def input_corners(V, F, crease_deg):
+    """(border turns, corners): vertex index arrays of the input, as described above, after the
+    batch script's repair (parts touching at a vertex are apart: each fan's border turns alone)."""
+    V, F, _ = (np.asarray(x) for x in core.split_nonmanifold_vertices(V, F))
+    F = F.astype(np.int64)
+    try:
+        F = np.asarray(core.orient_faces(V, F)[0], dtype=np.int64)  # a sharp edge needs agreeing normals
+    except ValueError:
+        pass
+    n = len(V)
+    half = np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]])
+    face = np.tile(np.arange(len(F)), 3)
+    key = np.minimum(half[:, 0], half[:, 1]) * n + np.maximum(half[:, 0], half[:, 1])
+    order = np.argsort(key, kind="stable")
+    _, first, count = np.unique(key[order], return_index=True, return_counts=True)
+    border = half[order[first[count == 1]]]
+    ends = np.bincount(border.ravel(), minlength=n)
+    turns = set(np.nonzero(ends > 2)[0].tolist())
+    nxt = dict(zip(border[:, 0].tolist(), border[:, 1].tolist()))
+    prv = dict(zip(border[:, 1].tolist(), border[:, 0].tolist()))
+    for v in np.nonzero(ends == 2)[0].tolist():
+        if v in nxt and v in prv and _angle_deg(V[v] - V[prv[v]], V[nxt[v]] - V[v]) > TURN_DEG:
+            turns.add(v)
+    normal = np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]])
+    pair = first[count == 2]
+    bend = _angle_deg(normal[face[order[pair]]], normal[face[order[pair + 1]]])
+    sharp = np.bincount(half[order[pair]][bend > crease_deg].ravel(), minlength=n)
+    angle_sum = np.zeros(n)
+    for i in range(3):
+        a, b, c = F[:, i], F[:, (i + 1) % 3], F[:, (i + 2) % 3]
+        np.add.at(angle_sum, a, _angle_deg(V[b] - V[a], V[c] - V[a]))
+    interior = (np.bincount(F.ravel(), minlength=n) > 0) & (ends == 0)
+    cones = interior & (np.abs(360.0 - angle_sum) > CONE_DEFECT_DEG)
+    return np.array(sorted(turns), dtype=np.int64), np.nonzero((sharp > 2) | cones)[0]
+
+
+def nearest_vertex_distance(P, V2):
+    out = np.empty(len(P))
+    for i in range(0, len(P), 256):  # blocks keep the distance matrix small
+        out[i:i + 256] = np.sqrt(((P[i:i + 256, None, :] - V2[None]) ** 2).sum(-1).min(1))
+    return out
+
+
+def surface_distance(P, V2, F2):
+    """Distance of each point to the triangle of (V2, F2) that core.closest_faces finds."""
+    tri = V2[F2[np.asarray(core.closest_faces(V2, F2, P)).ravel()]]
+    a, b, c = tri[:, 0], tri[:, 1], tri[:, 2]
+    # the nearest point on each triangle: inside it, or else on the nearest of its three edges
+    n = np.cross(b - a, c - a)
+    nn = np.maximum((n * n).sum(1), 1e-300)
+    q = P - ((P - a) * n).sum(1)[:, None] * n / nn[:, None]
+    inside = np.ones(len(P), dtype=bool)
+    for u, w in ((a, b), (b, c), (c, a)):
+        inside &= (np.cross(w - u, q - u) * n).sum(1) >= 0
+    best = np.where(inside, np.linalg.norm(P - q, axis=1), np.inf)
+    for u, w in ((a, b), (b, c), (c, a)):
+        d = w - u
+        t = np.clip(((P - u) * d).sum(1) / np.maximum((d * d).sum(1), 1e-300), 0, 1)
+        best = np.minimum(best, np.linalg.norm(P - (u + t[:, None] * d), axis=1))
+    return best
+
+
+def corner_check(V, F, output, bound_percent):
+    """(border turns, of them without an output vertex, corners, of them beyond the bound)."""
+    V2, F2 = (np.asarray(x) for x in core.read_mesh(output))
+    V2, F2 = V2.astype(np.float64), F2.astype(np.int64)
+    turns, corners = input_corners(V, F, C.DEFAULT_CREASE_ANGLE)
+    V = np.asarray(core.split_nonmanifold_vertices(V, F)[0])  # the indices of V stay valid
+    diagonal = np.linalg.norm(V.max(0) - V.min(0))
+    moved = int((nearest_vertex_distance(V[turns], V2) > 1e-9 * diagonal).sum()) if len(turns) else 0
+    far = (surface_distance(V[corners], V2, F2) > bound_percent / 100 * diagonal) if len(corners) else []
+    return len(turns), moved, len(corners), int(np.sum(far))
 
 
 # ---- one run -----------------------------------------------------------------------------------
@@ -202,6 +292,10 @@ def run_one(blender, path, work, timeout, extra):
     row["bound"] = bound.get("max_error_percent")
     row["bound_met"] = bound.get("met")
     row["warnings"] = sum(l.startswith("WARNING") for l in out.splitlines())
+    if os.path.exists(output) and row["bound"] is not None:
+        V, F = (np.asarray(x) for x in core.read_mesh(mesh))
+        row["turns"], row["turns_moved"], row["corners"], row["corners_far"] = corner_check(
+            V.astype(np.float64), F.astype(np.int64), output, row["bound"])
     return row
 
 
@@ -214,15 +308,18 @@ def fmt(v, spec):
 
 def table(rows):
     lines = ["| mesh | faces | status | s | θmin | % < 30° | Q_avg | Hausdorff % | bound % | "
-             "bound met | note |",
-             "|---|---:|---|---:|---:|---:|---:|---:|---:|---|---|"]
+             "bound met | border turns (moved) | corners (beyond the bound) | note |",
+             "|---|---:|---|---:|---:|---:|---:|---:|---:|---|---:|---:|---|"]
     for r in rows:
         met = r.get("bound_met")
-        lines.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+        turns = "-" if r.get("turns") is None else "%d (%d)" % (r["turns"], r["turns_moved"])
+        corners = "-" if r.get("corners") is None else "%d (%d)" % (r["corners"], r["corners_far"])
+        lines.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
             r["mesh"], fmt(r["faces"], "d"), r["status"], fmt(r["seconds"], ".1f"),
             fmt(r.get("theta_min"), ".1f"), fmt(r.get("small_percent"), ".2f"),
             fmt(r.get("q_avg"), ".3f"), fmt(r.get("hausdorff"), ".3f"), fmt(r.get("bound"), ".3f"),
-            "-" if met is None else ("yes" if met else "**no**"), r["note"].replace("|", "/")))
+            "-" if met is None else ("yes" if met else "**no**"), turns, corners,
+            r["note"].replace("|", "/")))
     return "\n".join(lines)
 
 
@@ -237,11 +334,20 @@ def summary(rows):
     slowest = max((r for r in rows if r["seconds"] is not None), key=lambda r: r["seconds"],
                   default=None)
     theta = [r["theta_min"] for r in ok if r.get("theta_min") is not None]
+    checked = [r for r in ok if r.get("turns") is not None]
+    moved = [r["mesh"] for r in checked if r["turns_moved"]]
+    far = [r["mesh"] for r in checked if r["corners_far"]]
     return ("%d meshes: %d ok, %d errors, %d timeouts%s; %d under %d faces over %g s; "
-            "bound missed on %d (%d without a WARNING); theta_min median %s; slowest %s" % (
+            "bound missed on %d (%d without a WARNING); border turns over %g deg: %d on %d "
+            "meshes, %d moved%s; corners: %d on %d meshes, %d beyond the bound%s; "
+            "theta_min median %s; slowest %s" % (
                 len(rows), len(ok), len(errors), len(timeouts),
                 " (%s)" % ", ".join(timeouts) if timeouts else "", len(slow), SLOW_FACES,
-                SLOW_SECONDS, len(missed), len(unwarned),
+                SLOW_SECONDS, len(missed), len(unwarned), TURN_DEG,
+                sum(r["turns"] for r in checked), sum(1 for r in checked if r["turns"]),
+                sum(r["turns_moved"] for r in checked), " (%s)" % ", ".join(moved) if moved else "",
+                sum(r["corners"] for r in checked), sum(1 for r in checked if r["corners"]),
+                sum(r["corners_far"] for r in checked), " (%s)" % ", ".join(far) if far else "",
                 "%.1f" % float(np.median(theta)) if theta else "-",
                 "%s %.1f s" % (slowest["mesh"], slowest["seconds"]) if slowest else "-"))
 

@@ -1,0 +1,45 @@
+"""bench/dataset_sweep.py's corner check: which input vertices it holds the result to."""
+
+import os
+import sys
+
+import numpy as np
+
+from livewire_remesh import core
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "bench"))
+import dataset_sweep as sweep  # noqa: E402
+
+
+def sheet(n=4):
+    """A flat n x n grid of squares, each cut into two triangles, in z = 0."""
+    V = np.array([(x, y, 0.0) for y in range(n + 1) for x in range(n + 1)], dtype=np.float64)
+    F = []
+    for y in range(n):
+        for x in range(n):
+            a = y * (n + 1) + x
+            F += [(a, a + 1, a + n + 2), (a, a + n + 2, a + n + 1)]
+    return V, np.array(F, dtype=np.int64)
+
+
+def test_a_sheet_has_its_four_border_corners_and_no_other():
+    V, F = sheet()
+    turns, corners = sweep.input_corners(V, F, 80.0)
+    assert sorted(map(tuple, V[turns][:, :2])) == [(0, 0), (0, 4), (4, 0), (4, 4)]
+    assert len(corners) == 0
+
+
+def test_a_box_has_its_eight_corners_and_no_border():
+    V, F = (np.asarray(x) for x in core.box(2))
+    V, F = V.astype(np.float64), F.astype(np.int64)
+    turns, corners = sweep.input_corners(V, F, 80.0)
+    assert len(turns) == 0
+    assert len(corners) == 8 and (np.abs(V[corners]) == np.abs(V).max(axis=0)).all()
+
+
+def test_surface_distance_is_to_the_nearest_point_of_the_triangle():
+    V, F = sheet(1)
+    P = np.array([(0.5, 0.25, 2.0), (3.0, 0.5, 0.0), (-1.0, -1.0, 0.0)])
+    d = sweep.surface_distance(P, V, F)
+    assert np.allclose(d, [2.0, 2.0, np.sqrt(2.0)])
+    assert np.allclose(sweep.nearest_vertex_distance(P, V), [np.sqrt(4 + 0.25 + 0.0625), np.sqrt(4 + 0.25), np.sqrt(2)])
