@@ -391,10 +391,11 @@ def print_table(report):
         print("WARNING: " + missed)
     if report["remeshed_bad_angles"]:
         pinned = report["remesh_report"]["small_angles"].get("pinned_after", 0)
-        print("WARNING: %d remeshed triangles still have an angle below %g degrees%s"
-              % (report["remeshed_bad_angles"], report["parameters"]["min_angle"],
-                 " (%d at corners of the input that are sharper, kept as they are)" % pinned
-                 if pinned else ""))
+        print("WARNING: %d remeshed triangles still have an angle below %g degrees, the smallest "
+              "%.2f%s" % (report["remeshed_bad_angles"], report["parameters"]["min_angle"],
+                          report["remeshed"]["angle_min"],
+                          " (%d at corners of the input that are sharper, kept as they are)" % pinned
+                          if pinned else ""))
     if report["remeshed_degenerate_faces"]:
         print("WARNING: %d remeshed triangles are degenerate (no area: corners collinear or "
               "coincident)" % report["remeshed_degenerate_faces"])

@@ -62,6 +62,7 @@ def check_report(report, proc, curves=True):
     bad = report["remeshed_bad_angles"]
     assert bad == report["remesh_report"]["small_angles"]["bad_after"]
     assert ("WARNING: %d remeshed triangles still" % bad in proc.stdout) == (bad > 0)
+    assert ("the smallest %.2f" % report["remeshed"]["angle_min"] in proc.stdout) == (bad > 0)
     degenerate = report["remeshed_degenerate_faces"]
     assert degenerate == report["remesh_report"]["degenerate_left"]
     assert ("triangles are degenerate" in proc.stdout) == (degenerate > 0)
