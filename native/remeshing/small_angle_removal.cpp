@@ -35,16 +35,17 @@ constexpr long kAttemptsBase = 20000;
 // sweeps, which take as long on a big mesh, report the rest sweep by sweep.
 constexpr double kRepairShare = 0.5;
 
-//! Whether f's smallest angle, below theta, lies between two constrained edges of f at a vertex
-//! that cannot move (at an input corner sharper than theta, no operation can lift it; the report
-//! counts these). The repair still tries such faces: along a scan's border polyline, collapses and
-//! relocations next to the corner often do lift it.
-bool pinned_small_angle(const LocalEditor& ed, int f) {
+//! The halfedge of f whose start is the corner of f's smallest angle when that angle, below theta,
+//! lies between two constrained edges of f at a vertex that cannot move (at an input corner
+//! sharper than theta, no operation can lift it; the report counts these); else kInvalid. The
+//! repair still tries such faces: along a scan's border polyline, collapses and relocations
+//! next to the corner often do lift it.
+int pinned_corner(const LocalEditor& ed, int f) {
     const SurfaceMesh& m = ed.mesh();
     const int h0 = m.halfedge_of_face(f);
     int constrained = 0;  // cheap test first: most faces have no constrained edge
     for (int g = h0, k = 0; k < 3; ++k, g = m.next(g)) constrained += ed.constrained(SurfaceMesh::edge(g));
-    if (constrained < 2) return false;
+    if (constrained < 2) return kInvalid;
     int h = h0, corner = -1;
     double smallest = 181;
     do {  // the corner at from_vertex(h), between edge(h) and edge(prev(h))
@@ -54,8 +55,10 @@ bool pinned_small_angle(const LocalEditor& ed, int f) {
         if (a < smallest) smallest = a, corner = h;
         h = m.next(h);
     } while (h != h0);
-    return smallest < ed.theta() && ed.constrained(SurfaceMesh::edge(corner)) &&
-           ed.constrained(SurfaceMesh::edge(m.prev(corner))) && ed.freedom(m.from_vertex(corner)) == Freedom::Fixed;
+    const bool pinned = smallest < ed.theta() && ed.constrained(SurfaceMesh::edge(corner)) &&
+                        ed.constrained(SurfaceMesh::edge(m.prev(corner))) &&
+                        ed.freedom(m.from_vertex(corner)) == Freedom::Fixed;
+    return pinned ? corner : kInvalid;
 }
 
 //! The repair: bad faces, worst angle score first, each by collapse, flip, relocation or split.
@@ -348,6 +351,16 @@ private:
         // Projected also on a border or feature edge: its chord may stray from the reference
         // between the samples checked when it was made, and the projection pulls it back.
         const Vec3 p = ed_.bound().project(0.5 * (u + w));
+        // A split of a constrained edge at f's pinned corner leaves there a copy of f half as
+        // long with the same angle, which the next pass would split again, and so on without end
+        // (a fan of faces down to the last bits of the coordinates). Only a projection that
+        // opens the corner to theta makes it worth it.
+        if (const int pin = pinned_corner(ed_, f);
+            pin != kInvalid && (e == SurfaceMesh::edge(pin) || e == SurfaceMesh::edge(m_.prev(pin)))) {
+            const int c = m_.from_vertex(pin);
+            const int far = e == SurfaceMesh::edge(pin) ? m_.from_vertex(m_.prev(pin)) : m_.to_vertex(pin);
+            if (triangle_angles(m_.position(c), p, m_.position(far))[0] < theta_) return false;
+        }
         std::vector<Tri> tris;
         std::vector<int> old_faces;
         for (int g : {h, SurfaceMesh::opposite(h)}) {
@@ -464,7 +477,7 @@ SmallAngleReport remove_small_angles(SurfaceMesh& mesh, const AabbTree& referenc
 
     const AngleCount after = count_bad(mesh, options.min_angle_deg, max_angle);
     report.bad_after = after.bad;
-    for (int f = 0; f < mesh.faces_size(); ++f) report.pinned_after += pinned_small_angle(editor, f);
+    for (int f = 0; f < mesh.faces_size(); ++f) report.pinned_after += pinned_corner(editor, f) != kInvalid;
     report.wide_after = after.wide;
     report.min_angle_after = after.min_angle;
     report.collapses = repair.collapses;

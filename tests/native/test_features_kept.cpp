@@ -101,6 +101,36 @@ TEST(FeaturesKept, SharpBorderCornerIsLeftAndSaid) {
     EXPECT_EQ(r.angles.bad_after, r.angles.pinned_after);
 }
 
+TEST(FeaturesKept, SharpBorderTipKeepsOneFaceOfItsOwnSize) {
+    // A flat sheet ending in a tip of 8 degrees (one face there, as at the tip of CGAL's lion):
+    // the tip stays with its angle, in one face of the remesh's size. A split of a border edge
+    // at the tip makes a copy of the tip's face half as long, with the same angle; repeated pass
+    // after pass, they made a fan of faces down to 1e-9 of the length and less.
+    MeshArrays in;
+    in.V.resize(5, 3);
+    const double t = std::tan(4 * M_PI / 180);
+    in.V << 0, 0, 0, 1, -t, 0, 1, t, 0, 1.5, -0.5, 0, 1.5, 0.5, 0;
+    in.F.resize(3, 3);
+    in.F << 0, 1, 2, 1, 3, 4, 1, 4, 2;
+    SurfaceMesh mesh = SurfaceMesh::from_arrays(in.V, in.F);
+    const SegmentRemeshReport r = run_pipeline(mesh);
+    EXPECT_EQ(mesh.check_invariants(), "");
+    mesh.garbage_collection();
+    const Vec3 tip = in.V.row(0).transpose();
+    int at_tip = -1;
+    double shortest = INFINITY;
+    for (int e = 0; e < mesh.edges_size(); ++e) shortest = std::min(shortest, mesh.edge_length(e));
+    for (int v = 0; v < mesh.vertices_size(); ++v)
+        if ((mesh.position(v) - tip).norm() < 1e-12) at_tip = v;
+    ASSERT_GE(at_tip, 0) << "the tip is kept";
+    EXPECT_EQ(mesh.valence(at_tip), 2) << "one face at the tip";
+    EXPECT_GT(shortest, 0.01 * r.remesh.target_edge_length) << "no micro edge";
+    const QualityReport q = quality(mesh.points(), mesh.faces());
+    EXPECT_NEAR(q.angle_min, 8.0, 1e-6) << "the tip's own angle";
+    EXPECT_EQ(r.angles.pinned_after, 1);
+    EXPECT_EQ(r.angles.bad_after, 1);
+}
+
 TEST(FeaturesKept, LShapedSheetKeepsItsBorderTurns) {
     // An L of three unit squares, folded by 40 degrees along x = 1, and a border vertex (8) where
     // the border turns by 7 degrees only.
