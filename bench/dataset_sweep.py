@@ -45,6 +45,7 @@ MESH_SUFFIXES = (".off", ".ply", ".stl", ".obj")
 PLANE_FRACTION = 0.5131
 CONTROL_VERTICES = 8
 SLOW_SECONDS, SLOW_FACES = 30.0, 50000   # the issue's bar: nothing under 50k faces over 30 s
+PASS_THETA, PASS_HAUSDORFF = 30.0, 0.3    # and a result passes with theta_min and Hausdorff % these
 
 
 # ---- the data set ------------------------------------------------------------------------------
@@ -173,9 +174,11 @@ def _angle_deg(a, b):
     return np.degrees(np.arctan2(np.linalg.norm(np.cross(a, b), axis=-1), (a * b).sum(-1)))
 
 
-def input_corners(V, F, crease_deg):
-    """(border turns, corners): vertex index arrays of the input, as described above, after the
-    batch script's repair (parts touching at a vertex are apart: each fan's border turns alone)."""
+def input_corners(V, F, crease_deg, min_angle):
+    """(border turns, corners, tips): vertex index arrays of the input, as described above, after
+    the batch script's repair (parts touching at a vertex are apart: each fan's border turns
+    alone); tips are border vertices whose angles sum to less than min_angle, which a result that
+    keeps them cannot open."""
     V, F, _ = (np.asarray(x) for x in core.split_nonmanifold_vertices(V, F))
     F = F.astype(np.int64)
     try:
@@ -206,7 +209,8 @@ def input_corners(V, F, crease_deg):
         np.add.at(angle_sum, a, _angle_deg(V[b] - V[a], V[c] - V[a]))
     interior = (np.bincount(F.ravel(), minlength=n) > 0) & (ends == 0)
     cones = interior & (np.abs(360.0 - angle_sum) > CONE_DEFECT_DEG)
-    return np.array(sorted(turns), dtype=np.int64), np.nonzero((sharp > 2) | cones)[0]
+    return (np.array(sorted(turns), dtype=np.int64), np.nonzero((sharp > 2) | cones)[0],
+            np.nonzero((ends > 0) & (angle_sum < min_angle))[0])
 
 
 def nearest_vertex_distance(P, V2):
@@ -235,16 +239,26 @@ def surface_distance(P, V2, F2):
     return best
 
 
-def corner_check(V, F, output, bound_percent):
-    """(border turns, of them without an output vertex, corners, of them beyond the bound)."""
+def corner_check(V, F, output, bound_percent, min_angle):
+    """The result (written to output) against its input's corners: border turns and of them
+    those without an output vertex; corners and of them those beyond the bound; theta_min of the
+    result's angles but those at the input's tips (None when no angle is left)."""
     V2, F2 = (np.asarray(x) for x in core.read_mesh(output))
     V2, F2 = V2.astype(np.float64), F2.astype(np.int64)
-    turns, corners = input_corners(V, F, C.DEFAULT_CREASE_ANGLE)
+    turns, corners, tips = input_corners(V, F, C.DEFAULT_CREASE_ANGLE, min_angle)
     V = np.asarray(core.split_nonmanifold_vertices(V, F)[0])  # the indices of V stay valid
     diagonal = np.linalg.norm(V.max(0) - V.min(0))
-    moved = int((nearest_vertex_distance(V[turns], V2) > 1e-9 * diagonal).sum()) if len(turns) else 0
-    far = (surface_distance(V[corners], V2, F2) > bound_percent / 100 * diagonal) if len(corners) else []
-    return len(turns), moved, len(corners), int(np.sum(far))
+    at = lambda P: nearest_vertex_distance(P, V2) <= 1e-9 * diagonal  # noqa: E731
+    far = surface_distance(V[corners], V2, F2) > bound_percent / 100 * diagonal if len(corners) else np.zeros(0)
+    angles = np.stack([_angle_deg(V2[F2[:, (i + 1) % 3]] - V2[F2[:, i]], V2[F2[:, (i + 2) % 3]] - V2[F2[:, i]])
+                       for i in range(3)], axis=1)
+    tip_vertex = np.zeros(len(V2), dtype=bool)
+    for p in V[tips]:
+        tip_vertex |= np.linalg.norm(V2 - p, axis=1) <= 1e-9 * diagonal
+    rest = angles[~tip_vertex[F2]]
+    return {"turns": len(turns), "turns_moved": int((~at(V[turns])).sum()) if len(turns) else 0,
+            "corners": len(corners), "corners_far": int(far.sum()),
+            "theta_rest": float(rest.min()) if rest.size else None}
 
 
 # ---- one run -----------------------------------------------------------------------------------
@@ -294,8 +308,8 @@ def run_one(blender, path, work, timeout, extra):
     row["warnings"] = sum(l.startswith("WARNING") for l in out.splitlines())
     if os.path.exists(output) and row["bound"] is not None:
         V, F = (np.asarray(x) for x in core.read_mesh(mesh))
-        row["turns"], row["turns_moved"], row["corners"], row["corners_far"] = corner_check(
-            V.astype(np.float64), F.astype(np.int64), output, row["bound"])
+        row.update(corner_check(V.astype(np.float64), F.astype(np.int64), output, row["bound"],
+                                r["parameters"]["min_angle"]))
     return row
 
 
@@ -308,18 +322,18 @@ def fmt(v, spec):
 
 def table(rows):
     lines = ["| mesh | faces | status | s | θmin | % < 30° | Q_avg | Hausdorff % | bound % | "
-             "bound met | border turns (moved) | corners (beyond the bound) | note |",
-             "|---|---:|---|---:|---:|---:|---:|---:|---:|---|---:|---:|---|"]
+             "bound met | border turns (moved) | corners (beyond the bound) | θmin but at tips | note |",
+             "|---|---:|---|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|---|"]
     for r in rows:
         met = r.get("bound_met")
         turns = "-" if r.get("turns") is None else "%d (%d)" % (r["turns"], r["turns_moved"])
         corners = "-" if r.get("corners") is None else "%d (%d)" % (r["corners"], r["corners_far"])
-        lines.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+        lines.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
             r["mesh"], fmt(r["faces"], "d"), r["status"], fmt(r["seconds"], ".1f"),
             fmt(r.get("theta_min"), ".1f"), fmt(r.get("small_percent"), ".2f"),
             fmt(r.get("q_avg"), ".3f"), fmt(r.get("hausdorff"), ".3f"), fmt(r.get("bound"), ".3f"),
             "-" if met is None else ("yes" if met else "**no**"), turns, corners,
-            r["note"].replace("|", "/")))
+            fmt(r.get("theta_rest"), ".1f"), r["note"].replace("|", "/")))
     return "\n".join(lines)
 
 
@@ -335,15 +349,23 @@ def summary(rows):
                   default=None)
     theta = [r["theta_min"] for r in ok if r.get("theta_min") is not None]
     checked = [r for r in ok if r.get("turns") is not None]
+    near = [r for r in ok if r.get("hausdorff") is not None and r["hausdorff"] <= PASS_HAUSDORFF]
+    passed = [r for r in near if r.get("theta_min") is not None and r["theta_min"] >= PASS_THETA]
+    tipped = [r["mesh"] for r in near if r not in passed and r.get("theta_rest") is not None
+              and r["theta_rest"] >= PASS_THETA]
     moved = [r["mesh"] for r in checked if r["turns_moved"]]
     far = [r["mesh"] for r in checked if r["corners_far"]]
     return ("%d meshes: %d ok, %d errors, %d timeouts%s; %d under %d faces over %g s; "
+            "theta_min >= %g and Hausdorff <= %g %%: %d of %d results (and %d more but at the "
+            "input's tips sharper than %g degrees%s); "
             "bound missed on %d (%d without a WARNING); border turns over %g deg: %d on %d "
             "meshes, %d moved%s; corners: %d on %d meshes, %d beyond the bound%s; "
             "theta_min median %s; slowest %s" % (
                 len(rows), len(ok), len(errors), len(timeouts),
                 " (%s)" % ", ".join(timeouts) if timeouts else "", len(slow), SLOW_FACES,
-                SLOW_SECONDS, len(missed), len(unwarned), TURN_DEG,
+                SLOW_SECONDS, PASS_THETA, PASS_HAUSDORFF, len(passed), len(ok), len(tipped),
+                PASS_THETA, ": %s" % ", ".join(tipped) if tipped else "",
+                len(missed), len(unwarned), TURN_DEG,
                 sum(r["turns"] for r in checked), sum(1 for r in checked if r["turns"]),
                 sum(r["turns_moved"] for r in checked), " (%s)" % ", ".join(moved) if moved else "",
                 sum(r["corners"] for r in checked), sum(1 for r in checked if r["corners"]),

@@ -24,16 +24,24 @@ def sheet(n=4):
 
 def test_a_sheet_has_its_four_border_corners_and_no_other():
     V, F = sheet()
-    turns, corners = sweep.input_corners(V, F, 80.0)
+    turns, corners, tips = sweep.input_corners(V, F, 80.0, 30.0)
     assert sorted(map(tuple, V[turns][:, :2])) == [(0, 0), (0, 4), (4, 0), (4, 4)]
-    assert len(corners) == 0
+    assert len(corners) == 0 and len(tips) == 0
+
+
+def test_a_border_tip_sharper_than_the_minimum_angle_is_a_tip():
+    V = np.array([(0, 0, 0), (1, 0, 0), (1, 0.2, 0), (0, 1, 0)], dtype=np.float64)
+    F = np.array([(0, 1, 2), (0, 2, 3)], dtype=np.int64)   # the tip at 1: 90 degrees, at 0: 90
+    V[1] = (4, 0, 0)                                       # now 1's angle is under 14 degrees
+    turns, corners, tips = sweep.input_corners(V, F, 80.0, 30.0)
+    assert list(tips) == [1] and 1 in turns
 
 
 def test_a_box_has_its_eight_corners_and_no_border():
     V, F = (np.asarray(x) for x in core.box(2))
     V, F = V.astype(np.float64), F.astype(np.int64)
-    turns, corners = sweep.input_corners(V, F, 80.0)
-    assert len(turns) == 0
+    turns, corners, tips = sweep.input_corners(V, F, 80.0, 30.0)
+    assert len(turns) == 0 and len(tips) == 0
     assert len(corners) == 8 and (np.abs(V[corners]) == np.abs(V).max(axis=0)).all()
 
 
