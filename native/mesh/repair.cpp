@@ -80,6 +80,8 @@ namespace {
 constexpr double kCoincidentRatio = 1e-3;
 // Repairs may make a neighbour degenerate in turn; rounds until none is left or nothing changes.
 constexpr int kDegenerateRounds = 16;
+// A face whose angle opposite an edge is below this (degrees) is a needle on that edge.
+constexpr double kWeldNeedleDeg = 5;
 
 bool is_degenerate_face(const SurfaceMesh& m, int f) {
     const auto t = m.face_vertices(f);
@@ -159,6 +161,50 @@ DegenerateReport remove_degenerate_faces(SurfaceMesh& m) {
     for (int f = 0; f < m.faces_size(); ++f) report.left += !m.is_deleted_face(f) && is_degenerate_face(m, f);
     if (m.has_garbage()) m.garbage_collection();
     return report;
+}
+
+int weld_short_edges(SurfaceMesh& m, double distance) {
+    // Only the short side of a needle: elsewhere an edge shorter than the bound is the surface's
+    // own detail (across a thin part, a fine scan), which the remesh keeps or drops itself.
+    auto short_side_of_needle = [&](int e) {
+        for (int h : {2 * e, 2 * e + 1}) {
+            if (m.is_border_halfedge(h)) continue;
+            const Vec3& apex = m.position(m.to_vertex(m.next(h)));
+            if (triangle_angles(apex, m.position(m.from_vertex(h)), m.position(m.to_vertex(h)))[0] < kWeldNeedleDeg)
+                return true;
+        }
+        return false;
+    };
+    auto on_label_boundary = [&](int v) {
+        bool on = false;
+        m.for_each_outgoing(v, [&](int h) {
+            const int o = SurfaceMesh::opposite(h);
+            on |= !m.is_border_halfedge(h) && !m.is_border_halfedge(o) && m.label(m.face(h)) != m.label(m.face(o));
+        });
+        return on;
+    };
+    int welded = 0;
+    for (bool changed = true; changed;) {
+        changed = false;
+        std::vector<std::pair<double, int>> short_edges;
+        for (int e = 0; e < m.edges_size(); ++e)
+            if (!m.is_deleted_edge(e) && m.edge_length(e) < distance && short_side_of_needle(e))
+                short_edges.push_back({m.edge_length(e), e});
+        std::sort(short_edges.begin(), short_edges.end());
+        for (const auto& [length, e] : short_edges) {
+            if (m.is_deleted_edge(e) || !short_side_of_needle(e)) continue;
+            for (int h : {2 * e, 2 * e + 1}) {
+                const int v = m.from_vertex(h);
+                if (m.is_locked(v) || m.is_border_vertex(v) || on_label_boundary(v) || !m.is_collapse_ok(h) || m.collapse_folds_over(h)) continue;
+                m.collapse(h);
+                ++welded;
+                changed = true;
+                break;
+            }
+        }
+    }
+    if (m.has_garbage()) m.garbage_collection();
+    return welded;
 }
 
 }  // namespace lwr

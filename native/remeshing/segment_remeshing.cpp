@@ -1,6 +1,7 @@
 #include "remeshing/segment_remeshing.h"
 
 #include "measures/quality.h"
+#include "mesh/repair.h"
 #include "remeshing/error_bound.h"
 #include "spatial/aabb_tree.h"
 
@@ -46,6 +47,7 @@ SegmentRemeshReport segment_remesh(SurfaceMesh& mesh, const RemeshOptions& rar, 
     SmallAngleOptions phase2 = angles;
     const double diagonal = bounding_box_diagonal(V0);
     phase2.max_error = resolve_max_error(phase2.max_error, diagonal);
+    if (std::isfinite(phase2.max_error)) report.welded = weld_short_edges(mesh, phase2.max_error);
     // Phase 1's faces may be much coarser than the surface (adaptive mode), or the surface coarser
     // than the bound: its own samples would miss the surface's bends between them, which are at
     // the surface's vertices and along its edges.

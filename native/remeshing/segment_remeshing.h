@@ -17,6 +17,7 @@ struct SegmentRemeshReport {
     int boundary_edges = 0;       //!< label-boundary edges constrained during phase 1
     int kept_corners = 0;         //!< input corners locked through both phases (scale_features())
     int kept_creases = 0;         //!< input edges kept as creases through both phases (scale_features())
+    int welded = 0;               //!< input edges shorter than the bound collapsed first (weld_short_edges())
     DegenerateReport degenerate;  //!< the degenerate faces phase 2 left, removed at the end
     double seconds = 0;
 };
