@@ -195,7 +195,9 @@ int weld_short_edges(SurfaceMesh& m, double distance) {
             if (m.is_deleted_edge(e) || !short_side_of_needle(e)) continue;
             for (int h : {2 * e, 2 * e + 1}) {
                 const int v = m.from_vertex(h);
-                if (m.is_locked(v) || m.is_border_vertex(v) || on_label_boundary(v) || !m.is_collapse_ok(h) || m.collapse_folds_over(h)) continue;
+                if (m.is_locked(v) || m.is_border_vertex(v) || on_label_boundary(v) || !m.is_collapse_ok(h) ||
+                    m.collapse_folds_over(h))
+                    continue;
                 m.collapse(h);
                 ++welded;
                 changed = true;

@@ -103,7 +103,8 @@ py::dict to_dict(const SmallAngleReport& r) {
 
 py::dict to_dict(const SegmentRemeshReport& r) {
     py::dict d = to_dict(r.remesh);
-    put(d, "boundary_edges", r.boundary_edges, "kept_corners", r.kept_corners, "kept_creases", r.kept_creases, "welded", r.welded);
+    put(d, "boundary_edges", r.boundary_edges, "kept_corners", r.kept_corners, "kept_creases", r.kept_creases, "welded",
+        r.welded);
     put(d, "small_angles", to_dict(r.angles), "degenerate_removed", r.degenerate.removed, "degenerate_left",
         r.degenerate.left, "seconds", r.seconds);
     return d;
