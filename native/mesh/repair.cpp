@@ -82,16 +82,22 @@ constexpr double kCoincidentRatio = 1e-3;
 constexpr int kDegenerateRounds = 16;
 // A face whose angle opposite an edge is below this (degrees) is a needle on that edge.
 constexpr double kWeldNeedleDeg = 5;
+// The turn of a face's normal (degrees) beyond which a repair's collapse folds it over.
+constexpr double kFoldTurnDeg = 60;
 
 bool is_degenerate_face(const SurfaceMesh& m, int f) {
     const auto t = m.face_vertices(f);
     return is_degenerate_triangle(m.position(t[0]), m.position(t[1]), m.position(t[2]));
 }
 
-// Collapses the edge of h in the direction that keeps a locked vertex and folds nothing.
-bool collapse_edge(SurfaceMesh& m, int h) {
+// Collapses the edge of h in the direction that keeps a locked vertex and folds nothing (with
+// \p any_turn, only makes no face degenerate: inside a crumpled fold every collapse turns a
+// face's normal, and a turned face is still better than one without area).
+bool collapse_edge(SurfaceMesh& m, int h, bool any_turn = false) {
     for (int c : {h, SurfaceMesh::opposite(h)}) {
-        if (m.is_locked(m.from_vertex(c)) || !m.is_collapse_ok(c) || m.collapse_folds_over(c)) continue;
+        if (m.is_locked(m.from_vertex(c)) || !m.is_collapse_ok(c) ||
+            m.collapse_folds_over(c, any_turn ? 180.0 : kFoldTurnDeg))
+            continue;
         m.collapse(c);
         return true;
     }
@@ -106,7 +112,7 @@ bool flip_cap(SurfaceMesh& m, int h) {
     return true;
 }
 
-bool remove_degenerate_face(SurfaceMesh& m, int f) {
+bool remove_degenerate_face(SurfaceMesh& m, int f, bool any_turn) {
     std::array<int, 3> by_length = {m.halfedge_of_face(f), 0, 0};
     by_length[1] = m.next(by_length[0]);
     by_length[2] = m.next(by_length[1]);
@@ -115,6 +121,11 @@ bool remove_degenerate_face(SurfaceMesh& m, int f) {
     const double s = m.edge_length(SurfaceMesh::edge(by_length[0]));
     const double l = m.edge_length(SurfaceMesh::edge(by_length[2]));
     if (s <= kCoincidentRatio * l && collapse_edge(m, by_length[0])) return true;
+    // The faces the other repairs left (their flips and collapses undo each other in a fold):
+    // the shortest edge that may collapse does, whatever it turns.
+    if (any_turn)
+        for (int h : by_length)
+            if (collapse_edge(m, h, true)) return true;
     // A cap whose flip would duplicate an edge sits in a fold of slivers (a valence-3 vertex on
     // top of it): a collapse along one of its short edges, which add up to the long one, removes it.
     if (flip_cap(m, by_length[2]) || collapse_edge(m, by_length[0]) || collapse_edge(m, by_length[1])) return true;
@@ -149,24 +160,28 @@ std::vector<int> degenerate_faces(const Points& V, const Faces& F) {
 
 DegenerateReport remove_degenerate_faces(SurfaceMesh& m) {
     DegenerateReport report;
-    for (int round = 0; round < kDegenerateRounds; ++round) {
-        bool changed = false;
-        for (int f = 0; f < m.faces_size(); ++f)
-            if (!m.is_deleted_face(f) && is_degenerate_face(m, f) && remove_degenerate_face(m, f)) {
-                ++report.removed;
-                changed = true;
-            }
-        if (!changed) break;
-    }
+    for (bool any_turn : {false, true})
+        for (int round = 0; round < kDegenerateRounds; ++round) {
+            bool changed = false;
+            for (int f = 0; f < m.faces_size(); ++f)
+                if (!m.is_deleted_face(f) && is_degenerate_face(m, f) && remove_degenerate_face(m, f, any_turn)) {
+                    ++report.removed;
+                    changed = true;
+                }
+            if (!changed) break;
+        }
     for (int f = 0; f < m.faces_size(); ++f) report.left += !m.is_deleted_face(f) && is_degenerate_face(m, f);
     if (m.has_garbage()) m.garbage_collection();
     return report;
 }
 
-int weld_short_edges(SurfaceMesh& m, double distance) {
+int weld_short_edges(SurfaceMesh& m, double distance, const std::vector<int>& corners) {
+    std::vector<char> corner(m.vertices_size(), 0);
+    for (int v : corners) corner[v] = 1;
     // Only the short side of a needle: elsewhere an edge shorter than the bound is the surface's
     // own detail (across a thin part, a fine scan), which the remesh keeps or drops itself.
     auto short_side_of_needle = [&](int e) {
+        if (!corner[m.to_vertex(2 * e)] || !corner[m.to_vertex(2 * e + 1)]) return false;
         for (int h : {2 * e, 2 * e + 1}) {
             if (m.is_border_halfedge(h)) continue;
             const Vec3& apex = m.position(m.to_vertex(m.next(h)));

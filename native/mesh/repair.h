@@ -32,10 +32,11 @@ struct DegenerateReport {
 //! label-boundary edge), which splits the neighbour at that corner. Garbage is collected.
 DegenerateReport remove_degenerate_faces(SurfaceMesh& m);
 
-//! Collapses the edges of \p m shorter than \p distance, shortest first, each into the end that
-//! stays (never removing a locked vertex or one on a label boundary, and folding nothing): the
-//! steps and jogs of an imprecise polyhedron below the error bound, whose corners would otherwise
-//! pin needles a remesh cannot repair. Garbage is collected. Returns the number of collapses.
-int weld_short_edges(SurfaceMesh& m, double distance);
+//! Collapses the edges of \p m shorter than \p distance between two of \p corners that are the
+//! short side of a needle, shortest first, each into the end that stays (never removing a locked
+//! vertex, a border vertex or one on a label boundary, and folding nothing): the jogs of an
+//! imprecise polyhedron's lines below the error bound, whose corners would otherwise pin needles
+//! no repair can lift. Garbage is collected. Returns the number of collapses.
+int weld_short_edges(SurfaceMesh& m, double distance, const std::vector<int>& corners);
 
 }  // namespace lwr

@@ -1,6 +1,7 @@
 #include "remeshing/segment_remeshing.h"
 
 #include "measures/quality.h"
+#include "mesh/creases.h"
 #include "mesh/repair.h"
 #include "remeshing/error_bound.h"
 #include "spatial/aabb_tree.h"
@@ -47,7 +48,6 @@ SegmentRemeshReport segment_remesh(SurfaceMesh& mesh, const RemeshOptions& rar, 
     SmallAngleOptions phase2 = angles;
     const double diagonal = bounding_box_diagonal(V0);
     phase2.max_error = resolve_max_error(phase2.max_error, diagonal);
-    if (std::isfinite(phase2.max_error)) report.welded = weld_short_edges(mesh, phase2.max_error);
     // Phase 1's faces may be much coarser than the surface (adaptive mode), or the surface coarser
     // than the bound: its own samples would miss the surface's bends between them, which are at
     // the surface's vertices and along its edges.
@@ -63,7 +63,17 @@ SegmentRemeshReport segment_remesh(SurfaceMesh& mesh, const RemeshOptions& rar, 
     // the corners locked, the creases constrained.
     // Without creases asked for (feature_angle_deg 0), only the border's corners.
     const double crease_error = rar.feature_angle_deg > 0 ? phase2.max_error : INFINITY;
-    const ScaleFeatures features = scale_features(mesh, crease_error, phase2.min_angle_deg);
+    ScaleFeatures features = scale_features(mesh, crease_error, phase2.min_angle_deg);
+    // Kept corners closer than the bound along a needle's short side are one corner at the bound's
+    // scale: kept apart, they would pin the needle and its neighbours below any angle.
+    if (std::isfinite(phase2.max_error) && !features.corners.empty()) {
+        std::vector<int> on_lines = features.corners;
+        for (int e = 0; e < mesh.edges_size(); ++e)
+            if (!mesh.is_deleted_edge(e) && is_sharp_edge(mesh, e, kMinCreaseDeg))
+                for (int i : {0, 1}) on_lines.push_back(mesh.to_vertex(2 * e + i));
+        report.welded = weld_short_edges(mesh, phase2.max_error, on_lines);
+        if (report.welded > 0) features = scale_features(mesh, crease_error, phase2.min_angle_deg);
+    }
     std::set<Key> kept = caller_locked;
     for (int v : features.corners) {
         if (!mesh.is_locked(v)) ++report.kept_corners;
