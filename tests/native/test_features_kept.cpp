@@ -4,13 +4,16 @@
 #include "measures/hausdorff.h"
 #include "measures/quality.h"
 #include "mesh/creases.h"
+#include "mesh/orientation.h"
 #include "mesh/primitives.h"
 #include "remeshing/segment_remeshing.h"
 
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
 
+#include <array>
 #include <cmath>
+#include <vector>
 
 using namespace lwr;
 
@@ -149,4 +152,69 @@ TEST(FeaturesKept, NoCreasesWhenNoneAreAskedFor) {
     const SegmentRemeshReport r = segment_remesh(mesh, rar, SmallAngleOptions{});
     EXPECT_EQ(r.kept_creases, 0);
     EXPECT_EQ(r.kept_corners, 0);
+}
+
+//! A unit box whose side x = 0 has a step of height \p d at z = 0.5 (the lower half at x = 0, the
+//! upper at x = d): an imprecise polyhedron's jog, with two needles on each of its short edges.
+MeshArrays box_with_step(double d) {
+    std::vector<Vec3> points;
+    auto v = [&](double x, double y, double z) {
+        const Vec3 p(x, y, z);
+        for (size_t i = 0; i < points.size(); ++i)
+            if (points[i] == p) return static_cast<int>(i);
+        points.push_back(p);
+        return static_cast<int>(points.size()) - 1;
+    };
+    std::vector<std::array<int, 3>> tris;
+    const double quads[6][4][3] = {
+        {{0, 0, 0}, {0, 1, 0}, {1, 1, 0}, {1, 0, 0}},     {{d, 0, 1}, {1, 0, 1}, {1, 1, 1}, {d, 1, 1}},
+        {{1, 0, 0}, {1, 1, 0}, {1, 1, 1}, {1, 0, 1}},     {{0, 0, 0}, {0, 0, .5}, {0, 1, .5}, {0, 1, 0}},
+        {{0, 0, .5}, {d, 0, .5}, {d, 1, .5}, {0, 1, .5}}, {{d, 0, .5}, {d, 0, 1}, {d, 1, 1}, {d, 1, .5}}};
+    for (const auto& q : quads) {
+        int c[4];
+        for (int k = 0; k < 4; ++k) c[k] = v(q[k][0], q[k][1], q[k][2]);
+        tris.push_back({c[0], c[1], c[2]});
+        tris.push_back({c[0], c[2], c[3]});
+    }
+    for (double y : {0.0, 1.0}) {  // the sides y = 0 and y = 1, each an L-shaped hexagon
+        const double xz[6][2] = {{0, 0}, {1, 0}, {1, 1}, {d, 1}, {d, .5}, {0, .5}};
+        int c[6];
+        for (int k = 0; k < 6; ++k) c[k] = v(xz[k][0], y, xz[k][1]);
+        for (const auto& t :
+             {std::array<int, 3>{c[1], c[2], c[3]}, {c[1], c[3], c[4]}, {c[0], c[1], c[4]}, {c[0], c[4], c[5]}})
+            tris.push_back(y == 0 ? t : std::array<int, 3>{t[0], t[2], t[1]});
+    }
+    MeshArrays out;
+    out.V.resize(static_cast<Eigen::Index>(points.size()), 3);
+    for (size_t i = 0; i < points.size(); ++i) out.V.row(static_cast<Eigen::Index>(i)) = points[i].transpose();
+    out.F.resize(static_cast<Eigen::Index>(tris.size()), 3);
+    for (size_t i = 0; i < tris.size(); ++i)
+        out.F.row(static_cast<Eigen::Index>(i)) << tris[i][0], tris[i][1], tris[i][2];
+    orient_faces(out.F, static_cast<int>(out.V.rows()));
+    return out;
+}
+
+TEST(FeaturesKept, AStepBelowTheBoundIsWeldedAndItsNeedlesGo) {
+    // The step's corners, a millimetre apart on a metre box (the bound is 3.5 mm), would be kept
+    // corners joined by kept creases: each of them pins a needle no repair can lift.
+    for (double d : {1e-4, 1e-3, 3e-3}) {
+        const MeshArrays in = box_with_step(d);
+        SurfaceMesh mesh = SurfaceMesh::from_arrays(in.V, in.F);
+        const SegmentRemeshReport r = run_pipeline(mesh);
+        EXPECT_EQ(mesh.check_invariants(), "");
+        mesh.garbage_collection();
+        EXPECT_GT(r.welded, 0) << "step " << d;
+        EXPECT_GE(quality(mesh.points(), mesh.faces()).angle_min, kDefaultMinAngleDeg) << "step " << d;
+        EXPECT_LE(hausdorff_percent(in.V, in.F, mesh.points(), mesh.faces()), 100 * kDefaultMaxErrorFraction) << d;
+    }
+}
+
+TEST(FeaturesKept, AStepBeyondTheBoundStays) {
+    // A step of 1 cm on the metre box is the shape's: no weld, and the result keeps it.
+    const MeshArrays in = box_with_step(0.01);
+    SurfaceMesh mesh = SurfaceMesh::from_arrays(in.V, in.F);
+    const SegmentRemeshReport r = run_pipeline(mesh);
+    mesh.garbage_collection();
+    EXPECT_EQ(r.welded, 0);
+    EXPECT_LE(hausdorff_percent(in.V, in.F, mesh.points(), mesh.faces()), 100 * kDefaultMaxErrorFraction);
 }
