@@ -175,13 +175,13 @@ DegenerateReport remove_degenerate_faces(SurfaceMesh& m) {
     return report;
 }
 
-int weld_short_edges(SurfaceMesh& m, double distance, const std::vector<int>& corners) {
-    std::vector<char> corner(m.vertices_size(), 0);
-    for (int v : corners) corner[v] = 1;
+int weld_short_edges(SurfaceMesh& m, double distance, const std::vector<int>& ends) {
+    std::vector<char> end(m.vertices_size(), 0);
+    for (int v : ends) end[v] = 1;
     // Only the short side of a needle: elsewhere an edge shorter than the bound is the surface's
     // own detail (across a thin part, a fine scan), which the remesh keeps or drops itself.
     auto short_side_of_needle = [&](int e) {
-        if (!corner[m.to_vertex(2 * e)] || !corner[m.to_vertex(2 * e + 1)]) return false;
+        if (!end[m.to_vertex(2 * e)] || !end[m.to_vertex(2 * e + 1)]) return false;
         for (int h : {2 * e, 2 * e + 1}) {
             if (m.is_border_halfedge(h)) continue;
             const Vec3& apex = m.position(m.to_vertex(m.next(h)));

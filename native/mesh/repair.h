@@ -29,14 +29,16 @@ struct DegenerateReport {
 //! Removes the degenerate faces of \p m, each by the operation that leaves the surface as it is:
 //! where two corners (nearly) coincide, the short edge collapses (never removing a locked
 //! vertex); where a corner lies on the opposite edge, that edge flips (not a border, feature or
-//! label-boundary edge), which splits the neighbour at that corner. Garbage is collected.
+//! label-boundary edge), which splits the neighbour at that corner. Where these undo each other
+//! (a crumpled fold), the last rounds collapse an edge of the face whatever normal it turns, as
+//! long as no face becomes degenerate. Garbage is collected.
 DegenerateReport remove_degenerate_faces(SurfaceMesh& m);
 
-//! Collapses the edges of \p m shorter than \p distance between two of \p corners that are the
-//! short side of a needle, shortest first, each into the end that stays (never removing a locked
-//! vertex, a border vertex or one on a label boundary, and folding nothing): the jogs of an
-//! imprecise polyhedron's lines below the error bound, whose corners would otherwise pin needles
-//! no repair can lift. Garbage is collected. Returns the number of collapses.
-int weld_short_edges(SurfaceMesh& m, double distance, const std::vector<int>& corners);
+//! Collapses the edges of \p m shorter than \p distance that join two of \p ends and are the short
+//! side of a needle, shortest first, each into the end that stays (never removing a locked vertex,
+//! a border vertex or one on a label boundary, and folding nothing): the jogs of an imprecise
+//! polyhedron's lines below the error bound, whose corners would otherwise pin needles no repair
+//! can lift. Garbage is collected. Returns the number of collapses.
+int weld_short_edges(SurfaceMesh& m, double distance, const std::vector<int>& ends);
 
 }  // namespace lwr

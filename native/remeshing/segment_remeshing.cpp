@@ -64,8 +64,10 @@ SegmentRemeshReport segment_remesh(SurfaceMesh& mesh, const RemeshOptions& rar, 
     // Without creases asked for (feature_angle_deg 0), only the border's corners.
     const double crease_error = rar.feature_angle_deg > 0 ? phase2.max_error : INFINITY;
     ScaleFeatures features = scale_features(mesh, crease_error, phase2.min_angle_deg);
-    // Kept corners closer than the bound along a needle's short side are one corner at the bound's
-    // scale: kept apart, they would pin the needle and its neighbours below any angle.
+    // Corners and vertices of sharp edges closer than the bound along a needle's short side (an
+    // imprecise polyhedron's jog) are one point at the bound's scale: kept apart, as corners and
+    // crease ends, they would pin the needle and its neighbours below any angle. The reference
+    // stays the input as it was.
     if (std::isfinite(phase2.max_error) && !features.corners.empty()) {
         std::vector<int> on_lines = features.corners;
         for (int e = 0; e < mesh.edges_size(); ++e)
