@@ -175,13 +175,16 @@ DegenerateReport remove_degenerate_faces(SurfaceMesh& m) {
     return report;
 }
 
-int weld_short_edges(SurfaceMesh& m, double distance, const std::vector<int>& ends) {
-    std::vector<char> end(m.vertices_size(), 0);
-    for (int v : ends) end[v] = 1;
-    // Only the short side of a needle: elsewhere an edge shorter than the bound is the surface's
-    // own detail (across a thin part, a fine scan), which the remesh keeps or drops itself.
+int weld_short_edges(SurfaceMesh& m, double distance, const std::vector<int>& corners, const std::vector<int>& sharp) {
+    std::vector<char> corner(m.vertices_size(), 0), on_line(m.vertices_size(), 0);
+    for (int v : corners) corner[v] = on_line[v] = 1;
+    for (int v : sharp) on_line[v] = 1;
+    // Only the short side of a needle from a corner to a line: elsewhere an edge shorter than the
+    // bound is the surface's own detail (across a thin part, a fine scan), which the remesh keeps
+    // or drops itself.
     auto short_side_of_needle = [&](int e) {
-        if (!end[m.to_vertex(2 * e)] || !end[m.to_vertex(2 * e + 1)]) return false;
+        const int a = m.to_vertex(2 * e), b = m.to_vertex(2 * e + 1);
+        if (!(corner[a] && on_line[b]) && !(corner[b] && on_line[a])) return false;
         for (int h : {2 * e, 2 * e + 1}) {
             if (m.is_border_halfedge(h)) continue;
             const Vec3& apex = m.position(m.to_vertex(m.next(h)));

@@ -34,11 +34,12 @@ struct DegenerateReport {
 //! long as no face becomes degenerate. Garbage is collected.
 DegenerateReport remove_degenerate_faces(SurfaceMesh& m);
 
-//! Collapses the edges of \p m shorter than \p distance that join two of \p ends and are the short
-//! side of a needle, shortest first, each into the end that stays (never removing a locked vertex,
-//! a border vertex or one on a label boundary, and folding nothing): the jogs of an imprecise
-//! polyhedron's lines below the error bound, whose corners would otherwise pin needles no repair
-//! can lift. Garbage is collected. Returns the number of collapses.
-int weld_short_edges(SurfaceMesh& m, double distance, const std::vector<int>& ends);
+//! Collapses the edges of \p m shorter than \p distance that join one of \p corners to another or
+//! to a vertex of \p sharp and are the short side of a needle, shortest first, each into the end
+//! that stays (never removing a locked vertex, a border vertex or one on a label boundary, and
+//! folding nothing): the jogs of an imprecise polyhedron's lines below the error bound, whose
+//! corners would otherwise pin needles no repair can lift. Garbage is collected. Returns the
+//! number of collapses.
+int weld_short_edges(SurfaceMesh& m, double distance, const std::vector<int>& corners, const std::vector<int>& sharp);
 
 }  // namespace lwr

@@ -64,16 +64,16 @@ SegmentRemeshReport segment_remesh(SurfaceMesh& mesh, const RemeshOptions& rar, 
     // Without creases asked for (feature_angle_deg 0), only the border's corners.
     const double crease_error = rar.feature_angle_deg > 0 ? phase2.max_error : INFINITY;
     ScaleFeatures features = scale_features(mesh, crease_error, phase2.min_angle_deg);
-    // Corners and vertices of sharp edges closer than the bound along a needle's short side (an
-    // imprecise polyhedron's jog) are one point at the bound's scale: kept apart, as corners and
-    // crease ends, they would pin the needle and its neighbours below any angle. The reference
-    // stays the input as it was.
+    // A corner and a corner or a vertex of a sharp edge closer than the bound along a needle's
+    // short side (an imprecise polyhedron's jog) are one point at the bound's scale: kept apart,
+    // as corners and crease ends, they would pin the needle and its neighbours below any angle.
+    // The reference stays the input as it was.
     if (std::isfinite(phase2.max_error) && !features.corners.empty()) {
-        std::vector<int> on_lines = features.corners;
+        std::vector<int> sharp;
         for (int e = 0; e < mesh.edges_size(); ++e)
             if (!mesh.is_deleted_edge(e) && is_sharp_edge(mesh, e, kMinCreaseDeg))
-                for (int i : {0, 1}) on_lines.push_back(mesh.to_vertex(2 * e + i));
-        report.welded = weld_short_edges(mesh, phase2.max_error, on_lines);
+                for (int i : {0, 1}) sharp.push_back(mesh.to_vertex(2 * e + i));
+        report.welded = weld_short_edges(mesh, phase2.max_error, features.corners, sharp);
         if (report.welded > 0) features = scale_features(mesh, crease_error, phase2.min_angle_deg);
     }
     std::set<Key> kept = caller_locked;
