@@ -5,6 +5,8 @@
 #include "remeshing/local_editing.h"
 #include "remeshing/quality_optimization.h"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <chrono>
 #include <queue>
@@ -23,6 +25,8 @@ constexpr int kTabuSize = 16;
 constexpr int kMaxVisitsPerPass = 12;
 // Rings around a stuck face whose vertices are relocated before the next pass.
 constexpr int kLoosenRings = 3;
+// Relative distance from a line's direction within which a vertex counts as on it.
+constexpr double kStraightTolerance = 1e-9;
 // Longest-edge propagation depth (Rivara).
 constexpr int kMaxLeppDepth = 32;
 // Repair attempts (a bad face tried, a vertex relocation tried) over all passes: this many
@@ -58,6 +62,43 @@ bool pinned_small_angle(const LocalEditor& ed, int f) {
            ed.constrained(SurfaceMesh::edge(m.prev(corner))) && ed.freedom(m.from_vertex(corner)) == Freedom::Fixed;
 }
 
+//! Whether the constrained edge of halfedge h (out of a fixed vertex) starts a line that runs
+//! straight to the next vertex that cannot move: its sliding vertices can only move along it.
+bool straight_line(const LocalEditor& ed, int h) {
+    const SurfaceMesh& m = ed.mesh();
+    const Vec3 origin = m.position(m.from_vertex(h));
+    const Vec3 dir = (m.position(m.to_vertex(h)) - origin).normalized();
+    const int start = m.from_vertex(h);
+    for (int steps = 0; steps < m.vertices_size(); ++steps) {
+        const int v = m.to_vertex(h);
+        const Vec3 d = m.position(v) - origin;
+        if (dir.cross(d).norm() > kStraightTolerance * d.norm()) return false;
+        if (v == start || ed.freedom(v) != Freedom::Slide) return true;
+        int next = -1;
+        m.for_each_outgoing(v, [&](int g) {
+            if (SurfaceMesh::edge(g) != SurfaceMesh::edge(h) && ed.constrained(SurfaceMesh::edge(g))) next = g;
+        });
+        if (next < 0) return true;
+        h = next;
+    }
+    return true;
+}
+
+//! Whether f's small angle is pinned (pinned_small_angle()) between two straight lines: sliding
+//! their vertices keeps it, so no operation lifts it.
+bool hopeless_small_angle(const LocalEditor& ed, int f) {
+    if (!pinned_small_angle(ed, f)) return false;
+    const SurfaceMesh& m = ed.mesh();
+    int corner = m.halfedge_of_face(f);
+    double smallest = 181;
+    for (int h = corner, k = 0; k < 3; ++k, h = m.next(h)) {
+        const double a = triangle_angles(m.position(m.from_vertex(h)), m.position(m.to_vertex(h)),
+                                         m.position(m.from_vertex(m.prev(h))))[0];
+        if (a < smallest) smallest = a, corner = h;
+    }
+    return straight_line(ed, corner) && straight_line(ed, SurfaceMesh::opposite(m.prev(corner)));
+}
+
 //! The repair: bad faces, worst angle score first, each by collapse, flip, relocation or split.
 class SmallAngleRepair {
 public:
@@ -82,7 +123,9 @@ public:
             queue_.pop();
             if ((++pops & 511) == 0) report_progress(ed_.progress(), ed_.fraction());
             if (f >= m_.faces_size() || m_.is_deleted_face(f) || ed_.face_score(f) != score) continue;
-            if (visits_[f]++ >= kMaxVisitsPerPass) continue;
+            // A hopeless face's repair finds small gains in its ring for ever (a sheet's sliver
+            // parts, a star's tips) and would take the attempts of every other face.
+            if (visits_[f]++ >= kMaxVisitsPerPass || hopeless_small_angle(ed_, f)) continue;
             if (!attempt()) break;
             if (improve(f)) {
                 changed = true;

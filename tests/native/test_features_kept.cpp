@@ -101,6 +101,32 @@ TEST(FeaturesKept, SharpBorderCornerIsLeftAndSaid) {
     EXPECT_EQ(r.angles.bad_after, r.angles.pinned_after);
 }
 
+TEST(FeaturesKept, ManySharpBorderCornersLeaveNoOtherBadFace) {
+    // A flat star of 60 spikes with tips of 20 degrees between straight sides: 60 kept corners
+    // whose faces stay at 20 degrees, which no operation lifts. The other bad faces, between the
+    // spikes, still get the attempts they need.
+    constexpr int n = 60;
+    const double a = M_PI / n, tip = 20 * M_PI / 180;
+    const double R = std::cos(a) + std::sin(a) / std::tan(tip / 2);
+    MeshArrays in;
+    in.V.resize(2 * n + 1, 3);
+    in.F.resize(2 * n, 3);
+    in.V.row(0) << 0, 0, 0;
+    for (int i = 0; i < n; ++i) {
+        in.V.row(1 + i) << std::cos(2 * a * i), std::sin(2 * a * i), 0;
+        in.V.row(1 + n + i) << R * std::cos(2 * a * i + a), R * std::sin(2 * a * i + a), 0;
+        const int next = 1 + (i + 1) % n;
+        in.F.row(2 * i) << 0, 1 + i, next;
+        in.F.row(2 * i + 1) << 1 + i, 1 + n + i, next;
+    }
+    SurfaceMesh mesh = SurfaceMesh::from_arrays(in.V, in.F);
+    const SegmentRemeshReport r = run_pipeline(mesh);
+    EXPECT_EQ(mesh.check_invariants(), "");
+    EXPECT_EQ(r.angles.pinned_after, n);
+    EXPECT_EQ(r.angles.bad_after, r.angles.pinned_after);
+    EXPECT_GE(r.angles.min_angle_after, 20 - 1e-6);
+}
+
 TEST(FeaturesKept, LShapedSheetKeepsItsBorderTurns) {
     // An L of three unit squares, folded by 40 degrees along x = 1, and a border vertex (8) where
     // the border turns by 7 degrees only.
