@@ -63,16 +63,21 @@ bool pinned_small_angle(const LocalEditor& ed, int f) {
 }
 
 //! Whether the constrained edge of halfedge h (out of a fixed vertex) starts a line that runs
-//! straight to the next vertex that cannot move: its sliding vertices can only move along it.
-bool straight_line(const LocalEditor& ed, int h) {
+//! straight to the next vertex that cannot move, over a reference straight under it too: its
+//! sliding vertices can only move along it, and a split's point, projected, stays on it.
+bool straight_line(LocalEditor& ed, int h) {
     const SurfaceMesh& m = ed.mesh();
     const Vec3 origin = m.position(m.from_vertex(h));
     const Vec3 dir = (m.position(m.to_vertex(h)) - origin).normalized();
     const int start = m.from_vertex(h);
+    auto off_line = [&](const Vec3& p) {
+        const Vec3 d = p - origin;
+        return dir.cross(d).norm() > kStraightTolerance * d.norm();
+    };
     for (int steps = 0; steps < m.vertices_size(); ++steps) {
         const int v = m.to_vertex(h);
-        const Vec3 d = m.position(v) - origin;
-        if (dir.cross(d).norm() > kStraightTolerance * d.norm()) return false;
+        const Vec3 mid = 0.5 * (m.position(m.from_vertex(h)) + m.position(v));
+        if (off_line(m.position(v)) || off_line(ed.bound().project(mid))) return false;
         if (v == start || ed.freedom(v) != Freedom::Slide) return true;
         int next = -1;
         m.for_each_outgoing(v, [&](int g) {
@@ -86,7 +91,7 @@ bool straight_line(const LocalEditor& ed, int h) {
 
 //! Whether f's small angle is pinned (pinned_small_angle()) between two straight lines: sliding
 //! their vertices keeps it, so no operation lifts it.
-bool hopeless_small_angle(const LocalEditor& ed, int f) {
+bool hopeless_small_angle(LocalEditor& ed, int f) {
     if (!pinned_small_angle(ed, f)) return false;
     const SurfaceMesh& m = ed.mesh();
     int corner = m.halfedge_of_face(f);
@@ -123,9 +128,13 @@ public:
             queue_.pop();
             if ((++pops & 511) == 0) report_progress(ed_.progress(), ed_.fraction());
             if (f >= m_.faces_size() || m_.is_deleted_face(f) || ed_.face_score(f) != score) continue;
+            if (visits_[f]++ >= kMaxVisitsPerPass) continue;
             // A hopeless face's repair finds small gains in its ring for ever (a sheet's sliver
             // parts, a star's tips) and would take the attempts of every other face.
-            if (visits_[f]++ >= kMaxVisitsPerPass || hopeless_small_angle(ed_, f)) continue;
+            if (hopeless_small_angle(ed_, f)) {
+                visits_[f] = kMaxVisitsPerPass;
+                continue;
+            }
             if (!attempt()) break;
             if (improve(f)) {
                 changed = true;
