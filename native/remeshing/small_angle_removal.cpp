@@ -5,6 +5,8 @@
 #include "remeshing/local_editing.h"
 #include "remeshing/quality_optimization.h"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <chrono>
 #include <queue>
@@ -23,6 +25,8 @@ constexpr int kTabuSize = 16;
 constexpr int kMaxVisitsPerPass = 12;
 // Rings around a stuck face whose vertices are relocated before the next pass.
 constexpr int kLoosenRings = 3;
+// Relative distance from a line's direction within which a vertex counts as on it.
+constexpr double kStraightTolerance = 1e-9;
 // Longest-edge propagation depth (Rivara).
 constexpr int kMaxLeppDepth = 32;
 // Repair attempts (a bad face tried, a vertex relocation tried) over all passes: this many
@@ -61,6 +65,41 @@ int pinned_corner(const LocalEditor& ed, int f) {
     return pinned ? corner : kInvalid;
 }
 
+//! Whether the constrained edge of halfedge h (out of a fixed vertex) starts a line that runs
+//! straight to the next vertex that cannot move, over a reference straight under it too: its
+//! sliding vertices can only move along it, and a split's point, projected, stays on it.
+bool straight_line(LocalEditor& ed, int h) {
+    const SurfaceMesh& m = ed.mesh();
+    const Vec3 origin = m.position(m.from_vertex(h));
+    const Vec3 dir = (m.position(m.to_vertex(h)) - origin).normalized();
+    const int start = m.from_vertex(h);
+    auto off_line = [&](const Vec3& p) {
+        const Vec3 d = p - origin;
+        return dir.cross(d).norm() > kStraightTolerance * d.norm();
+    };
+    for (int steps = 0; steps < m.vertices_size(); ++steps) {
+        const int v = m.to_vertex(h);
+        const Vec3 mid = 0.5 * (m.position(m.from_vertex(h)) + m.position(v));
+        if (off_line(m.position(v)) || off_line(ed.bound().project(mid))) return false;
+        if (v == start || ed.freedom(v) != Freedom::Slide) return true;
+        int next = -1;
+        m.for_each_outgoing(v, [&](int g) {
+            if (SurfaceMesh::edge(g) != SurfaceMesh::edge(h) && ed.constrained(SurfaceMesh::edge(g))) next = g;
+        });
+        if (next < 0) return true;
+        h = next;
+    }
+    return true;
+}
+
+//! Whether f's small angle is pinned (pinned_corner()) between two straight lines: sliding
+//! their vertices keeps it, so no operation lifts it.
+bool hopeless_small_angle(LocalEditor& ed, int f) {
+    const int corner = pinned_corner(ed, f);
+    return corner != kInvalid && straight_line(ed, corner) &&
+           straight_line(ed, SurfaceMesh::opposite(ed.mesh().prev(corner)));
+}
+
 //! The repair: bad faces, worst angle score first, each by collapse, flip, relocation or split.
 class SmallAngleRepair {
 public:
@@ -86,6 +125,12 @@ public:
             if ((++pops & 511) == 0) report_progress(ed_.progress(), ed_.fraction());
             if (f >= m_.faces_size() || m_.is_deleted_face(f) || ed_.face_score(f) != score) continue;
             if (visits_[f]++ >= kMaxVisitsPerPass) continue;
+            // A hopeless face's repair finds small gains in its ring for ever (a sheet's sliver
+            // parts, a star's tips) and would take the attempts of every other face.
+            if (hopeless_small_angle(ed_, f)) {
+                visits_[f] = kMaxVisitsPerPass;
+                continue;
+            }
             if (!attempt()) break;
             if (improve(f)) {
                 changed = true;
