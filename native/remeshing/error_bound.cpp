@@ -5,6 +5,7 @@
 #include "remeshing/sizing.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -49,6 +50,7 @@ struct Miss {
     double sq;
     Vec3 q;
     int edge = kInvalid, face = kInvalid;
+    Vec3 from;  //!< the mesh's point nearest to q (the edge's midpoint, the face's centroid)
 };
 
 //! The edge of face \p f nearest to \p q that is not constrained (kInvalid for none), and the
@@ -69,6 +71,72 @@ std::pair<int, double> nearest_free_edge(const SurfaceMesh& mesh, int f, const V
     return best;
 }
 
+//! The largest squared distance from \p faces' vertices, edge midpoints and centroids to the reference.
+double farthest_sq(const SurfaceMesh& mesh, const AabbTree& reference, const std::vector<int>& faces, double limit_sq) {
+    double far = 0;  // found only beyond limit_sq: the bound check sorts the rest out
+    for (int g : faces) {
+        const auto c = mesh.face_vertices(g);
+        const Vec3 &x = mesh.position(c[0]), &y = mesh.position(c[1]), &z = mesh.position(c[2]);
+        for (const Vec3& s :
+             {Vec3((x + y + z) / 3), Vec3(0.5 * (x + y)), Vec3(0.5 * (y + z)), Vec3(0.5 * (z + x)), x, y, z})
+            if (!reference.within(s, std::max(far, limit_sq))) far = reference.closest_point(s).sq_distance;
+    }
+    return far;
+}
+
+//! Meets a slight miss by shifting the vertices of the edge or face nearest to it all by the same
+//! vector towards the reference point (at most kRepairShiftBounds bounds, to kRepairReachBounds
+//! of it): no vertex is added and the faces keep their shapes, where a split would leave a vertex
+//! of four faces next to two of seven, which phase 2 cannot always even out within the bound.
+//! Not for a vertex that is locked or on a constrained edge or the border (those slide, if at
+//! all, along their lines), nor where a face turns or any of the faces' points then lies farther
+//! from the reference than the bound and than it did. Returns whether it shifted; \p changed
+//! then marks the faces around the vertices.
+bool shift_towards(SurfaceMesh& mesh, const AabbTree& reference, const Miss& m, double max_error,
+                   std::vector<char>& changed) {
+    const double d = std::sqrt(m.sq), shift = d - kRepairReachBounds * max_error;
+    if (!(shift > 0) || shift > kRepairShiftBounds * max_error) return false;
+    std::array<int, 3> ends{};
+    int count = 0;
+    if (m.edge != kInvalid) {
+        ends[count++] = mesh.to_vertex(2 * m.edge);
+        ends[count++] = mesh.to_vertex(2 * m.edge + 1);
+    } else {
+        for (int v : mesh.face_vertices(m.face)) ends[count++] = v;
+    }
+    std::vector<int> faces;
+    for (int k = 0; k < count; ++k) {
+        const int v = ends[k];
+        bool free = !mesh.is_locked(v);
+        mesh.for_each_outgoing(v, [&](int h) {
+            const int e = SurfaceMesh::edge(h);
+            free = free && !mesh.is_feature(e) && !mesh.is_border_edge(e);
+        });
+        if (!free) return false;
+        mesh.for_each_face_of_vertex(v, [&](int g) {
+            if (std::find(faces.begin(), faces.end(), g) == faces.end()) faces.push_back(g);
+        });
+    }
+    for (int g : faces)
+        if (changed[g]) return false;
+    const double limit_sq = max_error * max_error;
+    std::vector<Vec3> normals;
+    for (int g : faces) normals.push_back(mesh.face_normal(g));
+    const double before = farthest_sq(mesh, reference, faces, limit_sq);
+    const Vec3 step = shift / d * (m.q - m.from);
+    for (int k = 0; k < count; ++k) mesh.set_position(ends[k], mesh.position(ends[k]) + step);
+    bool keep = farthest_sq(mesh, reference, faces, limit_sq) <= std::max(before, limit_sq);
+    // The step is a fraction of the bound, far below the faces' size: a face that turns more
+    // than a few degrees is one of a thin fold.
+    for (size_t k = 0; k < faces.size() && keep; ++k) keep = mesh.face_normal(faces[k]).dot(normals[k]) > 0.99;
+    if (!keep) {
+        for (int k = 0; k < count; ++k) mesh.set_position(ends[k], mesh.position(ends[k]) - step);
+        return false;
+    }
+    for (int g : faces) changed[g] = 1;
+    return true;
+}
+
 }  // namespace
 
 int insert_missed_points(SurfaceMesh& mesh, const AabbTree& reference, const Points& reference_points,
@@ -81,16 +149,25 @@ int insert_missed_points(SurfaceMesh& mesh, const AabbTree& reference, const Poi
     std::vector<int> points(reference_points.rows());
     std::iota(points.begin(), points.end(), 0);
     std::vector<char> changed;  // empty: every face
+    // Points between kRepairShiftBounds bounds and the bound of the mesh before the first round:
+    // a shift (at most that far, once) may take them beyond it.
+    std::vector<int> near_limit;
+    const double safe_sq = std::pow(std::max(0.0, 1 - kRepairShiftBounds) * max_error, 2);
     for (int round = 0; round < kBoundRepairRounds; ++round) {
         std::vector<Miss> misses;
         // Backward: points of the reference beyond the bound of the mesh, reached from the face nearest them.
         // Nearly all points are within it: the bound check, which stops at the first face within,
         // sorts them out before the search for the nearest.
         std::vector<ClosestPoint> found(points.size());  // sq_distance 0: within
+        std::vector<char> beyond_safe(points.size(), 1);
         if (!points.empty()) {
             const AabbTree tree(mesh.points(), mesh.faces());  // its rows are the faces: no garbage
             parallel_for(static_cast<int>(points.size()), [&](int i) {
                 const Vec3 q = reference_points.row(points[i]).transpose();
+                if (round == 0 && tree.within(q, safe_sq)) {
+                    beyond_safe[i] = 0;
+                    return;
+                }
                 if (!tree.within(q, limit_sq)) found[i] = tree.closest_point(q);
             });
         }
@@ -98,8 +175,10 @@ int insert_missed_points(SurfaceMesh& mesh, const AabbTree& reference, const Poi
         for (size_t i = 0; i < points.size(); ++i)
             if (found[i].sq_distance > limit_sq) {
                 missed.push_back(points[i]);
-                misses.push_back(
-                    {found[i].sq_distance, reference_points.row(points[i]).transpose(), kInvalid, found[i].face});
+                misses.push_back({found[i].sq_distance, reference_points.row(points[i]).transpose(), kInvalid,
+                                  found[i].face, found[i].point});
+            } else if (round == 0 && beyond_safe[i]) {
+                near_limit.push_back(points[i]);
             }
         points = std::move(missed);
         // Forward: the mesh's edge midpoints and face centroids beyond the bound of the reference,
@@ -120,15 +199,29 @@ int insert_missed_points(SurfaceMesh& mesh, const AabbTree& reference, const Poi
             if (!reference.within(p, limit_sq)) back[i] = reference.closest_point(p);
         });
         for (int i = 0; i < ne + nf; ++i)
-            if (back[i].sq_distance > limit_sq)
+            if (back[i].sq_distance > limit_sq) {
+                Vec3 from;
+                if (i < ne) {
+                    from = 0.5 * (mesh.position(mesh.to_vertex(2 * i)) + mesh.position(mesh.to_vertex(2 * i + 1)));
+                } else {
+                    const auto t = mesh.face_vertices(i - ne);
+                    from = (mesh.position(t[0]) + mesh.position(t[1]) + mesh.position(t[2])) / 3;
+                }
                 misses.push_back(
-                    {back[i].sq_distance, back[i].point, i < ne ? i : kInvalid, i < ne ? kInvalid : i - ne});
+                    {back[i].sq_distance, back[i].point, i < ne ? i : kInvalid, i < ne ? kInvalid : i - ne, from});
+            }
         if (misses.empty()) break;
         // Farthest first; faces changed in this round wait for the next (the tree has the old ones).
         std::sort(misses.begin(), misses.end(), [](const Miss& x, const Miss& y) { return x.sq > y.sq; });
         changed.assign(nf, 0);
-        int done = 0;
+        int done = 0, shifted = 0;
         for (const Miss& m : misses) {
+            // First round only: each vertex shifts at most once, so near_limit holds every point
+            // a shift may have taken beyond the bound.
+            if (round == 0 && shift_towards(mesh, reference, m, max_error, changed)) {
+                ++shifted;
+                continue;
+            }
             int h = kInvalid;
             double t = 0.5;
             if (m.edge != kInvalid) {
@@ -170,7 +263,8 @@ int insert_missed_points(SurfaceMesh& mesh, const AabbTree& reference, const Poi
             for (const auto& [g, n] : normals) keep = keep && mesh.face_normal(g).dot(n) > 0;
             if (!keep) mesh.set_position(v, p);
         }
-        if (done == 0) break;
+        if (shifted > 0) points.insert(points.end(), near_limit.begin(), near_limit.end());
+        if (done == 0 && shifted == 0) break;
     }
     return inserted;
 }

@@ -56,16 +56,20 @@ constexpr double kReferenceSpacingBounds = 2;
 constexpr double kReferenceSampleBudget = 1 << 16;
 
 //! Where phase 1 left the mesh farther than \p max_error from the reference (\p reference_points
-//! beyond it, or the mesh's edge midpoints and face centroids beyond it from \p reference), a
-//! vertex is inserted on the nearest edge and moved onto the reference point it missed (onto the
-//! projection, for the mesh's own points), unless that turns a face over or takes its faces
-//! farther from the reference than the bound and than they were; up to
+//! beyond it, or the mesh's edge midpoints and face centroids beyond it from \p reference): in
+//! the first round, a miss by at most kRepairShiftBounds bounds shifts the vertices of the
+//! nearest face (or the edge) together towards the reference point it missed (the projection,
+//! for the mesh's own points), to kRepairReachBounds bounds of it; otherwise a vertex is inserted
+//! on the nearest edge and moved onto that point, unless that turns a face over or takes its
+//! faces farther from the reference than the bound and than they were; up to
 //! kBoundRepairRounds rounds. Constrained edges are not split. Returns the vertices inserted.
 //! Phase 2's bound then holds the mesh there (each sample may go no farther than it starts).
 //! \pre mesh has no garbage
 int insert_missed_points(SurfaceMesh& mesh, const AabbTree& reference, const Points& reference_points,
                          double max_error);
 constexpr int kBoundRepairRounds = 3;
+//! insert_missed_points()' largest shift and where it lands, in bounds.
+constexpr double kRepairShiftBounds = 0.8, kRepairReachBounds = 0.5;
 
 class ErrorBound {
 public:

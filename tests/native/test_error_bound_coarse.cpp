@@ -130,3 +130,46 @@ TEST(ErrorBoundCoarse, MissedPointsGetAVertexOnTheReference) {
     EXPECT_EQ(insert_missed_points(same, reference, ref.V, max_error), 0);
     EXPECT_EQ(insert_missed_points(mesh, reference, ref.V, INFINITY), 0);
 }
+
+namespace {
+
+// The square [0, 4]^2 as a grid of 4 x 4 cells, two faces each; the centre vertex at depth \p dip.
+MeshArrays dimpled_grid(double dip) {
+    MeshArrays m;
+    m.V.resize(25, 3);
+    for (int j = 0; j < 5; ++j)
+        for (int i = 0; i < 5; ++i) m.V.row(5 * j + i) << i, j, i == 2 && j == 2 ? -dip : 0.0;
+    m.F.resize(32, 3);
+    for (int j = 0, f = 0; j < 4; ++j)
+        for (int i = 0; i < 4; ++i, f += 2) {
+            const int a = 5 * j + i;
+            m.F.row(f) << a, a + 1, a + 6;
+            m.F.row(f + 1) << a, a + 6, a + 5;
+        }
+    return m;
+}
+
+}  // namespace
+
+TEST(ErrorBoundCoarse, ASlightMissShiftsTheNearestFaceInsteadOfAddingAVertex) {
+    // The flat grid over a dimple 1.2 bounds deep: shifting the face nearest the dimple's bottom
+    // towards it meets it, with the vertices and faces as they were (a split there leaves a
+    // vertex of four faces next to two of seven, and here it could not even reach the bottom).
+    const double max_error = 0.02;
+    const MeshArrays ref = dimpled_grid(1.2 * max_error);
+    const AabbTree reference(ref.V, ref.F);
+    const MeshArrays flat = dimpled_grid(0);
+    SurfaceMesh mesh = SurfaceMesh::from_arrays(flat.V, flat.F);
+    ASSERT_GT(farthest_vertex(ref.V, AabbTree(mesh.points(), mesh.faces())), max_error);
+    EXPECT_EQ(insert_missed_points(mesh, reference, ref.V, max_error), 0);
+    EXPECT_EQ(mesh.n_vertices(), 25);
+    EXPECT_EQ(mesh.check_invariants(), "");
+    EXPECT_LE(farthest_vertex(ref.V, AabbTree(mesh.points(), mesh.faces())), max_error);
+    for (int v = 0; v < mesh.vertices_size(); ++v)  // the vertices stay within the bound too
+        EXPECT_LE(reference.closest_point(mesh.position(v)).sq_distance, max_error * max_error) << "vertex " << v;
+    // Beyond kRepairShiftBounds, a vertex is added at the bottom.
+    const MeshArrays deep = dimpled_grid(3 * max_error);
+    SurfaceMesh coarse = SurfaceMesh::from_arrays(flat.V, flat.F);
+    EXPECT_GT(insert_missed_points(coarse, AabbTree(deep.V, deep.F), deep.V, max_error), 0);
+    EXPECT_LE(farthest_vertex(deep.V, AabbTree(coarse.points(), coarse.faces())), max_error);
+}
