@@ -159,16 +159,32 @@ int insert_missed_points(SurfaceMesh& mesh, const AabbTree& reference, const Poi
         // Nearly all points are within it: the bound check, which stops at the first face within,
         // sorts them out before the search for the nearest.
         std::vector<ClosestPoint> found(points.size());  // sq_distance 0: within
-        std::vector<char> beyond_safe(points.size(), 1);
-        if (!points.empty()) {
+        const int faces = mesh.faces_size();
+        if (!points.empty() && static_cast<double>(points.size()) < std::log2(faces)) {
+            // A tree costs about log2(faces) triangle tests per face to build: for fewer points
+            // than that, each visits every face.
+            parallel_for(static_cast<int>(points.size()), [&](int i) {
+                const Vec3 q = reference_points.row(points[i]).transpose();
+                ClosestPoint& best = found[i];
+                best.sq_distance = std::numeric_limits<double>::infinity();
+                for (int f = 0; f < faces; ++f) {
+                    const auto t = mesh.face_vertices(f);
+                    Vec3 bary;
+                    const Vec3 p = closest_point_on_triangle(q, mesh.position(t[0]), mesh.position(t[1]),
+                                                             mesh.position(t[2]), bary);
+                    const double d = (p - q).squaredNorm();
+                    if (d < best.sq_distance) best.sq_distance = d, best.point = p, best.face = f;
+                }
+            });
+        } else if (!points.empty()) {
             const AabbTree tree(mesh.points(), mesh.faces());  // its rows are the faces: no garbage
             parallel_for(static_cast<int>(points.size()), [&](int i) {
                 const Vec3 q = reference_points.row(points[i]).transpose();
-                if (round == 0 && tree.within(q, safe_sq)) {
-                    beyond_safe[i] = 0;
-                    return;
-                }
-                if (!tree.within(q, limit_sq)) found[i] = tree.closest_point(q);
+                // The first round needs the distance of those beyond safe_sq too (near_limit).
+                if (round == 0)
+                    found[i] = tree.closest_point(q, limit_sq);
+                else if (!tree.within(q, limit_sq))
+                    found[i] = tree.closest_point(q);
             });
         }
         std::vector<int> missed;
@@ -177,7 +193,7 @@ int insert_missed_points(SurfaceMesh& mesh, const AabbTree& reference, const Poi
                 missed.push_back(points[i]);
                 misses.push_back({found[i].sq_distance, reference_points.row(points[i]).transpose(), kInvalid,
                                   found[i].face, found[i].point});
-            } else if (round == 0 && beyond_safe[i]) {
+            } else if (round == 0 && found[i].sq_distance > safe_sq) {
                 near_limit.push_back(points[i]);
             }
         points = std::move(missed);
@@ -311,8 +327,10 @@ ErrorBound::ErrorBound(SurfaceMesh& mesh, const AabbTree& reference, double max_
         parallel_for(std::min(kSetupBlock, n - first), [&](int k) {
             const int i = first + k;
             if (i >= nf && i < nf + nv && m_.is_isolated(i - nf)) return;
-            const Vec3 q = i < nf        ? project(centroid(i))
-                           : i < nf + nv ? project(m_.position(i - nf))
+            // The start mesh lies near the reference (within the bound, but where phase 1
+            // missed it): the bound is the projection's hint.
+            const Vec3 q = i < nf        ? project(centroid(i), max_error_sq_)
+                           : i < nf + nv ? project(m_.position(i - nf), max_error_sq_)
                                          : Vec3(reference_points.row(i - nf - nv).transpose());
             double hint = -1;  // none
             if (compact && i < nf)
