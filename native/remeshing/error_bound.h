@@ -57,9 +57,11 @@ constexpr double kReferenceSampleBudget = 1 << 16;
 
 //! Where phase 1 left the mesh farther than \p max_error from the reference (\p reference_points
 //! beyond it, or the mesh's edge midpoints and face centroids beyond it from \p reference): in
-//! the first round, a miss by at most kRepairShiftBounds bounds shifts the vertices of the
-//! nearest face (or the edge) together towards the reference point it missed (the projection,
-//! for the mesh's own points), to kRepairReachBounds bounds of it; otherwise a vertex is inserted
+//! the first round, a miss of at most kRepairReachBounds + kRepairShiftBounds bounds shifts the
+//! free vertices of the nearest face (or the edge) together towards the reference point it missed
+//! (the projection, for the mesh's own points), to kRepairReachBounds bounds of it, unless a face
+//! turns or the faces then lie farther from the reference than the bound and than they did
+//! (no vertex added, the faces' shapes kept); otherwise a vertex is inserted
 //! on the nearest edge and moved onto that point, unless that turns a face over or takes its
 //! faces farther from the reference than the bound and than they were; up to
 //! kBoundRepairRounds rounds. Constrained edges are not split. Returns the vertices inserted.
