@@ -149,9 +149,9 @@ int insert_missed_points(SurfaceMesh& mesh, const AabbTree& reference, const Poi
     std::vector<int> points(reference_points.rows());
     std::iota(points.begin(), points.end(), 0);
     std::vector<char> changed;  // empty: every face
-    // Points between kRepairShiftBounds bounds and the bound of the mesh before the first round:
-    // a shift (at most that far, once) may take them beyond it.
-    std::vector<int> near_limit;
+    // Points between 1 - kRepairShiftBounds bounds and the bound of the mesh before the first
+    // round: a shift of the face nearest one (at most kRepairShiftBounds, once) may take it beyond.
+    std::vector<std::pair<int, int>> near_limit;  // and the face nearest to each
     const double safe_sq = std::pow(std::max(0.0, 1 - kRepairShiftBounds) * max_error, 2);
     for (int round = 0; round < kBoundRepairRounds; ++round) {
         std::vector<Miss> misses;
@@ -194,7 +194,7 @@ int insert_missed_points(SurfaceMesh& mesh, const AabbTree& reference, const Poi
                 misses.push_back({found[i].sq_distance, reference_points.row(points[i]).transpose(), kInvalid,
                                   found[i].face, found[i].point});
             } else if (round == 0 && found[i].sq_distance > safe_sq) {
-                near_limit.push_back(points[i]);
+                near_limit.emplace_back(points[i], found[i].face);
             }
         points = std::move(missed);
         // Forward: the mesh's edge midpoints and face centroids beyond the bound of the reference,
@@ -279,7 +279,10 @@ int insert_missed_points(SurfaceMesh& mesh, const AabbTree& reference, const Poi
             for (const auto& [g, n] : normals) keep = keep && mesh.face_normal(g).dot(n) > 0;
             if (!keep) mesh.set_position(v, p);
         }
-        if (shifted > 0) points.insert(points.end(), near_limit.begin(), near_limit.end());
+        // A point whose nearest face is as it was stays as near as it was.
+        if (shifted > 0)
+            for (const auto& [p, f] : near_limit)
+                if (changed[f]) points.push_back(p);
         if (done == 0 && shifted == 0) break;
     }
     return inserted;
