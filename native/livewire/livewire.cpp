@@ -512,21 +512,6 @@ const Search* decided_best(const std::vector<const Search*>& searches, int w) {
     return best;
 }
 
-std::vector<int> connected_components(const SurfaceMesh& mesh) {
-    std::vector<int> parent(mesh.vertices_size());
-    std::iota(parent.begin(), parent.end(), 0);
-    auto find = [&](int v) {
-        while (parent[v] != v) v = parent[v] = parent[parent[v]];
-        return v;
-    };
-    for (int f = 0; f < mesh.faces_size(); ++f) {
-        const auto fv = mesh.face_vertices(f);
-        for (int i = 1; i < 3; ++i) parent[find(fv[i])] = find(fv[0]);
-    }
-    for (int v = 0; v < mesh.vertices_size(); ++v) parent[v] = find(v);
-    return parent;
-}
-
 // alpha and curvature_smoothing are checked where they are used (anisotropic_metric,
 // principal_curvatures).
 void check_options(const LiveWireOptions& o) {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <sstream>
 #include <stdexcept>
 
@@ -673,6 +674,22 @@ std::string SurfaceMesh::check_invariants(bool require_labels) const {
         }
     }
     return {};
+}
+
+std::vector<int> connected_components(const SurfaceMesh& mesh) {
+    std::vector<int> parent(mesh.vertices_size());
+    std::iota(parent.begin(), parent.end(), 0);
+    auto find = [&](int v) {
+        while (parent[v] != v) v = parent[v] = parent[parent[v]];
+        return v;
+    };
+    for (int f = 0; f < mesh.faces_size(); ++f) {
+        if (mesh.is_deleted_face(f)) continue;
+        const auto fv = mesh.face_vertices(f);
+        for (int i = 1; i < 3; ++i) parent[find(fv[i])] = find(fv[0]);
+    }
+    for (int v = 0; v < mesh.vertices_size(); ++v) parent[v] = find(v);
+    return parent;
 }
 
 }  // namespace lwr

@@ -200,4 +200,8 @@ private:
     PropertyContainer vprops_, hprops_, eprops_, fprops_;
 };
 
+//! Per vertex of \p mesh, a representative vertex of its connected component (vertices joined
+//! through faces; an isolated or deleted vertex is its own).
+std::vector<int> connected_components(const SurfaceMesh& mesh);
+
 }  // namespace lwr

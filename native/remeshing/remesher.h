@@ -43,6 +43,7 @@ public:
         m_.remove_property(size_);
         m_.remove_property(surface_face_);
         m_.remove_property(line_face_);
+        m_.remove_property(part_);
     }
 
     RemeshReport run();
@@ -72,6 +73,8 @@ private:
     //! Moves v onto the input (its line or the surface) and takes the input's sizing there.
     //! hint_sq_distance: an upper bound guess of the squared distance, for the tree search.
     void project(int v, Freedom freedom, double hint_sq_distance);
+    //! Fills part_surface_, part_faces_, part_row_ and part_ for an input (V, F) = m_ of several parts.
+    void split_parts(const Points& V, const Faces& F);
     void split_long_edges();
     double collapse_min_angle(int h) const;
     void collapse_short_edges();
@@ -104,6 +107,13 @@ private:
     int input_vertices_ = 0;  // a fine input may still split its long edges
     long ticks_ = 0;
     std::unique_ptr<AabbTree> surface_, lines_;  // the input surface and its constraint lines
+    //! An input of several parts (connected components): per part, a tree of its faces alone and
+    //! those faces' rows of the input, and per input face its row in its part's tree. A vertex is
+    //! projected onto its own part: the nearest point of a part that nearly touches it would pull
+    //! it across the gap and fold the mesh there. Empty for an input of one part.
+    std::vector<std::unique_ptr<AabbTree>> part_surface_;
+    std::vector<std::vector<int>> part_faces_;
+    std::vector<int> part_row_;
     Faces line_F_;                               // (i, j, j) per constrained input edge
     // The field on the input, capped by the error; it holds the input's arrays.
     std::unique_ptr<SizingField> sizing_;
@@ -127,6 +137,7 @@ private:
     VertexProperty<double> size_ = m_.add_property<VertexProperty<double>>("remesh:size");
     VertexProperty<int> surface_face_ = m_.add_property<VertexProperty<int>>("remesh:surface_face", -1);
     VertexProperty<int> line_face_ = m_.add_property<VertexProperty<int>>("remesh:line_face", -1);
+    VertexProperty<int> part_ = m_.add_property<VertexProperty<int>>("remesh:part", 0);  // its input part
     // Per face of m_ for the current smoothing step (cache_faces).
     struct alignas(64) FaceCache {  // one cache line
         Vec3 normal;                // unit normal, zero when degenerate

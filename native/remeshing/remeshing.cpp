@@ -168,10 +168,19 @@ double Remesher::uniform_length() const {
 void Remesher::project(int v, Freedom freedom, double hint_sq_distance) {
     if (freedom == Freedom::Fixed) return;
     const bool on_line = freedom == Freedom::Slide;
-    const AabbTree& tree = on_line ? *lines_ : *surface_;
     int& hint_face = (on_line ? line_face_ : surface_face_)[v];
-    const ClosestPoint cp = hint_face >= 0 ? tree.closest_point_near(m_.position(v), hint_face)
-                                           : tree.closest_point(m_.position(v), hint_sq_distance);
+    ClosestPoint cp;
+    if (!on_line && !part_surface_.empty()) {
+        const int part = part_[v];
+        const AabbTree& tree = *part_surface_[part];
+        cp = hint_face >= 0 ? tree.closest_point_near(m_.position(v), part_row_[hint_face])
+                            : tree.closest_point(m_.position(v), hint_sq_distance);
+        cp.face = part_faces_[part][cp.face];
+    } else {
+        const AabbTree& tree = on_line ? *lines_ : *surface_;
+        cp = hint_face >= 0 ? tree.closest_point_near(m_.position(v), hint_face)
+                            : tree.closest_point(m_.position(v), hint_sq_distance);
+    }
     hint_face = cp.face;
     // A closest point farther than half the local length and than the caller's bound lies on
     // another sheet or another constraint line (thin parts, nearby creases): moving there would
@@ -181,6 +190,28 @@ void Remesher::project(int v, Freedom freedom, double hint_sq_distance) {
     const Faces& F = on_line ? line_F_ : sizing_->faces();
     const std::vector<double>& s = sizing_->sizes();
     size_[v] = cp.bary[0] * s[F(cp.face, 0)] + cp.bary[1] * s[F(cp.face, 1)] + cp.bary[2] * s[F(cp.face, 2)];
+}
+
+void Remesher::split_parts(const Points& V, const Faces& F) {
+    const std::vector<int> component = connected_components(m_);
+    std::vector<int> index(component.size(), -1);
+    int parts = 0;
+    for (int f = 0; f < F.rows(); ++f)
+        if (index[component[F(f, 0)]] < 0) index[component[F(f, 0)]] = parts++;
+    if (parts < 2) return;
+    for (int v = 0; v < m_.vertices_size(); ++v) part_[v] = std::max(index[component[v]], 0);
+    part_faces_.assign(parts, {});
+    part_row_.resize(F.rows());
+    for (int f = 0; f < F.rows(); ++f) {
+        std::vector<int>& faces = part_faces_[index[component[F(f, 0)]]];
+        part_row_[f] = static_cast<int>(faces.size());
+        faces.push_back(f);
+    }
+    for (const std::vector<int>& faces : part_faces_) {
+        Faces part_F(faces.size(), 3);
+        for (size_t i = 0; i < faces.size(); ++i) part_F.row(i) = F.row(faces[i]);
+        part_surface_.push_back(std::make_unique<AabbTree>(V, part_F));
+    }
 }
 
 void Remesher::split_long_edges() {
@@ -206,6 +237,7 @@ void Remesher::split_long_edges() {
             const int v = m_.split(e, 0.5 * (m_.position(v0) + m_.position(v1)));
             size_[v] = 0.5 * (size_[v0] + size_[v1]);
             surface_face_[v] = surface_face_[v0] >= 0 ? surface_face_[v0] : surface_face_[v1];
+            part_[v] = part_[v0];
             if (constrained) line_face_[v] = line_face_[v0] >= 0 ? line_face_[v0] : line_face_[v1];
             // The endpoints lie on the input (its line for a constrained edge), so the midpoint
             // is within half the length of it.
@@ -408,6 +440,7 @@ RemeshReport Remesher::run() {
     Points V = m_.points();
     Faces F = m_.faces();
     surface_ = std::make_unique<AabbTree>(V, F);
+    split_parts(V, F);
     if (report.constrained_edges > 0) {
         line_F_.resize(report.constrained_edges, 3);
         int row = 0;
