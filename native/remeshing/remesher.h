@@ -107,6 +107,7 @@ private:
     int input_vertices_ = 0;  // a fine input may still split its long edges
     long ticks_ = 0;
     std::unique_ptr<AabbTree> surface_, lines_;  // the input surface and its constraint lines
+    Faces line_F_;                               // (i, j, j) per constrained input edge
     //! An input of several parts (connected components): per part, a tree of its faces alone and
     //! those faces' rows of the input, and per input face its row in its part's tree. A vertex is
     //! projected onto its own part: the nearest point of a part that nearly touches it would pull
@@ -114,7 +115,6 @@ private:
     std::vector<std::unique_ptr<AabbTree>> part_surface_;
     std::vector<std::vector<int>> part_faces_;
     std::vector<int> part_row_;
-    Faces line_F_;                               // (i, j, j) per constrained input edge
     // The field on the input, capped by the error; it holds the input's arrays.
     std::unique_ptr<SizingField> sizing_;
     struct FixedInput {
