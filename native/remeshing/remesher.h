@@ -73,7 +73,7 @@ private:
     //! Moves v onto the input (its line or the surface) and takes the input's sizing there.
     //! hint_sq_distance: an upper bound guess of the squared distance, for the tree search.
     void project(int v, Freedom freedom, double hint_sq_distance);
-    //! Fills part_surface_, part_faces_, part_row_ and part_ for an input (V, F) = m_ of several parts.
+    //! Fills the per-part members and part_ when the input (V, F) = m_ has several parts.
     void split_parts(const Points& V, const Faces& F);
     void split_long_edges();
     double collapse_min_angle(int h) const;
@@ -109,12 +109,13 @@ private:
     std::unique_ptr<AabbTree> surface_, lines_;  // the input surface and its constraint lines
     Faces line_F_;                               // (i, j, j) per constrained input edge
     //! An input of several parts (connected components): per part, a tree of its faces alone and
-    //! those faces' rows of the input, and per input face its row in its part's tree. A vertex is
-    //! projected onto its own part: the nearest point of a part that nearly touches it would pull
-    //! it across the gap and fold the mesh there. Empty for an input of one part.
+    //! those faces' rows of the input, and per input face its part and its row in that part's
+    //! tree. A vertex whose nearest input point lies on another part is projected onto its own
+    //! part instead: the part that nearly touches it would pull it across the gap and fold the
+    //! mesh there. Empty for an input of one part.
     std::vector<std::unique_ptr<AabbTree>> part_surface_;
     std::vector<std::vector<int>> part_faces_;
-    std::vector<int> part_row_;
+    std::vector<int> face_part_, part_row_;
     // The field on the input, capped by the error; it holds the input's arrays.
     std::unique_ptr<SizingField> sizing_;
     struct FixedInput {

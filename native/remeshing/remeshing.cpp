@@ -169,17 +169,16 @@ void Remesher::project(int v, Freedom freedom, double hint_sq_distance) {
     if (freedom == Freedom::Fixed) return;
     const bool on_line = freedom == Freedom::Slide;
     int& hint_face = (on_line ? line_face_ : surface_face_)[v];
-    ClosestPoint cp;
-    if (!on_line && !part_surface_.empty()) {
+    const AabbTree& tree = on_line ? *lines_ : *surface_;
+    ClosestPoint cp = hint_face >= 0 ? tree.closest_point_near(m_.position(v), hint_face)
+                                     : tree.closest_point(m_.position(v), hint_sq_distance);
+    if (!on_line && !part_surface_.empty() && face_part_[cp.face] != part_[v]) {
         const int part = part_[v];
-        const AabbTree& tree = *part_surface_[part];
-        cp = hint_face >= 0 ? tree.closest_point_near(m_.position(v), part_row_[hint_face])
-                            : tree.closest_point(m_.position(v), hint_sq_distance);
+        const AabbTree& own = *part_surface_[part];
+        cp = hint_face >= 0 && face_part_[hint_face] == part
+                 ? own.closest_point_near(m_.position(v), part_row_[hint_face])
+                 : own.closest_point(m_.position(v), hint_sq_distance);
         cp.face = part_faces_[part][cp.face];
-    } else {
-        const AabbTree& tree = on_line ? *lines_ : *surface_;
-        cp = hint_face >= 0 ? tree.closest_point_near(m_.position(v), hint_face)
-                            : tree.closest_point(m_.position(v), hint_sq_distance);
     }
     hint_face = cp.face;
     // A closest point farther than half the local length and than the caller's bound lies on
@@ -202,9 +201,11 @@ void Remesher::split_parts(const Points& V, const Faces& F) {
     for (int v = 0; v < m_.vertices_size(); ++v) part_[v] = std::max(index[component[v]], 0);
     part_faces_.assign(parts, {});
     part_row_.resize(F.rows());
+    face_part_.resize(F.rows());
     for (int f = 0; f < F.rows(); ++f) {
         std::vector<int>& faces = part_faces_[index[component[F(f, 0)]]];
         part_row_[f] = static_cast<int>(faces.size());
+        face_part_[f] = index[component[F(f, 0)]];
         faces.push_back(f);
     }
     for (const std::vector<int>& faces : part_faces_) {

@@ -151,6 +151,42 @@ TEST(Remeshing, LockedVerticesBitIdentical) {
     }
 }
 
+// Two parts of one input 1 % of their size apart (a shell inside a sphere): a remesh vertex of one
+// must never land on the other, however long the edges, whose chords sag across the gap.
+TEST(Remeshing, VerticesStayOnTheirOwnPart) {
+    const MeshArrays sphere = icosphere(4);
+    const MeshArrays shell = scaled(sphere, Vec3(0.99, 0.99, 0.99));
+    const Eigen::Index n = sphere.V.rows(), nf = sphere.F.rows();
+    Points V(2 * n, 3);
+    Faces F(2 * nf, 3);
+    V << sphere.V, shell.V;
+    F << sphere.F, shell.F.rowwise().reverse().array() + static_cast<int>(n);  // facing the sphere
+    const AabbTree outer(sphere.V, sphere.F), inner(shell.V, shell.F);
+    for (double length : {0.6, 0.8}) {
+        SCOPED_TRACE(length);
+        SurfaceMesh mesh = SurfaceMesh::from_arrays(V, F);
+        RemeshOptions opt;
+        opt.target_edge_length = length;
+        opt.max_error = INFINITY;  // no error control shortening the edges near the gap
+        remesh(mesh, opt);
+        ASSERT_EQ(mesh.check_invariants(), "");
+        const std::vector<int> part = connected_components(mesh);
+        std::map<int, double> mean_radius;
+        std::map<int, int> count;
+        for (int v = 0; v < mesh.vertices_size(); ++v)
+            mean_radius[part[v]] += mesh.position(v).norm(), ++count[part[v]];
+        ASSERT_EQ(mean_radius.size(), 2u);
+        int strays = 0;
+        for (int v = 0; v < mesh.vertices_size(); ++v) {
+            const bool on_inner = mean_radius[part[v]] / count[part[v]] < 0.995;
+            const double own = (on_inner ? inner : outer).closest_point(mesh.position(v)).sq_distance;
+            const double other = (on_inner ? outer : inner).closest_point(mesh.position(v)).sq_distance;
+            strays += !(own < other);
+        }
+        EXPECT_EQ(strays, 0);
+    }
+}
+
 TEST(Remeshing, DropsLooseVertices) {
     MeshArrays in = icosphere(2);
     const int n = static_cast<int>(in.V.rows());
