@@ -43,6 +43,7 @@ public:
         m_.remove_property(size_);
         m_.remove_property(surface_face_);
         m_.remove_property(line_face_);
+        m_.remove_property(part_);
     }
 
     RemeshReport run();
@@ -72,6 +73,8 @@ private:
     //! Moves v onto the input (its line or the surface) and takes the input's sizing there.
     //! hint_sq_distance: an upper bound guess of the squared distance, for the tree search.
     void project(int v, Freedom freedom, double hint_sq_distance);
+    //! Fills the per-part members and part_ when the input (V, F) = m_ has several parts.
+    void split_parts(const Points& V, const Faces& F);
     void split_long_edges();
     double collapse_min_angle(int h) const;
     void collapse_short_edges();
@@ -105,6 +108,14 @@ private:
     long ticks_ = 0;
     std::unique_ptr<AabbTree> surface_, lines_;  // the input surface and its constraint lines
     Faces line_F_;                               // (i, j, j) per constrained input edge
+    //! An input of several parts (connected components): per part, a tree of its faces alone and
+    //! those faces' rows of the input, and per input face its part and its row in that part's
+    //! tree. A vertex whose nearest input point lies on another part is projected onto its own
+    //! part instead: the part that nearly touches it would pull it across the gap and fold the
+    //! mesh there. Empty for an input of one part.
+    std::vector<std::unique_ptr<AabbTree>> part_surface_;
+    std::vector<std::vector<int>> part_faces_;
+    std::vector<int> face_part_, part_row_;
     // The field on the input, capped by the error; it holds the input's arrays.
     std::unique_ptr<SizingField> sizing_;
     struct FixedInput {
@@ -127,6 +138,7 @@ private:
     VertexProperty<double> size_ = m_.add_property<VertexProperty<double>>("remesh:size");
     VertexProperty<int> surface_face_ = m_.add_property<VertexProperty<int>>("remesh:surface_face", -1);
     VertexProperty<int> line_face_ = m_.add_property<VertexProperty<int>>("remesh:line_face", -1);
+    VertexProperty<int> part_ = m_.add_property<VertexProperty<int>>("remesh:part", 0);  // its input part
     // Per face of m_ for the current smoothing step (cache_faces).
     struct alignas(64) FaceCache {  // one cache line
         Vec3 normal;                // unit normal, zero when degenerate
