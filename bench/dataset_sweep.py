@@ -168,19 +168,24 @@ def prepare(path, work):
 
 TURN_DEG = 30.0
 CONE_DEFECT_DEG = 40.0
+SAME_POINT = 1e-9   # of the diagonal: an output vertex this near an input vertex is that vertex
 
 
 def _angle_deg(a, b):
     return np.degrees(np.arctan2(np.linalg.norm(np.cross(a, b), axis=-1), (a * b).sum(-1)))
 
 
+def corner_angles(V, F):
+    """Per face of (V, F), its three angles in degrees (column i: at corner F[:, i])."""
+    return np.stack([_angle_deg(V[F[:, (i + 1) % 3]] - V[F[:, i]], V[F[:, (i + 2) % 3]] - V[F[:, i]])
+                     for i in range(3)], axis=1)
+
+
 def input_corners(V, F, crease_deg, min_angle):
-    """(border turns, corners, tips): vertex index arrays of the input, as described above, after
-    the batch script's repair (parts touching at a vertex are apart: each fan's border turns
-    alone); tips are border vertices whose angles sum to less than min_angle, which a result that
-    keeps them cannot open."""
-    V, F, _ = (np.asarray(x) for x in core.split_nonmanifold_vertices(V, F))
-    F = F.astype(np.int64)
+    """(border turns, corners, tips): vertex index arrays of the input (V, F), as described
+    above; tips are border vertices whose angles sum to less than min_angle, which a result that
+    keeps them cannot open. (V, F) is the input as the batch script repairs it, parts touching at
+    a vertex apart (core.split_nonmanifold_vertices), so that each fan's border turns alone."""
     try:
         F = np.asarray(core.orient_faces(V, F)[0], dtype=np.int64)  # a sharp edge needs agreeing normals
     except ValueError:
@@ -203,10 +208,7 @@ def input_corners(V, F, crease_deg, min_angle):
     pair = first[count == 2]
     bend = _angle_deg(normal[face[order[pair]]], normal[face[order[pair + 1]]])
     sharp = np.bincount(half[order[pair]][bend > crease_deg].ravel(), minlength=n)
-    angle_sum = np.zeros(n)
-    for i in range(3):
-        a, b, c = F[:, i], F[:, (i + 1) % 3], F[:, (i + 2) % 3]
-        np.add.at(angle_sum, a, _angle_deg(V[b] - V[a], V[c] - V[a]))
+    angle_sum = np.bincount(F.ravel(), weights=corner_angles(V, F).ravel(), minlength=n)
     interior = (np.bincount(F.ravel(), minlength=n) > 0) & (ends == 0)
     cones = interior & (np.abs(360.0 - angle_sum) > CONE_DEFECT_DEG)
     return (np.array(sorted(turns), dtype=np.int64), np.nonzero((sharp > 2) | cones)[0],
@@ -245,18 +247,18 @@ def corner_check(V, F, output, bound_percent, min_angle):
     result's angles but those at the input's tips (None when no angle is left)."""
     V2, F2 = (np.asarray(x) for x in core.read_mesh(output))
     V2, F2 = V2.astype(np.float64), F2.astype(np.int64)
+    V, F, _ = (np.asarray(x) for x in core.split_nonmanifold_vertices(V, F))
+    V, F = V.astype(np.float64), F.astype(np.int64)
     turns, corners, tips = input_corners(V, F, C.DEFAULT_CREASE_ANGLE, min_angle)
-    V = np.asarray(core.split_nonmanifold_vertices(V, F)[0])  # the indices of V stay valid
     diagonal = np.linalg.norm(V.max(0) - V.min(0))
-    at = lambda P: nearest_vertex_distance(P, V2) <= 1e-9 * diagonal  # noqa: E731
+    same = SAME_POINT * diagonal
     far = surface_distance(V[corners], V2, F2) > bound_percent / 100 * diagonal if len(corners) else np.zeros(0)
-    angles = np.stack([_angle_deg(V2[F2[:, (i + 1) % 3]] - V2[F2[:, i]], V2[F2[:, (i + 2) % 3]] - V2[F2[:, i]])
-                       for i in range(3)], axis=1)
     tip_vertex = np.zeros(len(V2), dtype=bool)
     for p in V[tips]:
-        tip_vertex |= np.linalg.norm(V2 - p, axis=1) <= 1e-9 * diagonal
-    rest = angles[~tip_vertex[F2]]
-    return {"turns": len(turns), "turns_moved": int((~at(V[turns])).sum()) if len(turns) else 0,
+        tip_vertex |= np.linalg.norm(V2 - p, axis=1) <= same
+    rest = corner_angles(V2, F2)[~tip_vertex[F2]]
+    moved = nearest_vertex_distance(V[turns], V2) > same
+    return {"turns": len(turns), "turns_moved": int(moved.sum()),
             "corners": len(corners), "corners_far": int(far.sum()),
             "theta_rest": float(rest.min()) if rest.size else None}
 

@@ -195,10 +195,7 @@ int weld_short_edges(SurfaceMesh& m, double distance, const std::vector<int>& co
     };
     auto on_label_boundary = [&](int v) {
         bool on = false;
-        m.for_each_outgoing(v, [&](int h) {
-            const int o = SurfaceMesh::opposite(h);
-            on |= !m.is_border_halfedge(h) && !m.is_border_halfedge(o) && m.label(m.face(h)) != m.label(m.face(o));
-        });
+        m.for_each_outgoing(v, [&](int h) { on |= is_label_boundary(m, SurfaceMesh::edge(h)); });
         return on;
     };
     int welded = 0;

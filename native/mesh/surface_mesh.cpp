@@ -676,6 +676,12 @@ std::string SurfaceMesh::check_invariants(bool require_labels) const {
     return {};
 }
 
+bool is_label_boundary(const SurfaceMesh& mesh, int e) {
+    if (mesh.is_border_edge(e)) return false;
+    const int h = SurfaceMesh::halfedge_of_edge(e, 0);
+    return mesh.label(mesh.face(h)) != mesh.label(mesh.face(SurfaceMesh::opposite(h)));
+}
+
 std::vector<int> connected_components(const SurfaceMesh& mesh) {
     std::vector<int> parent(mesh.vertices_size());
     std::iota(parent.begin(), parent.end(), 0);

@@ -200,6 +200,9 @@ private:
     PropertyContainer vprops_, hprops_, eprops_, fprops_;
 };
 
+//! Whether interior edge e of \p mesh lies between faces of different labels (false on borders).
+bool is_label_boundary(const SurfaceMesh& mesh, int e);
+
 //! Per vertex of \p mesh, a representative vertex of its connected component (vertices joined
 //! through faces; an isolated or deleted vertex is its own).
 std::vector<int> connected_components(const SurfaceMesh& mesh);

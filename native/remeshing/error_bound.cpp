@@ -71,15 +71,18 @@ std::pair<int, double> nearest_free_edge(const SurfaceMesh& mesh, int f, const V
     return best;
 }
 
-//! The largest squared distance from \p faces' vertices, edge midpoints and centroids to the reference.
-double farthest_sq(const SurfaceMesh& mesh, const AabbTree& reference, const std::vector<int>& faces, double limit_sq) {
+//! The largest squared distance from \p faces' centroids and edge midpoints (and, with
+//! \p vertices, their corners) to the reference.
+double farthest_sq(const SurfaceMesh& mesh, const AabbTree& reference, const std::vector<int>& faces, double limit_sq,
+                   bool vertices) {
     double far = 0;  // found only beyond limit_sq: the bound check sorts the rest out
     for (int g : faces) {
         const auto c = mesh.face_vertices(g);
         const Vec3 &x = mesh.position(c[0]), &y = mesh.position(c[1]), &z = mesh.position(c[2]);
-        for (const Vec3& s :
-             {Vec3((x + y + z) / 3), Vec3(0.5 * (x + y)), Vec3(0.5 * (y + z)), Vec3(0.5 * (z + x)), x, y, z})
-            if (!reference.within(s, std::max(far, limit_sq))) far = reference.closest_point(s).sq_distance;
+        const Vec3 samples[] = {(x + y + z) / 3, 0.5 * (x + y), 0.5 * (y + z), 0.5 * (z + x), x, y, z};
+        for (int k = 0; k < (vertices ? 7 : 4); ++k)
+            if (!reference.within(samples[k], std::max(far, limit_sq)))
+                far = reference.closest_point(samples[k]).sq_distance;
     }
     return far;
 }
@@ -122,10 +125,10 @@ bool shift_towards(SurfaceMesh& mesh, const AabbTree& reference, const Miss& m, 
     const double limit_sq = max_error * max_error;
     std::vector<Vec3> normals;
     for (int g : faces) normals.push_back(mesh.face_normal(g));
-    const double before = farthest_sq(mesh, reference, faces, limit_sq);
+    const double before = farthest_sq(mesh, reference, faces, limit_sq, true);
     const Vec3 step = shift / d * (m.q - m.from);
     for (int k = 0; k < count; ++k) mesh.set_position(ends[k], mesh.position(ends[k]) + step);
-    bool keep = farthest_sq(mesh, reference, faces, limit_sq) <= std::max(before, limit_sq);
+    bool keep = farthest_sq(mesh, reference, faces, limit_sq, true) <= std::max(before, limit_sq);
     // The step is a fraction of the bound, far below the faces' size: a face that turns more
     // than a few degrees is one of a thin fold.
     for (size_t k = 0; k < faces.size() && keep; ++k) keep = mesh.face_normal(faces[k]).dot(normals[k]) > 0.99;
@@ -259,24 +262,17 @@ int insert_missed_points(SurfaceMesh& mesh, const AabbTree& reference, const Poi
             // Onto q unless a face around v turns over, or its faces then leave the reference
             // farther than the bound and than they were (q on another sheet of a thin part):
             // then it stays on the edge.
-            std::vector<std::pair<int, Vec3>> normals;
-            mesh.for_each_face_of_vertex(v, [&](int g) { normals.emplace_back(g, mesh.face_normal(g)); });
-            auto farthest_sq = [&] {  // of the centroids and midpoints of the faces around v
-                double d = 0;
-                for (const auto& [g, n] : normals) {
-                    const auto c = mesh.face_vertices(g);
-                    const Vec3 &x = mesh.position(c[0]), &y = mesh.position(c[1]), &z = mesh.position(c[2]);
-                    for (const Vec3& s :
-                         {Vec3((x + y + z) / 3), Vec3(0.5 * (x + y)), Vec3(0.5 * (y + z)), Vec3(0.5 * (z + x))})
-                        if (!reference.within(s, std::max(d, limit_sq))) d = reference.closest_point(s).sq_distance;
-                }
-                return d;
-            };
-            const double before = farthest_sq();
+            std::vector<int> ring;
+            std::vector<Vec3> normals;
+            mesh.for_each_face_of_vertex(v, [&](int g) {
+                ring.push_back(g);
+                normals.push_back(mesh.face_normal(g));
+            });
+            const double before = farthest_sq(mesh, reference, ring, limit_sq, false);
             const Vec3 p = mesh.position(v);
             mesh.set_position(v, m.q);
-            bool keep = farthest_sq() <= std::max(before, limit_sq);
-            for (const auto& [g, n] : normals) keep = keep && mesh.face_normal(g).dot(n) > 0;
+            bool keep = farthest_sq(mesh, reference, ring, limit_sq, false) <= std::max(before, limit_sq);
+            for (size_t k = 0; k < ring.size(); ++k) keep = keep && mesh.face_normal(ring[k]).dot(normals[k]) > 0;
             if (!keep) mesh.set_position(v, p);
         }
         // A point whose nearest face is as it was stays as near as it was.

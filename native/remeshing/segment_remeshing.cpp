@@ -17,12 +17,6 @@ namespace lwr {
 
 namespace {
 
-bool is_label_boundary(const SurfaceMesh& mesh, int e) {
-    if (mesh.is_border_edge(e)) return false;
-    const int h = SurfaceMesh::halfedge_of_edge(e, 0);
-    return mesh.label(mesh.face(h)) != mesh.label(mesh.face(SurfaceMesh::opposite(h)));
-}
-
 using Key = std::tuple<double, double, double>;
 Key key_of(const Vec3& p) { return {p.x(), p.y(), p.z()}; }
 
