@@ -181,11 +181,40 @@ def corner_angles(V, F):
                      for i in range(3)], axis=1)
 
 
+def _sectors(F, pair_rows, joined):
+    """Per corner of F (index 3 f + i), a label shared by the corners of its vertex that lie in
+    one sector: faces around the vertex joined across the halfedge pairs pair_rows (rows of the
+    halfedge list of input_corners) where joined holds; borders, creases and non-manifold edges
+    bound sectors."""
+    nf = len(F)
+    r1, r2 = pair_rows[:, 0][joined], pair_rows[:, 1][joined]
+
+    def ends(r):  # the corners at the from and to vertices of halfedge row r (k nf + f)
+        f, k = r % nf, r // nf
+        return 3 * f + k, 3 * f + (k + 1) % 3, F[f, k]
+    a1, b1, v1 = ends(r1)
+    a2, b2, v2 = ends(r2)
+    same = v1 == v2  # unoriented neighbours run the same way
+    u = np.concatenate([a1, b1])
+    w = np.concatenate([np.where(same, a2, b2), np.where(same, b2, a2)])
+    label = np.arange(3 * nf)
+    while True:  # smallest label over each sector, with pointer jumping
+        m = np.minimum(label[u], label[w])
+        before = label.copy()
+        np.minimum.at(label, u, m)
+        np.minimum.at(label, w, m)
+        label = label[label]
+        if np.array_equal(label, before):
+            return label
+
+
 def input_corners(V, F, crease_deg, min_angle):
     """(border turns, corners, tips): vertex index arrays of the input (V, F), as described
-    above; tips are border vertices whose angles sum to less than min_angle, which a result that
-    keeps them cannot open. (V, F) is the input as the batch script repairs it, parts touching at
-    a vertex apart (core.split_nonmanifold_vertices), so that each fan's border turns alone."""
+    above; tips are vertices with a sector (a border vertex's fan, or the faces between two of
+    the vertex's creases or borders) whose angles sum to less than min_angle: a result that keeps
+    the vertex, its creases and its borders cannot open it. (V, F) is the input as the batch
+    script repairs it, parts touching at a vertex apart (core.split_nonmanifold_vertices), so that
+    each fan's border turns alone."""
     try:
         F = np.asarray(core.orient_faces(V, F)[0], dtype=np.int64)  # a sharp edge needs agreeing normals
     except ValueError:
@@ -208,11 +237,14 @@ def input_corners(V, F, crease_deg, min_angle):
     pair = first[count == 2]
     bend = _angle_deg(normal[face[order[pair]]], normal[face[order[pair + 1]]])
     sharp = np.bincount(half[order[pair]][bend > crease_deg].ravel(), minlength=n)
-    angle_sum = np.bincount(F.ravel(), weights=corner_angles(V, F).ravel(), minlength=n)
+    angles = corner_angles(V, F).ravel()
+    angle_sum = np.bincount(F.ravel(), weights=angles, minlength=n)
     interior = (np.bincount(F.ravel(), minlength=n) > 0) & (ends == 0)
     cones = interior & (np.abs(360.0 - angle_sum) > CONE_DEFECT_DEG)
+    sector = _sectors(F, np.stack([order[pair], order[pair + 1]], axis=1), bend <= crease_deg)
+    narrow = (np.bincount(sector, weights=angles, minlength=3 * len(F)) < min_angle)[sector]
     return (np.array(sorted(turns), dtype=np.int64), np.nonzero((sharp > 2) | cones)[0],
-            np.nonzero((ends > 0) & (angle_sum < min_angle))[0])
+            np.unique(F.ravel()[narrow]))
 
 
 def nearest_vertex_distance(P, V2):

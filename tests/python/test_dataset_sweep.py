@@ -37,6 +37,16 @@ def test_a_border_tip_sharper_than_the_minimum_angle_is_a_tip():
     assert list(tips) == [1] and 1 in turns
 
 
+def test_a_sector_between_creases_sharper_than_the_minimum_angle_is_a_tip():
+    # CGAL's pyramid: four creases meet at the apex, each face between two of them 27.3 degrees.
+    V = np.array([(-1, -0.5, -0.5), (-1, -0.5, 0.5), (-1, 0.5, 0.5), (-1, 0.5, -0.5), (1, 0, 0)],
+                 dtype=np.float64)
+    F = np.array([(1, 0, 4), (2, 1, 4), (3, 2, 4), (0, 3, 4), (0, 1, 2), (0, 2, 3)], dtype=np.int64)
+    assert list(sweep.input_corners(V, F, 80.0, 30.0)[2]) == [4]
+    assert len(sweep.input_corners(V, F, 80.0, 25.0)[2]) == 0   # 27.3 is not under 25
+    assert len(sweep.input_corners(V, F, 89.0, 30.0)[2]) == 0   # no creases: the apex's fan is 109 degrees
+
+
 def test_a_box_has_its_eight_corners_and_no_border():
     V, F = (np.asarray(x) for x in core.box(2))
     V, F = V.astype(np.float64), F.astype(np.int64)
