@@ -18,6 +18,11 @@
 #include <thread>
 #include <utility>
 
+#if defined(__SSE2__) || defined(_M_X64)
+#include <emmintrin.h>
+#define LWR_LIVEWIRE_SSE2 1
+#endif
+
 namespace lwr {
 
 namespace {
@@ -106,7 +111,10 @@ public:
         const SurfaceMesh& mesh = mesh_;
         node_of_.resize(n_vertices_);
         for (int i = 0; i < n_vertices_; ++i) node_of_[vertex_of_[i]] = i;
-        for (int j = 0; j < k; ++j) t_[j] = double(j + 1) / (k + 1);
+        for (int j = 0; j < k; ++j) {
+            t_[j] = double(j + 1) / (k + 1);
+            t_float_[j] = static_cast<float>(t_[j]);
+        }
         edges_.resize(mesh.edges_size());
         for (int e = 0; e < mesh.edges_size(); ++e) {
             EdgeRecord& r = edges_[e];
@@ -145,6 +153,8 @@ public:
     }
     //! Parameter of point j from the edge's smaller vertex.
     double t(int j) const { return t_[j]; }
+    //! The same in float, padded with zeros: four can be read from any j < k.
+    const float* t_float() const { return t_float_.data(); }
     std::pair<int, int> edge_vertices(int e) const { return {edges_[e].v0, edges_[e].v1}; }
     static Vec3 point_position(const Vec3& p0, const Vec3& p1, double t) { return (1 - t) * p0 + t * p1; }
 
@@ -213,6 +223,7 @@ private:
     SurfaceMesh mesh_;
     int k_ = 0, n_vertices_ = 0;
     std::array<double, kMaxSteinerPoints> t_{};
+    std::array<float, kMaxSteinerPoints + 3> t_float_{};
     // Per edge: vertices v0 < v1, and per side (face of the halfedge v0 -> v1, then of v1 -> v0)
     // the opposite corner and the face's edges from it to v0 and to v1 (-1 on a border), so that
     // a point's neighbours come from one record instead of a walk through the halfedges.
@@ -394,9 +405,29 @@ float float_below(double x) {
     return double(f) > x ? std::nextafter(f, 0.0f) : f;
 }
 
+// Unreached entries past the last node, so that four distances can be read from any node.
+constexpr int kDistancePadding = 3;
+
+#if LWR_LIVEWIRE_SSE2
+// x0 + (x1 + x2), the order of Eigen's dot() and squaredNorm() of a Vector3f, four lanes at once.
+inline __m128 dot3(__m128 x0, __m128 y0, __m128 x1, __m128 y1, __m128 x2, __m128 y2) {
+    return _mm_add_ps(_mm_mul_ps(x0, y0), _mm_add_ps(_mm_mul_ps(x1, y1), _mm_mul_ps(x2, y2)));
+}
+inline __m128 splat(float x) { return _mm_set1_ps(x); }
+// interpolated_squared_norm() of metric.h for four steps (ex, ey, ez) with squared norms sq, at
+// the site between a0 and a1 at t (per lane): the same operations in the same order.
+inline __m128 interpolated_squared_norm4(const Eigen::Vector3f& a0, const Eigen::Vector3f& a1, __m128 t, __m128 ex,
+                                         __m128 ey, __m128 ez, __m128 sq) {
+    const __m128 p0 = dot3(splat(a0.x()), ex, splat(a0.y()), ey, splat(a0.z()), ez);
+    const __m128 p1 = dot3(splat(a1.x()), ex, splat(a1.y()), ey, splat(a1.z()), ez);
+    const __m128 w0 = _mm_mul_ps(_mm_mul_ps(_mm_sub_ps(splat(1.0f), t), p0), p0);
+    return _mm_sub_ps(_mm_sub_ps(sq, w0), _mm_mul_ps(_mm_mul_ps(t, p1), p1));
+}
+#endif
+
 // Starts a search from `source`: Dijkstra with a bucket queue, run by advance().
 void start(const SteinerGraph& g, const SearchField& field, int source, Search& s) {
-    s.dist.assign(g.size(), kUnreached);
+    s.dist.assign(g.size() + kDistancePadding, kUnreached);
     s.pred.assign(g.size(), -1);
     s.queue.reset(field.bucket_width, g.longest_arc());
     s.dist[source] = 0;
@@ -446,6 +477,36 @@ bool advance(const SteinerGraph& g, const SearchField& field, int stop_at, size_
             const int first = g.first_point(e);
             const VertexSite &s0 = sites[v0], &s1 = sites[v1];
             const Eigen::Vector3f base = (s0.p - su.p).cast<float>(), along = (s1.p - s0.p).cast<float>();
+#if LWR_LIVEWIRE_SSE2
+            // Four points at a time, settled or not: arc_cost's arithmetic in four lanes costs
+            // less than its scalar form for the two or three unsettled points an edge has on
+            // average. A settled point's distance is <= d <= d + cost, so it is not relaxed.
+            for (int j = j0; j1 - j0 > 1 && j < j1; j += 4) {
+                const __m128 t = _mm_loadu_ps(g.t_float() + j);
+                const __m128 ex = _mm_add_ps(splat(base.x()), _mm_mul_ps(t, splat(along.x())));
+                const __m128 ey = _mm_add_ps(splat(base.y()), _mm_mul_ps(t, splat(along.y())));
+                const __m128 ez = _mm_add_ps(splat(base.z()), _mm_mul_ps(t, splat(along.z())));
+                const __m128 sq = dot3(ex, ex, ey, ey, ez, ez);
+                const __m128 qa = interpolated_squared_norm4(su.a0, su.a1, splat(su.t), ex, ey, ez, sq);
+                const __m128 qb = interpolated_squared_norm4(s0.a, s1.a, t, ex, ey, ez, sq);
+                const __m128 zero = _mm_setzero_ps();
+                const __m128 cost = _mm_mul_ps(
+                    splat(0.5f), _mm_add_ps(_mm_sqrt_ps(_mm_max_ps(qa, zero)), _mm_sqrt_ps(_mm_max_ps(qb, zero))));
+                const __m128 nd = _mm_add_ps(splat(d), cost);
+                int lower = _mm_movemask_ps(_mm_cmplt_ps(nd, _mm_loadu_ps(dist + first + j)));
+                lower &= (1 << std::min(4, j1 - j)) - 1;
+                if (!lower) continue;
+                alignas(16) float lanes[4];
+                _mm_store_ps(lanes, nd);
+                for (; lower; lower &= lower - 1) {
+                    const int i = __builtin_ctz(static_cast<unsigned>(lower)), v = first + j + i;
+                    dist[v] = lanes[i];
+                    pred[v] = u;
+                    queue.push(lanes[i], v);
+                }
+            }
+            if (j1 - j0 > 1) return;
+#endif
             for (int j = j0; j < j1; ++j)
                 if (dist[first + j] > d) {
                     const float t = g.t(j);

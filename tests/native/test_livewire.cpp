@@ -492,14 +492,15 @@ double curve_cost(const Curve& c, const MetricField& field) {
 
 // The implicit graph and float search give the shortest paths of the graph as defined: a traced
 // piece costs what a double Dijkstra on the explicit graph finds, under the variant it took.
-// On an open cylinder (borders) and a box (creases), for several Steiner point counts.
+// On an open cylinder (borders) and a box (creases), for several Steiner point counts (the
+// search relaxes the points of an edge four at a time).
 TEST(LiveWire, TracesAreShortestPathsOfTheSteinerGraph) {
     for (const MeshArrays& m : {cylinder(1.0, 2.0, 16, 6), box(4)}) {
         const SurfaceMesh mesh = SurfaceMesh::from_arrays(m.V, m.F);
         const Curvature c = principal_curvatures(mesh);
         const std::vector<MetricField> fields = {anisotropic_metric(c, PrincipalDirection::Max),
                                                  anisotropic_metric(c, PrincipalDirection::Min)};
-        for (int k : {0, 1, 3}) {
+        for (int k : {0, 1, 3, 5}) {  // 5: more points on an edge than one group of four
             LiveWireOptions o;
             o.steiner_points = k;
             const LiveWire lw(m.V, m.F, o);
