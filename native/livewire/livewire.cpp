@@ -476,12 +476,16 @@ bool advance(const SteinerGraph& g, const SearchField& field, int stop_at, size_
         auto on_points = [&](int e, int j0, int j1, int v0, int v1) {
             const int first = g.first_point(e);
             const VertexSite &s0 = sites[v0], &s1 = sites[v1];
-            const Eigen::Vector3f base = (s0.p - su.p).cast<float>(), along = (s1.p - s0.p).cast<float>();
 #if LWR_LIVEWIRE_SSE2
             // Four points at a time, settled or not: arc_cost's arithmetic in four lanes costs
             // less than its scalar form for the two or three unsettled points an edge has on
             // average. A settled point's distance is <= d <= d + cost, so it is not relaxed.
             for (int j = j0; j1 - j0 > 1 && j < j1; j += 4) {
+                // Nothing to pay for when every point is settled (distance <= d).
+                const __m128 known = _mm_loadu_ps(dist + first + j);
+                const int lanes_in = (1 << std::min(4, j1 - j)) - 1;
+                if (!(_mm_movemask_ps(_mm_cmpgt_ps(known, splat(d))) & lanes_in)) continue;
+                const Eigen::Vector3f base = (s0.p - su.p).cast<float>(), along = (s1.p - s0.p).cast<float>();
                 const __m128 t = _mm_loadu_ps(g.t_float() + j);
                 const __m128 ex = _mm_add_ps(splat(base.x()), _mm_mul_ps(t, splat(along.x())));
                 const __m128 ey = _mm_add_ps(splat(base.y()), _mm_mul_ps(t, splat(along.y())));
@@ -493,8 +497,7 @@ bool advance(const SteinerGraph& g, const SearchField& field, int stop_at, size_
                 const __m128 cost = _mm_mul_ps(
                     splat(0.5f), _mm_add_ps(_mm_sqrt_ps(_mm_max_ps(qa, zero)), _mm_sqrt_ps(_mm_max_ps(qb, zero))));
                 const __m128 nd = _mm_add_ps(splat(d), cost);
-                int lower = _mm_movemask_ps(_mm_cmplt_ps(nd, _mm_loadu_ps(dist + first + j)));
-                lower &= (1 << std::min(4, j1 - j)) - 1;
+                int lower = _mm_movemask_ps(_mm_cmplt_ps(nd, known)) & lanes_in;
                 if (!lower) continue;
                 alignas(16) float lanes[4];
                 _mm_store_ps(lanes, nd);
@@ -507,6 +510,7 @@ bool advance(const SteinerGraph& g, const SearchField& field, int stop_at, size_
             }
             if (j1 - j0 > 1) return;
 #endif
+            const Eigen::Vector3f base = (s0.p - su.p).cast<float>(), along = (s1.p - s0.p).cast<float>();
             for (int j = j0; j < j1; ++j)
                 if (dist[first + j] > d) {
                     const float t = g.t(j);
