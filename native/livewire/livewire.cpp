@@ -23,6 +23,12 @@
 #define LWR_LIVEWIRE_SSE2 1
 #endif
 
+#if defined(__GNUC__) || defined(__clang__)
+#define LWR_LAMBDA_INLINE __attribute__((always_inline))
+#else
+#define LWR_LAMBDA_INLINE
+#endif
+
 namespace lwr {
 
 namespace {
@@ -472,8 +478,9 @@ bool advance(const SteinerGraph& g, const SearchField& field, int stop_at, size_
             const VertexSite& sw = sites[w];
             relax(w, arc_cost(su, sw.a, sw.a, 0.0f, (sw.p - su.p).cast<float>()));
         };
-        // The steps to the points of one edge, p0 + t (p1 - p0) - su.p, from two vectors.
-        auto on_points = [&](int e, int j0, int j1, int v0, int v1) {
+        // The steps to the points of one edge, p0 + t (p1 - p0) - su.p, from two vectors. Inline:
+        // a call per edge (six to eight per pop) cost more than the registers it frees.
+        auto on_points = [&](int e, int j0, int j1, int v0, int v1) LWR_LAMBDA_INLINE {
             const int first = g.first_point(e);
             const VertexSite &s0 = sites[v0], &s1 = sites[v1];
 #if LWR_LIVEWIRE_SSE2
