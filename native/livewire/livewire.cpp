@@ -508,8 +508,9 @@ bool advance(const SteinerGraph& g, const SearchField& field, int stop_at, size_
                 if (!lower) continue;
                 alignas(16) float lanes[4];
                 _mm_store_ps(lanes, nd);
-                for (; lower; lower &= lower - 1) {
-                    const int i = __builtin_ctz(static_cast<unsigned>(lower)), v = first + j + i;
+                for (int i = 0; i < 4; ++i) {
+                    if (!(lower >> i & 1)) continue;
+                    const int v = first + j + i;
                     dist[v] = lanes[i];
                     pred[v] = u;
                     queue.push(lanes[i], v);
