@@ -204,18 +204,21 @@ int insert_missed_points(SurfaceMesh& mesh, const AabbTree& reference, const Poi
         // moved onto their projections (those may lie nearer another part of the mesh: a thin part).
         const int ne = mesh.edges_size(), nf = mesh.faces_size();
         auto measured = [&](int f) { return changed.empty() || (f != kInvalid && changed[f]); };
-        std::vector<ClosestPoint> back(ne + nf);
-        parallel_for(ne + nf, [&](int i) {
-            Vec3 p;
-            if (i < ne) {
-                if (!measured(mesh.face(2 * i)) && !measured(mesh.face(2 * i + 1))) return;
-                p = 0.5 * (mesh.position(mesh.to_vertex(2 * i)) + mesh.position(mesh.to_vertex(2 * i + 1)));
-            } else {
-                if (!measured(i - ne)) return;
-                const auto t = mesh.face_vertices(i - ne);
-                p = (mesh.position(t[0]) + mesh.position(t[1]) + mesh.position(t[2])) / 3;
+        std::vector<ClosestPoint> back(ne + nf);  // edges, then faces
+        // Face by face, each edge with the face of its first halfedge (else its other): a face's
+        // centroid and its edges' midpoints lie on the same few reference triangles, which the
+        // tree tries first (its last answer).
+        parallel_for(nf, [&](int f) {
+            const int h0 = mesh.halfedge_of_face(f);
+            const auto t = mesh.face_vertices(f);
+            const Vec3 centroid = (mesh.position(t[0]) + mesh.position(t[1]) + mesh.position(t[2])) / 3;
+            if (measured(f) && !reference.within(centroid, limit_sq)) back[ne + f] = reference.closest_point(centroid);
+            for (int h : {h0, mesh.next(h0), mesh.prev(h0)}) {
+                const int e = SurfaceMesh::edge(h), f0 = mesh.face(2 * e), f1 = mesh.face(2 * e + 1);
+                if ((f0 != kInvalid ? f0 : f1) != f || (!measured(f0) && !measured(f1))) continue;
+                const Vec3 p = 0.5 * (mesh.position(mesh.to_vertex(2 * e)) + mesh.position(mesh.to_vertex(2 * e + 1)));
+                if (!reference.within(p, limit_sq)) back[e] = reference.closest_point(p);
             }
-            if (!reference.within(p, limit_sq)) back[i] = reference.closest_point(p);
         });
         for (int i = 0; i < ne + nf; ++i)
             if (back[i].sq_distance > limit_sq) {
