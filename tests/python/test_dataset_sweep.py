@@ -61,3 +61,26 @@ def test_surface_distance_is_to_the_nearest_point_of_the_triangle():
     d = sweep.surface_distance(P, V, F)
     assert np.allclose(d, [2.0, 2.0, np.sqrt(2.0)])
     assert np.allclose(sweep.nearest_vertex_distance(P, V), [np.sqrt(4 + 0.25 + 0.0625), np.sqrt(4 + 0.25), np.sqrt(2)])
+
+
+def cone_fan(half_angle_deg, turn_deg, faces=4):
+    """A border vertex 0 whose faces fan over a cone of the given half angle, turning by turn_deg
+    about its axis: at 90 degrees a flat wedge, narrower a sheet's tip that rolls up."""
+    a, phi = np.radians(half_angle_deg), np.radians(np.linspace(0, turn_deg, faces + 1))
+    ring = np.stack([np.sin(a) * np.cos(phi), np.sin(a) * np.sin(phi), np.full_like(phi, np.cos(a))], 1)
+    V = np.vstack([np.zeros((1, 3)), ring])
+    F = np.array([(0, k + 1, k + 2) for k in range(faces)], dtype=np.int64)
+    return V, F
+
+
+def test_a_rolled_border_tip_opens_less_than_its_angle_sum():
+    import border_tips
+
+    V, F = cone_fan(15, 270)
+    angle_sum = sweep.corner_angles(V, F)[:, 0].sum()
+    opening, split, reach = border_tips.reach(V, F, 0, border_tips.border_neighbours(F, len(V))[0], angle_sum)
+    assert angle_sum > 60 and opening < 22 and split < 28 and reach < 30   # no result keeping 0 reaches 30
+    V, F = cone_fan(90, 66)
+    angle_sum = sweep.corner_angles(V, F)[:, 0].sum()
+    opening, split, reach = border_tips.reach(V, F, 0, border_tips.border_neighbours(F, len(V))[0], angle_sum)
+    assert np.isclose(opening, 66) and np.isclose(split, 33, atol=0.1) and np.isclose(reach, 66)
