@@ -35,6 +35,8 @@ Points reference_samples(const Points& V, const Faces& F, double max_error) {
         const Vec3 pa = V.row(e.a).transpose(), pb = V.row(e.b).transpose();
         const int k = static_cast<int>(std::ceil(e.length / spacing));
         for (int j = 1; j < k; ++j) extra.push_back(pa + static_cast<double>(j) / k * (pb - pa));
+        // And the midpoint, where a remesh that rounds the bend between two points cuts it deepest.
+        if (k % 2) extra.push_back(0.5 * (pa + pb));
     }
     Points out(V.rows() + static_cast<Eigen::Index>(extra.size()), 3);
     out.topRows(V.rows()) = V;

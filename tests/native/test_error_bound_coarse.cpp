@@ -49,7 +49,7 @@ TEST(ErrorBoundCoarse, ABentFanOfSixFacesIsRemeshedWithinTheBound) {
 TEST(ErrorBoundCoarse, ReferenceSamplesLieAlongCoarseBendsAtTheSpacing) {
     // Two triangles folded by 90 degrees along their shared edge 0-2 (length sqrt 2): a chord
     // over the mean edge length (1.08) cuts the fold by 0.38, beyond the bound 0.05, so the fold
-    // gets points 2 * 0.05 apart; the borders are no bends. The vertices come
+    // gets points 2 * 0.05 apart and its midpoint; the borders are no bends. The vertices come
     // first, as given.
     Points V(4, 3);
     V << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0.5, 0.5, std::sqrt(0.5);
@@ -57,11 +57,11 @@ TEST(ErrorBoundCoarse, ReferenceSamplesLieAlongCoarseBendsAtTheSpacing) {
     F << 0, 1, 2, 0, 2, 3;
     const Points S = reference_samples(V, F, 0.05);
     EXPECT_EQ(S.topRows(4), V);
-    ASSERT_EQ(S.rows(), 4 + 14);  // ceil(sqrt 2 / 0.1) = 15 pieces
+    ASSERT_EQ(S.rows(), 4 + 14 + 1);  // ceil(sqrt 2 / 0.1) = 15 pieces, and the midpoint
     for (Eigen::Index i = 4; i < S.rows(); ++i) {
         EXPECT_NEAR(S(i, 0), S(i, 1), 1e-12) << "sample " << i;
         EXPECT_NEAR(S(i, 2), 0, 1e-12) << "sample " << i;
-        EXPECT_NEAR(S(i, 0), (i - 3) / 15.0, 1e-12) << "sample " << i;
+        EXPECT_NEAR(S(i, 0), i < S.rows() - 1 ? (i - 3) / 15.0 : 0.5, 1e-12) << "sample " << i;
     }
     // A bound beyond the fold's cut, or none: the vertices. One that the cut exceeds by less
     // than kFeatureCutBounds still gets the points (a dense mesh's crease, cut between its
@@ -69,6 +69,23 @@ TEST(ErrorBoundCoarse, ReferenceSamplesLieAlongCoarseBendsAtTheSpacing) {
     EXPECT_EQ(reference_samples(V, F, 0.4).rows(), 4);
     EXPECT_EQ(reference_samples(V, F, 0.2).rows(), 4 + 3);  // ceil(sqrt 2 / 0.4) = 4 pieces
     EXPECT_EQ(reference_samples(V, F, INFINITY).rows(), 4);
+}
+
+TEST(ErrorBoundCoarse, ReferenceSamplesHoldEachBendsMidpoint) {
+    // The fold under bounds whose spacing divides it into an odd number of pieces (15 at 0.05,
+    // 3 at 0.25): its midpoint, where a remesh that cuts the fold between two samples cuts it
+    // deepest, is a sample all the same.
+    Points V(4, 3);
+    V << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0.5, 0.5, std::sqrt(0.5);
+    Faces F(2, 3);
+    F << 0, 1, 2, 0, 2, 3;
+    for (const double bound : {0.05, 0.25}) {
+        const Points S = reference_samples(V, F, bound);
+        bool midpoint = false;
+        for (Eigen::Index i = 4; i < S.rows(); ++i)
+            midpoint |= (S.row(i) - Eigen::RowVector3d(0.5, 0.5, 0)).norm() < 1e-12;
+        EXPECT_TRUE(midpoint) << "bound " << bound << ", " << S.rows() - 4 << " points";
+    }
 }
 
 TEST(ErrorBoundCoarse, ReferenceSamplesScaleWithTheMeshNotTheBound) {
