@@ -46,8 +46,9 @@ private:
 //! points kReferenceSpacingBounds * \p max_error apart along its edges bent so much that a
 //! chord over their length (at most the mean edge length) would cut them beyond max_error
 //! (bend_cut(); scale_features()' measure), and those edges' midpoints: a coarse reference's
-//! bends, and a dense one's creases. Between its vertices the mesh has no samples of its own that keep such a bend (a
-//! remesh of a few large faces, or one that rounds a crease), and a move could cut it unseen.
+//! bends, and a dense one's creases. Between its vertices the mesh has no samples of its own
+//! that keep such a bend (a remesh of a few large faces, or one that rounds a crease), and a
+//! move could cut it unseen.
 //! Without a finite bound > 0: the vertices.
 Points reference_samples(const Points& V, const Faces& F, double max_error);
 //! reference_samples()' spacing, in error bounds, while the points number at most
