@@ -33,10 +33,6 @@ from dataset_sweep import C, core  # noqa: E402
 SPLIT_STEPS = 2001  # directions tried per face of the wedge
 
 
-def _angle(a, b):
-    return float(np.degrees(np.arctan2(np.linalg.norm(np.cross(a, b)), np.dot(a, b))))
-
-
 def border_neighbours(F, n):
     """Per border vertex of (V, F) with exactly two border edges, its two border neighbours."""
     half = np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]])
@@ -54,7 +50,7 @@ def reach(V, F, v, ends, angle_sum):
     """(opening, split, reach) at border vertex v of the input with border neighbours ends."""
     c = V[v]
     d1, d2 = V[ends[0]] - c, V[ends[1]] - c
-    opening = _angle(d1, d2)
+    opening = float(ds._angle_deg(d1, d2))
     split = 0.0
     t = np.linspace(0, 1, SPLIT_STEPS)[:, None]
     for f in F[(F == v).any(1)]:
@@ -82,18 +78,13 @@ def main():
     angles_in = ds.corner_angles(V, F)
     sum_in = np.bincount(F.ravel(), weights=angles_in.ravel(), minlength=len(V))
     # each result vertex at an input vertex (within the sweep's SAME_POINT), else -1
-    dist, at = np.full(len(V2), np.inf), np.full(len(V2), -1)
-    for i in range(0, len(V), 256):
-        block = np.sqrt(((V2[:, None, :] - V[None, i:i + 256]) ** 2).sum(-1))
-        j = block.argmin(1)
-        nearer = block[np.arange(len(V2)), j] < dist
-        dist[nearer], at[nearer] = block[np.arange(len(V2)), j][nearer], i + j[nearer]
+    dist, at = ds.nearest_vertex(V2, V)
     at[dist > ds.SAME_POINT * diagonal] = -1
     turn_set, corner_set = set(turns.tolist()), set(corners.tolist())
     border_in = border_neighbours(F, len(V))
     border_out = border_neighbours(F2, len(V2))
-    sum_out = np.bincount(F2.ravel(), weights=ds.corner_angles(V2, F2).ravel(), minlength=len(V2))
     angles = ds.corner_angles(V2, F2)
+    sum_out = np.bincount(F2.ravel(), weights=angles.ravel(), minlength=len(V2))
     shown = 0
     at_tip = np.isin(at, tips) & (at >= 0)
     for f in np.nonzero(((angles < args.min_angle) & ~at_tip[F2]).any(1))[0]:

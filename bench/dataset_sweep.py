@@ -247,11 +247,18 @@ def input_corners(V, F, crease_deg, min_angle):
             np.unique(F.ravel()[narrow]))
 
 
-def nearest_vertex_distance(P, V2):
-    out = np.empty(len(P))
+def nearest_vertex(P, V2):
+    """Per point of P, the distance to the nearest vertex of V2 and that vertex's index."""
+    dist, index = np.empty(len(P)), np.empty(len(P), dtype=np.int64)
     for i in range(0, len(P), 256):  # blocks keep the distance matrix small
-        out[i:i + 256] = np.sqrt(((P[i:i + 256, None, :] - V2[None]) ** 2).sum(-1).min(1))
-    return out
+        block = ((P[i:i + 256, None, :] - V2[None]) ** 2).sum(-1)
+        index[i:i + 256] = block.argmin(1)
+        dist[i:i + 256] = np.sqrt(block[np.arange(len(block)), index[i:i + 256]])
+    return dist, index
+
+
+def nearest_vertex_distance(P, V2):
+    return nearest_vertex(P, V2)[0]
 
 
 def surface_distance(P, V2, F2):
