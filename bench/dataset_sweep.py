@@ -394,11 +394,12 @@ def summary(rows):
     passed = [r for r in near if r.get("theta_min") is not None and r["theta_min"] >= PASS_THETA]
     tipped = [r["mesh"] for r in near if r not in passed and r.get("theta_rest") is not None
               and r["theta_rest"] >= PASS_THETA]
+    silent = [r["mesh"] for r in ok if r not in passed and not r.get("warnings")]
     moved = [r["mesh"] for r in checked if r["turns_moved"]]
     far = [r["mesh"] for r in checked if r["corners_far"]]
     return ("%d meshes: %d ok, %d errors, %d timeouts%s; %d under %d faces over %g s; "
             "theta_min >= %g and Hausdorff <= %g %%: %d of %d results (and %d more but at the "
-            "input's tips sharper than %g degrees%s); "
+            "input's tips sharper than %g degrees%s; %d of the rest without a WARNING%s); "
             "bound missed on %d (%d without a WARNING); border turns over %g deg: %d on %d "
             "meshes, %d moved%s; corners: %d on %d meshes, %d beyond the bound%s; "
             "theta_min median %s; slowest %s" % (
@@ -406,6 +407,7 @@ def summary(rows):
                 " (%s)" % ", ".join(timeouts) if timeouts else "", len(slow), SLOW_FACES,
                 SLOW_SECONDS, PASS_THETA, PASS_HAUSDORFF, len(passed), len(ok), len(tipped),
                 PASS_THETA, ": %s" % ", ".join(tipped) if tipped else "",
+                len(silent), " (%s)" % ", ".join(silent) if silent else "",
                 len(missed), len(unwarned), TURN_DEG,
                 sum(r["turns"] for r in checked), sum(1 for r in checked if r["turns"]),
                 sum(r["turns_moved"] for r in checked), " (%s)" % ", ".join(moved) if moved else "",

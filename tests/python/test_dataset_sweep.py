@@ -84,3 +84,13 @@ def test_a_rolled_border_tip_opens_less_than_its_angle_sum():
     angle_sum = sweep.corner_angles(V, F)[:, 0].sum()
     opening, split, reach = border_tips.reach(V, F, 0, border_tips.border_neighbours(F, len(V))[0], angle_sum)
     assert np.isclose(opening, 66) and np.isclose(split, 33, atol=0.1) and np.isclose(reach, 66)
+
+
+def test_the_summary_names_a_failing_result_that_printed_no_warning():
+    def row(mesh, theta, hausdorff, warnings):
+        return {"mesh": mesh, "status": "ok", "faces": 100, "seconds": 1.0, "theta_min": theta,
+                "hausdorff": hausdorff, "bound_met": True, "warnings": warnings, "turns": None}
+    rows = [row("good", 31.0, 0.1, 0), row("said", 20.0, 0.1, 1), row("silent", 20.0, 0.1, 0)]
+    line = sweep.summary(rows)
+    assert "1 of 3 results" in line
+    assert "1 of the rest without a WARNING (silent)" in line
