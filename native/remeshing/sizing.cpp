@@ -110,6 +110,10 @@ SizingField::SizingField(Points V, Faces F, std::vector<double> base, double min
     adjacency_.resize(adjacency_start_[n]);
     std::vector<int> fill(adjacency_start_.begin(), adjacency_start_.end() - 1);
     for (const auto& e : edges_) adjacency_[fill[e[0]]++] = e[1], adjacency_[fill[e[1]]++] = e[0];
+    adjacency_length_.resize(adjacency_.size());
+    for (int i = 0; i < n; ++i)
+        for (int k = adjacency_start_[i]; k < adjacency_start_[i + 1]; ++k)
+            adjacency_length_[k] = (row(V_, i) - row(V_, adjacency_[k])).norm();
     area_.resize(F_.rows());
     for (Eigen::Index f = 0; f < F_.rows(); ++f)
         area_[f] = 0.5 * (row(V_, F_(f, 1)) - row(V_, F_(f, 0))).cross(row(V_, F_(f, 2)) - row(V_, F_(f, 0))).norm();
@@ -207,23 +211,30 @@ void SizingField::scale_base(double s) {
 }
 
 // size(i) = min over reference vertices j of base(j) factor(j) + gradation * path length(i, j):
-// a shortest-path problem with every vertex a source (Dijkstra).
+// a shortest-path problem with every vertex a source (Dijkstra). Only the vertices that lower a
+// neighbour start in the queue: one that lowers none keeps its own length, and so do its
+// neighbours as far as it is concerned (they only go down meanwhile). Sums of non-negative steps
+// round monotonically, so the result is the least path sum whatever the order of the updates.
 void SizingField::grade() {
     const int n = static_cast<int>(V_.rows());
     size_.resize(n);
+    for (int i = 0; i < n; ++i) size_[i] = std::max(min_size_, base_[i] * factor_[i]);
     using Entry = std::pair<double, int>;
-    std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
-    for (int i = 0; i < n; ++i) {
-        size_[i] = std::max(min_size_, base_[i] * factor_[i]);
-        queue.emplace(size_[i], i);
-    }
+    std::vector<Entry> active;
+    for (int i = 0; i < n; ++i)
+        for (int k = adjacency_start_[i]; k < adjacency_start_[i + 1]; ++k)
+            if (size_[i] + gradation_ * adjacency_length_[k] < size_[adjacency_[k]]) {
+                active.emplace_back(size_[i], i);
+                break;
+            }
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue(std::greater<>(), std::move(active));
     while (!queue.empty()) {
         const auto [s, i] = queue.top();
         queue.pop();
         if (s > size_[i]) continue;
         for (int k = adjacency_start_[i]; k < adjacency_start_[i + 1]; ++k) {
             const int j = adjacency_[k];
-            const double candidate = s + gradation_ * (row(V_, i) - row(V_, j)).norm();
+            const double candidate = s + gradation_ * adjacency_length_[k];
             if (candidate < size_[j]) {
                 size_[j] = candidate;
                 queue.emplace(candidate, j);

@@ -125,6 +125,7 @@ private:
     std::vector<double> base_, factor_, size_, area_;  // area_ per reference face
     double min_factor_, min_size_, gradation_;
     std::vector<int> adjacency_start_, adjacency_;  // reference vertex neighbours (CSR)
+    std::vector<double> adjacency_length_;          // per adjacency_ entry: the edge's length
     std::vector<std::array<int, 2>> edges_;         // unique reference edges
     std::vector<double> cut_;                       // per edge: ReferenceEdge::cut
     std::vector<double> length_;                    // per edge: ReferenceEdge::length

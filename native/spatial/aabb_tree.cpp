@@ -247,6 +247,11 @@ AabbTree::AabbTree(const Points& V, const Faces& F) : id_(++tree_count) {
         Vec3 lo, hi;
         int first, count;
     };
+    struct Keyed {
+        double key;
+        int index;
+    };
+    std::vector<Keyed> keyed(m);
     std::vector<BuildNode> build;
     build.reserve(2 * (m / kLeafSize + 1));
     build.push_back({Vec3::Zero(), Vec3::Zero(), 0, static_cast<int>(m)});
@@ -276,8 +281,12 @@ AabbTree::AabbTree(const Points& V, const Faces& F) : id_(++tree_count) {
         int axis = 0;
         (chi - clo).maxCoeff(&axis);
         const int mid = first + count / 2;
-        std::nth_element(order.begin() + first, order.begin() + mid, order.begin() + first + count,
-                         [&](int x, int y) { return centroid[x][axis] < centroid[y][axis]; });
+        // The same comparisons as on the indices with their centroids looked up, so the same
+        // order, but on keys side by side.
+        for (int s = first; s < first + count; ++s) keyed[s] = {centroid[order[s]][axis], order[s]};
+        std::nth_element(keyed.begin() + first, keyed.begin() + mid, keyed.begin() + first + count,
+                         [](const Keyed& x, const Keyed& y) { return x.key < y.key; });
+        for (int s = first; s < first + count; ++s) order[s] = keyed[s].index;
         const int left = static_cast<int>(build.size());
         build.push_back({Vec3::Zero(), Vec3::Zero(), first, mid - first});
         build.push_back({Vec3::Zero(), Vec3::Zero(), mid, first + count - mid});
@@ -317,6 +326,7 @@ AabbTree::AabbTree(const Points& V, const Faces& F) : id_(++tree_count) {
     // Freed before the corners are copied: the build's peak memory is then about the tree's own.
     std::vector<BuildNode>().swap(build);
     std::vector<Vec3>().swap(centroid);
+    std::vector<Keyed>().swap(keyed);
 
     corners_.reserve(3 * m);
     face_.reserve(m);
