@@ -36,7 +36,13 @@ AngleRange triangle_angle_range(const Vec3& a, const Vec3& b, const Vec3& c) {
     return {std::atan2(twice_area, hi) * (180.0 / M_PI), std::atan2(twice_area, lo) * (180.0 / M_PI)};
 }
 
-double triangle_min_angle(const Vec3& a, const Vec3& b, const Vec3& c) { return triangle_angle_range(a, b, c).min; }
+double triangle_min_angle(const Vec3& a, const Vec3& b, const Vec3& c) {
+    // triangle_angle_range()'s lower end without the atan2 of the upper one.
+    const Vec3 ab = b - a, bc = c - b, ca = a - c;
+    if (ab.squaredNorm() == 0 || bc.squaredNorm() == 0 || ca.squaredNorm() == 0) return 0.0;
+    const double twice_area = ab.cross(ca).norm();
+    return std::atan2(twice_area, std::max({-ab.dot(ca), -bc.dot(ab), -ca.dot(bc)})) * (180.0 / M_PI);
+}
 
 namespace {
 
