@@ -266,7 +266,8 @@ Vec3 SizingField::sample_point(int i, int j, int k) const {
 ErrorSample SizingField::cap_by_error(const SurfaceMesh& mesh, double target, bool fixed_count, double coarse_cut) {
     const int n = static_cast<int>(V_.rows()), ne = static_cast<int>(edges_.size());
     const int groups = n + ne;
-    const AabbTree current(mesh.points(), mesh.faces());
+    // Only its distances are read: the tree of cheaper splits gives the same.
+    const AabbTree current(mesh.points(), mesh.faces(), AabbTree::Split::Middle);
     if (distance_.empty()) distance_.assign(groups, -1.0);
     ++calls_;
     parallel_for(groups, [&](int i) {

@@ -25,9 +25,13 @@ namespace lwr {
 namespace {
 
 constexpr int kLeafSize = 4;
-// Median splits halve the range, so depth <= log2(INT_MAX) + 1 and a DFS stack never holds more
-// than depth + 1 entries.
-constexpr int kStackSize = 64;
+// Every split leaves each side at least a quarter of the range (median splits halve it), so
+// depth <= log(INT_MAX / 3) / log(4 / 3) + 1 < 80 and a DFS stack never holds more than depth + 1
+// entries.
+constexpr int kStackSize = 80;
+// A middle split whose smaller side would hold less than this fraction of the range is a
+// median split instead (it bounds the depth).
+constexpr int kMinSideFraction = 4;
 
 // Outward rounding to float, so that the float box contains the double one.
 float float_below(double x) {
@@ -220,7 +224,7 @@ Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, cons
     return closest_on_triangle(p, a, b, c, bary);
 }
 
-AabbTree::AabbTree(const Points& V, const Faces& F) : id_(++tree_count) {
+AabbTree::AabbTree(const Points& V, const Faces& F, Split split) : id_(++tree_count) {
     const Eigen::Index m = F.rows();
     if (m == 0) throw std::invalid_argument("AabbTree: the mesh has no faces");
     if (m > std::numeric_limits<int>::max() / 3) throw std::invalid_argument("AabbTree: too many faces");
@@ -280,12 +284,22 @@ AabbTree::AabbTree(const Points& V, const Faces& F) : id_(++tree_count) {
         // The longest axis of the centroids' box separates them best.
         int axis = 0;
         (chi - clo).maxCoeff(&axis);
-        const int mid = first + count / 2;
+        int mid = first + count / 2;
         // The same comparisons as on the indices with their centroids looked up, so the same
         // order, but on keys side by side.
         for (int s = first; s < first + count; ++s) keyed[s] = {centroid[order[s]][axis], order[s]};
-        std::nth_element(keyed.begin() + first, keyed.begin() + mid, keyed.begin() + first + count,
-                         [](const Keyed& x, const Keyed& y) { return x.key < y.key; });
+        bool median = split == Split::Median;
+        if (!median) {  // one pass: the centroids below the middle of their box go left
+            const double middle = 0.5 * (clo[axis] + chi[axis]);
+            mid = static_cast<int>(std::partition(keyed.begin() + first, keyed.begin() + first + count,
+                                                  [&](const Keyed& x) { return x.key < middle; }) -
+                                   keyed.begin());
+            median = std::min(mid - first, first + count - mid) < count / kMinSideFraction;
+            if (median) mid = first + count / 2;
+        }
+        if (median)
+            std::nth_element(keyed.begin() + first, keyed.begin() + mid, keyed.begin() + first + count,
+                             [](const Keyed& x, const Keyed& y) { return x.key < y.key; });
         for (int s = first; s < first + count; ++s) order[s] = keyed[s].index;
         const int left = static_cast<int>(build.size());
         build.push_back({Vec3::Zero(), Vec3::Zero(), first, mid - first});

@@ -41,10 +41,18 @@ struct RayHit {
 //! usually that triangle or beside it); answers never depend on it.
 class AabbTree {
 public:
+    //! How a node's triangles are split between its children, by their centroids along the longest
+    //! axis of the centroids' box. Median: halves; the tree every answer is defined by (ties go to
+    //! the first triangle of its visiting order). Middle: at the middle of that axis (a median split
+    //! where that leaves a side less than a quarter), one pass instead of a selection: the same
+    //! nearest distances, but a tie between equally near triangles (to a rounding) may go to another
+    //! one, so only for callers that read the distance alone.
+    enum class Split { Median, Middle };
+
     //! Builds the tree over the triangles F of V.
     //! \throw std::invalid_argument when F is empty, an index is out of range or a used vertex is
     //! not finite.
-    AabbTree(const Points& V, const Faces& F);
+    AabbTree(const Points& V, const Faces& F, Split split = Split::Median);
 
     //! The point of the mesh nearest to \p q, which must be finite (ties go to the first triangle found).
     ClosestPoint closest_point(const Vec3& q) const;

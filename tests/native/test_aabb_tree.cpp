@@ -315,3 +315,30 @@ TEST(Hausdorff, TwoSidedAndPercentUsesFirstMesh) {
     EXPECT_THROW(hausdorff_distance(A, FA, B, FB, -1), std::invalid_argument);
     EXPECT_THROW(hausdorff_distance(A, Faces(0, 3), B, FB), std::invalid_argument);
 }
+
+TEST(AabbTree, MiddleSplitsGiveTheMedianTreesDistances) {
+    // A sphere (an even layout) and a fan of triangles spaced exponentially along a line, where a
+    // split at the middle leaves almost nothing on one side (the median split takes over there).
+    Points S;
+    Faces SF;
+    sphere(3, S, SF);
+    const int n = 2000;
+    Points E(n + 2, 3);
+    Faces EF(n, 3);
+    for (int i = 0; i < n + 2; ++i) E.row(i) << std::pow(1.01, i), (i % 2) * 0.5, 0.1 * std::sin(i);
+    for (int i = 0; i < n; ++i) EF.row(i) << i, i + 1, i + 2;
+    std::mt19937 rng(3);
+    for (const auto& [V, F] : {std::pair<const Points&, const Faces&>(S, SF), {E, EF}}) {
+        const AabbTree median(V, F), middle(V, F, AabbTree::Split::Middle);
+        ASSERT_EQ(middle.face_count(), F.rows());
+        const Vec3 lo = V.colwise().minCoeff(), hi = V.colwise().maxCoeff();
+        std::uniform_real_distribution<double> u(0, 1);
+        for (int i = 0; i < 500; ++i) {
+            const Vec3 q = lo + Vec3(u(rng), u(rng), u(rng)).cwiseProduct(hi - lo) * 1.2 - 0.1 * (hi - lo);
+            const ClosestPoint ref = brute_force(V, F, q), got = middle.closest_point(q);
+            EXPECT_EQ(got.sq_distance, median.closest_point(q).sq_distance) << q.transpose();
+            EXPECT_NEAR(got.sq_distance, ref.sq_distance, 1e-12 * std::max(1.0, ref.sq_distance));
+            EXPECT_EQ(middle.closest_point(q, 2 * got.sq_distance).sq_distance, got.sq_distance);
+        }
+    }
+}

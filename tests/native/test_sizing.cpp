@@ -284,3 +284,31 @@ TEST(Sizing, OnlyACoarseReferenceHasCoarseBends) {
     EXPECT_FALSE(uniform_field(folded_pair(), 0.5).has_coarse_bends(0.5));
     EXPECT_FALSE(uniform_field(icosphere(4), 0.05).has_coarse_bends(0.001));
 }
+
+TEST(Sizing, GradingGivesTheLeastPathSumExactly) {
+    // Uneven base lengths and a few capped vertices; the graded field must be the fixpoint of
+    // size(j) = min(own(j), size(i) + gradation |p_i - p_j|) over the edges, bit for bit (the
+    // own lengths: the same field without grading, a gradation no edge can use).
+    const MeshArrays m = icosphere(2);
+    const int n = static_cast<int>(m.V.rows());
+    std::vector<double> base(n), kappa(n, -1.0);
+    for (int i = 0; i < n; ++i) base[i] = 0.05 + 0.3 * (0.5 + 0.5 * std::sin(7.0 * i));
+    for (int i = 0; i < n; i += 17) kappa[i] = 50;
+    const double gradation = 0.3;
+    SizingField graded(m.V, m.F, base, 1.0 / 8, 0.01, gradation), own(m.V, m.F, base, 1.0 / 8, 0.01, 1e300);
+    graded.cap_lines_by_turn(kappa, 0.001);
+    own.cap_lines_by_turn(kappa, 0.001);
+    std::vector<double> expected = own.sizes();
+    for (bool changed = true; changed;) {
+        changed = false;
+        for (Eigen::Index f = 0; f < m.F.rows(); ++f)
+            for (int k = 0; k < 3; ++k)
+                for (const auto [i, j] :
+                     {std::pair(m.F(f, k), m.F(f, (k + 1) % 3)), {m.F(f, (k + 1) % 3), m.F(f, k)}}) {
+                    const double candidate = expected[i] + gradation * (m.V.row(i) - m.V.row(j)).norm();
+                    if (candidate < expected[j]) expected[j] = candidate, changed = true;
+                }
+    }
+    EXPECT_NE(expected, own.sizes());  // the grading did something
+    EXPECT_EQ(graded.sizes(), expected);
+}
