@@ -3,9 +3,12 @@
 #include "measures/triangle_quality.h"
 #include "mesh/parallel.h"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <set>
 #include <utility>
 #include <vector>
 
@@ -15,6 +18,15 @@ namespace {
 
 // Rounds of the worst-first pass over the faces below its bar.
 constexpr int kWorstRounds = 3;
+// lift_minimum()'s search: the first step (a fraction of the mean neighbour distance), the
+// smallest, and the directions tried in the tangent plane.
+constexpr double kSearchFirstStep = 1.0 / 4, kSearchLastStep = 1.0 / 256;
+constexpr int kSearchDirections = 8;
+constexpr double kSearchTolerance = 1e-6;  // a rise of Q below it is no step
+// How much of the summed Q of its ring a move of lift_minimum() may give for each unit its
+// smallest Q rises: 1 lifts every shared mesh's Q_min (0.5 leaves a few where they were) and costs
+// the mean less than the recovery sweep wins back.
+constexpr double kMinimumTrade = 1;
 
 //! Quality Q of the isosceles triangle with apex \p theta_deg: as narrow as allowed, otherwise as
 //! good as that allows.
@@ -32,10 +44,12 @@ public:
     //! Up to \p sweeps sweeps of flips and relocations (to the projected Laplacian centre, else
     //! halfway there) that raise the summed quality Q of the faces they replace. Returns the
     //! accepted moves.
-    int sweep(int sweeps) {
+    int sweep(int sweeps) { return sweep(sweeps, std::vector<char>(m_.vertices_size(), 1)); }
+    //! The same, starting from the \p active vertices only.
+    int sweep(int sweeps, std::vector<char> active) {
         int total = 0;
         // After the first sweep only what changed around is tried again.
-        std::vector<char> active(m_.vertices_size(), 1), next(m_.vertices_size(), 0);
+        std::vector<char> next(m_.vertices_size(), 0);
         auto touch = [&](int v) {
             next[v] = 1;
             m_.for_each_outgoing(v, [&](int h) { next[m_.to_vertex(h)] = 1; });
@@ -112,6 +126,48 @@ public:
         }
         return total;
     }
+    //! lift_worst() lifts a face by one vertex only where that keeps the summed Q of its ring, and
+    //! an isolated worst face (a corner of valence 4 between two of 7, its ring balanced about it)
+    //! rarely has such a move; Q_min is that one face. This lifts the smallest Q of all, worst
+    //! first, while it can: a compass search from each corner of the worst face for the position
+    //! raising the smallest Q of its ring, the ring's summed Q allowed to fall by kMinimumTrade
+    //! times the rise and its smallest angle not lowered (θ_min stays). Then summed-Q sweeps from
+    //! what moved win the sum back, no new face below the Q_min reached. Returns the moves of both.
+    int lift_minimum(int sweeps) {
+        std::vector<char> moved(m_.vertices_size(), 0);
+        std::set<std::pair<double, int>> low;  // the faces below the bar, by Q
+        std::vector<double> key(m_.faces_size(), -1);
+        auto enter = [&](int f) {
+            if (key[f] >= 0) low.erase({key[f], f});
+            key[f] = -1;
+            const double q = ed_.face_quality(f);
+            if (q < worst_bar_) low.emplace(key[f] = q, f);
+        };
+        for (int f = 0; f < m_.faces_size(); ++f)
+            if (!m_.is_deleted_face(f)) enter(f);
+        int moves = 0;
+        while (!low.empty()) {
+            ed_.tick();
+            int v = -1;
+            for (int c : m_.face_vertices(low.begin()->second))
+                if (search_relocate(c)) {
+                    v = c;
+                    break;
+                }
+            if (v < 0) break;  // each move raises the smallest Q of a ring: this ends
+            ++moves;
+            moved[v] = 1;
+            m_.for_each_outgoing(v, [&](int h) { moved[m_.to_vertex(h)] = 1; });
+            m_.for_each_face_of_vertex(v, enter);
+        }
+        if (moves == 0) return 0;
+        floor_ = 1;
+        for (int f = 0; f < m_.faces_size(); ++f)
+            if (!m_.is_deleted_face(f)) floor_ = std::min(floor_, ed_.face_quality(f));
+        moves += sweep(sweeps, std::move(moved));
+        floor_ = 0;
+        return moves;
+    }
     //! The faces lift_worst() did not try again.
     int skipped() const { return skipped_; }
 
@@ -120,7 +176,7 @@ private:
     //! Whether candidate triangles raise the summed quality \p before of the faces they replace.
     //! (summed_quality_in_range() with the sum first: it needs no angle, and most candidates fail it.)
     bool gains_quality(const std::vector<Tri>& tris, double before) const {
-        return summed_quality(tris) >= before + kMinQualityGain && in_range(tris);
+        return summed_quality(tris) >= before + kMinQualityGain && !(min_quality(tris) < floor_) && in_range(tris);
     }
     //! Whether no candidate triangle has an angle outside [theta, max_angle], turns over or degenerates.
     bool in_range(const std::vector<Tri>& tris) const {
@@ -194,6 +250,61 @@ private:
             }
         return false;
     }
+    //! Smallest Q of v's ring with v at p, or -1 when an angle falls below \p angle_floor or above
+    //! the largest, a face turns over, or the summed Q falls below \p sum_floor by more than
+    //! kMinimumTrade times the rise of the smallest over \p before.
+    double traded_quality(const LocalEditor::Ring& ring, const Vec3& p, double angle_floor, double before,
+                          double sum_floor, std::vector<Tri>& tris) const {
+        ed_.ring_tris(ring, p, tris);
+        if (ed_.candidate_score(tris, angle_floor) < angle_floor) return -1;
+        const double q = min_quality(tris);
+        return summed_quality(tris) < sum_floor - kMinimumTrade * std::max(0.0, q - before) ? -1 : q;
+    }
+    //! Moves a free v where a compass search from its position (the optimum of the smallest Q is
+    //! near it, not near the Laplacian centre) raises its ring's traded_quality(), or a part of
+    //! the way there when the error bound stops the whole way.
+    bool search_relocate(int v) {
+        if (m_.is_deleted_vertex(v) || m_.is_isolated(v) || ed_.freedom(v) != Freedom::Free) return false;
+        LocalEditor::Ring& ring = search_ring_;
+        ed_.ring_of(v, ring);
+        std::vector<int> faces;
+        for (const LocalEditor::RingFace& r : ring.faces) faces.push_back(r.f);
+        const double before = ed_.min_face_quality(faces), sum_floor = ed_.summed_face_quality(faces);
+        const double angle_floor = std::max(ed_.theta(), ed_.min_face_score(faces));
+        std::vector<Tri>& tris = search_tris_;
+        auto value = [&](const Vec3& q) { return traded_quality(ring, q, angle_floor, before, sum_floor, tris); };
+        double length = 0;
+        ed_.tangent_centre(v, &length);
+        const Vec3 start = m_.position(v), normal = m_.vertex_normal(v);
+        const Vec3 t1 = normal.unitOrthogonal(), t2 = normal.cross(t1);
+        Vec3 p = start;
+        double best = before;
+        for (double step = kSearchFirstStep * length; step > kSearchLastStep * length;) {
+            Vec3 next = p;
+            double top = best;
+            for (int k = 0; k < kSearchDirections; ++k) {
+                const double phi = 2 * M_PI * k / kSearchDirections;
+                const Vec3 q = ed_.bound().project(p + step * (std::cos(phi) * t1 + std::sin(phi) * t2),
+                                                   1.01 * step * step + ed_.bound().limit_sq());  // p is on it
+                const double a = value(q);
+                if (a > top) top = a, next = q;
+            }
+            if (top > best + kSearchTolerance)
+                best = top, p = next;
+            else
+                step /= 2;
+        }
+        if (best < before + kMinQualityGain) return false;
+        for (int k = 0; k < 4; ++k) {  // the whole way, then a half, a quarter, an eighth of it
+            const Vec3 q = k == 0 ? p
+                                  : ed_.bound().project(start + std::ldexp(1.0, -k) * (p - start),
+                                                        (p - start).squaredNorm() + ed_.bound().limit_sq());
+            if (value(q) < before + kMinQualityGain || !ed_.bound().within_error(tris, {q}, faces)) continue;
+            ed_.move(v, q, faces);
+            return true;
+        }
+        return false;
+    }
     //! Stamps v and the vertices within two rings of it as changed by the current move.
     void mark_two_rings(int v) {
         m_.for_each_outgoing(v, [&](int h) {
@@ -216,6 +327,9 @@ private:
     SurfaceMesh& m_;
     const double worst_bar_ = isosceles_quality(ed_.theta());  // see lift_worst()
     GainCheck gain_buffer_;                                    // reused by summed_relocate()
+    LocalEditor::Ring search_ring_;                            // reused by search_relocate()
+    std::vector<Tri> search_tris_;
+    double floor_ = 0;  // no face a summed-Q move makes may be below it (see lift_minimum())
     // lift_worst(): moves so far, and per vertex the move that last changed its two rings, per
     // face the move count when its lift last failed (0: none).
     const bool skip_unchanged_;
@@ -234,7 +348,10 @@ QualityOptimizationReport optimize_quality(LocalEditor& editor, const QualityOpt
     editor.bound().set_fraction(options.error_fraction);
     QualityOptimizer optimizer(editor, options.skip_unchanged);
     report.sweep_moves = optimizer.sweep(options.sweeps);
-    if (options.sweeps > 0) report.worst_moves = optimizer.lift_worst();
+    if (options.sweeps > 0) {
+        report.worst_moves = optimizer.lift_worst();
+        report.worst_moves += optimizer.lift_minimum(options.sweeps);
+    }
     report.worst_skipped = optimizer.skipped();
     report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return report;
