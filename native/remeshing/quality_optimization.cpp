@@ -132,7 +132,8 @@ public:
     //! first, while it can: a compass search from each corner of the worst face for the position
     //! raising the smallest Q of its ring, the ring's summed Q allowed to fall by kMinimumTrade
     //! times the rise and its smallest angle not lowered (θ_min stays). Then summed-Q sweeps from
-    //! what moved win the sum back, no new face below the Q_min reached. Returns the moves of both.
+    //! what moved win the sum back, no new face below the Q_min or the smallest angle reached.
+    //! Returns the moves of both.
     int lift_minimum(int sweeps) {
         std::vector<char> moved(m_.vertices_size(), 0);
         std::set<std::pair<double, int>> low;  // the faces below the bar, by Q
@@ -161,11 +162,14 @@ public:
             m_.for_each_face_of_vertex(v, enter);
         }
         if (moves == 0) return 0;
-        floor_ = 1;
+        floor_ = 1, angle_floor_ = 180;
         for (int f = 0; f < m_.faces_size(); ++f)
-            if (!m_.is_deleted_face(f)) floor_ = std::min(floor_, ed_.face_quality(f));
+            if (!m_.is_deleted_face(f))
+                floor_ = std::min(floor_, ed_.face_quality(f)),
+                angle_floor_ = std::min(angle_floor_, ed_.face_score(f));
+        angle_floor_ = std::max(angle_floor_, ed_.theta());
         moves += sweep(sweeps, std::move(moved));
-        floor_ = 0;
+        floor_ = 0, angle_floor_ = ed_.theta();
         return moves;
     }
     //! The faces lift_worst() did not try again.
@@ -180,7 +184,7 @@ private:
     }
     //! Whether no candidate triangle has an angle outside [theta, max_angle], turns over or degenerates.
     bool in_range(const std::vector<Tri>& tris) const {
-        return !(ed_.candidate_score(tris, ed_.theta()) < ed_.theta());
+        return !(ed_.candidate_score(tris, angle_floor_) < angle_floor_);
     }
     //! Flips e when that raises the summed quality of its two faces.
     bool summed_flip(int e) {
@@ -329,7 +333,9 @@ private:
     GainCheck gain_buffer_;                                    // reused by summed_relocate()
     LocalEditor::Ring search_ring_;                            // reused by search_relocate()
     std::vector<Tri> search_tris_;
-    double floor_ = 0;  // no face a summed-Q move makes may be below it (see lift_minimum())
+    // No face a move makes may have a Q below floor_ (summed-Q moves) or an angle score below
+    // angle_floor_ (see lift_minimum()).
+    double floor_ = 0, angle_floor_ = ed_.theta();
     // lift_worst(): moves so far, and per vertex the move that last changed its two rings, per
     // face the move count when its lift last failed (0: none).
     const bool skip_unchanged_;
