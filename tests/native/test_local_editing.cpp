@@ -231,3 +231,33 @@ TEST(QualityOptimization, SkippingUnchangedFacesChangesNothing) {
     EXPECT_TRUE(points[0] == points[1]);
     EXPECT_TRUE(faces[0] == faces[1]);
 }
+
+TEST(QualityOptimization, LiftsTheSmallestQualityNextToPinnedVertices) {
+    // A jittered sphere with every third vertex pinned: the worst faces left by the worst-first
+    // pass sit at pinned or balanced corners, where no relocation keeps the summed Q of the ring
+    // (Q_min 0.571 without the lift of the smallest Q). That lift may give a little of the sum
+    // for it, and the sweeps after it win the sum back.
+    const MeshArrays s = jittered_sphere(3, 0.03);
+    const AabbTree reference(s.V, s.F);
+    const double theta = 30, max_angle = 112.5, max_error = 0.002 * bounding_box_diagonal(s.V);
+    SurfaceMesh mesh = SurfaceMesh::from_arrays(s.V, s.F);
+    const int pin_every = 3;
+    for (int v = 0; v < mesh.vertices_size(); v += pin_every) mesh.set_locked(v, true);
+    const Points start = mesh.points();
+    LocalEditor editor(mesh, reference, theta, max_angle, max_error, Points(), Progress());
+    const int bad_before = faces_out_of_range(mesh, theta, max_angle);
+    const QualityOptimizationReport r = optimize_quality(editor);
+    EXPECT_EQ(mesh.check_invariants(), "");
+    double q_min = 1, q_sum = 0;
+    for (int f = 0; f < mesh.faces_size(); ++f) {
+        q_min = std::min(q_min, editor.face_quality(f));
+        q_sum += editor.face_quality(f);
+    }
+    for (int v = 0; v < mesh.vertices_size(); v += pin_every) EXPECT_TRUE(mesh.position(v) == start.row(v).transpose());
+    EXPECT_GT(q_min, 0.6);
+    EXPECT_GT(q_sum / mesh.n_faces(), 0.905);  // 0.9060 either way
+    EXPECT_LE(faces_out_of_range(mesh, theta, max_angle), bad_before);
+    EXPECT_LE(hausdorff_distance(s.V, s.F, mesh.points(), mesh.faces()), 1.5 * max_error);
+    std::printf("[pinned jittered icosphere] %d + %d moves, Q_min %.4f, Q_avg %.4f\n", r.sweep_moves, r.worst_moves,
+                q_min, q_sum / mesh.n_faces());
+}
