@@ -24,8 +24,8 @@ constexpr double kSearchFirstStep = 1.0 / 4, kSearchLastStep = 1.0 / 256;
 constexpr int kSearchDirections = 8;
 constexpr double kSearchTolerance = 1e-6;  // a rise of Q below it is no step
 // How much of the summed Q of its ring a move of lift_minimum() may give for each unit its
-// smallest Q rises: 1 lifts every shared mesh's Q_min (0.5 leaves a few where they were) and costs
-// the mean less than the recovery sweep wins back.
+// smallest Q rises, where no move keeps the sum: with 1 the shared meshes' Q_min all rise (with
+// 0.75 some stay where they were), and the sweeps after it win the mean back.
 constexpr double kMinimumTrade = 1;
 
 //! Quality Q of the isosceles triangle with apex \p theta_deg: as narrow as allowed, otherwise as
@@ -130,9 +130,10 @@ public:
     //! an isolated worst face (a corner of valence 4 between two of 7, its ring balanced about it)
     //! rarely has such a move; Q_min is that one face. This lifts the smallest Q of all, worst
     //! first, while it can: a compass search from each corner of the worst face for the position
-    //! raising the smallest Q of its ring, the ring's summed Q allowed to fall by kMinimumTrade
-    //! times the rise and its smallest angle not lowered (θ_min stays). Then summed-Q sweeps from
-    //! what moved win the sum back, no new face below the Q_min or the smallest angle reached.
+    //! raising the smallest Q of its ring, its smallest angle not lowered (θ_min stays), keeping the
+    //! ring's summed Q where one corner can, else letting it fall by kMinimumTrade times the rise.
+    //! Then summed-Q sweeps from what moved win the sum back, no new face below the Q_min or the
+    //! smallest angle reached.
     //! Returns the moves of both.
     int lift_minimum(int sweeps) {
         std::vector<char> moved(m_.vertices_size(), 0);
@@ -149,13 +150,19 @@ public:
         int moves = 0;
         while (!low.empty()) {
             ed_.tick();
-            int v = -1;
-            for (int c : m_.face_vertices(low.begin()->second))
-                if (search_relocate(c)) {
-                    v = c;
-                    break;
+            // A lift that costs no sum first, else one that trades; of the corners' lifts the one
+            // costing the least.
+            Lift lift;
+            for (double trade : {0.0, kMinimumTrade}) {
+                for (int c : m_.face_vertices(low.begin()->second)) {
+                    const Lift l = search_lift(c, trade);
+                    if (l.v >= 0 && (lift.v < 0 || l.sum_change > lift.sum_change)) lift = l;
                 }
+                if (lift.v >= 0) break;
+            }
+            const int v = lift.v;
             if (v < 0) break;  // each move raises the smallest Q of a ring: this ends
+            ed_.move(v, lift.p, ed_.faces_of(v));
             ++moves;
             moved[v] = 1;
             m_.for_each_outgoing(v, [&](int h) { moved[m_.to_vertex(h)] = 1; });
@@ -256,19 +263,26 @@ private:
     }
     //! Smallest Q of v's ring with v at p, or -1 when an angle falls below \p angle_floor or above
     //! the largest, a face turns over, or the summed Q falls below \p sum_floor by more than
-    //! kMinimumTrade times the rise of the smallest over \p before.
+    //! \p trade times the rise of the smallest over \p before.
     double traded_quality(const LocalEditor::Ring& ring, const Vec3& p, double angle_floor, double before,
-                          double sum_floor, std::vector<Tri>& tris) const {
+                          double sum_floor, double trade, std::vector<Tri>& tris) const {
         ed_.ring_tris(ring, p, tris);
         if (ed_.candidate_score(tris, angle_floor) < angle_floor) return -1;
         const double q = min_quality(tris);
-        return summed_quality(tris) < sum_floor - kMinimumTrade * std::max(0.0, q - before) ? -1 : q;
+        return summed_quality(tris) < sum_floor - trade * std::max(0.0, q - before) ? -1 : q;
     }
-    //! Moves a free v where a compass search from its position (the optimum of the smallest Q is
-    //! near it, not near the Laplacian centre) raises its ring's traded_quality(), or a part of
-    //! the way there when the error bound stops the whole way.
-    bool search_relocate(int v) {
-        if (m_.is_deleted_vertex(v) || m_.is_isolated(v) || ed_.freedom(v) != Freedom::Free) return false;
+    //! A position of a vertex v that raises the smallest Q of its ring within the error bound, and
+    //! the change of the ring's summed Q there (v -1: none).
+    struct Lift {
+        int v = -1;
+        Vec3 p;
+        double sum_change = 0;
+    };
+    //! Where a compass search from a free v's position (the optimum of the smallest Q is near it,
+    //! not near the Laplacian centre) raises its ring's traded_quality(), or a part of the way
+    //! there when the error bound stops the whole way.
+    Lift search_lift(int v, double trade) {
+        if (m_.is_deleted_vertex(v) || m_.is_isolated(v) || ed_.freedom(v) != Freedom::Free) return {};
         LocalEditor::Ring& ring = search_ring_;
         ed_.ring_of(v, ring);
         std::vector<int> faces;
@@ -276,7 +290,9 @@ private:
         const double before = ed_.min_face_quality(faces), sum_floor = ed_.summed_face_quality(faces);
         const double angle_floor = std::max(ed_.theta(), ed_.min_face_score(faces));
         std::vector<Tri>& tris = search_tris_;
-        auto value = [&](const Vec3& q) { return traded_quality(ring, q, angle_floor, before, sum_floor, tris); };
+        auto value = [&](const Vec3& q) {
+            return traded_quality(ring, q, angle_floor, before, sum_floor, trade, tris);
+        };
         double length = 0;
         ed_.tangent_centre(v, &length);
         const Vec3 start = m_.position(v), normal = m_.vertex_normal(v);
@@ -298,16 +314,15 @@ private:
             else
                 step /= 2;
         }
-        if (best < before + kMinQualityGain) return false;
+        if (best < before + kMinQualityGain) return {};
         for (int k = 0; k < 4; ++k) {  // the whole way, then a half, a quarter, an eighth of it
             const Vec3 q = k == 0 ? p
                                   : ed_.bound().project(start + std::ldexp(1.0, -k) * (p - start),
                                                         (p - start).squaredNorm() + ed_.bound().limit_sq());
             if (value(q) < before + kMinQualityGain || !ed_.bound().within_error(tris, {q}, faces)) continue;
-            ed_.move(v, q, faces);
-            return true;
+            return {v, q, summed_quality(tris) - sum_floor};
         }
-        return false;
+        return {};
     }
     //! Stamps v and the vertices within two rings of it as changed by the current move.
     void mark_two_rings(int v) {
@@ -331,7 +346,7 @@ private:
     SurfaceMesh& m_;
     const double worst_bar_ = isosceles_quality(ed_.theta());  // see lift_worst()
     GainCheck gain_buffer_;                                    // reused by summed_relocate()
-    LocalEditor::Ring search_ring_;                            // reused by search_relocate()
+    LocalEditor::Ring search_ring_;                            // reused by search_lift()
     std::vector<Tri> search_tris_;
     // No face a move makes may have a Q below floor_ (summed-Q moves) or an angle score below
     // angle_floor_ (see lift_minimum()).
