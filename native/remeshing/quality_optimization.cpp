@@ -130,11 +130,11 @@ public:
     //! an isolated worst face (a corner of valence 4 between two of 7, its ring balanced about it)
     //! rarely has such a move; Q_min is that one face. This lifts the smallest Q of all, worst
     //! first, while it can: a compass search from each corner of the worst face for the position
-    //! raising the smallest Q of its ring, its smallest angle not lowered (θ_min stays), keeping the
-    //! ring's summed Q where one corner can, else letting it fall by kMinimumTrade times the rise.
+    //! raising the smallest Q of its ring, its smallest angle not lowered (theta_min stays),
+    //! keeping the ring's summed Q where one corner can, else letting it fall by kMinimumTrade
+    //! times the rise.
     //! Then summed-Q sweeps from what moved win the sum back, no new face below the Q_min or the
-    //! smallest angle reached.
-    //! Returns the moves of both.
+    //! smallest angle reached. Returns the moves of both.
     int lift_minimum(int sweeps) {
         std::vector<char> moved(m_.vertices_size(), 0);
         std::set<std::pair<double, int>> low;  // the faces below the bar, by Q
