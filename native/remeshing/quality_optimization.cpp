@@ -148,7 +148,9 @@ public:
         for (int f = 0; f < m_.faces_size(); ++f)
             if (!m_.is_deleted_face(f)) enter(f);
         int moves = 0;
-        while (!low.empty()) {
+        // Each move lifts a ring above the smallest Q by kMinQualityGain or more, so the loop ends;
+        // a move per face bounds it on any mesh.
+        while (!low.empty() && moves < m_.faces_size()) {
             ed_.tick();
             // A lift that costs no sum first, else one that trades; of the corners' lifts the one
             // costing the least.

@@ -303,7 +303,7 @@ TEST(Sizing, GradingGivesTheLeastPathSumExactly) {
         changed = false;
         for (Eigen::Index f = 0; f < m.F.rows(); ++f)
             for (int k = 0; k < 3; ++k)
-                for (const auto [i, j] :
+                for (const auto& [i, j] :
                      {std::pair(m.F(f, k), m.F(f, (k + 1) % 3)), {m.F(f, (k + 1) % 3), m.F(f, k)}}) {
                     const double candidate = expected[i] + gradation * (m.V.row(i) - m.V.row(j)).norm();
                     if (candidate < expected[j]) expected[j] = candidate, changed = true;
