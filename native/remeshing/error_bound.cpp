@@ -380,7 +380,9 @@ bool ErrorBound::within_error(const std::vector<Tri>& tris, const std::vector<Ve
             Vec3 bary;
             for (const Tri& t : tris)
                 best = std::min(best, (closest_point_on_triangle(s.q, t.a, t.b, t.c, bary) - s.q).squaredNorm());
-            const double allowed = std::max(limit_sq_, s.start_sq);
+            double allowed = std::max(limit_sq_, s.start_sq);
+            if (s.start_sq > limit_sq_ && s.start_sq < max_error_sq_)
+                allowed = std::min(max_error_sq_, drift_sq_ * s.start_sq);
             if (best <= allowed) continue;
             // A sample near the patch's rim may be covered by a face just outside it.
             if (around.empty()) around = surrounding(old_faces);

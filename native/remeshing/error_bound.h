@@ -73,6 +73,12 @@ int insert_missed_points(SurfaceMesh& mesh, const AabbTree& reference, const Poi
 constexpr int kBoundRepairRounds = 3;
 //! insert_missed_points()' largest shift and where it lands, in bounds.
 constexpr double kRepairShiftBounds = 0.8, kRepairReachBounds = 0.5;
+//! ErrorBound::set_drift() of the quality pass. Its bound is a fraction of max_error, and the
+//! faces cut the reference's gentle bends between its vertices and along its edges by up to
+//! max_error at their scale: each sample there, held to its start distance, would refuse every
+//! move that takes it a hair farther (a coarse knot: 1945 of its 5070 refusals, Q_avg 0.0008
+//! lower). The bound itself still holds.
+constexpr double kQualityDrift = 0.05;
 
 class ErrorBound {
 public:
@@ -97,6 +103,10 @@ public:
     //! Whether a move may go as far as the patch it replaces where that is beyond the bound (on
     //! by default; see within_error()).
     void set_patch_allowance(bool on) { patch_allowance_ = on; }
+    //! Lets a sample that starts beyond the current bound but within max_error go up to
+    //! \p fraction of its start distance farther, never beyond max_error (0, the default: no
+    //! farther than it starts). See kQualityDrift.
+    void set_drift(double fraction) { drift_sq_ = (1 + fraction) * (1 + fraction); }
 
     //! Forward: centroids and edge midpoints of the new triangles (unless !sample_new) and the
     //! moved points lie within the bound of the reference, or, where the replaced faces'
@@ -132,6 +142,7 @@ private:
     double limit_sq_ = max_error_sq_;  // the squared bound of the current pass
     FaceProperty<std::vector<Sample>> samples_;
     bool patch_allowance_ = true;
+    double drift_sq_ = 1;                   // (1 + set_drift()'s fraction)^2
     long generation_ = 0;                   // changes of the mesh (take_samples), for the cache below
     mutable std::vector<int> patch_faces_;  // the last patch_distance_sq() query and result
     mutable double patch_sq_ = 0;

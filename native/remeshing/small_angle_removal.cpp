@@ -514,6 +514,7 @@ SmallAngleReport remove_small_angles(SurfaceMesh& mesh, const AabbTree& referenc
     // The quality pass only polishes: beyond the bound it would move as freely as the repair and
     // run every sweep on a big mesh, for faces that already have every angle in range.
     editor.bound().set_patch_allowance(false);
+    editor.bound().set_drift(kQualityDrift);
     const QualityOptimizationReport optimized = optimize_quality(editor, quality);
     report.quality_moves = optimized.sweep_moves + optimized.worst_moves;
     report.quality_seconds = optimized.seconds;

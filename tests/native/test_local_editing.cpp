@@ -204,6 +204,43 @@ TEST(ErrorBound, BeyondTheBoundAMoveMayGoNoFartherThanThePatchItReplaces) {
     EXPECT_TRUE(within.within_error(ring_at(flat, along), {along}, faces));
 }
 
+TEST(ErrorBound, ASampleBeyondThePassBoundMayDriftALittleButNotPastTheBound) {
+    // The reference is the unit square at z = 0 and the mesh lies on it; one reference point
+    // 0.8 bounds above a vertex stands for the reference's bend that the faces cut at their
+    // scale. Under a pass bound of 0.7 it starts beyond the pass's bound: held to its start
+    // distance, a move that takes it a hair farther is refused; with the quality pass's drift it
+    // is allowed, while one that takes it beyond max_error is not.
+    const MeshArrays s = grid(6, 6);
+    const double max_error = 0.01;
+    const AabbTree reference(s.V, s.F);
+    SurfaceMesh mesh = SurfaceMesh::from_arrays(s.V, s.F);
+    int v = 0;
+    while (mesh.is_border_vertex(v)) ++v;
+    std::vector<int> faces;
+    mesh.for_each_face_of_vertex(v, [&](int f) { faces.push_back(f); });
+    auto ring_at = [&](const Vec3& p) {
+        std::vector<Tri> tris;
+        for (int f : faces) {
+            auto t = mesh.face_vertices(f);
+            std::array<Vec3, 3> q;
+            for (int k = 0; k < 3; ++k) q[k] = t[k] == v ? p : mesh.position(t[k]);
+            tris.push_back({q[0], q[1], q[2], mesh.face_normal(f)});
+        }
+        return tris;
+    };
+    Points bend(1, 3);
+    bend.row(0) = (mesh.position(v) + Vec3(0, 0, 0.8 * max_error)).transpose();
+    ErrorBound bound(mesh, reference, max_error, bend);
+    bound.set_fraction(0.7);
+    bound.set_patch_allowance(false);
+    const Vec3 hair = mesh.position(v) - Vec3(0, 0, 0.02 * max_error);
+    const Vec3 deep = mesh.position(v) - Vec3(0, 0, 0.3 * max_error);
+    EXPECT_FALSE(bound.within_error(ring_at(hair), {hair}, faces));
+    bound.set_drift(kQualityDrift);
+    EXPECT_TRUE(bound.within_error(ring_at(hair), {hair}, faces));
+    EXPECT_FALSE(bound.within_error(ring_at(deep), {deep}, faces));
+}
+
 TEST(QualityOptimization, SkippingUnchangedFacesChangesNothing) {
     // The worst-first pass tries a face that failed again only when a move came within two rings
     // of it: the result must be that of trying every face in every round, with some skipped.
