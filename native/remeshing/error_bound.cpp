@@ -4,6 +4,8 @@
 #include "mesh/parallel.h"
 #include "remeshing/sizing.h"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -17,6 +19,8 @@ namespace {
 
 // Samples projected between two progress reports while the bound is set up.
 constexpr int kSetupBlock = 1 << 12;
+
+Vec3 corner(const Points& V, const Faces& F, Eigen::Index f, int k) { return V.row(F(f, k)).transpose(); }
 
 }  // namespace
 
@@ -41,6 +45,39 @@ Points reference_samples(const Points& V, const Faces& F, double max_error) {
     Points out(V.rows() + static_cast<Eigen::Index>(extra.size()), 3);
     out.topRows(V.rows()) = V;
     for (size_t i = 0; i < extra.size(); ++i) out.row(V.rows() + static_cast<Eigen::Index>(i)) = extra[i].transpose();
+    return out;
+}
+
+Points missed_face_points(const SurfaceMesh& mesh, const Points& V, const Faces& F, double max_error) {
+    if (!(max_error > 0) || !std::isfinite(max_error) || mesh.n_faces() == 0) return Points(0, 3);
+    // The grid's spacing: the samples' own, or wider where the reference is too large for the
+    // budget (about a point per spacing^2 / 2 of area).
+    double area = 0;
+    for (Eigen::Index f = 0; f < F.rows(); ++f)
+        area += 0.5 * (corner(V, F, f, 1) - corner(V, F, f, 0)).cross(corner(V, F, f, 2) - corner(V, F, f, 0)).norm();
+    const double spacing = std::max(kReferenceSpacingBounds * max_error, std::sqrt(2 * area / kFaceSampleBudget));
+    // Per face the points inside it with weights i / n, j / n, k / n of its corners (n: its
+    // longest edge over the spacing).
+    std::vector<Vec3> points;
+    for (Eigen::Index f = 0; f < F.rows(); ++f) {
+        const Vec3 c[3] = {corner(V, F, f, 0), corner(V, F, f, 1), corner(V, F, f, 2)};
+        const double longest = std::max({(c[1] - c[0]).norm(), (c[2] - c[1]).norm(), (c[0] - c[2]).norm()});
+        const int n = static_cast<int>(std::ceil(longest / spacing));
+        for (int i = 0; i <= n; ++i)
+            for (int j = 0; i + j <= n; ++j) {
+                const int k = n - i - j;
+                if (i == 0 || j == 0 || k == 0) continue;  // a corner or on an edge
+                points.push_back((i * c[0] + j * c[1] + k * c[2]) / n);
+            }
+    }
+    const AabbTree tree(mesh.points(), mesh.faces());
+    std::vector<char> missed(points.size(), 0);
+    const double limit_sq = max_error * max_error;
+    parallel_for(static_cast<int>(points.size()), [&](int i) { missed[i] = !tree.within(points[i], limit_sq); });
+    Points out(std::count(missed.begin(), missed.end(), 1), 3);
+    Eigen::Index r = 0;
+    for (size_t i = 0; i < points.size(); ++i)
+        if (missed[i]) out.row(r++) = points[i].transpose();
     return out;
 }
 

@@ -56,6 +56,18 @@ Points reference_samples(const Points& V, const Faces& F, double max_error);
 constexpr double kReferenceSpacingBounds = 2;
 constexpr double kReferenceSampleBudget = 1 << 16;
 
+//! The points inside the faces of the reference (\p V, \p F), about kReferenceSpacingBounds *
+//! \p max_error apart (fewer than about kFaceSampleBudget of them), that lie farther than
+//! max_error from \p mesh.
+//! A remesh whose faces fold across a large face of the reference can pass within the bound of
+//! that face's corners and edge midpoints and still miss its inside (mannequin-devil, uniform:
+//! 0.224 % of the diagonal against a bound of 0.2 %); reference_samples() has no point there.
+//! Without a finite bound > 0: none.
+Points missed_face_points(const SurfaceMesh& mesh, const Points& V, const Faces& F, double max_error);
+//! Only the missed points are kept, so the grid costs bound checks alone (an early-out tree
+//! query each): about 0.5 us a point, at the default bound some 70k on a closed shape.
+constexpr double kFaceSampleBudget = 1 << 18;
+
 //! Where phase 1 left the mesh farther than \p max_error from the reference (\p reference_points
 //! beyond it, or the mesh's edge midpoints and face centroids beyond it from \p reference): in
 //! the first round, a miss of at most kRepairReachBounds + kRepairShiftBounds bounds shifts the

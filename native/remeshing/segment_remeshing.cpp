@@ -118,6 +118,15 @@ SegmentRemeshReport segment_remesh(SurfaceMesh& mesh, const RemeshOptions& rar, 
     // Where phase 1 missed the bound (a tip or bend its sizing did not reach, its vertex cap),
     // phase 2 alone would keep the distance: each sample may stay as far as it starts.
     if (mesh.has_garbage()) mesh.garbage_collection();
+    // The reference's own points between its vertices that phase 1 missed are repaired and held
+    // like its vertices.
+    const Points missed = missed_face_points(mesh, V0, F0, phase2.max_error);
+    if (missed.rows() > 0) {
+        Points& points = phase2.reference_points;
+        const Eigen::Index before = points.rows();
+        points.conservativeResize(before + missed.rows(), 3);
+        points.bottomRows(missed.rows()) = missed;
+    }
     insert_missed_points(mesh, reference, phase2.reference_points, phase2.max_error);
     report.angles = remove_small_angles(mesh, reference, phase2);
     // The result carries no constraints of its own (the caller's locks stay).

@@ -190,3 +190,37 @@ TEST(ErrorBoundCoarse, ASlightMissShiftsTheNearestFaceInsteadOfAddingAVertex) {
     EXPECT_GT(insert_missed_points(coarse, AabbTree(deep.V, deep.F), deep.V, max_error), 0);
     EXPECT_LE(farthest_vertex(deep.V, AabbTree(coarse.points(), coarse.faces())), max_error);
 }
+
+TEST(ErrorBoundCoarse, MissedFacePointsFindTheInsideOfAFaceATentPassesOver) {
+    // One flat triangle of the reference, and a mesh over it raised to a tent: the same corners
+    // and edges, with a vertex 0.5 above the centroid. Every point of reference_samples() (the
+    // corners; the edges have no bend) lies on the mesh, but the face's middle is 0.5 below it,
+    // beyond the bound 0.1.
+    Points Vr(3, 3);
+    Vr << 0, 0, 0, 10, 0, 0, 0, 10, 0;
+    Faces Fr(1, 3);
+    Fr << 0, 1, 2;
+    Points V(4, 3);
+    V << 0, 0, 0, 10, 0, 0, 0, 10, 0, 10.0 / 3, 10.0 / 3, 0.5;
+    Faces F(3, 3);
+    F << 0, 1, 3, 1, 2, 3, 2, 0, 3;
+    const SurfaceMesh tent = SurfaceMesh::from_arrays(V, F);
+    const double max_error = 0.1;
+    const AabbTree over(tent.points(), tent.faces());
+    const Points samples = reference_samples(Vr, Fr, max_error);
+    for (Eigen::Index i = 0; i < samples.rows(); ++i)
+        EXPECT_LE(over.closest_point(samples.row(i).transpose()).sq_distance, max_error * max_error);
+    const Points missed = missed_face_points(tent, Vr, Fr, max_error);
+    ASSERT_GT(missed.rows(), 0);
+    for (Eigen::Index i = 0; i < missed.rows(); ++i) {
+        const Vec3 p = missed.row(i).transpose();
+        EXPECT_GT(over.closest_point(p).sq_distance, max_error * max_error) << "point " << i;
+        EXPECT_NEAR(p.z(), 0, 1e-12);  // inside the reference's face
+        EXPECT_GT(p.x(), 0);
+        EXPECT_GT(p.y(), 0);
+        EXPECT_LT(p.x() + p.y(), 10);
+    }
+    // The mesh on the reference, or no bound: none.
+    EXPECT_EQ(missed_face_points(SurfaceMesh::from_arrays(Vr, Fr), Vr, Fr, max_error).rows(), 0);
+    EXPECT_EQ(missed_face_points(tent, Vr, Fr, INFINITY).rows(), 0);
+}
