@@ -56,6 +56,18 @@ Points reference_samples(const Points& V, const Faces& F, double max_error);
 constexpr double kReferenceSpacingBounds = 2;
 constexpr double kReferenceSampleBudget = 1 << 16;
 
+//! The points inside the faces of the reference (\p V, \p F), about kReferenceSpacingBounds *
+//! \p max_error apart (fewer than about kFaceSampleBudget of them), that lie farther than
+//! max_error from \p mesh.
+//! A remesh whose faces fold across a large face of the reference can pass within the bound of
+//! that face's corners and edge midpoints and still miss its inside (mannequin-devil, uniform:
+//! 0.224 % of the diagonal against a bound of 0.2 %); reference_samples() has no point there.
+//! Without a finite bound > 0: none.
+Points missed_face_points(const SurfaceMesh& mesh, const Points& V, const Faces& F, double max_error);
+//! Only the missed points are kept, so the grid costs bound checks alone (an early-out tree
+//! query each): about 0.5 us a point, at the default bound some 70k on a closed shape.
+constexpr double kFaceSampleBudget = 1 << 18;
+
 //! Where phase 1 left the mesh farther than \p max_error from the reference (\p reference_points
 //! beyond it, or the mesh's edge midpoints and face centroids beyond it from \p reference): in
 //! the first round, a miss of at most kRepairReachBounds + kRepairShiftBounds bounds shifts the
@@ -73,6 +85,12 @@ int insert_missed_points(SurfaceMesh& mesh, const AabbTree& reference, const Poi
 constexpr int kBoundRepairRounds = 3;
 //! insert_missed_points()' largest shift and where it lands, in bounds.
 constexpr double kRepairShiftBounds = 0.8, kRepairReachBounds = 0.5;
+//! ErrorBound::set_drift() of the quality pass. Its bound is a fraction of max_error, and the
+//! faces cut the reference's gentle bends between its vertices and along its edges by up to
+//! max_error at their scale: each sample there, held to its start distance, would refuse every
+//! move that takes it a hair farther (a coarse knot: 1945 of its 5070 refusals, Q_avg 0.0008
+//! lower). The bound itself still holds.
+constexpr double kQualityDrift = 0.05;
 
 class ErrorBound {
 public:
@@ -97,6 +115,10 @@ public:
     //! Whether a move may go as far as the patch it replaces where that is beyond the bound (on
     //! by default; see within_error()).
     void set_patch_allowance(bool on) { patch_allowance_ = on; }
+    //! Lets a sample that starts beyond the current bound but within max_error go up to
+    //! \p fraction of its start distance farther, never beyond max_error (0, the default: no
+    //! farther than it starts). See kQualityDrift.
+    void set_drift(double fraction) { drift_sq_ = (1 + fraction) * (1 + fraction); }
 
     //! Forward: centroids and edge midpoints of the new triangles (unless !sample_new) and the
     //! moved points lie within the bound of the reference, or, where the replaced faces'
@@ -132,6 +154,7 @@ private:
     double limit_sq_ = max_error_sq_;  // the squared bound of the current pass
     FaceProperty<std::vector<Sample>> samples_;
     bool patch_allowance_ = true;
+    double drift_sq_ = 1;                   // (1 + set_drift()'s fraction)^2
     long generation_ = 0;                   // changes of the mesh (take_samples), for the cache below
     mutable std::vector<int> patch_faces_;  // the last patch_distance_sq() query and result
     mutable double patch_sq_ = 0;
