@@ -77,7 +77,7 @@ std::vector<lwr::Curve> section_curve(const lwr::MeshArrays& in) {
 }
 
 // The add-on's pipeline with its defaults (pipeline.py: core.segment, then
-// core.segment_remesh).
+// core.segment_remesh with the input as reference).
 Run run_pipeline(const lwr::MeshArrays& in, const std::vector<lwr::Curve>& curves) {
     const auto t0 = std::chrono::steady_clock::now();
     const lwr::SegmentResult seg = lwr::segment(in.V, in.F, curves, lwr::SegmentOptions{});
@@ -86,7 +86,7 @@ Run run_pipeline(const lwr::MeshArrays& in, const std::vector<lwr::Curve>& curve
     lwr::RemeshOptions rar;
     rar.target_vertices = static_cast<int>(in.V.rows());
     rar.feature_angle_deg = lwr::kDefaultCreaseAngleDeg;
-    lwr::segment_remesh(mesh, rar, lwr::SmallAngleOptions{});
+    lwr::segment_remesh(mesh, rar, lwr::SmallAngleOptions{}, &in);  // the bound against the input
     return {mesh.points(), mesh.faces(), seconds_since(t0)};
 }
 

@@ -112,7 +112,8 @@ def main():
             line("RAR %s" % mode, core.quality(Vr, Fr), core.hausdorff_percent(V, F, Vr, Fr), t)
             for min_angle in (30.0, 35.0):
                 (Vo, Fo, Lo, report), t = timed(core.segment_remesh, Vs, Fs, Ls, mode=mode,
-                                                min_angle=min_angle, return_report=True, **target)
+                                                min_angle=min_angle, reference=(V, F),
+                                                return_report=True, **target)
                 left = report["small_angles"]["bad_after"]
                 wide = report["small_angles"]["wide_after"]
                 label = "ours %s %g°%s%s" % (mode, min_angle, " (%d bad left)" % left if left else "",

@@ -251,16 +251,19 @@ class RemeshParams:
             options.validate()
 
 
-def remesh(V, F, labels=None, params=RemeshParams(), progress=None):
+def remesh(V, F, labels=None, params=RemeshParams(), progress=None, reference=None):
     """The paper's two phases (RAR per segment, then global small-angle removal) with
     ``params`` (RemeshParams): (V, F, labels, report); report["small_angles"]["bad_after"]
     counts the triangles still below ``params.min_angle`` (and ``wide_after`` those above
-    ``params.max_angle``). ``progress`` returning False raises core.Cancelled."""
+    ``params.max_angle``). ``reference`` (V0, F0): the surface the error bound is kept against
+    (the input that (V, F) is a segmentation of; None: (V, F) itself). ``progress`` returning
+    False raises core.Cancelled."""
     from . import core
     release_live_wire()
     phase1, phase2 = params.options()
     V2, F2, labels2, report = core.segment_remesh(V, F, labels, phase1=phase1, phase2=phase2,
-                                                  return_report=True, progress=progress)
+                                                  reference=reference, return_report=True,
+                                                  progress=progress)
     V2, F2 = as_arrays(V2, F2)
     return V2, F2, np.ascontiguousarray(labels2, dtype=np.int32), report
 
@@ -326,13 +329,15 @@ def remesh_job(V, F, labels=None, curves=(), params=RemeshParams(), method="refi
     stages = stages or Stages(None, None)
     timer = timer or Timer()
     V, F, curves = without_loose_vertices(V, F, curves)
-    Vs, Fs, ls = V, F, labels
+    Vs, Fs, ls, reference = V, F, labels, None
     if curves:
         with timer.stage("segment"):
             Vs, Fs, ls = segment(V, F, curves, method=method, max_error=params.max_error,
                                  progress=stages.step("segmenting", 0.1))
+        reference = (V, F)  # the bound is the user's: refine moves vertices off the input
     with timer.stage("remesh"):
-        V2, F2, l2, report = remesh(Vs, Fs, ls, params, progress=stages.step("remeshing", 0.85))
+        V2, F2, l2, report = remesh(Vs, Fs, ls, params, progress=stages.step("remeshing", 0.85),
+                                    reference=reference)
     stages.step("measuring angles", 0.87)
     small, wide = bad_flags(V2, F2, params.min_angle, params.max_angle)
     q_in, q_seg, q_out = quality(V, F), quality(Vs, Fs) if curves else None, quality(V2, F2)

@@ -6,6 +6,7 @@
 #include "remeshing/segment_remeshing.h"
 
 #include <functional>
+#include <optional>
 #include <string>
 
 namespace lwr::python {
@@ -75,10 +76,13 @@ const char* const kRemeshDoc =
 const char* const kSegmentRemeshDoc =
     "The paper's two-phase remeshing of a segmented mesh: segment_remesh(V, F, labels=None, *,\n"
     "phase1=RemeshOptions(feature_angle_deg=DEFAULT_CREASE_ANGLE), phase2=SmallAngleOptions(),\n"
-    "locked_vertices, return_report, progress, **fields). Phase 1 is RAR with the segment\n"
+    "reference, locked_vertices, return_report, progress, **fields). Phase 1 is RAR with the segment\n"
     "boundaries locked, phase 2 the global removal of every angle below min_angle_deg, then of\n"
     "every angle above max_angle_deg (180 turns that off), and quality_sweeps sweeps of the\n"
-    "quality pass (see remove_small_angles), within phase2.max_error of the input.\n"
+    "quality pass (see remove_small_angles), within phase2.max_error of reference = (V0, F0)\n"
+    "(default: the input itself; pass the unsegmented mesh when V, F is core.segment's result,\n"
+    "which may lie off it; the default max_error is 0.2% of its bbox diagonal). The features\n"
+    "(corners, creases) are those of V, F.\n"
     "fields: the options' names (feature_angle, min_angle, max_angle for the *_deg ones; None =\n"
     "the default) override those of phase1 / phase2; max_error sets both phases' bound\n"
     "(inf: plain RAR, phase 2 unbounded). progress: phase 1 reports [0, 0.5], phase 2 [0.5, 1];\n"
@@ -120,8 +124,19 @@ void bind_remeshing(py::module_& m) {
     m.def(
         "segment_remesh",
         [](const py::handle& V, const py::handle& F, const py::object& labels, const py::object& phase1,
-           const py::object& phase2, const py::object& locked, bool return_report, const py::object& progress,
-           const py::kwargs& kwargs) {
+           const py::object& phase2, const py::object& reference_, const py::object& locked, bool return_report,
+           const py::object& progress, const py::kwargs& kwargs) {
+            std::optional<MeshArrays> reference;
+            if (!reference_.is_none()) {
+                if (!py::isinstance<py::tuple>(reference_) && !py::isinstance<py::list>(reference_))
+                    throw py::value_error("reference: expected a (V0, F0) tuple");
+                const py::tuple ref(reference_);
+                if (ref.size() != 2) throw py::value_error("reference: expected a (V0, F0) tuple");
+                reference.emplace();
+                reference->V = to_points(ref[0], "reference V0");
+                reference->F = to_faces(ref[1], static_cast<int>(reference->V.rows()), "reference F0");
+                if (reference->F.rows() == 0) throw py::value_error("reference F0: the reference has no faces");
+            }
             RemeshOptions pipeline_rar;
             pipeline_rar.feature_angle_deg = kDefaultCreaseAngleDeg;
             py::object o1 = options_or(phase1, pipeline_rar, "phase1");
@@ -135,7 +150,8 @@ void bind_remeshing(py::module_& m) {
             }
             return run_on_mesh<SegmentRemeshReport>(
                 V, F, labels, locked, "segment_remesh",
-                [&](SurfaceMesh& mesh) { return segment_remesh(mesh, rar, angles); }, return_report,
+                [&](SurfaceMesh& mesh) { return segment_remesh(mesh, rar, angles, reference ? &*reference : nullptr); },
+                return_report,
                 [&](const SegmentRemeshReport& r) {
                     py::dict d = to_dict(r);
                     d["target_vertices"] = rar.target_vertices;
@@ -143,8 +159,8 @@ void bind_remeshing(py::module_& m) {
                 });
         },
         py::arg("V"), py::arg("F"), py::arg("labels") = py::none(), py::kw_only(), py::arg("phase1") = py::none(),
-        py::arg("phase2") = py::none(), py::arg("locked_vertices") = py::none(), py::arg("return_report") = false,
-        py::arg("progress") = py::none(), kSegmentRemeshDoc);
+        py::arg("phase2") = py::none(), py::arg("reference") = py::none(), py::arg("locked_vertices") = py::none(),
+        py::arg("return_report") = false, py::arg("progress") = py::none(), kSegmentRemeshDoc);
 }
 
 }  // namespace lwr::python

@@ -29,8 +29,15 @@ void unlock_all_but(SurfaceMesh& mesh, const std::set<Key>& keep) {
 
 }  // namespace
 
-SegmentRemeshReport segment_remesh(SurfaceMesh& mesh, const RemeshOptions& rar, const SmallAngleOptions& angles) {
+SegmentRemeshReport segment_remesh(SurfaceMesh& mesh, const RemeshOptions& rar, const SmallAngleOptions& angles,
+                                   const MeshArrays* reference_surface) {
     if (mesh.n_faces() == 0) throw std::invalid_argument("segment_remesh: the mesh has no faces");
+    if (reference_surface) {
+        const MeshArrays& r = *reference_surface;
+        if (r.F.rows() == 0) throw std::invalid_argument("segment_remesh: the reference has no faces");
+        if (r.F.size() > 0 && (r.F.minCoeff() < 0 || r.F.maxCoeff() >= r.V.rows()))
+            throw std::invalid_argument("segment_remesh: a reference face refers to a vertex it does not have");
+    }
     validate(rar);  // both before phase 1, so that a bad phase-2 option costs no remesh
     validate(angles);
     const auto start = std::chrono::steady_clock::now();
@@ -38,14 +45,18 @@ SegmentRemeshReport segment_remesh(SurfaceMesh& mesh, const RemeshOptions& rar, 
     if (mesh.has_garbage()) mesh.garbage_collection();
     const Points V0 = mesh.points();
     const Faces F0 = mesh.faces();
+    // Phase 2's bound is kept against the reference (the user's input, of which the mesh may be a
+    // segmentation that moved vertices off it); the features come from the mesh itself.
+    const Points& Vref = reference_surface ? reference_surface->V : V0;
+    const Faces& Fref = reference_surface ? reference_surface->F : F0;
     SegmentRemeshReport report;
     SmallAngleOptions phase2 = angles;
     const double diagonal = bounding_box_diagonal(V0);
-    phase2.max_error = resolve_max_error(phase2.max_error, diagonal);
+    phase2.max_error = resolve_max_error(phase2.max_error, bounding_box_diagonal(Vref));
     // Phase 1's faces may be much coarser than the surface (adaptive mode), or the surface coarser
     // than the bound: its own samples would miss the surface's bends between them, which are at
     // the surface's vertices and along its edges.
-    phase2.reference_points = reference_samples(V0, F0, phase2.max_error);
+    phase2.reference_points = reference_samples(Vref, Fref, phase2.max_error);
 
     // Locked vertices never move, so the caller's ones are recognised by position after phase 1
     // (indices change when RAR collects garbage).
@@ -114,13 +125,13 @@ SegmentRemeshReport segment_remesh(SurfaceMesh& mesh, const RemeshOptions& rar, 
     };
     for (int e = 0; e < mesh.edges_size(); ++e)
         if (!mesh.is_deleted_edge(e)) mesh.set_feature(e, mesh.is_feature(e) && on_crease(e));
-    const AabbTree reference(V0, F0);  // built after phase 1, which has a tree of its own
+    const AabbTree reference(Vref, Fref);  // built after phase 1, which has a tree of its own
     // Where phase 1 missed the bound (a tip or bend its sizing did not reach, its vertex cap),
     // phase 2 alone would keep the distance: each sample may stay as far as it starts.
     if (mesh.has_garbage()) mesh.garbage_collection();
     // The reference's own points between its vertices that phase 1 missed are repaired and held
     // like its vertices.
-    const Points missed = missed_face_points(mesh, V0, F0, phase2.max_error);
+    const Points missed = missed_face_points(mesh, Vref, Fref, phase2.max_error);
     if (missed.rows() > 0) {
         Points& points = phase2.reference_points;
         const Eigen::Index before = points.rows();

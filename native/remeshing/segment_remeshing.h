@@ -31,13 +31,16 @@ struct SegmentRemeshReport {
 //! kept corners stay locked) and only the edges on kept creases stay constrained (label
 //! boundaries, creases of rar.feature_angle_deg and the caller's features may all move, within
 //! the error bound; borders stay borders); then remove_small_angles() against
-//! the surface \p mesh had on entry (with its vertices as reference_points). angles.max_error == 0 means 0.002 * that
-//! surface's bbox diagonal. Labels stay on the faces throughout. Last, the degenerate faces phase 2 could not repair
-//! are removed (remove_degenerate_faces), so that none leaves the pipeline. The result has no locks
-//! but the caller's and no constrained edges. \throw std::invalid_argument for a mesh
-//! without faces and for invalid options (see remesh()
-//!        and remove_small_angles())
+//! \p reference (the user's input when \p mesh is its segmentation; nullptr: the surface
+//! \p mesh had on entry), sampled at its vertices and between them (reference_points).
+//! angles.max_error == 0 means 0.002 * that surface's bbox diagonal. The features are always
+//! those of \p mesh. Labels stay on the faces throughout. Last, the degenerate faces phase 2
+//! could not repair are removed (remove_degenerate_faces), so that none leaves the pipeline.
+//! The result has no locks but the caller's and no constrained edges.
+//! \throw std::invalid_argument for a mesh without faces, a reference without faces or with an
+//!        index out of range, and for invalid options (see remesh() and remove_small_angles())
 //! \throw Cancelled when a progress callback asks to stop
-SegmentRemeshReport segment_remesh(SurfaceMesh& mesh, const RemeshOptions& rar, const SmallAngleOptions& angles);
+SegmentRemeshReport segment_remesh(SurfaceMesh& mesh, const RemeshOptions& rar, const SmallAngleOptions& angles,
+                                   const MeshArrays* reference = nullptr);
 
 }  // namespace lwr
