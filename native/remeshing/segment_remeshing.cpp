@@ -108,7 +108,10 @@ SegmentRemeshReport segment_remesh(SurfaceMesh& mesh, const RemeshOptions& rar, 
             }
         }
     }
-    report.remesh = remesh_in_place(mesh, rar);  // the mesh is no longer the input on a throw anyway
+    // Phase 1's default bound is the reference's too (its distance is measured to the mesh).
+    RemeshOptions phase1 = rar;
+    if (reference_surface) phase1.max_error = resolve_max_error(phase1.max_error, bounding_box_diagonal(Vref));
+    report.remesh = remesh_in_place(mesh, phase1);  // the mesh is no longer the input on a throw anyway
 
     unlock_all_but(mesh, kept);
     // Phase 2 may move every other boundary and crease: fixed ones would keep the needles next to

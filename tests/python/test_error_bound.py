@@ -32,7 +32,7 @@ def test_pipeline_removes_small_angles_within_error_bound(name, mode, min_angle)
     V, F, Vs, Fs, Ls = segmented(name)
     target = dict(target_vertices=len(V)) if mode == "uniform" else {}
     Vo, Fo, Lo, report = core.segment_remesh(Vs, Fs, Ls, mode=mode, min_angle=min_angle,
-                                      return_report=True, **target)
+                                             reference=(V, F), return_report=True, **target)
     assert len(core.check_mesh(Vo, Fo)) == 0   # no degenerate face
     assert report["degenerate_left"] == 0
     assert report["small_angles"]["bad_after"] == 0
