@@ -13,6 +13,7 @@
 
 #include <array>
 #include <cmath>
+#include <stdexcept>
 #include <vector>
 
 using namespace lwr;
@@ -273,4 +274,39 @@ TEST(FeaturesKept, AStepBeyondTheBoundStays) {
     mesh.garbage_collection();
     EXPECT_EQ(r.welded, 0);
     EXPECT_LE(hausdorff_percent(in.V, in.F, mesh.points(), mesh.faces()), 100 * kDefaultMaxErrorFraction);
+}
+
+// A segmentation may move vertices off the input (refine: up to half the bound). Phase 2 then
+// keeps its bound against the reference given (the input), not against the mesh it got.
+TEST(SegmentRemesh, KeepsTheBoundAgainstTheReference) {
+    const MeshArrays in = icosphere(4);
+    const double bound = kDefaultMaxErrorFraction * bounding_box_diagonal(in.V);
+    Points moved = in.V;
+    for (Eigen::Index v = 0; v < moved.rows(); ++v)
+        if (std::abs(moved(v, 2)) < 0.2) moved.row(v) *= 1 - 0.5 * bound;  // unit sphere: radial
+    Labels labels(in.F.rows());
+    for (Eigen::Index f = 0; f < in.F.rows(); ++f)
+        labels(f) = in.V(in.F(f, 0), 2) + in.V(in.F(f, 1), 2) + in.V(in.F(f, 2), 2) > 0 ? 1 : 0;
+    RemeshOptions rar;
+    rar.mode = RemeshOptions::Mode::Adaptive;
+    rar.feature_angle_deg = kDefaultCreaseAngleDeg;
+    auto run = [&](const MeshArrays* reference) {
+        SurfaceMesh mesh = SurfaceMesh::from_arrays(moved, in.F);
+        mesh.set_labels(labels);
+        segment_remesh(mesh, rar, SmallAngleOptions{}, reference);
+        mesh.garbage_collection();
+        return hausdorff_percent(in.V, in.F, mesh.points(), mesh.faces());
+    };
+    EXPECT_GT(run(nullptr), 100 * kDefaultMaxErrorFraction);  // the shift and the bound stack up
+    EXPECT_LE(run(&in), 100 * kDefaultMaxErrorFraction);
+}
+
+TEST(SegmentRemesh, RefusesABadReference) {
+    const MeshArrays in = icosphere(2);
+    SurfaceMesh mesh = SurfaceMesh::from_arrays(in.V, in.F);
+    MeshArrays empty{in.V, Faces(0, 3)};
+    EXPECT_THROW(segment_remesh(mesh, RemeshOptions{}, SmallAngleOptions{}, &empty), std::invalid_argument);
+    MeshArrays out_of_range = in;
+    out_of_range.F(0, 0) = static_cast<int>(in.V.rows());
+    EXPECT_THROW(segment_remesh(mesh, RemeshOptions{}, SmallAngleOptions{}, &out_of_range), std::invalid_argument);
 }
