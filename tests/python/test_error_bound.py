@@ -84,7 +84,8 @@ def test_error_control_can_be_switched_off():
 
 def test_lion_head_reaches_the_papers_ours_row():
     """Table 2, Lion head, "Ours": theta_min >= 30, nothing below 30, Q_min >= 0.52, Q_avg >= 0.870,
-    theta_max <= 112.5, AR_max <= 1.79 (the worst few faces are phase 2's worst-first pass's)."""
+    theta_max <= 112.5, AR_max <= 1.79; and past it where the quality pass's lift of the smallest Q
+    takes the worst faces: Q_min >= 0.57, theta_max <= 108, AR_max <= 1.65."""
     V, F, Vs, Fs, Ls = segmented("lion-head")
     Vo, Fo, _ = core.segment_remesh(Vs, Fs, Ls, target_vertices=len(V))
     q = core.quality(Vo, Fo)
@@ -92,6 +93,7 @@ def test_lion_head_reaches_the_papers_ours_row():
     assert q["angle_min"] >= 30.0 and q["small_angle_percent"] == 0
     assert q["q_min"] >= 0.52 and q["q_avg"] >= 0.870
     assert q["angle_max"] <= 112.5 and q["ar_max"] <= 1.79
+    assert q["q_min"] >= 0.57 and q["angle_max"] <= 108 and q["ar_max"] <= 1.65
     assert core.hausdorff_percent(V, F, Vo, Fo) <= 0.3
 
 
