@@ -22,6 +22,22 @@ constexpr int kSetupBlock = 1 << 12;
 
 Vec3 corner(const Points& V, const Faces& F, Eigen::Index f, int k) { return V.row(F(f, k)).transpose(); }
 
+//! Whether triangle (a, b, c) lies surely farther than sqrt(\p sq) from q: the box around it
+//! does (the box is never farther than the triangle). The margin covers the rounding of
+//! closest_point_on_triangle(), so a triangle this skips would not have been the nearer or within.
+bool surely_beyond(const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c, double sq) {
+    const Vec3 lo = a.cwiseMin(b).cwiseMin(c), hi = a.cwiseMax(b).cwiseMax(c);
+    const double box_sq = (lo - q).cwiseMax(q - hi).cwiseMax(0.0).squaredNorm();
+    const double margin = 1e-9 * std::max(q.cwiseAbs().maxCoeff(), lo.cwiseAbs().cwiseMax(hi.cwiseAbs()).maxCoeff());
+    const double reach = std::sqrt(sq) + margin;
+    return box_sq > reach * reach;
+}
+
+double sq_distance(const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c) {
+    Vec3 bary;
+    return (closest_point_on_triangle(q, a, b, c, bary) - q).squaredNorm();
+}
+
 }  // namespace
 
 Points reference_samples(const Points& V, const Faces& F, double max_error) {
@@ -411,19 +427,25 @@ bool ErrorBound::within_error(const std::vector<Tri>& tris, const std::vector<Ve
         if (!t.in_closed_ring && (!near(0.5 * (t.b + t.c)) || !near(0.5 * (t.c + t.a)))) return false;
     }
     std::vector<int> around;  // filled when first needed
-    for (int f : old_faces)
-        for (const Sample& s : samples_[f]) {
-            double best = std::numeric_limits<double>::infinity();
-            Vec3 bary;
-            for (const Tri& t : tris)
-                best = std::min(best, (closest_point_on_triangle(s.q, t.a, t.b, t.c, bary) - s.q).squaredNorm());
+    const int n = static_cast<int>(tris.size());
+    // A relocation's triangles are its faces in order, and a sample is nearest to (within the
+    // bound of) its own face's triangle as a rule: that one is tried first.
+    const bool parallel = n == static_cast<int>(old_faces.end() - old_faces.begin());
+    int j = 0;  // the face's index in old_faces
+    for (const int* it = old_faces.begin(); it != old_faces.end(); ++it, ++j)
+        for (const Sample& s : samples_[*it]) {
             double allowed = std::max(limit_sq_, s.start_sq);
             if (s.start_sq > limit_sq_ && s.start_sq < max_error_sq_)
                 allowed = std::min(max_error_sq_, drift_sq_ * s.start_sq);
-            if (best <= allowed) continue;
+            bool covered = false;
+            for (int k = 0; k < n && !covered; ++k) {
+                const Tri& t = tris[parallel ? (j + k) % n : k];
+                covered = !surely_beyond(s.q, t.a, t.b, t.c, allowed) && sq_distance(s.q, t.a, t.b, t.c) <= allowed;
+            }
+            if (covered) continue;
             // A sample near the patch's rim may be covered by a face just outside it.
             if (around.empty()) around = surrounding(old_faces);
-            if (nearest_face(s.q, around).second > allowed) return false;
+            if (!any_within(s.q, around, allowed)) return false;
         }
     return true;
 }
@@ -461,24 +483,43 @@ std::vector<int> ErrorBound::surrounding(FaceList old_faces) const {
     return out;
 }
 
-std::pair<int, double> ErrorBound::nearest_face(const Vec3& q, const std::vector<int>& faces) const {
+std::pair<int, double> ErrorBound::nearest_face(const Vec3& q, const std::vector<int>& faces, int hint) const {
     std::pair<int, double> best = {kInvalid, std::numeric_limits<double>::infinity()};
-    Vec3 bary;
-    for (int f : faces) {
-        const auto t = m_.face_vertices(f);
-        const double d =
-            (closest_point_on_triangle(q, m_.position(t[0]), m_.position(t[1]), m_.position(t[2]), bary) - q)
-                .squaredNorm();
-        if (d < best.second) best = {f, d};
+    // The hint first (the face q rode on: nearest as a rule), so that the faces surely farther
+    // need no closest point; of equally near faces the first in `faces` wins, as without it.
+    const auto first = std::find(faces.begin(), faces.end(), hint);
+    size_t at = faces.size();  // best's index
+    if (first != faces.end()) {
+        const auto t = m_.face_vertices(hint);
+        const double d = sq_distance(q, m_.position(t[0]), m_.position(t[1]), m_.position(t[2]));
+        if (d < best.second) at = static_cast<size_t>(first - faces.begin()), best = {hint, d};
+    }
+    for (size_t i = 0; i < faces.size(); ++i) {
+        if (i == at) continue;
+        const auto t = m_.face_vertices(faces[i]);
+        const Vec3 &a = m_.position(t[0]), &b = m_.position(t[1]), &c = m_.position(t[2]);
+        if (surely_beyond(q, a, b, c, best.second)) continue;
+        const double d = sq_distance(q, a, b, c);
+        if (d < best.second || (d == best.second && i < at)) best = {faces[i], d}, at = i;
     }
     return best;
 }
 
+bool ErrorBound::any_within(const Vec3& q, const std::vector<int>& faces, double sq) const {
+    for (int f : faces) {
+        const auto t = m_.face_vertices(f);
+        const Vec3 &a = m_.position(t[0]), &b = m_.position(t[1]), &c = m_.position(t[2]);
+        if (!surely_beyond(q, a, b, c, sq) && sq_distance(q, a, b, c) <= sq) return true;
+    }
+    return false;
+}
+
 ErrorBound::Taken ErrorBound::take_samples(FaceList old_faces, bool moving_within) {
     ++generation_;  // every change of the mesh starts here
-    Taken taken{{}, moving_within ? std::vector<int>() : surrounding(old_faces)};
+    Taken taken{{}, moving_within ? std::vector<int>() : surrounding(old_faces), {}};
     for (int f : old_faces) {
         taken.samples.insert(taken.samples.end(), samples_[f].begin(), samples_[f].end());
+        taken.from.insert(taken.from.end(), samples_[f].size(), f);
         samples_[f].clear();
     }
     return taken;
@@ -488,14 +529,15 @@ void ErrorBound::give_samples(Taken& taken, FaceList new_faces) {
     const bool lazy = taken.around.empty();
     taken.around.insert(taken.around.end(), new_faces.begin(), new_faces.end());
     std::vector<int> all;  // new faces and those around, when first needed
-    for (const Sample& s : taken.samples) {
-        std::pair<int, double> best = nearest_face(s.q, taken.around);
+    for (size_t i = 0; i < taken.samples.size(); ++i) {
+        const Sample& s = taken.samples[i];
+        std::pair<int, double> best = nearest_face(s.q, taken.around, taken.from[i]);
         if (lazy && best.second > std::max(limit_sq_, s.start_sq)) {
             if (all.empty()) {
                 all = surrounding(new_faces);
                 all.insert(all.end(), new_faces.begin(), new_faces.end());
             }
-            best = nearest_face(s.q, all);
+            best = nearest_face(s.q, all, taken.from[i]);
         }
         if (best.first != kInvalid) samples_[best.first].push_back(s);
     }

@@ -131,6 +131,7 @@ public:
     struct Taken {
         std::vector<Sample> samples;
         std::vector<int> around;
+        std::vector<int> from;  //!< the face each sample rode on
     };
     //! \p moving_within: the operation only moves the faces (a relocation, a flip), so that the
     //! samples stay among them.
@@ -145,8 +146,11 @@ private:
     double patch_distance_sq(FaceList faces) const;
     //! The faces sharing a vertex with old_faces but not among them; operations leave them as they are.
     std::vector<int> surrounding(FaceList old_faces) const;
-    //! The face of `faces` nearest to q and the squared distance (-1, inf for none).
-    std::pair<int, double> nearest_face(const Vec3& q, const std::vector<int>& faces) const;
+    //! The face of `faces` nearest to q and the squared distance (-1, inf for none); \p hint: a
+    //! face likely nearest, tried first (the answer does not depend on it).
+    std::pair<int, double> nearest_face(const Vec3& q, const std::vector<int>& faces, int hint = kInvalid) const;
+    //! Whether a face of `faces` lies within sqrt(\p sq) of q.
+    bool any_within(const Vec3& q, const std::vector<int>& faces, double sq) const;
 
     SurfaceMesh& m_;
     const AabbTree& ref_;
