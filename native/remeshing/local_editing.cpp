@@ -68,6 +68,52 @@ double LocalEditor::candidate_score(const std::vector<Tri>& tris, double floor) 
     return a;
 }
 
+bool LocalEditor::candidates_reach(const std::vector<Tri>& tris, double floor) const {
+    if (!std::isfinite(floor)) return !(candidate_score(tris, floor) < floor);
+    for (const Tri& t : tris) {
+        const Vec3 n = (t.b - t.a).cross(t.c - t.a);
+        const double len = n.norm();
+        if (!(len > 0)) return false;
+        if (t.normal_ref.squaredNorm() > 0 && n.dot(t.normal_ref) < kFoldCos * len) return false;
+        if (below_score(t.a, t.b, t.c, floor)) return false;
+    }
+    return true;
+}
+
+bool LocalEditor::below_score(const Vec3& a, const Vec3& b, const Vec3& c, double floor) const {
+    // angle_score() >= floor: the smallest angle at least floor, and the largest at most
+    // upper = max(max_angle, theta + max_angle - floor). An angle atan2(A, d) (A twice the area,
+    // d the corner's dot product) is above phi when A cos(phi) - d sin(phi) > 0. Where that is
+    // further from 0 than a margin far above its rounding, the atan2 in degrees lies on the same
+    // side of the floor; else angle_score() decides.
+    struct Bounds {
+        double floor = std::numeric_limits<double>::quiet_NaN(), theta = 0, max_angle = 0;
+        double cos_lo = 0, sin_lo = 0, cos_hi = 0, sin_hi = 0;
+        bool usable = false;
+    };
+    thread_local Bounds k;  // the floors change seldom; the quality pass checks in parallel
+    if (!(k.floor == floor && k.theta == theta_ && k.max_angle == max_angle_)) {
+        const double upper = std::max(max_angle_, theta_ + max_angle_ - floor);
+        k.floor = floor, k.theta = theta_, k.max_angle = max_angle_;
+        k.usable = floor >= 1 && floor <= 179 && upper >= 1 && upper <= 179;
+        k.cos_lo = std::cos(floor * M_PI / 180), k.sin_lo = std::sin(floor * M_PI / 180);
+        k.cos_hi = std::cos(upper * M_PI / 180), k.sin_hi = std::sin(upper * M_PI / 180);
+    }
+    if (k.usable) {
+        const Vec3 ab = b - a, bc = c - b, ca = a - c;
+        const double twice_area = ab.cross(ca).norm();
+        const auto [lo, hi] = std::minmax({-ab.dot(ca), -bc.dot(ab), -ca.dot(bc)});
+        constexpr double kMargin = 1e-9;                                // relative, against rounding near 1e-16
+        const double smallest = twice_area * k.cos_lo - hi * k.sin_lo;  // > 0: above the floor
+        const double largest = lo * k.sin_hi - twice_area * k.cos_hi;   // > 0: below the upper end
+        const double margin_lo = kMargin * (twice_area + std::abs(hi)),
+                     margin_hi = kMargin * (twice_area + std::abs(lo));
+        if (smallest < -margin_lo || largest < -margin_hi) return true;
+        if (smallest > margin_lo && largest > margin_hi) return false;
+    }
+    return angle_score(a, b, c) < floor;
+}
+
 double LocalEditor::face_quality(int f) const {
     const auto t = m_.face_vertices(f);
     return triangle_quality(m_.position(t[0]), m_.position(t[1]), m_.position(t[2]));
@@ -86,7 +132,7 @@ double LocalEditor::min_face_quality(FaceList faces) const {
 }
 
 double LocalEditor::summed_quality_in_range(const std::vector<Tri>& tris) const {
-    return candidate_score(tris, theta_) < theta_ ? -1 : summed_quality(tris);
+    return candidates_reach(tris, theta_) ? summed_quality(tris) : -1;
 }
 
 double LocalEditor::min_quality_in_range(const std::vector<Tri>& tris, double sum_floor) const {

@@ -68,6 +68,9 @@ public:
     //! degenerates. Stops at the first triangle below \p floor (most candidates fail: the rest need
     //! not be scored).
     double candidate_score(const std::vector<Tri>& tris, double floor = -std::numeric_limits<double>::infinity()) const;
+    //! !(candidate_score(tris, floor) < floor), the same answer, with most triangles judged by
+    //! their corners' dot products (no atan2) where they lie clearly on one side of the floor.
+    bool candidates_reach(const std::vector<Tri>& tris, double floor) const;
     //! Below every valid score: a wide triangle's score is negative (down to theta - (180 -
     //! max_angle)), so a finite sentinel could rank a folded candidate above a wide face.
     static constexpr double kInvalidScore = -std::numeric_limits<double>::infinity();
@@ -131,6 +134,8 @@ public:
     void move(int v, const Vec3& p, const std::vector<int>& faces);
 
 private:
+    //! Whether triangle (a, b, c), not degenerate, has an angle_score() below \p floor.
+    bool below_score(const Vec3& a, const Vec3& b, const Vec3& c, double floor) const;
     //! Candidate positions for v: the paper's Laplacian-centre search for a free vertex, positions
     //! along its two constrained edges for a sliding one.
     void relocation_candidates(int v, Freedom fr, std::vector<Vec3>& out) const;

@@ -193,7 +193,7 @@ private:
     }
     //! Whether no candidate triangle has an angle outside [theta, max_angle], turns over or degenerates.
     bool in_range(const std::vector<Tri>& tris) const {
-        return !(ed_.candidate_score(tris, angle_floor_) < angle_floor_);
+        return ed_.candidates_reach(tris, angle_floor_);
     }
     //! Flips e when that raises the summed quality of its two faces.
     bool summed_flip(int e) {
@@ -269,7 +269,7 @@ private:
     double traded_quality(const LocalEditor::Ring& ring, const Vec3& p, double angle_floor, double before,
                           double sum_floor, double trade, std::vector<Tri>& tris) const {
         ed_.ring_tris(ring, p, tris);
-        if (ed_.candidate_score(tris, angle_floor) < angle_floor) return -1;
+        if (!ed_.candidates_reach(tris, angle_floor)) return -1;
         const double q = min_quality(tris);
         return summed_quality(tris) < sum_floor - trade * std::max(0.0, q - before) ? -1 : q;
     }
