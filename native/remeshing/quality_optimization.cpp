@@ -192,9 +192,7 @@ private:
         return summed_quality(tris) >= before + kMinQualityGain && !(min_quality(tris) < floor_) && in_range(tris);
     }
     //! Whether no candidate triangle has an angle outside [theta, max_angle], turns over or degenerates.
-    bool in_range(const std::vector<Tri>& tris) const {
-        return ed_.candidates_reach(tris, angle_floor_);
-    }
+    bool in_range(const std::vector<Tri>& tris) const { return ed_.candidates_reach(tris, angle_floor_); }
     //! Flips e when that raises the summed quality of its two faces.
     bool summed_flip(int e) {
         if (!ed_.flippable(e)) return false;
