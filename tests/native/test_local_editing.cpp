@@ -298,3 +298,47 @@ TEST(QualityOptimization, LiftsTheSmallestQualityNextToPinnedVertices) {
     std::printf("[pinned jittered icosphere] %d + %d moves, Q_min %.4f, Q_avg %.4f\n", r.sweep_moves, r.worst_moves,
                 q_min, q_sum / mesh.n_faces());
 }
+
+TEST(LocalEditor, CandidatesReachAnswersAsTheScoreDoes) {
+    // The dot-product test must agree with !(candidate_score() < floor) on every triangle,
+    // those whose angles lie a hair from the floor or from the upper end included.
+    const MeshArrays s = jittered_sphere(1, 0.03);
+    SurfaceMesh mesh = SurfaceMesh::from_arrays(s.V, s.F);
+    const AabbTree reference(s.V, s.F);
+    const double theta = 30, max_angle = 112.5;
+    LocalEditor editor(mesh, reference, theta, max_angle, 0.01, Points(), Progress());
+    auto tri = [](double alpha_deg, double beta_deg, double scale) {
+        // Angles alpha at a and beta at b, side ab of length scale.
+        const double a = alpha_deg * M_PI / 180, b = beta_deg * M_PI / 180;
+        const double t = std::sin(b) / std::sin(a + b);  // |ac| by the law of sines
+        return Tri{Vec3(0, 0, 0), Vec3(scale, 0, 0), Vec3(scale * t * std::cos(a), scale * t * std::sin(a), 0),
+                   Vec3(0, 0, 1)};
+    };
+    int checked = 0, reached = 0;
+    for (double floor : {30.0, 30.0 + 1e-7, 33.3, 45.0}) {
+        const double upper = std::max(max_angle, theta + max_angle - floor);
+        for (double alpha : {floor, std::nextafter(floor, 0.0), std::nextafter(floor, 90.0), floor - 1e-10,
+                             floor + 1e-10, floor + 1e-6, floor - 1e-6, 20.0, 50.0, 60.0})
+            for (double gamma : {upper, upper - 1e-10, upper + 1e-10, upper - 1e-6, upper + 1e-6, 70.0, 90.0, 130.0}) {
+                const double beta = 180 - alpha - gamma;
+                if (!(beta > 0)) continue;
+                for (double scale : {1e-3, 1.0, 1e3}) {
+                    const std::vector<Tri> tris = {tri(alpha, beta, scale)};
+                    const bool expected = !(editor.candidate_score(tris, floor) < floor);
+                    EXPECT_EQ(editor.candidates_reach(tris, floor), expected)
+                        << "floor " << floor << " alpha " << alpha << " gamma " << gamma << " scale " << scale;
+                    ++checked, reached += expected;
+                }
+            }
+    }
+    EXPECT_GT(checked, 300);
+    EXPECT_GT(reached, 30);
+    EXPECT_LT(reached, checked - 30);
+    // Several triangles: one below the floor, or turned over, fails them all.
+    const std::vector<Tri> good = {tri(50, 60, 1), tri(60, 60, 1)}, low = {tri(50, 60, 1), tri(20, 80, 1)};
+    EXPECT_TRUE(editor.candidates_reach(good, theta));
+    EXPECT_FALSE(editor.candidates_reach(low, theta));
+    std::vector<Tri> turned = good;
+    turned[1].normal_ref = Vec3(0, 0, -1);
+    EXPECT_FALSE(editor.candidates_reach(turned, theta));
+}
