@@ -172,15 +172,36 @@ bool LocalEditor::flippable(int e) const {
     return m_.label(m_.face(h)) == m_.label(m_.face(SurfaceMesh::opposite(h)));
 }
 
+namespace {
+
+//! The corners of a flip of e: its ends u, w and the opposite corners c, d; the flip makes
+//! (u, d, c) and (d, w, c).
+struct FlipCorners {
+    const Vec3 &u, &w, &c, &d;
+    FlipCorners(const SurfaceMesh& m, int h, int o)
+        : u(m.position(m.from_vertex(h))),
+          w(m.position(m.to_vertex(h))),
+          c(m.position(m.to_vertex(m.next(h)))),
+          d(m.position(m.to_vertex(m.next(o)))) {}
+};
+
+}  // namespace
+
 LocalEditor::FlipCandidate LocalEditor::flip_candidate(int e) const {
     const int h = SurfaceMesh::halfedge_of_edge(e, 0), o = SurfaceMesh::opposite(h);
     const int f0 = m_.face(h), f1 = m_.face(o);
-    const Vec3& u = m_.position(m_.from_vertex(h));
-    const Vec3& w = m_.position(m_.to_vertex(h));
-    const Vec3& c = m_.position(m_.to_vertex(m_.next(h)));
-    const Vec3& d = m_.position(m_.to_vertex(m_.next(o)));
+    const FlipCorners k(m_, h, o);
     const Vec3 n = (m_.face_normal(f0) + m_.face_normal(f1)).normalized();
-    return {{f0, f1}, {{u, d, c, n}, {d, w, c, n}}};
+    return {{f0, f1}, {{k.u, k.d, k.c, n}, {k.d, k.w, k.c, n}}};
+}
+
+double LocalEditor::flipped_quality(int e) const {
+    const int h = SurfaceMesh::halfedge_of_edge(e, 0);
+    const FlipCorners k(m_, h, SurfaceMesh::opposite(h));
+    double sum = 0;  // as summed_quality() adds them
+    sum += triangle_quality(k.u, k.d, k.c);
+    sum += triangle_quality(k.d, k.w, k.c);
+    return sum;
 }
 
 bool LocalEditor::flip_within_error(int e, const FlipCandidate& c) {

@@ -114,6 +114,8 @@ public:
         std::vector<Tri> tris;
     };
     FlipCandidate flip_candidate(int e) const;
+    //! summed_quality() of flip_candidate()'s triangles, without the rest of the candidate.
+    double flipped_quality(int e) const;
     //! Flips e when the candidate keeps the error bound (the faces keep their indices).
     bool flip_within_error(int e, const FlipCandidate& c);
 

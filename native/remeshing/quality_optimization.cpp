@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <set>
@@ -196,6 +197,10 @@ private:
     //! Flips e when that raises the summed quality of its two faces.
     bool summed_flip(int e) {
         if (!ed_.flippable(e)) return false;
+        // The sum first, without the candidate's normal: most flips fail it.
+        const int h = SurfaceMesh::halfedge_of_edge(e, 0);
+        const std::array<int, 2> faces = {m_.face(h), m_.face(SurfaceMesh::opposite(h))};
+        if (!(ed_.flipped_quality(e) >= ed_.summed_face_quality(faces) + kMinQualityGain)) return false;
         const LocalEditor::FlipCandidate c = ed_.flip_candidate(e);
         return gains_quality(c.tris, ed_.summed_face_quality(c.faces)) && ed_.flip_within_error(e, c);
     }
