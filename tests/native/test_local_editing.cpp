@@ -342,3 +342,41 @@ TEST(LocalEditor, CandidatesReachAnswersAsTheScoreDoes) {
     turned[1].normal_ref = Vec3(0, 0, -1);
     EXPECT_FALSE(editor.candidates_reach(turned, theta));
 }
+
+TEST(ErrorBound, TheAnswerDoesNotDependOnTheOrderOfTheTriangles) {
+    // A sample's check tries its own face's triangle first when the triangles are the faces in
+    // order: reversed, rotated or with one more triangle the answers must stay the same.
+    const MeshArrays s = jittered_sphere(2, 0.05);
+    SurfaceMesh mesh = SurfaceMesh::from_arrays(s.V, s.F);
+    const AabbTree reference(s.V, s.F);
+    const double max_error = 0.004;
+    ErrorBound bound(mesh, reference, max_error, Points());
+    int accepted = 0, refused = 0;
+    for (int v : {0, 5, 17}) {
+        std::vector<int> faces;
+        mesh.for_each_face_of_vertex(v, [&](int f) { faces.push_back(f); });
+        const Vec3 pv = mesh.position(v), t1 = pv.unitOrthogonal(), t2 = pv.cross(t1).normalized();
+        for (double r : {0.0, 0.02, 0.05, 0.1})
+            for (int k = 0; k < 8; ++k) {
+                const double phi = 2 * M_PI * k / 8;
+                const Vec3 p = (pv + r * (std::cos(phi) * t1 + std::sin(phi) * t2)).normalized();
+                std::vector<Tri> tris;
+                for (int f : faces) {
+                    auto t = mesh.face_vertices(f);
+                    std::array<Vec3, 3> q;
+                    for (int j = 0; j < 3; ++j) q[j] = t[j] == v ? p : mesh.position(t[j]);
+                    tris.push_back({q[0], q[1], q[2], mesh.face_normal(f)});
+                }
+                const bool answer = bound.within_error(tris, {p}, faces);
+                std::vector<Tri> reversed(tris.rbegin(), tris.rend()), rotated = tris, more = tris;
+                std::rotate(rotated.begin(), rotated.begin() + 1, rotated.end());
+                more.push_back(tris[0]);
+                EXPECT_EQ(bound.within_error(reversed, {p}, faces), answer) << v << " " << r << " " << k;
+                EXPECT_EQ(bound.within_error(rotated, {p}, faces), answer) << v << " " << r << " " << k;
+                EXPECT_EQ(bound.within_error(more, {p}, faces), answer) << v << " " << r << " " << k;
+                ++(answer ? accepted : refused);
+            }
+    }
+    EXPECT_GT(accepted, 3);
+    EXPECT_GT(refused, 3);
+}
