@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <set>
@@ -192,12 +193,14 @@ private:
         return summed_quality(tris) >= before + kMinQualityGain && !(min_quality(tris) < floor_) && in_range(tris);
     }
     //! Whether no candidate triangle has an angle outside [theta, max_angle], turns over or degenerates.
-    bool in_range(const std::vector<Tri>& tris) const {
-        return !(ed_.candidate_score(tris, angle_floor_) < angle_floor_);
-    }
+    bool in_range(const std::vector<Tri>& tris) const { return ed_.candidates_reach(tris, angle_floor_); }
     //! Flips e when that raises the summed quality of its two faces.
     bool summed_flip(int e) {
         if (!ed_.flippable(e)) return false;
+        // The sum first, without the candidate's normal: most flips fail it.
+        const int h = SurfaceMesh::halfedge_of_edge(e, 0);
+        const std::array<int, 2> faces = {m_.face(h), m_.face(SurfaceMesh::opposite(h))};
+        if (!(ed_.flipped_quality(e) >= ed_.summed_face_quality(faces) + kMinQualityGain)) return false;
         const LocalEditor::FlipCandidate c = ed_.flip_candidate(e);
         return gains_quality(c.tris, ed_.summed_face_quality(c.faces)) && ed_.flip_within_error(e, c);
     }
@@ -269,7 +272,7 @@ private:
     double traded_quality(const LocalEditor::Ring& ring, const Vec3& p, double angle_floor, double before,
                           double sum_floor, double trade, std::vector<Tri>& tris) const {
         ed_.ring_tris(ring, p, tris);
-        if (ed_.candidate_score(tris, angle_floor) < angle_floor) return -1;
+        if (!ed_.candidates_reach(tris, angle_floor)) return -1;
         const double q = min_quality(tris);
         return summed_quality(tris) < sum_floor - trade * std::max(0.0, q - before) ? -1 : q;
     }
