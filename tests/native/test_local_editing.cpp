@@ -38,6 +38,18 @@ int faces_out_of_range(const SurfaceMesh& mesh, double theta, double max_angle) 
     return n;
 }
 
+//! The triangles of v's faces with v moved to p (a relocation's candidate).
+std::vector<Tri> ring_with(const SurfaceMesh& m, int v, const std::vector<int>& faces, const Vec3& p) {
+    std::vector<Tri> tris;
+    for (int f : faces) {
+        auto t = m.face_vertices(f);
+        std::array<Vec3, 3> q;
+        for (int k = 0; k < 3; ++k) q[k] = t[k] == v ? p : m.position(t[k]);
+        tris.push_back({q[0], q[1], q[2], m.face_normal(f)});
+    }
+    return tris;
+}
+
 }  // namespace
 
 TEST(ErrorBound, AcceptsTheMeshAsItIsAndRejectsAVertexPulledOff) {
@@ -49,16 +61,7 @@ TEST(ErrorBound, AcceptsTheMeshAsItIsAndRejectsAVertexPulledOff) {
     const int v = 0;
     std::vector<int> faces;
     mesh.for_each_face_of_vertex(v, [&](int f) { faces.push_back(f); });
-    auto ring_at = [&](const Vec3& p) {
-        std::vector<Tri> tris;
-        for (int f : faces) {
-            auto t = mesh.face_vertices(f);
-            std::array<Vec3, 3> q;
-            for (int k = 0; k < 3; ++k) q[k] = t[k] == v ? p : mesh.position(t[k]);
-            tris.push_back({q[0], q[1], q[2], mesh.face_normal(f)});
-        }
-        return tris;
-    };
+    auto ring_at = [&](const Vec3& p) { return ring_with(mesh, v, faces, p); };
     const Vec3 p = mesh.position(v);
     EXPECT_TRUE(bound.within_error(ring_at(p), {p}, faces));
     const Vec3 out = 1.1 * p;  // 0.1 off the unit sphere: ten times the bound
@@ -182,16 +185,7 @@ TEST(ErrorBound, BeyondTheBoundAMoveMayGoNoFartherThanThePatchItReplaces) {
     while (mesh.is_border_vertex(v)) ++v;
     std::vector<int> faces;  // v's, the same in both meshes
     mesh.for_each_face_of_vertex(v, [&](int f) { faces.push_back(f); });
-    auto ring_at = [&](const SurfaceMesh& m, const Vec3& p) {
-        std::vector<Tri> tris;
-        for (int f : faces) {
-            auto t = m.face_vertices(f);
-            std::array<Vec3, 3> q;
-            for (int k = 0; k < 3; ++k) q[k] = t[k] == v ? p : m.position(t[k]);
-            tris.push_back({q[0], q[1], q[2], m.face_normal(f)});
-        }
-        return tris;
-    };
+    auto ring_at = [&](const SurfaceMesh& m, const Vec3& p) { return ring_with(m, v, faces, p); };
     const ErrorBound lifted(mesh, reference, max_error, Points());
     const Vec3 sideways = mesh.position(v) + Vec3(0.02, 0.01, 0);
     EXPECT_TRUE(lifted.within_error(ring_at(mesh, sideways), {sideways}, faces));
@@ -218,16 +212,7 @@ TEST(ErrorBound, ASampleBeyondThePassBoundMayDriftALittleButNotPastTheBound) {
     while (mesh.is_border_vertex(v)) ++v;
     std::vector<int> faces;
     mesh.for_each_face_of_vertex(v, [&](int f) { faces.push_back(f); });
-    auto ring_at = [&](const Vec3& p) {
-        std::vector<Tri> tris;
-        for (int f : faces) {
-            auto t = mesh.face_vertices(f);
-            std::array<Vec3, 3> q;
-            for (int k = 0; k < 3; ++k) q[k] = t[k] == v ? p : mesh.position(t[k]);
-            tris.push_back({q[0], q[1], q[2], mesh.face_normal(f)});
-        }
-        return tris;
-    };
+    auto ring_at = [&](const Vec3& p) { return ring_with(mesh, v, faces, p); };
     Points bend(1, 3);
     bend.row(0) = (mesh.position(v) + Vec3(0, 0, 0.8 * max_error)).transpose();
     ErrorBound bound(mesh, reference, max_error, bend);
