@@ -71,14 +71,27 @@ Points missed_face_points(const SurfaceMesh& mesh, const Points& V, const Faces&
     double area = 0;
     for (Eigen::Index f = 0; f < F.rows(); ++f)
         area += 0.5 * (corner(V, F, f, 1) - corner(V, F, f, 0)).cross(corner(V, F, f, 2) - corner(V, F, f, 0)).norm();
-    const double spacing = std::max(kReferenceSpacingBounds * max_error, std::sqrt(2 * area / kFaceSampleBudget));
+    double spacing = std::max(kReferenceSpacingBounds * max_error, std::sqrt(2 * area / kFaceSampleBudget));
     // Per face the points inside it with weights i / n, j / n, k / n of its corners (n: its
-    // longest edge over the spacing).
+    // longest edge over the spacing): (n - 1)(n - 2) / 2 of them. Long slivers have more than
+    // their area says, so the spacing widens until the count is within the budget.
+    std::vector<double> longest(F.rows());
+    for (Eigen::Index f = 0; f < F.rows(); ++f) {
+        const Vec3 c[3] = {corner(V, F, f, 0), corner(V, F, f, 1), corner(V, F, f, 2)};
+        longest[f] = std::max({(c[1] - c[0]).norm(), (c[2] - c[1]).norm(), (c[0] - c[2]).norm()});
+    }
+    auto divisions = [&](Eigen::Index f) { return std::ceil(longest[f] / spacing); };
+    for (;;) {
+        double count = 0;
+        for (Eigen::Index f = 0; f < F.rows(); ++f)
+            count += 0.5 * std::max(0.0, (divisions(f) - 1) * (divisions(f) - 2));
+        if (count <= kFaceSampleBudget) break;
+        spacing *= std::max(1.01, std::sqrt(count / kFaceSampleBudget));
+    }
     std::vector<Vec3> points;
     for (Eigen::Index f = 0; f < F.rows(); ++f) {
         const Vec3 c[3] = {corner(V, F, f, 0), corner(V, F, f, 1), corner(V, F, f, 2)};
-        const double longest = std::max({(c[1] - c[0]).norm(), (c[2] - c[1]).norm(), (c[0] - c[2]).norm()});
-        const int n = static_cast<int>(std::ceil(longest / spacing));
+        const int n = static_cast<int>(divisions(f));
         for (int i = 0; i <= n; ++i)
             for (int j = 0; i + j <= n; ++j) {
                 const int k = n - i - j;

@@ -57,7 +57,7 @@ constexpr double kReferenceSpacingBounds = 2;
 constexpr double kReferenceSampleBudget = 1 << 16;
 
 //! The points inside the faces of the reference (\p V, \p F), about kReferenceSpacingBounds *
-//! \p max_error apart (fewer than about kFaceSampleBudget of them), that lie farther than
+//! \p max_error apart or wider (at most kFaceSampleBudget of them), that lie farther than
 //! max_error from \p mesh.
 //! A remesh whose faces fold across a large face of the reference can pass within the bound of
 //! that face's corners and edge midpoints and still miss its inside (mannequin-devil, uniform:

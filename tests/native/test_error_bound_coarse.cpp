@@ -3,6 +3,7 @@
 // floor where those are still too long for the bound, and phase 2 checks its moves against
 // points along the input's edges, not its vertices only.
 #include "measures/hausdorff.h"
+#include "measures/quality.h"
 #include "remeshing/error_bound.h"
 #include "remeshing/segment_remeshing.h"
 #include "spatial/aabb_tree.h"
@@ -223,4 +224,23 @@ TEST(ErrorBoundCoarse, MissedFacePointsFindTheInsideOfAFaceATentPassesOver) {
     // The mesh on the reference, or no bound: none.
     EXPECT_EQ(missed_face_points(SurfaceMesh::from_arrays(Vr, Fr), Vr, Fr, max_error).rows(), 0);
     EXPECT_EQ(missed_face_points(tent, Vr, Fr, INFINITY).rows(), 0);
+}
+
+TEST(ErrorBoundCoarse, MissedFacePointsStayWithinTheirBudgetOnLongSlivers) {
+    // A unit disk as a fan of 4000 slivers: each face is as long as the radius but has a 4000th
+    // of the area, so a grid two bounds apart holds about 3800 points in each (15 million in
+    // all) where the area alone asks for a few thousand. The mesh lies one unit above: every
+    // point is missed, and the count stays within the budget.
+    const int n = 4000;
+    Points V(n + 1, 3);
+    V.row(0) << 0, 0, 0;
+    for (int i = 0; i < n; ++i) V.row(i + 1) << std::cos(2 * M_PI * i / n), std::sin(2 * M_PI * i / n), 0;
+    Faces F(n, 3);
+    for (int i = 0; i < n; ++i) F.row(i) << 0, i + 1, (i + 1) % n + 1;
+    Points above = V;
+    above.col(2).array() += 1;
+    const Points missed =
+        missed_face_points(SurfaceMesh::from_arrays(above, F), V, F, 0.002 * bounding_box_diagonal(V));
+    EXPECT_GT(missed.rows(), 0);
+    EXPECT_LE(missed.rows(), kFaceSampleBudget);
 }
