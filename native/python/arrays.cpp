@@ -90,6 +90,18 @@ MeshArrays to_mesh_arrays(const py::handle& V, const py::handle& F) {
     return a;
 }
 
+std::optional<MeshArrays> to_reference(const py::object& obj) {
+    if (obj.is_none()) return std::nullopt;
+    if (!py::isinstance<py::tuple>(obj) && !py::isinstance<py::list>(obj))
+        throw py::value_error("reference: expected a (V0, F0) tuple");
+    const py::tuple ref(obj);
+    if (ref.size() != 2) throw py::value_error("reference: expected a (V0, F0) tuple");
+    MeshArrays r{to_points(ref[0], "reference V0"), Faces()};
+    r.F = to_faces(ref[1], static_cast<int>(r.V.rows()), "reference F0");
+    if (r.F.rows() == 0) throw py::value_error("reference F0: the reference has no faces");
+    return r;
+}
+
 Labels to_labels(const py::handle& obj, int n_faces, const char* what) {
     const py::array a = as_array(obj, what);
     require_shape(a, 1, 0, what);

@@ -8,6 +8,8 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <optional>
+
 namespace lwr::python {
 
 namespace py = pybind11;
@@ -20,6 +22,9 @@ Faces to_faces(const py::handle& obj, int n_vertices, const char* what = "F");
 Labels to_labels(const py::handle& obj, int n_faces, const char* what = "labels");
 //! to_points(V) and to_faces(F) against its vertex count, in one call.
 MeshArrays to_mesh_arrays(const py::handle& V, const py::handle& F);
+//! A `reference` argument: None, or a (V0, F0) tuple or list of a mesh with faces.
+//! \throw py::value_error naming "reference", "reference V0" or "reference F0"
+std::optional<MeshArrays> to_reference(const py::object& obj);
 
 //! Three finite real numbers (a sequence or array of shape (3,)) -> Vec3. \throw py::value_error
 Vec3 to_vec3(const py::handle& obj, const char* what);

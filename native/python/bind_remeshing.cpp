@@ -126,17 +126,7 @@ void bind_remeshing(py::module_& m) {
         [](const py::handle& V, const py::handle& F, const py::object& labels, const py::object& phase1,
            const py::object& phase2, const py::object& reference_, const py::object& locked, bool return_report,
            const py::object& progress, const py::kwargs& kwargs) {
-            std::optional<MeshArrays> reference;
-            if (!reference_.is_none()) {
-                if (!py::isinstance<py::tuple>(reference_) && !py::isinstance<py::list>(reference_))
-                    throw py::value_error("reference: expected a (V0, F0) tuple");
-                const py::tuple ref(reference_);
-                if (ref.size() != 2) throw py::value_error("reference: expected a (V0, F0) tuple");
-                reference.emplace();
-                reference->V = to_points(ref[0], "reference V0");
-                reference->F = to_faces(ref[1], static_cast<int>(reference->V.rows()), "reference F0");
-                if (reference->F.rows() == 0) throw py::value_error("reference F0: the reference has no faces");
-            }
+            const std::optional<MeshArrays> reference = to_reference(reference_);
             RemeshOptions pipeline_rar;
             pipeline_rar.feature_angle_deg = kDefaultCreaseAngleDeg;
             py::object o1 = options_or(phase1, pipeline_rar, "phase1");

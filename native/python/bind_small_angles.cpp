@@ -21,15 +21,7 @@ void bind_small_angles(py::module_& m) {
             const auto [V, F] = to_mesh_arrays(V_, F_);
             std::optional<Labels> labels;
             if (!labels_.is_none()) labels = to_labels(labels_, static_cast<int>(F.rows()));
-            Points V0;
-            Faces F0;
-            if (!reference_.is_none()) {
-                const py::tuple ref = reference_.cast<py::tuple>();
-                if (ref.size() != 2) throw py::value_error("reference: expected a (V0, F0) tuple");
-                V0 = to_points(ref[0], "reference V0");
-                F0 = to_faces(ref[1], static_cast<int>(V0.rows()), "reference F0");
-                if (F0.rows() == 0) throw py::value_error("reference F0: the reference has no faces");
-            }
+            const std::optional<MeshArrays> reference = to_reference(reference_);
             std::vector<int> locked;
             if (!locked_.is_none()) locked = to_indices(locked_, static_cast<int>(V.rows()), "locked_vertices");
             if (!options_.is_none() && !py::isinstance<SmallAngleOptions>(options_))
@@ -46,11 +38,11 @@ void bind_small_angles(py::module_& m) {
                 mesh = validated_mesh(V, F, "remove_small_angles");
                 if (labels) mesh.set_labels(*labels);
                 for (int v : locked) mesh.set_locked(v, true);
-                const bool own = V0.rows() == 0;
-                const AabbTree reference(own ? V : V0, own ? F : F0);
-                if (!own) options.reference_points = V0;  // as segment_remesh(): where V0 is finer than V
-                options.max_error = resolve_max_error(options.max_error, bounding_box_diagonal(own ? V : V0));
-                report = remove_small_angles(mesh, reference, options);
+                const Points& V0 = reference ? reference->V : V;
+                const AabbTree tree(V0, reference ? reference->F : F);
+                if (reference) options.reference_points = V0;  // as segment_remesh(): where V0 is finer than V
+                options.max_error = resolve_max_error(options.max_error, bounding_box_diagonal(V0));
+                report = remove_small_angles(mesh, tree, options);
             }
             py::object labels_out = py::none();
             if (labels) labels_out = py::cast(mesh.labels());

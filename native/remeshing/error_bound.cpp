@@ -38,6 +38,11 @@ double sq_distance(const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c) {
     return (closest_point_on_triangle(q, a, b, c, bary) - q).squaredNorm();
 }
 
+//! Whether triangle (a, b, c) lies within sqrt(\p sq) of q (its box first).
+bool triangle_within(const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c, double sq) {
+    return !surely_beyond(q, a, b, c, sq) && sq_distance(q, a, b, c) <= sq;
+}
+
 }  // namespace
 
 Points reference_samples(const Points& V, const Faces& F, double max_error) {
@@ -69,17 +74,16 @@ Points missed_face_points(const SurfaceMesh& mesh, const Points& V, const Faces&
     // The grid's spacing: the samples' own, or wider where the reference is too large for the
     // budget (about a point per spacing^2 / 2 of area).
     double area = 0;
-    for (Eigen::Index f = 0; f < F.rows(); ++f)
-        area += 0.5 * (corner(V, F, f, 1) - corner(V, F, f, 0)).cross(corner(V, F, f, 2) - corner(V, F, f, 0)).norm();
+    std::vector<double> longest(F.rows());
+    for (Eigen::Index f = 0; f < F.rows(); ++f) {
+        const Vec3 c[3] = {corner(V, F, f, 0), corner(V, F, f, 1), corner(V, F, f, 2)};
+        area += 0.5 * (c[1] - c[0]).cross(c[2] - c[0]).norm();
+        longest[f] = std::max({(c[1] - c[0]).norm(), (c[2] - c[1]).norm(), (c[0] - c[2]).norm()});
+    }
     double spacing = std::max(kReferenceSpacingBounds * max_error, std::sqrt(2 * area / kFaceSampleBudget));
     // Per face the points inside it with weights i / n, j / n, k / n of its corners (n: its
     // longest edge over the spacing): (n - 1)(n - 2) / 2 of them. Long slivers have more than
     // their area says, so the spacing widens until the count is within the budget.
-    std::vector<double> longest(F.rows());
-    for (Eigen::Index f = 0; f < F.rows(); ++f) {
-        const Vec3 c[3] = {corner(V, F, f, 0), corner(V, F, f, 1), corner(V, F, f, 2)};
-        longest[f] = std::max({(c[1] - c[0]).norm(), (c[2] - c[1]).norm(), (c[0] - c[2]).norm()});
-    }
     auto divisions = [&](Eigen::Index f) { return std::ceil(longest[f] / spacing); };
     for (;;) {
         double count = 0;
@@ -453,7 +457,7 @@ bool ErrorBound::within_error(const std::vector<Tri>& tris, const std::vector<Ve
             bool covered = false;
             for (int k = 0; k < n && !covered; ++k) {
                 const Tri& t = tris[parallel ? (j + k) % n : k];
-                covered = !surely_beyond(s.q, t.a, t.b, t.c, allowed) && sq_distance(s.q, t.a, t.b, t.c) <= allowed;
+                covered = triangle_within(s.q, t.a, t.b, t.c, allowed);
             }
             if (covered) continue;
             // A sample near the patch's rim may be covered by a face just outside it.
@@ -521,8 +525,7 @@ std::pair<int, double> ErrorBound::nearest_face(const Vec3& q, const std::vector
 bool ErrorBound::any_within(const Vec3& q, const std::vector<int>& faces, double sq) const {
     for (int f : faces) {
         const auto t = m_.face_vertices(f);
-        const Vec3 &a = m_.position(t[0]), &b = m_.position(t[1]), &c = m_.position(t[2]);
-        if (!surely_beyond(q, a, b, c, sq) && sq_distance(q, a, b, c) <= sq) return true;
+        if (triangle_within(q, m_.position(t[0]), m_.position(t[1]), m_.position(t[2]), sq)) return true;
     }
     return false;
 }

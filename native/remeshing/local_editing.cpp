@@ -55,13 +55,21 @@ double LocalEditor::min_face_score(FaceList faces) const {
     return a;
 }
 
+namespace {
+
+//! Whether a candidate triangle has no area or turns over against its reference normal.
+bool degenerate_or_folded(const Tri& t) {
+    const Vec3 n = (t.b - t.a).cross(t.c - t.a);
+    const double len = n.norm();
+    return !(len > 0) || (t.normal_ref.squaredNorm() > 0 && n.dot(t.normal_ref) < kFoldCos * len);
+}
+
+}  // namespace
+
 double LocalEditor::candidate_score(const std::vector<Tri>& tris, double floor) const {
     double a = std::numeric_limits<double>::infinity();
     for (const Tri& t : tris) {
-        const Vec3 n = (t.b - t.a).cross(t.c - t.a);
-        const double len = n.norm();
-        if (!(len > 0)) return kInvalidScore;
-        if (t.normal_ref.squaredNorm() > 0 && n.dot(t.normal_ref) < kFoldCos * len) return kInvalidScore;
+        if (degenerate_or_folded(t)) return kInvalidScore;
         a = std::min(a, angle_score(t.a, t.b, t.c));
         if (a < floor) return a;
     }
@@ -70,13 +78,8 @@ double LocalEditor::candidate_score(const std::vector<Tri>& tris, double floor) 
 
 bool LocalEditor::candidates_reach(const std::vector<Tri>& tris, double floor) const {
     if (!std::isfinite(floor)) return !(candidate_score(tris, floor) < floor);
-    for (const Tri& t : tris) {
-        const Vec3 n = (t.b - t.a).cross(t.c - t.a);
-        const double len = n.norm();
-        if (!(len > 0)) return false;
-        if (t.normal_ref.squaredNorm() > 0 && n.dot(t.normal_ref) < kFoldCos * len) return false;
-        if (below_score(t.a, t.b, t.c, floor)) return false;
-    }
+    for (const Tri& t : tris)
+        if (degenerate_or_folded(t) || below_score(t.a, t.b, t.c, floor)) return false;
     return true;
 }
 

@@ -52,7 +52,8 @@ SegmentRemeshReport segment_remesh(SurfaceMesh& mesh, const RemeshOptions& rar, 
     SegmentRemeshReport report;
     SmallAngleOptions phase2 = angles;
     const double diagonal = bounding_box_diagonal(V0);
-    phase2.max_error = resolve_max_error(phase2.max_error, bounding_box_diagonal(Vref));
+    const double reference_diagonal = reference_surface ? bounding_box_diagonal(Vref) : diagonal;
+    phase2.max_error = resolve_max_error(phase2.max_error, reference_diagonal);
     // Phase 1's faces may be much coarser than the surface (adaptive mode), or the surface coarser
     // than the bound: its own samples would miss the surface's bends between them, which are at
     // the surface's vertices and along its edges.
@@ -110,7 +111,7 @@ SegmentRemeshReport segment_remesh(SurfaceMesh& mesh, const RemeshOptions& rar, 
     }
     // Phase 1's default bound is the reference's too (its distance is measured to the mesh).
     RemeshOptions phase1 = rar;
-    if (reference_surface) phase1.max_error = resolve_max_error(phase1.max_error, bounding_box_diagonal(Vref));
+    if (reference_surface) phase1.max_error = resolve_max_error(phase1.max_error, reference_diagonal);
     report.remesh = remesh_in_place(mesh, phase1);  // the mesh is no longer the input on a throw anyway
 
     unlock_all_but(mesh, kept);
