@@ -31,6 +31,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -136,20 +137,42 @@ void print_row(const std::string& name, const char* who, const Run& r, const lwr
                 q.small_angle_percent, q.ar_max, q.regular_percent, hd);
 }
 
-}  // namespace
+constexpr const char* kUsage = "usage: bench_remesh_cgal [--runs N] [--threads T] [--pipeline] [mesh.off ...]\n";
 
-int main(int argc, char** argv) {
+// The count after --runs or --threads; the whole argument must be a number.
+int count_argument(const std::string& option, const char* value) {
+    std::size_t end = 0;
+    int n = 0;
+    try {
+        n = std::stoi(value, &end);
+    } catch (const std::logic_error&) {
+        end = 0;
+    }
+    if (end == 0 || value[end] != '\0')
+        throw std::invalid_argument(option + " needs a whole number, not '" + value + "'");
+    return n;
+}
+
+int run(int argc, char** argv) {
     std::vector<std::string> paths;
     int runs = 5;
     bool pipeline = false;
     for (int i = 1; i < argc; ++i) {
         const std::string arg = argv[i];
-        if (arg == "--runs" && i + 1 < argc)
-            runs = std::max(1, std::stoi(argv[++i]));
-        else if (arg == "--threads" && i + 1 < argc)
-            lwr::set_max_threads(std::max(0, std::stoi(argv[++i])));
+        if (arg == "--help" || arg == "-h") {
+            std::printf("%s", kUsage);
+            return 0;
+        }
+        if ((arg == "--runs" || arg == "--threads") && i + 1 == argc)
+            throw std::invalid_argument(arg + " needs a number after it");
+        if (arg == "--runs")
+            runs = std::max(1, count_argument(arg, argv[++i]));
+        else if (arg == "--threads")
+            lwr::set_max_threads(std::max(0, count_argument(arg, argv[++i])));
         else if (arg == "--pipeline")
             pipeline = true;
+        else if (arg.rfind("-", 0) == 0)
+            throw std::invalid_argument("unknown option '" + arg + "'");
         else
             paths.push_back(arg);
     }
@@ -196,4 +219,16 @@ int main(int argc, char** argv) {
     std::printf("\ntime ours / CGAL, median of %d runs (min-max):", runs);
     for (const auto& r : ratios) std::printf(" %s;", r.c_str());
     std::printf("\n");
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    try {
+        return run(argc, argv);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "bench_remesh_cgal: %s\n%s", e.what(), kUsage);
+        return 2;
+    }
 }
