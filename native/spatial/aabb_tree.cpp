@@ -426,6 +426,9 @@ void AabbTree::visit(const Vec3& q, const double& bound, Leaf&& leaf) const {
 }
 
 ClosestPoint AabbTree::search(const Vec3& q, ClosestPoint best) const {
+    // Nothing is nearer than a triangle at distance 0 (a query on the mesh, e.g. a point
+    // projected before): the search would only confirm it.
+    if (best.face >= 0 && best.sq_distance == 0) return best;
     visit(q, best.sq_distance, [&](int s, const Vec3& a, const Vec3& b, const Vec3& c) {
         Vec3 bary;
         const Vec3 p = closest_on_triangle(q, a, b, c, bary);
@@ -437,7 +440,7 @@ ClosestPoint AabbTree::search(const Vec3& q, ClosestPoint best) const {
             best.sq_distance = d;
             best.bary = bary;
         }
-        return false;
+        return best.sq_distance == 0 && best.face >= 0;  // as above
     });
     return best;
 }
