@@ -229,6 +229,44 @@ TEST(AabbTree, AnswersDoNotDependOnTheQueryBefore) {
     }
 }
 
+TEST(AabbTree, QueriesOnTheMeshKeepTheHintAtDistanceZero) {
+    // Points on the mesh (vertices, edge midpoints, points projected onto a face), hinted with
+    // every face: a hint at distance 0 is the answer, exactly as its own closest point, as
+    // nothing is strictly nearer; another hint gives some face at distance 0.
+    Points V;
+    Faces F;
+    sphere(2, V, F);
+    const AabbTree tree(V, F);
+    std::vector<Vec3> queries;
+    for (Eigen::Index f = 0; f < F.rows(); f += 7) {
+        const Vec3 a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
+        Vec3 bary;
+        queries.push_back(a);
+        queries.push_back(0.5 * (a + b));
+        queries.push_back(closest_point_on_triangle(1.3 * (a + b + c) / 3, a, b, c, bary));
+    }
+    int zero_hints = 0;
+    for (const Vec3& q : queries)
+        for (int hint = 0; hint < F.rows(); ++hint) {
+            Vec3 bary;
+            const Vec3 own = closest_point_on_triangle(q, V.row(F(hint, 0)), V.row(F(hint, 1)), V.row(F(hint, 2)), bary);
+            const ClosestPoint got = tree.closest_point_near(q, hint);
+            if ((own - q).squaredNorm() == 0) {
+                ++zero_hints;
+                ASSERT_EQ(got.face, hint);
+                ASSERT_EQ(got.point, own);
+                ASSERT_EQ(got.bary, bary);
+                ASSERT_EQ(got.sq_distance, 0);
+            } else {
+                ASSERT_LE(got.sq_distance, (own - q).squaredNorm());
+            }
+            const ClosestPoint any = tree.closest_point(q);
+            ASSERT_EQ(tree.closest_point(q).face, any.face);
+            ASSERT_NEAR(any.sq_distance, brute_force(V, F, q).sq_distance, 1e-24);
+        }
+    EXPECT_GT(zero_hints, static_cast<int>(queries.size()));  // vertices and edges: several faces each
+}
+
 TEST(AabbTree, OutlivesItsInputAndIsThreadSafe) {
     Points V;
     Faces F;
