@@ -249,7 +249,8 @@ TEST(AabbTree, QueriesOnTheMeshKeepTheHintAtDistanceZero) {
     for (const Vec3& q : queries)
         for (int hint = 0; hint < F.rows(); ++hint) {
             Vec3 bary;
-            const Vec3 own = closest_point_on_triangle(q, V.row(F(hint, 0)), V.row(F(hint, 1)), V.row(F(hint, 2)), bary);
+            const Vec3 own =
+                closest_point_on_triangle(q, V.row(F(hint, 0)), V.row(F(hint, 1)), V.row(F(hint, 2)), bary);
             const ClosestPoint got = tree.closest_point_near(q, hint);
             if ((own - q).squaredNorm() == 0) {
                 ++zero_hints;
