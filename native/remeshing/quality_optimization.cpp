@@ -28,6 +28,15 @@ constexpr double kSearchTolerance = 1e-6;  // a rise of Q below it is no step
 // smallest Q rises, where no move keeps the sum: with 1 the shared meshes' Q_min all rise (with
 // 0.75 some stay where they were), and the sweeps after it win the mean back.
 constexpr double kMinimumTrade = 1;
+// Summed-Q sweeps: the fractions of a constrained edge a sliding vertex may move along it.
+constexpr std::array<double, 3> kSweepSlideSteps = {1.0 / 2, 1.0 / 4, 1.0 / 8};
+#ifndef PO_SLIDE
+#define PO_SLIDE 1
+#endif
+#ifndef PO_ENDS
+#define PO_ENDS 0
+#endif
+constexpr bool kSlide = PO_SLIDE, kEndsFree = PO_ENDS;
 
 //! Quality Q of the isosceles triangle with apex \p theta_deg: as narrow as allowed, otherwise as
 //! good as that allows.
@@ -210,19 +219,49 @@ private:
         std::vector<int> faces;
         std::vector<Tri> tris;
         double before = 0;  // summed quality
-        Vec3 centre;
+        Vec3 centre;        // the tangent-plane centre (Free), the best point on the crease (Slide)
+        Freedom freedom = Freedom::Fixed;
     };
+    //! How a summed-Q move may move v: in its tangent plane (Free), along its two constrained
+    //! edges (Slide), or not.
+    Freedom sweep_freedom(int v) const {
+        if (m_.is_locked(v)) return Freedom::Fixed;
+        int n = 0;
+        m_.for_each_outgoing(v, [&](int h) { n += ed_.constrained(SurfaceMesh::edge(h)); });
+        if (n == 1 && kEndsFree && !m_.is_border_vertex(v)) return Freedom::Free;
+        return n == 0 ? Freedom::Free : n == 2 ? Freedom::Slide : Freedom::Fixed;
+    }
     //! Whether moving a free v to the centre of its ring in its tangent plane raises the quality
     //! (where that gains nothing, the projected centre gains little: no search is worth it).
     bool may_gain(int v, GainCheck& g) const {
-        if (m_.is_deleted_vertex(v) || m_.is_isolated(v) || ed_.freedom(v) != Freedom::Free) return false;
+        if (m_.is_deleted_vertex(v) || m_.is_isolated(v)) return false;
+        g.freedom = sweep_freedom(v);
+        if (g.freedom == Freedom::Fixed || (g.freedom == Freedom::Slide && !kSlide)) return false;
         ed_.ring_of(v, g.ring);
         g.faces.clear();
         for (const LocalEditor::RingFace& r : g.ring.faces) g.faces.push_back(r.f);
         g.before = ed_.summed_face_quality(g.faces);
-        g.centre = ed_.tangent_centre(v);
+        if (g.freedom == Freedom::Free) {
+            g.centre = ed_.tangent_centre(v);
+        } else {  // the best of a few points along each constrained edge (they lie on its line)
+            const Vec3& p = m_.position(v);
+            double best = -1;
+            m_.for_each_outgoing(v, [&](int h) {
+                if (!ed_.constrained(SurfaceMesh::edge(h))) return;
+                const Vec3& w = m_.position(m_.to_vertex(h));
+                for (double s : kSweepSlideSteps) {
+                    const Vec3 q = p + s * (w - p);
+                    ed_.ring_tris(g.ring, q, g.tris);
+                    const double sum = summed_quality(g.tris);
+                    if (sum > best) best = sum, g.centre = q;
+                }
+            });
+            if (best < 0) return false;
+        }
         ed_.ring_tris(g.ring, g.centre, g.tris);
-        return gains_quality(g.tris, g.before);
+        // A slide lowers no smallest Q of its ring: lift_minimum() moves no sliding vertex back.
+        return gains_quality(g.tris, g.before) &&
+               (g.freedom == Freedom::Free || !(min_quality(g.tris) < ed_.min_face_quality(g.faces)));
     }
     //! Moves a free v where that raises the summed quality of its faces.
     bool summed_relocate(int v) {
@@ -230,12 +269,15 @@ private:
         if (!may_gain(v, g)) return false;
         const std::vector<int>& faces = g.faces;
         std::vector<Tri>& tris = g.tris;
-        const Vec3 p = m_.position(v), c = ed_.projected_centre(v, g.centre);
+        const bool free = g.freedom == Freedom::Free;
+        const Vec3 p = m_.position(v), c = free ? ed_.projected_centre(v, g.centre) : g.centre;
         for (int k = 0; k < 2; ++k) {
-            const Vec3 q =
-                k == 0 ? c : ed_.bound().project(0.5 * (p + c), 0.26 * (c - p).squaredNorm() + ed_.bound().limit_sq());
+            const Vec3 q = k == 0  ? c
+                           : free ? ed_.bound().project(0.5 * (p + c), 0.26 * (c - p).squaredNorm() + ed_.bound().limit_sq())
+                                  : 0.5 * (p + c);
             ed_.ring_tris(g.ring, q, tris);
             if (!gains_quality(tris, g.before) || !ed_.bound().within_error(tris, {q}, faces)) continue;
+            if (!free && min_quality(tris) < ed_.min_face_quality(faces)) continue;
             ed_.move(v, q, faces);
             return true;
         }
