@@ -23,6 +23,7 @@ constexpr int kWorstRounds = 3;
 // smallest, and the directions tried in the tangent plane.
 constexpr double kSearchFirstStep = 1.0 / 4, kSearchLastStep = 1.0 / 256;
 constexpr int kSearchDirections = 8;
+constexpr double kPolishFirstStep = 1.0 / 16;  // polish()'s: near the ring's centre already
 constexpr double kSearchTolerance = 1e-6;  // a rise of Q below it is no step
 // How much of the summed Q of its ring a move of lift_minimum() may give for each unit its
 // smallest Q rises, where no move keeps the sum: with 1 the shared meshes' Q_min all rise (with
@@ -189,6 +190,31 @@ public:
         angle_floor_ = std::max(angle_floor_, ed_.theta());
         moves += sweep(sweeps, std::move(moved));
         floor_ = 0, angle_floor_ = ed_.theta();
+        return moves;
+    }
+    //! The summed-Q sweeps end where no flip and no move to the ring's centre gains; the optimum
+    //! of a ring's summed Q is near the centre, not at it. This moves each free vertex where a
+    //! compass search in its tangent plane raises its ring's summed Q, lowering neither the ring's
+    //! smallest Q nor its smallest angle, then sweeps from what moved. Returns the moves.
+    int polish(int sweeps) {
+        if (sweeps <= 0) return 0;
+        std::vector<Vec3> target(m_.vertices_size());
+        std::vector<char> found(m_.vertices_size(), 0);
+        parallel_for(m_.vertices_size(), [&](int v) {
+            thread_local LocalEditor::Ring ring;
+            thread_local std::vector<Tri> tris;
+            found[v] = search_sum(v, ring, tris, target[v]);
+        });
+        std::vector<char> moved(m_.vertices_size(), 0);
+        int moves = 0;
+        for (int v = 0; v < m_.vertices_size(); ++v) {
+            if (!found[v]) continue;
+            ed_.tick();
+            if (!polish_move(v, target[v])) continue;
+            ++moves;
+            moved[v] = 1;
+            m_.for_each_outgoing(v, [&](int h) { moved[m_.to_vertex(h)] = 1; });
+        }
         return moves;
     }
     //! The faces lift_worst() did not try again.
@@ -389,6 +415,89 @@ private:
                ed_.flip_within_error(e, c);
     }
 
+    //! Whether v's ring meets polish()'s bars with v at p and its summed Q there (-1: not).
+    double polish_value(const LocalEditor::Ring& ring, const Vec3& p, double min_q, double min_angle,
+                        std::vector<Tri>& tris) const {
+        ed_.ring_tris(ring, p, tris);
+        if (min_quality(tris) < min_q || !ed_.candidates_reach(tris, min_angle)) return -1;
+        return summed_quality(tris);
+    }
+    //! The bars of v's ring: its smallest Q and smallest angle (not below theta).
+    std::pair<double, double> ring_bars(const LocalEditor::Ring& ring) const {
+        double q = 1, a = 180;
+        for (const LocalEditor::RingFace& r : ring.faces)
+            q = std::min(q, ed_.face_quality(r.f)), a = std::min(a, ed_.face_score(r.f));
+        return {q, std::max(a, ed_.theta())};
+    }
+    //! polish()'s search from a free v (reads the mesh only): where in its tangent plane its ring's
+    //! summed Q rises by kMinQualityGain or more.
+    bool search_sum(int v, LocalEditor::Ring& ring, std::vector<Tri>& tris, Vec3& out) const {
+        if (m_.is_deleted_vertex(v) || m_.is_isolated(v) || ed_.freedom(v) != Freedom::Free) return false;
+        ed_.ring_of(v, ring);
+        const auto [min_q, min_angle] = ring_bars(ring);
+        double before = 0;
+        for (const LocalEditor::RingFace& r : ring.faces) before += ed_.face_quality(r.f);
+        double length = 0;
+        ed_.tangent_centre(v, &length);
+        const Vec3 normal = m_.vertex_normal(v);
+        const Vec3 t1 = normal.unitOrthogonal(), t2 = normal.cross(t1);
+        Vec3 p = m_.position(v);
+        double best = before;
+        for (double step = kPolishFirstStep * length; step > kSearchLastStep * length;) {
+            Vec3 next = p;
+            double top = best;
+            for (int k = 0; k < kSearchDirections; ++k) {
+                const double phi = 2 * M_PI * k / kSearchDirections;
+                const Vec3 q = p + step * (std::cos(phi) * t1 + std::sin(phi) * t2);
+                const double a = polish_value(ring, q, min_q, min_angle, tris);
+                if (a > top) top = a, next = q;
+            }
+            if (top > best + kSearchTolerance)
+                best = top, p = next;
+            else
+                step /= 2;
+        }
+        if (best < before + kMinQualityGain) return false;
+        out = p;
+        return true;
+    }
+    //! Moves v to the reference's point nearest \p p when that still meets polish()'s bars and
+    //! gains, within the error bound.
+    bool polish_move(int v, const Vec3& p) {
+        LocalEditor::Ring& ring = search_ring_;
+        ed_.ring_of(v, ring);
+        const auto [min_q, min_angle] = ring_bars(ring);
+        std::vector<int> faces;
+        for (const LocalEditor::RingFace& r : ring.faces) faces.push_back(r.f);
+        const double before = ed_.summed_face_quality(faces);
+        const Vec3 q = ed_.bound().project(p, 1.01 * (p - m_.position(v)).squaredNorm() + ed_.bound().limit_sq());
+        std::vector<Tri>& tris = search_tris_;
+        if (polish_value(ring, q, min_q, min_angle, tris) < before + kMinQualityGain ||
+            !ed_.bound().within_error(tris, {q}, faces))
+            return false;
+        ed_.move(v, q, faces);
+        return true;
+    }
+    //! How far v's valence is from the regular one, squared, with \p change added to it.
+    int irregularity(int v, int change) const {
+        const int d = m_.valence(v) + change - (m_.is_border_vertex(v) ? 4 : 6);
+        return d * d;
+    }
+    //! Flips e when that makes its corners' valences more regular (see polish()).
+    bool valence_flip(int e) {
+        if (!ed_.flippable(e)) return false;
+        const int h = SurfaceMesh::halfedge_of_edge(e, 0), o = SurfaceMesh::opposite(h);
+        const int a = m_.from_vertex(h), b = m_.to_vertex(h), c = m_.to_vertex(m_.next(h)),
+                  d = m_.to_vertex(m_.next(o));
+        const int before = irregularity(a, 0) + irregularity(b, 0) + irregularity(c, 0) + irregularity(d, 0);
+        const int after = irregularity(a, -1) + irregularity(b, -1) + irregularity(c, 1) + irregularity(d, 1);
+        if (after >= before) return false;
+        const LocalEditor::FlipCandidate k = ed_.flip_candidate(e);
+        const double score = ed_.min_face_score(k.faces);
+        return !(min_quality(k.tris) < ed_.min_face_quality(k.faces)) && ed_.candidates_reach(k.tris, std::max(score, ed_.theta())) &&
+               ed_.flip_within_error(e, k);
+    }
+
     LocalEditor& ed_;
     SurfaceMesh& m_;
     const double worst_bar_ = isosceles_quality(ed_.theta());  // see lift_worst()
@@ -419,6 +528,7 @@ QualityOptimizationReport optimize_quality(LocalEditor& editor, const QualityOpt
     if (options.sweeps > 0) {
         report.worst_moves = optimizer.lift_worst();
         report.worst_moves += optimizer.lift_minimum(options.sweeps);
+        report.sweep_moves += optimizer.polish(options.sweeps);
     }
     report.worst_skipped = optimizer.skipped();
     report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
