@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <set>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -23,7 +24,14 @@ constexpr int kWorstRounds = 3;
 // smallest, and the directions tried in the tangent plane.
 constexpr double kSearchFirstStep = 1.0 / 4, kSearchLastStep = 1.0 / 256;
 constexpr int kSearchDirections = 8;
-constexpr double kPolishFirstStep = 1.0 / 16;  // polish()'s: near the ring's centre already
+// polish()'s steps: the sweeps left the vertex near the ring's centre.
+constexpr double kPolishFirstStep = 1.0 / 16, kPolishLastStep = 1.0 / 128;
+constexpr int kPolishDirections = 6;
+// polish()'s share of the pass's bound: the pass's whole bound lets the polish's many small moves
+// raise the distance to the input where the bound's samples do not see (camel adaptive 35:
+// Hausdorff 0.186 -> 0.188 %).
+constexpr double kPolishFraction = 0.5;
+constexpr int kPolishRounds = 2;           // the second from what the first moved
 constexpr double kSearchTolerance = 1e-6;  // a rise of Q below it is no step
 // How much of the summed Q of its ring a move of lift_minimum() may give for each unit its
 // smallest Q rises, where no move keeps the sum: with 1 the shared meshes' Q_min all rise (with
@@ -31,13 +39,6 @@ constexpr double kSearchTolerance = 1e-6;  // a rise of Q below it is no step
 constexpr double kMinimumTrade = 1;
 // Summed-Q sweeps: the fractions of a constrained edge a sliding vertex may move along it.
 constexpr std::array<double, 3> kSweepSlideSteps = {1.0 / 2, 1.0 / 4, 1.0 / 8};
-#ifndef PO_SLIDE
-#define PO_SLIDE 1
-#endif
-#ifndef PO_ENDS
-#define PO_ENDS 0
-#endif
-constexpr bool kSlide = PO_SLIDE, kEndsFree = PO_ENDS;
 
 //! Quality Q of the isosceles triangle with apex \p theta_deg: as narrow as allowed, otherwise as
 //! good as that allows.
@@ -196,25 +197,35 @@ public:
     //! of a ring's summed Q is near the centre, not at it. This moves each free vertex where a
     //! compass search in its tangent plane raises its ring's summed Q, lowering neither the ring's
     //! smallest Q nor its smallest angle, then sweeps from what moved. Returns the moves.
-    int polish(int sweeps) {
+    int polish(int sweeps, double fraction) {
         if (sweeps <= 0) return 0;
         std::vector<Vec3> target(m_.vertices_size());
-        std::vector<char> found(m_.vertices_size(), 0);
-        parallel_for(m_.vertices_size(), [&](int v) {
-            thread_local LocalEditor::Ring ring;
-            thread_local std::vector<Tri> tris;
-            found[v] = search_sum(v, ring, tris, target[v]);
-        });
-        std::vector<char> moved(m_.vertices_size(), 0);
+        std::vector<char> found(m_.vertices_size(), 0), active(m_.vertices_size(), 1), moved(m_.vertices_size(), 0);
         int moves = 0;
-        for (int v = 0; v < m_.vertices_size(); ++v) {
-            if (!found[v]) continue;
-            ed_.tick();
-            if (!polish_move(v, target[v])) continue;
-            ++moves;
-            moved[v] = 1;
-            m_.for_each_outgoing(v, [&](int h) { moved[m_.to_vertex(h)] = 1; });
+        ed_.bound().set_drift(0);
+        ed_.bound().set_fraction(kPolishFraction * fraction);
+        for (int round = 0; round < kPolishRounds; ++round) {
+            parallel_for(m_.vertices_size(), [&](int v) {
+                thread_local LocalEditor::Ring ring;
+                thread_local std::vector<Tri> tris;
+                found[v] = active[v] && search_sum(v, ring, tris, target[v]);
+            });
+            std::fill(moved.begin(), moved.end(), 0);
+            int round_moves = 0;
+            for (int v = 0; v < m_.vertices_size(); ++v) {
+                if (!found[v]) continue;
+                ed_.tick();
+                if (!polish_move(v, target[v])) continue;
+                ++round_moves;
+                moved[v] = 1;
+                m_.for_each_outgoing(v, [&](int h) { moved[m_.to_vertex(h)] = 1; });
+            }
+            moves += round_moves;
+            if (round_moves == 0) break;
+            active.swap(moved);
         }
+        ed_.bound().set_drift(kQualityDrift);
+        ed_.bound().set_fraction(fraction);
         return moves;
     }
     //! The faces lift_worst() did not try again.
@@ -254,7 +265,6 @@ private:
         if (m_.is_locked(v)) return Freedom::Fixed;
         int n = 0;
         m_.for_each_outgoing(v, [&](int h) { n += ed_.constrained(SurfaceMesh::edge(h)); });
-        if (n == 1 && kEndsFree && !m_.is_border_vertex(v)) return Freedom::Free;
         return n == 0 ? Freedom::Free : n == 2 ? Freedom::Slide : Freedom::Fixed;
     }
     //! Whether moving a free v to the centre of its ring in its tangent plane raises the quality
@@ -262,7 +272,7 @@ private:
     bool may_gain(int v, GainCheck& g) const {
         if (m_.is_deleted_vertex(v) || m_.is_isolated(v)) return false;
         g.freedom = sweep_freedom(v);
-        if (g.freedom == Freedom::Fixed || (g.freedom == Freedom::Slide && !kSlide)) return false;
+        if (g.freedom == Freedom::Fixed) return false;
         ed_.ring_of(v, g.ring);
         g.faces.clear();
         for (const LocalEditor::RingFace& r : g.ring.faces) g.faces.push_back(r.f);
@@ -298,9 +308,10 @@ private:
         const bool free = g.freedom == Freedom::Free;
         const Vec3 p = m_.position(v), c = free ? ed_.projected_centre(v, g.centre) : g.centre;
         for (int k = 0; k < 2; ++k) {
-            const Vec3 q = k == 0  ? c
-                           : free ? ed_.bound().project(0.5 * (p + c), 0.26 * (c - p).squaredNorm() + ed_.bound().limit_sq())
-                                  : 0.5 * (p + c);
+            const Vec3 q =
+                k == 0 ? c
+                : free ? ed_.bound().project(0.5 * (p + c), 0.26 * (c - p).squaredNorm() + ed_.bound().limit_sq())
+                       : 0.5 * (p + c);
             ed_.ring_tris(g.ring, q, tris);
             if (!gains_quality(tris, g.before) || !ed_.bound().within_error(tris, {q}, faces)) continue;
             if (!free && min_quality(tris) < ed_.min_face_quality(faces)) continue;
@@ -434,23 +445,32 @@ private:
     bool search_sum(int v, LocalEditor::Ring& ring, std::vector<Tri>& tris, Vec3& out) const {
         if (m_.is_deleted_vertex(v) || m_.is_isolated(v) || ed_.freedom(v) != Freedom::Free) return false;
         ed_.ring_of(v, ring);
-        const auto [min_q, min_angle] = ring_bars(ring);
         double before = 0;
         for (const LocalEditor::RingFace& r : ring.faces) before += ed_.face_quality(r.f);
+        double min_q = -1, min_angle = 0;  // ring_bars(), once a step is tried
         double length = 0;
         ed_.tangent_centre(v, &length);
         const Vec3 normal = m_.vertex_normal(v);
         const Vec3 t1 = normal.unitOrthogonal(), t2 = normal.cross(t1);
         Vec3 p = m_.position(v);
         double best = before;
-        for (double step = kPolishFirstStep * length; step > kSearchLastStep * length;) {
+        // The sum first, on the ring's corners alone: the bars are checked only where it rises.
+        auto sum_at = [&](const Vec3& q) {
+            double sum = 0;
+            for (const LocalEditor::RingFace& r : ring.faces)
+                sum += triangle_quality(q, m_.position(r.a), m_.position(r.b));
+            return sum;
+        };
+        for (double step = kPolishFirstStep * length; step > kPolishLastStep * length;) {
             Vec3 next = p;
             double top = best;
-            for (int k = 0; k < kSearchDirections; ++k) {
-                const double phi = 2 * M_PI * k / kSearchDirections;
+            for (int k = 0; k < kPolishDirections; ++k) {
+                const double phi = 2 * M_PI * k / kPolishDirections;
                 const Vec3 q = p + step * (std::cos(phi) * t1 + std::sin(phi) * t2);
-                const double a = polish_value(ring, q, min_q, min_angle, tris);
-                if (a > top) top = a, next = q;
+                const double a = sum_at(q);
+                if (!(a > top)) continue;
+                if (min_q < 0) std::tie(min_q, min_angle) = ring_bars(ring);
+                if (polish_value(ring, q, min_q, min_angle, tris) >= 0) top = a, next = q;
             }
             if (top > best + kSearchTolerance)
                 best = top, p = next;
@@ -494,8 +514,8 @@ private:
         if (after >= before) return false;
         const LocalEditor::FlipCandidate k = ed_.flip_candidate(e);
         const double score = ed_.min_face_score(k.faces);
-        return !(min_quality(k.tris) < ed_.min_face_quality(k.faces)) && ed_.candidates_reach(k.tris, std::max(score, ed_.theta())) &&
-               ed_.flip_within_error(e, k);
+        return !(min_quality(k.tris) < ed_.min_face_quality(k.faces)) &&
+               ed_.candidates_reach(k.tris, std::max(score, ed_.theta())) && ed_.flip_within_error(e, k);
     }
 
     LocalEditor& ed_;
@@ -528,7 +548,7 @@ QualityOptimizationReport optimize_quality(LocalEditor& editor, const QualityOpt
     if (options.sweeps > 0) {
         report.worst_moves = optimizer.lift_worst();
         report.worst_moves += optimizer.lift_minimum(options.sweeps);
-        report.sweep_moves += optimizer.polish(options.sweeps);
+        report.sweep_moves += optimizer.polish(options.sweeps, options.error_fraction);
     }
     report.worst_skipped = optimizer.skipped();
     report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
