@@ -27,6 +27,8 @@ constexpr int kSearchDirections = 8;
 // polish()'s steps: the sweeps left the vertex near the ring's centre.
 constexpr double kPolishFirstStep = 1.0 / 16, kPolishLastStep = 1.0 / 128;
 constexpr int kPolishDirections = 6;
+// The fractions of a constrained edge polish() may move a sliding vertex along it.
+constexpr std::array<double, 5> kPolishSlideSteps = {1.0 / 2, 1.0 / 4, 1.0 / 8, 1.0 / 16, 1.0 / 32};
 // polish()'s share of the pass's bound: the pass's whole bound lets the polish's many small moves
 // raise the distance to the input where the bound's samples do not see (camel adaptive 35:
 // Hausdorff 0.186 -> 0.188 %).
@@ -37,8 +39,6 @@ constexpr double kSearchTolerance = 1e-6;  // a rise of Q below it is no step
 // smallest Q rises, where no move keeps the sum: with 1 the shared meshes' Q_min all rise (with
 // 0.75 some stay where they were), and the sweeps after it win the mean back.
 constexpr double kMinimumTrade = 1;
-// Summed-Q sweeps: the fractions of a constrained edge a sliding vertex may move along it.
-constexpr std::array<double, 3> kSweepSlideSteps = {1.0 / 2, 1.0 / 4, 1.0 / 8};
 
 //! Quality Q of the isosceles triangle with apex \p theta_deg: as narrow as allowed, otherwise as
 //! good as that allows.
@@ -256,48 +256,19 @@ private:
         std::vector<int> faces;
         std::vector<Tri> tris;
         double before = 0;  // summed quality
-        Vec3 centre;        // the tangent-plane centre (Free), the best point on the crease (Slide)
-        Freedom freedom = Freedom::Fixed;
+        Vec3 centre;
     };
-    //! How a summed-Q move may move v: in its tangent plane (Free), along its two constrained
-    //! edges (Slide), or not.
-    Freedom sweep_freedom(int v) const {
-        if (m_.is_locked(v)) return Freedom::Fixed;
-        int n = 0;
-        m_.for_each_outgoing(v, [&](int h) { n += ed_.constrained(SurfaceMesh::edge(h)); });
-        return n == 0 ? Freedom::Free : n == 2 ? Freedom::Slide : Freedom::Fixed;
-    }
     //! Whether moving a free v to the centre of its ring in its tangent plane raises the quality
     //! (where that gains nothing, the projected centre gains little: no search is worth it).
     bool may_gain(int v, GainCheck& g) const {
-        if (m_.is_deleted_vertex(v) || m_.is_isolated(v)) return false;
-        g.freedom = sweep_freedom(v);
-        if (g.freedom == Freedom::Fixed) return false;
+        if (m_.is_deleted_vertex(v) || m_.is_isolated(v) || ed_.freedom(v) != Freedom::Free) return false;
         ed_.ring_of(v, g.ring);
         g.faces.clear();
         for (const LocalEditor::RingFace& r : g.ring.faces) g.faces.push_back(r.f);
         g.before = ed_.summed_face_quality(g.faces);
-        if (g.freedom == Freedom::Free) {
-            g.centre = ed_.tangent_centre(v);
-        } else {  // the best of a few points along each constrained edge (they lie on its line)
-            const Vec3& p = m_.position(v);
-            double best = -1;
-            m_.for_each_outgoing(v, [&](int h) {
-                if (!ed_.constrained(SurfaceMesh::edge(h))) return;
-                const Vec3& w = m_.position(m_.to_vertex(h));
-                for (double s : kSweepSlideSteps) {
-                    const Vec3 q = p + s * (w - p);
-                    ed_.ring_tris(g.ring, q, g.tris);
-                    const double sum = summed_quality(g.tris);
-                    if (sum > best) best = sum, g.centre = q;
-                }
-            });
-            if (best < 0) return false;
-        }
+        g.centre = ed_.tangent_centre(v);
         ed_.ring_tris(g.ring, g.centre, g.tris);
-        // A slide lowers no smallest Q of its ring: lift_minimum() moves no sliding vertex back.
-        return gains_quality(g.tris, g.before) &&
-               (g.freedom == Freedom::Free || !(min_quality(g.tris) < ed_.min_face_quality(g.faces)));
+        return gains_quality(g.tris, g.before);
     }
     //! Moves a free v where that raises the summed quality of its faces.
     bool summed_relocate(int v) {
@@ -305,16 +276,12 @@ private:
         if (!may_gain(v, g)) return false;
         const std::vector<int>& faces = g.faces;
         std::vector<Tri>& tris = g.tris;
-        const bool free = g.freedom == Freedom::Free;
-        const Vec3 p = m_.position(v), c = free ? ed_.projected_centre(v, g.centre) : g.centre;
+        const Vec3 p = m_.position(v), c = ed_.projected_centre(v, g.centre);
         for (int k = 0; k < 2; ++k) {
             const Vec3 q =
-                k == 0 ? c
-                : free ? ed_.bound().project(0.5 * (p + c), 0.26 * (c - p).squaredNorm() + ed_.bound().limit_sq())
-                       : 0.5 * (p + c);
+                k == 0 ? c : ed_.bound().project(0.5 * (p + c), 0.26 * (c - p).squaredNorm() + ed_.bound().limit_sq());
             ed_.ring_tris(g.ring, q, tris);
             if (!gains_quality(tris, g.before) || !ed_.bound().within_error(tris, {q}, faces)) continue;
-            if (!free && min_quality(tris) < ed_.min_face_quality(faces)) continue;
             ed_.move(v, q, faces);
             return true;
         }
@@ -443,7 +410,9 @@ private:
     //! polish()'s search from a free v (reads the mesh only): where in its tangent plane its ring's
     //! summed Q rises by kMinQualityGain or more.
     bool search_sum(int v, LocalEditor::Ring& ring, std::vector<Tri>& tris, Vec3& out) const {
-        if (m_.is_deleted_vertex(v) || m_.is_isolated(v) || ed_.freedom(v) != Freedom::Free) return false;
+        if (m_.is_deleted_vertex(v) || m_.is_isolated(v)) return false;
+        const Freedom freedom = ed_.freedom(v);
+        if (freedom == Freedom::Fixed) return false;
         ed_.ring_of(v, ring);
         double before = 0;
         for (const LocalEditor::RingFace& r : ring.faces) before += ed_.face_quality(r.f);
@@ -461,6 +430,23 @@ private:
                 sum += triangle_quality(q, m_.position(r.a), m_.position(r.b));
             return sum;
         };
+        if (freedom == Freedom::Slide) {  // along its constrained edges (they lie on its line)
+            const Vec3 start = p;
+            m_.for_each_outgoing(v, [&](int h) {
+                if (!ed_.constrained(SurfaceMesh::edge(h))) return;
+                const Vec3& w = m_.position(m_.to_vertex(h));
+                for (double f : kPolishSlideSteps) {
+                    const Vec3 q = start + f * (w - start);
+                    const double a = sum_at(q);
+                    if (!(a > best)) continue;
+                    if (min_q < 0) std::tie(min_q, min_angle) = ring_bars(ring);
+                    if (polish_value(ring, q, min_q, min_angle, tris) >= 0) best = a, p = q;
+                }
+            });
+            if (best < before + kMinQualityGain) return false;
+            out = p;
+            return true;
+        }
         for (double step = kPolishFirstStep * length; step > kPolishLastStep * length;) {
             Vec3 next = p;
             double top = best;
@@ -490,7 +476,9 @@ private:
         std::vector<int> faces;
         for (const LocalEditor::RingFace& r : ring.faces) faces.push_back(r.f);
         const double before = ed_.summed_face_quality(faces);
-        const Vec3 q = ed_.bound().project(p, 1.01 * (p - m_.position(v)).squaredNorm() + ed_.bound().limit_sq());
+        const Vec3 q = ed_.freedom(v) == Freedom::Slide
+                           ? p
+                           : ed_.bound().project(p, 1.01 * (p - m_.position(v)).squaredNorm() + ed_.bound().limit_sq());
         std::vector<Tri>& tris = search_tris_;
         if (polish_value(ring, q, min_q, min_angle, tris) < before + kMinQualityGain ||
             !ed_.bound().within_error(tris, {q}, faces))
@@ -498,26 +486,6 @@ private:
         ed_.move(v, q, faces);
         return true;
     }
-    //! How far v's valence is from the regular one, squared, with \p change added to it.
-    int irregularity(int v, int change) const {
-        const int d = m_.valence(v) + change - (m_.is_border_vertex(v) ? 4 : 6);
-        return d * d;
-    }
-    //! Flips e when that makes its corners' valences more regular (see polish()).
-    bool valence_flip(int e) {
-        if (!ed_.flippable(e)) return false;
-        const int h = SurfaceMesh::halfedge_of_edge(e, 0), o = SurfaceMesh::opposite(h);
-        const int a = m_.from_vertex(h), b = m_.to_vertex(h), c = m_.to_vertex(m_.next(h)),
-                  d = m_.to_vertex(m_.next(o));
-        const int before = irregularity(a, 0) + irregularity(b, 0) + irregularity(c, 0) + irregularity(d, 0);
-        const int after = irregularity(a, -1) + irregularity(b, -1) + irregularity(c, 1) + irregularity(d, 1);
-        if (after >= before) return false;
-        const LocalEditor::FlipCandidate k = ed_.flip_candidate(e);
-        const double score = ed_.min_face_score(k.faces);
-        return !(min_quality(k.tris) < ed_.min_face_quality(k.faces)) &&
-               ed_.candidates_reach(k.tris, std::max(score, ed_.theta())) && ed_.flip_within_error(e, k);
-    }
-
     LocalEditor& ed_;
     SurfaceMesh& m_;
     const double worst_bar_ = isosceles_quality(ed_.theta());  // see lift_worst()

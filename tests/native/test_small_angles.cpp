@@ -268,3 +268,63 @@ TEST(SmallAngles, SplitsLongThinFacesOfABoxWhoseChildrenAreWide) {
     // beam's creases, the surface may stray a little farther.
     EXPECT_LE(hausdorff_percent(s.V, s.F, mesh.points(), mesh.faces()), 0.4);
 }
+
+TEST(SmallAngles, QualityPassLeavesNoRingWhoseSummedQualityASmallStepRaises) {
+    // A jittered flat grid (no move costs error): the summed-Q sweeps move a vertex to its
+    // ring's centre or halfway, and the optimum of the ring's summed Q lies near the centre, not
+    // at it. After the pass, a step of 1/32 of the ring's mean edge in the plane raises the ring's
+    // summed Q by 1e-3 or more, its smallest Q, smallest angle and largest angle kept, at few
+    // interior vertices.
+    MeshArrays s = grid(24, 24);
+    const double cell = 1.0 / 24;
+    for (Eigen::Index i = 0; i < s.V.rows(); ++i) {
+        const double x = s.V(i, 0), y = s.V(i, 1);
+        if (x < 1e-9 || y < 1e-9 || x > 1 - 1e-9 || y > 1 - 1e-9) continue;  // the border stays straight
+        s.V(i, 0) += 0.3 * cell * std::sin(12.9898 * i), s.V(i, 1) += 0.3 * cell * std::cos(78.233 * i);
+    }
+    const AabbTree reference(s.V, s.F);
+    SurfaceMesh mesh = SurfaceMesh::from_arrays(s.V, s.F);
+    SmallAngleOptions o;
+    const SmallAngleReport r = remove_small_angles(mesh, reference, o);
+    ASSERT_EQ(r.bad_after, 0);
+    int gaining = 0, vertices = 0;
+    for (int v = 0; v < mesh.vertices_size(); ++v) {
+        if (mesh.is_deleted_vertex(v) || mesh.is_isolated(v) || mesh.is_border_vertex(v)) continue;
+        ++vertices;
+        std::vector<std::pair<int, int>> ring;  // the far edge of each face of v
+        double length = 0;
+        mesh.for_each_outgoing(v, [&](int h) {
+            ring.emplace_back(mesh.to_vertex(h), mesh.to_vertex(mesh.next(h)));
+            length += (mesh.position(mesh.to_vertex(h)) - mesh.position(v)).norm();
+        });
+        length /= ring.size();
+        struct Bars {
+            double sum = 0, q = 1, lo = 180, hi = 0;
+        };
+        auto bars = [&](const Vec3& p) {
+            Bars b;
+            for (const auto& [i, j] : ring) {
+                const double q = triangle_quality(p, mesh.position(i), mesh.position(j));
+                const AngleRange a = triangle_angle_range(p, mesh.position(i), mesh.position(j));
+                b.sum += q, b.q = std::min(b.q, q), b.lo = std::min(b.lo, a.min), b.hi = std::max(b.hi, a.max);
+            }
+            return b;
+        };
+        const Bars before = bars(mesh.position(v));
+        const Vec3 n = mesh.vertex_normal(v), t1 = n.unitOrthogonal(), t2 = n.cross(t1);
+        for (int k = 0; k < 6; ++k) {
+            const double phi = 2 * M_PI * k / 6;
+            const Vec3 q =
+                reference.closest_point(mesh.position(v) + length / 32 * (std::cos(phi) * t1 + std::sin(phi) * t2))
+                    .point;
+            const Bars after = bars(q);
+            if (after.sum >= before.sum + 1e-3 && after.q >= before.q &&
+                after.lo >= std::max(before.lo, o.min_angle_deg) && after.hi <= std::max(before.hi, 90.0)) {
+                ++gaining;
+                break;
+            }
+        }
+    }
+    std::printf("[jittered grid] %d of %d interior vertices gain by a small step\n", gaining, vertices);
+    EXPECT_LT(gaining, vertices / 20);  // 34 of 247 with the sweeps alone
+}
