@@ -25,7 +25,7 @@ constexpr int kWorstRounds = 3;
 constexpr double kSearchFirstStep = 1.0 / 4, kSearchLastStep = 1.0 / 256;
 constexpr int kSearchDirections = 8;
 // polish()'s steps: the sweeps left the vertex near the ring's centre.
-constexpr double kPolishFirstStep = 1.0 / 16, kPolishLastStep = 1.0 / 128;
+constexpr double kPolishFirstStep = 1.0 / 32, kPolishLastStep = 1.0 / 128;
 constexpr int kPolishDirections = 6;
 // The fractions of a constrained edge polish() may move a sliding vertex along it.
 constexpr std::array<double, 5> kPolishSlideSteps = {1.0 / 2, 1.0 / 4, 1.0 / 8, 1.0 / 16, 1.0 / 32};
@@ -194,9 +194,11 @@ public:
         return moves;
     }
     //! The summed-Q sweeps end where no flip and no move to the ring's centre gains; the optimum
-    //! of a ring's summed Q is near the centre, not at it. This moves each free vertex where a
-    //! compass search in its tangent plane raises its ring's summed Q, lowering neither the ring's
-    //! smallest Q nor its smallest angle, then sweeps from what moved. Returns the moves.
+    //! of a ring's summed Q is near the centre, not at it. This moves each vertex where a compass
+    //! search in its tangent plane (a crease or border vertex: along its constrained edges) raises
+    //! its ring's summed Q, lowering neither the ring's smallest Q nor its smallest angle (so no
+    //! later move can take theta_min or Q_min down), within kPolishFraction of the pass's bound,
+    //! no sample drifting; a second round from what moved. Returns the moves.
     int polish(int sweeps, double fraction) {
         if (sweeps <= 0) return 0;
         std::vector<Vec3> target(m_.vertices_size());
@@ -224,7 +226,7 @@ public:
             if (round_moves == 0) break;
             active.swap(moved);
         }
-        ed_.bound().set_drift(kQualityDrift);
+        ed_.bound().set_drift(kQualityDrift);  // the pass's own, as remove_small_angles() sets it
         ed_.bound().set_fraction(fraction);
         return moves;
     }
@@ -407,8 +409,8 @@ private:
             q = std::min(q, ed_.face_quality(r.f)), a = std::min(a, ed_.face_score(r.f));
         return {q, std::max(a, ed_.theta())};
     }
-    //! polish()'s search from a free v (reads the mesh only): where in its tangent plane its ring's
-    //! summed Q rises by kMinQualityGain or more.
+    //! polish()'s search from v (reads the mesh only): where its ring's summed Q rises by
+    //! kMinQualityGain or more.
     bool search_sum(int v, LocalEditor::Ring& ring, std::vector<Tri>& tris, Vec3& out) const {
         if (m_.is_deleted_vertex(v) || m_.is_isolated(v)) return false;
         const Freedom freedom = ed_.freedom(v);
@@ -419,7 +421,10 @@ private:
         double min_q = -1, min_angle = 0;  // ring_bars(), once a step is tried
         double length = 0;
         ed_.tangent_centre(v, &length);
-        const Vec3 normal = m_.vertex_normal(v);
+        Vec3 normal = Vec3::Zero();  // the faces' mean: the search's plane needs no angle weights
+        for (const LocalEditor::RingFace& r : ring.faces) normal += r.normal;
+        if (!(normal.norm() > 0)) return false;
+        normal.normalize();
         const Vec3 t1 = normal.unitOrthogonal(), t2 = normal.cross(t1);
         Vec3 p = m_.position(v);
         double best = before;
@@ -460,6 +465,8 @@ private:
             }
             if (top > best + kSearchTolerance)
                 best = top, p = next;
+            else if (best == before)
+                return false;  // no first step gains: the optimum is nearer than it, and worth less
             else
                 step /= 2;
         }

@@ -24,7 +24,7 @@ struct QualityOptimizationOptions {
 };
 
 struct QualityOptimizationReport {
-    int sweep_moves = 0;    //!< flips and relocations of the summed-Q sweeps
+    int sweep_moves = 0;    //!< flips and relocations of the summed-Q sweeps and the polish
     int worst_moves = 0;    //!< those of the worst-first pass and of the lift of the smallest Q
     int worst_skipped = 0;  //!< the worst-first pass's faces not tried again (see skip_unchanged)
     double seconds = 0;
@@ -35,7 +35,8 @@ struct QualityOptimizationReport {
 //! options.error_fraction of the bound: first up to options.sweeps sweeps raising the summed Q of
 //! the faces a move replaces, then a worst-first pass raising the smallest (not lowering the sum),
 //! then the smallest Q of all raised by relocations that may give a little of the sum, which
-//! sweeps keeping that Q_min win back.
+//! sweeps keeping that Q_min win back, and last a polish of the summed Q by a compass search at
+//! each vertex that lowers no ring's smallest Q or smallest angle.
 //! \pre 0 <= options.sweeps and 0 < options.error_fraction <= 1
 QualityOptimizationReport optimize_quality(LocalEditor& editor, const QualityOptimizationOptions& options = {});
 
