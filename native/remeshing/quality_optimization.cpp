@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <set>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -23,6 +24,16 @@ constexpr int kWorstRounds = 3;
 // smallest, and the directions tried in the tangent plane.
 constexpr double kSearchFirstStep = 1.0 / 4, kSearchLastStep = 1.0 / 256;
 constexpr int kSearchDirections = 8;
+// polish()'s steps: the sweeps left the vertex near the ring's centre.
+constexpr double kPolishFirstStep = 1.0 / 32, kPolishLastStep = 1.0 / 128;
+constexpr int kPolishDirections = 6;
+// The fractions of a constrained edge polish() may move a sliding vertex along it.
+constexpr std::array<double, 5> kPolishSlideSteps = {1.0 / 2, 1.0 / 4, 1.0 / 8, 1.0 / 16, 1.0 / 32};
+// polish()'s share of the pass's bound: the pass's whole bound lets the polish's many small moves
+// raise the distance to the input where the bound's samples do not see (camel adaptive 35:
+// Hausdorff 0.186 -> 0.188 %).
+constexpr double kPolishFraction = 0.5;
+constexpr int kPolishRounds = 2;           // the second from what the first moved
 constexpr double kSearchTolerance = 1e-6;  // a rise of Q below it is no step
 // How much of the summed Q of its ring a move of lift_minimum() may give for each unit its
 // smallest Q rises, where no move keeps the sum: with 1 the shared meshes' Q_min all rise (with
@@ -180,6 +191,43 @@ public:
         angle_floor_ = std::max(angle_floor_, ed_.theta());
         moves += sweep(sweeps, std::move(moved));
         floor_ = 0, angle_floor_ = ed_.theta();
+        return moves;
+    }
+    //! The summed-Q sweeps end where no flip and no move to the ring's centre gains; the optimum
+    //! of a ring's summed Q is near the centre, not at it. This moves each vertex where a compass
+    //! search in its tangent plane (a crease or border vertex: along its constrained edges) raises
+    //! its ring's summed Q, lowering neither the ring's smallest Q nor its smallest angle (so no
+    //! later move can take theta_min or Q_min down), within kPolishFraction of the pass's bound,
+    //! no sample drifting; a second round from what moved. Returns the moves.
+    int polish(int sweeps, double fraction) {
+        if (sweeps <= 0) return 0;
+        std::vector<Vec3> target(m_.vertices_size());
+        std::vector<char> found(m_.vertices_size(), 0), active(m_.vertices_size(), 1), moved(m_.vertices_size(), 0);
+        int moves = 0;
+        ed_.bound().set_drift(0);
+        ed_.bound().set_fraction(kPolishFraction * fraction);
+        for (int round = 0; round < kPolishRounds; ++round) {
+            parallel_for(m_.vertices_size(), [&](int v) {
+                thread_local LocalEditor::Ring ring;
+                thread_local std::vector<Tri> tris;
+                found[v] = active[v] && search_sum(v, ring, tris, target[v]);
+            });
+            std::fill(moved.begin(), moved.end(), 0);
+            int round_moves = 0;
+            for (int v = 0; v < m_.vertices_size(); ++v) {
+                if (!found[v]) continue;
+                ed_.tick();
+                if (!polish_move(v, target[v])) continue;
+                ++round_moves;
+                moved[v] = 1;
+                m_.for_each_outgoing(v, [&](int h) { moved[m_.to_vertex(h)] = 1; });
+            }
+            moves += round_moves;
+            if (round_moves == 0) break;
+            active.swap(moved);
+        }
+        ed_.bound().set_drift(kQualityDrift);  // the pass's own, as remove_small_angles() sets it
+        ed_.bound().set_fraction(fraction);
         return moves;
     }
     //! The faces lift_worst() did not try again.
@@ -347,6 +395,104 @@ private:
                ed_.flip_within_error(e, c);
     }
 
+    //! Whether v's ring meets polish()'s bars with v at p and its summed Q there (-1: not).
+    double polish_value(const LocalEditor::Ring& ring, const Vec3& p, double min_q, double min_angle,
+                        std::vector<Tri>& tris) const {
+        ed_.ring_tris(ring, p, tris);
+        if (min_quality(tris) < min_q || !ed_.candidates_reach(tris, min_angle)) return -1;
+        return summed_quality(tris);
+    }
+    //! The bars of v's ring: its smallest Q and smallest angle (not below theta).
+    std::pair<double, double> ring_bars(const LocalEditor::Ring& ring) const {
+        double q = 1, a = 180;
+        for (const LocalEditor::RingFace& r : ring.faces)
+            q = std::min(q, ed_.face_quality(r.f)), a = std::min(a, ed_.face_score(r.f));
+        return {q, std::max(a, ed_.theta())};
+    }
+    //! polish()'s search from v (reads the mesh only): where its ring's summed Q rises by
+    //! kMinQualityGain or more.
+    bool search_sum(int v, LocalEditor::Ring& ring, std::vector<Tri>& tris, Vec3& out) const {
+        if (m_.is_deleted_vertex(v) || m_.is_isolated(v)) return false;
+        const Freedom freedom = ed_.freedom(v);
+        if (freedom == Freedom::Fixed) return false;
+        ed_.ring_of(v, ring);
+        double before = 0;
+        for (const LocalEditor::RingFace& r : ring.faces) before += ed_.face_quality(r.f);
+        double min_q = -1, min_angle = 0;  // ring_bars(), once a step is tried
+        double length = 0;
+        ed_.tangent_centre(v, &length);
+        Vec3 normal = Vec3::Zero();  // the faces' mean: the search's plane needs no angle weights
+        for (const LocalEditor::RingFace& r : ring.faces) normal += r.normal;
+        if (!(normal.norm() > 0)) return false;
+        normal.normalize();
+        const Vec3 t1 = normal.unitOrthogonal(), t2 = normal.cross(t1);
+        Vec3 p = m_.position(v);
+        double best = before;
+        // The sum first, on the ring's corners alone: the bars are checked only where it rises.
+        auto sum_at = [&](const Vec3& q) {
+            double sum = 0;
+            for (const LocalEditor::RingFace& r : ring.faces)
+                sum += triangle_quality(q, m_.position(r.a), m_.position(r.b));
+            return sum;
+        };
+        if (freedom == Freedom::Slide) {  // along its constrained edges (they lie on its line)
+            const Vec3 start = p;
+            m_.for_each_outgoing(v, [&](int h) {
+                if (!ed_.constrained(SurfaceMesh::edge(h))) return;
+                const Vec3& w = m_.position(m_.to_vertex(h));
+                for (double f : kPolishSlideSteps) {
+                    const Vec3 q = start + f * (w - start);
+                    const double a = sum_at(q);
+                    if (!(a > best)) continue;
+                    if (min_q < 0) std::tie(min_q, min_angle) = ring_bars(ring);
+                    if (polish_value(ring, q, min_q, min_angle, tris) >= 0) best = a, p = q;
+                }
+            });
+            if (best < before + kMinQualityGain) return false;
+            out = p;
+            return true;
+        }
+        for (double step = kPolishFirstStep * length; step > kPolishLastStep * length;) {
+            Vec3 next = p;
+            double top = best;
+            for (int k = 0; k < kPolishDirections; ++k) {
+                const double phi = 2 * M_PI * k / kPolishDirections;
+                const Vec3 q = p + step * (std::cos(phi) * t1 + std::sin(phi) * t2);
+                const double a = sum_at(q);
+                if (!(a > top)) continue;
+                if (min_q < 0) std::tie(min_q, min_angle) = ring_bars(ring);
+                if (polish_value(ring, q, min_q, min_angle, tris) >= 0) top = a, next = q;
+            }
+            if (top > best + kSearchTolerance)
+                best = top, p = next;
+            else if (best == before)
+                return false;  // no first step gains: the optimum is nearer than it, and worth less
+            else
+                step /= 2;
+        }
+        if (best < before + kMinQualityGain) return false;
+        out = p;
+        return true;
+    }
+    //! Moves v to the reference's point nearest \p p when that still meets polish()'s bars and
+    //! gains, within the error bound.
+    bool polish_move(int v, const Vec3& p) {
+        LocalEditor::Ring& ring = search_ring_;
+        ed_.ring_of(v, ring);
+        const auto [min_q, min_angle] = ring_bars(ring);
+        std::vector<int> faces;
+        for (const LocalEditor::RingFace& r : ring.faces) faces.push_back(r.f);
+        const double before = ed_.summed_face_quality(faces);
+        const Vec3 q = ed_.freedom(v) == Freedom::Slide
+                           ? p
+                           : ed_.bound().project(p, 1.01 * (p - m_.position(v)).squaredNorm() + ed_.bound().limit_sq());
+        std::vector<Tri>& tris = search_tris_;
+        if (polish_value(ring, q, min_q, min_angle, tris) < before + kMinQualityGain ||
+            !ed_.bound().within_error(tris, {q}, faces))
+            return false;
+        ed_.move(v, q, faces);
+        return true;
+    }
     LocalEditor& ed_;
     SurfaceMesh& m_;
     const double worst_bar_ = isosceles_quality(ed_.theta());  // see lift_worst()
@@ -377,6 +523,7 @@ QualityOptimizationReport optimize_quality(LocalEditor& editor, const QualityOpt
     if (options.sweeps > 0) {
         report.worst_moves = optimizer.lift_worst();
         report.worst_moves += optimizer.lift_minimum(options.sweeps);
+        report.sweep_moves += optimizer.polish(options.sweeps, options.error_fraction);
     }
     report.worst_skipped = optimizer.skipped();
     report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
