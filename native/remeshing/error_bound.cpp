@@ -1,5 +1,6 @@
 #include "remeshing/error_bound.h"
 
+#include "measures/triangle_quality.h"
 #include "mesh/creases.h"
 #include "mesh/parallel.h"
 #include "remeshing/sizing.h"
@@ -43,34 +44,9 @@ bool triangle_within(const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c,
     return !surely_beyond(q, a, b, c, sq) && sq_distance(q, a, b, c) <= sq;
 }
 
-}  // namespace
-
-Points reference_samples(const Points& V, const Faces& F, double max_error) {
-    if (!(max_error > 0) || !std::isfinite(max_error)) return V;  // no bound, or none to sample at
-    std::vector<ReferenceEdge> bent;                              // the bends a chord cuts beyond the bound
-    double total = 0;                                             // their length
-    for (const ReferenceEdge& e : reference_edges(V, F))
-        if (e.cut > max_error) bent.push_back(e), total += e.length;
-    // The count scales with the mesh, not with the bound: a bound far below the faces' size
-    // (every edge a coarse bend) spaces the points wider rather than making millions.
-    const double budget = std::max<double>(kReferenceSampleBudget, static_cast<double>(V.rows()));
-    const double spacing = std::max(kReferenceSpacingBounds * max_error, total / budget);
-    std::vector<Vec3> extra;
-    for (const ReferenceEdge& e : bent) {
-        const Vec3 pa = V.row(e.a).transpose(), pb = V.row(e.b).transpose();
-        const int k = static_cast<int>(std::ceil(e.length / spacing));
-        for (int j = 1; j < k; ++j) extra.push_back(pa + static_cast<double>(j) / k * (pb - pa));
-        // And the midpoint, where a remesh that rounds the bend between two points cuts it deepest.
-        if (k % 2) extra.push_back(0.5 * (pa + pb));
-    }
-    Points out(V.rows() + static_cast<Eigen::Index>(extra.size()), 3);
-    out.topRows(V.rows()) = V;
-    for (size_t i = 0; i < extra.size(); ++i) out.row(V.rows() + static_cast<Eigen::Index>(i)) = extra[i].transpose();
-    return out;
-}
-
-Points missed_face_points(const SurfaceMesh& mesh, const Points& V, const Faces& F, double max_error) {
-    if (!(max_error > 0) || !std::isfinite(max_error) || mesh.n_faces() == 0) return Points(0, 3);
+//! missed_face_points()' grid: the points inside the faces of (\p V, \p F), about
+//! kReferenceSpacingBounds * \p max_error apart or wider (at most kFaceSampleBudget of them).
+std::vector<Vec3> face_grid(const Points& V, const Faces& F, double max_error) {
     // The grid's spacing: the samples' own, or wider where the reference is too large for the
     // budget (about a point per spacing^2 / 2 of area).
     double area = 0;
@@ -103,6 +79,38 @@ Points missed_face_points(const SurfaceMesh& mesh, const Points& V, const Faces&
                 points.push_back((i * c[0] + j * c[1] + k * c[2]) / n);
             }
     }
+    return points;
+}
+
+}  // namespace
+
+Points reference_samples(const Points& V, const Faces& F, double max_error) {
+    if (!(max_error > 0) || !std::isfinite(max_error)) return V;  // no bound, or none to sample at
+    std::vector<ReferenceEdge> bent;                              // the bends a chord cuts beyond the bound
+    double total = 0;                                             // their length
+    for (const ReferenceEdge& e : reference_edges(V, F))
+        if (e.cut > max_error) bent.push_back(e), total += e.length;
+    // The count scales with the mesh, not with the bound: a bound far below the faces' size
+    // (every edge a coarse bend) spaces the points wider rather than making millions.
+    const double budget = std::max<double>(kReferenceSampleBudget, static_cast<double>(V.rows()));
+    const double spacing = std::max(kReferenceSpacingBounds * max_error, total / budget);
+    std::vector<Vec3> extra;
+    for (const ReferenceEdge& e : bent) {
+        const Vec3 pa = V.row(e.a).transpose(), pb = V.row(e.b).transpose();
+        const int k = static_cast<int>(std::ceil(e.length / spacing));
+        for (int j = 1; j < k; ++j) extra.push_back(pa + static_cast<double>(j) / k * (pb - pa));
+        // And the midpoint, where a remesh that rounds the bend between two points cuts it deepest.
+        if (k % 2) extra.push_back(0.5 * (pa + pb));
+    }
+    Points out(V.rows() + static_cast<Eigen::Index>(extra.size()), 3);
+    out.topRows(V.rows()) = V;
+    for (size_t i = 0; i < extra.size(); ++i) out.row(V.rows() + static_cast<Eigen::Index>(i)) = extra[i].transpose();
+    return out;
+}
+
+Points missed_face_points(const SurfaceMesh& mesh, const Points& V, const Faces& F, double max_error) {
+    if (!(max_error > 0) || !std::isfinite(max_error) || mesh.n_faces() == 0) return Points(0, 3);
+    const std::vector<Vec3> points = face_grid(V, F, max_error);
     const AabbTree tree(mesh.points(), mesh.faces());
     std::vector<char> missed(points.size(), 0);
     const double limit_sq = max_error * max_error;
@@ -557,6 +565,166 @@ void ErrorBound::give_samples(Taken& taken, FaceList new_faces) {
         }
         if (best.first != kInvalid) samples_[best.first].push_back(s);
     }
+}
+
+namespace {
+
+//! The worst shape among \p faces: smallest Q and angle, largest aspect ratio and angle.
+struct WorstShape {
+    double q = std::numeric_limits<double>::infinity(), min_angle = q;
+    double ar = -q, max_angle = -q;
+    bool no_worse_than(const WorstShape& o) const {
+        return q >= o.q && min_angle >= o.min_angle && ar <= o.ar && max_angle <= o.max_angle;
+    }
+};
+WorstShape worst_shape(const SurfaceMesh& mesh, const std::vector<int>& faces) {
+    WorstShape w;
+    for (int g : faces) {
+        const auto t = mesh.face_vertices(g);
+        const TriangleShape s = triangle_shape(mesh.position(t[0]), mesh.position(t[1]), mesh.position(t[2]));
+        w.q = std::min(w.q, s.q), w.min_angle = std::min(w.min_angle, s.min_angle);
+        w.ar = std::max(w.ar, s.ar), w.max_angle = std::max(w.max_angle, s.max_angle);
+    }
+    return w;
+}
+
+//! Shifts the free vertices of the face or edge nearest to the miss \p m all by the same vector,
+//! so that m comes to kPullToBounds bounds: unless a vertex is not free, a face turns, the faces'
+//! worst shape gets worse, their points lie farther from the reference than \p trigger_sq and
+//! than they did, or a point of \p near (reference points by the face nearest to them) lies
+//! farther from the faces than trigger_sq and than it did.
+bool pull(SurfaceMesh& mesh, const AabbTree& reference, const Miss& m, double max_error, double trigger_sq,
+          const std::vector<std::vector<std::pair<Vec3, double>>>& near, const WorstShape& floor,
+          std::vector<char>& changed) {
+    const double d = std::sqrt(m.sq), shift = d - kPullToBounds * max_error;
+    if (!(shift > 0) || shift > kPullShiftBounds * max_error) return false;
+    std::array<int, 3> ends{};
+    int count = 0;
+    if (m.edge != kInvalid) {
+        ends[count++] = mesh.to_vertex(2 * m.edge);
+        ends[count++] = mesh.to_vertex(2 * m.edge + 1);
+    } else {
+        for (int v : mesh.face_vertices(m.face)) ends[count++] = v;
+    }
+    std::vector<int> faces;
+    for (int k = 0; k < count; ++k) {
+        const int v = ends[k];
+        bool free = !mesh.is_locked(v);
+        mesh.for_each_outgoing(v, [&](int h) {
+            const int e = SurfaceMesh::edge(h);
+            free = free && !mesh.is_feature(e) && !mesh.is_border_edge(e);
+        });
+        if (!free) return false;
+        mesh.for_each_face_of_vertex(v, [&](int g) {
+            if (std::find(faces.begin(), faces.end(), g) == faces.end()) faces.push_back(g);
+        });
+    }
+    for (int g : faces)
+        if (changed[g]) return false;
+    std::vector<Vec3> normals;
+    for (int g : faces) normals.push_back(mesh.face_normal(g));
+    const double before = farthest_sq(mesh, reference, faces, trigger_sq, true);
+    const Vec3 step = shift / d * (m.q - m.from);
+    for (int k = 0; k < count; ++k) mesh.set_position(ends[k], mesh.position(ends[k]) + step);
+    bool keep = worst_shape(mesh, faces).no_worse_than(floor) &&
+                farthest_sq(mesh, reference, faces, trigger_sq, true) <= std::max(before, trigger_sq);
+    for (size_t k = 0; k < faces.size() && keep; ++k) keep = mesh.face_normal(faces[k]).dot(normals[k]) > 0.99;
+    // The faces' reference points: the others around them stay as they were.
+    for (size_t k = 0; k < faces.size() && keep; ++k)
+        for (const auto& [q, sq] : near[faces[k]]) {
+            const double allowed = std::max(sq, trigger_sq);
+            bool within = false;
+            for (int g : faces) {
+                const auto t = mesh.face_vertices(g);
+                if ((within =
+                         triangle_within(q, mesh.position(t[0]), mesh.position(t[1]), mesh.position(t[2]), allowed)))
+                    break;
+            }
+            if (!within && !(keep = false)) break;
+        }
+    if (!keep) {
+        for (int k = 0; k < count; ++k) mesh.set_position(ends[k], mesh.position(ends[k]) - step);
+        return false;
+    }
+    for (int g : faces) changed[g] = 1;
+    return true;
+}
+
+}  // namespace
+
+int pull_towards_reference(SurfaceMesh& mesh, const AabbTree& reference, const Points& V, const Faces& F,
+                           const Points& reference_points, double max_error) {
+    if (!(max_error > 0) || !std::isfinite(max_error) || mesh.n_faces() == 0) return 0;
+    if (mesh.has_garbage()) mesh.garbage_collection();
+    // The reference's points: its vertices and bends (reference_points), the grid inside its
+    // faces, and points along its other edges the same spacing apart.
+    std::vector<Vec3> points = face_grid(V, F, max_error);
+    for (Eigen::Index i = 0; i < reference_points.rows(); ++i) points.push_back(reference_points.row(i).transpose());
+    const double spacing = kReferenceSpacingBounds * max_error;
+    for (const ReferenceEdge& e : reference_edges(V, F)) {
+        if (e.cut > max_error) continue;  // among reference_points
+        const Vec3 pa = V.row(e.a).transpose(), pb = V.row(e.b).transpose();
+        const int k = static_cast<int>(std::ceil(e.length / spacing));
+        for (int j = 1; j < k; ++j) points.push_back(pa + static_cast<double>(j) / k * (pb - pa));
+    }
+    const double trigger_sq = std::pow(kPullFromBounds * max_error, 2);
+    // A pull moves a face by less than kPullShiftBounds: nearer points stay within trigger_sq.
+    const double safe_sq = std::pow(std::max(0.0, kPullFromBounds - kPullShiftBounds) * max_error, 2);
+    int pulled = 0;
+    for (int round = 0; round < kPullRounds; ++round) {
+        const AabbTree tree(mesh.points(), mesh.faces());
+        const int nf = mesh.faces_size(), ne = mesh.edges_size();
+        std::vector<ClosestPoint> found(points.size());
+        parallel_for(static_cast<int>(points.size()), [&](int i) {
+            if (!tree.within(points[i], safe_sq)) found[i] = tree.closest_point(points[i]);
+        });
+        std::vector<Miss> misses;
+        std::vector<std::vector<std::pair<Vec3, double>>> near(nf);
+        for (size_t i = 0; i < points.size(); ++i) {
+            if (!(found[i].sq_distance > safe_sq)) continue;
+            near[found[i].face].emplace_back(points[i], found[i].sq_distance);
+            if (found[i].sq_distance > trigger_sq)
+                misses.push_back({found[i].sq_distance, points[i], kInvalid, found[i].face, found[i].point});
+        }
+        // And the mesh's edge midpoints and face centroids beyond trigger_sq from the reference.
+        std::vector<ClosestPoint> back(ne + nf);
+        parallel_for(nf, [&](int f) {
+            const int h0 = mesh.halfedge_of_face(f);
+            const auto t = mesh.face_vertices(f);
+            const Vec3 centroid = (mesh.position(t[0]) + mesh.position(t[1]) + mesh.position(t[2])) / 3;
+            if (!reference.within(centroid, trigger_sq)) back[ne + f] = reference.closest_point(centroid);
+            for (int h : {h0, mesh.next(h0), mesh.prev(h0)}) {
+                const int e = SurfaceMesh::edge(h), f0 = mesh.face(2 * e), f1 = mesh.face(2 * e + 1);
+                if ((f0 != kInvalid ? f0 : f1) != f) continue;
+                const Vec3 p = 0.5 * (mesh.position(mesh.to_vertex(2 * e)) + mesh.position(mesh.to_vertex(2 * e + 1)));
+                if (!reference.within(p, trigger_sq)) back[e] = reference.closest_point(p);
+            }
+        });
+        for (int i = 0; i < ne + nf; ++i) {
+            if (!(back[i].sq_distance > trigger_sq)) continue;
+            Vec3 from;
+            if (i < ne) {
+                from = 0.5 * (mesh.position(mesh.to_vertex(2 * i)) + mesh.position(mesh.to_vertex(2 * i + 1)));
+            } else {
+                const auto t = mesh.face_vertices(i - ne);
+                from = (mesh.position(t[0]) + mesh.position(t[1]) + mesh.position(t[2])) / 3;
+            }
+            misses.push_back(
+                {back[i].sq_distance, back[i].point, i < ne ? i : kInvalid, i < ne ? kInvalid : i - ne, from});
+        }
+        if (misses.empty()) break;
+        std::sort(misses.begin(), misses.end(), [](const Miss& x, const Miss& y) { return x.sq > y.sq; });
+        std::vector<char> changed(nf, 0);
+        std::vector<int> all(nf);
+        std::iota(all.begin(), all.end(), 0);
+        const WorstShape floor = worst_shape(mesh, all);
+        int done = 0;
+        for (const Miss& m : misses)
+            if (pull(mesh, reference, m, max_error, trigger_sq, near, floor, changed)) ++done;
+        pulled += done;
+        if (done == 0) break;
+    }
+    return pulled;
 }
 
 }  // namespace lwr

@@ -85,6 +85,22 @@ int insert_missed_points(SurfaceMesh& mesh, const AabbTree& reference, const Poi
 constexpr int kBoundRepairRounds = 3;
 //! insert_missed_points()' largest shift and where it lands, in bounds.
 constexpr double kRepairShiftBounds = 0.8, kRepairReachBounds = 0.5;
+//! After phase 2: where the mesh and the reference (\p V, \p F) lie farther apart than
+//! kPullFromBounds bounds (at \p reference_points, a grid inside the reference's faces and
+//! points along its edges kReferenceSpacingBounds bounds apart, or the mesh's edge midpoints and
+//! face centroids), the free vertices of the nearest face (or the edge) shift together towards the
+//! reference, to kPullToBounds bounds of that point, unless a face turns, the faces' worst Q,
+//! angle or aspect ratio gets worse, or a point of them or of the reference near them goes
+//! farther than kPullFromBounds bounds and than it was. Phase 2 holds its samples within the
+//! bound, but between them (along an edge of the reference two bounds apart) the surfaces can
+//! pass it: that margin keeps the distance measured anywhere within the bound. Up to
+//! kPullRounds rounds; returns the shifts made. Constrained, border and locked vertices stay.
+int pull_towards_reference(SurfaceMesh& mesh, const AabbTree& reference, const Points& V, const Faces& F,
+                           const Points& reference_points, double max_error);
+constexpr double kPullFromBounds = 0.85, kPullToBounds = 0.75;
+//! pull_towards_reference()'s largest shift, in bounds (a miss farther out stays as it is).
+constexpr double kPullShiftBounds = 0.4;
+constexpr int kPullRounds = 3;
 //! ErrorBound::set_drift() of the quality pass. Its bound is a fraction of max_error, and the
 //! faces cut the reference's gentle bends between its vertices and along its edges by up to
 //! max_error at their scale: each sample there, held to its start distance, would refuse every
