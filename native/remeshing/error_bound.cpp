@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <numeric>
 #include <tuple>
@@ -573,6 +574,7 @@ namespace {
 struct WorstShape {
     double q = std::numeric_limits<double>::infinity(), min_angle = q;
     double ar = -q, max_angle = -q;
+    double sum_q = 0, sum_min_angle = 0;  // over the faces
     bool no_worse_than(const WorstShape& o) const {
         return q >= o.q && min_angle >= o.min_angle && ar <= o.ar && max_angle <= o.max_angle;
     }
@@ -584,49 +586,61 @@ WorstShape worst_shape(const SurfaceMesh& mesh, const std::vector<int>& faces) {
         const TriangleShape s = triangle_shape(mesh.position(t[0]), mesh.position(t[1]), mesh.position(t[2]));
         w.q = std::min(w.q, s.q), w.min_angle = std::min(w.min_angle, s.min_angle);
         w.ar = std::max(w.ar, s.ar), w.max_angle = std::max(w.max_angle, s.max_angle);
+        w.sum_q += s.q, w.sum_min_angle += s.min_angle;
     }
     return w;
 }
 
-//! Shifts the free vertices of the face or edge nearest to the miss \p m all by the same vector,
-//! so that m comes to kPullToBounds bounds: unless a vertex is not free, a face turns, the faces'
-//! worst shape gets worse, their points lie farther from the reference than \p trigger_sq and
-//! than they did, or a point of \p near (reference points by the face nearest to them) lies
-//! farther from the faces than trigger_sq and than it did.
-bool pull(SurfaceMesh& mesh, const AabbTree& reference, const Miss& m, double max_error, double trigger_sq,
-          const std::vector<std::vector<std::pair<Vec3, double>>>& near, const WorstShape& floor,
-          std::vector<char>& changed) {
-    const double d = std::sqrt(m.sq), shift = d - kPullToBounds * max_error;
-    if (!(shift > 0) || shift > kPullShiftBounds * max_error) return false;
-    std::array<int, 3> ends{};
-    int count = 0;
-    if (m.edge != kInvalid) {
-        ends[count++] = mesh.to_vertex(2 * m.edge);
-        ends[count++] = mesh.to_vertex(2 * m.edge + 1);
-    } else {
-        for (int v : mesh.face_vertices(m.face)) ends[count++] = v;
+//! Whether vertex \p v is free to move: not locked, on no constrained edge or the border.
+bool is_free(const SurfaceMesh& mesh, int v) {
+    bool free = !mesh.is_locked(v);
+    mesh.for_each_outgoing(v, [&](int h) {
+        const int e = SurfaceMesh::edge(h);
+        free = free && !mesh.is_feature(e) && !mesh.is_border_edge(e);
+    });
+    return free;
+}
+
+//! The distance of the miss \p m now: its reference point's to \p faces (a backward miss), or its
+//! edge's midpoint's or face's centroid's to the reference.
+double miss_sq(const SurfaceMesh& mesh, const AabbTree& reference, const Miss& m, const std::vector<int>& faces) {
+    if (m.edge != kInvalid)
+        return reference
+            .closest_point(0.5 *
+                           (mesh.position(mesh.to_vertex(2 * m.edge)) + mesh.position(mesh.to_vertex(2 * m.edge + 1))))
+            .sq_distance;
+    double best = std::numeric_limits<double>::infinity();
+    for (int g : faces) {
+        const auto t = mesh.face_vertices(g);
+        best = std::min(best, sq_distance(m.q, mesh.position(t[0]), mesh.position(t[1]), mesh.position(t[2])));
     }
+    return best;
+}
+
+//! Shifts \p ends by \p step and keeps the shift unless a face turns, the faces' worst shape gets
+//! worse than \p floor or their summed Q or smallest angles get lower, their points lie farther
+//! from the reference than \p trigger_sq and than they did, a point of \p near (reference points
+//! by the face nearest to them) lies farther from them than trigger_sq and than it did, or the
+//! miss gets no nearer (\p miss: its distance now, from the faces after the shift).
+bool try_shift(SurfaceMesh& mesh, const AabbTree& reference, const std::vector<int>& ends, const Vec3& step,
+               double trigger_sq, const std::vector<std::vector<std::pair<Vec3, double>>>& near,
+               const WorstShape& floor, const std::function<double(const std::vector<int>&)>& miss, double miss_before,
+               std::vector<char>& changed) {
     std::vector<int> faces;
-    for (int k = 0; k < count; ++k) {
-        const int v = ends[k];
-        bool free = !mesh.is_locked(v);
-        mesh.for_each_outgoing(v, [&](int h) {
-            const int e = SurfaceMesh::edge(h);
-            free = free && !mesh.is_feature(e) && !mesh.is_border_edge(e);
-        });
-        if (!free) return false;
+    for (int v : ends)
         mesh.for_each_face_of_vertex(v, [&](int g) {
             if (std::find(faces.begin(), faces.end(), g) == faces.end()) faces.push_back(g);
         });
-    }
     for (int g : faces)
         if (changed[g]) return false;
     std::vector<Vec3> normals;
     for (int g : faces) normals.push_back(mesh.face_normal(g));
+    const WorstShape shape = worst_shape(mesh, faces);
     const double before = farthest_sq(mesh, reference, faces, trigger_sq, true);
-    const Vec3 step = shift / d * (m.q - m.from);
-    for (int k = 0; k < count; ++k) mesh.set_position(ends[k], mesh.position(ends[k]) + step);
-    bool keep = worst_shape(mesh, faces).no_worse_than(floor) &&
+    for (int v : ends) mesh.set_position(v, mesh.position(v) + step);
+    const WorstShape moved = worst_shape(mesh, faces);
+    bool keep = moved.no_worse_than(floor) && moved.sum_q >= shape.sum_q &&
+                moved.sum_min_angle >= shape.sum_min_angle && miss(faces) < miss_before &&
                 farthest_sq(mesh, reference, faces, trigger_sq, true) <= std::max(before, trigger_sq);
     for (size_t k = 0; k < faces.size() && keep; ++k) keep = mesh.face_normal(faces[k]).dot(normals[k]) > 0.99;
     // The faces' reference points: the others around them stay as they were.
@@ -636,18 +650,49 @@ bool pull(SurfaceMesh& mesh, const AabbTree& reference, const Miss& m, double ma
             bool within = false;
             for (int g : faces) {
                 const auto t = mesh.face_vertices(g);
-                if ((within =
-                         triangle_within(q, mesh.position(t[0]), mesh.position(t[1]), mesh.position(t[2]), allowed)))
-                    break;
+                within = triangle_within(q, mesh.position(t[0]), mesh.position(t[1]), mesh.position(t[2]), allowed);
+                if (within) break;
             }
-            if (!within && !(keep = false)) break;
+            if (!within) {
+                keep = false;
+                break;
+            }
         }
     if (!keep) {
-        for (int k = 0; k < count; ++k) mesh.set_position(ends[k], mesh.position(ends[k]) - step);
+        for (int v : ends) mesh.set_position(v, mesh.position(v) - step);
         return false;
     }
     for (int g : faces) changed[g] = 1;
     return true;
+}
+
+//! Meets the miss \p m: the free vertices of the face or edge nearest to it shift together so
+//! that m comes to kPullToBounds bounds, else one of them alone, the one nearest to m first (a
+//! face's point moves by its weight of the step). See try_shift().
+bool pull(SurfaceMesh& mesh, const AabbTree& reference, const Miss& m, double max_error, double trigger_sq,
+          const std::vector<std::vector<std::pair<Vec3, double>>>& near, const WorstShape& floor,
+          std::vector<char>& changed) {
+    const double d = std::sqrt(m.sq), shift = d - kPullToBounds * max_error;
+    if (!(shift > 0) || shift > kPullShiftBounds * max_error) return false;
+    std::vector<int> ends;
+    if (m.edge != kInvalid) {
+        ends = {mesh.to_vertex(2 * m.edge), mesh.to_vertex(2 * m.edge + 1)};
+    } else {
+        const auto t = mesh.face_vertices(m.face);
+        ends.assign(t.begin(), t.end());
+    }
+    ends.erase(std::remove_if(ends.begin(), ends.end(), [&](int v) { return !is_free(mesh, v); }), ends.end());
+    if (ends.empty()) return false;
+    std::sort(ends.begin(), ends.end(), [&](int x, int y) {
+        return (mesh.position(x) - m.from).squaredNorm() < (mesh.position(y) - m.from).squaredNorm();
+    });
+    const Vec3 step = shift / d * (m.q - m.from);
+    auto miss = [&](const std::vector<int>& faces) { return miss_sq(mesh, reference, m, faces); };
+    if (try_shift(mesh, reference, ends, step, trigger_sq, near, floor, miss, m.sq, changed)) return true;
+    if (ends.size() == 1) return false;
+    for (int v : ends)
+        if (try_shift(mesh, reference, {v}, step, trigger_sq, near, floor, miss, m.sq, changed)) return true;
+    return false;
 }
 
 }  // namespace
