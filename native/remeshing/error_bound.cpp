@@ -639,8 +639,9 @@ bool try_shift(SurfaceMesh& mesh, const AabbTree& reference, const std::vector<i
     const double before = farthest_sq(mesh, reference, faces, trigger_sq, true);
     for (int v : ends) mesh.set_position(v, mesh.position(v) + step);
     const WorstShape moved = worst_shape(mesh, faces);
-    bool keep = moved.no_worse_than(floor) && moved.sum_q >= shape.sum_q &&
-                moved.sum_min_angle >= shape.sum_min_angle && miss(faces) < miss_before &&
+    const double n = static_cast<double>(faces.size());
+    bool keep = moved.no_worse_than(floor) && moved.sum_q >= shape.sum_q - n * kPullQualityCost &&
+                moved.sum_min_angle >= shape.sum_min_angle - n * kPullAngleCostDeg && miss(faces) < miss_before &&
                 farthest_sq(mesh, reference, faces, trigger_sq, true) <= std::max(before, trigger_sq);
     for (size_t k = 0; k < faces.size() && keep; ++k) keep = mesh.face_normal(faces[k]).dot(normals[k]) > 0.99;
     // The faces' reference points: the others around them stay as they were.

@@ -101,6 +101,9 @@ constexpr double kPullFromBounds = 0.85, kPullToBounds = 0.75;
 //! pull_towards_reference()'s largest shift, in bounds (a miss farther out stays as it is).
 constexpr double kPullShiftBounds = 0.4;
 constexpr int kPullRounds = 3;
+//! What a shift may cost its faces' Q and smallest angle (degrees), a face on average: a shift
+//! off a quality pass's optimum costs a little at second order.
+constexpr double kPullQualityCost = 1e-4, kPullAngleCostDeg = 0.01;
 //! ErrorBound::set_drift() of the quality pass. Its bound is a fraction of max_error, and the
 //! faces cut the reference's gentle bends between its vertices and along its edges by up to
 //! max_error at their scale: each sample there, held to its start distance, would refuse every
