@@ -45,9 +45,34 @@ bool triangle_within(const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c,
     return !surely_beyond(q, a, b, c, sq) && sq_distance(q, a, b, c) <= sq;
 }
 
-//! missed_face_points()' grid: the points inside the faces of (\p V, \p F), about
-//! kReferenceSpacingBounds * \p max_error apart or wider (at most kFaceSampleBudget of them).
-std::vector<Vec3> face_grid(const Points& V, const Faces& F, double max_error) {
+}  // namespace
+
+Points reference_samples(const Points& V, const Faces& F, double max_error) {
+    if (!(max_error > 0) || !std::isfinite(max_error)) return V;  // no bound, or none to sample at
+    std::vector<ReferenceEdge> bent;                              // the bends a chord cuts beyond the bound
+    double total = 0;                                             // their length
+    for (const ReferenceEdge& e : reference_edges(V, F))
+        if (e.cut > max_error) bent.push_back(e), total += e.length;
+    // The count scales with the mesh, not with the bound: a bound far below the faces' size
+    // (every edge a coarse bend) spaces the points wider rather than making millions.
+    const double budget = std::max<double>(kReferenceSampleBudget, static_cast<double>(V.rows()));
+    const double spacing = std::max(kReferenceSpacingBounds * max_error, total / budget);
+    std::vector<Vec3> extra;
+    for (const ReferenceEdge& e : bent) {
+        const Vec3 pa = V.row(e.a).transpose(), pb = V.row(e.b).transpose();
+        const int k = static_cast<int>(std::ceil(e.length / spacing));
+        for (int j = 1; j < k; ++j) extra.push_back(pa + static_cast<double>(j) / k * (pb - pa));
+        // And the midpoint, where a remesh that rounds the bend between two points cuts it deepest.
+        if (k % 2) extra.push_back(0.5 * (pa + pb));
+    }
+    Points out(V.rows() + static_cast<Eigen::Index>(extra.size()), 3);
+    out.topRows(V.rows()) = V;
+    for (size_t i = 0; i < extra.size(); ++i) out.row(V.rows() + static_cast<Eigen::Index>(i)) = extra[i].transpose();
+    return out;
+}
+
+Points missed_face_points(const SurfaceMesh& mesh, const Points& V, const Faces& F, double max_error) {
+    if (!(max_error > 0) || !std::isfinite(max_error) || mesh.n_faces() == 0) return Points(0, 3);
     // The grid's spacing: the samples' own, or wider where the reference is too large for the
     // budget (about a point per spacing^2 / 2 of area).
     double area = 0;
@@ -80,38 +105,6 @@ std::vector<Vec3> face_grid(const Points& V, const Faces& F, double max_error) {
                 points.push_back((i * c[0] + j * c[1] + k * c[2]) / n);
             }
     }
-    return points;
-}
-
-}  // namespace
-
-Points reference_samples(const Points& V, const Faces& F, double max_error) {
-    if (!(max_error > 0) || !std::isfinite(max_error)) return V;  // no bound, or none to sample at
-    std::vector<ReferenceEdge> bent;                              // the bends a chord cuts beyond the bound
-    double total = 0;                                             // their length
-    for (const ReferenceEdge& e : reference_edges(V, F))
-        if (e.cut > max_error) bent.push_back(e), total += e.length;
-    // The count scales with the mesh, not with the bound: a bound far below the faces' size
-    // (every edge a coarse bend) spaces the points wider rather than making millions.
-    const double budget = std::max<double>(kReferenceSampleBudget, static_cast<double>(V.rows()));
-    const double spacing = std::max(kReferenceSpacingBounds * max_error, total / budget);
-    std::vector<Vec3> extra;
-    for (const ReferenceEdge& e : bent) {
-        const Vec3 pa = V.row(e.a).transpose(), pb = V.row(e.b).transpose();
-        const int k = static_cast<int>(std::ceil(e.length / spacing));
-        for (int j = 1; j < k; ++j) extra.push_back(pa + static_cast<double>(j) / k * (pb - pa));
-        // And the midpoint, where a remesh that rounds the bend between two points cuts it deepest.
-        if (k % 2) extra.push_back(0.5 * (pa + pb));
-    }
-    Points out(V.rows() + static_cast<Eigen::Index>(extra.size()), 3);
-    out.topRows(V.rows()) = V;
-    for (size_t i = 0; i < extra.size(); ++i) out.row(V.rows() + static_cast<Eigen::Index>(i)) = extra[i].transpose();
-    return out;
-}
-
-Points missed_face_points(const SurfaceMesh& mesh, const Points& V, const Faces& F, double max_error) {
-    if (!(max_error > 0) || !std::isfinite(max_error) || mesh.n_faces() == 0) return Points(0, 3);
-    const std::vector<Vec3> points = face_grid(V, F, max_error);
     const AabbTree tree(mesh.points(), mesh.faces());
     std::vector<char> missed(points.size(), 0);
     const double limit_sq = max_error * max_error;
@@ -702,9 +695,10 @@ int pull_towards_reference(SurfaceMesh& mesh, const AabbTree& reference, const P
                            const Points& reference_points, double max_error) {
     if (!(max_error > 0) || !std::isfinite(max_error) || mesh.n_faces() == 0) return 0;
     if (mesh.has_garbage()) mesh.garbage_collection();
-    // The reference's points: its vertices and bends (reference_points), the grid inside its
-    // faces, and points along its other edges the same spacing apart.
-    std::vector<Vec3> points = face_grid(V, F, max_error);
+    // The reference's points: its vertices and bends (reference_points), and points along its
+    // other edges the same spacing apart. (A grid inside its faces as well changes no figure of
+    // the shared meshes' table and costs a further 8 % of segment_remesh.)
+    std::vector<Vec3> points;
     for (Eigen::Index i = 0; i < reference_points.rows(); ++i) points.push_back(reference_points.row(i).transpose());
     const double spacing = kReferenceSpacingBounds * max_error;
     for (const ReferenceEdge& e : reference_edges(V, F)) {

@@ -244,3 +244,40 @@ TEST(ErrorBoundCoarse, MissedFacePointsStayWithinTheirBudgetOnLongSlivers) {
     EXPECT_GT(missed.rows(), 0);
     EXPECT_LE(missed.rows(), kFaceSampleBudget);
 }
+
+TEST(ErrorBoundCoarse, PullTowardsReferenceBringsAPointNearTheBoundBackWithin) {
+    // A flat 4 x 4 grid of unit squares, and the same grid as reference with its middle vertex
+    // raised 0.95 bounds: within the bound, but beyond kPullFromBounds. The pull lifts the mesh
+    // there to kPullToBounds of it; with every vertex locked it leaves the mesh as it is. (Without
+    // the pull phase 2 leaves such a point between its samples as it is.)
+    auto grid = [](double middle) {
+        MeshArrays m;
+        m.V.resize(25, 3);
+        for (int i = 0; i < 25; ++i) m.V.row(i) << i % 5, i / 5, i == 12 ? middle : 0.0;
+        m.V.row(0) << -0.3, -0.2, 0;  // its corner's faces the worst: a shift may not make one worse
+        m.F.resize(32, 3);
+        for (int y = 0, f = 0; y < 4; ++y)
+            for (int x = 0; x < 4; ++x, f += 2) {
+                const int a = 5 * y + x;
+                m.F.row(f) << a, a + 1, a + 6;
+                m.F.row(f + 1) << a, a + 6, a + 5;
+            }
+        return m;
+    };
+    const double max_error = 0.02;
+    const MeshArrays flat = grid(0), raised = grid(0.95 * max_error);
+    const AabbTree reference(raised.V, raised.F);
+    const Vec3 apex = raised.V.row(12).transpose();
+    auto apex_distance = [&](const SurfaceMesh& mesh) {
+        return std::sqrt(AabbTree(mesh.points(), mesh.faces()).closest_point(apex).sq_distance);
+    };
+    SurfaceMesh mesh = SurfaceMesh::from_arrays(flat.V, flat.F);
+    ASSERT_NEAR(apex_distance(mesh), 0.95 * max_error, 1e-12);
+    EXPECT_GT(pull_towards_reference(mesh, reference, raised.V, raised.F, raised.V, max_error), 0);
+    EXPECT_LE(apex_distance(mesh), (kPullToBounds + 1e-9) * max_error);
+    EXPECT_LE(hausdorff_distance(mesh.points(), mesh.faces(), raised.V, raised.F), max_error);
+    SurfaceMesh locked = SurfaceMesh::from_arrays(flat.V, flat.F);
+    for (int v = 0; v < locked.vertices_size(); ++v) locked.set_locked(v, true);
+    EXPECT_EQ(pull_towards_reference(locked, reference, raised.V, raised.F, raised.V, max_error), 0);
+    EXPECT_EQ(locked.points(), flat.V);
+}
