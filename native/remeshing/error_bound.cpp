@@ -12,6 +12,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <numeric>
 #include <tuple>
 
@@ -711,12 +712,29 @@ int pull_towards_reference(SurfaceMesh& mesh, const AabbTree& reference, const P
     // A pull moves a face by less than kPullShiftBounds: nearer points stay within trigger_sq.
     const double safe_sq = std::pow(std::max(0.0, kPullFromBounds - kPullShiftBounds) * max_error, 2);
     int pulled = 0;
+    std::vector<char> safe(points.size(), 0);  // within safe_sq of the mesh
+    std::vector<char> changed;                 // the faces the last round shifted
     for (int round = 0; round < kPullRounds; ++round) {
         const AabbTree tree(mesh.points(), mesh.faces());
         const int nf = mesh.faces_size(), ne = mesh.edges_size();
+        // After the first round a point that was within safe_sq stays so unless a shifted face
+        // lies within trigger_sq of it (it moved less than kPullShiftBounds: else it was not the
+        // nearest).
+        std::unique_ptr<AabbTree> shifted;
+        if (round > 0) {
+            Faces moved(std::count(changed.begin(), changed.end(), 1), 3);
+            for (int f = 0, r = 0; f < nf; ++f)
+                if (changed[f]) {
+                    const auto t = mesh.face_vertices(f);
+                    moved.row(r++) << t[0], t[1], t[2];
+                }
+            shifted = std::make_unique<AabbTree>(mesh.points(), moved);
+        }
         std::vector<ClosestPoint> found(points.size());
         parallel_for(static_cast<int>(points.size()), [&](int i) {
-            if (!tree.within(points[i], safe_sq)) found[i] = tree.closest_point(points[i]);
+            if (safe[i] && !shifted->within(points[i], trigger_sq)) return;
+            safe[i] = tree.within(points[i], safe_sq);
+            if (!safe[i]) found[i] = tree.closest_point(points[i]);
         });
         std::vector<Miss> misses;
         std::vector<std::vector<std::pair<Vec3, double>>> near(nf);
@@ -754,7 +772,7 @@ int pull_towards_reference(SurfaceMesh& mesh, const AabbTree& reference, const P
         }
         if (misses.empty()) break;
         std::sort(misses.begin(), misses.end(), [](const Miss& x, const Miss& y) { return x.sq > y.sq; });
-        std::vector<char> changed(nf, 0);
+        changed.assign(nf, 0);
         std::vector<int> all(nf);
         std::iota(all.begin(), all.end(), 0);
         const WorstShape floor = worst_shape(mesh, all);
