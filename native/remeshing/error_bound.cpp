@@ -714,6 +714,7 @@ int pull_towards_reference(SurfaceMesh& mesh, const AabbTree& reference, const P
     int pulled = 0;
     std::vector<char> safe(points.size(), 0);  // within safe_sq of the mesh
     std::vector<char> changed;                 // the faces the last round shifted
+    std::vector<ClosestPoint> back;            // the mesh's edge midpoints, then centroids
     for (int round = 0; round < kPullRounds; ++round) {
         const AabbTree tree(mesh.points(), mesh.faces());
         const int nf = mesh.faces_size(), ne = mesh.edges_size();
@@ -744,9 +745,12 @@ int pull_towards_reference(SurfaceMesh& mesh, const AabbTree& reference, const P
             if (found[i].sq_distance > trigger_sq)
                 misses.push_back({found[i].sq_distance, points[i], kInvalid, found[i].face, found[i].point});
         }
-        // And the mesh's edge midpoints and face centroids beyond trigger_sq from the reference.
-        std::vector<ClosestPoint> back(ne + nf);
+        // And the mesh's edge midpoints and face centroids beyond trigger_sq from the reference
+        // (after the first round those of the shifted faces: the others stay where they were).
+        back.resize(ne + nf);
         parallel_for(nf, [&](int f) {
+            if (round > 0 && !changed[f]) return;
+            back[ne + f] = ClosestPoint();
             const int h0 = mesh.halfedge_of_face(f);
             const auto t = mesh.face_vertices(f);
             const Vec3 centroid = (mesh.position(t[0]) + mesh.position(t[1]) + mesh.position(t[2])) / 3;
@@ -755,7 +759,7 @@ int pull_towards_reference(SurfaceMesh& mesh, const AabbTree& reference, const P
                 const int e = SurfaceMesh::edge(h), f0 = mesh.face(2 * e), f1 = mesh.face(2 * e + 1);
                 if ((f0 != kInvalid ? f0 : f1) != f) continue;
                 const Vec3 p = 0.5 * (mesh.position(mesh.to_vertex(2 * e)) + mesh.position(mesh.to_vertex(2 * e + 1)));
-                if (!reference.within(p, trigger_sq)) back[e] = reference.closest_point(p);
+                back[e] = reference.within(p, trigger_sq) ? ClosestPoint() : reference.closest_point(p);
             }
         });
         for (int i = 0; i < ne + nf; ++i) {
