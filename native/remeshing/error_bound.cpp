@@ -735,7 +735,8 @@ int pull_towards_reference(SurfaceMesh& mesh, const AabbTree& reference, const P
         parallel_for(static_cast<int>(points.size()), [&](int i) {
             if (safe[i] && !shifted->within(points[i], trigger_sq)) return;
             safe[i] = tree.within(points[i], safe_sq);
-            if (!safe[i]) found[i] = tree.closest_point(points[i]);
+            // Nearly all lie within two bounds: that prunes the search from the start.
+            if (!safe[i]) found[i] = tree.closest_point(points[i], 4 * max_error * max_error);
         });
         std::vector<Miss> misses;
         std::vector<std::vector<std::pair<Vec3, double>>> near(nf);

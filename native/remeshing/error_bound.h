@@ -86,15 +86,17 @@ constexpr int kBoundRepairRounds = 3;
 //! insert_missed_points()' largest shift and where it lands, in bounds.
 constexpr double kRepairShiftBounds = 0.8, kRepairReachBounds = 0.5;
 //! After phase 2: where the mesh and the reference (\p V, \p F) lie farther apart than
-//! kPullFromBounds bounds (at \p reference_points, a grid inside the reference's faces and
-//! points along its edges kReferenceSpacingBounds bounds apart, or the mesh's edge midpoints and
-//! face centroids), the free vertices of the nearest face (or the edge) shift together towards the
-//! reference, to kPullToBounds bounds of that point, unless a face turns, the faces' worst Q,
-//! angle or aspect ratio gets worse, or a point of them or of the reference near them goes
-//! farther than kPullFromBounds bounds and than it was. Phase 2 holds its samples within the
-//! bound, but between them (along an edge of the reference two bounds apart) the surfaces can
-//! pass it: that margin keeps the distance measured anywhere within the bound. Up to
-//! kPullRounds rounds; returns the shifts made. Constrained, border and locked vertices stay.
+//! kPullFromBounds bounds (at \p reference_points, at points along the reference's edges
+//! kReferenceSpacingBounds bounds apart, or at the mesh's edge midpoints and face centroids), the
+//! free vertices of the nearest face (or the edge) shift together towards the reference, to
+//! kPullToBounds bounds of that point, else one of them alone; kept unless a face turns, the
+//! mesh's worst Q, angle or aspect ratio gets worse, the faces' summed Q or smallest angles drop
+//! by more than kPullQualityCost / kPullAngleCostDeg a face, the miss gets no nearer, or a point
+//! of the faces or of the reference near them goes farther than kPullFromBounds bounds and than
+//! it was. Phase 2 holds its samples within the bound, but between them (along an edge of the
+//! reference two to four bounds long, which has no sample inside) the surfaces can pass it
+//! (mannequin-devil, adaptive: 1.04 bounds there). Up to kPullRounds rounds; returns the shifts
+//! kept. Constrained, border and locked vertices stay. \pre mesh has no garbage or may be collected
 int pull_towards_reference(SurfaceMesh& mesh, const AabbTree& reference, const Points& V, const Faces& F,
                            const Points& reference_points, double max_error);
 constexpr double kPullFromBounds = 0.85, kPullToBounds = 0.75;
