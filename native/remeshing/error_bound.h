@@ -96,7 +96,7 @@ constexpr double kRepairShiftBounds = 0.8, kRepairReachBounds = 0.5;
 //! it was. Phase 2 holds its samples within the bound, but between them (along an edge of the
 //! reference two to four bounds long, which has no sample inside) the surfaces can pass it
 //! (mannequin-devil, adaptive: 1.04 bounds there). Up to kPullRounds rounds; returns the shifts
-//! kept. Constrained, border and locked vertices stay. \pre mesh has no garbage or may be collected
+//! kept. Constrained, border and locked vertices stay. Collects the mesh's garbage first.
 int pull_towards_reference(SurfaceMesh& mesh, const AabbTree& reference, const Points& V, const Faces& F,
                            const Points& reference_points, double max_error);
 constexpr double kPullFromBounds = 0.85, kPullToBounds = 0.75;
