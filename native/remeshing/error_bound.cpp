@@ -1,5 +1,6 @@
 #include "remeshing/error_bound.h"
 
+#include "measures/triangle_quality.h"
 #include "mesh/creases.h"
 #include "mesh/parallel.h"
 #include "remeshing/sizing.h"
@@ -9,7 +10,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <limits>
+#include <memory>
 #include <numeric>
 #include <tuple>
 
@@ -557,6 +560,234 @@ void ErrorBound::give_samples(Taken& taken, FaceList new_faces) {
         }
         if (best.first != kInvalid) samples_[best.first].push_back(s);
     }
+}
+
+namespace {
+
+//! The worst shape among \p faces: smallest Q and angle, largest aspect ratio and angle.
+struct WorstShape {
+    double q = std::numeric_limits<double>::infinity(), min_angle = q;
+    double ar = -q, max_angle = -q;
+    double sum_q = 0, sum_min_angle = 0;  // over the faces
+    bool no_worse_than(const WorstShape& o) const {
+        return q >= o.q && min_angle >= o.min_angle && ar <= o.ar && max_angle <= o.max_angle;
+    }
+};
+WorstShape worst_shape(const SurfaceMesh& mesh, const std::vector<int>& faces) {
+    WorstShape w;
+    for (int g : faces) {
+        const auto t = mesh.face_vertices(g);
+        const TriangleShape s = triangle_shape(mesh.position(t[0]), mesh.position(t[1]), mesh.position(t[2]));
+        w.q = std::min(w.q, s.q), w.min_angle = std::min(w.min_angle, s.min_angle);
+        w.ar = std::max(w.ar, s.ar), w.max_angle = std::max(w.max_angle, s.max_angle);
+        w.sum_q += s.q, w.sum_min_angle += s.min_angle;
+    }
+    return w;
+}
+
+//! Whether vertex \p v is free to move: not locked, on no constrained edge or the border.
+bool is_free(const SurfaceMesh& mesh, int v) {
+    bool free = !mesh.is_locked(v);
+    mesh.for_each_outgoing(v, [&](int h) {
+        const int e = SurfaceMesh::edge(h);
+        free = free && !mesh.is_feature(e) && !mesh.is_border_edge(e);
+    });
+    return free;
+}
+
+//! The distance of the miss \p m now: its reference point's to \p faces (a backward miss), or its
+//! edge's midpoint's or face's centroid's to the reference.
+double miss_sq(const SurfaceMesh& mesh, const AabbTree& reference, const Miss& m, const std::vector<int>& faces) {
+    if (m.edge != kInvalid)
+        return reference
+            .closest_point(0.5 *
+                           (mesh.position(mesh.to_vertex(2 * m.edge)) + mesh.position(mesh.to_vertex(2 * m.edge + 1))))
+            .sq_distance;
+    double best = std::numeric_limits<double>::infinity();
+    for (int g : faces) {
+        const auto t = mesh.face_vertices(g);
+        best = std::min(best, sq_distance(m.q, mesh.position(t[0]), mesh.position(t[1]), mesh.position(t[2])));
+    }
+    return best;
+}
+
+//! Shifts \p ends by \p step and keeps the shift unless a face turns, the faces' worst shape gets
+//! worse than \p floor or their summed Q or smallest angles get lower, their points lie farther
+//! from the reference than \p trigger_sq and than they did, a point of \p near (reference points
+//! by the face nearest to them) lies farther from them than trigger_sq and than it did, or the
+//! miss gets no nearer (\p miss: its distance now, from the faces after the shift).
+bool try_shift(SurfaceMesh& mesh, const AabbTree& reference, const std::vector<int>& ends, const Vec3& step,
+               double trigger_sq, const std::vector<std::vector<std::pair<Vec3, double>>>& near,
+               const WorstShape& floor, const std::function<double(const std::vector<int>&)>& miss, double miss_before,
+               std::vector<char>& changed) {
+    std::vector<int> faces;
+    for (int v : ends)
+        mesh.for_each_face_of_vertex(v, [&](int g) {
+            if (std::find(faces.begin(), faces.end(), g) == faces.end()) faces.push_back(g);
+        });
+    for (int g : faces)
+        if (changed[g]) return false;
+    std::vector<Vec3> normals;
+    for (int g : faces) normals.push_back(mesh.face_normal(g));
+    const WorstShape shape = worst_shape(mesh, faces);
+    const double before = farthest_sq(mesh, reference, faces, trigger_sq, true);
+    for (int v : ends) mesh.set_position(v, mesh.position(v) + step);
+    const WorstShape moved = worst_shape(mesh, faces);
+    const double n = static_cast<double>(faces.size());
+    bool keep = moved.no_worse_than(floor) && moved.sum_q >= shape.sum_q - n * kPullQualityCost &&
+                moved.sum_min_angle >= shape.sum_min_angle - n * kPullAngleCostDeg && miss(faces) < miss_before &&
+                farthest_sq(mesh, reference, faces, trigger_sq, true) <= std::max(before, trigger_sq);
+    for (size_t k = 0; k < faces.size() && keep; ++k) keep = mesh.face_normal(faces[k]).dot(normals[k]) > 0.99;
+    // The faces' reference points: the others around them stay as they were.
+    for (size_t k = 0; k < faces.size() && keep; ++k)
+        for (const auto& [q, sq] : near[faces[k]]) {
+            const double allowed = std::max(sq, trigger_sq);
+            bool within = false;
+            for (int g : faces) {
+                const auto t = mesh.face_vertices(g);
+                within = triangle_within(q, mesh.position(t[0]), mesh.position(t[1]), mesh.position(t[2]), allowed);
+                if (within) break;
+            }
+            if (!within) {
+                keep = false;
+                break;
+            }
+        }
+    if (!keep) {
+        for (int v : ends) mesh.set_position(v, mesh.position(v) - step);
+        return false;
+    }
+    for (int g : faces) changed[g] = 1;
+    return true;
+}
+
+//! Meets the miss \p m: the free vertices of the face or edge nearest to it shift together so
+//! that m comes to kPullToBounds bounds, else one of them alone, the one nearest to m first (a
+//! face's point moves by its weight of the step). See try_shift().
+bool pull(SurfaceMesh& mesh, const AabbTree& reference, const Miss& m, double max_error, double trigger_sq,
+          const std::vector<std::vector<std::pair<Vec3, double>>>& near, const WorstShape& floor,
+          std::vector<char>& changed) {
+    const double d = std::sqrt(m.sq), shift = d - kPullToBounds * max_error;
+    if (!(shift > 0) || shift > kPullShiftBounds * max_error) return false;
+    std::vector<int> ends;
+    if (m.edge != kInvalid) {
+        ends = {mesh.to_vertex(2 * m.edge), mesh.to_vertex(2 * m.edge + 1)};
+    } else {
+        const auto t = mesh.face_vertices(m.face);
+        ends.assign(t.begin(), t.end());
+    }
+    ends.erase(std::remove_if(ends.begin(), ends.end(), [&](int v) { return !is_free(mesh, v); }), ends.end());
+    if (ends.empty()) return false;
+    std::sort(ends.begin(), ends.end(), [&](int x, int y) {
+        return (mesh.position(x) - m.from).squaredNorm() < (mesh.position(y) - m.from).squaredNorm();
+    });
+    const Vec3 step = shift / d * (m.q - m.from);
+    auto miss = [&](const std::vector<int>& faces) { return miss_sq(mesh, reference, m, faces); };
+    if (try_shift(mesh, reference, ends, step, trigger_sq, near, floor, miss, m.sq, changed)) return true;
+    if (ends.size() == 1) return false;
+    for (int v : ends)
+        if (try_shift(mesh, reference, {v}, step, trigger_sq, near, floor, miss, m.sq, changed)) return true;
+    return false;
+}
+
+}  // namespace
+
+int pull_towards_reference(SurfaceMesh& mesh, const AabbTree& reference, const Points& V, const Faces& F,
+                           const Points& reference_points, double max_error) {
+    if (!(max_error > 0) || !std::isfinite(max_error) || mesh.n_faces() == 0) return 0;
+    if (mesh.has_garbage()) mesh.garbage_collection();
+    // The reference's points: its vertices and bends (reference_points), and points along its
+    // other edges the same spacing apart. (A grid inside its faces as well changes no figure of
+    // the shared meshes' table and costs a further 8 % of segment_remesh.)
+    std::vector<Vec3> points;
+    for (Eigen::Index i = 0; i < reference_points.rows(); ++i) points.push_back(reference_points.row(i).transpose());
+    const double spacing = kReferenceSpacingBounds * max_error;
+    for (const ReferenceEdge& e : reference_edges(V, F)) {
+        if (e.cut > max_error) continue;  // among reference_points
+        const Vec3 pa = V.row(e.a).transpose(), pb = V.row(e.b).transpose();
+        const int k = static_cast<int>(std::ceil(e.length / spacing));
+        for (int j = 1; j < k; ++j) points.push_back(pa + static_cast<double>(j) / k * (pb - pa));
+    }
+    const double trigger_sq = std::pow(kPullFromBounds * max_error, 2);
+    // A pull moves a face by less than kPullShiftBounds: nearer points stay within trigger_sq.
+    const double safe_sq = std::pow(std::max(0.0, kPullFromBounds - kPullShiftBounds) * max_error, 2);
+    int pulled = 0;
+    std::vector<char> safe(points.size(), 0);  // within safe_sq of the mesh
+    std::vector<char> changed;                 // the faces the last round shifted
+    std::vector<ClosestPoint> back;            // the mesh's edge midpoints, then centroids
+    for (int round = 0; round < kPullRounds; ++round) {
+        const AabbTree tree(mesh.points(), mesh.faces());
+        const int nf = mesh.faces_size(), ne = mesh.edges_size();
+        // After the first round a point that was within safe_sq stays so unless a shifted face
+        // lies within trigger_sq of it (it moved less than kPullShiftBounds: else it was not the
+        // nearest).
+        std::unique_ptr<AabbTree> shifted;
+        if (round > 0) {
+            Faces moved(std::count(changed.begin(), changed.end(), 1), 3);
+            for (int f = 0, r = 0; f < nf; ++f)
+                if (changed[f]) {
+                    const auto t = mesh.face_vertices(f);
+                    moved.row(r++) << t[0], t[1], t[2];
+                }
+            shifted = std::make_unique<AabbTree>(mesh.points(), moved);
+        }
+        std::vector<ClosestPoint> found(points.size());
+        parallel_for(static_cast<int>(points.size()), [&](int i) {
+            if (safe[i] && !shifted->within(points[i], trigger_sq)) return;
+            safe[i] = tree.within(points[i], safe_sq);
+            // Nearly all lie within two bounds: that prunes the search from the start.
+            if (!safe[i]) found[i] = tree.closest_point(points[i], 4 * max_error * max_error);
+        });
+        std::vector<Miss> misses;
+        std::vector<std::vector<std::pair<Vec3, double>>> near(nf);
+        for (size_t i = 0; i < points.size(); ++i) {
+            if (!(found[i].sq_distance > safe_sq)) continue;
+            near[found[i].face].emplace_back(points[i], found[i].sq_distance);
+            if (found[i].sq_distance > trigger_sq)
+                misses.push_back({found[i].sq_distance, points[i], kInvalid, found[i].face, found[i].point});
+        }
+        // And the mesh's edge midpoints and face centroids beyond trigger_sq from the reference
+        // (after the first round those of the shifted faces: the others stay where they were).
+        back.resize(ne + nf);
+        parallel_for(nf, [&](int f) {
+            if (round > 0 && !changed[f]) return;
+            back[ne + f] = ClosestPoint();
+            const int h0 = mesh.halfedge_of_face(f);
+            const auto t = mesh.face_vertices(f);
+            const Vec3 centroid = (mesh.position(t[0]) + mesh.position(t[1]) + mesh.position(t[2])) / 3;
+            if (!reference.within(centroid, trigger_sq)) back[ne + f] = reference.closest_point(centroid);
+            for (int h : {h0, mesh.next(h0), mesh.prev(h0)}) {
+                const int e = SurfaceMesh::edge(h), f0 = mesh.face(2 * e), f1 = mesh.face(2 * e + 1);
+                if ((f0 != kInvalid ? f0 : f1) != f) continue;
+                const Vec3 p = 0.5 * (mesh.position(mesh.to_vertex(2 * e)) + mesh.position(mesh.to_vertex(2 * e + 1)));
+                back[e] = reference.within(p, trigger_sq) ? ClosestPoint() : reference.closest_point(p);
+            }
+        });
+        for (int i = 0; i < ne + nf; ++i) {
+            if (!(back[i].sq_distance > trigger_sq)) continue;
+            Vec3 from;
+            if (i < ne) {
+                from = 0.5 * (mesh.position(mesh.to_vertex(2 * i)) + mesh.position(mesh.to_vertex(2 * i + 1)));
+            } else {
+                const auto t = mesh.face_vertices(i - ne);
+                from = (mesh.position(t[0]) + mesh.position(t[1]) + mesh.position(t[2])) / 3;
+            }
+            misses.push_back(
+                {back[i].sq_distance, back[i].point, i < ne ? i : kInvalid, i < ne ? kInvalid : i - ne, from});
+        }
+        if (misses.empty()) break;
+        std::sort(misses.begin(), misses.end(), [](const Miss& x, const Miss& y) { return x.sq > y.sq; });
+        changed.assign(nf, 0);
+        std::vector<int> all(nf);
+        std::iota(all.begin(), all.end(), 0);
+        const WorstShape floor = worst_shape(mesh, all);
+        int done = 0;
+        for (const Miss& m : misses)
+            if (pull(mesh, reference, m, max_error, trigger_sq, near, floor, changed)) ++done;
+        pulled += done;
+        if (done == 0) break;
+    }
+    return pulled;
 }
 
 }  // namespace lwr
