@@ -20,7 +20,7 @@ namespace lwr {
 
 namespace {
 
-// Samples projected between two progress reports while the bound is set up.
+// Points projected between two progress reports (the bound's set-up, the pull towards the reference).
 constexpr int kSetupBlock = 1 << 12;
 
 Vec3 corner(const Points& V, const Faces& F, Eigen::Index f, int k) { return V.row(F(f, k)).transpose(); }
@@ -693,7 +693,7 @@ bool pull(SurfaceMesh& mesh, const AabbTree& reference, const Miss& m, double ma
 }  // namespace
 
 int pull_towards_reference(SurfaceMesh& mesh, const AabbTree& reference, const Points& V, const Faces& F,
-                           const Points& reference_points, double max_error) {
+                           const Points& reference_points, double max_error, const Progress& progress) {
     if (!(max_error > 0) || !std::isfinite(max_error) || mesh.n_faces() == 0) return 0;
     if (mesh.has_garbage()) mesh.garbage_collection();
     // The reference's points: its vertices and bends (reference_points), and points along its
@@ -732,12 +732,17 @@ int pull_towards_reference(SurfaceMesh& mesh, const AabbTree& reference, const P
             shifted = std::make_unique<AabbTree>(mesh.points(), moved);
         }
         std::vector<ClosestPoint> found(points.size());
-        parallel_for(static_cast<int>(points.size()), [&](int i) {
-            if (safe[i] && !shifted->within(points[i], trigger_sq)) return;
-            safe[i] = tree.within(points[i], safe_sq);
-            // Nearly all lie within two bounds: that prunes the search from the start.
-            if (!safe[i]) found[i] = tree.closest_point(points[i], 4 * max_error * max_error);
-        });
+        const int np = static_cast<int>(points.size());
+        for (int first = 0; first < np; first += kSetupBlock) {
+            report_progress(progress, 1);
+            parallel_for(std::min(kSetupBlock, np - first), [&](int k) {
+                const int i = first + k;
+                if (safe[i] && !shifted->within(points[i], trigger_sq)) return;
+                safe[i] = tree.within(points[i], safe_sq);
+                // Nearly all lie within two bounds: that prunes the search from the start.
+                if (!safe[i]) found[i] = tree.closest_point(points[i], 4 * max_error * max_error);
+            });
+        }
         std::vector<Miss> misses;
         std::vector<std::vector<std::pair<Vec3, double>>> near(nf);
         for (size_t i = 0; i < points.size(); ++i) {
@@ -782,8 +787,10 @@ int pull_towards_reference(SurfaceMesh& mesh, const AabbTree& reference, const P
         std::iota(all.begin(), all.end(), 0);
         const WorstShape floor = worst_shape(mesh, all);
         int done = 0;
-        for (const Miss& m : misses)
-            if (pull(mesh, reference, m, max_error, trigger_sq, near, floor, changed)) ++done;
+        for (size_t i = 0; i < misses.size(); ++i) {
+            if (i % kSetupBlock == 0) report_progress(progress, 1);
+            if (pull(mesh, reference, misses[i], max_error, trigger_sq, near, floor, changed)) ++done;
+        }
         pulled += done;
         if (done == 0) break;
     }

@@ -97,8 +97,9 @@ constexpr double kRepairShiftBounds = 0.8, kRepairReachBounds = 0.5;
 //! reference two to four bounds long, which has no sample inside) the surfaces can pass it
 //! (mannequin-devil, adaptive: 1.04 bounds there). Up to kPullRounds rounds; returns the shifts
 //! kept. Constrained, border and locked vertices stay. Collects the mesh's garbage first.
+//! \throw Cancelled when \p progress asks to stop (the mesh is then valid, partly pulled)
 int pull_towards_reference(SurfaceMesh& mesh, const AabbTree& reference, const Points& V, const Faces& F,
-                           const Points& reference_points, double max_error);
+                           const Points& reference_points, double max_error, const Progress& progress = {});
 constexpr double kPullFromBounds = 0.85, kPullToBounds = 0.75;
 //! pull_towards_reference()'s largest shift, in bounds (a miss farther out stays as it is).
 constexpr double kPullShiftBounds = 0.4;

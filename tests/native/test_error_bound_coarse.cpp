@@ -280,4 +280,12 @@ TEST(ErrorBoundCoarse, PullTowardsReferenceBringsAPointNearTheBoundBackWithin) {
     for (int v = 0; v < locked.vertices_size(); ++v) locked.set_locked(v, true);
     EXPECT_EQ(pull_towards_reference(locked, reference, raised.V, raised.F, raised.V, max_error), 0);
     EXPECT_EQ(locked.points(), flat.V);
+    // A cancel asked for at the first report stops it before anything moves.
+    SurfaceMesh cancelled = SurfaceMesh::from_arrays(flat.V, flat.F);
+    int reports = 0;
+    const Progress stop = [&](double) { return ++reports > 1; };
+    EXPECT_THROW(pull_towards_reference(cancelled, reference, raised.V, raised.F, raised.V, max_error, stop),
+                 Cancelled);
+    EXPECT_EQ(reports, 1);
+    EXPECT_EQ(cancelled.points(), flat.V);
 }
