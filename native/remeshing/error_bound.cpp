@@ -128,6 +128,24 @@ struct Miss {
     Vec3 from;  //!< the mesh's point nearest to q (the edge's midpoint, the face's centroid)
 };
 
+//! The misses of the mesh's edge midpoints and face centroids: those of \p back (the edges'
+//! nearest points of the reference, then the faces') farther than sqrt(\p limit_sq).
+void append_misses(const SurfaceMesh& mesh, const std::vector<ClosestPoint>& back, double limit_sq,
+                   std::vector<Miss>& misses) {
+    const int ne = mesh.edges_size();
+    for (int i = 0; i < static_cast<int>(back.size()); ++i) {
+        if (!(back[i].sq_distance > limit_sq)) continue;
+        Vec3 from;
+        if (i < ne) {
+            from = 0.5 * (mesh.position(mesh.to_vertex(2 * i)) + mesh.position(mesh.to_vertex(2 * i + 1)));
+        } else {
+            const auto t = mesh.face_vertices(i - ne);
+            from = (mesh.position(t[0]) + mesh.position(t[1]) + mesh.position(t[2])) / 3;
+        }
+        misses.push_back({back[i].sq_distance, back[i].point, i < ne ? i : kInvalid, i < ne ? kInvalid : i - ne, from});
+    }
+}
+
 //! The edge of face \p f nearest to \p q that is not constrained (kInvalid for none), and the
 //! parameter of the point of it nearest to q (from its halfedge's start).
 std::pair<int, double> nearest_free_edge(const SurfaceMesh& mesh, int f, const Vec3& q) {
@@ -295,18 +313,7 @@ int insert_missed_points(SurfaceMesh& mesh, const AabbTree& reference, const Poi
                 if (!reference.within(p, limit_sq)) back[e] = reference.closest_point(p);
             }
         });
-        for (int i = 0; i < ne + nf; ++i)
-            if (back[i].sq_distance > limit_sq) {
-                Vec3 from;
-                if (i < ne) {
-                    from = 0.5 * (mesh.position(mesh.to_vertex(2 * i)) + mesh.position(mesh.to_vertex(2 * i + 1)));
-                } else {
-                    const auto t = mesh.face_vertices(i - ne);
-                    from = (mesh.position(t[0]) + mesh.position(t[1]) + mesh.position(t[2])) / 3;
-                }
-                misses.push_back(
-                    {back[i].sq_distance, back[i].point, i < ne ? i : kInvalid, i < ne ? kInvalid : i - ne, from});
-            }
+        append_misses(mesh, back, limit_sq, misses);
         if (misses.empty()) break;
         // Farthest first; faces changed in this round wait for the next (the tree has the old ones).
         std::sort(misses.begin(), misses.end(), [](const Miss& x, const Miss& y) { return x.sq > y.sq; });
@@ -768,18 +775,7 @@ int pull_towards_reference(SurfaceMesh& mesh, const AabbTree& reference, const P
                 back[e] = reference.within(p, trigger_sq) ? ClosestPoint() : reference.closest_point(p);
             }
         });
-        for (int i = 0; i < ne + nf; ++i) {
-            if (!(back[i].sq_distance > trigger_sq)) continue;
-            Vec3 from;
-            if (i < ne) {
-                from = 0.5 * (mesh.position(mesh.to_vertex(2 * i)) + mesh.position(mesh.to_vertex(2 * i + 1)));
-            } else {
-                const auto t = mesh.face_vertices(i - ne);
-                from = (mesh.position(t[0]) + mesh.position(t[1]) + mesh.position(t[2])) / 3;
-            }
-            misses.push_back(
-                {back[i].sq_distance, back[i].point, i < ne ? i : kInvalid, i < ne ? kInvalid : i - ne, from});
-        }
+        append_misses(mesh, back, trigger_sq, misses);
         if (misses.empty()) break;
         std::sort(misses.begin(), misses.end(), [](const Miss& x, const Miss& y) { return x.sq > y.sq; });
         changed.assign(nf, 0);

@@ -145,8 +145,7 @@ SegmentRemeshReport segment_remesh(SurfaceMesh& mesh, const RemeshOptions& rar, 
     insert_missed_points(mesh, reference, phase2.reference_points, phase2.max_error);
     report.angles = remove_small_angles(mesh, reference, phase2);
     // Phase 2 holds samples of the reference; between them the surfaces may pass the bound.
-    pull_towards_reference(mesh, reference, Vref, Fref, phase2.reference_points, phase2.max_error,
-                           phase2.progress);
+    pull_towards_reference(mesh, reference, Vref, Fref, phase2.reference_points, phase2.max_error, phase2.progress);
     // The result carries no constraints of its own (the caller's locks stay).
     unlock_all_but(mesh, caller_locked);
     for (int e = 0; e < mesh.edges_size(); ++e)

@@ -251,17 +251,8 @@ TEST(ErrorBoundCoarse, PullTowardsReferenceBringsAPointNearTheBoundBackWithin) {
     // there to kPullToBounds of it; with every vertex locked it leaves the mesh as it is. (Without
     // the pull phase 2 leaves such a point between its samples as it is.)
     auto grid = [](double middle) {
-        MeshArrays m;
-        m.V.resize(25, 3);
-        for (int i = 0; i < 25; ++i) m.V.row(i) << i % 5, i / 5, i == 12 ? middle : 0.0;
+        MeshArrays m = dimpled_grid(-middle);
         m.V.row(0) << -0.3, -0.2, 0;  // its corner's faces the worst: a shift may not make one worse
-        m.F.resize(32, 3);
-        for (int y = 0, f = 0; y < 4; ++y)
-            for (int x = 0; x < 4; ++x, f += 2) {
-                const int a = 5 * y + x;
-                m.F.row(f) << a, a + 1, a + 6;
-                m.F.row(f + 1) << a, a + 6, a + 5;
-            }
         return m;
     };
     const double max_error = 0.02;
