@@ -10,7 +10,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <functional>
 #include <limits>
 #include <memory>
 #include <numeric>
@@ -44,6 +43,15 @@ double sq_distance(const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c) {
 //! Whether triangle (a, b, c) lies within sqrt(\p sq) of q (its box first).
 bool triangle_within(const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c, double sq) {
     return !surely_beyond(q, a, b, c, sq) && sq_distance(q, a, b, c) <= sq;
+}
+
+//! Whether a face of \p faces of \p mesh lies within sqrt(\p sq) of q.
+bool any_face_within(const SurfaceMesh& mesh, const Vec3& q, const std::vector<int>& faces, double sq) {
+    for (int f : faces) {
+        const auto t = mesh.face_vertices(f);
+        if (triangle_within(q, mesh.position(t[0]), mesh.position(t[1]), mesh.position(t[2]), sq)) return true;
+    }
+    return false;
 }
 
 }  // namespace
@@ -533,11 +541,7 @@ std::pair<int, double> ErrorBound::nearest_face(const Vec3& q, const std::vector
 }
 
 bool ErrorBound::any_within(const Vec3& q, const std::vector<int>& faces, double sq) const {
-    for (int f : faces) {
-        const auto t = m_.face_vertices(f);
-        if (triangle_within(q, m_.position(t[0]), m_.position(t[1]), m_.position(t[2]), sq)) return true;
-    }
-    return false;
+    return any_face_within(m_, q, faces, sq);
 }
 
 ErrorBound::Taken ErrorBound::take_samples(FaceList old_faces, bool moving_within) {
@@ -622,11 +626,10 @@ double miss_sq(const SurfaceMesh& mesh, const AabbTree& reference, const Miss& m
 //! worse than \p floor or their summed Q or smallest angles get lower, their points lie farther
 //! from the reference than \p trigger_sq and than they did, a point of \p near (reference points
 //! by the face nearest to them) lies farther from them than trigger_sq and than it did, or the
-//! miss gets no nearer (\p miss: its distance now, from the faces after the shift).
+//! miss \p m gets no nearer (miss_sq() of the faces after the shift against m.sq).
 bool try_shift(SurfaceMesh& mesh, const AabbTree& reference, const std::vector<int>& ends, const Vec3& step,
                double trigger_sq, const std::vector<std::vector<std::pair<Vec3, double>>>& near,
-               const WorstShape& floor, const std::function<double(const std::vector<int>&)>& miss, double miss_before,
-               std::vector<char>& changed) {
+               const WorstShape& floor, const Miss& m, std::vector<char>& changed) {
     std::vector<int> faces;
     for (int v : ends)
         mesh.for_each_face_of_vertex(v, [&](int g) {
@@ -642,24 +645,17 @@ bool try_shift(SurfaceMesh& mesh, const AabbTree& reference, const std::vector<i
     const WorstShape moved = worst_shape(mesh, faces);
     const double n = static_cast<double>(faces.size());
     bool keep = moved.no_worse_than(floor) && moved.sum_q >= shape.sum_q - n * kPullQualityCost &&
-                moved.sum_min_angle >= shape.sum_min_angle - n * kPullAngleCostDeg && miss(faces) < miss_before &&
+                moved.sum_min_angle >= shape.sum_min_angle - n * kPullAngleCostDeg &&
+                miss_sq(mesh, reference, m, faces) < m.sq &&
                 farthest_sq(mesh, reference, faces, trigger_sq, true) <= std::max(before, trigger_sq);
     for (size_t k = 0; k < faces.size() && keep; ++k) keep = mesh.face_normal(faces[k]).dot(normals[k]) > 0.99;
     // The faces' reference points: the others around them stay as they were.
     for (size_t k = 0; k < faces.size() && keep; ++k)
-        for (const auto& [q, sq] : near[faces[k]]) {
-            const double allowed = std::max(sq, trigger_sq);
-            bool within = false;
-            for (int g : faces) {
-                const auto t = mesh.face_vertices(g);
-                within = triangle_within(q, mesh.position(t[0]), mesh.position(t[1]), mesh.position(t[2]), allowed);
-                if (within) break;
-            }
-            if (!within) {
+        for (const auto& [q, sq] : near[faces[k]])
+            if (!any_face_within(mesh, q, faces, std::max(sq, trigger_sq))) {
                 keep = false;
                 break;
             }
-        }
     if (!keep) {
         for (int v : ends) mesh.set_position(v, mesh.position(v) - step);
         return false;
@@ -689,11 +685,10 @@ bool pull(SurfaceMesh& mesh, const AabbTree& reference, const Miss& m, double ma
         return (mesh.position(x) - m.from).squaredNorm() < (mesh.position(y) - m.from).squaredNorm();
     });
     const Vec3 step = shift / d * (m.q - m.from);
-    auto miss = [&](const std::vector<int>& faces) { return miss_sq(mesh, reference, m, faces); };
-    if (try_shift(mesh, reference, ends, step, trigger_sq, near, floor, miss, m.sq, changed)) return true;
+    if (try_shift(mesh, reference, ends, step, trigger_sq, near, floor, m, changed)) return true;
     if (ends.size() == 1) return false;
     for (int v : ends)
-        if (try_shift(mesh, reference, {v}, step, trigger_sq, near, floor, miss, m.sq, changed)) return true;
+        if (try_shift(mesh, reference, {v}, step, trigger_sq, near, floor, m, changed)) return true;
     return false;
 }
 

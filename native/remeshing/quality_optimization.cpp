@@ -435,18 +435,19 @@ private:
                 sum += triangle_quality(q, m_.position(r.a), m_.position(r.b));
             return sum;
         };
+        // Takes q for (top, at) when its sum beats top and it meets the ring's bars.
+        auto try_at = [&](const Vec3& q, double& top, Vec3& at) {
+            const double a = sum_at(q);
+            if (!(a > top)) return;
+            if (min_q < 0) std::tie(min_q, min_angle) = ring_bars(ring);
+            if (polish_value(ring, q, min_q, min_angle, tris) >= 0) top = a, at = q;
+        };
         if (freedom == Freedom::Slide) {  // along its constrained edges (they lie on its line)
             const Vec3 start = p;
             m_.for_each_outgoing(v, [&](int h) {
                 if (!ed_.constrained(SurfaceMesh::edge(h))) return;
                 const Vec3& w = m_.position(m_.to_vertex(h));
-                for (double f : kPolishSlideSteps) {
-                    const Vec3 q = start + f * (w - start);
-                    const double a = sum_at(q);
-                    if (!(a > best)) continue;
-                    if (min_q < 0) std::tie(min_q, min_angle) = ring_bars(ring);
-                    if (polish_value(ring, q, min_q, min_angle, tris) >= 0) best = a, p = q;
-                }
+                for (double f : kPolishSlideSteps) try_at(start + f * (w - start), best, p);
             });
             if (best < before + kMinQualityGain) return false;
             out = p;
@@ -457,11 +458,7 @@ private:
             double top = best;
             for (int k = 0; k < kPolishDirections; ++k) {
                 const double phi = 2 * M_PI * k / kPolishDirections;
-                const Vec3 q = p + step * (std::cos(phi) * t1 + std::sin(phi) * t2);
-                const double a = sum_at(q);
-                if (!(a > top)) continue;
-                if (min_q < 0) std::tie(min_q, min_angle) = ring_bars(ring);
-                if (polish_value(ring, q, min_q, min_angle, tris) >= 0) top = a, next = q;
+                try_at(p + step * (std::cos(phi) * t1 + std::sin(phi) * t2), top, next);
             }
             if (top > best + kSearchTolerance)
                 best = top, p = next;
