@@ -58,13 +58,18 @@ public:
     //! accepted moves.
     int sweep(int sweeps) { return sweep(sweeps, std::vector<char>(m_.vertices_size(), 1)); }
     //! The same, starting from the \p active vertices only.
-    int sweep(int sweeps, std::vector<char> active) {
+    //! What any move changed (its vertices and their neighbours) is marked in \p changed.
+    int sweep(int sweeps, std::vector<char> active, std::vector<char>* changed = nullptr) {
         int total = 0;
         // After the first sweep only what changed around is tried again.
         std::vector<char> next(m_.vertices_size(), 0);
         auto touch = [&](int v) {
             next[v] = 1;
             m_.for_each_outgoing(v, [&](int h) { next[m_.to_vertex(h)] = 1; });
+            if (changed) {
+                (*changed)[v] = 1;
+                m_.for_each_outgoing(v, [&](int h) { (*changed)[m_.to_vertex(h)] = 1; });
+            }
         };
         const double from = ed_.fraction();  // the sweeps report the rest of the progress
         for (int s = 0; s < sweeps; ++s) {
@@ -183,14 +188,23 @@ public:
             m_.for_each_face_of_vertex(v, enter);
         }
         if (moves == 0) return 0;
-        floor_ = 1, angle_floor_ = 180;
+        return moves + held_sweep(sweeps, std::move(moved));
+    }
+    //! Summed-Q sweeps from the \p active vertices that make no face below the mesh's Q_min or
+    //! smallest angle as they stand. Returns the moves.
+    int held_sweep(int sweeps, std::vector<char> active, std::vector<char>* changed = nullptr) {
+        floor_ = 1, angle_floor_ = 180, ceiling_ = 0;
         for (int f = 0; f < m_.faces_size(); ++f)
-            if (!m_.is_deleted_face(f))
-                floor_ = std::min(floor_, ed_.face_quality(f)),
+            if (!m_.is_deleted_face(f)) {
+                const auto t = m_.face_vertices(f);
+                floor_ = std::min(floor_, ed_.face_quality(f));
                 angle_floor_ = std::min(angle_floor_, ed_.face_score(f));
+                ceiling_ = std::max(ceiling_,
+                                    triangle_angle_range(m_.position(t[0]), m_.position(t[1]), m_.position(t[2])).max);
+            }
         angle_floor_ = std::max(angle_floor_, ed_.theta());
-        moves += sweep(sweeps, std::move(moved));
-        floor_ = 0, angle_floor_ = ed_.theta();
+        const int moves = sweep(sweeps, std::move(active), changed);
+        floor_ = 0, angle_floor_ = ed_.theta(), ceiling_ = 180;
         return moves;
     }
     //! The summed-Q sweeps end where no flip and no move to the ring's centre gains; the optimum
@@ -201,33 +215,48 @@ public:
     //! no sample drifting; a second round from what moved. Returns the moves.
     int polish(int sweeps, double fraction) {
         if (sweeps <= 0) return 0;
-        std::vector<Vec3> target(m_.vertices_size());
-        std::vector<char> found(m_.vertices_size(), 0), active(m_.vertices_size(), 1), moved(m_.vertices_size(), 0);
-        int moves = 0;
         ed_.bound().set_drift(0);
         ed_.bound().set_fraction(kPolishFraction * fraction);
+        std::vector<char> moved(m_.vertices_size(), 0), swept(m_.vertices_size(), 0);
+        int moves = polish_rounds(std::vector<char>(m_.vertices_size(), 1), moved);
+        // Its moves open flips and moves to a ring's centre that gain: sweeps from what it moved
+        // (no face below the mesh's worst shape), then a polish of what they moved.
+        const int swept_moves = held_sweep(sweeps, std::move(moved), &swept);
+        if (swept_moves > 0) {
+            std::vector<char> again(m_.vertices_size(), 0);
+            moves += swept_moves + polish_rounds(std::move(swept), again);
+        }
+        ed_.bound().set_drift(kQualityDrift);  // the pass's own, as remove_small_angles() sets it
+        ed_.bound().set_fraction(fraction);
+        return moves;
+    }
+    //! kPolishRounds of polish() from the \p active vertices, the second from what the first
+    //! moved; what any round moved (and its neighbours) marked in \p moved. Returns the moves.
+    int polish_rounds(std::vector<char> active, std::vector<char>& moved) {
+        std::vector<Vec3> target(m_.vertices_size());
+        std::vector<char> found(m_.vertices_size(), 0), round_moved(m_.vertices_size(), 0);
+        std::fill(moved.begin(), moved.end(), 0);
+        int moves = 0;
         for (int round = 0; round < kPolishRounds; ++round) {
             parallel_for(m_.vertices_size(), [&](int v) {
                 thread_local LocalEditor::Ring ring;
                 thread_local std::vector<Tri> tris;
                 found[v] = active[v] && search_sum(v, ring, tris, target[v]);
             });
-            std::fill(moved.begin(), moved.end(), 0);
+            std::fill(round_moved.begin(), round_moved.end(), 0);
             int round_moves = 0;
             for (int v = 0; v < m_.vertices_size(); ++v) {
                 if (!found[v]) continue;
                 ed_.tick();
                 if (!polish_move(v, target[v])) continue;
                 ++round_moves;
-                moved[v] = 1;
-                m_.for_each_outgoing(v, [&](int h) { moved[m_.to_vertex(h)] = 1; });
+                round_moved[v] = moved[v] = 1;
+                m_.for_each_outgoing(v, [&](int h) { round_moved[m_.to_vertex(h)] = moved[m_.to_vertex(h)] = 1; });
             }
             moves += round_moves;
             if (round_moves == 0) break;
-            active.swap(moved);
+            active.swap(round_moved);
         }
-        ed_.bound().set_drift(kQualityDrift);  // the pass's own, as remove_small_angles() sets it
-        ed_.bound().set_fraction(fraction);
         return moves;
     }
     //! The faces lift_worst() did not try again.
@@ -238,7 +267,15 @@ private:
     //! Whether candidate triangles raise the summed quality \p before of the faces they replace.
     //! (summed_quality_in_range() with the sum first: it needs no angle, and most candidates fail it.)
     bool gains_quality(const std::vector<Tri>& tris, double before) const {
-        return summed_quality(tris) >= before + kMinQualityGain && !(min_quality(tris) < floor_) && in_range(tris);
+        return summed_quality(tris) >= before + kMinQualityGain && !(min_quality(tris) < floor_) && in_range(tris) &&
+               below_ceiling(tris);
+    }
+    //! Whether no candidate triangle has an angle above ceiling_.
+    bool below_ceiling(const std::vector<Tri>& tris) const {
+        if (ceiling_ >= 180) return true;
+        for (const Tri& t : tris)
+            if (triangle_angle_range(t.a, t.b, t.c).max > ceiling_) return false;
+        return true;
     }
     //! Whether no candidate triangle has an angle outside [theta, max_angle], turns over or degenerates.
     bool in_range(const std::vector<Tri>& tris) const { return ed_.candidates_reach(tris, angle_floor_); }
@@ -499,6 +536,7 @@ private:
     // No face a move makes may have a Q below floor_ (summed-Q moves) or an angle score below
     // angle_floor_ (see lift_minimum()).
     double floor_ = 0, angle_floor_ = ed_.theta();
+    double ceiling_ = 180;  // nor an angle above it (held_sweep())
     // lift_worst(): moves so far, and per vertex the move that last changed its two rings, per
     // face the move count when its lift last failed (0: none).
     const bool skip_unchanged_;
