@@ -4,6 +4,7 @@
 #include "measures/quality.h"
 #include "mesh/primitives.h"
 #include "remeshing/quality_optimization.h"
+#include "remeshing/remeshing.h"
 
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
@@ -282,6 +283,51 @@ TEST(QualityOptimization, LiftsTheSmallestQualityNextToPinnedVertices) {
     EXPECT_LE(hausdorff_distance(s.V, s.F, mesh.points(), mesh.faces()), 1.5 * max_error);
     std::printf("[pinned jittered icosphere] %d + %d moves, Q_min %.4f, Q_avg %.4f\n", r.sweep_moves, r.worst_moves,
                 q_min, q_sum / mesh.n_faces());
+}
+
+TEST(QualityOptimization, LeavesFewMovesToTheRingCentreThatGainAfterThePolish) {
+    // The polish moves vertices off the ring centres where the sweeps ended, and that opens moves
+    // of their neighbours to their ring centres that raise the summed Q: after the pass few may
+    // be left that keep every angle in range, no face below the mesh's Q_min nor above its
+    // largest angle (some are refused by the error bound). Without sweeps after the polish:
+    // 586 such vertices of 4772 on this remeshed torus, Q_avg 0.90703.
+    const MeshArrays s = torus(1, 0.35, 64, 24);
+    const AabbTree reference(s.V, s.F);
+    const double theta = 30, max_angle = 112.5, max_error = 0.005 * bounding_box_diagonal(s.V);
+    SurfaceMesh mesh = SurfaceMesh::from_arrays(s.V, s.F);
+    RemeshOptions rar;
+    rar.target_edge_length = 0.08;
+    remesh(mesh, rar);
+    LocalEditor editor(mesh, reference, theta, max_angle, max_error, Points(), Progress());
+    const QualityOptimizationReport r = optimize_quality(editor);
+    EXPECT_EQ(mesh.check_invariants(), "");
+    double q_min = 1, q_sum = 0, widest = 0;
+    for (int f = 0; f < mesh.faces_size(); ++f) {
+        const auto t = mesh.face_vertices(f);
+        q_min = std::min(q_min, editor.face_quality(f));
+        q_sum += editor.face_quality(f);
+        widest =
+            std::max(widest, triangle_angle_range(mesh.position(t[0]), mesh.position(t[1]), mesh.position(t[2])).max);
+    }
+    int gaining = 0;
+    for (int v = 0; v < mesh.vertices_size(); ++v) {
+        if (editor.freedom(v) != Freedom::Free) continue;
+        std::vector<int> faces;
+        mesh.for_each_face_of_vertex(v, [&](int f) { faces.push_back(f); });
+        const std::vector<Tri> tris = ring_with(mesh, v, faces, editor.laplacian_centre(v));
+        if (!(summed_quality(tris) >= editor.summed_face_quality(faces) + kMinQualityGain) ||
+            min_quality(tris) < q_min || !editor.candidates_reach(tris, theta))
+            continue;
+        bool narrow = true;
+        for (const Tri& t : tris) narrow = narrow && triangle_angle_range(t.a, t.b, t.c).max <= widest;
+        gaining += narrow;
+    }
+    const double q_avg = q_sum / mesh.n_faces();
+    std::printf("[remeshed torus] %d vertices, %d + %d moves, Q_min %.4f, Q_avg %.5f, %d gaining centres left\n",
+                mesh.n_vertices(), r.sweep_moves, r.worst_moves, q_min, q_avg, gaining);
+    EXPECT_LT(gaining, 0.1 * mesh.n_vertices());
+    EXPECT_GT(q_avg, 0.9074);
+    EXPECT_LE(hausdorff_distance(s.V, s.F, mesh.points(), mesh.faces()), 1.5 * max_error);
 }
 
 TEST(LocalEditor, CandidatesReachAnswersAsTheScoreDoes) {
