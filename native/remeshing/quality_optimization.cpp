@@ -33,7 +33,11 @@ constexpr std::array<double, 5> kPolishSlideSteps = {1.0 / 2, 1.0 / 4, 1.0 / 8, 
 // raise the distance to the input where the bound's samples do not see (camel adaptive 35:
 // Hausdorff 0.186 -> 0.188 %).
 constexpr double kPolishFraction = 0.5;
-constexpr int kPolishRounds = 2;           // the second from what the first moved
+constexpr int kPolishRounds = 2;  // the second from what the first moved
+// polish()'s rounds of sweeps from what it moved and polishes of what they moved.
+constexpr int kPolishCycles = 3;
+// A rise of the smallest angle (degrees) lift_angle() takes as a move.
+constexpr double kMinAngleGainDeg = 0.01;
 constexpr double kSearchTolerance = 1e-6;  // a rise of Q below it is no step
 // How much of the summed Q of its ring a move of lift_minimum() may give for each unit its
 // smallest Q rises, where no move keeps the sum: with 1 the shared meshes' Q_min all rise (with
@@ -190,6 +194,41 @@ public:
         if (moves == 0) return 0;
         return moves + held_sweep(sweeps, std::move(moved));
     }
+    //! theta_min is set by one face, and the lifts of Q raise it only where that face's Q is the
+    //! worst too. This lifts the smallest angle of all while it can: a compass search from each
+    //! corner of the face with the smallest angle for the position raising its ring's smallest
+    //! angle, neither the ring's smallest Q nor its summed Q lowered, no angle above the mesh's
+    //! largest. Returns the moves.
+    int lift_angle() {
+        double widest = 0;
+        for (int f = 0; f < m_.faces_size(); ++f)
+            if (!m_.is_deleted_face(f)) {
+                const auto t = m_.face_vertices(f);
+                widest =
+                    std::max(widest, triangle_angle_range(m_.position(t[0]), m_.position(t[1]), m_.position(t[2])).max);
+            }
+        int moves = 0;
+        while (moves < m_.faces_size()) {  // each move raises a ring's smallest angle: this ends
+            ed_.tick();
+            int worst = -1;
+            double lowest = INFINITY;
+            for (int f = 0; f < m_.faces_size(); ++f)
+                if (!m_.is_deleted_face(f)) {
+                    const double a = ed_.face_score(f);
+                    if (a < lowest) lowest = a, worst = f;
+                }
+            if (worst < 0) break;
+            Lift lift;
+            for (int c : m_.face_vertices(worst)) {
+                const Lift l = search_angle(c, widest);
+                if (l.v >= 0 && (lift.v < 0 || l.sum_change > lift.sum_change)) lift = l;
+            }
+            if (lift.v < 0) break;
+            ed_.move(lift.v, lift.p, ed_.faces_of(lift.v));
+            ++moves;
+        }
+        return moves;
+    }
     //! Summed-Q sweeps from the \p active vertices that make no face below the mesh's Q_min or
     //! smallest angle as they stand. Returns the moves.
     int held_sweep(int sweeps, std::vector<char> active, std::vector<char>* changed = nullptr) {
@@ -212,19 +251,22 @@ public:
     //! search in its tangent plane (a crease or border vertex: along its constrained edges) raises
     //! its ring's summed Q, lowering neither the ring's smallest Q nor its smallest angle (so no
     //! later move can take theta_min or Q_min down), within kPolishFraction of the pass's bound,
-    //! no sample drifting; a second round from what moved. Returns the moves.
+    //! no sample drifting; a second round from what moved. Its moves open moves of their
+    //! neighbours: up to kPolishCycles times summed-Q sweeps from what it moved, then a polish of
+    //! what they moved. Returns the moves.
     int polish(int sweeps, double fraction) {
         if (sweeps <= 0) return 0;
         ed_.bound().set_drift(0);
         ed_.bound().set_fraction(kPolishFraction * fraction);
         std::vector<char> moved(m_.vertices_size(), 0), swept(m_.vertices_size(), 0);
         int moves = polish_rounds(std::vector<char>(m_.vertices_size(), 1), moved);
-        // Its moves open flips and moves to a ring's centre that gain: sweeps from what it moved
+        // Its moves open moves to a ring's centre (and flips) that gain: sweeps from what it moved
         // (no face below the mesh's worst shape), then a polish of what they moved.
-        const int swept_moves = held_sweep(sweeps, std::move(moved), &swept);
-        if (swept_moves > 0) {
-            std::vector<char> again(m_.vertices_size(), 0);
-            moves += swept_moves + polish_rounds(std::move(swept), again);
+        for (int cycle = 0; cycle < kPolishCycles; ++cycle) {
+            std::fill(swept.begin(), swept.end(), 0);
+            const int swept_moves = held_sweep(sweeps, moved, &swept);
+            if (swept_moves == 0) break;
+            moves += swept_moves + polish_rounds(swept, moved);
         }
         ed_.bound().set_drift(kQualityDrift);  // the pass's own, as remove_small_angles() sets it
         ed_.bound().set_fraction(fraction);
@@ -414,6 +456,56 @@ private:
         }
         return {};
     }
+    //! Where a compass search from a free v's position raises its ring's smallest angle score,
+    //! the ring's smallest Q and summed Q not lowered and no angle above \p widest, or a part of
+    //! the way there when the error bound stops the whole way.
+    Lift search_angle(int v, double widest) {
+        if (m_.is_deleted_vertex(v) || m_.is_isolated(v) || ed_.freedom(v) != Freedom::Free) return {};
+        LocalEditor::Ring& ring = search_ring_;
+        ed_.ring_of(v, ring);
+        std::vector<int> faces;
+        for (const LocalEditor::RingFace& r : ring.faces) faces.push_back(r.f);
+        const double before = ed_.min_face_score(faces), q_floor = ed_.min_face_quality(faces);
+        const double sum_floor = ed_.summed_face_quality(faces);
+        std::vector<Tri>& tris = search_tris_;
+        auto value = [&](const Vec3& q) -> double {
+            ed_.ring_tris(ring, q, tris);
+            if (min_quality(tris) < q_floor || summed_quality(tris) < sum_floor) return -INFINITY;
+            for (const Tri& t : tris)
+                if (triangle_angle_range(t.a, t.b, t.c).max > widest) return -INFINITY;
+            return ed_.candidate_score(tris);
+        };
+        double length = 0;
+        ed_.tangent_centre(v, &length);
+        const Vec3 start = m_.position(v), normal = m_.vertex_normal(v);
+        const Vec3 t1 = normal.unitOrthogonal(), t2 = normal.cross(t1);
+        Vec3 p = start;
+        double best = before;
+        for (double step = kSearchFirstStep * length; step > kSearchLastStep * length;) {
+            Vec3 next = p;
+            double top = best;
+            for (int k = 0; k < kSearchDirections; ++k) {
+                const double phi = 2 * M_PI * k / kSearchDirections;
+                const Vec3 q = ed_.bound().project(p + step * (std::cos(phi) * t1 + std::sin(phi) * t2),
+                                                   1.01 * step * step + ed_.bound().limit_sq());  // p is on it
+                const double a = value(q);
+                if (a > top) top = a, next = q;
+            }
+            if (top > best + kSearchTolerance)
+                best = top, p = next;
+            else
+                step /= 2;
+        }
+        if (best < before + kMinAngleGainDeg) return {};
+        for (int k = 0; k < 4; ++k) {  // the whole way, then a half, a quarter, an eighth of it
+            const Vec3 q = k == 0 ? p
+                                  : ed_.bound().project(start + std::ldexp(1.0, -k) * (p - start),
+                                                        (p - start).squaredNorm() + ed_.bound().limit_sq());
+            if (value(q) < before + kMinAngleGainDeg || !ed_.bound().within_error(tris, {q}, faces)) continue;
+            return {v, q, summed_quality(tris) - sum_floor};
+        }
+        return {};
+    }
     //! Stamps v and the vertices within two rings of it as changed by the current move.
     void mark_two_rings(int v) {
         m_.for_each_outgoing(v, [&](int h) {
@@ -558,6 +650,7 @@ QualityOptimizationReport optimize_quality(LocalEditor& editor, const QualityOpt
     if (options.sweeps > 0) {
         report.worst_moves = optimizer.lift_worst();
         report.worst_moves += optimizer.lift_minimum(options.sweeps);
+        report.worst_moves += optimizer.lift_angle();
         report.sweep_moves += optimizer.polish(options.sweeps, options.error_fraction);
     }
     report.worst_skipped = optimizer.skipped();
