@@ -35,9 +35,12 @@ constexpr std::array<double, 5> kPolishSlideSteps = {1.0 / 2, 1.0 / 4, 1.0 / 8, 
 constexpr double kPolishFraction = 0.5;
 constexpr int kPolishRounds = 2;  // the second from what the first moved
 // polish()'s rounds of sweeps from what it moved and polishes of what they moved.
-constexpr int kPolishCycles = 3;
+constexpr int kPolishCycles = 1;
 // A rise of the smallest angle (degrees) lift_angle() takes as a move.
 constexpr double kMinAngleGainDeg = 0.01;
+// How far above the smallest angle (degrees) lift_angle() looks for the worst face: its moves
+// raise the smallest angle by far less.
+constexpr double kAngleLiftSpan = 5;
 constexpr double kSearchTolerance = 1e-6;  // a rise of Q below it is no step
 // How much of the summed Q of its ring a move of lift_minimum() may give for each unit its
 // smallest Q rises, where no move keeps the sum: with 1 the shared meshes' Q_min all rise (with
@@ -200,32 +203,37 @@ public:
     //! angle, neither the ring's smallest Q nor its summed Q lowered, no angle above the mesh's
     //! largest. Returns the moves.
     int lift_angle() {
-        double widest = 0;
+        double widest = 0, lowest = INFINITY;
+        std::vector<double> key(m_.faces_size(), INFINITY);
         for (int f = 0; f < m_.faces_size(); ++f)
             if (!m_.is_deleted_face(f)) {
                 const auto t = m_.face_vertices(f);
                 widest =
                     std::max(widest, triangle_angle_range(m_.position(t[0]), m_.position(t[1]), m_.position(t[2])).max);
+                lowest = std::min(lowest, key[f] = ed_.face_score(f));
             }
+        // Only the faces within kAngleLiftSpan of the smallest angle can become the worst.
+        const double bar = lowest + kAngleLiftSpan;
+        std::set<std::pair<double, int>> low;
+        for (int f = 0; f < m_.faces_size(); ++f)
+            if (key[f] < bar) low.emplace(key[f], f);
+        auto enter = [&](int f) {
+            if (key[f] < bar) low.erase({key[f], f});
+            key[f] = ed_.face_score(f);
+            if (key[f] < bar) low.emplace(key[f], f);
+        };
         int moves = 0;
-        while (moves < m_.faces_size()) {  // each move raises a ring's smallest angle: this ends
+        while (!low.empty() && moves < m_.faces_size()) {  // each move raises a ring's smallest angle
             ed_.tick();
-            int worst = -1;
-            double lowest = INFINITY;
-            for (int f = 0; f < m_.faces_size(); ++f)
-                if (!m_.is_deleted_face(f)) {
-                    const double a = ed_.face_score(f);
-                    if (a < lowest) lowest = a, worst = f;
-                }
-            if (worst < 0) break;
             Lift lift;
-            for (int c : m_.face_vertices(worst)) {
+            for (int c : m_.face_vertices(low.begin()->second)) {
                 const Lift l = search_angle(c, widest);
                 if (l.v >= 0 && (lift.v < 0 || l.sum_change > lift.sum_change)) lift = l;
             }
             if (lift.v < 0) break;
             ed_.move(lift.v, lift.p, ed_.faces_of(lift.v));
             ++moves;
+            m_.for_each_face_of_vertex(lift.v, enter);
         }
         return moves;
     }
