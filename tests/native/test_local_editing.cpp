@@ -330,6 +330,35 @@ TEST(QualityOptimization, LeavesFewMovesToTheRingCentreThatGainAfterThePolish) {
     EXPECT_LE(hausdorff_distance(s.V, s.F, mesh.points(), mesh.faces()), 1.5 * max_error);
 }
 
+TEST(QualityOptimization, LiftsTheSmallestAngleWhereTheWorstQualityIsElsewhere) {
+    // The lifts of Q raise theta_min only where the face with the smallest angle is the worst in
+    // Q too; lift_angle() raises it on its own, neither Q_min nor theta_max lowered. Without it
+    // this adaptive torus ends at theta_min 34.80 with Q_min 0.6250 and theta_max 100.63.
+    const MeshArrays s = torus(1, 0.25, 64, 24);
+    const AabbTree reference(s.V, s.F);
+    const double theta = 30, max_angle = 112.5, max_error = 0.005 * bounding_box_diagonal(s.V);
+    SurfaceMesh mesh = SurfaceMesh::from_arrays(s.V, s.F);
+    RemeshOptions rar;
+    rar.mode = RemeshOptions::Mode::Adaptive;
+    remesh(mesh, rar);
+    LocalEditor editor(mesh, reference, theta, max_angle, max_error, Points(), Progress());
+    optimize_quality(editor);
+    EXPECT_EQ(mesh.check_invariants(), "");
+    double q_min = 1, smallest = 180, widest = 0;
+    for (int f = 0; f < mesh.faces_size(); ++f) {
+        const auto t = mesh.face_vertices(f);
+        const AngleRange a = triangle_angle_range(mesh.position(t[0]), mesh.position(t[1]), mesh.position(t[2]));
+        q_min = std::min(q_min, editor.face_quality(f));
+        smallest = std::min(smallest, a.min);
+        widest = std::max(widest, a.max);
+    }
+    std::printf("[adaptive torus] Q_min %.4f, theta_min %.2f, theta_max %.2f\n", q_min, smallest, widest);
+    EXPECT_GT(smallest, 35.5);
+    EXPECT_GE(q_min, 0.6249);
+    EXPECT_LE(widest, 100.64);
+    EXPECT_LE(hausdorff_distance(s.V, s.F, mesh.points(), mesh.faces()), 1.5 * max_error);
+}
+
 TEST(LocalEditor, CandidatesReachAnswersAsTheScoreDoes) {
     // The dot-product test must agree with !(candidate_score() < floor) on every triangle,
     // those whose angles lie a hair from the floor or from the upper end included.
