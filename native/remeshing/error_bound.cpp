@@ -717,6 +717,9 @@ int pull_towards_reference(SurfaceMesh& mesh, const AabbTree& reference, const P
     std::vector<char> safe(points.size(), 0);  // within safe_sq of the mesh
     std::vector<char> changed;                 // the faces the last round shifted
     std::vector<ClosestPoint> back;            // the mesh's edge midpoints, then centroids
+    // The points' nearest points of the mesh, kept from round to round: a point skipped keeps the
+    // answer of the round that found it safe (ClosestPoint() or one within safe_sq).
+    std::vector<ClosestPoint> found(points.size());
     for (int round = 0; round < kPullRounds; ++round) {
         const AabbTree tree(mesh.points(), mesh.faces());
         const int nf = mesh.faces_size(), ne = mesh.edges_size();
@@ -733,16 +736,26 @@ int pull_towards_reference(SurfaceMesh& mesh, const AabbTree& reference, const P
                 }
             shifted = std::make_unique<AabbTree>(mesh.points(), moved);
         }
-        std::vector<ClosestPoint> found(points.size());
         const int np = static_cast<int>(points.size());
         for (int first = 0; first < np; first += kSetupBlock) {
             report_progress(progress, 1);
             parallel_for(std::min(kSetupBlock, np - first), [&](int k) {
                 const int i = first + k;
                 if (safe[i] && !shifted->within(points[i], trigger_sq)) return;
-                safe[i] = tree.within(points[i], safe_sq);
+                // A point that was not safe (in the last round, else the point before it on this
+                // thread: the points run along the reference's edges) is likely not safe now: its
+                // search alone tells, as within() is whether the nearest distance is within.
+                thread_local bool last_missed = false;
+                const bool likely_missed = round > 0 ? !safe[i] : last_missed;
+                if (!likely_missed && tree.within(points[i], safe_sq)) {
+                    safe[i] = 1, last_missed = false;
+                    found[i] = ClosestPoint();
+                    return;
+                }
                 // Nearly all lie within two bounds: that prunes the search from the start.
-                if (!safe[i]) found[i] = tree.closest_point(points[i], 4 * max_error * max_error);
+                found[i] = tree.closest_point(points[i], 4 * max_error * max_error);
+                safe[i] = !(found[i].sq_distance > safe_sq);
+                last_missed = !safe[i];
             });
         }
         std::vector<Miss> misses;
