@@ -715,6 +715,7 @@ int pull_towards_reference(SurfaceMesh& mesh, const AabbTree& reference, const P
     const double safe_sq = std::pow(std::max(0.0, kPullFromBounds - kPullShiftBounds) * max_error, 2);
     int pulled = 0;
     std::vector<char> safe(points.size(), 0);  // within safe_sq of the mesh
+    std::vector<int> witness(points.size());   // for a safe point: a face within safe_sq of it
     std::vector<char> changed;                 // the faces the last round shifted
     std::vector<ClosestPoint> back;            // the mesh's edge midpoints, then centroids
     // The points' nearest points of the mesh, kept from round to round: a point skipped keeps the
@@ -723,38 +724,30 @@ int pull_towards_reference(SurfaceMesh& mesh, const AabbTree& reference, const P
     for (int round = 0; round < kPullRounds; ++round) {
         const AabbTree tree(mesh.points(), mesh.faces());
         const int nf = mesh.faces_size(), ne = mesh.edges_size();
-        // After the first round a point that was within safe_sq stays so unless a shifted face
-        // lies within trigger_sq of it (it moved less than kPullShiftBounds: else it was not the
-        // nearest).
-        std::unique_ptr<AabbTree> shifted;
-        if (round > 0) {
-            Faces moved(std::count(changed.begin(), changed.end(), 1), 3);
-            for (int f = 0, r = 0; f < nf; ++f)
-                if (changed[f]) {
-                    const auto t = mesh.face_vertices(f);
-                    moved.row(r++) << t[0], t[1], t[2];
-                }
-            shifted = std::make_unique<AabbTree>(mesh.points(), moved);
-        }
         const int np = static_cast<int>(points.size());
         for (int first = 0; first < np; first += kSetupBlock) {
             report_progress(progress, 1);
             parallel_for(std::min(kSetupBlock, np - first), [&](int k) {
                 const int i = first + k;
-                if (safe[i] && !shifted->within(points[i], trigger_sq)) return;
+                // A safe point whose face within safe_sq the last round left as it was is safe still.
+                if (round > 0 && safe[i] && !changed[witness[i]]) return;
                 // A point that was not safe (in the last round, else the point before it on this
                 // thread: the points run along the reference's edges) is likely not safe now: its
                 // search alone tells, as within() is whether the nearest distance is within.
                 thread_local bool last_missed = false;
                 const bool likely_missed = round > 0 ? !safe[i] : last_missed;
-                if (!likely_missed && tree.within(points[i], safe_sq)) {
-                    safe[i] = 1, last_missed = false;
-                    found[i] = ClosestPoint();
-                    return;
+                if (!likely_missed) {
+                    const int f = tree.within_face(points[i], safe_sq);
+                    if (f >= 0) {
+                        safe[i] = 1, witness[i] = f, last_missed = false;
+                        found[i] = ClosestPoint();
+                        return;
+                    }
                 }
                 // Nearly all lie within two bounds: that prunes the search from the start.
                 found[i] = tree.closest_point(points[i], 4 * max_error * max_error);
                 safe[i] = !(found[i].sq_distance > safe_sq);
+                witness[i] = found[i].face;
                 last_missed = !safe[i];
             });
         }

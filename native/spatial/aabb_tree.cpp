@@ -445,22 +445,23 @@ ClosestPoint AabbTree::search(const Vec3& q, ClosestPoint best) const {
     return best;
 }
 
-bool AabbTree::within(const Vec3& q, double sq_distance) const {
+int AabbTree::within_face(const Vec3& q, double sq_distance) const {
     // The same test on the last answer's triangle first: a yes there is the search's yes.
     auto near = [&](const Vec3& a, const Vec3& b, const Vec3& c) {
         Vec3 bary;
         return (closest_on_triangle(q, a, b, c, bary) - q).squaredNorm() <= sq_distance;
     };
     const int last = last_slot();
-    if (last >= 0 && near(corners_[3 * last], corners_[3 * last + 1], corners_[3 * last + 2])) return true;
+    if (last >= 0 && near(corners_[3 * last], corners_[3 * last + 1], corners_[3 * last + 2])) return face_[last];
     int found = -1;
     visit(q, sq_distance, [&](int s, const Vec3& a, const Vec3& b, const Vec3& c) {
         if (!near(a, b, c)) return false;
         found = s;
         return true;
     });
-    if (found >= 0) remember(found);
-    return found >= 0;
+    if (found < 0) return -1;
+    remember(found);
+    return face_[found];
 }
 
 RayHit AabbTree::ray_cast(const Vec3& origin, const Vec3& direction, double t_max) const {

@@ -70,7 +70,9 @@ public:
 
     //! Whether some triangle lies within squared distance \p sq_distance of \p q: a bound check
     //! that stops at the first such triangle and never searches beyond the bound.
-    bool within(const Vec3& q, double sq_distance) const;
+    bool within(const Vec3& q, double sq_distance) const { return within_face(q, sq_distance) >= 0; }
+    //! within()'s test, returning a triangle within the bound (a row of F), or -1 for none.
+    int within_face(const Vec3& q, double sq_distance) const;
 
     //! The first triangle met by the ray origin + t * direction, 0 <= t <= \p t_max, from either
     //! side (ties go to the first triangle found); face -1 when the ray meets none. t is in units of

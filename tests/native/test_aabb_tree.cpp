@@ -134,6 +134,39 @@ TEST(AabbTree, MatchesBruteForceOnRandomSoup) {
     expect_matches_brute_force(V, F, queries);
 }
 
+// within_face() names a triangle within the bound exactly when the nearest lies within it, the
+// last query's triangle or not.
+TEST(AabbTree, WithinFaceNamesATriangleWithinTheBound) {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(-1, 1), small(-0.1, 0.1);
+    Points V(1500, 3);
+    Faces F(500, 3);
+    for (int t = 0; t < 500; ++t) {
+        const Vec3 centre(u(rng), u(rng), u(rng));
+        for (int k = 0; k < 3; ++k) V.row(3 * t + k) = centre + Vec3(small(rng), small(rng), small(rng));
+        F.row(t) << 3 * t, 3 * t + 1, 3 * t + 2;
+    }
+    const AabbTree tree(V, F);
+    int yes = 0, no = 0;
+    for (int i = 0; i < 2000; ++i) {
+        const Vec3 q(1.2 * u(rng), 1.2 * u(rng), 1.2 * u(rng));
+        const double nearest = brute_force(V, F, q).sq_distance, sq = 0.01 * std::abs(u(rng));
+        const int f = tree.within_face(q, sq);
+        ASSERT_EQ(f >= 0, nearest <= sq) << q.transpose();
+        ASSERT_EQ(tree.within(q, sq), f >= 0);
+        if (f < 0) {
+            ++no;
+            continue;
+        }
+        ++yes;
+        Vec3 bary;
+        const Vec3 p = closest_point_on_triangle(q, V.row(F(f, 0)), V.row(F(f, 1)), V.row(F(f, 2)), bary);
+        EXPECT_LE((p - q).squaredNorm(), sq * (1 + 1e-12));
+    }
+    EXPECT_GT(yes, 100);
+    EXPECT_GT(no, 100);
+}
+
 TEST(AabbTree, FloatBoxesMissNoTriangleFarFromTheOrigin) {
     // Boxes are stored in float: at coordinates float cannot hold (a mesh far from the origin,
     // triangles much smaller than a float step there) each box must still hold its triangle,
