@@ -24,15 +24,30 @@ constexpr int kSetupBlock = 1 << 12;
 
 Vec3 corner(const Points& V, const Faces& F, Eigen::Index f, int k) { return V.row(F(f, k)).transpose(); }
 
-//! Whether triangle (a, b, c) lies surely farther than sqrt(\p sq) from q: the box around it
-//! does (the box is never farther than the triangle). The margin covers the rounding of
+//! A triangle's corners and box, for the tests of many points against it.
+struct Corners {
+    Vec3 a, b, c, lo, hi;
+    double extent;  //!< the box's largest coordinate magnitude
+    Corners(const Vec3& a_, const Vec3& b_, const Vec3& c_)
+        : a(a_),
+          b(b_),
+          c(c_),
+          lo(a.cwiseMin(b).cwiseMin(c)),
+          hi(a.cwiseMax(b).cwiseMax(c)),
+          extent(lo.cwiseAbs().cwiseMax(hi.cwiseAbs()).maxCoeff()) {}
+};
+
+//! Whether triangle \p t lies surely farther than sqrt(\p sq) from q: the box around it does
+//! (the box is never farther than the triangle). The margin covers the rounding of
 //! closest_point_on_triangle(), so a triangle this skips would not have been the nearer or within.
-bool surely_beyond(const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c, double sq) {
-    const Vec3 lo = a.cwiseMin(b).cwiseMin(c), hi = a.cwiseMax(b).cwiseMax(c);
-    const double box_sq = (lo - q).cwiseMax(q - hi).cwiseMax(0.0).squaredNorm();
-    const double margin = 1e-9 * std::max(q.cwiseAbs().maxCoeff(), lo.cwiseAbs().cwiseMax(hi.cwiseAbs()).maxCoeff());
+bool surely_beyond(const Vec3& q, const Corners& t, double sq) {
+    const double box_sq = (t.lo - q).cwiseMax(q - t.hi).cwiseMax(0.0).squaredNorm();
+    const double margin = 1e-9 * std::max(q.cwiseAbs().maxCoeff(), t.extent);
     const double reach = std::sqrt(sq) + margin;
     return box_sq > reach * reach;
+}
+bool surely_beyond(const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c, double sq) {
+    return surely_beyond(q, Corners(a, b, c), sq);
 }
 
 double sq_distance(const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c) {
@@ -52,6 +67,40 @@ bool any_face_within(const SurfaceMesh& mesh, const Vec3& q, const std::vector<i
         if (triangle_within(q, mesh.position(t[0]), mesh.position(t[1]), mesh.position(t[2]), sq)) return true;
     }
     return false;
+}
+
+//! The face of \p faces (with their \p corners) nearest to q and the squared distance (-1, inf
+//! for none); \p hint: a face likely nearest, tried first (the answer does not depend on it).
+std::pair<int, double> nearest_face(const Vec3& q, const std::vector<int>& faces, const std::vector<Corners>& corners,
+                                    int hint) {
+    std::pair<int, double> best = {kInvalid, std::numeric_limits<double>::infinity()};
+    // The hint first (the face q rode on: nearest as a rule), so that the faces surely farther
+    // need no closest point; of equally near faces the first in `faces` wins, as without it.
+    const auto first = std::find(faces.begin(), faces.end(), hint);
+    size_t at = faces.size();  // best's index
+    if (first != faces.end()) {
+        const Corners& t = corners[static_cast<size_t>(first - faces.begin())];
+        const double d = sq_distance(q, t.a, t.b, t.c);
+        if (d < best.second) at = static_cast<size_t>(first - faces.begin()), best = {hint, d};
+    }
+    for (size_t i = 0; i < faces.size(); ++i) {
+        if (i == at) continue;
+        const Corners& t = corners[i];
+        if (surely_beyond(q, t, best.second)) continue;
+        const double d = sq_distance(q, t.a, t.b, t.c);
+        if (d < best.second || (d == best.second && i < at)) best = {faces[i], d}, at = i;
+    }
+    return best;
+}
+
+std::vector<Corners> corners_of(const SurfaceMesh& mesh, const std::vector<int>& faces) {
+    std::vector<Corners> out;
+    out.reserve(faces.size());
+    for (int f : faces) {
+        const auto t = mesh.face_vertices(f);
+        out.emplace_back(mesh.position(t[0]), mesh.position(t[1]), mesh.position(t[2]));
+    }
+    return out;
 }
 
 }  // namespace
@@ -518,28 +567,6 @@ std::vector<int> ErrorBound::surrounding(FaceList old_faces) const {
     return out;
 }
 
-std::pair<int, double> ErrorBound::nearest_face(const Vec3& q, const std::vector<int>& faces, int hint) const {
-    std::pair<int, double> best = {kInvalid, std::numeric_limits<double>::infinity()};
-    // The hint first (the face q rode on: nearest as a rule), so that the faces surely farther
-    // need no closest point; of equally near faces the first in `faces` wins, as without it.
-    const auto first = std::find(faces.begin(), faces.end(), hint);
-    size_t at = faces.size();  // best's index
-    if (first != faces.end()) {
-        const auto t = m_.face_vertices(hint);
-        const double d = sq_distance(q, m_.position(t[0]), m_.position(t[1]), m_.position(t[2]));
-        if (d < best.second) at = static_cast<size_t>(first - faces.begin()), best = {hint, d};
-    }
-    for (size_t i = 0; i < faces.size(); ++i) {
-        if (i == at) continue;
-        const auto t = m_.face_vertices(faces[i]);
-        const Vec3 &a = m_.position(t[0]), &b = m_.position(t[1]), &c = m_.position(t[2]);
-        if (surely_beyond(q, a, b, c, best.second)) continue;
-        const double d = sq_distance(q, a, b, c);
-        if (d < best.second || (d == best.second && i < at)) best = {faces[i], d}, at = i;
-    }
-    return best;
-}
-
 bool ErrorBound::any_within(const Vec3& q, const std::vector<int>& faces, double sq) const {
     return any_face_within(m_, q, faces, sq);
 }
@@ -559,15 +586,18 @@ void ErrorBound::give_samples(Taken& taken, FaceList new_faces) {
     const bool lazy = taken.around.empty();
     taken.around.insert(taken.around.end(), new_faces.begin(), new_faces.end());
     std::vector<int> all;  // new faces and those around, when first needed
+    const std::vector<Corners> around_corners = corners_of(m_, taken.around);
+    std::vector<Corners> all_corners;
     for (size_t i = 0; i < taken.samples.size(); ++i) {
         const Sample& s = taken.samples[i];
-        std::pair<int, double> best = nearest_face(s.q, taken.around, taken.from[i]);
+        std::pair<int, double> best = nearest_face(s.q, taken.around, around_corners, taken.from[i]);
         if (lazy && best.second > std::max(limit_sq_, s.start_sq)) {
             if (all.empty()) {
                 all = surrounding(new_faces);
                 all.insert(all.end(), new_faces.begin(), new_faces.end());
+                all_corners = corners_of(m_, all);
             }
-            best = nearest_face(s.q, all, taken.from[i]);
+            best = nearest_face(s.q, all, all_corners, taken.from[i]);
         }
         if (best.first != kInvalid) samples_[best.first].push_back(s);
     }

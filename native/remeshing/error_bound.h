@@ -168,9 +168,6 @@ private:
     double patch_distance_sq(FaceList faces) const;
     //! The faces sharing a vertex with old_faces but not among them; operations leave them as they are.
     std::vector<int> surrounding(FaceList old_faces) const;
-    //! The face of `faces` nearest to q and the squared distance (-1, inf for none); \p hint: a
-    //! face likely nearest, tried first (the answer does not depend on it).
-    std::pair<int, double> nearest_face(const Vec3& q, const std::vector<int>& faces, int hint = kInvalid) const;
     //! Whether a face of `faces` lies within sqrt(\p sq) of q.
     bool any_within(const Vec3& q, const std::vector<int>& faces, double sq) const;
 
