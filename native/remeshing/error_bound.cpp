@@ -670,14 +670,23 @@ bool try_shift(SurfaceMesh& mesh, const AabbTree& reference, const std::vector<i
     std::vector<Vec3> normals;
     for (int g : faces) normals.push_back(mesh.face_normal(g));
     const WorstShape shape = worst_shape(mesh, faces);
-    const double before = farthest_sq(mesh, reference, faces, trigger_sq, true);
-    for (int v : ends) mesh.set_position(v, mesh.position(v) + step);
+    std::vector<Vec3> from;
+    for (int v : ends) from.push_back(mesh.position(v));
+    auto place = [&](bool shifted) {
+        for (size_t k = 0; k < ends.size(); ++k) mesh.set_position(ends[k], shifted ? from[k] + step : from[k]);
+    };
+    place(true);
     const WorstShape moved = worst_shape(mesh, faces);
     const double n = static_cast<double>(faces.size());
     bool keep = moved.no_worse_than(floor) && moved.sum_q >= shape.sum_q - n * kPullQualityCost &&
                 moved.sum_min_angle >= shape.sum_min_angle - n * kPullAngleCostDeg &&
-                miss_sq(mesh, reference, m, faces) < m.sq &&
-                farthest_sq(mesh, reference, faces, trigger_sq, true) <= std::max(before, trigger_sq);
+                miss_sq(mesh, reference, m, faces) < m.sq;
+    if (keep) {  // the faces' distances before the shift, only for a shift the cheaper tests pass
+        place(false);
+        const double before = farthest_sq(mesh, reference, faces, trigger_sq, true);
+        place(true);
+        keep = farthest_sq(mesh, reference, faces, trigger_sq, true) <= std::max(before, trigger_sq);
+    }
     for (size_t k = 0; k < faces.size() && keep; ++k) keep = mesh.face_normal(faces[k]).dot(normals[k]) > 0.99;
     // The faces' reference points: the others around them stay as they were.
     for (size_t k = 0; k < faces.size() && keep; ++k)
