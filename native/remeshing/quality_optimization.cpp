@@ -429,40 +429,9 @@ private:
         for (const LocalEditor::RingFace& r : ring.faces) faces.push_back(r.f);
         const double before = ed_.min_face_quality(faces), sum_floor = ed_.summed_face_quality(faces);
         const double angle_floor = std::max(ed_.theta(), ed_.min_face_score(faces));
-        std::vector<Tri>& tris = search_tris_;
-        auto value = [&](const Vec3& q) {
-            return traded_quality(ring, q, angle_floor, before, sum_floor, trade, tris);
-        };
-        double length = 0;
-        ed_.tangent_centre(v, &length);
-        const Vec3 start = m_.position(v), normal = m_.vertex_normal(v);
-        const Vec3 t1 = normal.unitOrthogonal(), t2 = normal.cross(t1);
-        Vec3 p = start;
-        double best = before;
-        for (double step = kSearchFirstStep * length; step > kSearchLastStep * length;) {
-            Vec3 next = p;
-            double top = best;
-            for (int k = 0; k < kSearchDirections; ++k) {
-                const double phi = 2 * M_PI * k / kSearchDirections;
-                const Vec3 q = ed_.bound().project(p + step * (std::cos(phi) * t1 + std::sin(phi) * t2),
-                                                   1.01 * step * step + ed_.bound().limit_sq());  // p is on it
-                const double a = value(q);
-                if (a > top) top = a, next = q;
-            }
-            if (top > best + kSearchTolerance)
-                best = top, p = next;
-            else
-                step /= 2;
-        }
-        if (best < before + kMinQualityGain) return {};
-        for (int k = 0; k < 4; ++k) {  // the whole way, then a half, a quarter, an eighth of it
-            const Vec3 q = k == 0 ? p
-                                  : ed_.bound().project(start + std::ldexp(1.0, -k) * (p - start),
-                                                        (p - start).squaredNorm() + ed_.bound().limit_sq());
-            if (value(q) < before + kMinQualityGain || !ed_.bound().within_error(tris, {q}, faces)) continue;
-            return {v, q, summed_quality(tris) - sum_floor};
-        }
-        return {};
+        return compass_search(v, faces, before, kMinQualityGain, sum_floor, [&](const Vec3& q) {
+            return traded_quality(ring, q, angle_floor, before, sum_floor, trade, search_tris_);
+        });
     }
     //! Where a compass search from a free v's position raises its ring's smallest angle score,
     //! the ring's smallest Q and summed Q not lowered and no angle above \p widest, or a part of
@@ -475,14 +444,22 @@ private:
         for (const LocalEditor::RingFace& r : ring.faces) faces.push_back(r.f);
         const double before = ed_.min_face_score(faces), q_floor = ed_.min_face_quality(faces);
         const double sum_floor = ed_.summed_face_quality(faces);
-        std::vector<Tri>& tris = search_tris_;
-        auto value = [&](const Vec3& q) -> double {
+        return compass_search(v, faces, before, kMinAngleGainDeg, sum_floor, [&](const Vec3& q) -> double {
+            std::vector<Tri>& tris = search_tris_;
             ed_.ring_tris(ring, q, tris);
             if (min_quality(tris) < q_floor || summed_quality(tris) < sum_floor) return -INFINITY;
             for (const Tri& t : tris)
                 if (triangle_angle_range(t.a, t.b, t.c).max > widest) return -INFINITY;
             return ed_.candidate_score(tris);
-        };
+        });
+    }
+    //! The compass search of search_lift() and search_angle() in v's tangent plane, on the error
+    //! bound's surface: where \p value (which leaves v's ring at its point in search_tris_) rises
+    //! by \p gain over \p before, the whole way there or else a half, a quarter or an eighth of
+    //! it, within the error bound.
+    template <class Value>
+    Lift compass_search(int v, const std::vector<int>& faces, double before, double gain, double sum_floor,
+                        Value value) {
         double length = 0;
         ed_.tangent_centre(v, &length);
         const Vec3 start = m_.position(v), normal = m_.vertex_normal(v);
@@ -504,13 +481,13 @@ private:
             else
                 step /= 2;
         }
-        if (best < before + kMinAngleGainDeg) return {};
-        for (int k = 0; k < 4; ++k) {  // the whole way, then a half, a quarter, an eighth of it
+        if (best < before + gain) return {};
+        for (int k = 0; k < 4; ++k) {
             const Vec3 q = k == 0 ? p
                                   : ed_.bound().project(start + std::ldexp(1.0, -k) * (p - start),
                                                         (p - start).squaredNorm() + ed_.bound().limit_sq());
-            if (value(q) < before + kMinAngleGainDeg || !ed_.bound().within_error(tris, {q}, faces)) continue;
-            return {v, q, summed_quality(tris) - sum_floor};
+            if (value(q) < before + gain || !ed_.bound().within_error(search_tris_, {q}, faces)) continue;
+            return {v, q, summed_quality(search_tris_) - sum_floor};
         }
         return {};
     }
@@ -631,7 +608,7 @@ private:
     SurfaceMesh& m_;
     const double worst_bar_ = isosceles_quality(ed_.theta());  // see lift_worst()
     GainCheck gain_buffer_;                                    // reused by summed_relocate()
-    LocalEditor::Ring search_ring_;                            // reused by search_lift()
+    LocalEditor::Ring search_ring_;                            // reused by the searches
     std::vector<Tri> search_tris_;
     // No face a move makes may have a Q below floor_ (summed-Q moves) or an angle score below
     // angle_floor_ (see lift_minimum()).

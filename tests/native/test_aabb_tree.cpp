@@ -119,16 +119,24 @@ TEST(ClosestPointOnTriangle, RegionsAndDegenerateTriangles) {
     EXPECT_EQ(closest_point_on_triangle(Vec3(3, 4, 5), b, b, b, bary), b);
 }
 
-TEST(AabbTree, MatchesBruteForceOnRandomSoup) {
-    std::mt19937 rng(7);
+// n small triangles scattered through [-1, 1]^3.
+void random_soup(int n, std::mt19937& rng, Points& V, Faces& F) {
     std::uniform_real_distribution<double> u(-1, 1), small(-0.1, 0.1);
-    Points V(3000, 3);
-    Faces F(1000, 3);
-    for (int t = 0; t < 1000; ++t) {
+    V.resize(3 * n, 3);
+    F.resize(n, 3);
+    for (int t = 0; t < n; ++t) {
         const Vec3 centre(u(rng), u(rng), u(rng));
         for (int k = 0; k < 3; ++k) V.row(3 * t + k) = centre + Vec3(small(rng), small(rng), small(rng));
         F.row(t) << 3 * t, 3 * t + 1, 3 * t + 2;
     }
+}
+
+TEST(AabbTree, MatchesBruteForceOnRandomSoup) {
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> u(-1, 1);
+    Points V;
+    Faces F;
+    random_soup(1000, rng, V, F);
     std::vector<Vec3> queries;
     for (int i = 0; i < 3000; ++i) queries.emplace_back(1.5 * u(rng), 1.5 * u(rng), 1.5 * u(rng));
     expect_matches_brute_force(V, F, queries);
@@ -138,14 +146,10 @@ TEST(AabbTree, MatchesBruteForceOnRandomSoup) {
 // last query's triangle or not.
 TEST(AabbTree, WithinFaceNamesATriangleWithinTheBound) {
     std::mt19937 rng(11);
-    std::uniform_real_distribution<double> u(-1, 1), small(-0.1, 0.1);
-    Points V(1500, 3);
-    Faces F(500, 3);
-    for (int t = 0; t < 500; ++t) {
-        const Vec3 centre(u(rng), u(rng), u(rng));
-        for (int k = 0; k < 3; ++k) V.row(3 * t + k) = centre + Vec3(small(rng), small(rng), small(rng));
-        F.row(t) << 3 * t, 3 * t + 1, 3 * t + 2;
-    }
+    std::uniform_real_distribution<double> u(-1, 1);
+    Points V;
+    Faces F;
+    random_soup(500, rng, V, F);
     const AabbTree tree(V, F);
     int yes = 0, no = 0;
     for (int i = 0; i < 2000; ++i) {
