@@ -1,6 +1,6 @@
 """The whole pipeline on every shared mesh, as the paper's Tables 1-3.
 
-    /usr/bin/python3 bench/pipeline_table.py [--segment-only] [MESH ...]
+    /usr/bin/python3 bench/pipeline_table.py [--segment-only] [--dense] [MESH ...]
 
 For each mesh a closed curve is drawn by one rule, the same for every mesh (no tuning per mesh):
 the plane across the longest bounding-box axis at 75% of its length, the section loop nearest
@@ -9,7 +9,9 @@ that axis point, six control vertices spread along it, traced with the live-wire
 - Tables 2 and 3: plain RAR versus ours (segment + both phases) at the input's vertex count,
   uniform and adaptive, with the Hausdorff distance to the input and the time;
 - ours at min_angle = 35.
-With --segment-only, only the Table 1 rows (and the live-wire line).
+With --segment-only, only the Table 1 rows (and the live-wire line). With --dense, the Hausdorff
+column samples at most DENSE_SPACING of the diagonal apart (edges a quarter of that), where the
+default reads vertices, edge midpoints and about 10 points per face.
 """
 import os
 import sys
@@ -25,6 +27,7 @@ from livewire_remesh import core  # noqa: E402
 from quality_table import COLUMNS, header, row  # noqa: E402
 
 MESH_DIR = os.path.join(ROOT, "..", "shared", "data", "meshes")
+DENSE_SPACING = 0.002
 
 
 def section_controls(V, F, count=6, fraction=0.75, axis=None):
@@ -82,14 +85,17 @@ def timed(fn, *args, **kwargs):
 
 def main():
     args = sys.argv[1:]
-    segment_only = "--segment-only" in args
-    names = [a for a in args if a != "--segment-only"] or sorted(
+    segment_only, dense = "--segment-only" in args, "--dense" in args
+    names = [a for a in args if a not in ("--segment-only", "--dense")] or sorted(
         n for n in os.listdir(MESH_DIR) if n.endswith(".off"))
-    print(header(extra=("Hausdorff %", "seconds")))
+    print(header(extra=("Hausdorff %" + (" (dense)" if dense else ""), "seconds")))
     for name in names:
         V, F = core.read_mesh(os.path.join(MESH_DIR, name))
         model = os.path.splitext(name)[0]
         n = len(V)
+
+        def hausdorff(V2, F2):
+            return core.hausdorff_percent(V, F, V2, F2, spacing=DENSE_SPACING if dense else 0.0)
 
         def line(method, q, hausdorff=None, seconds=None):
             h = "" if hausdorff is None else "%.3f" % hausdorff
@@ -104,12 +110,12 @@ def main():
             (Vs, Fs, Ls), t = timed(core.segment, V, F, [curve], method=method)
             segmented[method] = (Vs, Fs, Ls)
             line("segment %s (%d segments)" % (method, len(set(Ls))), core.quality(Vs, Fs),
-                 core.hausdorff_percent(V, F, Vs, Fs), t)
+                 hausdorff(Vs, Fs), t)
         Vs, Fs, Ls = segmented["refine"]
         for mode in () if segment_only else ("uniform", "adaptive"):
             target = dict(target_vertices=n) if mode == "uniform" else {}
             (Vr, Fr, _), t = timed(core.remesh, V, F, mode=mode, **target)
-            line("RAR %s" % mode, core.quality(Vr, Fr), core.hausdorff_percent(V, F, Vr, Fr), t)
+            line("RAR %s" % mode, core.quality(Vr, Fr), hausdorff(Vr, Fr), t)
             for min_angle in (30.0, 35.0):
                 (Vo, Fo, Lo, report), t = timed(core.segment_remesh, Vs, Fs, Ls, mode=mode,
                                                 min_angle=min_angle, reference=(V, F),
@@ -118,7 +124,7 @@ def main():
                 wide = report["small_angles"]["wide_after"]
                 label = "ours %s %g°%s%s" % (mode, min_angle, " (%d bad left)" % left if left else "",
                                              " (%d wide left)" % wide if wide else "")
-                line(label, core.quality(Vo, Fo), core.hausdorff_percent(V, F, Vo, Fo), t)
+                line(label, core.quality(Vo, Fo), hausdorff(Vo, Fo), t)
         print("| %s | live-wire build %.2f s, trace %.3f s, %d curve points |%s" % (
             model, t_build, t_trace, len(curve), " |" * (len(COLUMNS) + 2)))
 

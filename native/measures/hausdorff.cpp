@@ -1,5 +1,6 @@
 #include "measures/hausdorff.h"
 
+#include "measures/quality.h"
 #include "mesh/parallel.h"
 #include "spatial/aabb_tree.h"
 
@@ -8,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -15,7 +17,13 @@
 namespace lwr {
 namespace {
 
-constexpr double kMaxFaceSamples = 1e7;
+// With a spacing, at most this many samples more per mesh inside faces and as many along edges
+// (beyond them the spacing grows).
+constexpr double kMaxSpacingSamples = 2e6;
+// Edge points lie this fraction of the face spacing apart: the distance may peak on an edge (an
+// input crease that the other mesh rounds, an input notch that it spans), a ridge that samples
+// beside it read lower by their offset.
+constexpr double kEdgeSpacingShare = 0.25;
 constexpr size_t kBlock = 256;       // consecutive samples that share one pruning chain
 constexpr int kParallelBlocks = 78;  // blocks (about 20000 samples) worth a further thread
 constexpr int kProgressSlices = 20;  // progress reports per direction
@@ -24,13 +32,15 @@ constexpr int kProgressSlices = 20;  // progress reports per direction
 struct Sampling {
     std::vector<int> vertices;               // vertices used by some face
     std::vector<std::pair<int, int>> edges;  // each undirected edge once
+    std::vector<int> edge_samples;           // points per edge, evenly inside it (1: its midpoint)
     std::vector<int> face_samples;           // interior samples per face
     size_t sample_count = 0;
 
     size_t item_count() const { return vertices.size() + edges.size() + face_samples.size(); }
 };
 
-Sampling make_sampling(const Points& V, const Faces& F, int samples_per_unit_area_hint) {
+// spacing: 0, or the distance (not a fraction) that samples keep at most from each other.
+Sampling make_sampling(const Points& V, const Faces& F, double spacing) {
     Sampling s;
     std::vector<char> used(V.rows(), 0);
     s.edges.reserve(3 * F.rows());
@@ -52,19 +62,32 @@ Sampling make_sampling(const Points& V, const Faces& F, int samples_per_unit_are
         if (used[i]) s.vertices.push_back(static_cast<int>(i));
 
     const double fixed = double(s.vertices.size() + s.edges.size());
-    double budget = samples_per_unit_area_hint > 0 ? samples_per_unit_area_hint * total_area
-                                                   : std::max(0.0, 10.0 * double(F.rows()) - fixed);
-    budget = std::min(budget, kMaxFaceSamples);
+    const double budget = std::max(0.0, 10.0 * double(F.rows()) - fixed);
+    s.sample_count = s.vertices.size() + s.edges.size();
+    s.edge_samples.assign(s.edges.size(), 1);
+    double cell = std::numeric_limits<double>::infinity();  // area with at least one face sample
+    if (spacing > 0) {
+        double length = 0;
+        for (const auto& [a, b] : s.edges) length += (V.row(a) - V.row(b)).norm();
+        const double step = std::max(kEdgeSpacingShare * spacing, length / kMaxSpacingSamples);
+        for (size_t e = 0; e < s.edges.size(); ++e) {
+            const auto [a, b] = s.edges[e];
+            // With its ends sampled, k points inside an edge leave gaps of length / (k + 1).
+            s.edge_samples[e] = std::max(1, static_cast<int>(std::ceil((V.row(a) - V.row(b)).norm() / step)) - 1);
+            s.sample_count += s.edge_samples[e] - 1;
+        }
+        // A hexagonal cell's area at that spacing.
+        cell = std::max(std::sqrt(3.0) / 2 * spacing * spacing, total_area / kMaxSpacingSamples);
+    }
     // Error diffusion spreads the budget by area while keeping the total exact and deterministic.
     s.face_samples.resize(F.rows(), 0);
-    s.sample_count = s.vertices.size() + s.edges.size();
     double carry = 0;
     for (Eigen::Index t = 0; t < F.rows() && total_area > 0; ++t) {
         carry += budget * area[t] / total_area;
         const int k = static_cast<int>(std::floor(carry));
         carry -= k;
-        s.face_samples[t] = k;
-        s.sample_count += k;
+        s.face_samples[t] = std::max(k, static_cast<int>(std::floor(area[t] / cell)));
+        s.sample_count += s.face_samples[t];
     }
     return s;
 }
@@ -116,7 +139,9 @@ double one_sided(const Points& V, const Faces& F, const Sampling& s, const AabbT
                 visit(V.row(s.vertices[item]));
             } else if (item < nv + ne) {
                 const auto [a, b] = s.edges[item - nv];
-                visit(0.5 * (V.row(a) + V.row(b)).transpose());
+                const int k = s.edge_samples[item - nv];
+                for (int j = 1; j <= k; ++j)
+                    visit((V.row(a) + static_cast<double>(j) / (k + 1) * (V.row(b) - V.row(a))).transpose());
             } else {
                 const Eigen::Index t = static_cast<Eigen::Index>(item - nv - ne);
                 const Vec3 a = V.row(F(t, 0)), b = V.row(F(t, 1)), c = V.row(F(t, 2));
@@ -140,26 +165,26 @@ double one_sided(const Points& V, const Faces& F, const Sampling& s, const AabbT
 }  // namespace
 
 double hausdorff_distance(const Points& V1, const Faces& F1, const Points& V2, const Faces& F2,
-                          int samples_per_unit_area_hint, const Progress& progress) {
-    if (samples_per_unit_area_hint < 0)
-        throw std::invalid_argument("hausdorff_distance: samples_per_unit_area_hint must not be negative");
+                          const Progress& progress, double spacing) {
+    if (!(spacing >= 0)) throw std::invalid_argument("hausdorff_distance: spacing must be a number >= 0");
     report_progress(progress, 0);
     // The trees check both meshes before anything is sampled.
     const AabbTree tree1(V1, F1), tree2(V2, F2);
+    const double step = spacing * std::max(bounding_box_diagonal(V1), bounding_box_diagonal(V2));
     // The trees take about a tenth of the time, each direction about half the rest.
     report_progress(progress, 0.1);
-    const double d12 = one_sided(V1, F1, make_sampling(V1, F1, samples_per_unit_area_hint), tree2,
+    const double d12 = one_sided(V1, F1, make_sampling(V1, F1, step), tree2,
                                  [&](double t) { report_progress(progress, 0.1 + 0.45 * t); });
-    const double d21 = one_sided(V2, F2, make_sampling(V2, F2, samples_per_unit_area_hint), tree1,
+    const double d21 = one_sided(V2, F2, make_sampling(V2, F2, step), tree1,
                                  [&](double t) { report_progress(progress, 0.55 + 0.45 * t); });
     report_progress(progress, 1);
     return std::max(d12, d21);
 }
 
-double hausdorff_percent(const Points& V1, const Faces& F1, const Points& V2, const Faces& F2,
-                         int samples_per_unit_area_hint, const Progress& progress) {
-    const double d = hausdorff_distance(V1, F1, V2, F2, samples_per_unit_area_hint, progress);
-    const double diagonal = (V1.colwise().maxCoeff() - V1.colwise().minCoeff()).norm();
+double hausdorff_percent(const Points& V1, const Faces& F1, const Points& V2, const Faces& F2, const Progress& progress,
+                         double spacing) {
+    const double d = hausdorff_distance(V1, F1, V2, F2, progress, spacing);
+    const double diagonal = bounding_box_diagonal(V1);
     if (!(diagonal > 0))
         throw std::invalid_argument("hausdorff_percent: the first mesh's bounding box has zero diagonal");
     return 100.0 * d / diagonal;

@@ -38,18 +38,21 @@ void bind_measures(py::module_& m) {
           "Largest angle of every triangle, in degrees.");
     m.def(
         "hausdorff_percent",
-        [](const py::handle& V1_, const py::handle& F1_, const py::handle& V2_, const py::handle& F2_,
+        [](const py::handle& V1_, const py::handle& F1_, const py::handle& V2_, const py::handle& F2_, double spacing,
            const py::object& progress) {
             const Points V1 = to_points(V1_, "V1"), V2 = to_points(V2_, "V2");
             const Faces F1 = to_faces(F1_, static_cast<int>(V1.rows()), "F1");
             const Faces F2 = to_faces(F2_, static_cast<int>(V2.rows()), "F2");
             const Progress report = wrap_progress(progress);
             py::gil_scoped_release release;
-            return hausdorff_percent(V1, F1, V2, F2, 0, report);
+            return hausdorff_percent(V1, F1, V2, F2, report, spacing);
         },
-        py::arg("V1"), py::arg("F1"), py::arg("V2"), py::arg("F2"), py::kw_only(), py::arg("progress") = py::none(),
-        "Two-sided sampled Hausdorff distance, in percent of the first mesh's bounding-box diagonal. "
-        "progress(fraction) returning False raises Cancelled.");
+        py::arg("V1"), py::arg("F1"), py::arg("V2"), py::arg("F2"), py::kw_only(), py::arg("spacing") = 0.0,
+        py::arg("progress") = py::none(),
+        "Two-sided sampled Hausdorff distance, in percent of the first mesh's bounding-box diagonal: each mesh "
+        "sampled at its vertices, edge midpoints and about 10 points per face; with spacing > 0 (a fraction "
+        "of the larger diagonal) also a point per cell of that size in each face and points a quarter of it "
+        "apart along each edge. progress(fraction) returning False raises Cancelled.");
     m.def(
         "bounding_box_diagonal", [](const py::handle& V_) { return bounding_box_diagonal(to_points(V_)); },
         py::arg("V"),

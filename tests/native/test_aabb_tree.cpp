@@ -360,7 +360,7 @@ TEST(Hausdorff, SelfDistanceIsZero) {
     sphere(3, V, F);
     // Zero up to the rounding of edge midpoints and face samples.
     EXPECT_LT(hausdorff_distance(V, F, V, F), 1e-14);
-    EXPECT_LT(hausdorff_percent(V, F, V, F, 50), 1e-12);
+    EXPECT_LT(hausdorff_percent(V, F, V, F, {}, 0.01), 1e-12);
 }
 
 TEST(Hausdorff, OffsetSphere) {
@@ -372,10 +372,28 @@ TEST(Hausdorff, OffsetSphere) {
     const double d = hausdorff_distance(V, F, W, F);
     EXPECT_NEAR(d, 0.01, 2e-4);
     EXPECT_EQ(hausdorff_distance(W, F, V, F), d);
-    EXPECT_NEAR(hausdorff_distance(V, F, W, F, 2000), 0.01, 2e-4);
+    EXPECT_NEAR(hausdorff_distance(V, F, W, F, {}, 0.01), 0.01, 2e-4);
     const double diagonal = (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
     EXPECT_DOUBLE_EQ(hausdorff_percent(V, F, W, F), 100 * d / diagonal);
     EXPECT_DOUBLE_EQ(hausdorff_percent(W, F, V, F), 100 * d / (1.01 * diagonal));
+}
+
+TEST(Hausdorff, ASpacingReadsAPeakOnACoarseEdge) {
+    // A: the unit square but a notch from its top edge down to (0.3, 0.3), 0.2 wide there. B: the
+    // whole square in two triangles. B -> A peaks on B's top edge at (0.3, 1), 0.1 * 0.99 from
+    // the notch's sides, away from that edge's midpoint (inside A) and in a notch a tenth of a
+    // face: vertices, midpoints and 10 samples per face read much less.
+    Points A(7, 3), B(4, 3);
+    A << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0.4, 1, 0, 0.3, 0.3, 0, 0.2, 1, 0, 0, 1, 0;
+    B << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0;
+    Faces FA(5, 3), FB(2, 3);
+    FA << 0, 1, 4, 1, 2, 3, 1, 3, 4, 0, 4, 5, 0, 5, 6;
+    FB << 0, 1, 2, 0, 2, 3;
+    const double peak = 0.1 * 0.7 / std::sqrt(0.49 + 0.01);  // the side's distance at (0.3, 1)
+    EXPECT_LT(hausdorff_distance(A, FA, B, FB), 0.8 * peak);
+    const double spacing = 0.002;  // of the diagonal sqrt(2)
+    EXPECT_NEAR(hausdorff_distance(A, FA, B, FB, {}, spacing), peak,
+                0.25 * spacing * std::sqrt(2.0));  // edge points a quarter apart
 }
 
 TEST(Hausdorff, TwoSidedAndPercentUsesFirstMesh) {
@@ -388,7 +406,8 @@ TEST(Hausdorff, TwoSidedAndPercentUsesFirstMesh) {
     EXPECT_DOUBLE_EQ(hausdorff_distance(B, FB, A, FA), 0.5);
     EXPECT_DOUBLE_EQ(hausdorff_percent(A, FA, B, FB), 100 * 0.5 / std::sqrt(2.0));
     EXPECT_DOUBLE_EQ(hausdorff_percent(B, FB, A, FA), 100 * 0.5 / std::sqrt(1.25));
-    EXPECT_THROW(hausdorff_distance(A, FA, B, FB, -1), std::invalid_argument);
+    EXPECT_THROW(hausdorff_distance(A, FA, B, FB, {}, -1), std::invalid_argument);
+    EXPECT_THROW(hausdorff_distance(A, FA, B, FB, {}, std::nan("")), std::invalid_argument);
     EXPECT_THROW(hausdorff_distance(A, Faces(0, 3), B, FB), std::invalid_argument);
 }
 

@@ -26,6 +26,20 @@ def test_hausdorff_percent_of_shifted_copy():
     assert core.hausdorff_percent(V, F, shifted, F) == pytest.approx(expected, rel=0.02)
 
 
+def test_hausdorff_spacing_reads_a_peak_between_the_default_samples():
+    # A square with a notch from its top edge down to (0.3, 0.3) against the whole square: the
+    # peak, 0.099 at (0.3, 1) on the square's top edge, lies between the default samples.
+    A = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0.4, 1, 0], [0.3, 0.3, 0], [0.2, 1, 0], [0, 1, 0]], float)
+    FA = np.array([[0, 1, 4], [1, 2, 3], [1, 3, 4], [0, 4, 5], [0, 5, 6]])
+    B = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]], float)
+    FB = np.array([[0, 1, 2], [0, 2, 3]])
+    peak = 100 * 0.07 / np.sqrt(0.5) / np.sqrt(2)
+    assert core.hausdorff_percent(A, FA, B, FB) < 0.8 * peak
+    assert core.hausdorff_percent(A, FA, B, FB, spacing=0.002) == pytest.approx(peak, abs=0.1)
+    with pytest.raises(ValueError, match="spacing"):
+        core.hausdorff_percent(A, FA, B, FB, spacing=-1)
+
+
 def test_closest_faces_finds_each_face_centroid():
     V, F = core.icosphere(2)
     centroids = V[F].mean(axis=1)
