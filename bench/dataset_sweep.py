@@ -16,6 +16,9 @@ past it).
 
 Writes a Markdown table (time, theta_min, share of angles below 30 degrees, Q_avg, Hausdorff
 distance and bound in % of the diagonal, bound met) and ends with one summary line, also printed.
+The Hausdorff distance is the report's (sampled as the batch script samples it) and, measured
+here again, a dense one (``hausdorff_percent(..., spacing=DENSE_SPACING)``, as
+``pipeline_table.py --dense``); the summary counts the results that pass with the larger of both.
 """
 
 import argparse
@@ -35,6 +38,7 @@ import numpy as np
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.environ.get("LWR_ADDON_DIR", os.path.join(ROOT, "addon")))
 from livewire_remesh import constants as C, core  # noqa: E402
+from pipeline_table import DENSE_SPACING  # noqa: E402
 
 DEFAULT_CACHE = "/var/cache/livewire-remesh/cgal-data"
 PACKAGE = "libcgal-demo"
@@ -351,6 +355,7 @@ def run_one(blender, path, work, timeout, extra):
         V, F = (np.asarray(x) for x in core.read_mesh(mesh))
         row.update(corner_check(V.astype(np.float64), F.astype(np.int64), output, row["bound"],
                                 r["parameters"]["min_angle"]))
+        row["dense"] = core.hausdorff_percent(V, F, *core.read_mesh(output), spacing=DENSE_SPACING)
     return row
 
 
@@ -362,17 +367,18 @@ def fmt(v, spec):
 
 
 def table(rows):
-    lines = ["| mesh | faces | status | s | θmin | % < 30° | Q_avg | Hausdorff % | bound % | "
+    lines = ["| mesh | faces | status | s | θmin | % < 30° | Q_avg | Hausdorff % | dense % | bound % | "
              "bound met | border turns (moved) | corners (beyond the bound) | θmin but at tips | note |",
-             "|---|---:|---|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|---|"]
+             "|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|---|"]
     for r in rows:
         met = r.get("bound_met")
         turns = "-" if r.get("turns") is None else "%d (%d)" % (r["turns"], r["turns_moved"])
         corners = "-" if r.get("corners") is None else "%d (%d)" % (r["corners"], r["corners_far"])
-        lines.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+        lines.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
             r["mesh"], fmt(r["faces"], "d"), r["status"], fmt(r["seconds"], ".1f"),
             fmt(r.get("theta_min"), ".1f"), fmt(r.get("small_percent"), ".2f"),
-            fmt(r.get("q_avg"), ".3f"), fmt(r.get("hausdorff"), ".3f"), fmt(r.get("bound"), ".3f"),
+            fmt(r.get("q_avg"), ".3f"), fmt(r.get("hausdorff"), ".3f"), fmt(r.get("dense"), ".3f"),
+            fmt(r.get("bound"), ".3f"),
             "-" if met is None else ("yes" if met else "**no**"), turns, corners,
             fmt(r.get("theta_rest"), ".1f"), r["note"].replace("|", "/")))
     return "\n".join(lines)
@@ -394,12 +400,19 @@ def summary(rows):
     passed = [r for r in near if r.get("theta_min") is not None and r["theta_min"] >= PASS_THETA]
     tipped = [r["mesh"] for r in near if r not in passed and r.get("theta_rest") is not None
               and r["theta_rest"] >= PASS_THETA]
+    dense_near = [r for r in near if (r.get("dense") or 0) <= PASS_HAUSDORFF]
+    dense_passed = [r for r in passed if r in dense_near]
+    dense_tipped = [r["mesh"] for r in dense_near if r["mesh"] in tipped]
+    dense_out = [r["mesh"] for r in near if r not in dense_near]
+    dense_missed = [r for r in ok if r.get("dense") is not None and r.get("bound") is not None
+                    and r["dense"] > r["bound"]]
     silent = [r["mesh"] for r in ok if r not in passed and not r.get("warnings")]
     moved = [r["mesh"] for r in checked if r["turns_moved"]]
     far = [r["mesh"] for r in checked if r["corners_far"]]
     return ("%d meshes: %d ok, %d errors, %d timeouts%s; %d under %d faces over %g s; "
             "theta_min >= %g and Hausdorff <= %g %%: %d of %d results (and %d more but at the "
             "input's tips sharper than %g degrees%s; %d of the rest without a WARNING%s); "
+            "with the dense Hausdorff: %d (and %d more but at tips)%s, the bound missed on %d; "
             "bound missed on %d (%d without a WARNING); border turns over %g deg: %d on %d "
             "meshes, %d moved%s; corners: %d on %d meshes, %d beyond the bound%s; "
             "theta_min median %s; slowest %s" % (
@@ -408,7 +421,9 @@ def summary(rows):
                 SLOW_SECONDS, PASS_THETA, PASS_HAUSDORFF, len(passed), len(ok), len(tipped),
                 PASS_THETA, ": %s" % ", ".join(tipped) if tipped else "",
                 len(silent), " (%s)" % ", ".join(silent) if silent else "",
-                len(missed), len(unwarned), TURN_DEG,
+                len(dense_passed), len(dense_tipped),
+                " (over %g %%: %s)" % (PASS_HAUSDORFF, ", ".join(dense_out)) if dense_out else "",
+                len(dense_missed), len(missed), len(unwarned), TURN_DEG,
                 sum(r["turns"] for r in checked), sum(1 for r in checked if r["turns"]),
                 sum(r["turns_moved"] for r in checked), " (%s)" % ", ".join(moved) if moved else "",
                 sum(r["corners"] for r in checked), sum(1 for r in checked if r["corners"]),

@@ -94,3 +94,13 @@ def test_the_summary_names_a_failing_result_that_printed_no_warning():
     line = sweep.summary(rows)
     assert "1 of 3 results" in line
     assert "1 of the rest without a WARNING (silent)" in line
+
+
+def test_the_summary_counts_a_result_out_when_its_dense_hausdorff_misses():
+    def row(mesh, hausdorff, dense):
+        return {"mesh": mesh, "status": "ok", "faces": 100, "seconds": 1.0, "theta_min": 31.0,
+                "hausdorff": hausdorff, "dense": dense, "bound": 0.2, "bound_met": True,
+                "warnings": 0, "turns": None}
+    line = sweep.summary([row("good", 0.15, 0.19), row("low", 0.25, 0.37), row("over", 0.19, 0.21)])
+    assert "3 of 3 results" in line
+    assert "with the dense Hausdorff: 2 (and 0 more but at tips) (over 0.3 %: low), the bound missed on 2" in line
