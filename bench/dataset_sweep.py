@@ -284,12 +284,10 @@ def surface_distance(P, V2, F2):
     return best
 
 
-def corner_check(V, F, output, bound_percent, min_angle):
-    """The result (written to output) against its input's corners: border turns and of them
-    those without an output vertex; corners and of them those beyond the bound; theta_min of the
-    result's angles but those at the input's tips (None when no angle is left)."""
-    V2, F2 = (np.asarray(x) for x in core.read_mesh(output))
-    V2, F2 = V2.astype(np.float64), F2.astype(np.int64)
+def corner_check(V, F, V2, F2, bound_percent, min_angle):
+    """The result (V2, F2) against its input's corners: border turns and of them those without an
+    output vertex; corners and of them those beyond the bound; theta_min of the result's angles
+    but those at the input's tips (None when no angle is left)."""
     V, F, _ = (np.asarray(x) for x in core.split_nonmanifold_vertices(V, F))
     V, F = V.astype(np.float64), F.astype(np.int64)
     turns, corners, tips = input_corners(V, F, C.DEFAULT_CREASE_ANGLE, min_angle)
@@ -353,9 +351,11 @@ def run_one(blender, path, work, timeout, extra):
     row["warnings"] = sum(l.startswith("WARNING") for l in out.splitlines())
     if os.path.exists(output) and row["bound"] is not None:
         V, F = (np.asarray(x) for x in core.read_mesh(mesh))
-        row.update(corner_check(V.astype(np.float64), F.astype(np.int64), output, row["bound"],
-                                r["parameters"]["min_angle"]))
-        row["dense"] = core.hausdorff_percent(V, F, *core.read_mesh(output), spacing=DENSE_SPACING)
+        V, F = V.astype(np.float64), F.astype(np.int64)
+        V2, F2 = (np.asarray(x) for x in core.read_mesh(output))
+        V2, F2 = V2.astype(np.float64), F2.astype(np.int64)
+        row.update(corner_check(V, F, V2, F2, row["bound"], r["parameters"]["min_angle"]))
+        row["dense"] = core.hausdorff_percent(V, F, V2, F2, spacing=DENSE_SPACING)
     return row
 
 

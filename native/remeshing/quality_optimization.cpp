@@ -71,12 +71,8 @@ public:
         // After the first sweep only what changed around is tried again.
         std::vector<char> next(m_.vertices_size(), 0);
         auto touch = [&](int v) {
-            next[v] = 1;
-            m_.for_each_outgoing(v, [&](int h) { next[m_.to_vertex(h)] = 1; });
-            if (changed) {
-                (*changed)[v] = 1;
-                m_.for_each_outgoing(v, [&](int h) { (*changed)[m_.to_vertex(h)] = 1; });
-            }
+            mark_ring(v, next);
+            if (changed) mark_ring(v, *changed);
         };
         const double from = ed_.fraction();  // the sweeps report the rest of the progress
         for (int s = 0; s < sweeps; ++s) {
@@ -203,15 +199,11 @@ public:
     //! angle, neither the ring's smallest Q nor its summed Q lowered, no angle above the mesh's
     //! largest. Returns the moves.
     int lift_angle() {
-        double widest = 0, lowest = INFINITY;
+        const double widest = widest_angle();
+        double lowest = INFINITY;
         std::vector<double> key(m_.faces_size(), INFINITY);
         for (int f = 0; f < m_.faces_size(); ++f)
-            if (!m_.is_deleted_face(f)) {
-                const auto t = m_.face_vertices(f);
-                widest =
-                    std::max(widest, triangle_angle_range(m_.position(t[0]), m_.position(t[1]), m_.position(t[2])).max);
-                lowest = std::min(lowest, key[f] = ed_.face_score(f));
-            }
+            if (!m_.is_deleted_face(f)) lowest = std::min(lowest, key[f] = ed_.face_score(f));
         // Only the faces within kAngleLiftSpan of the smallest angle can become the worst.
         const double bar = lowest + kAngleLiftSpan;
         std::set<std::pair<double, int>> low;
@@ -240,14 +232,11 @@ public:
     //! Summed-Q sweeps from the \p active vertices that make no face below the mesh's Q_min or
     //! smallest angle as they stand. Returns the moves.
     int held_sweep(int sweeps, std::vector<char> active, std::vector<char>* changed = nullptr) {
-        floor_ = 1, angle_floor_ = 180, ceiling_ = 0;
+        floor_ = 1, angle_floor_ = 180, ceiling_ = widest_angle();
         for (int f = 0; f < m_.faces_size(); ++f)
             if (!m_.is_deleted_face(f)) {
-                const auto t = m_.face_vertices(f);
                 floor_ = std::min(floor_, ed_.face_quality(f));
                 angle_floor_ = std::min(angle_floor_, ed_.face_score(f));
-                ceiling_ = std::max(ceiling_,
-                                    triangle_angle_range(m_.position(t[0]), m_.position(t[1]), m_.position(t[2])).max);
             }
         angle_floor_ = std::max(angle_floor_, ed_.theta());
         const int moves = sweep(sweeps, std::move(active), changed);
@@ -300,8 +289,8 @@ public:
                 ed_.tick();
                 if (!polish_move(v, target[v])) continue;
                 ++round_moves;
-                round_moved[v] = moved[v] = 1;
-                m_.for_each_outgoing(v, [&](int h) { round_moved[m_.to_vertex(h)] = moved[m_.to_vertex(h)] = 1; });
+                mark_ring(v, round_moved);
+                mark_ring(v, moved);
             }
             moves += round_moves;
             if (round_moves == 0) break;
@@ -318,14 +307,29 @@ private:
     //! (summed_quality_in_range() with the sum first: it needs no angle, and most candidates fail it.)
     bool gains_quality(const std::vector<Tri>& tris, double before) const {
         return summed_quality(tris) >= before + kMinQualityGain && !(min_quality(tris) < floor_) && in_range(tris) &&
-               below_ceiling(tris);
+               (ceiling_ >= 180 || no_angle_above(tris, ceiling_));
     }
-    //! Whether no candidate triangle has an angle above ceiling_.
-    bool below_ceiling(const std::vector<Tri>& tris) const {
-        if (ceiling_ >= 180) return true;
+    //! Whether no triangle of \p tris has an angle above \p widest.
+    static bool no_angle_above(const std::vector<Tri>& tris, double widest) {
         for (const Tri& t : tris)
-            if (triangle_angle_range(t.a, t.b, t.c).max > ceiling_) return false;
+            if (triangle_angle_range(t.a, t.b, t.c).max > widest) return false;
         return true;
+    }
+    //! The mesh's largest angle.
+    double widest_angle() const {
+        double widest = 0;
+        for (int f = 0; f < m_.faces_size(); ++f)
+            if (!m_.is_deleted_face(f)) {
+                const auto t = m_.face_vertices(f);
+                widest =
+                    std::max(widest, triangle_angle_range(m_.position(t[0]), m_.position(t[1]), m_.position(t[2])).max);
+            }
+        return widest;
+    }
+    //! Marks v and its neighbours in \p mark.
+    void mark_ring(int v, std::vector<char>& mark) const {
+        mark[v] = 1;
+        m_.for_each_outgoing(v, [&](int h) { mark[m_.to_vertex(h)] = 1; });
     }
     //! Whether no candidate triangle has an angle outside [theta, max_angle], turns over or degenerates.
     bool in_range(const std::vector<Tri>& tris) const { return ed_.candidates_reach(tris, angle_floor_); }
@@ -447,9 +451,8 @@ private:
         return compass_search(v, faces, before, kMinAngleGainDeg, sum_floor, [&](const Vec3& q) -> double {
             std::vector<Tri>& tris = search_tris_;
             ed_.ring_tris(ring, q, tris);
-            if (min_quality(tris) < q_floor || summed_quality(tris) < sum_floor) return -INFINITY;
-            for (const Tri& t : tris)
-                if (triangle_angle_range(t.a, t.b, t.c).max > widest) return -INFINITY;
+            if (min_quality(tris) < q_floor || summed_quality(tris) < sum_floor || !no_angle_above(tris, widest))
+                return -INFINITY;
             return ed_.candidate_score(tris);
         });
     }
